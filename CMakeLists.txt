@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.22)
+project(rockdem VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ROCKDEM_TESTS "Build the GoogleTest suite" ON)
+option(ROCKDEM_BENCH "Build the Google Benchmark suite" ON)
+
+find_package(OpenMP REQUIRED)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+
+# Warnings on everywhere. No -ffast-math and no FMA contraction: results must
+# be bit-identical for any thread count and must not change with the
+# compiler's choice of fusing a multiply-add in one loop and not another.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+file(GLOB_RECURSE ROCKDEM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(rockdem_lib STATIC ${ROCKDEM_SOURCES})
+target_include_directories(rockdem_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(rockdem_lib PUBLIC OpenMP::OpenMP_CXX fmt::fmt tomlplusplus::tomlplusplus
+                                         Eigen3::Eigen)
+target_compile_definitions(rockdem_lib PUBLIC
+  ROCKDEM_VERSION="${PROJECT_VERSION}"
+  ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+file(GLOB ROCKDEM_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/app/*.cpp)
+add_executable(rockdem ${ROCKDEM_APP_SOURCES})
+target_include_directories(rockdem PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rockdem PRIVATE rockdem_lib CLI11::CLI11)
+
+if(ROCKDEM_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB ROCKDEM_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*.cpp)
+  add_executable(rockdem_tests ${ROCKDEM_TEST_SOURCES})
+  target_link_libraries(rockdem_tests PRIVATE rockdem_lib GTest::gtest GTest::gtest_main)
+  target_compile_definitions(rockdem_tests PRIVATE
+    ROCKDEM_BINARY="$<TARGET_FILE:rockdem>")
+  add_dependencies(rockdem_tests rockdem)
+  include(GoogleTest)
+  gtest_discover_tests(rockdem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()
+
+if(ROCKDEM_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB ROCKDEM_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cpp)
+  if(ROCKDEM_BENCH_SOURCES)
+    add_executable(rockdem_bench ${ROCKDEM_BENCH_SOURCES})
+    target_link_libraries(rockdem_bench PRIVATE rockdem_lib benchmark::benchmark)
+  endif()
+endif()

@@ -1,0 +1,11 @@
+// The subcommands of the rockdem command line, one file each.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace rockdem::app {
+
+// Each adds its subcommand to the parser; the callback runs it.
+void add_demo_command(CLI::App& app);
+
+}  // namespace rockdem::app

@@ -1,0 +1,66 @@
+// OpenMP helpers whose results do not depend on the number of threads.
+//
+// Floating-point sums depend on the order of the additions. A reduction
+// clause splits the range by thread count, so its result changes when the
+// thread count does. deterministic_sum() splits the range into blocks of a
+// fixed size instead, sums each block in order (in parallel over blocks) and
+// then sums the block results in order: the same additions in the same order
+// for 1 or 64 threads.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace rockdem {
+
+inline int thread_count() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
+inline void set_thread_count(int n) {
+#ifdef _OPENMP
+  if (n > 0) omp_set_num_threads(n);
+#else
+  (void)n;
+#endif
+}
+
+inline constexpr std::size_t kReductionBlock = 2048;
+
+// Sum of term(i) for i in [0, n), bit-identical for any thread count.
+// T must support T{} and +=.
+template <class T, class Term>
+T deterministic_sum(std::size_t n, Term term) {
+  const std::size_t blocks = (n + kReductionBlock - 1) / kReductionBlock;
+  std::vector<T> partial(blocks, T{});
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    T s{};
+    const std::size_t end = std::min(n, (b + 1) * kReductionBlock);
+    for (std::size_t i = b * kReductionBlock; i < end; ++i) s += term(i);
+    partial[b] = s;
+  }
+  T total{};
+  for (const T& s : partial) total += s;
+  return total;
+}
+
+// Maximum of value(i) for i in [0, n) (exact, so order does not matter).
+template <class Value>
+double parallel_max(std::size_t n, Value value, double init = 0.0) {
+  double m = init;
+#pragma omp parallel for schedule(static) reduction(max : m)
+  for (std::size_t i = 0; i < n; ++i) m = std::max(m, value(i));
+  return m;
+}
+
+}  // namespace rockdem

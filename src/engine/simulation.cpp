@@ -1,0 +1,68 @@
+#include "engine/simulation.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "core/error.hpp"
+#include "engine/bonding.hpp"
+#include "engine/integrator.hpp"
+#include "engine/time_step.hpp"
+#include "engine/wall_forces.hpp"
+
+namespace rockdem {
+
+Simulation::Simulation(ParticleStore particles, const Material& material,
+                       const EngineOptions& options)
+    : particles_(std::move(particles)), material_(material), law_(material), options_(options) {
+  if (particles_.empty()) throw Error("the specimen has no particles");
+  const double rmin = *std::min_element(particles_.radius.begin(), particles_.radius.end());
+  neighbors_.set_skin(options_.skin_factor * rmin);
+  if (options_.time_step > 0.0) dt_ = options_.time_step;
+}
+
+std::size_t Simulation::bond(double gamma) {
+  if (step_ != 0) throw Error("bonds are created before the first step");
+  initial_bonds_ = create_bonds(particles_, pairs_, gamma);
+  neighbors_.invalidate();
+  return initial_bonds_;
+}
+
+double Simulation::time_step() {
+  if (dt_ <= 0.0) {
+    if (neighbors_.due(particles_, walls_)) neighbors_.rebuild(particles_, pairs_, walls_);
+    dt_ = choose_time_step(particles_, pairs_, walls_, material_, options_.time_step_safety);
+  }
+  return dt_;
+}
+
+void Simulation::step() {
+  const double dt = time_step();
+  update_neighbors();                                                 // 1. contacts (Verlet skin)
+  compute_pair_forces(particles_, pairs_, law_, dt, events_);         // 2. bond law per pair
+  gather_pair_forces(particles_, pairs_);                             // 3. sum per particle (resets)
+  apply_wall_forces(particles_, walls_, material_, dt);               // 4. platens and walls
+  integrate_leapfrog(particles_, dt, options_.damping);               // 5. damping + leapfrog
+  move_walls(walls_, dt);
+  record_events();                                                    // 6. cracks
+  ++step_;
+  time_ += dt;
+}
+
+void Simulation::update_neighbors() {
+  if (neighbors_.due(particles_, walls_)) neighbors_.rebuild(particles_, pairs_, walls_);
+}
+
+void Simulation::record_events() {
+  for (const SlotEvent& e : events_) {
+    if (e.event != PairEvent::kTensileCrack && e.event != PairEvent::kShearCrack) continue;
+    const std::uint32_t a = pairs_.i[e.slot], b = pairs_.j[e.slot];
+    const CrackType type =
+        e.event == PairEvent::kTensileCrack ? CrackType::kTensile : CrackType::kShear;
+    cracks_.push_back({step_, a, b, type, e.point, e.normal,
+                       std::min(particles_.radius[a], particles_.radius[b])});
+    (type == CrackType::kTensile ? tensile_cracks_ : shear_cracks_)++;
+  }
+  events_.clear();
+}
+
+}  // namespace rockdem

@@ -1,0 +1,83 @@
+// The simulation: particles, interactions, walls, and one step() that reads
+// as the list of its stages (as YADE's engine list does).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/particles.hpp"
+#include "engine/crack.hpp"
+#include "engine/interactions.hpp"
+#include "engine/neighbor_update.hpp"
+#include "engine/pair_forces.hpp"
+#include "engine/walls.hpp"
+#include "physics/material.hpp"
+
+namespace rockdem {
+
+struct EngineOptions {
+  double damping = 0.4;            // Cundall local damping coefficient lambda
+  double time_step = 0.0;          // [s]; 0 = choose automatically
+  double time_step_safety = 0.5;   // times the P-wave estimate
+  double skin_factor = 0.2;        // Verlet skin as a fraction of Rmin
+};
+
+class Simulation {
+ public:
+  Simulation(ParticleStore particles, const Material& material, const EngineOptions& options = {});
+
+  // Bonds every pair within gamma (Ra + Rb); before the first step only.
+  std::size_t bond(double gamma);
+
+  // One explicit time step.
+  void step();
+
+  ParticleStore& particles() { return particles_; }
+  const ParticleStore& particles() const { return particles_; }
+  InteractionStore& interactions() { return pairs_; }
+  const InteractionStore& interactions() const { return pairs_; }
+  std::vector<Wall>& walls() { return walls_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  const Material& material() const { return material_; }
+  const EngineOptions& options() const { return options_; }
+
+  // The time step, chosen on first use (after bonds and walls are set up).
+  double time_step();
+  void set_time_step(double dt) { dt_ = dt; }
+
+  std::uint64_t step_count() const { return step_; }
+  double time() const { return time_; }
+
+  // Every bond broken so far, in the order they broke.
+  const std::vector<CrackEvent>& cracks() const { return cracks_; }
+  std::size_t tensile_cracks() const { return tensile_cracks_; }
+  std::size_t shear_cracks() const { return shear_cracks_; }
+  std::size_t initial_bonds() const { return initial_bonds_; }
+
+  // Forces a neighbour rebuild at the next step (after moving things by hand).
+  void invalidate_neighbors() { neighbors_.invalidate(); }
+  std::uint64_t neighbor_rebuilds() const { return neighbors_.rebuild_count(); }
+
+ private:
+  void update_neighbors();
+  void record_events();
+
+  ParticleStore particles_;
+  Material material_;
+  LawConstants law_;
+  EngineOptions options_;
+  InteractionStore pairs_;
+  std::vector<Wall> walls_;
+  NeighborUpdate neighbors_;
+
+  double dt_ = 0.0;
+  std::uint64_t step_ = 0;
+  double time_ = 0.0;
+  std::size_t initial_bonds_ = 0;
+
+  std::vector<SlotEvent> events_;  // scratch, this step's events
+  std::vector<CrackEvent> cracks_;
+  std::size_t tensile_cracks_ = 0, shear_cracks_ = 0;
+};
+
+}  // namespace rockdem

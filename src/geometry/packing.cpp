@@ -1,0 +1,479 @@
+#include "geometry/packing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "core/random.hpp"
+#include "core/units.hpp"
+#include "geometry/cell_grid.hpp"
+#include "geometry/space_filling_curve.hpp"
+
+namespace rockdem {
+
+namespace {
+
+constexpr double kDenseFraction = 0.64;  // solid fraction of random close packing (estimate)
+constexpr double kStartFraction = 0.25;  // random placement density
+constexpr double kMaxGrowth = 1.0e-4;    // largest relative radius growth per step
+
+void validate(const PackingOptions& o) {
+  if (o.count == 0) throw Error("packing: count must be at least 1");
+  if (!(o.radius_ratio >= 1.0)) throw Error(fmt::format("packing: radius_ratio = {} must be >= 1", o.radius_ratio));
+  if (!(o.shape.wx > 0 && o.shape.wy > 0 && o.shape.height > 0))
+    throw Error("packing: the specimen dimensions must be positive");
+  if (!(o.pressure > 0.0 && o.pressure < 1e-2))
+    throw Error(fmt::format("packing: pressure = {} must be in (0, 0.01)", o.pressure));
+}
+
+// Neighbour lists of the compaction: pairs closer than the skin, stored
+// both ways in compressed rows, rebuilt when the sum of the largest
+// displacement and the radius growth could have closed the skin.
+struct NeighborRows {
+  std::vector<std::uint32_t> offset, list;
+  std::vector<Vec3> reference;
+  double growth_at_build = 1.0;
+
+  void build(const std::vector<Vec3>& pos, const std::vector<double>& r, double skin) {
+    const PairList pairs = find_pairs(pos, r, 1.0, skin);
+    offset.assign(pos.size() + 1, 0);
+    for (const auto& [a, b] : pairs) {
+      ++offset[a + 1];
+      ++offset[b + 1];
+    }
+    for (std::size_t i = 0; i < pos.size(); ++i) offset[i + 1] += offset[i];
+    list.resize(offset.back());
+    std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
+    for (const auto& [a, b] : pairs) {
+      list[fill[a]++] = b;
+      list[fill[b]++] = a;
+    }
+    reference = pos;
+  }
+};
+
+// Contact force of the walls on a sphere at x with radius r (E = 1).
+Vec3 wall_force(const SpecimenShape& shape, const Vec3& x, double r, double& virial) {
+  Vec3 f{};
+  const double kn = 2.0 * r;
+  auto plane = [&](int axis, double overlap, double sign) {
+    if (overlap > 0.0) {
+      f[axis] += sign * kn * overlap;
+      virial += kn * overlap * (r - overlap);
+    }
+  };
+  plane(2, r - x.z, +1.0);
+  plane(2, r - (shape.height - x.z), -1.0);
+  if (shape.is_cylinder()) {
+    const double rc = 0.5 * shape.wx;
+    const double dx = x.x - rc, dy = x.y - rc;
+    const double rho = std::sqrt(dx * dx + dy * dy);
+    const double overlap = rho + r - rc;
+    if (overlap > 0.0 && rho > 0.0) {
+      f.x -= kn * overlap * dx / rho;
+      f.y -= kn * overlap * dy / rho;
+      virial += kn * overlap * (r - overlap);
+    }
+  } else {
+    plane(0, r - x.x, +1.0);
+    plane(0, r - (shape.wx - x.x), -1.0);
+    plane(1, r - x.y, +1.0);
+    plane(1, r - (shape.wy - x.y), -1.0);
+  }
+  return f;
+}
+
+struct StepTotals {
+  double virial = 0.0;     // sum of F . D over contacts (pairs counted once) and walls
+  double resultant = 0.0;  // sum of |F_net|
+  double contact = 0.0;    // sum of |F| over contacts seen from each particle
+  double contacts = 0.0;
+  StepTotals& operator+=(const StepTotals& o) {
+    virial += o.virial;
+    resultant += o.resultant;
+    contact += o.contact;
+    contacts += o.contacts;
+    return *this;
+  }
+};
+
+// Random sequential addition: each sphere at a random spot where it
+// overlaps neither the boundary nor an earlier sphere. At the low starting
+// density (solid fraction 0.25) a free spot is found in a few tries.
+std::vector<Vec3> place_without_overlap(const SpecimenShape& shape, const std::vector<double>& u,
+                                        double s, Random& rng) {
+  const std::size_t n = u.size();
+  const double umax = *std::max_element(u.begin(), u.end());
+  const double h = 2.0 * umax * s;
+  const int nx = std::max(1, static_cast<int>(shape.wx / h)), ny = std::max(1, static_cast<int>(shape.wy / h)),
+            nz = std::max(1, static_cast<int>(shape.height / h));
+  std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(nx) * ny * nz);
+  auto cell_index = [&](const Vec3& x, int& cx, int& cy, int& cz) {
+    cx = std::clamp(static_cast<int>(x.x / shape.wx * nx), 0, nx - 1);
+    cy = std::clamp(static_cast<int>(x.y / shape.wy * ny), 0, ny - 1);
+    cz = std::clamp(static_cast<int>(x.z / shape.height * nz), 0, nz - 1);
+  };
+  std::vector<Vec3> pos(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = s * u[i];
+    Vec3 x{};
+    for (int attempt = 0;; ++attempt) {
+      if (attempt > 100000)
+        throw Error("packing: could not place the spheres at the starting density");
+      x = {rng.uniform(r, shape.wx - r), rng.uniform(r, shape.wy - r),
+           rng.uniform(r, shape.height - r)};
+      if (shape.lateral_clearance(x) < r) continue;
+      int cx, cy, cz;
+      cell_index(x, cx, cy, cz);
+      bool free = true;
+      for (int dz = -1; dz <= 1 && free; ++dz)
+        for (int dy = -1; dy <= 1 && free; ++dy)
+          for (int dx = -1; dx <= 1 && free; ++dx) {
+            const int a = cx + dx, b = cy + dy, c = cz + dz;
+            if (a < 0 || b < 0 || c < 0 || a >= nx || b >= ny || c >= nz) continue;
+            for (std::uint32_t j : cells[(static_cast<std::size_t>(c) * ny + b) * nx + a]) {
+              const double reach = r + s * u[j];
+              if (norm2(x - pos[j]) < reach * reach) {
+                free = false;
+                break;
+              }
+            }
+          }
+      if (free) break;
+    }
+    pos[i] = x;
+    int cx, cy, cz;
+    cell_index(x, cx, cy, cz);
+    cells[(static_cast<std::size_t>(cz) * ny + cy) * nx + cx].push_back(static_cast<std::uint32_t>(i));
+  }
+  return pos;
+}
+
+// FIRE, the fast inertial relaxation engine (Bitzek et al. 2006): damped
+// dynamics that steer the velocity toward the force and drop it whenever the
+// assembly starts climbing in energy. It relaxes a jammed packing several
+// times faster than local damping does. All sums are deterministic.
+struct Fire {
+  double dt, dt_max, alpha = 0.1;
+  int downhill = 0;
+  Fire(double dt0, double dtmax) : dt(dt0), dt_max(dtmax) {}
+
+  void step(std::vector<Vec3>& pos, std::vector<Vec3>& vel, const std::vector<Vec3>& force,
+            double inv_mass) {
+    struct Sums {
+      double fv = 0, vv = 0, ff = 0;
+      Sums& operator+=(const Sums& o) {
+        fv += o.fv;
+        vv += o.vv;
+        ff += o.ff;
+        return *this;
+      }
+    };
+    const std::size_t n = pos.size();
+    const Sums s = deterministic_sum<Sums>(n, [&](std::size_t i) {
+      return Sums{dot(force[i], vel[i]), norm2(vel[i]), norm2(force[i])};
+    });
+    double mix = 0.0, keep = 1.0;
+    if (s.fv > 0.0) {
+      keep = 1.0 - alpha;
+      mix = s.ff > 0.0 ? alpha * std::sqrt(s.vv / s.ff) : 0.0;
+      if (++downhill > 5) {
+        dt = std::min(1.1 * dt, dt_max);
+        alpha *= 0.99;
+      }
+    } else {
+      keep = 0.0;
+      dt *= 0.5;
+      alpha = 0.1;
+      downhill = 0;
+    }
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      vel[i] = keep * vel[i] + mix * force[i];
+      vel[i] += (dt * inv_mass) * force[i];
+      pos[i] += dt * vel[i];
+    }
+  }
+};
+
+// The compaction state and its dynamics: frictionless spheres in units
+// E = 1, rho = 1 between the specimen's walls. Only the final statics
+// matter, so every particle gets the mass of the smallest one (the large
+// ones then relax as fast as the small ones).
+class Compactor {
+ public:
+  Compactor(const SpecimenShape& shape, std::vector<Vec3> pos, std::vector<double> r,
+            double rmin_final)
+      : shape_(shape),
+        pos_(std::move(pos)),
+        vel_(pos_.size()),
+        force_(pos_.size()),
+        r_(std::move(r)),
+        inv_mass_(1.0 / (4.0 / 3.0 * kPi * rmin_final * rmin_final * rmin_final)),
+        skin_(0.2 * rmin_final),
+        fire_(0.2 * rmin_final, 0.5 * rmin_final) {  // about half the critical step
+    rows_.build(pos_, r_, skin_);
+  }
+
+  // One step: neighbour check, contact forces, FIRE update.
+  StepTotals step() {
+    const std::size_t n = pos_.size();
+    const double moved = std::sqrt(parallel_max(n, [&](std::size_t i) {
+      return norm2(pos_[i] - rows_.reference[i]);
+    }));
+    // A gap may have closed by two displacements plus the growth of two radii.
+    if (2.0 * moved + 2.0 * grown_since_build_ > skin_) {
+      rows_.build(pos_, r_, skin_);
+      grown_since_build_ = 0.0;
+    }
+    const StepTotals tot = deterministic_sum<StepTotals>(n, [&](std::size_t i) {
+      StepTotals t;
+      Vec3 f{};
+      for (std::uint32_t e = rows_.offset[i]; e < rows_.offset[i + 1]; ++e) {
+        const std::uint32_t j = rows_.list[e];
+        const Vec3 d = pos_[i] - pos_[j];
+        const double reach = r_[i] + r_[j];
+        const double d2 = norm2(d);
+        if (d2 >= reach * reach) continue;
+        const double dist = std::sqrt(d2);
+        const double kn = 2.0 * r_[i] * r_[j] / reach;  // Eq. 2 with E = 1
+        const double fn = kn * (reach - dist);
+        f += (fn / dist) * d;
+        t.virial += 0.5 * fn * dist;  // each pair is seen from both sides
+        t.contact += 0.5 * fn;
+        t.contacts += 0.5;
+      }
+      f += wall_force(shape_, pos_[i], r_[i], t.virial);
+      force_[i] = f;
+      t.resultant = norm(f);
+      return t;
+    });
+    fire_.step(pos_, vel_, force_, inv_mass_);
+    ++steps_;
+    return tot;
+  }
+
+  double pressure(const StepTotals& t) const { return t.virial / (3.0 * shape_.volume()); }
+
+  // Scales every radius by factor.
+  void scale_radii(double factor) {
+    double rmax = 0.0;
+    for (double& x : r_) {
+      x *= factor;
+      rmax = std::max(rmax, x);
+    }
+    grown_since_build_ += std::max(0.0, (factor - 1.0) / factor * rmax);
+  }
+  // Sets one radius (floater elimination).
+  void set_radius(std::size_t i, double r) {
+    grown_since_build_ += std::max(0.0, r - r_[i]);
+    r_[i] = r;
+  }
+
+  const std::vector<Vec3>& pos() const { return pos_; }
+  const std::vector<double>& radius() const { return r_; }
+  std::uint64_t steps() const { return steps_; }
+
+ private:
+  SpecimenShape shape_;
+  std::vector<Vec3> pos_, vel_, force_;
+  std::vector<double> r_;
+  double inv_mass_, skin_;
+  Fire fire_;
+  NeighborRows rows_;
+  double grown_since_build_ = 0.0;
+  std::uint64_t steps_ = 0;
+};
+
+// The radii grow at a rate steered by the pressure error (a servo on the
+// radii, like PFC's radius expansion): fast while loose, slowing to a crawl
+// as the jammed assembly reaches the target. Done when the pressure is on
+// target and the slow densification of the jammed assembly has nearly
+// stopped (under 0.1 % radius growth in 5000 steps).
+void compact_to_pressure(Compactor& c, const PackingOptions& o, double s_dense, double s) {
+  std::uint64_t steady = 0;
+  double s_checkpoint = s;
+  for (std::uint64_t step = 0;; ++step) {
+    if (c.steps() >= o.max_steps)
+      throw Error(fmt::format("packing: did not settle in {} steps", o.max_steps));
+    const StepTotals tot = c.step();
+    const double error = 1.0 - c.pressure(tot) / o.pressure;
+    const double factor = 1.0 + kMaxGrowth * std::clamp(error, -1.0, 1.0);
+    c.scale_radii(factor);
+    s *= factor;
+    if (step % 100 == 0) {
+      steady = std::abs(error) < 0.05 ? steady + 1 : 0;
+      if (step % 5000 == 0) {
+        const double growth = s / s_checkpoint - 1.0;
+        s_checkpoint = s;
+        if (steady >= 50 && growth < 1e-3) return;
+      }
+    }
+    if (o.progress && step % 1000 == 0) o.progress(std::min(0.99, s / s_dense), c.steps());
+  }
+}
+
+// Floater elimination, step 4 of Potyondy & Cundall's (2004) bonded-particle
+// genesis: a sphere touching fewer than `needed` neighbours would be a loose
+// grain of the rock, so it grows (1 % per round, never beyond rmax) while
+// the assembly relaxes and the pressure servo keeps the pressure at target,
+// until it touches enough. Returns the number of floaters left.
+std::size_t eliminate_floaters(Compactor& c, const PackingOptions& o, int needed, double rmax) {
+  std::size_t floaters = 0;
+  for (int round = 0; round < 100; ++round) {
+    const std::vector<Vec3>& pos = c.pos();
+    const std::vector<double>& r = c.radius();
+    std::vector<int> touching(pos.size(), 0);
+    for (const auto& [a, b] : find_pairs(pos, r, 1.0, 0.0)) {
+      ++touching[a];
+      ++touching[b];
+    }
+    floaters = 0;
+    for (std::size_t i = 0; i < pos.size(); ++i) {
+      if (touching[i] >= needed || r[i] >= rmax) continue;
+      c.set_radius(i, std::min(1.005 * r[i], rmax));
+      ++floaters;
+    }
+    if (floaters == 0) break;
+    for (int k = 0; k < 200; ++k) {
+      const StepTotals tot = c.step();
+      const double error = 1.0 - c.pressure(tot) / o.pressure;
+      c.scale_radii(1.0 + 0.1 * kMaxGrowth * std::clamp(error, -1.0, 1.0));
+    }
+  }
+  return floaters;
+}
+
+}  // namespace
+
+Packing generate_packing(const PackingOptions& o, std::uint64_t* steps_out) {
+  validate(o);
+  const SpecimenShape& shape = o.shape;
+  const std::size_t n = o.count;
+  Random rng(o.seed);
+
+  // Radii in units of Rmin first, then one common scale s = Rmin.
+  std::vector<double> u(n);
+  double sum_u3 = 0.0;
+  for (double& x : u) {
+    x = 1.0 + (o.radius_ratio - 1.0) * rng.uniform();
+    sum_u3 += x * x * x;
+  }
+  const double s_dense = std::cbrt(kDenseFraction * shape.volume() / (4.0 / 3.0 * kPi * sum_u3));
+  const double s = s_dense * std::cbrt(kStartFraction / kDenseFraction);
+  if (2.0 * o.radius_ratio * s_dense > std::min({shape.wx, shape.wy, shape.height}))
+    throw Error(fmt::format("packing: {} spheres do not fit across the {} (largest diameter {:g} m)",
+                            n, shape.describe(), 2.0 * o.radius_ratio * s_dense));
+
+  std::vector<double> r(n);
+  for (std::size_t i = 0; i < n; ++i) r[i] = s * u[i];
+  Compactor c(shape, place_without_overlap(shape, u, s, rng), r, s_dense);
+  compact_to_pressure(c, o, s_dense, s);
+  if (o.floater_contacts > 0) {
+    const double rmin_now = *std::min_element(c.radius().begin(), c.radius().end());
+    eliminate_floaters(c, o, o.floater_contacts, o.radius_ratio * rmin_now);
+  }
+  if (o.progress) o.progress(1.0, c.steps());
+  if (steps_out) *steps_out = c.steps();
+
+  Packing out;
+  out.shape = shape;
+  const std::vector<std::uint32_t> order = morton_order(c.pos());
+  out.pos.resize(n);
+  out.radius.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    out.pos[k] = c.pos()[order[k]];
+    out.radius[k] = c.radius()[order[k]];
+  }
+  return out;
+}
+
+double interior_porosity(const Packing& p, double margin, int resolution) {
+  const SpecimenShape& sh = p.shape;
+  const Vec3 lo{margin, margin, margin};
+  const Vec3 hi{sh.wx - margin, sh.wy - margin, sh.height - margin};
+  const double shortest = std::min({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  if (!(shortest > 0.0)) throw Error("interior_porosity: the margin leaves no interior");
+  const double h = shortest / resolution;
+  const int nx = static_cast<int>((hi.x - lo.x) / h), ny = static_cast<int>((hi.y - lo.y) / h),
+            nz = static_cast<int>((hi.z - lo.z) / h);
+  CellGrid grid;
+  const double rmax = *std::max_element(p.radius.begin(), p.radius.end());
+  grid.build(p.pos, 2.0 * rmax);
+
+  struct Count {
+    double inside = 0, total = 0;
+    Count& operator+=(const Count& o) {
+      inside += o.inside;
+      total += o.total;
+      return *this;
+    }
+  };
+  const std::size_t columns = static_cast<std::size_t>(nx) * ny;
+  const Count c = deterministic_sum<Count>(columns, [&](std::size_t col) {
+    Count k;
+    const int ix = static_cast<int>(col % nx), iy = static_cast<int>(col / nx);
+    for (int iz = 0; iz < nz; ++iz) {
+      const Vec3 x{lo.x + (ix + 0.5) * h, lo.y + (iy + 0.5) * h, lo.z + (iz + 0.5) * h};
+      if (sh.is_cylinder() && sh.lateral_clearance(x) < margin) continue;
+      bool in = false;
+      grid.for_each_near(x, [&](std::uint32_t j) {
+        if (!in && norm2(x - p.pos[j]) <= p.radius[j] * p.radius[j]) in = true;
+      });
+      k.total += 1;
+      if (in) k.inside += 1;
+    }
+    return k;
+  });
+  return c.total > 0 ? 1.0 - c.inside / c.total : 0.0;
+}
+
+OverlapStats overlap_stats(const Packing& p) {
+  OverlapStats st;
+  if (p.size() == 0) return st;
+  const double rmin = *std::min_element(p.radius.begin(), p.radius.end());
+  const PairList touching = find_pairs(p.pos, p.radius, 1.0, 0.0);
+  double sum = 0.0;
+  for (const auto& [a, b] : touching) {
+    const double ov = (p.radius[a] + p.radius[b] - norm(p.pos[b] - p.pos[a])) / rmin;
+    sum += ov;
+    st.max = std::max(st.max, ov);
+  }
+  st.touching = touching.size();
+  st.mean = touching.empty() ? 0.0 : sum / static_cast<double>(touching.size());
+  return st;
+}
+
+PackingReport describe_packing(const Packing& p, std::uint64_t steps) {
+  PackingReport rep;
+  rep.count = p.size();
+  if (p.size() == 0) return rep;
+  rep.rmin = *std::min_element(p.radius.begin(), p.radius.end());
+  rep.rmax = *std::max_element(p.radius.begin(), p.radius.end());
+  const OverlapStats ov = overlap_stats(p);
+  rep.mean_overlap = ov.mean;
+  rep.max_overlap = ov.max;
+  rep.coordination = 2.0 * static_cast<double>(ov.touching) / static_cast<double>(p.size());
+  const double margin = 2.0 * rep.rmax;
+  const double shortest = std::min({p.shape.wx, p.shape.wy, p.shape.height});
+  rep.porosity = shortest > 4.0 * margin ? interior_porosity(p, margin) : interior_porosity(p, 0.0);
+  rep.steps = steps;
+  return rep;
+}
+
+}  // namespace rockdem
+
+namespace rockdem {
+
+ParticleStore to_particles(const Packing& p, double rho) {
+  ParticleStore ps;
+  ps.reserve(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) ps.add(p.pos[i], p.radius[i], rho);
+  return ps;
+}
+
+}  // namespace rockdem

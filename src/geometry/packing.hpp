@@ -1,0 +1,75 @@
+// Dense random sphere packings (the paper's specimen: ~10 000 spheres, radii
+// uniform with Rmax/Rmin = 2, as dense as possible, Section 2.2 and 3).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "core/particles.hpp"
+#include "core/vec3.hpp"
+#include "geometry/specimen_shape.hpp"
+
+namespace rockdem {
+
+struct Packing {
+  std::vector<Vec3> pos;
+  std::vector<double> radius;
+  SpecimenShape shape;
+
+  std::size_t size() const { return radius.size(); }
+};
+
+struct PackingOptions {
+  std::size_t count = 10000;
+  double radius_ratio = 2.0;  // Rmax / Rmin, radii uniform in between
+  SpecimenShape shape;
+  std::uint64_t seed = 1;
+  // Confining pressure of the final frictionless assembly, relative to the
+  // contact modulus. It sets the mean overlap (about 3 p/E of the radius).
+  double pressure = 1.0e-4;
+  // Floater elimination (Potyondy & Cundall 2004): spheres touching fewer
+  // neighbours than this are enlarged until they do; 0 turns it off.
+  int floater_contacts = 3;
+  std::uint64_t max_steps = 400000;
+  // Called now and then with (fraction done estimate, steps so far).
+  std::function<void(double, std::uint64_t)> progress;
+};
+
+struct PackingReport {
+  std::size_t count = 0;
+  double rmin = 0.0, rmax = 0.0;
+  double porosity = 0.0;          // measured away from the boundary
+  double mean_overlap = 0.0;      // over touching pairs, relative to Rmin
+  double max_overlap = 0.0;       // relative to Rmin
+  double coordination = 0.0;      // N at gamma_int = 1
+  std::uint64_t steps = 0;        // compaction steps
+};
+
+// Frictionless compaction by radius growth between fixed walls: random
+// non-overlapping positions at low density, then all radii grow together
+// while a damped frictionless dynamics (FIRE) relaxes the overlaps, the
+// growth rate steered so that the assembly settles at the target pressure.
+// Frictionless spheres jam at random close packing, the densest random
+// state. Floaters are then eliminated as in Potyondy & Cundall (2004).
+// Deterministic for a seed and independent of the thread count. Particles
+// come out in space-filling-curve order.
+Packing generate_packing(const PackingOptions& options, std::uint64_t* steps = nullptr);
+
+// Porosity inside the shape shrunk by `margin` on every side: the fraction of
+// the points of a regular lattice (`resolution` points along the shortest
+// side of that region) that lie in no sphere.
+double interior_porosity(const Packing& p, double margin, int resolution = 60);
+
+struct OverlapStats {
+  double mean = 0.0, max = 0.0;  // relative to Rmin
+  std::size_t touching = 0;      // pairs with D <= Ra + Rb
+};
+OverlapStats overlap_stats(const Packing& p);
+
+PackingReport describe_packing(const Packing& p, std::uint64_t steps = 0);
+
+// Particles at rest with the packing's positions and radii and density rho.
+ParticleStore to_particles(const Packing& p, double rho);
+
+}  // namespace rockdem

@@ -1,0 +1,114 @@
+#include "io/packing_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace rockdem {
+
+void write_packing(const std::string& path, const Packing& p, const std::string& comment) {
+  std::ofstream out(path);
+  if (!out) throw Error(fmt::format("cannot write packing file '{}'", path));
+  out << "# rockdem packing: x y z r [m]\n";
+  if (!comment.empty()) {
+    std::istringstream lines(comment);
+    for (std::string line; std::getline(lines, line);) out << "# " << line << '\n';
+  }
+  if (p.shape.is_cylinder())
+    out << fmt::format("# shape cylinder {:.17g} {:.17g}\n", p.shape.wx, p.shape.height);
+  else
+    out << fmt::format("# shape prism {:.17g} {:.17g} {:.17g}\n", p.shape.wx, p.shape.wy,
+                       p.shape.height);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    out << fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", p.pos[i].x, p.pos[i].y, p.pos[i].z,
+                       p.radius[i]);
+  if (!out) throw Error(fmt::format("error while writing packing file '{}'", path));
+}
+
+namespace {
+bool parse_shape(const std::string& line, SpecimenShape& shape) {
+  std::istringstream in(line.substr(1));
+  std::string word, kind;
+  if (!(in >> word) || word != "shape" || !(in >> kind)) return false;
+  if (kind == "prism") {
+    double a, b, h;
+    if (in >> a >> b >> h && a > 0 && b > 0 && h > 0) {
+      shape = SpecimenShape::prism(a, b, h);
+      return true;
+    }
+  } else if (kind == "cylinder") {
+    double d, h;
+    if (in >> d >> h && d > 0 && h > 0) {
+      shape = SpecimenShape::cylinder(d, h);
+      return true;
+    }
+  }
+  return false;
+}
+}  // namespace
+
+Packing read_packing(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(fmt::format("cannot open packing file '{}'", path));
+  Packing p;
+  bool has_shape = false;
+  std::string line;
+  for (std::size_t number = 1; std::getline(in, line); ++number) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos) continue;
+    if (line[first] == '#') {
+      if (parse_shape(line.substr(first), p.shape)) has_shape = true;
+      continue;
+    }
+    std::istringstream fields(line);
+    double v[4];
+    std::string extra;
+    std::size_t got = 0;
+    for (std::string token; got < 5 && fields >> token; ++got) {
+      if (got == 4) {
+        extra = token;
+        break;
+      }
+      std::size_t used = 0;
+      try {
+        v[got] = std::stod(token, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != token.size())
+        throw Error(fmt::format("{}:{}: '{}' is not a number (expected x y z r)", path, number, token));
+    }
+    if (got != 4 || !extra.empty())
+      throw Error(fmt::format("{}:{}: expected 4 numbers (x y z r), found '{}'", path, number,
+                              line.substr(first)));
+    for (double x : v)
+      if (!std::isfinite(x))
+        throw Error(fmt::format("{}:{}: non-finite value in '{}'", path, number, line.substr(first)));
+    if (v[3] <= 0.0)
+      throw Error(fmt::format("{}:{}: radius {} must be positive", path, number, v[3]));
+    p.pos.push_back({v[0], v[1], v[2]});
+    p.radius.push_back(v[3]);
+  }
+  if (p.size() == 0) throw Error(fmt::format("packing file '{}' holds no spheres", path));
+  if (!has_shape) {
+    Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+            std::numeric_limits<double>::max()};
+    Vec3 hi{-lo.x, -lo.y, -lo.z};
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], p.pos[i][a] - p.radius[i]);
+        hi[a] = std::max(hi[a], p.pos[i][a] + p.radius[i]);
+      }
+    for (Vec3& x : p.pos) x -= lo;
+    p.shape = SpecimenShape::prism(hi.x - lo.x, hi.y - lo.y, hi.z - lo.z);
+  }
+  return p;
+}
+
+}  // namespace rockdem

@@ -1,0 +1,121 @@
+// The interaction law of the paper (Section 2.1, Eqs. 1-9) for one pair.
+//
+// Sign convention, the one place it is defined: the normal displacement is
+//   un = D_eq - D            (positive when the pair is pushed together),
+// and the normal force Fn = kn * un is positive in compression, negative in
+// tension. The force the pair exerts on particle b is Fn * n + Fs, with n the
+// unit vector from a to b; particle a receives the opposite.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "core/vec3.hpp"
+#include "physics/material.hpp"
+#include "physics/pair_kinematics.hpp"
+
+namespace rockdem {
+
+enum class InteractionKind : std::uint8_t {
+  kNone = 0,     // a neighbour pair with no interaction (broken bond in tension, or not touching)
+  kBond = 1,     // cohesive bond, created before the first step (Eq. 1-6)
+  kContact = 2,  // frictional, compression only (Eq. 7): new contact or broken bond
+};
+
+enum class PairEvent : std::uint8_t {
+  kNone = 0,
+  kTensileCrack,  // bond broke in tension: Fn reached the tensile limit (Eq. 3, 4)
+  kShearCrack,    // bond broke in shear: |Fs| reached Fs,max (Eq. 6)
+  kContactLost,   // a frictional contact opened and was removed
+};
+
+// The history a pair carries from step to step.
+struct PairState {
+  double d_eq = 0.0;           // equilibrium distance D_eq (Eq. 8-9: the distance at bonding)
+  Vec3 shear_force{};          // Fs of Eq. 5, on b, in the tangent plane
+  double max_opening = 0.0;    // largest tensile opening -un reached (softening history)
+  InteractionKind kind = InteractionKind::kNone;
+  bool unbreakable = false;    // bonds of the tension test's recovery zones
+};
+
+// Magnitude of the tensile force of a bond at opening s = -un > 0 with the
+// softening of Eq. 4. Past Fn,max the force falls with slope kn/zeta and is
+// zero at D_rupture = s_y (1 + zeta), s_y = Fn,max / kn. A bond that has
+// softened unloads and reloads along the secant to the origin (its damaged
+// stiffness), so that the energy spent in softening is not given back.
+// Returns a negative value when the bond ruptures.
+inline double bond_tension(const PairLaw& law, double s, double max_opening) {
+  const double s_y = law.fn_max / law.kn;
+  if (law.softening <= 0.0) return s > s_y ? -1.0 : law.kn * s;  // brittle: break at Fn,max
+  const double s_rupture = s_y * (1.0 + law.softening);
+  if (s >= s_rupture) return -1.0;
+  const double soft_line = law.fn_max - law.kn / law.softening * (s - s_y);  // Eq. 4
+  double k = law.kn;
+  if (max_opening > s_y) k = (law.fn_max - law.kn / law.softening * (max_opening - s_y)) / max_opening;
+  return std::min(k * s, soft_line);
+}
+
+// Updates the state of a pair that interacts (kind != kNone) from its
+// kinematics over the step; returns the normal force through fn and what
+// happened. On return, state.shear_force is the shear force on b.
+inline PairEvent apply_pair_law(const PairLaw& law, PairState& s, const PairKinematics& k,
+                                double& fn) {
+  const double un = s.d_eq - k.distance;  // Eq. 8, compression positive
+  // Eq. 5: the previous shear force carried into the current plane, plus the
+  // increment -ks * dus (Fs opposes the sliding of b relative to a).
+  Vec3 fs = carry_shear_force(s.shear_force, k.previous_normal, k.normal, k.twist) - law.ks * k.shear_increment;
+
+  if (s.kind == InteractionKind::kContact) {
+    if (un <= 0.0) {  // an unbonded pair carries no tension: it separates
+      s = PairState{};
+      fn = 0.0;
+      return PairEvent::kContactLost;
+    }
+    fn = law.kn * un;                                        // Eq. 1
+    const double fs_max = fn * law.tan_contact;              // Eq. 7
+    const double mag = norm(fs);
+    if (mag > fs_max) fs *= fs_max / mag;                    // sliding
+    s.shear_force = fs;
+    return PairEvent::kNone;
+  }
+
+  // Bond.
+  if (s.unbreakable) {
+    fn = law.kn * un;
+    s.shear_force = fs;
+    return PairEvent::kNone;
+  }
+  if (un >= 0.0) {
+    fn = law.kn * un;  // Eq. 1
+  } else {
+    const double opening = -un;
+    const double tension = bond_tension(law, opening, s.max_opening);  // Eq. 3-4
+    if (tension < 0.0) {
+      s = PairState{};
+      fn = 0.0;
+      return PairEvent::kTensileCrack;
+    }
+    if (opening > s.max_opening) s.max_opening = opening;
+    fn = -tension;
+  }
+  const double fs_max = fn * law.tan_bonded + law.cohesion;  // Eq. 6
+  const double mag = norm(fs);
+  if (mag > fs_max) {
+    // Shear crack: a pair in compression stays as a frictional contact
+    // sliding at Fn tan(phi_c); a pair in tension has nothing left.
+    if (fn > 0.0) {
+      s.kind = InteractionKind::kContact;
+      s.max_opening = 0.0;
+      const double cap = fn * law.tan_contact;
+      s.shear_force = mag > 0.0 ? (cap / mag) * fs : Vec3{};
+    } else {
+      s = PairState{};
+      fn = 0.0;
+    }
+    return PairEvent::kShearCrack;
+  }
+  s.shear_force = fs;
+  return PairEvent::kNone;
+}
+
+}  // namespace rockdem

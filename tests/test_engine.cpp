@@ -1,0 +1,253 @@
+// The engine as a whole: closed-form two-sphere runs through step(),
+// conservation laws, damping, determinism across thread counts, and the
+// contact search against brute force.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "core/parallel.hpp"
+#include "core/random.hpp"
+#include "core/units.hpp"
+#include "engine/energy.hpp"
+#include "engine/simulation.hpp"
+#include "geometry/cell_grid.hpp"
+#include "helpers.hpp"
+
+namespace rockdem {
+namespace {
+
+Material test_material() {
+  Material m;
+  m.density = 2640;
+  m.young_eq = 68e9;
+  m.kn_over_ks = 2.5;
+  m.tensile_strength = 8e6;
+  m.cohesion = 80e6;
+  m.friction_angle = deg_to_rad(30);
+  m.residual_friction_angle = deg_to_rad(30);
+  return m;
+}
+
+TEST(Engine, TwoBondedSpheresPulledApartFollowKnAndBreakAtTheTensileLimit) {
+  const double ra = 1e-3, rb = 1.5e-3, gap = 2e-4;
+  ParticleStore p;
+  p.add({0, 0, 0}, ra, 2640);
+  p.add({ra + rb + gap, 0, 0}, rb, 2640);
+  p.flags[0] = p.flags[1] = kVelocityDriven;  // a held, b pulled at constant speed
+  const double v = 0.01;
+  p.vel[1] = {v, 0, 0};
+  const Material m = test_material();
+  EngineOptions opt;
+  opt.damping = 0.0;
+  Simulation sim(std::move(p), m, opt);
+  ASSERT_EQ(sim.bond(1.1), 1u);
+  const double dt = sim.time_step();
+  const PairLaw law = LawConstants(m).pair(ra, rb);
+  const double d_eq = ra + rb + gap;
+  std::uint64_t broke_at = 0;
+  for (int k = 0; k < 100000 && sim.cracks().empty(); ++k) {
+    const double opening = norm(sim.particles().pos[1] - sim.particles().pos[0]) - d_eq;
+    sim.step();
+    if (!sim.cracks().empty()) {
+      broke_at = sim.step_count() - 1;
+      break;
+    }
+    // The force on the held sphere a pulls it toward b: +kn * opening along x.
+    EXPECT_NEAR(sim.particles().force[0].x, law.kn * opening, 1e-6 * law.fn_max);
+    EXPECT_NEAR(sim.particles().force[1].x, -law.kn * opening, 1e-6 * law.fn_max);
+  }
+  ASSERT_EQ(sim.cracks().size(), 1u);
+  const CrackEvent& c = sim.cracks()[0];
+  EXPECT_EQ(c.type, CrackType::kTensile);
+  EXPECT_EQ(c.step, broke_at);
+  // It broke at the first step whose opening exceeds Fn,max / kn.
+  const double opening_at_break = v * dt * static_cast<double>(broke_at);
+  EXPECT_GT(opening_at_break, law.fn_max / law.kn);
+  EXPECT_LE(opening_at_break - v * dt, law.fn_max / law.kn * (1 + 1e-9));
+  EXPECT_NEAR(c.normal.x, 1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(c.radius, ra);
+  // Contact point halfway through the gap.
+  EXPECT_NEAR(c.position.x, ra + 0.5 * (gap + opening_at_break), 1e-12);
+  EXPECT_EQ(sim.tensile_cracks(), 1u);
+  // And after the break: nothing.
+  sim.step();
+  EXPECT_EQ(norm(sim.particles().force[0]), 0.0);
+}
+
+TEST(Engine, RigidMotionOfABondedPairThroughStepCreatesNoForce) {
+  // Translated and rotated by 120 degrees about an oblique axis in 20 000
+  // steps. The positions are set to the exact rigid motion before each step
+  // and the velocities to the displacement of the step just done, which is
+  // what step() reads them as (leapfrog drift).
+  const double ra = 1e-3, rb = 1.2e-3, d = 2.6e-3;  // a distant bond (gamma > 1)
+  ParticleStore p;
+  const Vec3 centre{0.01, 0.02, -0.01};
+  const Vec3 x0[2] = {centre + Vec3{-0.5 * d, 0, 0}, centre + Vec3{0.5 * d, 0, 0}};
+  p.add(x0[0], ra, 2640);
+  p.add(x0[1], rb, 2640);
+  p.flags[0] = p.flags[1] = kVelocityDriven;
+  const Material m = test_material();
+  Simulation sim(std::move(p), m, EngineOptions{});
+  ASSERT_EQ(sim.bond(1.2), 1u);
+  const double dt = sim.time_step();
+  const Vec3 axis = (1.0 / std::sqrt(3.0)) * Vec3{1, 1, 1};
+  const Vec3 drift{0.3, -0.1, 0.2};  // m/s
+  const int steps = 20000;
+  const double dtheta = 2.0 * kPi / 3.0 / steps;
+  auto place = [&](int i, int k) {
+    return centre + k * dt * drift + rotate_about(x0[i] - centre, axis, k * dtheta);
+  };
+  const PairLaw law = LawConstants(m).pair(ra, rb);
+  double worst = 0.0;
+  for (int k = 1; k <= steps; ++k) {
+    ParticleStore& q = sim.particles();
+    for (int i = 0; i < 2; ++i) {
+      q.pos[i] = place(i, k);
+      q.vel[i] = (1.0 / dt) * (place(i, k) - place(i, k - 1));
+      q.angvel[i] = (dtheta / dt) * axis;
+    }
+    sim.step();
+    worst = std::max(worst, norm(sim.particles().force[0]));
+  }
+  EXPECT_LT(worst, 1e-5 * law.fn_max);
+  EXPECT_TRUE(sim.cracks().empty());
+}
+
+// A small bonded specimen with random initial velocities.
+Simulation vibrating_cluster(double damping, std::size_t count, double speed, double gamma,
+                             double strength_scale = 1e6) {
+  Material m = test_material();
+  m.tensile_strength *= strength_scale;  // stays elastic
+  m.cohesion *= strength_scale;
+  EngineOptions opt;
+  opt.damping = damping;
+  Simulation sim(to_particles(test::small_packing(count), m.density), m, opt);
+  sim.bond(gamma);
+  Random rng(7);
+  for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+    sim.particles().vel[i] = {rng.uniform(-speed, speed), rng.uniform(-speed, speed),
+                              rng.uniform(-speed, speed)};
+    sim.particles().angvel[i] = (1.0 / sim.particles().radius[i]) *
+                                Vec3{rng.uniform(-speed, speed), rng.uniform(-speed, speed),
+                                     rng.uniform(-speed, speed)};
+  }
+  return sim;
+}
+
+double total_energy_step(Simulation& sim) {
+  // Energy at integer time n: elastic at x(n) (computed in this step) and
+  // kinetic 1/2 m v(n-1/2).v(n+1/2).
+  const ParticleStore before = sim.particles();
+  sim.step();
+  return kinetic_energy_leapfrog(before, sim.particles()) +
+         elastic_energy(before.pos, before.radius, sim.interactions(), sim.material());
+}
+
+TEST(Engine, UndampedVibratingClusterConservesEnergy) {
+  Simulation sim = vibrating_cluster(0.0, 300, 0.05, 1.5);
+  const double e0 = total_energy_step(sim);
+  double worst = 0.0;
+  for (int k = 0; k < 10000; ++k) {
+    const double e = total_energy_step(sim);
+    worst = std::max(worst, std::abs(e - e0) / e0);
+  }
+  EXPECT_LT(worst, 0.005);
+  EXPECT_GT(elastic_energy(sim.particles().pos, sim.particles().radius, sim.interactions(),
+                           sim.material()),
+            0.05 * e0);  // energy really moves between kinetic and elastic
+}
+
+TEST(Engine, LocalDampingBringsTheClusterToRest) {
+  Simulation sim = vibrating_cluster(0.4, 300, 0.05, 1.5);
+  const double k0 = kinetic_energy(sim.particles());
+  for (int k = 0; k < 20000; ++k) sim.step();
+  EXPECT_LT(kinetic_energy(sim.particles()), 1e-8 * k0);
+  EXPECT_LT(unbalanced_force_ratio(sim.particles(), sim.interactions()), 1e-4);
+}
+
+TEST(Engine, ForcesAndMomentsOnAFreeClusterSumToZero) {
+  Simulation sim = vibrating_cluster(0.4, 300, 0.05, 1.3);
+  for (int k = 0; k < 50; ++k) sim.step();
+  const std::vector<Vec3> x = sim.particles().pos;  // where this step's forces act
+  sim.step();
+  const ParticleStore& p = sim.particles();
+  Vec3 f{}, moment{};
+  double scale = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    f += p.force[i];
+    moment += cross(x[i], p.force[i]) + p.torque[i];
+    scale += norm(p.force[i]);
+  }
+  // Pair forces before damping: equal and opposite at a common point.
+  EXPECT_LT(norm(f), 1e-13 * scale);
+  EXPECT_LT(norm(moment), 1e-13 * scale * 0.05);
+}
+
+// A run that breaks bonds, with new contacts and a wall, at a given thread count.
+ParticleStore breaking_run(int threads) {
+  const int saved = thread_count();
+  set_thread_count(threads);
+  Simulation sim = vibrating_cluster(0.1, 400, 2.0, 1.3, 1.0);
+  Wall w;
+  w.axis = 2;
+  w.side = +1;
+  w.position = -1e-4;
+  w.velocity = 0.5;
+  w.friction = 0.5;
+  sim.walls().push_back(w);
+  for (int k = 0; k < 3000; ++k) sim.step();
+  EXPECT_GT(sim.cracks().size(), 10u);
+  EXPECT_GT(sim.interactions().count(InteractionKind::kContact), 0u);
+  set_thread_count(saved);
+  return sim.particles();
+}
+
+TEST(Engine, OneAndTwoThreadsGiveBitIdenticalResults) {
+  const ParticleStore a = breaking_run(1);
+  const ParticleStore b = breaking_run(2);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.pos.data(), b.pos.data(), a.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.vel.data(), b.vel.data(), a.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.angvel.data(), b.angvel.data(), a.size() * sizeof(Vec3)), 0);
+}
+
+TEST(Engine, GridFindsExactlyThePairsBruteForceFinds) {
+  Random rng(3);
+  std::vector<Vec3> pos(3000);
+  std::vector<double> r(3000);
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    pos[i] = {rng.uniform(0, 0.03), rng.uniform(0, 0.02), rng.uniform(0, 0.05)};
+    r[i] = rng.uniform(5e-4, 1e-3);
+  }
+  for (double gamma : {1.0, 1.5}) {
+    for (double gap : {0.0, 2e-4}) {
+      const PairList grid = find_pairs(pos, r, gamma, gap);
+      const PairList brute = find_pairs_brute_force(pos, r, gamma, gap);
+      EXPECT_GT(brute.size(), 1000u);
+      EXPECT_EQ(grid, brute) << "gamma " << gamma << " gap " << gap;
+    }
+  }
+}
+
+TEST(Engine, TimeStepRespectsPWaveAndStabilityBounds) {
+  const Material m = test_material();
+  Simulation sim(to_particles(test::small_packing(300), m.density), m, EngineOptions{});
+  sim.bond(1.5);
+  const double dt = sim.time_step();
+  double rmin = 1e9;
+  for (double r : sim.particles().radius) rmin = std::min(rmin, r);
+  EXPECT_LE(dt, 0.5 * rmin * std::sqrt(m.density / m.young_eq) * (1 + 1e-12));
+  // Below the two-body bound 2 sqrt(mu / kn) of every bond.
+  const auto& pairs = sim.interactions();
+  const auto& p = sim.particles();
+  const LawConstants law(m);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const double ma = p.mass[pairs.i[k]], mb = p.mass[pairs.j[k]];
+    const double kn = law.pair(p.radius[pairs.i[k]], p.radius[pairs.j[k]]).kn;
+    EXPECT_LT(dt, 2.0 * std::sqrt(ma * mb / (ma + mb) / kn));
+  }
+}
+
+}  // namespace
+}  // namespace rockdem
