@@ -47,8 +47,10 @@ if(ROCKDEM_TESTS)
   target_compile_definitions(rockdem_tests PRIVATE
     ROCKDEM_BINARY="$<TARGET_FILE:rockdem>")
   add_dependencies(rockdem_tests rockdem)
-  include(GoogleTest)
-  gtest_discover_tests(rockdem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # One process for the whole suite, so the packings the tests share are made
+  # once (tests/helpers.hpp caches them in memory).
+  add_test(NAME rockdem_tests COMMAND rockdem_tests --gtest_color=no)
+  set_tests_properties(rockdem_tests PROPERTIES TIMEOUT 900)
 endif()
 
 if(ROCKDEM_BENCH)

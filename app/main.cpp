@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   CLI::App app{"rockdem: bonded-particle DEM for rock (Scholtes & Donze interaction-range model)"};
   app.set_version_flag("--version", std::string("rockdem ") + ROCKDEM_VERSION);
   app.require_subcommand(1);
+  rockdem::app::add_run_command(app);
+  rockdem::app::add_pack_command(app);
   rockdem::app::add_demo_command(app);
   try {
     app.parse(argc, argv);

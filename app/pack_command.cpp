@@ -1,0 +1,72 @@
+// `rockdem pack [CONFIG.toml] [--set ...] --out FILE`: a dense packing
+// written in the x y z r format, with the figures that say how good it is.
+#include <chrono>
+
+#include <fmt/format.h>
+
+#include "app/commands.hpp"
+#include "app/progress.hpp"
+#include "core/parallel.hpp"
+#include "engine/bonding.hpp"
+#include "geometry/packing.hpp"
+#include "io/job_config.hpp"
+#include "io/packing_file.hpp"
+
+namespace rockdem::app {
+
+namespace {
+
+struct PackArgs {
+  std::string config;
+  std::vector<std::string> set;
+  std::string out = "packing.txt";
+  int threads = 0;
+  bool quiet = false;
+};
+
+int pack(const PackArgs& a) {
+  if (a.threads > 0) set_thread_count(a.threads);
+  Config cfg = a.config.empty() ? Config::parse("", "(defaults)", a.set) : Config::load(a.config, a.set);
+  // A full run config is fine too: its other sections are read and unused.
+  const SpecimenConfig sc =
+      a.config.empty() ? read_specimen_config(cfg) : read_job_config(cfg).specimen;
+  cfg.reject_unknown();
+  ProgressLine line("rockdem pack", a.quiet);
+  PackingOptions o = sc.packing;
+  o.progress = [&](double f, std::uint64_t steps) {
+    line.show(fmt::format("{:3.0f}%  {} steps", 100 * f, steps));
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  std::uint64_t steps = 0;
+  const Packing p = generate_packing(o, &steps);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  line.done();
+  write_packing(a.out, p, fmt::format("rockdem pack: {} spheres, Rmax/Rmin {}, seed {}", o.count,
+                                      o.radius_ratio, o.seed));
+  const PackingReport r = describe_packing(p, steps);
+  const ParticleStore ps = to_particles(p, 1.0);
+  fmt::print("{} spheres in a {}, Rmin {:.4g} m, Rmax {:.4g} m ({} steps, {:.1f} s)\n", r.count,
+             p.shape.describe(), r.rmin, r.rmax, steps, secs);
+  fmt::print("  porosity {:.4f} (away from the walls)\n", r.porosity);
+  fmt::print("  overlap: mean {:.2e} Rmin, max {:.2e} Rmin\n", r.mean_overlap, r.max_overlap);
+  fmt::print("  coordination N at gamma_int = 1: {:.2f};  1.25: {:.2f};  1.5: {:.2f}\n",
+             r.coordination, coordination_for_gamma(ps, 1.25), coordination_for_gamma(ps, 1.5));
+  fmt::print("  written to {}\n", a.out);
+  return 0;
+}
+
+}  // namespace
+
+void add_pack_command(CLI::App& app) {
+  auto a = std::make_shared<PackArgs>();
+  CLI::App* cmd = app.add_subcommand("pack", "Generate a dense sphere packing ([specimen] section)");
+  cmd->add_option("config", a->config, "TOML config whose [specimen] section to use (optional)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--set", a->set, "Override: specimen.key=value (repeatable)");
+  cmd->add_option("--out", a->out, "Packing file to write (x y z r)")->capture_default_str();
+  cmd->add_option("--threads", a->threads, "OpenMP threads (default: all)");
+  cmd->add_flag("--quiet", a->quiet, "No progress line");
+  cmd->callback([a] { std::exit(pack(*a)); });
+}
+
+}  // namespace rockdem::app

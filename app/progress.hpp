@@ -1,0 +1,56 @@
+// The progress line on stderr: rewritten in place on a terminal, a plain
+// line every 10 s otherwise (logs, CI).
+#pragma once
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "lab/lab_run.hpp"
+
+namespace rockdem::app {
+
+class ProgressLine {
+ public:
+  explicit ProgressLine(std::string label, bool quiet = false)
+      : label_(std::move(label)), quiet_(quiet), tty_(isatty(fileno(stderr)) != 0) {}
+
+  void show(const std::string& text) {
+    if (quiet_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (!tty_ && now - last_ < std::chrono::seconds(10)) return;
+    last_ = now;
+    if (tty_) fmt::print(stderr, "\r\033[K{} {}", label_, text);
+    else fmt::print(stderr, "{} {}\n", label_, text);
+    dirty_ = tty_;
+  }
+  void lab(const Progress& p) {
+    std::string eta = p.eta_seconds < 0 ? "?" : duration(p.eta_seconds);
+    show(fmt::format("{:3.0f}%  {:6.0f} steps/s  ETA {}  eps1 {:.4f}%  stress {:.2f} MPa (peak {:.2f})  cracks {}",
+                     100 * p.fraction, p.steps_per_second, eta, 100 * p.axial_strain,
+                     p.stress / 1e6, p.peak / 1e6, p.cracks));
+  }
+  void done() {
+    if (dirty_) fmt::print(stderr, "\n");
+    dirty_ = false;
+  }
+  ~ProgressLine() { done(); }
+
+  static std::string duration(double s) {
+    if (s < 60) return fmt::format("{:.0f}s", s);
+    if (s < 3600) return fmt::format("{:.0f}m{:02.0f}s", std::floor(s / 60), std::fmod(s, 60));
+    return fmt::format("{:.0f}h{:02.0f}m", std::floor(s / 3600), std::fmod(s / 60, 60));
+  }
+
+ private:
+  std::string label_;
+  bool quiet_, tty_;
+  bool dirty_ = false;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+}  // namespace rockdem::app

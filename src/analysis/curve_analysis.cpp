@@ -1,0 +1,106 @@
+#include "analysis/curve_analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rockdem {
+
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
+  LineFit f;
+  f.n = x.size();
+  if (f.n < 2) return f;
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < f.n; ++i) {
+    mx += x[i];
+    my += y[i];
+  }
+  mx /= f.n;
+  my /= f.n;
+  double sxx = 0, sxy = 0, syy = 0;
+  for (std::size_t i = 0; i < f.n; ++i) {
+    sxx += (x[i] - mx) * (x[i] - mx);
+    sxy += (x[i] - mx) * (y[i] - my);
+    syy += (y[i] - my) * (y[i] - my);
+  }
+  if (sxx <= 0) return f;
+  f.slope = sxy / sxx;
+  f.intercept = my - f.slope * mx;
+  f.r2 = syy > 0 ? sxy * sxy / (sxx * syy) : 1.0;
+  return f;
+}
+
+CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalysisOptions& o) {
+  CurveAnalysis a;
+  if (s.size() < 3) return a;
+  auto q = [&](std::size_t i) { return s[i].axial_stress - s[i].lateral_stress; };
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (q(i) > a.peak_stress) {
+      a.peak_stress = q(i);
+      a.peak_index = i;
+    }
+  if (a.peak_stress <= 0) return a;
+  const Measurement& pk = s[a.peak_index];
+  a.peak_strain = pk.axial_strain;
+  a.peak_axial_stress = pk.axial_stress;
+  a.residual_stress = q(s.size() - 1);
+  a.cracks_at_peak = pk.tensile_cracks + pk.shear_cracks;
+  a.tensile_at_peak = pk.tensile_cracks;
+  a.shear_at_peak = pk.shear_cracks;
+
+  // E and nu over the fit range of the rising part.
+  std::vector<double> e1, sq, e3;
+  for (std::size_t i = 0; i <= a.peak_index; ++i) {
+    a.max_unbalanced_before_peak = std::max(a.max_unbalanced_before_peak, s[i].unbalanced);
+    const double r = q(i) / a.peak_stress;
+    if (r < o.fit_from || r > o.fit_to) continue;
+    e1.push_back(s[i].axial_strain);
+    sq.push_back(q(i));
+    e3.push_back(s[i].lateral_strain);
+  }
+  const LineFit stiffness = fit_line(e1, sq);
+  a.young_modulus = stiffness.slope;
+  a.poisson_ratio = -fit_line(e1, e3).slope;
+  a.fit_points = stiffness.n;
+  a.valid = stiffness.n >= 2 && a.young_modulus > 0;
+  if (!o.compression || !a.valid) return a;
+
+  // Crack damage: the largest volumetric strain before the peak.
+  std::size_t cd = 0;
+  for (std::size_t i = 0; i <= a.peak_index; ++i)
+    if (s[i].volumetric_strain > s[cd].volumetric_strain) cd = i;
+  a.cd_stress = q(cd);
+  a.cd_strain = s[cd].axial_strain;
+  a.cracks_at_cd = s[cd].tensile_cracks + s[cd].shear_cracks;
+
+  // Crack initiation: departure of the crack volumetric strain from its
+  // elastic (fit range) level, scanned back from the peak.
+  const double k = (1.0 - 2.0 * a.poisson_ratio) / a.young_modulus;
+  std::vector<double> crack(a.peak_index + 1);
+  for (std::size_t i = 0; i <= a.peak_index; ++i) crack[i] = s[i].volumetric_strain - k * q(i);
+  double base = 0.0;
+  std::size_t nb = 0;
+  for (std::size_t i = 0; i <= a.peak_index; ++i) {
+    const double r = q(i) / a.peak_stress;
+    if (r >= o.fit_from && r <= o.fit_to) {
+      base += crack[i];
+      ++nb;
+    }
+  }
+  base = nb ? base / nb : 0.0;
+  const double total = base - crack[a.peak_index];  // > 0: dilatant departure at the peak
+  std::size_t ci = 0;
+  if (total > 0) {
+    const double limit = o.ci_threshold * total;
+    for (std::size_t i = a.peak_index + 1; i-- > 0;)
+      if (base - crack[i] <= limit) {
+        ci = i;
+        break;
+      }
+  }
+  a.ci_stress = q(ci);
+  a.ci_strain = s[ci].axial_strain;
+  a.cracks_at_ci = s[ci].tensile_cracks + s[ci].shear_cracks;
+  return a;
+}
+
+}  // namespace rockdem

@@ -1,0 +1,53 @@
+// What a lab report reads off a stress-strain record: peak, residual,
+// Young's modulus and Poisson's ratio as the ISRM suggests (slopes over the
+// linear part, here a set fraction range of the peak, reported with the
+// result), and the crack initiation and crack damage stresses of Martin &
+// Chandler (1994) as the paper uses them (Section 4.1):
+//  - sigma_cd: volumetric strain reversal, the stress at the largest
+//    volumetric (compaction) strain before the peak;
+//  - sigma_ci: onset of dilatancy, where the crack volumetric strain
+//    eps_v - (1 - 2 nu) q / E departs from its elastic value by more than a
+//    set fraction of its departure at the peak.
+#pragma once
+
+#include <vector>
+
+#include "lab/lab_run.hpp"
+
+namespace rockdem {
+
+struct CurveAnalysisOptions {
+  double fit_from = 0.1;   // E and nu over this fraction of the peak ...
+  double fit_to = 0.5;     // ... up to this one (pre-peak part)
+  double ci_threshold = 0.05;  // departure of the crack volumetric strain, fraction of its value at the peak
+  bool compression = true;     // false for the tension test: no ci/cd
+};
+
+struct CurveAnalysis {
+  bool valid = false;
+  double peak_stress = 0.0;     // of the deviator q = sigma1 - sigma3 [Pa]
+  double peak_axial_stress = 0.0;
+  double peak_strain = 0.0;
+  std::size_t peak_index = 0;
+  double residual_stress = 0.0;  // deviator at the last record [Pa]
+  double young_modulus = 0.0;    // [Pa]
+  double poisson_ratio = 0.0;
+  std::size_t fit_points = 0;
+  double ci_stress = 0.0, ci_strain = 0.0;  // deviator and axial strain at crack initiation
+  double cd_stress = 0.0, cd_strain = 0.0;  // at crack damage (volumetric reversal)
+  std::size_t cracks_at_ci = 0, cracks_at_cd = 0, cracks_at_peak = 0;
+  std::size_t tensile_at_peak = 0, shear_at_peak = 0;
+  double max_unbalanced_before_peak = 0.0;
+};
+
+CurveAnalysis analyse_curve(const std::vector<Measurement>& series,
+                            const CurveAnalysisOptions& options = {});
+
+// Least-squares slope and intercept of y against x.
+struct LineFit {
+  double slope = 0.0, intercept = 0.0, r2 = 0.0;
+  std::size_t n = 0;
+};
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y);
+
+}  // namespace rockdem

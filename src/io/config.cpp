@@ -1,0 +1,268 @@
+#include "io/config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "io/json.hpp"
+
+namespace rockdem {
+
+bool Range::contains(double x) const {
+  if (!std::isfinite(x)) return false;
+  if (lo_open ? !(x > lo) : !(x >= lo)) return false;
+  if (hi_open ? !(x < hi) : !(x <= hi)) return false;
+  return true;
+}
+
+std::string Range::describe() const {
+  const bool has_lo = lo > -1e307, has_hi = hi < 1e307;
+  if (has_lo && has_hi)
+    return fmt::format("in {}{:g}, {:g}{}", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
+  if (has_lo) return fmt::format("{} {:g}", lo_open ? ">" : ">=", lo);
+  if (has_hi) return fmt::format("{} {:g}", hi_open ? "<" : "<=", hi);
+  return "finite";
+}
+
+namespace {
+
+std::string node_text(const toml::node& n) {
+  std::ostringstream s;
+  if (auto v = n.as_string()) return JsonWriter::quote(v->get());
+  n.visit([&](auto&& x) { s << x; });
+  return s.str();
+}
+
+// Copies a parsed value into a table under key.
+void assign(toml::table& t, const std::string& key, const toml::node& n) {
+  if (auto v = n.as_integer()) t.insert_or_assign(key, v->get());
+  else if (auto f = n.as_floating_point()) t.insert_or_assign(key, f->get());
+  else if (auto b = n.as_boolean()) t.insert_or_assign(key, b->get());
+  else if (auto s = n.as_string()) t.insert_or_assign(key, s->get());
+  else if (auto a = n.as_array()) t.insert_or_assign(key, *a);
+  else if (auto tb = n.as_table()) t.insert_or_assign(key, *tb);
+}
+
+}  // namespace
+
+Config Config::load(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw Error(fmt::format("cannot open config file '{}'", path));
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse(text.str(), path, overrides);
+}
+
+Config Config::parse(std::string_view text, const std::string& source,
+                     const std::vector<std::string>& overrides) {
+  Config c;
+  c.source_ = source;
+  try {
+    c.table_ = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw Error(fmt::format("{}:{}:{}: {}", source, e.source().begin.line,
+                            e.source().begin.column, e.description()));
+  }
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    const auto dot = o.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 ||
+        dot + 1 == eq)
+      throw Error(fmt::format("--set '{}': expected section.key=value", o));
+    const std::string section = o.substr(0, dot), key = o.substr(dot + 1, eq - dot - 1);
+    const std::string value = o.substr(eq + 1);
+    toml::table parsed;
+    try {
+      parsed = toml::parse("v = " + value);
+    } catch (const toml::parse_error&) {
+      parsed.insert_or_assign("v", value);  // a bare word: a string
+    }
+    toml::node* existing = c.table_.get(section);
+    if (existing && !existing->is_table())
+      throw Error(fmt::format("--set '{}': '{}' is not a section", o, section));
+    if (!existing) c.table_.insert_or_assign(section, toml::table{});
+    assign(*c.table_.get(section)->as_table(), key, *parsed.get("v"));
+    c.overridden_.insert({section, key});
+  }
+  return c;
+}
+
+std::string Config::where(std::string_view section, std::string_view key) const {
+  if (overridden_.count({std::string(section), std::string(key)}))
+    return fmt::format("--set {}.{}", section, key);
+  return fmt::format("{}: [{}] {}", source_, section, key);
+}
+
+const toml::node* Config::find(std::string_view section, std::string_view key) const {
+  const toml::node* s = table_.get(section);
+  if (!s || !s->is_table()) return nullptr;
+  return s->as_table()->get(key);
+}
+
+bool Config::has(std::string_view section, std::string_view key) const {
+  return find(section, key) != nullptr;
+}
+
+void Config::fail(std::string_view section, std::string_view key, const toml::node& n,
+                  std::string_view problem) const {
+  throw Error(fmt::format("{} = {}: {}", where(section, key), node_text(n), problem));
+}
+
+void Config::remember(std::string_view section, std::string_view key, std::string toml_value,
+                      std::string json_value) {
+  known_.insert({std::string(section), std::string(key)});
+  auto& rows = resolved_[std::string(section)];
+  if (rows.empty())
+    if (std::find(section_order_.begin(), section_order_.end(), section) == section_order_.end())
+      section_order_.emplace_back(section);
+  for (auto& r : rows)
+    if (r[0] == key) {
+      r[1] = std::move(toml_value);
+      r[2] = std::move(json_value);
+      return;
+    }
+  rows.push_back({std::string(key), std::move(toml_value), std::move(json_value)});
+}
+
+double Config::number(std::string_view section, std::string_view key, double fallback,
+                      const Range& r) {
+  const auto v = optional_number(section, key, r);
+  const double x = v ? *v : fallback;
+  if (!v) remember(section, key, fmt::format("{:.12g}", x), fmt::format("{:.12g}", x));
+  return x;
+}
+
+std::optional<double> Config::optional_number(std::string_view section, std::string_view key,
+                                              const Range& r) {
+  known_.insert({std::string(section), std::string(key)});
+  const toml::node* n = find(section, key);
+  if (!n) return std::nullopt;
+  double x;
+  if (auto i = n->as_integer()) x = static_cast<double>(i->get());
+  else if (auto f = n->as_floating_point()) x = f->get();
+  else fail(section, key, *n, "must be a number");
+  if (!r.contains(x)) fail(section, key, *n, "must be " + r.describe());
+  remember(section, key, fmt::format("{:.12g}", x), fmt::format("{:.12g}", x));
+  return x;
+}
+
+std::int64_t Config::integer(std::string_view section, std::string_view key,
+                             std::int64_t fallback, const Range& r) {
+  const toml::node* n = find(section, key);
+  std::int64_t x = fallback;
+  if (n) {
+    if (auto i = n->as_integer()) x = i->get();
+    else fail(section, key, *n, "must be an integer");
+    if (!r.contains(static_cast<double>(x))) fail(section, key, *n, "must be " + r.describe());
+  }
+  remember(section, key, std::to_string(x), std::to_string(x));
+  return x;
+}
+
+std::string Config::text(std::string_view section, std::string_view key, std::string_view fallback,
+                         const std::vector<std::string>& allowed) {
+  const toml::node* n = find(section, key);
+  std::string x(fallback);
+  if (n) {
+    if (auto s = n->as_string()) x = s->get();
+    else fail(section, key, *n, "must be a string");
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), x) == allowed.end())
+      fail(section, key, *n, fmt::format("must be one of {}", fmt::join(allowed, ", ")));
+  }
+  remember(section, key, JsonWriter::quote(x), JsonWriter::quote(x));
+  return x;
+}
+
+bool Config::flag(std::string_view section, std::string_view key, bool fallback) {
+  const toml::node* n = find(section, key);
+  bool x = fallback;
+  if (n) {
+    if (auto b = n->as_boolean()) x = b->get();
+    else fail(section, key, *n, "must be true or false");
+  }
+  remember(section, key, x ? "true" : "false", x ? "true" : "false");
+  return x;
+}
+
+std::vector<double> Config::numbers(std::string_view section, std::string_view key,
+                                    const std::vector<double>& fallback, const Range& r) {
+  const toml::node* n = find(section, key);
+  std::vector<double> x = fallback;
+  if (n) {
+    const toml::array* a = n->as_array();
+    if (!a) fail(section, key, *n, "must be an array of numbers");
+    x.clear();
+    for (const toml::node& e : *a) {
+      double v;
+      if (auto i = e.as_integer()) v = static_cast<double>(i->get());
+      else if (auto f = e.as_floating_point()) v = f->get();
+      else fail(section, key, *n, "must be an array of numbers");
+      if (!r.contains(v)) fail(section, key, *n, fmt::format("every value must be {}", r.describe()));
+      x.push_back(v);
+    }
+  }
+  std::vector<std::string> items;
+  for (double v : x) items.push_back(fmt::format("{:.12g}", v));
+  const std::string list = fmt::format("[{}]", fmt::join(items, ", "));
+  remember(section, key, list, list);
+  return x;
+}
+
+void Config::reject_unknown() const {
+  for (auto&& [skey, snode] : table_) {
+    const std::string section(skey.str());
+    bool section_known = false;
+    std::vector<std::string> keys;
+    for (const auto& [s, k] : known_)
+      if (s == section) {
+        section_known = true;
+        keys.push_back(k);
+      }
+    if (!section_known) {
+      std::set<std::string> sections;
+      for (const auto& [s, k] : known_) sections.insert(s);
+      throw Error(fmt::format("{}: unknown section [{}] (known sections: {})", source_, section,
+                              fmt::join(sections, ", ")));
+    }
+    if (!snode.is_table())
+      throw Error(fmt::format("{}: '{}' must be a section [{}]", source_, section, section));
+    for (auto&& [k, v] : *snode.as_table()) {
+      const std::string key(k.str());
+      if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+        const std::string origin = overridden_.count({section, key})
+                                       ? fmt::format("--set {}.{}", section, key)
+                                       : fmt::format("{}: [{}] {}", source_, section, key);
+        throw Error(fmt::format("{}: unknown key (known keys of [{}]: {})", origin, section,
+                                fmt::join(keys, ", ")));
+      }
+    }
+  }
+}
+
+std::string Config::resolved_toml() const {
+  std::string out;
+  for (const std::string& s : section_order_) {
+    out += fmt::format("[{}]\n", s);
+    for (const auto& r : resolved_.at(s)) out += fmt::format("{} = {}\n", r[0], r[1]);
+    out += "\n";
+  }
+  return out;
+}
+
+std::string Config::resolved_json() const {
+  JsonWriter w;
+  w.begin_object();
+  for (const std::string& s : section_order_) {
+    w.key(s).begin_object();
+    for (const auto& r : resolved_.at(s)) w.key(r[0]).raw(r[2]);
+    w.end_object();
+  }
+  w.end_object();
+  return w.str();
+}
+
+}  // namespace rockdem

@@ -1,0 +1,102 @@
+#include "io/job_config.hpp"
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "core/units.hpp"
+
+namespace rockdem {
+
+SpecimenConfig read_specimen_config(Config& c) {
+  SpecimenConfig s;
+  const char* sec = "specimen";
+  s.packing_file = c.text(sec, "packing", "");
+  PackingOptions& p = s.packing;
+  p.count = static_cast<std::size_t>(c.integer(sec, "count", 10000, Range::closed(1, 1e8)));
+  p.radius_ratio = c.number(sec, "radius_ratio", 2.0, Range::closed(1.0, 10.0));
+  const std::string shape = c.text(sec, "shape", "prism", {"prism", "cylinder"});
+  const double width = c.number(sec, "width", 0.05, Range::positive());
+  const double height = c.number(sec, "height", 0.10, Range::positive());
+  if (shape == "prism") {
+    const double depth = c.number(sec, "depth", width, Range::positive());
+    p.shape = SpecimenShape::prism(width, depth, height);
+  } else {
+    p.shape = SpecimenShape::cylinder(width, height);
+  }
+  p.seed = static_cast<std::uint64_t>(c.integer(sec, "seed", 1, Range::at_least(0)));
+  p.pressure = c.number(sec, "packing_pressure", 1.0e-4, Range::open(0.0, 1e-2));
+  p.floater_contacts =
+      static_cast<int>(c.integer(sec, "floater_contacts", 3, Range::closed(0, 6)));
+  s.bonding.gamma = c.number(sec, "gamma_int", 1.0, Range::closed(1.0, 3.0));
+  if (auto n = c.optional_number(sec, "coordination", Range::open(0.0, 40.0))) {
+    if (c.has(sec, "gamma_int"))
+      throw Error(fmt::format("{}: give gamma_int or coordination, not both",
+                              c.where(sec, "coordination")));
+    s.bonding.coordination = *n;
+  }
+  return s;
+}
+
+Material read_material_config(Config& c) {
+  Material m;
+  const char* sec = "material";
+  m.density = c.number(sec, "density", 2640.0, Range::positive());
+  m.young_eq = c.number(sec, "young_eq", 68.0e9, Range::positive());
+  m.kn_over_ks = c.number(sec, "kn_over_ks", 2.5, Range::positive());
+  m.tensile_strength = c.number(sec, "tensile_strength", 8.0e6, Range::non_negative());
+  const auto cohesion = c.optional_number(sec, "cohesion", Range::non_negative());
+  const auto ratio = c.optional_number(sec, "cohesion_over_tensile", Range::non_negative());
+  if (cohesion && ratio)
+    throw Error(fmt::format("{}: give cohesion or cohesion_over_tensile, not both",
+                            c.where(sec, "cohesion_over_tensile")));
+  m.cohesion = cohesion ? *cohesion : ratio ? *ratio * m.tensile_strength : 1600.0e6;
+  if (!cohesion && !ratio) c.number(sec, "cohesion", m.cohesion, Range::non_negative());
+  const double phi = c.number(sec, "friction_angle_deg", 10.0, Range::closed(0.0, 89.0));
+  const double phi_c = c.number(sec, "residual_friction_angle_deg", phi, Range::closed(0.0, 89.0));
+  m.friction_angle = deg_to_rad(phi);
+  m.residual_friction_angle = deg_to_rad(phi_c);
+  m.softening = c.number(sec, "softening", 0.0, Range::non_negative());
+  return m;
+}
+
+JobConfig read_job_config(Config& c) {
+  JobConfig j;
+  j.specimen = read_specimen_config(c);
+  LabJob& job = j.job;
+  job.material = read_material_config(c);
+  job.bonding = j.specimen.bonding;
+
+  const char* eng = "engine";
+  job.engine.damping = c.number(eng, "damping", 0.4, Range::closed(0.0, 0.99));
+  job.engine.time_step = c.number(eng, "time_step", 0.0, Range::non_negative());
+  job.engine.time_step_safety = c.number(eng, "time_step_safety", 0.5, Range::open_closed(0.0, 1.0));
+  job.engine.skin_factor = c.number(eng, "skin", 0.2, Range::open_closed(0.0, 2.0));
+  j.threads = static_cast<int>(c.integer(eng, "threads", 0, Range::closed(0, 1024)));
+
+  const char* t = "test";
+  job.test = c.text(t, "type", "ucs", {"tension", "ucs", "triaxial"});
+  const double rate = c.number(t, "strain_rate", 0.0, Range::non_negative());
+  if (c.has(t, "strain_rate") && rate <= 0.0)
+    throw Error(fmt::format("{} = {}: must be > 0 (leave it out for the default)",
+                            c.where(t, "strain_rate"), rate));
+  job.tension.strain_rate = job.ucs.strain_rate = job.triaxial.strain_rate = rate;
+  // Every test's keys are read whatever the type, so that switching the type
+  // with --set test.type=... never turns a key into an unknown one.
+  job.tension.zone_fraction = c.number(t, "zone_fraction", 0.1, Range::open(0.0, 0.4));
+  job.ucs.platen_friction = c.number(t, "platen_friction", 0.5, Range::closed(0.0, 10.0));
+  job.triaxial.confining_stress = c.number(t, "confining_stress", 5.0e6, Range::non_negative());
+  job.triaxial.servo_gain = c.number(t, "servo_gain", 0.3, Range::open_closed(0.0, 1.0));
+  job.lab.stop_fraction = c.number(t, "stop_fraction", 0.5, Range::open(0.0, 1.0));
+  job.lab.max_strain = c.number(t, "max_strain", 0.02, Range::open_closed(0.0, 0.5));
+  job.lab.record_strain = c.number(t, "record_strain", 2.0e-6, Range::open(0.0, 0.01));
+  job.lab.max_steps =
+      static_cast<std::uint64_t>(c.integer(t, "max_steps", 50000000, Range::closed(1, 1e12)));
+
+  const char* o = "output";
+  j.output.dir = c.text(o, "dir", "");
+  j.output.vtk_strain = c.number(o, "vtk_strain", 0.0, Range::non_negative());
+  j.output.plots = c.flag(o, "plots", false);
+  return j;
+}
+
+}  // namespace rockdem

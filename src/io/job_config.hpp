@@ -1,0 +1,49 @@
+// A run's configuration: one TOML section per type, as LAMMPS maps its input
+// deck to classes. Every key is documented in docs/config.md.
+//
+//   [specimen]  the packing (generated or read) and the bonding range
+//   [material]  the micro-parameters of the bond law (physics::Material)
+//   [engine]    damping, time step, threads (engine::EngineOptions)
+//   [test]      which lab test and its loading (lab::*Options)
+//   [output]    what is written and how often
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/simulation.hpp"
+#include "geometry/packing.hpp"
+#include "io/config.hpp"
+#include "lab/lab_job.hpp"
+#include "physics/material.hpp"
+
+namespace rockdem {
+
+struct SpecimenConfig {
+  std::string packing_file;  // empty: generate
+  PackingOptions packing;
+  BondingChoice bonding;
+};
+
+struct OutputConfig {
+  std::string dir;            // results directory; empty: from the config name
+  double vtk_strain = 0.0;    // axial strain between VTK frames; 0 = no VTK
+  bool plots = false;
+};
+
+struct JobConfig {
+  SpecimenConfig specimen;
+  LabJob job;       // material, engine, bonding, test and its options
+  int threads = 0;  // 0 = all cores
+  OutputConfig output;
+};
+
+// Reads every section; leaves unknown-key checking to the caller's
+// reject_unknown() so that commands can read extra sections first.
+JobConfig read_job_config(Config& c);
+
+// The specimen and material sections alone (used by `rockdem pack`).
+SpecimenConfig read_specimen_config(Config& c);
+Material read_material_config(Config& c);
+
+}  // namespace rockdem

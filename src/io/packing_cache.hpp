@@ -1,0 +1,23 @@
+// The packing a config asks for: read from its file, or generated. A
+// generated packing is a pure function of its options (fixed seed), so it
+// is kept in a cache directory and read back next time instead of spending
+// half a minute making it again.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "io/job_config.hpp"
+
+namespace rockdem {
+
+// $ROCKDEM_CACHE, else $XDG_CACHE_HOME/rockdem, else ~/.cache/rockdem; "" disables.
+std::string packing_cache_dir();
+
+// The file name a generated packing is cached under.
+std::string packing_cache_name(const PackingOptions& o);
+
+Packing obtain_packing(const SpecimenConfig& s,
+                       const std::function<void(double, std::uint64_t)>& progress = {});
+
+}  // namespace rockdem

@@ -1,0 +1,126 @@
+#include "io/results.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "io/json.hpp"
+
+namespace rockdem {
+
+namespace fs = std::filesystem;
+
+void prepare_results_dir(const std::string& dir, bool force) {
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec))
+      throw Error(fmt::format("results path '{}' exists and is not a directory", dir));
+    if (!fs::is_empty(dir, ec) && !force)
+      throw Error(fmt::format(
+          "results directory '{}' already holds results; choose another --out or pass --force "
+          "to replace them",
+          dir));
+  }
+  fs::create_directories(dir, ec);
+  if (ec) throw Error(fmt::format("cannot create results directory '{}': {}", dir, ec.message()));
+  // Writable?
+  const std::string probe = (fs::path(dir) / ".rockdem_write_test").string();
+  {
+    std::ofstream f(probe);
+    if (!f) throw Error(fmt::format("results directory '{}' is not writable", dir));
+  }
+  fs::remove(probe, ec);
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    if (!f) throw Error(fmt::format("cannot write '{}'", tmp));
+    f << text;
+    f.flush();
+    if (!f) throw Error(fmt::format("error while writing '{}'", tmp));
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw Error(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
+}
+
+void write_series_csv(const std::string& path, const std::vector<Measurement>& series) {
+  std::string out =
+      "step,time,axial_strain,lateral_strain,volumetric_strain,axial_stress,lateral_stress,"
+      "tensile_cracks,shear_cracks,kinetic_energy,unbalanced_force_ratio\n";
+  for (const Measurement& m : series)
+    out += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.6g},{:.6g}\n", m.step,
+                       m.time, m.axial_strain, m.lateral_strain, m.volumetric_strain,
+                       m.axial_stress, m.lateral_stress, m.tensile_cracks, m.shear_cracks,
+                       m.kinetic_energy, m.unbalanced);
+  write_file_atomically(path, out);
+}
+
+void write_cracks_csv(const std::string& path, const std::vector<CrackRecord>& cracks) {
+  std::string out = "step,axial_strain,x,y,z,nx,ny,nz,type,radius\n";
+  for (const CrackRecord& c : cracks) {
+    const CrackEvent& e = c.event;
+    out += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.6f},{:.6f},{:.6f},{},{:.9g}\n", e.step,
+                       c.axial_strain, e.position.x, e.position.y, e.position.z, e.normal.x,
+                       e.normal.y, e.normal.z, crack_type_name(e.type), e.radius);
+  }
+  write_file_atomically(path, out);
+}
+
+void write_summary_json(const std::string& path, const std::string& test,
+                        const SpecimenSummary& sp, const LabResult& r, const CurveAnalysis& a,
+                        const CurveAnalysisOptions& ao, const std::string& resolved_config_json,
+                        int threads) {
+  JsonWriter w;
+  w.begin_object();
+  w.field("rockdem_version", ROCKDEM_VERSION);
+  w.field("test", test);
+  w.key("specimen").begin_object();
+  w.field("shape", sp.shape).field("particles", sp.particles).field("bonds", sp.bonds);
+  w.field("gamma_int", sp.gamma).field("coordination_number", sp.coordination);
+  w.field("porosity", sp.porosity).field("rmin", sp.rmin).field("rmax", sp.rmax);
+  w.key("warnings").begin_array();
+  for (const auto& s : sp.warnings) w.value(s);
+  w.end_array();
+  w.end_object();
+
+  w.key("results").begin_object();
+  const bool tension = test == "tension";
+  w.field("peak_stress", a.peak_stress);
+  w.field("peak_axial_stress", a.peak_axial_stress);
+  w.field("peak_strain", a.peak_strain);
+  w.field("residual_stress", a.residual_stress);
+  w.field("young_modulus", a.young_modulus);
+  w.field("poisson_ratio", a.poisson_ratio);
+  w.key("modulus_fit_range").begin_array().value(ao.fit_from).value(ao.fit_to).end_array();
+  w.field("modulus_fit_points", a.fit_points);
+  if (!tension) {
+    w.field("crack_initiation_stress", a.ci_stress).field("crack_initiation_strain", a.ci_strain);
+    w.field("crack_damage_stress", a.cd_stress).field("crack_damage_strain", a.cd_strain);
+    w.field("cracks_at_crack_initiation", a.cracks_at_ci);
+    w.field("cracks_at_crack_damage", a.cracks_at_cd);
+  }
+  w.field("cracks_at_peak", a.cracks_at_peak);
+  w.field("tensile_cracks_at_peak", a.tensile_at_peak).field("shear_cracks_at_peak", a.shear_at_peak);
+  std::size_t tensile = 0, shear = 0;
+  for (const auto& c : r.cracks) (c.event.type == CrackType::kTensile ? tensile : shear)++;
+  w.field("tensile_cracks", tensile).field("shear_cracks", shear);
+  w.field("max_unbalanced_force_ratio_before_peak", a.max_unbalanced_before_peak);
+  w.end_object();
+
+  w.key("run").begin_object();
+  w.field("time_step", r.time_step).field("steps", r.steps).field("strain_rate", r.strain_rate);
+  w.field("wall_seconds", r.wall_seconds).field("threads", threads);
+  w.field("stop_reason", r.stop_reason);
+  w.field("records", r.series.size());
+  w.end_object();
+  w.key("config").raw(resolved_config_json);
+  w.end_object();
+  write_file_atomically(path, w.str() + "\n");
+}
+
+}  // namespace rockdem

@@ -1,0 +1,32 @@
+#include "lab/lab_job.hpp"
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace rockdem {
+
+std::unique_ptr<LabTest> make_lab_test(const LabJob& job, const SpecimenShape& shape) {
+  if (job.test == "tension") return std::make_unique<TensionTest>(shape, job.tension);
+  if (job.test == "ucs") return std::make_unique<UcsTest>(shape, job.ucs);
+  if (job.test == "triaxial") return std::make_unique<TriaxialTest>(shape, job.triaxial);
+  throw Error(fmt::format("unknown test '{}' (tension, ucs or triaxial)", job.test));
+}
+
+LabJobResult run_lab_job(const Packing& packing, const LabJob& job,
+                         const std::function<void(const Progress&)>& progress) {
+  std::unique_ptr<LabTest> test = make_lab_test(job, packing.shape);
+  Specimen s = make_specimen(packing, job.material, job.engine, job.bonding);
+  LabJobResult out;
+  out.particles = packing.size();
+  out.bonds = s.bonds;
+  out.gamma = s.gamma;
+  out.coordination = s.coordination;
+  out.rmin = s.rmin;
+  out.rmax = s.rmax;
+  out.warnings = s.warnings;
+  out.result = run_lab_test(*test, *s.sim, job.lab, progress);
+  return out;
+}
+
+}  // namespace rockdem

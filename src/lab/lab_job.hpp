@@ -1,0 +1,42 @@
+// One lab test from start to finish: specimen from a packing, the test the
+// options name, the run. What `rockdem run`, the envelope and the
+// calibration all do, each with its own options.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "lab/lab_run.hpp"
+#include "lab/specimen.hpp"
+#include "lab/tension_test.hpp"
+#include "lab/triaxial_test.hpp"
+#include "lab/ucs_test.hpp"
+
+namespace rockdem {
+
+struct LabJob {
+  Material material;
+  EngineOptions engine;
+  BondingChoice bonding;
+  std::string test = "ucs";  // "tension", "ucs", "triaxial"
+  TensionOptions tension;
+  UcsOptions ucs;
+  TriaxialOptions triaxial;
+  LabOptions lab;
+};
+
+struct LabJobResult {
+  LabResult result;
+  std::size_t particles = 0, bonds = 0;
+  double gamma = 1.0, coordination = 0.0, rmin = 0.0, rmax = 0.0;
+  std::vector<std::string> warnings;
+};
+
+// Makes the test object for job.test; throws Error for an unknown name.
+std::unique_ptr<LabTest> make_lab_test(const LabJob& job, const SpecimenShape& shape);
+
+LabJobResult run_lab_job(const Packing& packing, const LabJob& job,
+                         const std::function<void(const Progress&)>& progress = {});
+
+}  // namespace rockdem

@@ -1,0 +1,64 @@
+// What the three virtual laboratory tests share: the record of one sample of
+// the run, the options every test has, and the interface the run loop
+// drives (lab_run.hpp). Conventions of the records:
+//  - compression tests (UCS, triaxial): compression positive, as in rock
+//    mechanics: sigma1 = axial stress, eps1 = axial shortening,
+//    eps3 = lateral strain (negative when the specimen bulges),
+//    eps_v = eps1 + 2 eps3 (positive = contraction);
+//  - direct tension: tension positive: sigma1 = tensile stress, eps1 =
+//    elongation of the free length.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/simulation.hpp"
+#include "geometry/specimen_shape.hpp"
+
+namespace rockdem {
+
+struct Measurement {
+  std::uint64_t step = 0;
+  double time = 0.0;           // [s]
+  double axial_strain = 0.0;   // eps1
+  double lateral_strain = 0.0; // eps3
+  double volumetric_strain = 0.0;
+  double axial_stress = 0.0;   // sigma1 [Pa], mean over the recording interval
+  double lateral_stress = 0.0; // sigma3 [Pa], mean over the recording interval
+  std::size_t tensile_cracks = 0, shear_cracks = 0;
+  double kinetic_energy = 0.0;  // [J]
+  double unbalanced = 0.0;      // unbalanced-force ratio
+};
+
+struct LabOptions {
+  double strain_rate = 0.0;       // axial strain rate [1/s]; 0 = the test's default
+  double stop_fraction = 0.5;     // stop once the stress has fallen to this fraction of the peak
+  double max_strain = 0.02;       // stop at this axial strain whatever happens
+  double record_strain = 2.0e-6;  // axial strain between two records
+  std::uint64_t max_steps = 50000000;
+};
+
+class LabTest {
+ public:
+  virtual ~LabTest() = default;
+  virtual std::string name() const = 0;
+  // Walls, zones, velocities; called once, before the first step.
+  virtual void setup(Simulation& sim) = 0;
+  // Controllers after each step (servo walls, stage changes).
+  virtual void control(Simulation& sim) = 0;
+  // Axial strain now (cheap: every crack is stamped with it).
+  virtual double axial_strain(const Simulation& sim) const = 0;
+  // Instantaneous axial and lateral stress (averaged by the run loop).
+  virtual double axial_stress(const Simulation& sim) const = 0;
+  virtual double lateral_stress(const Simulation& sim) const = 0;
+  // Lateral and volumetric strain now (may cost a pass over the particles).
+  virtual void strains(const Simulation& sim, double& lateral, double& volumetric) const = 0;
+  // False while a preparation stage (isotropic compression) runs: no record,
+  // no stop rule.
+  virtual bool loading() const { return true; }
+  // Axial strain rate used [1/s].
+  virtual double strain_rate() const = 0;
+};
+
+}  // namespace rockdem

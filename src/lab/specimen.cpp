@@ -1,0 +1,35 @@
+#include "lab/specimen.hpp"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "engine/bonding.hpp"
+
+namespace rockdem {
+
+Specimen make_specimen(const Packing& packing, const Material& material,
+                       const EngineOptions& engine, const BondingChoice& bonding) {
+  if (packing.size() == 0) throw Error("the specimen has no particles");
+  Specimen s;
+  s.shape = packing.shape;
+  s.sim = std::make_unique<Simulation>(to_particles(packing, material.density), material, engine);
+  s.rmin = *std::min_element(packing.radius.begin(), packing.radius.end());
+  s.rmax = *std::max_element(packing.radius.begin(), packing.radius.end());
+  s.gamma = bonding.gamma;
+  if (bonding.coordination > 0.0)
+    s.gamma = gamma_for_coordination(s.sim->particles(), bonding.coordination).gamma;
+  if (s.gamma < 1.0) throw Error(fmt::format("gamma_int = {} must be >= 1", s.gamma));
+  const double limit = gamma_limit(s.rmin, s.rmax);
+  if (s.gamma > limit * (1.0 + 1e-9))
+    s.warnings.push_back(fmt::format(
+        "gamma_int = {:.4f} exceeds {:.4f}, the limit of Rmax/Rmin = {:.3f}: spheres may lie "
+        "between bonded pairs (paper Section 2.2)",
+        s.gamma, limit, s.rmax / s.rmin));
+  s.bonds = s.sim->bond(s.gamma);
+  s.coordination = coordination_number(s.bonds, packing.size());
+  return s;
+}
+
+}  // namespace rockdem

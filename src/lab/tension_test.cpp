@@ -1,0 +1,67 @@
+#include "lab/tension_test.hpp"
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace rockdem {
+
+TensionTest::TensionTest(const SpecimenShape& shape, const TensionOptions& options)
+    : shape_(shape),
+      options_(options),
+      rate_(options.strain_rate > 0.0 ? options.strain_rate : kDefaultStrainRate),
+      free_length_(shape.height * (1.0 - 2.0 * options.zone_fraction)) {
+  if (!(options.zone_fraction > 0.0 && options.zone_fraction < 0.4))
+    throw Error(fmt::format("tension: zone_fraction = {} must be in (0, 0.4)", options.zone_fraction));
+}
+
+void TensionTest::setup(Simulation& sim) {
+  ParticleStore& p = sim.particles();
+  const double zone = options_.zone_fraction * shape_.height;
+  speed_ = 0.5 * rate_ * free_length_;
+  std::vector<std::uint8_t> in_zone(p.size(), 0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double z = p.pos[i].z;
+    if (z > zone && z < shape_.height - zone) continue;
+    const bool top = z >= shape_.height - zone;
+    (top ? top_ : bottom_).push_back(static_cast<std::uint32_t>(i));
+    p.flags[i] |= kVelocityDriven;
+    p.vel[i] = {0.0, 0.0, top ? speed_ : -speed_};
+    p.angvel[i] = {};
+    in_zone[i] = 1;
+  }
+  if (top_.empty() || bottom_.empty()) throw Error("tension: an end zone holds no particle");
+  InteractionStore& pairs = sim.interactions();
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    if (pairs.state[k].kind == InteractionKind::kBond && (in_zone[pairs.i[k]] || in_zone[pairs.j[k]]))
+      pairs.state[k].unbreakable = true;
+  // Lateral strain over the middle half of the free length.
+  const double mid = 0.5 * shape_.height;
+  gauge_ = BandGauge(p, mid - 0.25 * free_length_, mid + 0.25 * free_length_);
+  start_step_ = sim.step_count();
+  dt_ = sim.time_step();
+}
+
+double TensionTest::axial_strain(const Simulation& sim) const {
+  // The zones move rigidly: their separation grows by 2 v t exactly.
+  const double t = static_cast<double>(sim.step_count() - start_step_) * dt_;
+  return 2.0 * speed_ * t / free_length_;
+}
+
+double TensionTest::axial_stress(const Simulation& sim) const {
+  // The pull the specimen exerts back on each zone, averaged over the two.
+  const ParticleStore& p = sim.particles();
+  double top = 0.0, bottom = 0.0;
+  for (std::uint32_t i : top_) top -= p.force[i].z;
+  for (std::uint32_t i : bottom_) bottom += p.force[i].z;
+  return 0.5 * (top + bottom) / shape_.cross_section();
+}
+
+void TensionTest::strains(const Simulation& sim, double& lateral, double& volumetric) const {
+  double exx, eyy;
+  gauge_.strains(sim.particles(), exx, eyy);
+  lateral = 0.5 * (exx + eyy);  // tension positive: negative when the specimen necks
+  volumetric = axial_strain(sim) + exx + eyy;
+}
+
+}  // namespace rockdem

@@ -1,0 +1,50 @@
+// Direct tension (paper Section 3.1, Fig. 4a): the particles of the two end
+// zones move apart rigidly at constant speed; bonds touching a zone cannot
+// break (the paper's recovery zone), so failure happens in the free length.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "lab/lab_test.hpp"
+#include "lab/strain_gauge.hpp"
+
+namespace rockdem {
+
+struct TensionOptions {
+  double zone_fraction = 0.1;  // length of each end zone / specimen height
+  double strain_rate = 0.0;    // over the free length [1/s]; 0 = default
+};
+
+class TensionTest final : public LabTest {
+ public:
+  static constexpr double kDefaultStrainRate = 0.05;  // [1/s], quasi-static for ~10^4 spheres
+
+  TensionTest(const SpecimenShape& shape, const TensionOptions& options);
+
+  std::string name() const override { return "tension"; }
+  void setup(Simulation& sim) override;
+  void control(Simulation&) override {}
+  double axial_strain(const Simulation& sim) const override;
+  double axial_stress(const Simulation& sim) const override;
+  double lateral_stress(const Simulation&) const override { return 0.0; }
+  void strains(const Simulation& sim, double& lateral, double& volumetric) const override;
+  double strain_rate() const override { return rate_; }
+
+  double free_length() const { return free_length_; }
+  const std::vector<std::uint32_t>& top_zone() const { return top_; }
+  const std::vector<std::uint32_t>& bottom_zone() const { return bottom_; }
+
+ private:
+  SpecimenShape shape_;
+  TensionOptions options_;
+  double rate_;
+  double free_length_;
+  double speed_ = 0.0;  // of each zone [m/s]
+  std::uint64_t start_step_ = 0;
+  double dt_ = 0.0;
+  std::vector<std::uint32_t> top_, bottom_;
+  BandGauge gauge_;
+};
+
+}  // namespace rockdem

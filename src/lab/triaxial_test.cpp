@@ -1,0 +1,118 @@
+#include "lab/triaxial_test.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "physics/wall_law.hpp"
+
+namespace rockdem {
+
+TriaxialTest::TriaxialTest(const SpecimenShape& shape, const TriaxialOptions& options)
+    : shape_(shape),
+      options_(options),
+      rate_(options.strain_rate > 0.0 ? options.strain_rate : kDefaultStrainRate) {
+  if (shape.is_cylinder())
+    throw Error("triaxial: needs a prism specimen (six walls); use shape = \"prism\"");
+  if (!(options.confining_stress >= 0.0))
+    throw Error(fmt::format("triaxial: confining_stress = {} must be >= 0", options.confining_stress));
+}
+
+void TriaxialTest::setup(Simulation& sim) {
+  const ParticleStore& p = sim.particles();
+  Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+          std::numeric_limits<double>::max()};
+  Vec3 hi{-lo.x, -lo.y, -lo.z};
+  double rmean = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], p.pos[i][a] - p.radius[i]);
+      hi[a] = std::max(hi[a], p.pos[i][a] + p.radius[i]);
+    }
+    rmean += p.radius[i];
+  }
+  rmean /= static_cast<double>(p.size());
+  first_wall_ = sim.walls().size();
+  for (int a = 0; a < 3; ++a) {
+    for (int side : {+1, -1}) {
+      Wall w;
+      w.axis = a;
+      w.side = side;
+      w.position = side > 0 ? lo[a] : hi[a];
+      w.friction = 0.0;
+      sim.walls().push_back(w);
+    }
+    initial_[a] = hi[a] - lo[a];
+  }
+  sim.invalidate_neighbors();
+  // Servo: speed limit of the axial loading for every wall (quasi-static),
+  // and the stiffness of one contact while a wall touches nothing.
+  axial_speed_ = 0.5 * rate_ * initial_[2];
+  servo_.gain = options_.servo_gain;
+  servo_.max_speed = axial_speed_;
+  servo_.fallback_stiffness = wall_law(sim.material(), rmean, 0.0).kn;
+  axial_stage_ = options_.confining_stress <= 0.0;
+  if (axial_stage_) control(sim);
+}
+
+double TriaxialTest::extent(const Simulation& sim, int axis) const {
+  const auto& w = sim.walls();
+  return w[first_wall_ + 2 * axis + 1].position - w[first_wall_ + 2 * axis].position;
+}
+
+double TriaxialTest::area(const Simulation& sim, int axis) const {
+  return extent(sim, (axis + 1) % 3) * extent(sim, (axis + 2) % 3);
+}
+
+double TriaxialTest::wall_stress(const Simulation& sim, int k) const {
+  return sim.walls()[first_wall_ + k].normal_force / area(sim, k / 2);
+}
+
+void TriaxialTest::control(Simulation& sim) {
+  const double dt = sim.time_step();
+  const double s3 = options_.confining_stress;
+  auto& walls = sim.walls();
+  if (!axial_stage_) {
+    bool all_close = true;
+    for (int k = 0; k < 6; ++k) {
+      servo_wall(walls[first_wall_ + k], area(sim, k / 2), s3, dt, servo_);
+      all_close = all_close && std::abs(wall_stress(sim, k) - s3) <= options_.isotropic_tolerance * s3;
+    }
+    settled_steps_ = all_close ? settled_steps_ + 1 : 0;
+    if (settled_steps_ < 200) return;
+    // Isotropic stage done: start the axial loading from here.
+    axial_stage_ = true;
+    double v = 1.0;
+    for (int a = 0; a < 3; ++a) v *= extent(sim, a) / initial_[a];
+    iso_volumetric_ = 1.0 - v;
+  }
+  if (extent0_[2] == 0.0)
+    for (int a = 0; a < 3; ++a) extent0_[a] = extent(sim, a);
+  for (int k = 0; k < 4; ++k) servo_wall(walls[first_wall_ + k], area(sim, k / 2), s3, dt, servo_);
+  walls[first_wall_ + 4].velocity = +axial_speed_;
+  walls[first_wall_ + 5].velocity = -axial_speed_;
+}
+
+double TriaxialTest::axial_strain(const Simulation& sim) const {
+  return extent0_[2] > 0.0 ? 1.0 - extent(sim, 2) / extent0_[2] : 0.0;
+}
+
+double TriaxialTest::axial_stress(const Simulation& sim) const {
+  return 0.5 * (wall_stress(sim, 4) + wall_stress(sim, 5));
+}
+
+double TriaxialTest::lateral_stress(const Simulation& sim) const {
+  return 0.25 * (wall_stress(sim, 0) + wall_stress(sim, 1) + wall_stress(sim, 2) + wall_stress(sim, 3));
+}
+
+void TriaxialTest::strains(const Simulation& sim, double& lateral, double& volumetric) const {
+  const double ex = 1.0 - extent(sim, 0) / extent0_[0];
+  const double ey = 1.0 - extent(sim, 1) / extent0_[1];
+  lateral = 0.5 * (ex + ey);
+  volumetric = axial_strain(sim) + ex + ey;
+}
+
+}  // namespace rockdem

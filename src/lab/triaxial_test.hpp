@@ -1,0 +1,60 @@
+// Triaxial compression in a true-triaxial cell (paper Section 3.4, Fig. 4b):
+// six rigid frictionless walls. An isotropic stage brings all six to the
+// confining stress by servo control; then the two axial walls approach at
+// constant speed while the four lateral walls hold sigma3 by servo.
+// Strains are counted from the start of the axial stage.
+#pragma once
+
+#include <array>
+
+#include "lab/lab_test.hpp"
+#include "lab/servo.hpp"
+
+namespace rockdem {
+
+struct TriaxialOptions {
+  double confining_stress = 5.0e6;  // sigma3 [Pa]
+  double strain_rate = 0.0;         // axial [1/s]; 0 = default
+  double servo_gain = 0.3;
+  double isotropic_tolerance = 0.01;  // relative error of every wall to end the isotropic stage
+};
+
+class TriaxialTest final : public LabTest {
+ public:
+  static constexpr double kDefaultStrainRate = 0.1;  // [1/s]
+
+  TriaxialTest(const SpecimenShape& shape, const TriaxialOptions& options);
+
+  std::string name() const override { return "triaxial"; }
+  void setup(Simulation& sim) override;
+  void control(Simulation& sim) override;
+  double axial_strain(const Simulation& sim) const override;
+  double axial_stress(const Simulation& sim) const override;
+  double lateral_stress(const Simulation& sim) const override;
+  void strains(const Simulation& sim, double& lateral, double& volumetric) const override;
+  bool loading() const override { return axial_stage_; }
+  double strain_rate() const override { return rate_; }
+
+  // Stress on wall k (0..5 = x-, x+, y-, y+, z-, z+) [Pa].
+  double wall_stress(const Simulation& sim, int k) const;
+  // Strain of the isotropic stage (volumetric, compression positive).
+  double isotropic_volumetric_strain() const { return iso_volumetric_; }
+
+ private:
+  double extent(const Simulation& sim, int axis) const;
+  double area(const Simulation& sim, int axis) const;
+
+  SpecimenShape shape_;
+  TriaxialOptions options_;
+  double rate_;
+  ServoSettings servo_;
+  std::array<double, 3> extent0_{};  // at the start of the axial stage
+  std::array<double, 3> initial_{};  // at setup
+  bool axial_stage_ = false;
+  int settled_steps_ = 0;
+  double iso_volumetric_ = 0.0;
+  double axial_speed_ = 0.0;
+  std::size_t first_wall_ = 0;
+};
+
+}  // namespace rockdem

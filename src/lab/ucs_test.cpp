@@ -1,0 +1,65 @@
+#include "lab/ucs_test.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace rockdem {
+
+UcsTest::UcsTest(const SpecimenShape& shape, const UcsOptions& options)
+    : shape_(shape),
+      options_(options),
+      rate_(options.strain_rate > 0.0 ? options.strain_rate : kDefaultStrainRate) {
+  if (!(options.platen_friction >= 0.0))
+    throw Error(fmt::format("ucs: platen_friction = {} must be >= 0", options.platen_friction));
+}
+
+void UcsTest::setup(Simulation& sim) {
+  const ParticleStore& p = sim.particles();
+  double lo = std::numeric_limits<double>::max(), hi = -lo;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    lo = std::min(lo, p.pos[i].z - p.radius[i]);
+    hi = std::max(hi, p.pos[i].z + p.radius[i]);
+  }
+  height0_ = hi - lo;
+  const double speed = 0.5 * rate_ * height0_;
+  Wall bottom;
+  bottom.axis = 2;
+  bottom.side = +1;
+  bottom.position = lo;
+  bottom.velocity = +speed;
+  bottom.friction = options_.platen_friction;
+  Wall top = bottom;
+  top.side = -1;
+  top.position = hi;
+  top.velocity = -speed;
+  bottom_ = sim.walls().size();
+  sim.walls().push_back(bottom);
+  top_ = sim.walls().size();
+  sim.walls().push_back(top);
+  sim.invalidate_neighbors();
+  const double mid = 0.5 * (lo + hi);
+  gauge_ = BandGauge(p, mid - 0.25 * height0_, mid + 0.25 * height0_);
+}
+
+double UcsTest::axial_strain(const Simulation& sim) const {
+  const auto& w = sim.walls();
+  return 1.0 - (w[top_].position - w[bottom_].position) / height0_;
+}
+
+double UcsTest::axial_stress(const Simulation& sim) const {
+  const auto& w = sim.walls();
+  return 0.5 * (w[top_].normal_force + w[bottom_].normal_force) / shape_.cross_section();
+}
+
+void UcsTest::strains(const Simulation& sim, double& lateral, double& volumetric) const {
+  double exx, eyy;
+  gauge_.strains(sim.particles(), exx, eyy);
+  lateral = -0.5 * (exx + eyy);  // compression positive: negative when bulging
+  volumetric = axial_strain(sim) - exx - eyy;
+}
+
+}  // namespace rockdem

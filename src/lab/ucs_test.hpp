@@ -1,0 +1,40 @@
+// Uniaxial compression between two rigid platens (paper Section 3.2, Fig.
+// 4b): the platens approach at constant speed, with Coulomb friction mu
+// against the particles (0.5 in the paper from Fig. 7 on); no lateral walls.
+#pragma once
+
+#include "lab/lab_test.hpp"
+#include "lab/strain_gauge.hpp"
+
+namespace rockdem {
+
+struct UcsOptions {
+  double platen_friction = 0.5;
+  double strain_rate = 0.0;  // [1/s]; 0 = default
+};
+
+class UcsTest final : public LabTest {
+ public:
+  static constexpr double kDefaultStrainRate = 0.1;  // [1/s], quasi-static for ~10^4 spheres
+
+  UcsTest(const SpecimenShape& shape, const UcsOptions& options);
+
+  std::string name() const override { return "ucs"; }
+  void setup(Simulation& sim) override;
+  void control(Simulation&) override {}
+  double axial_strain(const Simulation& sim) const override;
+  double axial_stress(const Simulation& sim) const override;
+  double lateral_stress(const Simulation&) const override { return 0.0; }
+  void strains(const Simulation& sim, double& lateral, double& volumetric) const override;
+  double strain_rate() const override { return rate_; }
+
+ private:
+  SpecimenShape shape_;
+  UcsOptions options_;
+  double rate_;
+  double height0_ = 0.0;
+  std::size_t bottom_ = 0, top_ = 1;  // wall indices
+  BandGauge gauge_;
+};
+
+}  // namespace rockdem

@@ -1,0 +1,195 @@
+// Specimens: dense packings, packing files, bonds by interaction range.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "engine/bonding.hpp"
+#include "geometry/cell_grid.hpp"
+#include "geometry/space_filling_curve.hpp"
+#include "helpers.hpp"
+#include "io/packing_file.hpp"
+
+namespace rockdem {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string temp_path(const std::string& name) {
+  return (fs::temp_directory_path() / ("rockdem_test_" + name)).string();
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+PackingOptions small_options(std::uint64_t seed) {
+  PackingOptions o;
+  o.count = 800;
+  o.seed = seed;
+  o.shape = SpecimenShape::prism(0.023, 0.023, 0.046);
+  return o;
+}
+
+TEST(Packing, SameSeedGivesAByteIdenticalFileAndAnotherSeedAnotherOne) {
+  const std::string a = temp_path("seed_a.txt"), b = temp_path("seed_b.txt"),
+                    c = temp_path("seed_c.txt");
+  write_packing(a, generate_packing(small_options(11)));
+  write_packing(b, generate_packing(small_options(11)));
+  write_packing(c, generate_packing(small_options(12)));
+  EXPECT_EQ(slurp(a), slurp(b));
+  EXPECT_NE(slurp(a), slurp(c));
+}
+
+TEST(Packing, ThreadCountDoesNotChangeThePacking) {
+  const int saved = thread_count();
+  set_thread_count(1);
+  const Packing one = generate_packing(small_options(5));
+  set_thread_count(2);
+  const Packing two = generate_packing(small_options(5));
+  set_thread_count(saved);
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    ASSERT_EQ(one.pos[i], two.pos[i]);
+    ASSERT_EQ(one.radius[i], two.radius[i]);
+  }
+}
+
+TEST(Packing, RadiiAreUniformBetweenRminAndTwiceRmin) {
+  const Packing& p = test::small_packing(2000);
+  const PackingReport r = describe_packing(p);
+  EXPECT_NEAR(r.rmax / r.rmin, 2.0, 0.05);
+  // Uniform in radius: the mean sits halfway (floater growth moves it a little).
+  double mean = 0.0;
+  for (double x : p.radius) mean += x;
+  mean /= p.size();
+  EXPECT_NEAR(mean / r.rmin, 1.5, 0.05);
+  // Every sphere inside the prism.
+  for (std::size_t i = 0; i < p.size(); ++i)
+    ASSERT_GT(p.shape.clearance(p.pos[i]), p.radius[i] * (1.0 - 0.02));
+}
+
+// The paper's specimen: 10 000 spheres, Rmax/Rmin = 2, prism 1:1:2.
+const Packing& paper_specimen() { return test::small_packing(10000); }
+
+TEST(Packing, TenThousandSphereSpecimenIsDenseWithSmallOverlapsAndThePapersCoordination) {
+  const Packing& p = paper_specimen();
+  const PackingReport r = describe_packing(p);
+  ASSERT_EQ(r.count, 10000u);
+  EXPECT_LE(r.porosity, 0.37);        // measured 2 Rmax away from the walls
+  EXPECT_LE(r.max_overlap, 0.01);     // relative to Rmin
+  const ParticleStore ps = to_particles(p, 2640);
+  // Table 2: gamma_int = 1, 1.25, 1.5 -> N = 6.1, 10.0, 13.8, within 10 %.
+  EXPECT_NEAR(coordination_for_gamma(ps, 1.0), 6.1, 0.61);
+  EXPECT_NEAR(coordination_for_gamma(ps, 1.25), 10.0, 1.0);
+  EXPECT_NEAR(coordination_for_gamma(ps, 1.5), 13.8, 1.38);
+}
+
+TEST(Packing, GammaForARequestedCoordinationGivesIt) {
+  const ParticleStore ps = to_particles(paper_specimen(), 2640);
+  for (double target : {10.0, 13.0, 13.8}) {
+    const GammaChoice g = gamma_for_coordination(ps, target);
+    EXPECT_NEAR(g.coordination, target, 0.1);
+    // And bonding at that gamma really gives it.
+    EXPECT_NEAR(coordination_for_gamma(ps, g.gamma), target, 0.1);
+    EXPECT_GT(g.gamma, 1.0);
+  }
+  EXPECT_THROW(gamma_for_coordination(ps, 2.0), Error);   // below what gamma = 1 gives
+  EXPECT_THROW(gamma_for_coordination(ps, 80.0), Error);  // beyond gamma_max
+}
+
+TEST(Packing, GammaLimitOfTheRadiusRatio) {
+  EXPECT_DOUBLE_EQ(gamma_limit(1.0, 2.0), 1.5);  // the paper's Rmax/Rmin = 2 -> 1.5
+  EXPECT_DOUBLE_EQ(gamma_limit(1.0, 1.0), 2.0);
+}
+
+TEST(Packing, SpaceFillingOrderPutsNeighboursNearInMemory) {
+  const Packing& p = test::small_packing(2000);
+  auto mean_index_distance = [](const Packing& q) {
+    const PairList pairs = find_pairs(q.pos, q.radius, 1.5, 0.0);
+    double s = 0.0;
+    for (const auto& [a, b] : pairs) s += static_cast<double>(b - a);
+    return s / static_cast<double>(pairs.size());
+  };
+  // Shuffle deterministically, then restore the curve order.
+  Packing shuffled = p;
+  for (std::size_t i = 0; i < shuffled.size(); ++i) {
+    const std::size_t j = (i * 7919) % shuffled.size();
+    std::swap(shuffled.pos[i], shuffled.pos[j]);
+    std::swap(shuffled.radius[i], shuffled.radius[j]);
+  }
+  const std::vector<std::uint32_t> order = morton_order(shuffled.pos);
+  Packing sorted = shuffled;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    sorted.pos[k] = shuffled.pos[order[k]];
+    sorted.radius[k] = shuffled.radius[order[k]];
+  }
+  EXPECT_LT(mean_index_distance(sorted), 0.2 * mean_index_distance(shuffled));
+  EXPECT_LT(mean_index_distance(p), 0.2 * mean_index_distance(shuffled));
+}
+
+TEST(PackingFile, RoundTripIsExact) {
+  const Packing& p = test::small_packing(800);
+  const std::string path = temp_path("roundtrip.txt");
+  write_packing(path, p, "seed 1\nsecond line");
+  const Packing q = read_packing(path);
+  ASSERT_EQ(q.size(), p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_EQ(q.pos[i], p.pos[i]);
+    EXPECT_EQ(q.radius[i], p.radius[i]);
+  }
+  EXPECT_EQ(q.shape.wx, p.shape.wx);
+  EXPECT_EQ(q.shape.height, p.shape.height);
+}
+
+TEST(PackingFile, ReadsAYadeTextExtFileWithCommentsAndNoShape) {
+  const std::string path = temp_path("yade.txt");
+  {
+    std::ofstream f(path);
+    f << "#format x_y_z_r\n\n  # another comment\n"
+      << "0.001 0.002 0.003 0.001\n"
+      << "\t0.004   0.002 0.003 0.0015\n";
+  }
+  const Packing q = read_packing(path);
+  ASSERT_EQ(q.size(), 2u);
+  // Shape = bounding box of the spheres, moved to the origin.
+  EXPECT_NEAR(q.shape.wx, 0.004 + 0.0015 - 0.0, 1e-15);
+  EXPECT_NEAR(q.shape.wy, 0.003, 1e-15);
+  EXPECT_NEAR(q.pos[0].x, 0.001, 1e-15);
+  EXPECT_NEAR(q.pos[0].y, 0.0015, 1e-15);
+}
+
+void expect_read_error(const std::string& content, const std::string& fragment) {
+  const std::string path = temp_path("bad.txt");
+  {
+    std::ofstream f(path);
+    f << content;
+  }
+  try {
+    read_packing(path);
+    ADD_FAILURE() << "no error for: " << content;
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}
+
+TEST(PackingFile, BadLinesAreRefusedWithFileAndLine) {
+  expect_read_error("0 0 0 0.001\n0 0 0.001\n", ":2: expected 4 numbers");
+  expect_read_error("0 0 0 0.001\n0 0 0 0.001 7\n", ":2: expected 4 numbers");
+  expect_read_error("0 0 abc 0.001\n", ":1: 'abc' is not a number");
+  expect_read_error("0 0 0 -0.001\n", ":1: radius -0.001 must be positive");
+  expect_read_error("0 0 0 0\n", ":1: radius 0 must be positive");
+  expect_read_error("0 nan 0 0.001\n", ":1: non-finite value");
+  expect_read_error("# nothing\n", "holds no spheres");
+}
+
+}  // namespace
+}  // namespace rockdem
