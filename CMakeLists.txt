@@ -11,6 +11,10 @@ endif()
 
 option(ROCKDEM_TESTS "Build the GoogleTest suite" ON)
 option(ROCKDEM_BENCH "Build the Google Benchmark suite" ON)
+# The force kernel runs on SIMD packs as wide as the CPU allows (8 doubles
+# with AVX-512); -march=native lets the compiler use them. Off for a binary
+# meant to run on other machines.
+option(ROCKDEM_NATIVE "Optimise for the CPU of this machine (-march=native)" ON)
 
 find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
@@ -21,7 +25,14 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 # Warnings on everywhere. No -ffast-math and no FMA contraction: results must
 # be bit-identical for any thread count and must not change with the
 # compiler's choice of fusing a multiply-add in one loop and not another.
-add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
+if(ROCKDEM_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native ROCKDEM_HAS_MARCH_NATIVE)
+  if(ROCKDEM_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 file(GLOB_RECURSE ROCKDEM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)

@@ -23,7 +23,7 @@ double elastic_energy(std::span<const Vec3> pos, std::span<const double> radius,
                       const InteractionStore& pairs, const Material& m) {
   const LawConstants law(m);
   return deterministic_sum<double>(pairs.size(), [&](std::size_t k) {
-    const PairState& s = pairs.state[k];
+    const PairState s = pairs.state(k);
     if (s.kind == InteractionKind::kNone) return 0.0;
     const std::uint32_t a = pairs.i[k], b = pairs.j[k];
     const PairLaw pl = law.pair(radius[a], radius[b]);
@@ -46,7 +46,7 @@ double unbalanced_force_ratio(const ParticleStore& p, const InteractionStore& pa
     return p.driven(q) ? Acc{} : Acc{norm(p.force[q]), 1.0};
   });
   const Acc contact = deterministic_sum<Acc>(pairs.size(), [&](std::size_t k) {
-    return pairs.state[k].kind == InteractionKind::kNone ? Acc{} : Acc{norm(pairs.force[k]), 1.0};
+    return pairs.kind[k] == InteractionKind::kNone ? Acc{} : Acc{norm(pairs.force(k)), 1.0};
   });
   if (resultant.count == 0.0 || contact.count == 0.0 || contact.sum == 0.0) return 0.0;
   return (resultant.sum / resultant.count) / (contact.sum / contact.count);

@@ -4,56 +4,79 @@
 
 namespace rockdem {
 
+namespace {
+// Applies f to every per-slot array.
+template <class F>
+void each_column(InteractionStore& s, F f) {
+  f(s.i);
+  f(s.j);
+  f(s.d_eq);
+  f(s.max_opening);
+  f(s.shear_x);
+  f(s.shear_y);
+  f(s.shear_z);
+  f(s.kind);
+  f(s.unbreakable);
+  f(s.force_x);
+  f(s.force_y);
+  f(s.force_z);
+  f(s.torque_i_x);
+  f(s.torque_i_y);
+  f(s.torque_i_z);
+  f(s.torque_j_x);
+  f(s.torque_j_y);
+  f(s.torque_j_z);
+}
+}  // namespace
+
 void InteractionStore::clear() {
-  i.clear();
-  j.clear();
-  state.clear();
-  force.clear();
-  point.clear();
+  each_column(*this, [](auto& v) { v.clear(); });
 }
 
 void InteractionStore::reserve(std::size_t n) {
-  i.reserve(n);
-  j.reserve(n);
-  state.reserve(n);
-  force.reserve(n);
-  point.reserve(n);
+  each_column(*this, [n](auto& v) { v.reserve(n); });
 }
 
 void InteractionStore::push(std::uint32_t a, std::uint32_t b, const PairState& s) {
   i.push_back(a);
   j.push_back(b);
-  state.push_back(s);
-  force.push_back({});
-  point.push_back({});
+  d_eq.push_back(s.d_eq);
+  max_opening.push_back(s.max_opening);
+  shear_x.push_back(s.shear_force.x);
+  shear_y.push_back(s.shear_force.y);
+  shear_z.push_back(s.shear_force.z);
+  kind.push_back(s.kind);
+  unbreakable.push_back(s.unbreakable);
+  for (auto* v : {&force_x, &force_y, &force_z, &torque_i_x, &torque_i_y, &torque_i_z, &torque_j_x,
+                  &torque_j_y, &torque_j_z})
+    v->push_back(0.0);
 }
 
 void InteractionStore::build_adjacency(std::size_t particle_count) {
-  offset.assign(particle_count + 1, 0);
+  i_begin.assign(particle_count + 1, 0);
+  j_offset.assign(particle_count + 1, 0);
   for (std::size_t k = 0; k < size(); ++k) {
-    ++offset[i[k] + 1];
-    ++offset[j[k] + 1];
+    ++i_begin[i[k] + 1];
+    ++j_offset[j[k] + 1];
   }
-  for (std::size_t p = 0; p < particle_count; ++p) offset[p + 1] += offset[p];
-  adjacency.resize(offset[particle_count]);
-  std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
-  for (std::size_t k = 0; k < size(); ++k) {
-    const auto slot = static_cast<std::uint32_t>(k);
-    adjacency[fill[i[k]]++] = slot;
-    adjacency[fill[j[k]]++] = slot | kSlotIsJ;
+  for (std::size_t p = 0; p < particle_count; ++p) {
+    i_begin[p + 1] += i_begin[p];
+    j_offset[p + 1] += j_offset[p];
   }
+  j_slot.resize(size());
+  std::vector<std::uint32_t> fill(j_offset.begin(), j_offset.end() - 1);
+  for (std::size_t k = 0; k < size(); ++k) j_slot[fill[j[k]]++] = static_cast<std::uint32_t>(k);
 }
 
-std::size_t InteractionStore::count(InteractionKind kind) const {
-  return static_cast<std::size_t>(std::count_if(
-      state.begin(), state.end(), [kind](const PairState& s) { return s.kind == kind; }));
+std::size_t InteractionStore::count(InteractionKind k) const {
+  return static_cast<std::size_t>(std::count(kind.begin(), kind.end(), k));
 }
 
 std::size_t InteractionStore::bytes() const {
-  return i.capacity() * sizeof(std::uint32_t) + j.capacity() * sizeof(std::uint32_t) +
-         state.capacity() * sizeof(PairState) + force.capacity() * sizeof(Vec3) +
-         point.capacity() * sizeof(Vec3) + offset.capacity() * sizeof(std::uint32_t) +
-         adjacency.capacity() * sizeof(std::uint32_t);
+  std::size_t b = 0;
+  each_column(const_cast<InteractionStore&>(*this),
+              [&b](auto& v) { b += v.capacity() * sizeof(v[0]); });
+  return b + (i_begin.capacity() + j_offset.capacity() + j_slot.capacity()) * sizeof(std::uint32_t);
 }
 
 }  // namespace rockdem

@@ -51,13 +51,13 @@ void NeighborUpdate::rebuild(const ParticleStore& p, InteractionStore& pairs,
     return (static_cast<std::uint64_t>(x) << 32) | y;
   };
   while (true) {
-    while (a < pairs.size() && pairs.state[a].kind == InteractionKind::kNone) ++a;
+    while (a < pairs.size() && pairs.kind[a] == InteractionKind::kNone) ++a;
     const bool has_a = a < pairs.size(), has_b = b < near.size();
     if (!has_a && !has_b) break;
     const std::uint64_t ka = has_a ? key(pairs.i[a], pairs.j[a]) : UINT64_MAX;
     const std::uint64_t kb = has_b ? key(near[b].first, near[b].second) : UINT64_MAX;
     if (ka <= kb) {
-      next.push(pairs.i[a], pairs.j[a], pairs.state[a]);
+      next.push(pairs.i[a], pairs.j[a], pairs.state(a));
       ++a;
       if (ka == kb) ++b;
     } else {

@@ -33,8 +33,8 @@ void TensionTest::setup(Simulation& sim) {
   if (top_.empty() || bottom_.empty()) throw Error("tension: an end zone holds no particle");
   InteractionStore& pairs = sim.interactions();
   for (std::size_t k = 0; k < pairs.size(); ++k)
-    if (pairs.state[k].kind == InteractionKind::kBond && (in_zone[pairs.i[k]] || in_zone[pairs.j[k]]))
-      pairs.state[k].unbreakable = true;
+    if (pairs.kind[k] == InteractionKind::kBond && (in_zone[pairs.i[k]] || in_zone[pairs.j[k]]))
+      pairs.unbreakable[k] = 1;
   // Lateral strain over the middle half of the free length.
   const double mid = 0.5 * shape_.height;
   gauge_ = BandGauge(p, mid - 0.25 * free_length_, mid + 0.25 * free_length_);

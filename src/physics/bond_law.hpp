@@ -44,9 +44,10 @@ struct PairState {
 // softened unloads and reloads along the secant to the origin (its damaged
 // stiffness), so that the energy spent in softening is not given back.
 // Returns a negative value when the bond ruptures.
-inline double bond_tension(const PairLaw& law, double s, double max_opening) {
+ROCKDEM_INLINE double bond_tension(const PairLaw& law, double s, double max_opening) {
+  const double elastic = law.kn * s;
+  if (law.softening <= 0.0) return elastic > law.fn_max ? -1.0 : elastic;  // brittle: break at Fn,max
   const double s_y = law.fn_max / law.kn;
-  if (law.softening <= 0.0) return s > s_y ? -1.0 : law.kn * s;  // brittle: break at Fn,max
   const double s_rupture = s_y * (1.0 + law.softening);
   if (s >= s_rupture) return -1.0;
   const double soft_line = law.fn_max - law.kn / law.softening * (s - s_y);  // Eq. 4
@@ -55,26 +56,33 @@ inline double bond_tension(const PairLaw& law, double s, double max_opening) {
   return std::min(k * s, soft_line);
 }
 
-// Updates the state of a pair that interacts (kind != kNone) from its
-// kinematics over the step; returns the normal force through fn and what
-// happened. On return, state.shear_force is the shear force on b.
-inline PairEvent apply_pair_law(const PairLaw& law, PairState& s, const PairKinematics& k,
-                                double& fn) {
-  const double un = s.d_eq - k.distance;  // Eq. 8, compression positive
-  // Eq. 5: the previous shear force carried into the current plane, plus the
-  // increment -ks * dus (Fs opposes the sliding of b relative to a).
-  Vec3 fs = carry_shear_force(s.shear_force, k.previous_normal, k.normal, k.twist) - law.ks * k.shear_increment;
+// |v| > limit without a square root (limit may be negative).
+ROCKDEM_INLINE bool exceeds(const Vec3& v, double limit) { return limit < 0.0 || norm2(v) > limit * limit; }
 
+// Eq. 5: the previous shear force carried into the current plane, plus the
+// increment -ks * dus (Fs opposes the sliding of b relative to a). This is
+// the trial force, before the Mohr-Coulomb limits.
+ROCKDEM_INLINE Vec3 trial_shear_force(const PairLaw& law, const PairState& s,
+                                      const PairKinematics& k) {
+  return carry_shear_force(s.shear_force, k.previous_normal, k.normal, k.twist) -
+         law.ks * k.shear_increment;
+}
+
+// The constitutive part of the law for a pair that interacts (kind !=
+// kNone): from the normal displacement un = D_eq - D and the trial shear
+// force, the normal force (through fn), the limits of Eqs. 3-7, the new
+// state, and what happened. On return, s.shear_force is the shear force on b.
+ROCKDEM_INLINE PairEvent apply_limits(const PairLaw& law, PairState& s, double un, Vec3 fs,
+                                      double& fn) {
   if (s.kind == InteractionKind::kContact) {
     if (un <= 0.0) {  // an unbonded pair carries no tension: it separates
       s = PairState{};
       fn = 0.0;
       return PairEvent::kContactLost;
     }
-    fn = law.kn * un;                                        // Eq. 1
-    const double fs_max = fn * law.tan_contact;              // Eq. 7
-    const double mag = norm(fs);
-    if (mag > fs_max) fs *= fs_max / mag;                    // sliding
+    fn = law.kn * un;                                   // Eq. 1
+    const double fs_max = fn * law.tan_contact;         // Eq. 7
+    if (exceeds(fs, fs_max)) fs *= fs_max / norm(fs);   // sliding
     s.shear_force = fs;
     return PairEvent::kNone;
   }
@@ -99,8 +107,8 @@ inline PairEvent apply_pair_law(const PairLaw& law, PairState& s, const PairKine
     fn = -tension;
   }
   const double fs_max = fn * law.tan_bonded + law.cohesion;  // Eq. 6
-  const double mag = norm(fs);
-  if (mag > fs_max) {
+  if (exceeds(fs, fs_max)) {
+    const double mag = norm(fs);
     // Shear crack: a pair in compression stays as a frictional contact
     // sliding at Fn tan(phi_c); a pair in tension has nothing left.
     if (fn > 0.0) {
@@ -116,6 +124,12 @@ inline PairEvent apply_pair_law(const PairLaw& law, PairState& s, const PairKine
   }
   s.shear_force = fs;
   return PairEvent::kNone;
+}
+
+// The whole law for one interacting pair over one step.
+ROCKDEM_INLINE PairEvent apply_pair_law(const PairLaw& law, PairState& s, const PairKinematics& k,
+                                        double& fn) {
+  return apply_limits(law, s, s.d_eq - k.distance, trial_shear_force(law, s, k), fn);  // Eq. 8
 }
 
 }  // namespace rockdem

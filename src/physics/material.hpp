@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/units.hpp"
+#include "core/vec3.hpp"
 
 namespace rockdem {
 
@@ -58,8 +59,15 @@ struct LawConstants {
         tan_c(std::tan(m.residual_friction_angle)),
         zeta(m.softening) {}
 
-  PairLaw pair(double ra, double rb) const {
-    const double kn = two_e * ra * rb / (ra + rb);  // Eq. 2 with the factor 2
+  template <class T>
+  ROCKDEM_INLINE T normal_stiffness(T ra, T rb) const {
+    return two_e * ra * rb / (ra + rb);  // Eq. 2 with the factor 2
+  }
+  ROCKDEM_INLINE PairLaw pair(double ra, double rb) const {
+    return pair(ra, rb, normal_stiffness(ra, rb));
+  }
+  // The same with kn already known.
+  ROCKDEM_INLINE PairLaw pair(double ra, double rb, double kn) const {
     const double rmin = std::min(ra, rb);
     const double r2 = rmin * rmin;  // A_int / pi
     return {kn, kn * inv_kn_ks, t_pi * r2, c_pi * r2, tan_b, tan_c, zeta};

@@ -8,64 +8,91 @@
 
 namespace rockdem {
 
-struct PairKinematics {
-  Vec3 normal;           // unit vector from a to b
-  Vec3 previous_normal;  // the same one step earlier
-  double distance;       // centre distance D [m]
-  Vec3 contact_point;    // middle of the gap (or overlap) on the line of centres [m]
-  Vec3 shear_increment;  // tangential displacement of b relative to a at the contact point over the step [m]
-  double twist;          // rotation of the pair about the normal over the step [rad]
+// T is double, or a SIMD pack of doubles for several pairs at once.
+template <class T>
+struct PairKinematicsT {
+  Vec3T<T> normal;           // unit vector from a to b
+  Vec3T<T> previous_normal;  // the same one step earlier
+  T distance;                // centre distance D [m]
+  Vec3T<T> contact_point;    // middle of the gap (or overlap) on the line of centres [m]
+  Vec3T<T> shear_increment;  // tangential displacement of b relative to a at the contact point over the step [m]
+  T twist;                   // rotation of the pair about the normal over the step [rad]
 };
+using PairKinematics = PairKinematicsT<double>;
 
 // dt is the step over which the velocities (half-step velocities of the
 // leapfrog) act: x(n) - x(n-1) = v(n-1/2) dt, so the increment is exact for
 // the displacement the positions went through.
-inline PairKinematics pair_kinematics(const Vec3& xa, const Vec3& xb, double ra, double rb,
-                                      const Vec3& va, const Vec3& vb, const Vec3& wa,
-                                      const Vec3& wb, double dt) {
-  PairKinematics k;
-  const Vec3 d = xb - xa;
-  k.distance = norm(d);
-  const double inv_d = 1.0 / k.distance;
-  k.normal = inv_d * d;
-  // Contact point halfway through the gap: a distance (D + Ra - Rb)/2 from a.
-  const double la = 0.5 * (k.distance + ra - rb);
-  k.contact_point = xa + la * k.normal;
+template <class T>
+ROCKDEM_INLINE PairKinematicsT<T> pair_kinematics(Vec3T<T> xa, Vec3T<T> xb, T ra, T rb,
+                                                  Vec3T<T> va, Vec3T<T> vb, Vec3T<T> wa,
+                                                  Vec3T<T> wb, double dt) {
+  using std::sqrt;
+  using V = Vec3T<T>;
+  PairKinematicsT<T> k;
+  const V d = xb - xa;
+  const V dv = vb - va;
   // The positions one step earlier are x - v dt exactly (leapfrog drift), so
   // the previous normal needs no storage.
-  const Vec3 d_prev = d - dt * (vb - va);
-  k.previous_normal = (1.0 / norm(d_prev)) * d_prev;
+  const V d_prev = d - dt * dv;
+  const T len = sqrt(norm2(d)), len_prev = sqrt(norm2(d_prev));
+  const T inv_d = 1.0 / len;  // two independent divisions: shorter dependency chain
+  k.distance = len;
+  k.normal = inv_d * d;
+  k.previous_normal = (1.0 / len_prev) * d_prev;
+  // Contact point halfway through the gap: a distance (D + Ra - Rb)/2 from a.
+  const T la = 0.5 * (len + ra - rb);
+  k.contact_point = xa + la * k.normal;
   // Relative displacement of the two material points at the contact point
   // over the step, with the arms taken at mid-step: then a rigid rotation of
   // the pair gives zero to third order in the step's rotation angle (arms at
   // the end of the step leave a second-order slip that adds up over a large
   // rotation).
-  const Vec3 d_mid = d - (0.5 * dt) * (vb - va);
-  const Vec3 arm_a = (la * inv_d) * d_mid;
-  const Vec3 arm_b = arm_a - d_mid;
-  const Vec3 du = dt * ((vb - va) + cross(wb, arm_b) - cross(wa, arm_a));
+  const V d_mid = d - (0.5 * dt) * dv;
+  const V arm_a = (la * inv_d) * d_mid;
+  const V arm_b = arm_a - d_mid;
+  const V du = dt * (dv + cross(wb, arm_b) - cross(wa, arm_a));
   k.shear_increment = du - dot(du, k.normal) * k.normal;
-  k.twist = 0.5 * dt * dot(wa + wb, inv_d * d_mid);
+  k.twist = 0.5 * dt * inv_d * dot(wa + wb, d_mid);
   return k;
 }
 
 // Carries the shear force of the previous step into the current tangent
-// plane (first part of Eq. 5). The normal's own rotation n_prev -> n is
-// applied exactly (Rodrigues' formula with sin and cos read off the cross and
-// dot products, no trigonometry), then the pair's mean spin about the normal
-// as a rotation by `twist` (first order, magnitude restored, so exact to
-// O(twist^3)). A rigid motion therefore neither creates nor destroys shear
-// force and only turns it with the pair.
-inline Vec3 carry_shear_force(const Vec3& fs, const Vec3& n_prev, const Vec3& n, double twist) {
-  const double before = norm2(fs);
-  if (before == 0.0) return fs;
-  const Vec3 s = cross(n_prev, n);  // sin(angle) * axis
-  const double c = dot(n_prev, n);  // cos(angle)
-  Vec3 f = c * fs + cross(s, fs) + (dot(s, fs) / (1.0 + c)) * s;
-  f -= dot(f, n) * n;        // remove round-off out of the plane
-  f += twist * cross(n, f);  // spin about the normal
-  const double after = norm2(f);
-  return after > 0.0 ? std::sqrt(before / after) * f : Vec3{};
+// plane (first part of Eq. 5), so that a rigid motion neither creates nor
+// destroys shear force and only turns it with the pair:
+//  - the normal's own rotation n_prev -> n, applied as the minimal rotation,
+//    which for a vector v of the old plane is exactly
+//      R v = v - (v.n) / (1 + c) (n + n_prev),   c = n . n_prev
+//    (norm-preserving);
+//  - then the pair's mean spin about the normal, a rotation by `twist`.
+// This version takes 1/(1 + c) from its series about c = 1 (error
+// O((1-c)^3)) and cos/sin of the twist from theirs (error O(twist^4)): no
+// division, no branch, so that the engine's inner loop vectorises. Per step
+// 1 - c is ~1e-12 and the twist ~1e-7; small_turn() says when it is not so.
+template <class T>
+ROCKDEM_INLINE Vec3T<T> carry_shear_force_small(Vec3T<T> fs, Vec3T<T> n_prev, Vec3T<T> n, T twist) {
+  const T e = 1.0 - dot(n, n_prev);
+  const T inv_1pc = 0.5 * (1.0 + e * (0.5 + 0.25 * e));
+  const Vec3T<T> r = fs - (dot(fs, n) * inv_1pc) * (n + n_prev);
+  const Vec3T<T> f = r - dot(r, n) * n;  // round-off out of the plane
+  const T t2 = twist * twist;
+  return (1.0 - 0.5 * t2) * f + (twist * (1.0 - t2 / 6.0)) * cross(n, f);
+}
+
+// True when the series of carry_shear_force_small are exact to round-off.
+// (A bool for double, a mask for a SIMD pack.)
+template <class T>
+ROCKDEM_INLINE auto small_turn(Vec3T<T> n_prev, Vec3T<T> n, T twist) {
+  return (1.0 - dot(n, n_prev) < 1e-4) & (twist * twist < 1e-6);  // no branch
+}
+
+// The same for any turn (fragments flying): exact formulas when large.
+inline Vec3 carry_shear_force(Vec3 fs, Vec3 n_prev, Vec3 n, double twist) {
+  if (small_turn(n_prev, n, twist)) return carry_shear_force_small<double>(fs, n_prev, n, twist);
+  const double c = dot(n, n_prev);
+  Vec3 f = c > -1.0 + 1e-12 ? fs - (dot(fs, n) / (1.0 + c)) * (n + n_prev) : fs;
+  f -= dot(f, n) * n;
+  return std::cos(twist) * f + std::sin(twist) * cross(n, f);
 }
 
 }  // namespace rockdem

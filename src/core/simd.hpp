@@ -1,0 +1,50 @@
+// SIMD packs of doubles (std::experimental::simd, in libstdc++ since GCC 11):
+// as wide as the target allows, 8 with AVX-512, 4 with AVX2, 2 with SSE2.
+// The physics templates (Vec3T, PairKinematicsT, ...) take them in place of
+// double, so one formula serves the scalar tests and the vector kernel.
+// Element-wise IEEE arithmetic and sqrt are correctly rounded in both, so a
+// pack and the scalar code give the same bits.
+#pragma once
+
+#include <cstdint>
+#include <experimental/simd>
+
+#include "core/vec3.hpp"
+
+namespace rockdem {
+
+namespace stdx = std::experimental;
+using Pack = stdx::native_simd<double>;
+inline constexpr std::size_t kPackWidth = Pack::size();
+
+// Lane l holds v[index[l]] (a gather).
+template <class Get>
+ROCKDEM_INLINE Pack gather(Get get) {
+  return Pack([&](auto lane) { return get(static_cast<std::size_t>(lane)); });
+}
+
+// Lane l holds array[index[l]] for a Vec3 array. (Lane-by-lane loads:
+// measured faster here than AVX-512 gather instructions on Zen 5.)
+ROCKDEM_INLINE Vec3T<Pack> gather3(const Vec3* array, const std::uint32_t* index) {
+  return {gather([&](std::size_t l) { return array[index[l]].x; }),
+          gather([&](std::size_t l) { return array[index[l]].y; }),
+          gather([&](std::size_t l) { return array[index[l]].z; })};
+}
+
+// Lane l holds array[index[l]] for a double array.
+ROCKDEM_INLINE Pack gather1(const double* array, const std::uint32_t* index) {
+  return gather([&](std::size_t l) { return array[index[l]]; });
+}
+
+// where(mask, x) = v for plain doubles too, so templates read the same for
+// both: x = cond ? v : x.
+struct ScalarWhere {
+  bool cond;
+  double& target;
+  void operator=(double v) const {
+    if (cond) target = v;
+  }
+};
+inline ScalarWhere where(bool cond, double& target) { return {cond, target}; }
+
+}  // namespace rockdem
