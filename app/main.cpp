@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   rockdem::app::add_run_command(app);
   rockdem::app::add_pack_command(app);
+  rockdem::app::add_bench_command(app);
   rockdem::app::add_demo_command(app);
   try {
     app.parse(argc, argv);

@@ -1,6 +1,7 @@
 #include "engine/simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 
 #include "core/error.hpp"
@@ -35,15 +36,30 @@ double Simulation::time_step() {
   return dt_;
 }
 
+namespace {
+// Runs stage(); adds its wall time to *slot when timing.
+template <class Stage>
+void timed(bool on, double& slot, Stage stage) {
+  if (!on) return stage();
+  const auto t0 = std::chrono::steady_clock::now();
+  stage();
+  slot += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
 void Simulation::step() {
   const double dt = time_step();
-  update_neighbors();                                                 // 1. contacts (Verlet skin)
-  compute_pair_forces(particles_, pairs_, law_, dt, events_);         // 2. bond law per pair
-  gather_pair_forces(particles_, pairs_);                             // 3. sum per particle (resets)
-  apply_wall_forces(particles_, walls_, material_, dt);               // 4. platens and walls
-  integrate_leapfrog(particles_, dt, options_.damping);               // 5. damping + leapfrog
-  move_walls(walls_, dt);
-  record_events();                                                    // 6. cracks
+  StageTimes& t = times_;
+  const bool on = timing_;
+  timed(on, t.neighbors, [&] { update_neighbors(); });                         // 1. contacts (Verlet skin)
+  timed(on, t.pair_forces, [&] { compute_pair_forces(particles_, pairs_, law_, dt, events_); });  // 2. bond law
+  timed(on, t.gather, [&] { gather_pair_forces(particles_, pairs_); });        // 3. per-particle sums (reset)
+  timed(on, t.walls, [&] { apply_wall_forces(particles_, walls_, material_, dt); });  // 4. platens, walls
+  timed(on, t.integrate, [&] {                                                  // 5. damping + leapfrog
+    integrate_leapfrog(particles_, dt, options_.damping);
+    move_walls(walls_, dt);
+  });
+  timed(on, t.events, [&] { record_events(); });                               // 6. cracks
   ++step_;
   time_ += dt;
 }

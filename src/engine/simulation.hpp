@@ -15,6 +15,12 @@
 
 namespace rockdem {
 
+// Wall time spent in each stage of step(), when timing is on.
+struct StageTimes {
+  double neighbors = 0, pair_forces = 0, gather = 0, walls = 0, integrate = 0, events = 0;
+  double total() const { return neighbors + pair_forces + gather + walls + integrate + events; }
+};
+
 struct EngineOptions {
   double damping = 0.4;            // Cundall local damping coefficient lambda
   double time_step = 0.0;          // [s]; 0 = choose automatically
@@ -54,6 +60,10 @@ class Simulation {
   std::size_t shear_cracks() const { return shear_cracks_; }
   std::size_t initial_bonds() const { return initial_bonds_; }
 
+  // Per-stage wall time of the steps run while timing is on.
+  void set_stage_timing(bool on) { timing_ = on; }
+  const StageTimes& stage_times() const { return times_; }
+
   // Forces a neighbour rebuild at the next step (after moving things by hand).
   void invalidate_neighbors() { neighbors_.invalidate(); }
   std::uint64_t neighbor_rebuilds() const { return neighbors_.rebuild_count(); }
@@ -74,6 +84,9 @@ class Simulation {
   std::uint64_t step_ = 0;
   double time_ = 0.0;
   std::size_t initial_bonds_ = 0;
+
+  bool timing_ = false;
+  StageTimes times_;
 
   std::vector<SlotEvent> events_;  // scratch, this step's events
   std::vector<CrackEvent> cracks_;

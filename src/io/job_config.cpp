@@ -75,17 +75,16 @@ JobConfig read_job_config(Config& c) {
 
   const char* t = "test";
   job.test = c.text(t, "type", "ucs", {"tension", "ucs", "triaxial"});
-  const double rate = c.number(t, "strain_rate", 0.0, Range::non_negative());
-  if (c.has(t, "strain_rate") && rate <= 0.0)
-    throw Error(fmt::format("{} = {}: must be > 0 (leave it out for the default)",
-                            c.where(t, "strain_rate"), rate));
+  // Left out: the quasi-static default of each test (the rate used is in
+  // summary.json).
+  const double rate = c.optional_number(t, "strain_rate", Range::positive()).value_or(0.0);
   job.tension.strain_rate = job.ucs.strain_rate = job.triaxial.strain_rate = rate;
   // Every test's keys are read whatever the type, so that switching the type
   // with --set test.type=... never turns a key into an unknown one.
   job.tension.zone_fraction = c.number(t, "zone_fraction", 0.1, Range::open(0.0, 0.4));
   job.ucs.platen_friction = c.number(t, "platen_friction", 0.5, Range::closed(0.0, 10.0));
   job.triaxial.confining_stress = c.number(t, "confining_stress", 5.0e6, Range::non_negative());
-  job.triaxial.servo_gain = c.number(t, "servo_gain", 0.3, Range::open_closed(0.0, 1.0));
+  job.triaxial.servo_gain = c.number(t, "servo_gain", 0.5, Range::open_closed(0.0, 1.0));
   job.lab.stop_fraction = c.number(t, "stop_fraction", 0.5, Range::open(0.0, 1.0));
   job.lab.max_strain = c.number(t, "max_strain", 0.02, Range::open_closed(0.0, 0.5));
   job.lab.record_strain = c.number(t, "record_strain", 2.0e-6, Range::open(0.0, 0.01));

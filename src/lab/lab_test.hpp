@@ -9,6 +9,7 @@
 //    elongation of the free length.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -30,6 +31,16 @@ struct Measurement {
   double kinetic_energy = 0.0;  // [J]
   double unbalanced = 0.0;      // unbalanced-force ratio
 };
+
+// The default loading rate: quasi-static means the specimen sees a tiny
+// strain increment in the time a P wave needs to cross it (length L at
+// speed sqrt(E_eq / rho)), so the default is a strain per transit, which
+// keeps runs equally quasi-static whatever the specimen's size.
+inline constexpr double kTensionStrainPerTransit = 2.0e-6;
+inline constexpr double kCompressionStrainPerTransit = 4.0e-6;
+inline double quasi_static_strain_rate(const Material& m, double length, double strain_per_transit) {
+  return strain_per_transit * std::sqrt(m.young_eq / m.density) / length;
+}
 
 struct LabOptions {
   double strain_rate = 0.0;       // axial strain rate [1/s]; 0 = the test's default

@@ -1,8 +1,12 @@
-// Stress-controlled walls (PFC's servo mechanism): each step the wall moves
-// so that, were the specimen behind it as stiff as the contacts touching it,
-// a fraction `gain` of the force error would close. The contact stiffness
-// overestimates the specimen's, so the real correction is smaller and the
-// loop cannot overshoot; the speed limit keeps the wall quasi-static.
+// Stress-controlled walls (PFC's servo mechanism, with an integral term):
+// each step the wall moves so that, were the specimen behind it as stiff as
+// the contacts touching it, a fraction `gain` of the force error (plus its
+// running integral) would close. The contact stiffness is what the wall
+// feels within one step, so the proportional part cannot overshoot; the
+// integral part removes the lag a purely proportional servo keeps while
+// the specimen dilates steadily (which would otherwise bias sigma3 by a
+// few per cent near the peak at low confinement). The speed limit keeps the
+// wall quasi-static.
 #pragma once
 
 #include <algorithm>
@@ -12,19 +16,34 @@
 namespace rockdem {
 
 struct ServoSettings {
-  double gain = 0.5;             // fraction of the force error closed per step
-  double max_speed = 0.0;        // [m/s]
-  double fallback_stiffness = 0; // [N/m], used while nothing touches the wall
+  double gain = 0.5;              // fraction of the force error closed per step
+  double integral_gain = 0.05;    // fraction of the error added to the integral per step
+  double max_speed = 0.0;         // [m/s]
+  double fallback_stiffness = 0;  // [N/m], used while nothing touches the wall
 };
 
-// Sets w.velocity to move toward the target compressive stress [Pa] on area [m^2].
-inline void servo_wall(Wall& w, double area, double target_stress, double dt,
-                       const ServoSettings& s) {
-  const double error = target_stress * area - w.normal_force;  // > 0: push in further
-  const double k = w.touching > 0 ? w.stiffness : s.fallback_stiffness;
-  double inward = k > 0.0 ? s.gain * error / (k * dt) : 0.0;
-  inward = std::clamp(inward, -s.max_speed, s.max_speed);
-  w.velocity = w.side * inward;  // inward is +normal, normal = side * axis
-}
+class WallServo {
+ public:
+  WallServo() = default;
+  explicit WallServo(const ServoSettings& s) : s_(s) {}
+
+  // Sets w.velocity to move toward the target compressive stress [Pa] on area [m^2].
+  void control(Wall& w, double area, double target_stress, double dt) {
+    const double error = target_stress * area - w.normal_force;  // > 0: push in further
+    const double k = w.touching > 0 ? w.stiffness : s_.fallback_stiffness;
+    if (k <= 0.0) {
+      w.velocity = 0.0;
+      return;
+    }
+    const double wanted = s_.gain * (error + integral_) / (k * dt);
+    const double inward = std::clamp(wanted, -s_.max_speed, s_.max_speed);
+    if (inward == wanted && w.touching > 0) integral_ += s_.integral_gain * error;  // no wind-up
+    w.velocity = w.side * inward;  // inward is +normal, normal = side * axis
+  }
+
+ private:
+  ServoSettings s_;
+  double integral_ = 0.0;  // [N]
+};
 
 }  // namespace rockdem

@@ -9,7 +9,7 @@ namespace rockdem {
 TensionTest::TensionTest(const SpecimenShape& shape, const TensionOptions& options)
     : shape_(shape),
       options_(options),
-      rate_(options.strain_rate > 0.0 ? options.strain_rate : kDefaultStrainRate),
+      rate_(options.strain_rate),
       free_length_(shape.height * (1.0 - 2.0 * options.zone_fraction)) {
   if (!(options.zone_fraction > 0.0 && options.zone_fraction < 0.4))
     throw Error(fmt::format("tension: zone_fraction = {} must be in (0, 0.4)", options.zone_fraction));
@@ -18,6 +18,8 @@ TensionTest::TensionTest(const SpecimenShape& shape, const TensionOptions& optio
 void TensionTest::setup(Simulation& sim) {
   ParticleStore& p = sim.particles();
   const double zone = options_.zone_fraction * shape_.height;
+  if (rate_ <= 0.0)
+    rate_ = quasi_static_strain_rate(sim.material(), shape_.height, kTensionStrainPerTransit);
   speed_ = 0.5 * rate_ * free_length_;
   std::vector<std::uint8_t> in_zone(p.size(), 0);
   for (std::size_t i = 0; i < p.size(); ++i) {

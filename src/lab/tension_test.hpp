@@ -13,13 +13,11 @@ namespace rockdem {
 
 struct TensionOptions {
   double zone_fraction = 0.1;  // length of each end zone / specimen height
-  double strain_rate = 0.0;    // over the free length [1/s]; 0 = default
+  double strain_rate = 0.0;    // over the free length [1/s]; 0 = quasi-static default
 };
 
 class TensionTest final : public LabTest {
  public:
-  static constexpr double kDefaultStrainRate = 0.05;  // [1/s], quasi-static for ~10^4 spheres
-
   TensionTest(const SpecimenShape& shape, const TensionOptions& options);
 
   std::string name() const override { return "tension"; }

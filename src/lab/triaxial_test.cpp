@@ -14,7 +14,7 @@ namespace rockdem {
 TriaxialTest::TriaxialTest(const SpecimenShape& shape, const TriaxialOptions& options)
     : shape_(shape),
       options_(options),
-      rate_(options.strain_rate > 0.0 ? options.strain_rate : kDefaultStrainRate) {
+      rate_(options.strain_rate) {
   if (shape.is_cylinder())
     throw Error("triaxial: needs a prism specimen (six walls); use shape = \"prism\"");
   if (!(options.confining_stress >= 0.0))
@@ -48,12 +48,17 @@ void TriaxialTest::setup(Simulation& sim) {
     initial_[a] = hi[a] - lo[a];
   }
   sim.invalidate_neighbors();
-  // Servo: speed limit of the axial loading for every wall (quasi-static),
-  // and the stiffness of one contact while a wall touches nothing.
+  // Servo: a speed limit of a few times the axial loading speed (dilatant
+  // specimens widen faster than they shorten near the peak), and the
+  // stiffness of one contact while a wall touches nothing.
+  if (rate_ <= 0.0)
+    rate_ = quasi_static_strain_rate(sim.material(), initial_[2], kCompressionStrainPerTransit);
   axial_speed_ = 0.5 * rate_ * initial_[2];
-  servo_.gain = options_.servo_gain;
-  servo_.max_speed = axial_speed_;
-  servo_.fallback_stiffness = wall_law(sim.material(), rmean, 0.0).kn;
+  ServoSettings servo;
+  servo.gain = options_.servo_gain;
+  servo.max_speed = 100.0 * axial_speed_;
+  servo.fallback_stiffness = wall_law(sim.material(), rmean, 0.0).kn;
+  servo_.fill(WallServo(servo));
   axial_stage_ = options_.confining_stress <= 0.0;
   if (axial_stage_) control(sim);
 }
@@ -78,7 +83,7 @@ void TriaxialTest::control(Simulation& sim) {
   if (!axial_stage_) {
     bool all_close = true;
     for (int k = 0; k < 6; ++k) {
-      servo_wall(walls[first_wall_ + k], area(sim, k / 2), s3, dt, servo_);
+      servo_[k].control(walls[first_wall_ + k], area(sim, k / 2), s3, dt);
       all_close = all_close && std::abs(wall_stress(sim, k) - s3) <= options_.isotropic_tolerance * s3;
     }
     settled_steps_ = all_close ? settled_steps_ + 1 : 0;
@@ -91,7 +96,7 @@ void TriaxialTest::control(Simulation& sim) {
   }
   if (extent0_[2] == 0.0)
     for (int a = 0; a < 3; ++a) extent0_[a] = extent(sim, a);
-  for (int k = 0; k < 4; ++k) servo_wall(walls[first_wall_ + k], area(sim, k / 2), s3, dt, servo_);
+  for (int k = 0; k < 4; ++k) servo_[k].control(walls[first_wall_ + k], area(sim, k / 2), s3, dt);
   walls[first_wall_ + 4].velocity = +axial_speed_;
   walls[first_wall_ + 5].velocity = -axial_speed_;
 }

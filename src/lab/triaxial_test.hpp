@@ -14,15 +14,13 @@ namespace rockdem {
 
 struct TriaxialOptions {
   double confining_stress = 5.0e6;  // sigma3 [Pa]
-  double strain_rate = 0.0;         // axial [1/s]; 0 = default
-  double servo_gain = 0.3;
+  double strain_rate = 0.0;         // axial [1/s]; 0 = quasi-static default
+  double servo_gain = 0.5;
   double isotropic_tolerance = 0.01;  // relative error of every wall to end the isotropic stage
 };
 
 class TriaxialTest final : public LabTest {
  public:
-  static constexpr double kDefaultStrainRate = 0.1;  // [1/s]
-
   TriaxialTest(const SpecimenShape& shape, const TriaxialOptions& options);
 
   std::string name() const override { return "triaxial"; }
@@ -47,7 +45,7 @@ class TriaxialTest final : public LabTest {
   SpecimenShape shape_;
   TriaxialOptions options_;
   double rate_;
-  ServoSettings servo_;
+  std::array<WallServo, 6> servo_;
   std::array<double, 3> extent0_{};  // at the start of the axial stage
   std::array<double, 3> initial_{};  // at setup
   bool axial_stage_ = false;

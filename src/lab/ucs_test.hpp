@@ -10,13 +10,11 @@ namespace rockdem {
 
 struct UcsOptions {
   double platen_friction = 0.5;
-  double strain_rate = 0.0;  // [1/s]; 0 = default
+  double strain_rate = 0.0;  // [1/s]; 0 = quasi-static default
 };
 
 class UcsTest final : public LabTest {
  public:
-  static constexpr double kDefaultStrainRate = 0.1;  // [1/s], quasi-static for ~10^4 spheres
-
   UcsTest(const SpecimenShape& shape, const UcsOptions& options);
 
   std::string name() const override { return "ucs"; }

@@ -1,0 +1,122 @@
+// `rockdem bench`: the fixed speed workload (lab/bench_workload.hpp) with 1
+// and 2 threads, medians over repeats, stage fractions and memory.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "app/commands.hpp"
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "io/packing_cache.hpp"
+#include "lab/bench_workload.hpp"
+
+namespace rockdem::app {
+
+namespace {
+
+struct BenchArgs {
+  std::size_t count = 10000;
+  std::string tile = "1,1,1";
+  std::uint64_t steps = 2000;
+  int repeat = 5;
+  std::string threads = "1,2";
+};
+
+std::vector<int> parse_list(const std::string& s, const char* what) {
+  std::vector<int> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) {
+    try {
+      out.push_back(std::stoi(item));
+    } catch (const std::exception&) {
+      throw Error(fmt::format("--{} '{}': expected integers separated by commas", what, s));
+    }
+    if (out.back() <= 0) throw Error(fmt::format("--{} '{}': values must be positive", what, s));
+  }
+  return out;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double peak_rss_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) * 1024.0;
+}
+
+int bench(const BenchArgs& a) {
+  const std::vector<int> tile = parse_list(a.tile, "tile");
+  if (tile.size() != 3) throw Error("--tile needs three integers, e.g. 2,2,2");
+  const std::vector<int> threads = parse_list(a.threads, "threads");
+  SpecimenConfig sc;
+  sc.packing.count = a.count;
+  const double f = std::cbrt(static_cast<double>(a.count) / 10000.0);
+  sc.packing.shape = SpecimenShape::prism(0.05 * f, 0.05 * f, 0.10 * f);
+  const Packing base = obtain_packing(sc);
+  const Packing packing = tile_packing(base, tile[0], tile[1], tile[2]);
+  fmt::print("rockdem bench: {} spheres ({} x {} x {} tiles of {}), gamma_int 1.5, Table 2 row, "
+             "UCS from the bonded state, {} steps x {} repeats\n",
+             packing.size(), tile[0], tile[1], tile[2], base.size(), a.steps, a.repeat);
+  const int saved = thread_count();
+  std::vector<double> medians;
+  for (int t : threads) {
+    set_thread_count(t);
+    std::vector<double> per_step, ns;
+    StepTiming last;
+    for (int r = 0; r < a.repeat; ++r) {
+      BenchWorkload w = make_bench_workload(packing);
+      last = time_steps(*w.specimen.sim, a.steps);
+      per_step.push_back(last.seconds_per_step);
+      ns.push_back(last.ns_per_interaction);
+      if (r == 0 && t == threads.front()) {
+        const auto& pairs = w.specimen.sim->interactions();
+        fmt::print("  interactions {} (N = {:.2f}); interaction arrays {:.0f} B per particle\n",
+                   last.interactions, w.specimen.coordination,
+                   static_cast<double>(pairs.bytes()) / packing.size());
+      }
+    }
+    const double s = median(per_step);
+    medians.push_back(s);
+    const StageTimes& st = last.stages;
+    const double tot = st.total();
+    fmt::print("  {} thread{}: {:.3f} ms/step, {:.0f} steps/s, {:.2f} ns per interaction per step "
+               "(median of {}; min {:.2f}, max {:.2f})\n",
+               t, t > 1 ? "s" : " ", 1e3 * s, 1.0 / s, median(ns), a.repeat,
+               *std::min_element(ns.begin(), ns.end()), *std::max_element(ns.begin(), ns.end()));
+    fmt::print("     stages: pair forces {:.0f} %, gather {:.0f} %, integrate {:.0f} %, walls {:.0f} %, "
+               "neighbours {:.0f} %, cracks {:.0f} %\n",
+               100 * st.pair_forces / tot, 100 * st.gather / tot, 100 * st.integrate / tot,
+               100 * st.walls / tot, 100 * st.neighbors / tot, 100 * st.events / tot);
+  }
+  if (medians.size() >= 2)
+    fmt::print("  speed-up {} -> {} threads: {:.2f}\n", threads.front(), threads.back(),
+               medians.front() / medians.back());
+  fmt::print("  peak memory {:.0f} B per particle ({:.1f} MB)\n", peak_rss_bytes() / packing.size(),
+             peak_rss_bytes() / 1e6);
+  set_thread_count(saved);
+  return 0;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto a = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand("bench", "Time the fixed workload (10 000 spheres, gamma 1.5)");
+  cmd->add_option("--count", a->count, "Spheres of the base packing")->capture_default_str();
+  cmd->add_option("--tile", a->tile, "Copies of the packing along x,y,z")->capture_default_str();
+  cmd->add_option("--steps", a->steps, "Steps timed per run")->capture_default_str();
+  cmd->add_option("--repeat", a->repeat, "Runs per thread count (median reported)")->capture_default_str();
+  cmd->add_option("--threads", a->threads, "Thread counts to time")->capture_default_str();
+  cmd->callback([a] { std::exit(bench(*a)); });
+}
+
+}  // namespace rockdem::app

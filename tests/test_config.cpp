@@ -1,0 +1,176 @@
+// Config validation: every kind of bad input is refused with a message that
+// names the file, the key and the value; the command line does not run.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "core/error.hpp"
+#include "io/job_config.hpp"
+
+namespace rockdem {
+namespace {
+
+namespace fs = std::filesystem;
+
+JobConfig parse(const std::string& text, const std::vector<std::string>& set = {}) {
+  Config c = Config::parse(text, "test.toml", set);
+  JobConfig j = read_job_config(c);
+  c.reject_unknown();
+  return j;
+}
+
+// Expects an Error whose message holds every fragment.
+void expect_error(const std::string& text, const std::vector<std::string>& fragments,
+                  const std::vector<std::string>& set = {}) {
+  try {
+    parse(text, set);
+    ADD_FAILURE() << "accepted: " << text;
+  } catch (const Error& e) {
+    for (const auto& f : fragments)
+      EXPECT_NE(std::string(e.what()).find(f), std::string::npos)
+          << "message '" << e.what() << "' lacks '" << f << "'";
+  }
+}
+
+TEST(Config, ReadsValuesAndKeepsDefaults) {
+  const JobConfig j = parse(
+      "[specimen]\ncount = 500\ngamma_int = 1.25\n"
+      "[material]\nyoung_eq = 50e9\ntensile_strength = 7e6\ncohesion_over_tensile = 10\n"
+      "friction_angle_deg = 25\n"
+      "[test]\ntype = \"tension\"\n");
+  EXPECT_EQ(j.specimen.packing.count, 500u);
+  EXPECT_DOUBLE_EQ(j.job.bonding.gamma, 1.25);
+  EXPECT_DOUBLE_EQ(j.job.material.young_eq, 50e9);
+  EXPECT_DOUBLE_EQ(j.job.material.cohesion, 70e6);
+  EXPECT_NEAR(j.job.material.friction_angle, 25.0 * 3.14159265358979 / 180, 1e-12);
+  EXPECT_DOUBLE_EQ(j.job.material.residual_friction_angle, j.job.material.friction_angle);
+  EXPECT_EQ(j.job.test, "tension");
+  EXPECT_DOUBLE_EQ(j.job.engine.damping, 0.4);        // default
+  EXPECT_DOUBLE_EQ(j.job.ucs.platen_friction, 0.5);   // default
+}
+
+TEST(Config, SetOverridesAFileValue) {
+  const JobConfig j =
+      parse("[material]\nyoung_eq = 50e9\n", {"material.young_eq=60e9", "test.type=triaxial",
+                                               "test.confining_stress=5e6"});
+  EXPECT_DOUBLE_EQ(j.job.material.young_eq, 60e9);
+  EXPECT_EQ(j.job.test, "triaxial");
+  EXPECT_DOUBLE_EQ(j.job.triaxial.confining_stress, 5e6);
+}
+
+TEST(Config, UnknownKeyIsNamedWithItsFile) {
+  expect_error("[material]\nyoung = 5e9\n", {"test.toml", "[material] young", "unknown key"});
+}
+
+TEST(Config, UnknownSectionIsNamed) {
+  expect_error("[materials]\nyoung_eq = 5e9\n", {"test.toml", "unknown section [materials]"});
+}
+
+TEST(Config, WrongTypeNamesKeyAndValue) {
+  expect_error("[material]\nyoung_eq = \"big\"\n",
+               {"test.toml", "[material] young_eq", "\"big\"", "must be a number"});
+  expect_error("[specimen]\ncount = 10.5\n", {"[specimen] count", "10.5", "must be an integer"});
+  expect_error("[test]\ntype = 3\n", {"[test] type", "must be a string"});
+  expect_error("[output]\nplots = 1\n", {"[output] plots", "must be true or false"});
+}
+
+TEST(Config, OutOfRangeNamesKeyValueAndRange) {
+  expect_error("[material]\nyoung_eq = -5e9\n", {"[material] young_eq", "-5", "must be > 0"});
+  expect_error("[engine]\ndamping = 1.5\n", {"[engine] damping", "1.5", "in [0, 0.99]"});
+  expect_error("[specimen]\ngamma_int = 0.8\n", {"[specimen] gamma_int", "0.8"});
+  expect_error("[test]\ntype = \"shear\"\n", {"[test] type", "\"shear\"", "tension, ucs, triaxial"});
+  expect_error("[test]\nstrain_rate = 0\n", {"[test] strain_rate", "0", "must be > 0"});
+  expect_error("[test]\nconfining_stress = -1e6\n", {"[test] confining_stress", "must be >= 0"});
+}
+
+TEST(Config, ContradictoryKeysAreRefused) {
+  expect_error("[specimen]\ngamma_int = 1.2\ncoordination = 10\n",
+               {"gamma_int or coordination"});
+  expect_error("[material]\ncohesion = 1e6\ncohesion_over_tensile = 10\n",
+               {"cohesion or cohesion_over_tensile"});
+}
+
+TEST(Config, BadOverridesAreNamedAsSuch) {
+  expect_error("", {"--set material.youngs", "unknown key"}, {"material.youngs=1"});
+  expect_error("", {"--set material.young_eq", "must be > 0"}, {"material.young_eq=-1"});
+  expect_error("", {"--set 'nodot=1'", "section.key=value"}, {"nodot=1"});
+}
+
+TEST(Config, SyntaxErrorGivesLineAndColumn) {
+  expect_error("[material]\nyoung_eq = = 5\n", {"test.toml:2:"});
+}
+
+TEST(Config, ResolvedConfigHoldsEveryValueUsed) {
+  Config c = Config::parse("[material]\nyoung_eq = 50e9\n", "test.toml");
+  read_job_config(c);
+  const std::string toml = c.resolved_toml();
+  EXPECT_NE(toml.find("young_eq = 50000000000"), std::string::npos);
+  EXPECT_NE(toml.find("damping = 0.4"), std::string::npos);  // defaults too
+  // And it reads back to the same job.
+  Config again = Config::parse(toml, "resolved.toml");
+  const JobConfig j = read_job_config(again);
+  again.reject_unknown();
+  EXPECT_DOUBLE_EQ(j.job.material.young_eq, 50e9);
+}
+
+// --- the command line ---
+
+std::string temp_dir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("rockdem_cli_" + name);
+  fs::remove_all(p);
+  return p.string();
+}
+
+int run_cli(const std::string& args, std::string* err = nullptr) {
+  const std::string log = temp_dir("stderr.txt");
+  const std::string cmd = std::string(ROCKDEM_BINARY) + " " + args + " >/dev/null 2>" + log;
+  const int rc = std::system(cmd.c_str());
+  if (err) {
+    std::ifstream in(log);
+    std::stringstream s;
+    s << in.rdbuf();
+    *err = s.str();
+  }
+  return rc;
+}
+
+std::string write_config(const std::string& name, const std::string& text) {
+  const std::string path = temp_dir(name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+const char* kTinyTension =
+    "[specimen]\ncount = 300\nwidth = 0.0155\nheight = 0.031\ngamma_int = 1.3\n"
+    "[test]\ntype = \"tension\"\n";
+
+TEST(Cli, BadConfigIsRefusedAndNothingRuns) {
+  const std::string cfg = write_config("bad.toml", "[material]\nyoung_eq = -1\n");
+  const std::string out = temp_dir("bad_out");
+  std::string err;
+  EXPECT_NE(run_cli("run " + cfg + " --out " + out, &err), 0);
+  EXPECT_NE(err.find("young_eq"), std::string::npos) << err;
+  EXPECT_NE(err.find(cfg), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, RunWritesResultsAndNeverOverwritesThemSilently) {
+  const std::string cfg = write_config("tiny.toml", kTinyTension);
+  const std::string out = temp_dir("tiny_out");
+  ASSERT_EQ(run_cli("run " + cfg + " --out " + out + " --quiet"), 0);
+  for (const char* f : {"series.csv", "cracks.csv", "summary.json", "config.toml", "packing.txt"})
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  const auto stamp = fs::last_write_time(fs::path(out) / "summary.json");
+  std::string err;
+  EXPECT_NE(run_cli("run " + cfg + " --out " + out + " --quiet", &err), 0);
+  EXPECT_NE(err.find("--force"), std::string::npos) << err;
+  EXPECT_EQ(fs::last_write_time(fs::path(out) / "summary.json"), stamp);
+  EXPECT_EQ(run_cli("run " + cfg + " --out " + out + " --quiet --force"), 0);
+}
+
+}  // namespace
+}  // namespace rockdem

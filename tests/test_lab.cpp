@@ -1,0 +1,135 @@
+// The virtual laboratory on a small specimen (1 000 spheres, gamma 1.5).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "analysis/curve_analysis.hpp"
+#include "core/units.hpp"
+#include "helpers.hpp"
+#include "lab/lab_job.hpp"
+
+namespace rockdem {
+namespace {
+
+LabJob small_job(const std::string& test) {
+  LabJob job;
+  job.material.young_eq = 68e9;
+  job.material.tensile_strength = 8e6;
+  job.material.cohesion = 80e6;
+  job.material.friction_angle = job.material.residual_friction_angle = deg_to_rad(25);
+  job.bonding.gamma = 1.5;
+  job.test = test;
+  job.lab.stop_fraction = 0.5;
+  return job;
+}
+
+const Packing& specimen() { return test::small_packing(1000); }
+
+struct LabRun {
+  LabJobResult r;
+  CurveAnalysis a;
+};
+
+LabRun run(const LabJob& job) {
+  LabRun out;
+  out.r = run_lab_job(specimen(), job);
+  CurveAnalysisOptions o;
+  o.compression = job.test != "tension";
+  out.a = analyse_curve(out.r.result.series, o);
+  return out;
+}
+
+TEST(Tension, ElasticSlopeIsTheReportedModulus) {
+  const LabRun t = run(small_job("tension"));
+  ASSERT_TRUE(t.a.valid);
+  EXPECT_EQ(t.r.result.stop_reason, "stress fell below the set fraction of the peak");
+  // Linear elastic before cracking: the chord slope over each third of the
+  // 10-50 % range equals the fitted E within 2 %.
+  std::vector<const Measurement*> pts;
+  for (const Measurement& m : t.r.result.series) {
+    if (m.axial_strain > t.a.peak_strain) break;
+    const double r = m.axial_stress / t.a.peak_stress;
+    if (r >= 0.1 && r <= 0.5) pts.push_back(&m);
+  }
+  ASSERT_GE(pts.size(), 7u);
+  for (int part = 0; part < 3; ++part) {
+    const Measurement* a = pts[part * (pts.size() - 1) / 3];
+    const Measurement* b = pts[(part + 1) * (pts.size() - 1) / 3];
+    const double slope = (b->axial_stress - a->axial_stress) / (b->axial_strain - a->axial_strain);
+    EXPECT_NEAR(slope, t.a.young_modulus, 0.02 * t.a.young_modulus) << "part " << part;
+  }
+  // Physically sensible for E_eq = 68 GPa and N ~ 13.
+  EXPECT_GT(t.a.young_modulus, 40e9);
+  EXPECT_LT(t.a.young_modulus, 150e9);
+  EXPECT_GT(t.a.peak_stress, 3e6);
+}
+
+TEST(Tension, PeakScalesWithTheBondTensileStrength) {
+  LabJob job = small_job("tension");
+  const LabRun strong = run(job);
+  job.material.tensile_strength *= 0.5;
+  job.material.cohesion *= 0.5;
+  const LabRun weak = run(job);
+  // The brittle law scales exactly: the same failure at half the strain.
+  EXPECT_NEAR(weak.a.peak_stress / strong.a.peak_stress, 0.5, 0.5 * 0.03);
+  EXPECT_NEAR(weak.a.young_modulus / strong.a.young_modulus, 1.0, 0.02);
+}
+
+TEST(Tension, HalvingTheLoadingRateChangesThePeakByLessThanTwoPercent) {
+  LabJob job = small_job("tension");
+  const LabRun fast = run(job);
+  job.tension.strain_rate = 0.5 * fast.r.result.strain_rate;
+  const LabRun slow = run(job);
+  EXPECT_NEAR(slow.r.result.strain_rate, 0.5 * fast.r.result.strain_rate, 1e-12);
+  EXPECT_LT(std::abs(slow.a.peak_stress / fast.a.peak_stress - 1.0), 0.02);
+}
+
+TEST(Lab, EveryCrackIsCountedOnceInTheSeries) {
+  const LabRun t = run(small_job("tension"));
+  const auto& cracks = t.r.result.cracks;
+  ASSERT_GT(cracks.size(), 20u);
+  std::size_t c = 0, tensile = 0, shear = 0;
+  for (const Measurement& m : t.r.result.series) {
+    while (c < cracks.size() && cracks[c].event.step < m.step) {
+      (cracks[c].event.type == CrackType::kTensile ? tensile : shear)++;
+      ++c;
+    }
+    ASSERT_EQ(m.tensile_cracks, tensile) << "at step " << m.step;
+    ASSERT_EQ(m.shear_cracks, shear) << "at step " << m.step;
+  }
+  // Crack records are unique bonds.
+  std::set<std::pair<std::uint32_t, std::uint32_t>> bonds;
+  for (const CrackRecord& r : cracks) bonds.insert({r.event.a, r.event.b});
+  EXPECT_EQ(bonds.size(), cracks.size());
+}
+
+TEST(Ucs, FrictionalPlatensGiveAHigherStrengthThanFrictionless) {
+  LabJob job = small_job("ucs");
+  job.ucs.platen_friction = 0.0;
+  const LabRun smooth = run(job);
+  job.ucs.platen_friction = 0.5;
+  const LabRun rough = run(job);
+  ASSERT_TRUE(smooth.a.valid && rough.a.valid);
+  EXPECT_GT(rough.a.peak_stress, 1.05 * smooth.a.peak_stress);  // Fig. 7
+  EXPECT_GT(smooth.a.peak_stress, 5.0 * 3e6);
+}
+
+TEST(Triaxial, HoldsTheConfiningStressWithinOnePercentThroughThePeak) {
+  LabJob job = small_job("triaxial");
+  job.triaxial.confining_stress = 10e6;
+  const LabRun t = run(job);
+  ASSERT_TRUE(t.a.valid);
+  ASSERT_GT(t.a.peak_index, 10u);
+  for (std::size_t i = 0; i <= t.a.peak_index; ++i) {
+    const Measurement& m = t.r.result.series[i];
+    EXPECT_NEAR(m.lateral_stress, 10e6, 0.01 * 10e6) << "record " << i;
+  }
+  // Confinement makes it stronger than the frictionless UCS of the same specimen.
+  job = small_job("ucs");
+  job.ucs.platen_friction = 0.0;
+  EXPECT_GT(t.a.peak_axial_stress, run(job).a.peak_stress);
+}
+
+}  // namespace
+}  // namespace rockdem
