@@ -1,6 +1,8 @@
 // The subcommands of the rockdem command line, one file each.
 #pragma once
 
+#include <string>
+
 #include <CLI/CLI.hpp>
 
 namespace rockdem::app {
@@ -10,5 +12,9 @@ void add_demo_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_pack_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_plot_command(CLI::App& app);
+
+// Runs the plot script on a results directory; returns its exit code.
+int plot_results(const std::string& dir);
 
 }  // namespace rockdem::app

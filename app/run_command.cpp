@@ -15,6 +15,7 @@
 #include "io/packing_cache.hpp"
 #include "io/packing_file.hpp"
 #include "io/results.hpp"
+#include "io/vtk_writer.hpp"
 
 namespace rockdem::app {
 
@@ -28,6 +29,7 @@ struct RunArgs {
   std::string out;
   bool force = false;
   bool quiet = false;
+  bool plot = false;
   int threads = -1;
 };
 
@@ -56,7 +58,20 @@ int run(const RunArgs& a) {
                 fmt::format("specimen of {}", a.config));
   const PackingReport report = describe_packing(packing);
 
-  const LabJobResult r = run_lab_job(packing, job.job, [&](const Progress& p) { line.lab(p); });
+  // ParaView frames every output.vtk_strain of axial strain (and the first).
+  std::unique_ptr<VtkSeries> vtk;
+  double next_frame = 0.0;
+  RecordHook on_record;
+  if (job.output.vtk_strain > 0.0)
+    on_record = [&](const Simulation& sim, const LabResult& so_far) {
+      const Measurement& m = so_far.series.back();
+      if (!vtk) vtk = std::make_unique<VtkSeries>((fs::path(out) / "vtk").string(), sim);
+      if (m.axial_strain + 1e-15 < next_frame && so_far.stop_reason.empty()) return;
+      vtk->write_frame(sim, so_far.cracks, m.time);
+      next_frame = m.axial_strain + job.output.vtk_strain;
+    };
+  const LabJobResult r =
+      run_lab_job(packing, job.job, [&](const Progress& p) { line.lab(p); }, on_record);
   line.done();
   for (const std::string& w : r.warnings) fmt::print(stderr, "rockdem: warning: {}\n", w);
 
@@ -99,6 +114,7 @@ int run(const RunArgs& a) {
   fmt::print("  cracks: {} tensile, {} shear; stop: {}\n", r.result.cracks.size() - shear, shear,
              r.result.stop_reason);
   fmt::print("  results in {}\n", out);
+  if (job.output.plots || a.plot) return plot_results(out);
   return 0;
 }
 
@@ -113,6 +129,7 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--force", a->force, "Replace the results already in the directory");
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: engine.threads, or all)");
   cmd->add_flag("--quiet", a->quiet, "No progress line");
+  cmd->add_flag("--plot", a->plot, "Draw the PNG figures at the end (as rockdem plot)");
   cmd->callback([a] { std::exit(run(*a)); });
 }
 

@@ -172,5 +172,26 @@ TEST(Cli, RunWritesResultsAndNeverOverwritesThemSilently) {
   EXPECT_EQ(run_cli("run " + cfg + " --out " + out + " --quiet --force"), 0);
 }
 
+TEST(Cli, PlotDrawsTheFiguresOfARunAndRefusesOtherDirectories) {
+  const std::string cfg = write_config("plot.toml", kTinyTension);
+  const std::string out = temp_dir("plot_out");
+  ASSERT_EQ(run_cli("run " + cfg + " --out " + out + " --quiet"), 0);
+  ASSERT_EQ(run_cli("plot " + out), 0);
+  for (const char* f : {"stress_strain.png", "cracks.png", "crack_map.png"}) {
+    const fs::path png = fs::path(out) / f;
+    ASSERT_TRUE(fs::exists(png)) << f;
+    std::ifstream in(png, std::ios::binary);
+    char magic[8] = {};
+    in.read(magic, 8);
+    EXPECT_EQ(std::string(magic + 1, 3), "PNG") << f;
+    EXPECT_GT(fs::file_size(png), 5000u) << f;
+  }
+  const std::string empty = temp_dir("not_a_run");
+  fs::create_directories(empty);
+  std::string err;
+  EXPECT_NE(run_cli("plot " + empty, &err), 0);
+  EXPECT_NE(err.find("not a rockdem results directory"), std::string::npos) << err;
+}
+
 }  // namespace
 }  // namespace rockdem

@@ -27,12 +27,18 @@ SpecimenConfig read_specimen_config(Config& c) {
   p.pressure = c.number(sec, "packing_pressure", 1.0e-4, Range::open(0.0, 1e-2));
   p.floater_contacts =
       static_cast<int>(c.integer(sec, "floater_contacts", 3, Range::closed(0, 6)));
-  s.bonding.gamma = c.number(sec, "gamma_int", 1.0, Range::closed(1.0, 3.0));
-  if (auto n = c.optional_number(sec, "coordination", Range::open(0.0, 40.0))) {
-    if (c.has(sec, "gamma_int"))
-      throw Error(fmt::format("{}: give gamma_int or coordination, not both",
-                              c.where(sec, "coordination")));
-    s.bonding.coordination = *n;
+  // Bonding by gamma_int, or by the coordination number it should give; the
+  // default is the granite of Table 3, N = 13.
+  const auto gamma = c.optional_number(sec, "gamma_int", Range::closed(1.0, 3.0));
+  const auto n = c.optional_number(sec, "coordination", Range::open(0.0, 40.0));
+  if (gamma && n)
+    throw Error(fmt::format("{}: give gamma_int or coordination, not both",
+                            c.where(sec, "coordination")));
+  if (gamma) {
+    s.bonding.gamma = *gamma;
+  } else {
+    s.bonding.coordination = n.value_or(13.0);
+    if (!n) c.number(sec, "coordination", 13.0, Range::open(0.0, 40.0));  // into the resolved config
   }
   return s;
 }

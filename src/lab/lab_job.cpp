@@ -14,7 +14,8 @@ std::unique_ptr<LabTest> make_lab_test(const LabJob& job, const SpecimenShape& s
 }
 
 LabJobResult run_lab_job(const Packing& packing, const LabJob& job,
-                         const std::function<void(const Progress&)>& progress) {
+                         const std::function<void(const Progress&)>& progress,
+                         const RecordHook& on_record) {
   std::unique_ptr<LabTest> test = make_lab_test(job, packing.shape);
   Specimen s = make_specimen(packing, job.material, job.engine, job.bonding);
   LabJobResult out;
@@ -25,7 +26,7 @@ LabJobResult run_lab_job(const Packing& packing, const LabJob& job,
   out.rmin = s.rmin;
   out.rmax = s.rmax;
   out.warnings = s.warnings;
-  out.result = run_lab_test(*test, *s.sim, job.lab, progress);
+  out.result = run_lab_test(*test, *s.sim, job.lab, progress, on_record);
   return out;
 }
 

@@ -37,6 +37,7 @@ struct LabJobResult {
 std::unique_ptr<LabTest> make_lab_test(const LabJob& job, const SpecimenShape& shape);
 
 LabJobResult run_lab_job(const Packing& packing, const LabJob& job,
-                         const std::function<void(const Progress&)>& progress = {});
+                         const std::function<void(const Progress&)>& progress = {},
+                         const RecordHook& on_record = {});
 
 }  // namespace rockdem

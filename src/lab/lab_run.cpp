@@ -22,7 +22,8 @@ bool PeakTracker::update(double strain, double stress, double min_peak_strain) {
 }
 
 LabResult run_lab_test(LabTest& test, Simulation& sim, const LabOptions& o,
-                       const std::function<void(const Progress&)>& progress) {
+                       const std::function<void(const Progress&)>& progress,
+                       const RecordHook& on_record) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   test.setup(sim);
@@ -83,6 +84,7 @@ LabResult run_lab_test(LabTest& test, Simulation& sim, const LabOptions& o,
     if (stop_peak) res.stop_reason = "stress fell below the set fraction of the peak";
     if (m.axial_strain >= o.max_strain) res.stop_reason = "maximum axial strain reached";
     if (done >= o.max_steps) res.stop_reason = "maximum number of steps reached";
+    if (on_record) on_record(sim, res);  // stop_reason is set on the last record
 
     const auto now = clock::now();
     if (progress && (now - last_report > std::chrono::milliseconds(500) || !res.stop_reason.empty())) {

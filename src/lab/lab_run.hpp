@@ -37,10 +37,15 @@ struct LabResult {
   double strain_rate = 0.0;
 };
 
+// Called after every record with the run so far (VTK frames, checkpoints);
+// on the last record, the result's stop_reason is already set.
+using RecordHook = std::function<void(const Simulation&, const LabResult&)>;
+
 // Runs test on sim until the stop rule ends it. `progress` is called about
 // twice a second of wall time.
 LabResult run_lab_test(LabTest& test, Simulation& sim, const LabOptions& options,
-                       const std::function<void(const Progress&)>& progress = {});
+                       const std::function<void(const Progress&)>& progress = {},
+                       const RecordHook& on_record = {});
 
 // The stop rule: track the peak of the deviator; stop once it has fallen to
 // `fraction` of the peak, or at the maximum strain.

@@ -7,29 +7,39 @@ BandGauge::BandGauge(const ParticleStore& p, double z_lo, double z_hi) {
     if (p.pos[i].z < z_lo || p.pos[i].z > z_hi) continue;
     members_.push_back(static_cast<std::uint32_t>(i));
     reference_.push_back(p.pos[i]);
-    mean_ += p.pos[i];
-  }
-  if (members_.empty()) return;
-  mean_ *= 1.0 / static_cast<double>(members_.size());
-  for (const Vec3& x : reference_) {
-    sxx_ += (x.x - mean_.x) * (x.x - mean_.x);
-    syy_ += (x.y - mean_.y) * (x.y - mean_.y);
   }
 }
 
-void BandGauge::strains(const ParticleStore& p, double& exx, double& eyy) const {
+void BandGauge::strains(const Simulation& sim, double& exx, double& eyy) const {
   exx = eyy = 0.0;
-  if (members_.size() < 2 || sxx_ <= 0.0 || syy_ <= 0.0) return;
-  // Slope of u against x0: sum (x0 - mean) u / sum (x0 - mean)^2 (the mean
-  // displacement drops out because the deviations sum to zero).
-  double sx = 0.0, sy = 0.0;
+  const ParticleStore& p = sim.particles();
+  const InteractionStore& pairs = sim.interactions();
+  std::vector<std::uint8_t> attached(p.size(), 0);
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    if (pairs.kind[k] != InteractionKind::kNone) attached[pairs.i[k]] = attached[pairs.j[k]] = 1;
+  // Means of the reference positions over the attached members, then the
+  // slopes of u against x0 (the mean displacement drops out).
+  Vec3 mean{};
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < members_.size(); ++k)
+    if (attached[members_[k]]) {
+      mean += reference_[k];
+      ++n;
+    }
+  if (n < 2) return;
+  mean *= 1.0 / static_cast<double>(n);
+  double sx = 0.0, sy = 0.0, sxx = 0.0, syy = 0.0;
   for (std::size_t k = 0; k < members_.size(); ++k) {
+    if (!attached[members_[k]]) continue;
     const Vec3 u = p.pos[members_[k]] - reference_[k];
-    sx += (reference_[k].x - mean_.x) * u.x;
-    sy += (reference_[k].y - mean_.y) * u.y;
+    const double dx = reference_[k].x - mean.x, dy = reference_[k].y - mean.y;
+    sx += dx * u.x;
+    sy += dy * u.y;
+    sxx += dx * dx;
+    syy += dy * dy;
   }
-  exx = sx / sxx_;
-  eyy = sy / syy_;
+  if (sxx > 0.0) exx = sx / sxx;
+  if (syy > 0.0) eyy = sy / syy;
 }
 
 }  // namespace rockdem

@@ -3,13 +3,15 @@
 // i.e. for each lateral axis the least-squares slope of the displacement
 // against the reference position. Exact for a homogeneous deformation and an
 // average over thousands of particles otherwise, so it is smooth where the
-// extent of a few surface particles would be noisy.
+// extent of a few surface particles would be noisy. Particles that have lost
+// every bond and contact (fragments drifting off after failure) no longer
+// belong to the specimen and are left out.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
-#include "core/particles.hpp"
+#include "engine/simulation.hpp"
 
 namespace rockdem {
 
@@ -21,14 +23,13 @@ class BandGauge {
   BandGauge(const ParticleStore& p, double z_lo, double z_hi);
 
   // Best-fit strains along x and y (extension positive) since construction.
-  void strains(const ParticleStore& p, double& exx, double& eyy) const;
+  void strains(const Simulation& sim, double& exx, double& eyy) const;
   std::size_t size() const { return members_.size(); }
 
  private:
   std::vector<std::uint32_t> members_;
   std::vector<Vec3> reference_;
-  Vec3 mean_{};
-  double sxx_ = 0.0, syy_ = 0.0;  // sum of squared deviations of the reference positions
+
 };
 
 }  // namespace rockdem

@@ -61,7 +61,7 @@ double TensionTest::axial_stress(const Simulation& sim) const {
 
 void TensionTest::strains(const Simulation& sim, double& lateral, double& volumetric) const {
   double exx, eyy;
-  gauge_.strains(sim.particles(), exx, eyy);
+  gauge_.strains(sim, exx, eyy);
   lateral = 0.5 * (exx + eyy);  // tension positive: negative when the specimen necks
   volumetric = axial_strain(sim) + exx + eyy;
 }

@@ -59,7 +59,7 @@ double UcsTest::axial_stress(const Simulation& sim) const {
 
 void UcsTest::strains(const Simulation& sim, double& lateral, double& volumetric) const {
   double exx, eyy;
-  gauge_.strains(sim.particles(), exx, eyy);
+  gauge_.strains(sim, exx, eyy);
   lateral = -0.5 * (exx + eyy);  // compression positive: negative when bulging
   volumetric = axial_strain(sim) - exx - eyy;
 }

@@ -1,0 +1,58 @@
+// `rockdem plot DIR`: the PNG figures of a results directory, drawn by
+// scripts/rockdem_plot.py with Debian's matplotlib.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "app/commands.hpp"
+#include "core/error.hpp"
+
+namespace rockdem::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Debian's python3 has matplotlib from python3-matplotlib; a python3 first
+// on PATH (pyenv, venv) may not.
+std::string python() {
+  if (access("/usr/bin/python3", X_OK) == 0) return "/usr/bin/python3";
+  return "python3";
+}
+
+std::string script() {
+  if (const char* s = std::getenv("ROCKDEM_PLOT_SCRIPT")) return s;
+  return (fs::path(ROCKDEM_SOURCE_DIR) / "scripts" / "rockdem_plot.py").string();
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
+int plot_results(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw Error(fmt::format("'{}' is not a directory", dir));
+  if (!fs::exists(script()))
+    throw Error(fmt::format("plot script '{}' not found (set ROCKDEM_PLOT_SCRIPT)", script()));
+  const std::string cmd = python() + " " + quote(script()) + " " + quote(dir);
+  std::fflush(stdout);  // what was printed before comes before the script's lines
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
+}
+
+void add_plot_command(CLI::App& app) {
+  auto dir = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand("plot", "Draw the PNG figures of a results directory");
+  cmd->add_option("dir", *dir, "A run or envelope results directory")->required();
+  cmd->callback([dir] { std::exit(plot_results(*dir)); });
+}
+
+}  // namespace rockdem::app
