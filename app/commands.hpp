@@ -13,6 +13,7 @@ void add_run_command(CLI::App& app);
 void add_pack_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
+void add_envelope_command(CLI::App& app);
 
 // Runs the plot script on a results directory; returns its exit code.
 int plot_results(const std::string& dir);

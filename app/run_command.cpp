@@ -1,6 +1,7 @@
 // `rockdem run CONFIG.toml [--set section.key=value ...] [--out DIR]`: one lab
 // test from a config, results written to DIR.
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include "analysis/curve_analysis.hpp"
 #include "app/commands.hpp"
 #include "app/progress.hpp"
+#include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "geometry/packing.hpp"
 #include "io/job_config.hpp"
@@ -27,28 +29,31 @@ struct RunArgs {
   std::string config;
   std::vector<std::string> set;
   std::string out;
+  std::string tests;  // "tension,ucs": several tests, one subdirectory each
   bool force = false;
   bool quiet = false;
   bool plot = false;
   int threads = -1;
 };
 
-std::string default_out_dir(const std::string& config, const std::string& test) {
-  return (fs::path("runs") / (fs::path(config).stem().string() + "-" + test)).string();
-}
+struct RunOutcome {
+  std::string test;
+  CurveAnalysis analysis;
+  std::string dir;
+};
 
-int run(const RunArgs& a) {
-  Config cfg = Config::load(a.config, a.set);
+RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::string out) {
+  Config cfg = Config::load(a.config, set);
   JobConfig job = read_job_config(cfg);
   cfg.reject_unknown();
   const int threads = a.threads >= 0 ? a.threads : job.threads;
   if (threads > 0) set_thread_count(threads);
-
-  std::string out = a.out.empty() ? job.output.dir : a.out;
-  if (out.empty()) out = default_out_dir(a.config, job.job.test);
+  if (out.empty()) out = job.output.dir;
+  if (out.empty())
+    out = (fs::path("runs") / (fs::path(a.config).stem().string() + "-" + job.job.test)).string();
   prepare_results_dir(out, a.force);
 
-  ProgressLine line("rockdem", a.quiet);
+  ProgressLine line("rockdem " + job.job.test, a.quiet);
   const Packing packing = obtain_packing(job.specimen, [&](double f, std::uint64_t steps) {
     line.show(fmt::format("packing {} spheres: {:3.0f}% ({} steps)", job.specimen.packing.count,
                           100 * f, steps));
@@ -58,7 +63,7 @@ int run(const RunArgs& a) {
                 fmt::format("specimen of {}", a.config));
   const PackingReport report = describe_packing(packing);
 
-  // ParaView frames every output.vtk_strain of axial strain (and the first).
+  // ParaView frames every output.vtk_strain of axial strain (and the last).
   std::unique_ptr<VtkSeries> vtk;
   double next_frame = 0.0;
   RecordHook on_record;
@@ -114,7 +119,44 @@ int run(const RunArgs& a) {
   fmt::print("  cracks: {} tensile, {} shear; stop: {}\n", r.result.cracks.size() - shear, shear,
              r.result.stop_reason);
   fmt::print("  results in {}\n", out);
-  if (job.output.plots || a.plot) return plot_results(out);
+  std::fflush(stdout);
+  if (job.output.plots || a.plot)
+    if (plot_results(out) != 0) throw Error(fmt::format("plotting '{}' failed", out));
+  return {job.job.test, an, out};
+}
+
+int run(const RunArgs& a) {
+  if (a.tests.empty()) {
+    run_one(a, a.set, a.out);
+    return 0;
+  }
+  // Several tests on the same specimen: one subdirectory each, then what a
+  // lab report gives.
+  std::vector<RunOutcome> outcomes;
+  std::stringstream list(a.tests);
+  const std::string base = a.out.empty()
+                               ? (fs::path("runs") / fs::path(a.config).stem()).string()
+                               : a.out;
+  for (std::string test; std::getline(list, test, ',');) {
+    std::vector<std::string> set = a.set;
+    set.push_back("test.type=" + test);
+    outcomes.push_back(run_one(a, set, (fs::path(base) / test).string()));
+  }
+  const RunOutcome* tension = nullptr;
+  const RunOutcome* ucs = nullptr;
+  for (const RunOutcome& o : outcomes) {
+    if (o.test == "tension") tension = &o;
+    if (o.test == "ucs") ucs = &o;
+  }
+  fmt::print("\n{}: ", a.config);
+  if (ucs)
+    fmt::print("E {:.1f} GPa, nu {:.3f} (UCS, {:.0f}-{:.0f} % of the peak), sigma_c {:.1f} MPa",
+               ucs->analysis.young_modulus / 1e9, ucs->analysis.poisson_ratio, 10.0, 50.0,
+               ucs->analysis.peak_stress / 1e6);
+  if (tension) fmt::print("{}sigma_t {:.2f} MPa", ucs ? ", " : "", tension->analysis.peak_stress / 1e6);
+  if (ucs && tension && tension->analysis.peak_stress > 0)
+    fmt::print(", sigma_c/sigma_t {:.1f}", ucs->analysis.peak_stress / tension->analysis.peak_stress);
+  fmt::print("\n");
   return 0;
 }
 
@@ -126,6 +168,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("config", a->config, "TOML configuration file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--set", a->set, "Override a config value: section.key=value (repeatable)");
   cmd->add_option("--out", a->out, "Results directory (default: output.dir or runs/NAME-TEST)");
+  cmd->add_option("--tests", a->tests,
+                  "Several tests on the same specimen, e.g. tension,ucs: one subdirectory each "
+                  "and a combined report");
   cmd->add_flag("--force", a->force, "Replace the results already in the directory");
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: engine.threads, or all)");
   cmd->add_flag("--quiet", a->quiet, "No progress line");

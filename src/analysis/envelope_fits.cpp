@@ -1,0 +1,154 @@
+#include "analysis/envelope_fits.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+
+#include "analysis/curve_analysis.hpp"
+#include "core/error.hpp"
+
+namespace rockdem {
+
+double HoekBrown::sigma1(double sigma3) const {
+  const double arg = m * sigma3 / sigma_c + s;
+  return sigma3 + sigma_c * std::sqrt(std::max(arg, 0.0));
+}
+
+namespace {
+double rms_of(const std::vector<StrengthPoint>& pts, auto model) {
+  double ss = 0.0;
+  for (const auto& p : pts) {
+    const double r = p.sigma1 - model(p.sigma3);
+    ss += r * r;
+  }
+  return std::sqrt(ss / static_cast<double>(pts.size()));
+}
+}  // namespace
+
+HoekBrown fit_hoek_brown(const std::vector<StrengthPoint>& pts, double known_sigma_c) {
+  if (pts.size() < 2) throw Error("Hoek-Brown fit: needs at least 2 points");
+  const bool fix_s = known_sigma_c <= 0.0;
+  // Start: (sigma1 - sigma3)^2 = (m sc) sigma3 + (s sc^2) is linear in sigma3.
+  std::vector<double> x, y;
+  for (const auto& p : pts) {
+    x.push_back(p.sigma3);
+    y.push_back((p.sigma1 - p.sigma3) * (p.sigma1 - p.sigma3));
+  }
+  const LineFit f = fit_line(x, y);
+  HoekBrown hb;
+  if (fix_s) {
+    hb.sigma_c = std::sqrt(std::max(f.intercept, 1.0));
+    hb.s = 1.0;
+  } else {
+    hb.sigma_c = known_sigma_c;
+    hb.s = std::max(f.intercept, 0.0) / (known_sigma_c * known_sigma_c);
+  }
+  hb.m = f.slope / hb.sigma_c;
+  // Gauss-Newton with step halving on the sigma1 residuals, in units of the
+  // start sigma_c. Parameters: (sigma_c, m) or (m, s).
+  const double scale = hb.sigma_c;
+  Eigen::Vector2d p = fix_s ? Eigen::Vector2d(hb.sigma_c / scale, hb.m) : Eigen::Vector2d(hb.m, hb.s);
+  auto model = [&](const Eigen::Vector2d& q, double s3) {
+    const double sc = fix_s ? q(0) : 1.0, m = fix_s ? q(1) : q(0), s = fix_s ? 1.0 : q(1);
+    return s3 / scale + sc * std::sqrt(std::max(m * (s3 / scale) / sc + s, 0.0));
+  };
+  auto sse = [&](const Eigen::Vector2d& q) {
+    double e = 0.0;
+    for (const auto& pt : pts) {
+      const double r = pt.sigma1 / scale - model(q, pt.sigma3);
+      e += r * r;
+    }
+    return e;
+  };
+  for (int it = 0; it < 200; ++it) {
+    Eigen::MatrixXd J(pts.size(), 2);
+    Eigen::VectorXd r(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const auto row = static_cast<Eigen::Index>(i);
+      const double f0 = model(p, pts[i].sigma3);
+      r(row) = pts[i].sigma1 / scale - f0;
+      for (int k = 0; k < 2; ++k) {
+        Eigen::Vector2d q = p;
+        const double h = 1e-7 * std::max(1.0, std::abs(p(k)));
+        q(k) += h;
+        J(row, k) = (model(q, pts[i].sigma3) - f0) / h;
+      }
+    }
+    const Eigen::Vector2d step = (J.transpose() * J).ldlt().solve(J.transpose() * r);
+    const double before = sse(p);
+    Eigen::Vector2d next = p + step;
+    for (int tries = 0; tries < 40 && !(sse(next) <= before && next(0) > 0); ++tries)
+      next = p + std::ldexp(1.0, -tries - 1) * step;
+    const bool converged = (next - p).norm() < 1e-14 * (1.0 + p.norm());
+    if (sse(next) <= before) p = next;
+    if (converged) break;
+  }
+  if (fix_s) {
+    hb.sigma_c = p(0) * scale;
+    hb.m = p(1);
+  } else {
+    hb.m = p(0);
+    hb.s = p(1);
+  }
+  hb.rms = rms_of(pts, [&](double s3) { return hb.sigma1(s3); });
+  return hb;
+}
+
+MohrCoulomb fit_mohr_coulomb(const std::vector<StrengthPoint>& pts) {
+  if (pts.size() < 2) throw Error("Mohr-Coulomb fit: needs at least 2 points");
+  std::vector<double> x, y;
+  for (const auto& p : pts) {
+    x.push_back(p.sigma3);
+    y.push_back(p.sigma1);
+  }
+  const LineFit f = fit_line(x, y);
+  MohrCoulomb mc;
+  mc.intercept = f.intercept;
+  mc.slope = f.slope;
+  const double sin_phi = (f.slope - 1.0) / (f.slope + 1.0);
+  mc.friction_angle = std::asin(std::clamp(sin_phi, -1.0, 1.0));
+  mc.cohesion = f.intercept * (1.0 - sin_phi) / (2.0 * std::cos(mc.friction_angle));
+  mc.rms = rms_of(pts, [&](double s3) { return mc.intercept + mc.slope * s3; });
+  return mc;
+}
+
+BilinearEnvelope fit_bilinear(const std::vector<StrengthPoint>& pts_in) {
+  BilinearEnvelope best;
+  if (pts_in.size() < 4) return best;
+  std::vector<StrengthPoint> pts = pts_in;
+  std::sort(pts.begin(), pts.end(),
+            [](const StrengthPoint& a, const StrengthPoint& b) { return a.sigma3 < b.sigma3; });
+  double best_ss = std::numeric_limits<double>::max();
+  // Candidate breaks on a fine grid between the 2nd and the 2nd-last point:
+  // sigma1 = a + b1 s3 for s3 <= B, a + b1 B + b2 (s3 - B) above, linear in
+  // (a, b1, b2) for a fixed B.
+  const double lo = pts[1].sigma3, hi = pts[pts.size() - 2].sigma3;
+  for (int k = 0; k <= 400; ++k) {
+    const double B = lo + (hi - lo) * k / 400.0;
+    Eigen::MatrixXd X(pts.size(), 3);
+    Eigen::VectorXd y(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const double s3 = pts[i].sigma3;
+      X(static_cast<Eigen::Index>(i), 0) = 1.0;
+      X(static_cast<Eigen::Index>(i), 1) = std::min(s3, B);
+      X(static_cast<Eigen::Index>(i), 2) = std::max(s3 - B, 0.0);
+      y(static_cast<Eigen::Index>(i)) = pts[i].sigma1;
+    }
+    const Eigen::VectorXd c = X.colPivHouseholderQr().solve(y);
+    const double ss = (X * c - y).squaredNorm();
+    if (ss < best_ss) {
+      best_ss = ss;
+      best.break_sigma3 = B;
+      best.intercept = c(0);
+      best.slope_low = c(1);
+      best.slope_high = c(2);
+      best.valid = true;
+    }
+  }
+  best.rms = std::sqrt(best_ss / static_cast<double>(pts.size()));
+  return best;
+}
+
+}  // namespace rockdem

@@ -1,0 +1,50 @@
+// Failure envelopes through peak strengths (sigma3, sigma1): the Hoek-Brown
+// criterion of the paper's Eq. 10, Mohr-Coulomb, and a bilinear envelope
+// whose change of slope Section 4.2 looks for.
+#pragma once
+
+#include <vector>
+
+namespace rockdem {
+
+struct StrengthPoint {
+  double sigma3;  // confining stress [Pa]
+  double sigma1;  // axial stress at peak [Pa]
+};
+
+// sigma1 = sigma3 + sigma_c sqrt(m sigma3 / sigma_c + s)   (Eq. 10)
+struct HoekBrown {
+  double sigma_c = 0.0, m = 0.0, s = 1.0;
+  double rms = 0.0;  // root mean square residual in sigma1 [Pa]
+  double sigma1(double sigma3) const;
+};
+
+// Least squares in sigma1 (Gauss-Newton from the classical linearisation
+// (sigma1 - sigma3)^2 = m sigma_c sigma3 + s sigma_c^2). The data fix only
+// the two products m sigma_c and s sigma_c^2, so one of sigma_c, s must be
+// given: with known_sigma_c = 0, s = 1 and (sigma_c, m) are fitted (intact
+// rock); with known_sigma_c > 0, (m, s) are fitted for that sigma_c.
+HoekBrown fit_hoek_brown(const std::vector<StrengthPoint>& points, double known_sigma_c = 0.0);
+
+// sigma1 = intercept + slope sigma3, with slope = (1 + sin phi)/(1 - sin phi)
+// and cohesion c = intercept (1 - sin phi) / (2 cos phi).
+struct MohrCoulomb {
+  double intercept = 0.0, slope = 0.0;
+  double friction_angle = 0.0;  // [rad]
+  double cohesion = 0.0;        // [Pa]
+  double rms = 0.0;
+};
+MohrCoulomb fit_mohr_coulomb(const std::vector<StrengthPoint>& points);
+
+// Two Mohr-Coulomb lines meeting at sigma3 = break_sigma3 (continuous),
+// the break chosen by least squares among the data's sigma3 range.
+struct BilinearEnvelope {
+  double break_sigma3 = 0.0;
+  double slope_low = 0.0, slope_high = 0.0;
+  double intercept = 0.0;  // of the low-confinement line
+  double rms = 0.0;
+  bool valid = false;
+};
+BilinearEnvelope fit_bilinear(const std::vector<StrengthPoint>& points);
+
+}  // namespace rockdem

@@ -1,0 +1,81 @@
+// Envelope fits recover known criteria from synthetic strengths.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "analysis/envelope_fits.hpp"
+#include "core/units.hpp"
+
+namespace rockdem {
+namespace {
+
+std::vector<StrengthPoint> hoek_brown_points(double sc, double m, double s) {
+  std::vector<StrengthPoint> pts;
+  for (double s3 : {0.0, 5e6, 10e6, 20e6, 40e6, 60e6})
+    pts.push_back({s3, s3 + sc * std::sqrt(m * s3 / sc + s)});
+  return pts;
+}
+
+TEST(HoekBrownFit, RecoversLacDuBonnetFromExactPoints) {
+  // Martin & Chandler (1994): sigma_c = 224 MPa, m = 28, s = 1.
+  const HoekBrown hb = fit_hoek_brown(hoek_brown_points(224e6, 28.0, 1.0));
+  EXPECT_NEAR(hb.sigma_c, 224e6, 1e-6 * 224e6);
+  EXPECT_NEAR(hb.m, 28.0, 1e-6 * 28.0);
+  EXPECT_EQ(hb.s, 1.0);
+  EXPECT_LT(hb.rms, 1.0);  // Pa
+}
+
+TEST(HoekBrownFit, RecoversMAndSForAKnownSigmaC) {
+  const HoekBrown hb = fit_hoek_brown(hoek_brown_points(150e6, 12.0, 0.7), 150e6);
+  EXPECT_EQ(hb.sigma_c, 150e6);
+  EXPECT_NEAR(hb.m, 12.0, 1e-5 * 12.0);
+  EXPECT_NEAR(hb.s, 0.7, 1e-5);
+}
+
+TEST(HoekBrownFit, NoisyPointsGiveTheLeastSquaresFit) {
+  auto pts = hoek_brown_points(200e6, 20.0, 1.0);
+  const double noise[] = {3e6, -2e6, 1e6, -4e6, 2e6, 0.5e6};
+  for (std::size_t i = 0; i < pts.size(); ++i) pts[i].sigma1 += noise[i];
+  const HoekBrown hb = fit_hoek_brown(pts);
+  // Any nearby parameter pair fits worse.
+  auto sse = [&](double sc, double m) {
+    double s = 0;
+    for (const auto& p : pts) {
+      const double r = p.sigma1 - HoekBrown{sc, m, 1.0, 0.0}.sigma1(p.sigma3);
+      s += r * r;
+    }
+    return s;
+  };
+  const double at = sse(hb.sigma_c, hb.m);
+  for (double dsc : {-1e5, 1e5})
+    for (double dm : {-0.01, 0.01}) EXPECT_GT(sse(hb.sigma_c + dsc, hb.m + dm), at);
+}
+
+TEST(MohrCoulombFit, RecoversCohesionAndFrictionAngle) {
+  const double phi = deg_to_rad(35.0), c = 20e6;
+  const double slope = (1 + std::sin(phi)) / (1 - std::sin(phi));
+  const double intercept = 2 * c * std::cos(phi) / (1 - std::sin(phi));
+  std::vector<StrengthPoint> pts;
+  for (double s3 : {0.0, 10e6, 30e6}) pts.push_back({s3, intercept + slope * s3});
+  const MohrCoulomb mc = fit_mohr_coulomb(pts);
+  EXPECT_NEAR(mc.friction_angle, phi, 1e-12);
+  EXPECT_NEAR(mc.cohesion, c, 1e-6);
+  EXPECT_NEAR(mc.slope, slope, 1e-12);
+}
+
+TEST(BilinearFit, FindsTheChangeOfSlope) {
+  // Steep to 190 MPa, shallower beyond (Section 4.2).
+  std::vector<StrengthPoint> pts;
+  for (double s3 : {0.0, 20e6, 60e6, 100e6, 150e6, 200e6, 250e6, 300e6, 400e6}) {
+    const double s1 = s3 <= 190e6 ? 200e6 + 6.0 * s3 : 200e6 + 6.0 * 190e6 + 2.5 * (s3 - 190e6);
+    pts.push_back({s3, s1});
+  }
+  const BilinearEnvelope b = fit_bilinear(pts);
+  ASSERT_TRUE(b.valid);
+  EXPECT_NEAR(b.break_sigma3, 190e6, 2e6);
+  EXPECT_NEAR(b.slope_low, 6.0, 0.05);
+  EXPECT_NEAR(b.slope_high, 2.5, 0.05);
+}
+
+}  // namespace
+}  // namespace rockdem
