@@ -79,8 +79,10 @@ int bench(const BenchArgs& a) {
       ns.push_back(last.ns_per_interaction);
       if (r == 0 && t == threads.front()) {
         const auto& pairs = w.specimen.sim->interactions();
-        fmt::print("  interactions {} (N = {:.2f}); interaction arrays {:.0f} B per particle\n",
+        fmt::print("  interactions {} (N = {:.2f}); held by the simulation {:.0f} B per particle "
+                   "(interaction arrays {:.0f})\n",
                    last.interactions, w.specimen.coordination,
+                   static_cast<double>(w.specimen.sim->memory_bytes()) / packing.size(),
                    static_cast<double>(pairs.bytes()) / packing.size());
       }
     }
@@ -92,9 +94,9 @@ int bench(const BenchArgs& a) {
                "(median of {}; min {:.2f}, max {:.2f})\n",
                t, t > 1 ? "s" : " ", 1e3 * s, 1.0 / s, median(ns), a.repeat,
                *std::min_element(ns.begin(), ns.end()), *std::max_element(ns.begin(), ns.end()));
-    fmt::print("     stages: pair forces {:.0f} %, gather {:.0f} %, integrate {:.0f} %, walls {:.0f} %, "
+    fmt::print("     stages: interactions {:.0f} %, integrate {:.0f} %, walls {:.0f} %, "
                "neighbours {:.0f} %, cracks {:.0f} %\n",
-               100 * st.pair_forces / tot, 100 * st.gather / tot, 100 * st.integrate / tot,
+               100 * st.interactions / tot, 100 * st.integrate / tot,
                100 * st.walls / tot, 100 * st.neighbors / tot, 100 * st.events / tot);
   }
   if (medians.size() >= 2)

@@ -116,12 +116,13 @@ TEST(Engine, RigidMotionOfABondedPairThroughStepCreatesNoForce) {
 
 // A small bonded specimen with random initial velocities.
 Simulation vibrating_cluster(double damping, std::size_t count, double speed, double gamma,
-                             double strength_scale = 1e6) {
+                             double strength_scale = 1e6, bool interleave = false) {
   Material m = test_material();
   m.tensile_strength *= strength_scale;  // stays elastic
   m.cohesion *= strength_scale;
   EngineOptions opt;
   opt.damping = damping;
+  if (interleave) opt.interleave_above = 0;
   Simulation sim(to_particles(test::small_packing(count), m.density), m, opt);
   sim.bond(gamma);
   Random rng(7);
@@ -184,11 +185,12 @@ TEST(Engine, ForcesAndMomentsOnAFreeClusterSumToZero) {
   EXPECT_LT(norm(moment), 1e-13 * scale * 0.05);
 }
 
-// A run that breaks bonds, with new contacts and a wall, at a given thread count.
-ParticleStore breaking_run(int threads) {
+// A run that breaks bonds, with new contacts and a wall, at a given thread
+// count, with the per-particle sums after all slots or interleaved.
+ParticleStore breaking_run(int threads, bool interleave) {
   const int saved = thread_count();
   set_thread_count(threads);
-  Simulation sim = vibrating_cluster(0.1, 400, 2.0, 1.3, 1.0);
+  Simulation sim = vibrating_cluster(0.1, 400, 2.0, 1.3, 1.0, interleave);
   Wall w;
   w.axis = 2;
   w.side = +1;
@@ -204,12 +206,14 @@ ParticleStore breaking_run(int threads) {
 }
 
 TEST(Engine, OneAndTwoThreadsGiveBitIdenticalResults) {
-  const ParticleStore a = breaking_run(1);
-  const ParticleStore b = breaking_run(2);
-  ASSERT_EQ(a.size(), b.size());
-  EXPECT_EQ(std::memcmp(a.pos.data(), b.pos.data(), a.size() * sizeof(Vec3)), 0);
-  EXPECT_EQ(std::memcmp(a.vel.data(), b.vel.data(), a.size() * sizeof(Vec3)), 0);
-  EXPECT_EQ(std::memcmp(a.angvel.data(), b.angvel.data(), a.size() * sizeof(Vec3)), 0);
+  const ParticleStore a = breaking_run(1, false);
+  for (const bool interleave : {false, true}) {
+    const ParticleStore b = breaking_run(2, interleave);
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(std::memcmp(a.pos.data(), b.pos.data(), a.size() * sizeof(Vec3)), 0) << interleave;
+    EXPECT_EQ(std::memcmp(a.vel.data(), b.vel.data(), a.size() * sizeof(Vec3)), 0) << interleave;
+    EXPECT_EQ(std::memcmp(a.angvel.data(), b.angvel.data(), a.size() * sizeof(Vec3)), 0) << interleave;
+  }
 }
 
 TEST(Engine, GridFindsExactlyThePairsBruteForceFinds) {

@@ -9,7 +9,6 @@ double sphere_inertia(double r, double mass) { return 0.4 * mass * r * r; }
 
 void ParticleStore::add(const Vec3& x, double r, double rho) {
   pos.push_back(x);
-  pos0.push_back(x);
   vel.push_back({});
   angvel.push_back({});
   force.push_back({});
@@ -23,7 +22,6 @@ void ParticleStore::add(const Vec3& x, double r, double rho) {
 
 void ParticleStore::reserve(std::size_t n) {
   pos.reserve(n);
-  pos0.reserve(n);
   vel.reserve(n);
   angvel.reserve(n);
   force.reserve(n);
@@ -47,7 +45,6 @@ void apply_order(std::vector<T>& v, std::span<const std::uint32_t> order) {
 
 void ParticleStore::permute(std::span<const std::uint32_t> order) {
   apply_order(pos, order);
-  apply_order(pos0, order);
   apply_order(vel, order);
   apply_order(angvel, order);
   apply_order(force, order);

@@ -20,12 +20,11 @@ void each_column(InteractionStore& s, F f) {
   f(s.force_x);
   f(s.force_y);
   f(s.force_z);
-  f(s.torque_i_x);
-  f(s.torque_i_y);
-  f(s.torque_i_z);
-  f(s.torque_j_x);
-  f(s.torque_j_y);
-  f(s.torque_j_z);
+  f(s.moment_x);
+  f(s.moment_y);
+  f(s.moment_z);
+  f(s.arm_i);
+  f(s.arm_j);
 }
 }  // namespace
 
@@ -41,14 +40,13 @@ void InteractionStore::push(std::uint32_t a, std::uint32_t b, const PairState& s
   i.push_back(a);
   j.push_back(b);
   d_eq.push_back(s.d_eq);
-  max_opening.push_back(s.max_opening);
+  max_opening.push_back(static_cast<float>(s.max_opening));
   shear_x.push_back(s.shear_force.x);
   shear_y.push_back(s.shear_force.y);
   shear_z.push_back(s.shear_force.z);
   kind.push_back(s.kind);
   unbreakable.push_back(s.unbreakable);
-  for (auto* v : {&force_x, &force_y, &force_z, &torque_i_x, &torque_i_y, &torque_i_z, &torque_j_x,
-                  &torque_j_y, &torque_j_z})
+  for (auto* v : {&force_x, &force_y, &force_z, &moment_x, &moment_y, &moment_z, &arm_i, &arm_j})
     v->push_back(0.0);
 }
 
@@ -66,6 +64,33 @@ void InteractionStore::build_adjacency(std::size_t particle_count) {
   j_slot.resize(size());
   std::vector<std::uint32_t> fill(j_offset.begin(), j_offset.end() - 1);
   for (std::size_t k = 0; k < size(); ++k) j_slot[fill[j[k]]++] = static_cast<std::uint32_t>(k);
+}
+
+void InteractionStore::rearrange(const std::vector<std::int32_t>& plan,
+                                 const std::vector<std::pair<std::uint32_t, std::uint32_t>>& added) {
+  const PairState fresh{};
+  auto remap = [&](auto& column, auto value_for_added) {
+    using T = typename std::decay_t<decltype(column)>::value_type;
+    std::vector<T> next(plan.size());
+    for (std::size_t s = 0; s < plan.size(); ++s)
+      next[s] = plan[s] >= 0 ? column[static_cast<std::size_t>(plan[s])]
+                             : static_cast<T>(value_for_added(static_cast<std::size_t>(-1 - plan[s])));
+    column.swap(next);
+  };
+  remap(i, [&](std::size_t b) { return added[b].first; });
+  remap(j, [&](std::size_t b) { return added[b].second; });
+  remap(d_eq, [&](std::size_t) { return fresh.d_eq; });
+  remap(max_opening, [&](std::size_t) { return fresh.max_opening; });
+  remap(shear_x, [&](std::size_t) { return 0.0; });
+  remap(shear_y, [&](std::size_t) { return 0.0; });
+  remap(shear_z, [&](std::size_t) { return 0.0; });
+  remap(kind, [&](std::size_t) { return InteractionKind::kNone; });
+  remap(unbreakable, [&](std::size_t) { return 0; });
+  // Outputs are rewritten by the next force stage: sized, not copied.
+  for (auto* v : {&force_x, &force_y, &force_z, &moment_x, &moment_y, &moment_z, &arm_i, &arm_j}) {
+    std::vector<double>().swap(*v);
+    v->assign(plan.size(), 0.0);
+  }
 }
 
 std::size_t InteractionStore::count(InteractionKind k) const {

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/vec3.hpp"
@@ -19,19 +20,22 @@ namespace rockdem {
 struct InteractionStore {
   std::vector<std::uint32_t> i, j;  // particle indices, i < j
 
-  // The bond law history (PairState, field by field).
+  // The bond law history (PairState, field by field). The softening history
+  // is kept in single precision: it only sets a damaged bond's secant.
   std::vector<double> d_eq;
-  std::vector<double> max_opening;
+  std::vector<float> max_opening;
   std::vector<double> shear_x, shear_y, shear_z;
   std::vector<InteractionKind> kind;
   std::vector<std::uint8_t> unbreakable;
 
-  // Written by the force stage, read by the gather: the force on j (i gets
-  // the opposite) and the torque it exerts on i and on j, arm x force with
-  // the arm from the centre to the contact point.
+  // Written by the force stage, read by the gather: the force F on j (i
+  // gets -F) and what the torques need. Both arms lie along the normal n
+  // (the contact point is on the line of centres), so the torques are
+  // -arm_i (n x F) on i and -arm_j (n x F) on j, arm_i = (D + Ri - Rj)/2 and
+  // arm_j = D - arm_i: m = n x F is stored once with the two arm lengths.
   std::vector<double> force_x, force_y, force_z;
-  std::vector<double> torque_i_x, torque_i_y, torque_i_z;
-  std::vector<double> torque_j_x, torque_j_y, torque_j_z;
+  std::vector<double> moment_x, moment_y, moment_z;
+  std::vector<double> arm_i, arm_j;
 
   // Which slots each particle p belongs to, in slot order (so the force sum
   // of every particle has the same order for any thread count): first the
@@ -48,35 +52,41 @@ struct InteractionStore {
   void push(std::uint32_t a, std::uint32_t b, const PairState& s);
 
   PairState state(std::size_t k) const {
-    return {d_eq[k], {shear_x[k], shear_y[k], shear_z[k]}, max_opening[k], kind[k],
-            unbreakable[k] != 0};
+    return {d_eq[k], {shear_x[k], shear_y[k], shear_z[k]}, static_cast<double>(max_opening[k]),
+            kind[k], unbreakable[k] != 0};
   }
   void set_state(std::size_t k, const PairState& s) {
     d_eq[k] = s.d_eq;
     shear_x[k] = s.shear_force.x;
     shear_y[k] = s.shear_force.y;
     shear_z[k] = s.shear_force.z;
-    max_opening[k] = s.max_opening;
+    max_opening[k] = static_cast<float>(s.max_opening);
     kind[k] = s.kind;
     unbreakable[k] = s.unbreakable;
   }
   Vec3 shear_force(std::size_t k) const { return {shear_x[k], shear_y[k], shear_z[k]}; }
   Vec3 force(std::size_t k) const { return {force_x[k], force_y[k], force_z[k]}; }
-  Vec3 torque_i(std::size_t k) const { return {torque_i_x[k], torque_i_y[k], torque_i_z[k]}; }
-  Vec3 torque_j(std::size_t k) const { return {torque_j_x[k], torque_j_y[k], torque_j_z[k]}; }
-  void set_output(std::size_t k, const Vec3& f, const Vec3& ti, const Vec3& tj) {
+  Vec3 moment(std::size_t k) const { return {moment_x[k], moment_y[k], moment_z[k]}; }
+  Vec3 torque_i(std::size_t k) const { return -arm_i[k] * moment(k); }
+  Vec3 torque_j(std::size_t k) const { return -arm_j[k] * moment(k); }
+  void set_output(std::size_t k, const Vec3& f, const Vec3& m, double ai, double aj) {
     force_x[k] = f.x;
     force_y[k] = f.y;
     force_z[k] = f.z;
-    torque_i_x[k] = ti.x;
-    torque_i_y[k] = ti.y;
-    torque_i_z[k] = ti.z;
-    torque_j_x[k] = tj.x;
-    torque_j_y[k] = tj.y;
-    torque_j_z[k] = tj.z;
+    moment_x[k] = m.x;
+    moment_y[k] = m.y;
+    moment_z[k] = m.z;
+    arm_i[k] = ai;
+    arm_j[k] = aj;
   }
 
   void build_adjacency(std::size_t particle_count);
+
+  // Rebuilds the arrays so that new slot s is old slot plan[s] when
+  // plan[s] >= 0, or a fresh kNone slot for added[-1 - plan[s]] otherwise.
+  // One array at a time (peak memory: the store plus one array).
+  void rearrange(const std::vector<std::int32_t>& plan,
+                 const std::vector<std::pair<std::uint32_t, std::uint32_t>>& added);
 
   std::size_t count(InteractionKind k) const;
   // Bytes held by the arrays (capacity), for the memory figures.

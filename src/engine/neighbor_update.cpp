@@ -8,12 +8,14 @@
 namespace rockdem {
 
 bool NeighborUpdate::due(const ParticleStore& p, const std::vector<Wall>& walls) const {
-  if (!built_ || reference_.size() != p.size()) return true;
+  if (!built_ || reference_.size() != 3 * p.size()) return true;
   const double limit = 0.5 * skin_;
   for (const Wall& w : walls)
     if (std::abs(w.position - w.reference_position) > limit) return true;
-  const double moved2 =
-      parallel_max(p.size(), [&](std::size_t k) { return norm2(p.pos[k] - reference_[k]); });
+  const double moved2 = parallel_max(p.size(), [&](std::size_t k) {
+    const Vec3 r{reference_[3 * k], reference_[3 * k + 1], reference_[3 * k + 2]};
+    return norm2(p.pos[k] - r);
+  });
   return moved2 > limit * limit;
 }
 
@@ -43,33 +45,39 @@ void NeighborUpdate::rebuild(const ParticleStore& p, InteractionStore& pairs,
                              std::vector<Wall>& walls) {
   const PairList near = find_pairs(p.pos, p.radius, 1.0, skin_);
 
-  // Merge the interacting slots (sorted) with the new neighbour pairs (sorted).
-  InteractionStore next;
-  next.reserve(pairs.size() + near.size() / 4);
-  std::size_t a = 0, b = 0;
+  // Merge the interacting slots (sorted) with the new neighbour pairs
+  // (sorted) into a plan: for each new slot, the old slot it keeps (>= 0)
+  // or the neighbour pair it adds (-1 - b). The store is then rebuilt one
+  // array at a time, so the peak memory is the store plus one array, not
+  // two stores.
   auto key = [](std::uint32_t x, std::uint32_t y) {
     return (static_cast<std::uint64_t>(x) << 32) | y;
   };
-  while (true) {
-    while (a < pairs.size() && pairs.kind[a] == InteractionKind::kNone) ++a;
-    const bool has_a = a < pairs.size(), has_b = b < near.size();
-    if (!has_a && !has_b) break;
-    const std::uint64_t ka = has_a ? key(pairs.i[a], pairs.j[a]) : UINT64_MAX;
-    const std::uint64_t kb = has_b ? key(near[b].first, near[b].second) : UINT64_MAX;
-    if (ka <= kb) {
-      next.push(pairs.i[a], pairs.j[a], pairs.state(a));
-      ++a;
-      if (ka == kb) ++b;
-    } else {
-      next.push(near[b].first, near[b].second, PairState{});
-      ++b;
+  std::vector<std::int32_t> plan;
+  plan.reserve(pairs.size() + near.size() / 8);
+  {
+    std::size_t a = 0, b = 0;
+    while (true) {
+      while (a < pairs.size() && pairs.kind[a] == InteractionKind::kNone) ++a;
+      const bool has_a = a < pairs.size(), has_b = b < near.size();
+      if (!has_a && !has_b) break;
+      const std::uint64_t ka = has_a ? key(pairs.i[a], pairs.j[a]) : UINT64_MAX;
+      const std::uint64_t kb = has_b ? key(near[b].first, near[b].second) : UINT64_MAX;
+      if (ka <= kb) {
+        plan.push_back(static_cast<std::int32_t>(a++));
+        if (ka == kb) ++b;
+      } else {
+        plan.push_back(-1 - static_cast<std::int32_t>(b++));
+      }
     }
   }
-  pairs = std::move(next);
+  pairs.rearrange(plan, near);
   pairs.build_adjacency(p.size());
 
   for (Wall& w : walls) rebuild_wall(p, w, skin_);
-  reference_ = p.pos;
+  reference_.resize(3 * p.size());
+  for (std::size_t k = 0; k < p.size(); ++k)
+    for (int a = 0; a < 3; ++a) reference_[3 * k + a] = static_cast<float>(p.pos[k][a]);
   built_ = true;
   ++rebuilds_;
 }

@@ -33,12 +33,15 @@ class NeighborUpdate {
   // Marks the next call of due() true (after bonds were added, say).
   void invalidate() { built_ = false; }
   std::uint64_t rebuild_count() const { return rebuilds_; }
+  std::size_t bytes() const { return reference_.capacity() * sizeof(float); }
 
  private:
   double skin_;
   bool built_ = false;
   std::uint64_t rebuilds_ = 0;
-  std::vector<Vec3> reference_;
+  // Positions at the last rebuild, in single precision: they only decide
+  // when to rebuild (a few nanometres against a skin of ~0.2 mm).
+  std::vector<float> reference_;
 };
 
 }  // namespace rockdem

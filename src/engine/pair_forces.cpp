@@ -85,9 +85,7 @@ void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants
     // Finished slots: forces and torques out, shear force kept.
     const Vec3T<Pack> f = fn * kin.normal + fs;
     const Vec3T<Pack> m = cross(kin.normal, f);
-    const Pack la = 0.5 * (kin.distance + ra - rb);  // arm of a; b's is la - D
-    const Vec3T<Pack> ti = -la * m;
-    const Vec3T<Pack> tj = (la - kin.distance) * m;
+    const Pack la = 0.5 * (kin.distance + ra - rb);  // arm of a; b's is D - la
     Pack sx(&s.shear_x[k], aligned), sy(&s.shear_y[k], aligned), sz(&s.shear_z[k], aligned);
     where(done, sx) = fs.x;
     where(done, sy) = fs.y;
@@ -98,12 +96,11 @@ void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants
     f.x.copy_to(&s.force_x[k], aligned);
     f.y.copy_to(&s.force_y[k], aligned);
     f.z.copy_to(&s.force_z[k], aligned);
-    ti.x.copy_to(&s.torque_i_x[k], aligned);
-    ti.y.copy_to(&s.torque_i_y[k], aligned);
-    ti.z.copy_to(&s.torque_i_z[k], aligned);
-    tj.x.copy_to(&s.torque_j_x[k], aligned);
-    tj.y.copy_to(&s.torque_j_y[k], aligned);
-    tj.z.copy_to(&s.torque_j_z[k], aligned);
+    m.x.copy_to(&s.moment_x[k], aligned);
+    m.y.copy_to(&s.moment_y[k], aligned);
+    m.z.copy_to(&s.moment_z[k], aligned);
+    la.copy_to(&s.arm_i[k], aligned);
+    (kin.distance - la).copy_to(&s.arm_j[k], aligned);
     if (all_of(done)) continue;
 
     // The rest: kinematics for the scalar law.
@@ -160,7 +157,7 @@ void scalar_pass(const ParticleStore& p, InteractionStore& pairs, const LawConst
       // A neighbour within the skin: does it touch yet? (gamma_int = 1
       // after the first step, Section 2.2.)
       if (in.dist[q] >= ra + rb) {
-        pairs.set_output(k, {}, {}, {});
+        pairs.set_output(k, {}, {}, 0.0, 0.0);
         continue;
       }
       s = PairState{};
@@ -180,28 +177,97 @@ void scalar_pass(const ParticleStore& p, InteractionStore& pairs, const LawConst
     pairs.set_state(k, s);
     const Vec3 f = fn * n + s.shear_force;
     const Vec3 m = cross(n, f);
-    const double la = 0.5 * (in.dist[q] + ra - rb);  // arm of a; b's is la - D
-    pairs.set_output(k, f, -la * m, (la - in.dist[q]) * m);
+    const double la = 0.5 * (in.dist[q] + ra - rb);  // arm of a; b's is D - la
+    pairs.set_output(k, f, m, la, in.dist[q] - la);
     if (ev != PairEvent::kNone) events.push_back({static_cast<std::uint32_t>(k), ev, n, c});
   }
 }
 
+// The slots of [begin, end) in blocks of kBlock (block boundaries fixed by
+// the slot index, so the same slots take the same path for any thread count).
+void compute_slots(const ParticleStore& p, InteractionStore& pairs, const LawConstants& law,
+                   double dt, std::size_t begin, std::size_t end, BlockScratch& scratch,
+                   std::vector<SlotEvent>& events) {
+  for (std::size_t b = begin; b < end;) {
+    const std::size_t stop = std::min(end, (b / kBlock + 1) * kBlock);
+    vector_pass(p, pairs, law, dt, b, stop, scratch);
+    scalar_pass(p, pairs, law, dt, b, scratch, events);
+    b = stop;
+  }
+}
+
+// force[q] and torque[q]: the sum over q's slots in slot order: first those
+// where q is j (the force as written), then those where q is i (contiguous,
+// the opposite force).
+ROCKDEM_INLINE void gather(ParticleStore& p, const InteractionStore& s, std::size_t q) {
+  double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+  for (std::uint32_t e = s.j_offset[q]; e < s.j_offset[q + 1]; ++e) {
+    const std::uint32_t k = s.j_slot[e];
+    fx += s.force_x[k];
+    fy += s.force_y[k];
+    fz += s.force_z[k];
+    tx -= s.arm_j[k] * s.moment_x[k];
+    ty -= s.arm_j[k] * s.moment_y[k];
+    tz -= s.arm_j[k] * s.moment_z[k];
+  }
+  for (std::uint32_t k = s.i_begin[q]; k < s.i_begin[q + 1]; ++k) {
+    fx -= s.force_x[k];
+    fy -= s.force_y[k];
+    fz -= s.force_z[k];
+    tx -= s.arm_i[k] * s.moment_x[k];
+    ty -= s.arm_i[k] * s.moment_y[k];
+    tz -= s.arm_i[k] * s.moment_z[k];
+  }
+  p.force[q] = {fx, fy, fz};
+  p.torque[q] = {tx, ty, tz};
+}
+
+// Particles per chunk when the gather is interleaved with the slots (see
+// EngineOptions::interleave_above).
+constexpr std::size_t kChunk = 512;
+
 }  // namespace
 
-void compute_pair_forces(const ParticleStore& p, InteractionStore& pairs, const LawConstants& law,
-                         double dt, std::vector<SlotEvent>& events) {
-  const std::size_t n = pairs.size();
-  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConstants& law,
+                       double dt, std::vector<SlotEvent>& events, std::size_t interleave_above) {
+  const std::size_t n = p.size();
   const std::size_t first_new = events.size();
 #pragma omp parallel
   {
     std::vector<SlotEvent> local;
     BlockScratch scratch;
+    if (pairs.size() <= interleave_above) {
+      // All slots (balanced over threads by blocks of slots), then all particles.
+      const std::size_t blocks = (pairs.size() + kBlock - 1) / kBlock;
+#pragma omp for schedule(static)
+      for (std::size_t b = 0; b < blocks; ++b)
+        compute_slots(p, pairs, law, dt, b * kBlock, std::min(pairs.size(), (b + 1) * kBlock),
+                      scratch, local);
 #pragma omp for schedule(static) nowait
-    for (std::size_t blk = 0; blk < blocks; ++blk) {
-      const std::size_t begin = blk * kBlock, end = std::min(n, begin + kBlock);
-      vector_pass(p, pairs, law, dt, begin, end, scratch);
-      scalar_pass(p, pairs, law, dt, begin, scratch, local);
+      for (std::size_t q = 0; q < n; ++q) gather(p, pairs, q);
+    } else {
+      // Slot (i, j) has i < j and slots are sorted by i, so once the slots
+      // of particles [0, c) are done, every particle below c has all of its
+      // slots. Each thread takes a contiguous range of chunks, computes the
+      // slots of a chunk and at once gathers its particles, except the few
+      // with a slot that belongs to an earlier thread's range: those wait
+      // for the barrier.
+      const std::size_t chunks = (n + kChunk - 1) / kChunk;
+      std::vector<std::uint32_t> deferred;
+      std::size_t my_first = n;  // first particle of this thread's range
+#pragma omp for schedule(static)
+      for (std::size_t c = 0; c < chunks; ++c) {
+        const std::size_t q0 = c * kChunk, q1 = std::min(n, q0 + kChunk);
+        my_first = std::min(my_first, q0);
+        compute_slots(p, pairs, law, dt, pairs.i_begin[q0], pairs.i_begin[q1], scratch, local);
+        for (std::size_t q = q0; q < q1; ++q) {
+          const bool waits = pairs.j_offset[q] < pairs.j_offset[q + 1] &&
+                             pairs.i[pairs.j_slot[pairs.j_offset[q]]] < my_first;
+          if (waits) deferred.push_back(static_cast<std::uint32_t>(q));
+          else gather(p, pairs, q);
+        }
+      }  // implicit barrier: every slot is done
+      for (std::uint32_t q : deferred) gather(p, pairs, q);
     }
     if (!local.empty()) {
 #pragma omp critical(rockdem_pair_events)
@@ -210,35 +276,6 @@ void compute_pair_forces(const ParticleStore& p, InteractionStore& pairs, const 
   }
   std::sort(events.begin() + static_cast<std::ptrdiff_t>(first_new), events.end(),
             [](const SlotEvent& x, const SlotEvent& y) { return x.slot < y.slot; });
-}
-
-void gather_pair_forces(ParticleStore& p, const InteractionStore& pairs) {
-  const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t q = 0; q < n; ++q) {
-    double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
-    // Slots where q is j: the force as written, the j torque.
-    for (std::uint32_t e = pairs.j_offset[q]; e < pairs.j_offset[q + 1]; ++e) {
-      const std::uint32_t k = pairs.j_slot[e];
-      fx += pairs.force_x[k];
-      fy += pairs.force_y[k];
-      fz += pairs.force_z[k];
-      tx += pairs.torque_j_x[k];
-      ty += pairs.torque_j_y[k];
-      tz += pairs.torque_j_z[k];
-    }
-    // Slots where q is i (contiguous): the opposite force, the i torque.
-    for (std::uint32_t k = pairs.i_begin[q]; k < pairs.i_begin[q + 1]; ++k) {
-      fx -= pairs.force_x[k];
-      fy -= pairs.force_y[k];
-      fz -= pairs.force_z[k];
-      tx += pairs.torque_i_x[k];
-      ty += pairs.torque_i_y[k];
-      tz += pairs.torque_i_z[k];
-    }
-    p.force[q] = {fx, fy, fz};
-    p.torque[q] = {tx, ty, tz};
-  }
 }
 
 }  // namespace rockdem

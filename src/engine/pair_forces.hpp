@@ -1,8 +1,7 @@
-// The two halves of the interaction stage: the bond law evaluated per slot
-// (parallel, each slot writes only itself), then the per-particle gather
-// that sums the slot forces in adjacency order (parallel, each particle
-// writes only itself). No atomics, so the result is the same for any number
-// of threads.
+// The interaction stage: the bond law evaluated per slot (each slot writes
+// only itself), and the per-particle sum of the slot forces in a fixed
+// order (each particle writes only itself). No atomics, so the result is
+// the same for any number of threads.
 #pragma once
 
 #include <cstdint>
@@ -22,14 +21,15 @@ struct SlotEvent {
   Vec3 point;
 };
 
-// Evaluates the bond law on every slot: updates the slot state and writes
-// its force and point of action. Neighbour slots (kNone) whose spheres now
-// overlap become frictional contacts with D_eq = Ra + Rb. Events are
-// appended to `events` in slot order.
-void compute_pair_forces(const ParticleStore& p, InteractionStore& pairs, const LawConstants& law,
-                         double dt, std::vector<SlotEvent>& events);
-
-// force[p] and torque[p] = the sum over p's slots (assigned, not added).
-void gather_pair_forces(ParticleStore& p, const InteractionStore& pairs);
+// The interaction stage of a step: the bond law on every slot (it updates
+// the slot state and writes the slot's force and moment), neighbour slots
+// (kNone) whose spheres now overlap becoming frictional contacts with
+// D_eq = Ra + Rb; then, per particle, force and torque = the sum over its
+// slots in a fixed order (assigned, not added). The two are interleaved per
+// chunk of particles for cache reuse. Events are appended in slot order.
+// Above `interleave_above` slots the particles are gathered chunk by chunk
+// right after their slots are computed (see EngineOptions).
+void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConstants& law,
+                       double dt, std::vector<SlotEvent>& events, std::size_t interleave_above);
 
 }  // namespace rockdem

@@ -17,8 +17,8 @@ namespace rockdem {
 
 // Wall time spent in each stage of step(), when timing is on.
 struct StageTimes {
-  double neighbors = 0, pair_forces = 0, gather = 0, walls = 0, integrate = 0, events = 0;
-  double total() const { return neighbors + pair_forces + gather + walls + integrate + events; }
+  double neighbors = 0, interactions = 0, walls = 0, integrate = 0, events = 0;
+  double total() const { return neighbors + interactions + walls + integrate + events; }
 };
 
 struct EngineOptions {
@@ -26,6 +26,12 @@ struct EngineOptions {
   double time_step = 0.0;          // [s]; 0 = choose automatically
   double time_step_safety = 0.5;   // times the P-wave estimate
   double skin_factor = 0.2;        // Verlet skin as a fraction of Rmin
+  // Slots above which the per-particle sums are interleaved with the slot
+  // computations, chunk by chunk, for cache reuse. Once the interaction
+  // arrays outgrow the last-level cache (~250 000 slots = 32 MB) this wins;
+  // below, two streaming passes are faster (measured: interleaving costs
+  // 25 % at 10^4 spheres and gains 10 % at 10^6). Results are the same.
+  std::size_t interleave_above = 250000;
 };
 
 class Simulation {
@@ -59,6 +65,10 @@ class Simulation {
   std::size_t tensile_cracks() const { return tensile_cracks_; }
   std::size_t shear_cracks() const { return shear_cracks_; }
   std::size_t initial_bonds() const { return initial_bonds_; }
+
+  // Bytes held for the particles, their interactions and the neighbour
+  // state (the figure "memory per particle" counts).
+  std::size_t memory_bytes() const;
 
   // Per-stage wall time of the steps run while timing is on.
   void set_stage_timing(bool on) { timing_ = on; }

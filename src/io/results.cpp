@@ -116,6 +116,11 @@ void write_summary_json(const std::string& path, const std::string& test,
   w.field("time_step", r.time_step).field("steps", r.steps).field("strain_rate", r.strain_rate);
   w.field("wall_seconds", r.wall_seconds).field("threads", threads);
   w.field("stop_reason", r.stop_reason);
+  w.field("neighbor_rebuilds", r.neighbor_rebuilds);
+  w.key("stage_seconds").begin_object();
+  w.field("neighbors", r.stage_seconds.neighbors).field("interactions", r.stage_seconds.interactions);
+  w.field("walls", r.stage_seconds.walls).field("integrate", r.stage_seconds.integrate);
+  w.field("cracks", r.stage_seconds.events).end_object();
   w.field("records", r.series.size());
   w.end_object();
   w.key("config").raw(resolved_config_json);

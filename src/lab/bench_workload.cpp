@@ -56,9 +56,9 @@ StepTiming time_steps(Simulation& sim, std::uint64_t steps, std::uint64_t warmup
   sim.set_stage_timing(false);
   StepTiming t;
   const StageTimes& after = sim.stage_times();
-  t.stages = {after.neighbors - before.neighbors, after.pair_forces - before.pair_forces,
-              after.gather - before.gather,       after.walls - before.walls,
-              after.integrate - before.integrate, after.events - before.events};
+  t.stages = {after.neighbors - before.neighbors, after.interactions - before.interactions,
+              after.walls - before.walls, after.integrate - before.integrate,
+              after.events - before.events};
   t.interactions = sim.interactions().size() - sim.interactions().count(InteractionKind::kNone);
   t.seconds_per_step = secs / static_cast<double>(steps);
   t.ns_per_interaction = t.interactions ? 1e9 * t.seconds_per_step / t.interactions : 0.0;

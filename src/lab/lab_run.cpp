@@ -34,6 +34,9 @@ LabResult run_lab_test(LabTest& test, Simulation& sim, const LabOptions& o,
       std::max(1.0, std::round(o.record_strain / (test.strain_rate() * res.time_step))));
 
   PeakTracker peak(o.stop_fraction);
+  sim.set_stage_timing(true);
+  const StageTimes times0 = sim.stage_times();
+  const std::uint64_t rebuilds0 = sim.neighbor_rebuilds();
   std::size_t cracks_seen = sim.cracks().size();
   double sum_axial = 0.0, sum_lateral = 0.0;
   std::uint64_t summed = 0, loading_steps = 0;
@@ -109,6 +112,11 @@ LabResult run_lab_test(LabTest& test, Simulation& sim, const LabOptions& o,
     if (!res.stop_reason.empty()) break;
   }
   res.steps = sim.step_count() - first_step;
+  const StageTimes& t = sim.stage_times();
+  res.stage_seconds = {t.neighbors - times0.neighbors, t.interactions - times0.interactions,
+                       t.walls - times0.walls, t.integrate - times0.integrate,
+                       t.events - times0.events};
+  res.neighbor_rebuilds = sim.neighbor_rebuilds() - rebuilds0;
   res.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
   return res;
 }

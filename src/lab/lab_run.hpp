@@ -35,6 +35,8 @@ struct LabResult {
   double time_step = 0.0;
   double wall_seconds = 0.0;
   double strain_rate = 0.0;
+  StageTimes stage_seconds;          // wall time per stage of step()
+  std::uint64_t neighbor_rebuilds = 0;
 };
 
 // Called after every record with the run so far (VTK frames, checkpoints);
