@@ -1,5 +1,7 @@
 // `rockdem run CONFIG.toml [--set section.key=value ...] [--out DIR]`: one lab
 // test from a config, results written to DIR.
+#include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -13,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "geometry/packing.hpp"
+#include "io/checkpoint_file.hpp"
 #include "io/job_config.hpp"
 #include "io/packing_cache.hpp"
 #include "io/packing_file.hpp"
@@ -29,7 +32,8 @@ struct RunArgs {
   std::string config;
   std::vector<std::string> set;
   std::string out;
-  std::string tests;  // "tension,ucs": several tests, one subdirectory each
+  std::string tests;   // "tension,ucs": several tests, one subdirectory each
+  std::string resume;  // a results directory to continue from its checkpoint
   bool force = false;
   bool quiet = false;
   bool plot = false;
@@ -40,10 +44,33 @@ struct RunOutcome {
   std::string test;
   CurveAnalysis analysis;
   std::string dir;
+  bool interrupted = false;
 };
 
+std::string in(const std::string& dir, const char* name) { return (fs::path(dir) / name).string(); }
+
+void write_summary(const std::string& out, const JobConfig& job, const Config& cfg,
+                   const Packing& packing, const LabJobResult& r, const CurveAnalysis& an,
+                   const CurveAnalysisOptions& ao) {
+  SpecimenSummary sp;
+  sp.particles = r.particles;
+  sp.bonds = r.bonds;
+  sp.gamma = r.gamma;
+  sp.coordination = r.coordination;
+  sp.porosity = describe_packing(packing).porosity;
+  sp.rmin = r.rmin;
+  sp.rmax = r.rmax;
+  sp.shape = packing.shape.describe();
+  sp.warnings = r.warnings;
+  write_summary_json(in(out, "summary.json"), job.job.test, sp, r.result, an, ao,
+                     cfg.resolved_json(), thread_count());
+}
+
 RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::string out) {
-  Config cfg = Config::load(a.config, set);
+  const bool resuming = !a.resume.empty();
+  if (resuming) out = a.resume;
+  // A resumed run reads the resolved config and the specimen it was started with.
+  Config cfg = resuming ? Config::load(in(out, "config.toml"), set) : Config::load(a.config, set);
   JobConfig job = read_job_config(cfg);
   cfg.reject_unknown();
   const int threads = a.threads >= 0 ? a.threads : job.threads;
@@ -51,55 +78,119 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   if (out.empty()) out = job.output.dir;
   if (out.empty())
     out = (fs::path("runs") / (fs::path(a.config).stem().string() + "-" + job.job.test)).string();
-  prepare_results_dir(out, a.force);
+
+  std::string state, state_test;
+  if (resuming) {
+    state = read_checkpoint(in(out, kCheckpointName), state_test);
+    if (state_test != job.job.test)
+      throw Error(fmt::format("{}: the checkpoint is of a {} test, the config of a {} test",
+                              out, state_test, job.job.test));
+  } else {
+    prepare_results_dir(out, a.force);
+  }
 
   ProgressLine line("rockdem " + job.job.test, a.quiet);
-  const Packing packing = obtain_packing(job.specimen, [&](double f, std::uint64_t steps) {
-    line.show(fmt::format("packing {} spheres: {:3.0f}% ({} steps)", job.specimen.packing.count,
-                          100 * f, steps));
-  });
+  const Packing packing =
+      resuming ? read_packing(in(out, "packing.txt"))
+               : obtain_packing(job.specimen, [&](double f, std::uint64_t steps) {
+                   line.show(fmt::format("packing {} spheres: {:3.0f}% ({} steps)",
+                                         job.specimen.packing.count, 100 * f, steps));
+                 });
   line.done();
-  write_packing((fs::path(out) / "packing.txt").string(), packing,
-                fmt::format("specimen of {}", a.config));
-  const PackingReport report = describe_packing(packing);
+  if (!resuming) {
+    // Written first, so that an interrupted run can be continued from them.
+    write_packing(in(out, "packing.txt"), packing, fmt::format("specimen of {}", a.config));
+    write_file_atomically(in(out, "config.toml"),
+                          "# resolved configuration of this run\n" + cfg.resolved_toml());
+  }
 
-  // ParaView frames every output.vtk_strain of axial strain (and the last).
+  // ParaView frames every output.vtk_strain of axial strain (and the last);
+  // checkpoints on the schedule of output.checkpoint_*.
   std::unique_ptr<VtkSeries> vtk;
   double next_frame = 0.0;
-  RecordHook on_record;
-  if (job.output.vtk_strain > 0.0)
-    on_record = [&](const Simulation& sim, const LabResult& so_far) {
+  auto save_checkpoint = [&](const LabRun& run) {
+    ArchiveWriter w;
+    run.save(w);
+    w.put(next_frame);
+    w.put(static_cast<bool>(vtk));
+    if (vtk) vtk->save(w);
+    write_checkpoint(in(out, kCheckpointName), job.job.test, w.bytes());
+    write_series_csv(in(out, "series.csv"), run.result().series);  // results so far
+    write_cracks_csv(in(out, "cracks.csv"), run.result().cracks);
+  };
+  using clock = std::chrono::steady_clock;
+  auto last_checkpoint = clock::now();
+  std::uint64_t last_checkpoint_step = 0;
+  const RecordHook on_record = [&](const LabRun& run) {
+    const Simulation& sim = run.sim();
+    const LabResult& so_far = run.result();
+    if (job.output.vtk_strain > 0.0) {
       const Measurement& m = so_far.series.back();
-      if (!vtk) vtk = std::make_unique<VtkSeries>((fs::path(out) / "vtk").string(), sim);
-      if (m.axial_strain + 1e-15 < next_frame && so_far.stop_reason.empty()) return;
-      vtk->write_frame(sim, so_far.cracks, m.time);
-      next_frame = m.axial_strain + job.output.vtk_strain;
-    };
-  const LabJobResult r =
-      run_lab_job(packing, job.job, [&](const Progress& p) { line.lab(p); }, on_record);
+      if (!vtk) vtk = std::make_unique<VtkSeries>(in(out, "vtk"), sim);
+      if (m.axial_strain + 1e-15 >= next_frame || !so_far.stop_reason.empty()) {
+        vtk->write_frame(sim, so_far.cracks, m.time);
+        next_frame = m.axial_strain + job.output.vtk_strain;
+      }
+    }
+    if (!so_far.stop_reason.empty()) return;
+    const bool by_steps = job.output.checkpoint_steps > 0 &&
+                          sim.step_count() - last_checkpoint_step >= job.output.checkpoint_steps;
+    const bool by_time =
+        job.output.checkpoint_minutes > 0.0 &&
+        std::chrono::duration<double>(clock::now() - last_checkpoint).count() >=
+            60.0 * job.output.checkpoint_minutes;
+    if (by_steps || by_time) {
+      save_checkpoint(run);
+      last_checkpoint = clock::now();
+      last_checkpoint_step = sim.step_count();
+    }
+  };
+  const auto before = [&](LabRun& run) {
+    if (!resuming) return;
+    ArchiveReader r(state);
+    run.load(r);
+    r.get(next_frame);
+    if (r.get<bool>()) {
+      vtk = std::make_unique<VtkSeries>(in(out, "vtk"), run.sim());
+      vtk->load(r);
+    }
+    last_checkpoint_step = run.sim().step_count();
+    line.done();
+    fmt::print(stderr, "rockdem: resuming {} at step {}\n", out, run.sim().step_count());
+  };
+  const auto after = [&](LabRun& run) {
+    if (run.result().interrupted) save_checkpoint(run);
+  };
+  LabJobResult r;
+  try {
+    r = run_lab_job(packing, job.job, [&](const Progress& p) { line.lab(p); }, on_record, before,
+                    after);
+  } catch (const Error& e) {
+    line.done();
+    if (fs::exists(in(out, kCheckpointName)))
+      throw Error(fmt::format("{}; the last good checkpoint is {} (step {}): rockdem run --resume {}",
+                              e.what(), in(out, kCheckpointName), last_checkpoint_step, out));
+    throw;
+  }
   line.done();
   for (const std::string& w : r.warnings) fmt::print(stderr, "rockdem: warning: {}\n", w);
 
   CurveAnalysisOptions ao;
   ao.compression = job.job.test != "tension";
   const CurveAnalysis an = analyse_curve(r.result.series, ao);
-
-  write_series_csv((fs::path(out) / "series.csv").string(), r.result.series);
-  write_cracks_csv((fs::path(out) / "cracks.csv").string(), r.result.cracks);
-  SpecimenSummary sp;
-  sp.particles = r.particles;
-  sp.bonds = r.bonds;
-  sp.gamma = r.gamma;
-  sp.coordination = r.coordination;
-  sp.porosity = report.porosity;
-  sp.rmin = r.rmin;
-  sp.rmax = r.rmax;
-  sp.shape = packing.shape.describe();
-  sp.warnings = r.warnings;
-  write_summary_json((fs::path(out) / "summary.json").string(), job.job.test, sp, r.result, an, ao,
-                     cfg.resolved_json(), thread_count());
-  write_file_atomically((fs::path(out) / "config.toml").string(),
-                        "# resolved configuration of this run\n" + cfg.resolved_toml());
+  write_series_csv(in(out, "series.csv"), r.result.series);
+  write_cracks_csv(in(out, "cracks.csv"), r.result.cracks);
+  write_summary(out, job, cfg, packing, r, an, ao);
+  if (r.result.interrupted) {
+    fmt::print(stderr,
+               "rockdem: interrupted at step {} (axial strain {:.4f} %): results so far and a "
+               "checkpoint are in {}; continue with: rockdem run --resume {}\n",
+               r.result.steps, r.result.series.empty() ? 0.0 : 100 * r.result.series.back().axial_strain,
+               out, out);
+    return {job.job.test, an, out, true};
+  }
+  std::error_code ec;
+  fs::remove(in(out, kCheckpointName), ec);  // finished: nothing to resume
 
   const bool tension = job.job.test == "tension";
   fmt::print("{} test on {} spheres (gamma_int {:.3f}, N {:.2f}), {} steps in {}\n",
@@ -122,14 +213,24 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   std::fflush(stdout);
   if (job.output.plots || a.plot)
     if (plot_results(out) != 0) throw Error(fmt::format("plotting '{}' failed", out));
-  return {job.job.test, an, out};
+  return {job.job.test, an, out, false};
+}
+
+// Exit code of a run that was interrupted (and can be resumed).
+constexpr int kInterruptedExit = 3;
+
+extern "C" void on_signal(int sig) {
+  interrupt_flag().store(true);
+  std::signal(sig, SIG_DFL);  // a second one stops at once
 }
 
 int run(const RunArgs& a) {
-  if (a.tests.empty()) {
-    run_one(a, a.set, a.out);
-    return 0;
-  }
+  if (a.config.empty() == a.resume.empty())
+    throw Error("give a config file to run, or --resume DIR to continue a run (not both)");
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  if (a.tests.empty() || !a.resume.empty())
+    return run_one(a, a.set, a.out).interrupted ? kInterruptedExit : 0;
   // Several tests on the same specimen: one subdirectory each, then what a
   // lab report gives.
   std::vector<RunOutcome> outcomes;
@@ -141,6 +242,7 @@ int run(const RunArgs& a) {
     std::vector<std::string> set = a.set;
     set.push_back("test.type=" + test);
     outcomes.push_back(run_one(a, set, (fs::path(base) / test).string()));
+    if (outcomes.back().interrupted) return kInterruptedExit;
   }
   const RunOutcome* tension = nullptr;
   const RunOutcome* ucs = nullptr;
@@ -165,7 +267,9 @@ int run(const RunArgs& a) {
 void add_run_command(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand("run", "Run one lab test from a TOML config");
-  cmd->add_option("config", a->config, "TOML configuration file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("config", a->config, "TOML configuration file")->check(CLI::ExistingFile);
+  cmd->add_option("--resume", a->resume,
+                  "Continue the interrupted run in this results directory from its checkpoint");
   cmd->add_option("--set", a->set, "Override a config value: section.key=value (repeatable)");
   cmd->add_option("--out", a->out, "Results directory (default: output.dir or runs/NAME-TEST)");
   cmd->add_option("--tests", a->tests,

@@ -4,8 +4,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(cmake make g++ libtomlplusplus-dev libcli11-dev libfmt-dev libeigen3-dev
-          libgtest-dev libbenchmark-dev python3 python3-matplotlib python3-numpy)
+packages=(cmake make g++ pkg-config libtomlplusplus-dev libcli11-dev libfmt-dev libeigen3-dev
+          libgtest-dev libbenchmark-dev python3 python3-matplotlib python3-numpy
+          clang libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")

@@ -3,5 +3,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-cd build
-ctest --output-on-failure --timeout 900 "$@"
+(cd build && ctest --output-on-failure --timeout 900 "$@")
+# A short fuzzing run of the packing reader and the config parser
+# (scripts/fuzz.sh 60 or longer for a real search).
+bash scripts/fuzz.sh 10

@@ -76,8 +76,10 @@ TEST(Vtk, FramesReadBackWithTheRightPointsCracksAndArrays) {
   const std::string dir = (fs::temp_directory_path() / "rockdem_vtk_test").string();
   fs::remove_all(dir);
   VtkSeries vtk(dir, *s.sim, true);
-  LabResult res = run_lab_test(test, *s.sim, job.lab, {}, [&](const Simulation& sim, const LabResult& r) {
-    if (r.series.size() % 20 == 1 || !r.stop_reason.empty()) vtk.write_frame(sim, r.cracks, sim.time());
+  LabResult res = run_lab_test(test, *s.sim, job.lab, {}, [&](const LabRun& run) {
+    const LabResult& r = run.result();
+    if (r.series.size() % 20 == 1 || !r.stop_reason.empty())
+      vtk.write_frame(run.sim(), r.cracks, run.sim().time());
   });
   ASSERT_GT(res.cracks.size(), 10u);
   ASSERT_GE(vtk.frames(), 2u);

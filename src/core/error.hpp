@@ -13,4 +13,10 @@ class Error : public std::runtime_error {
   explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 
+// The state went non-finite (a blow-up): the run cannot go on.
+class NonFiniteState : public Error {
+ public:
+  using Error::Error;
+};
+
 }  // namespace rockdem

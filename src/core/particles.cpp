@@ -1,5 +1,6 @@
 #include "core/particles.hpp"
 
+#include "core/serialize.hpp"
 #include "core/units.hpp"
 
 namespace rockdem {
@@ -33,6 +34,30 @@ void ParticleStore::reserve(std::size_t n) {
 }
 
 void ParticleStore::clear() { *this = ParticleStore{}; }
+
+void ParticleStore::save(ArchiveWriter& a) const {
+  a.put(pos);
+  a.put(vel);
+  a.put(angvel);
+  a.put(force);
+  a.put(torque);
+  a.put(radius);
+  a.put(mass);
+  a.put(inertia);
+  a.put(flags);
+}
+
+void ParticleStore::load(ArchiveReader& a) {
+  a.get(pos);
+  a.get(vel);
+  a.get(angvel);
+  a.get(force);
+  a.get(torque);
+  a.get(radius);
+  a.get(mass);
+  a.get(inertia);
+  a.get(flags);
+}
 
 namespace {
 template <class T>

@@ -44,6 +44,9 @@ struct ParticleStore {
   void permute(std::span<const std::uint32_t> order);
 
   bool driven(std::size_t i) const { return (flags[i] & kVelocityDriven) != 0; }
+
+  void save(class ArchiveWriter& a) const;
+  void load(class ArchiveReader& a);
 };
 
 // Mass and moment of inertia of a sphere of radius r and density rho.

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/serialize.hpp"
+
 namespace rockdem {
 
 namespace {
@@ -91,6 +93,20 @@ void InteractionStore::rearrange(const std::vector<std::int32_t>& plan,
     std::vector<double>().swap(*v);
     v->assign(plan.size(), 0.0);
   }
+}
+
+void InteractionStore::save(ArchiveWriter& a) const {
+  each_column(const_cast<InteractionStore&>(*this), [&](auto& v) { a.put(v); });
+  a.put(i_begin);
+  a.put(j_offset);
+  a.put(j_slot);
+}
+
+void InteractionStore::load(ArchiveReader& a) {
+  each_column(*this, [&](auto& v) { a.get(v); });
+  a.get(i_begin);
+  a.get(j_offset);
+  a.get(j_slot);
 }
 
 std::size_t InteractionStore::count(InteractionKind k) const {

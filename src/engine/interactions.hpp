@@ -89,6 +89,9 @@ struct InteractionStore {
                  const std::vector<std::pair<std::uint32_t, std::uint32_t>>& added);
 
   std::size_t count(InteractionKind k) const;
+
+  void save(class ArchiveWriter& a) const;
+  void load(class ArchiveReader& a);
   // Bytes held by the arrays (capacity), for the memory figures.
   std::size_t bytes() const;
 };

@@ -1,11 +1,47 @@
 #include "engine/neighbor_update.hpp"
 
 #include <cmath>
+#include <limits>
 
+#include <fmt/format.h>
+
+#include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "core/serialize.hpp"
 #include "geometry/cell_grid.hpp"
 
 namespace rockdem {
+
+void NeighborUpdate::save(ArchiveWriter& a) const {
+  a.put(skin_);
+  a.put(built_);
+  a.put(rebuilds_);
+  a.put(reference_);
+}
+
+void NeighborUpdate::load(ArchiveReader& a) {
+  a.get(skin_);
+  a.get(built_);
+  a.get(rebuilds_);
+  a.get(reference_);
+}
+
+void NeighborUpdate::throw_non_finite(const ParticleStore& p) {
+  std::size_t first = p.size(), count = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const Vec3& x = p.pos[k];
+    if (std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z)) continue;
+    if (first == p.size()) first = k;
+    ++count;
+  }
+  if (count == 0) return;
+  const Vec3& x = p.pos[first];
+  const Vec3& f = p.force[first];
+  throw NonFiniteState(fmt::format(
+      "the simulation blew up: particle {} (and {} more) has position ({:g}, {:g}, {:g}) and "
+      "force ({:g}, {:g}, {:g}); a smaller engine.time_step or time_step_safety may help",
+      first, count - 1, x.x, x.y, x.z, f.x, f.y, f.z));
+}
 
 bool NeighborUpdate::due(const ParticleStore& p, const std::vector<Wall>& walls) const {
   if (!built_ || reference_.size() != 3 * p.size()) return true;
@@ -14,8 +50,10 @@ bool NeighborUpdate::due(const ParticleStore& p, const std::vector<Wall>& walls)
     if (std::abs(w.position - w.reference_position) > limit) return true;
   const double moved2 = parallel_max(p.size(), [&](std::size_t k) {
     const Vec3 r{reference_[3 * k], reference_[3 * k + 1], reference_[3 * k + 2]};
-    return norm2(p.pos[k] - r);
+    const double d2 = norm2(p.pos[k] - r);
+    return d2 == d2 ? d2 : std::numeric_limits<double>::infinity();  // NaN counts as infinitely far
   });
+  if (std::isinf(moved2)) throw_non_finite(p);
   return moved2 > limit * limit;
 }
 

@@ -21,7 +21,9 @@ class NeighborUpdate {
 
   // True when a rebuild is due: never built, or a particle or a wall moved
   // more than half the skin since the last rebuild (two particles closing
-  // in from both sides then need a full skin to meet).
+  // in from both sides then need a full skin to meet). A non-finite
+  // position (the run blew up) throws NonFiniteState naming the particle:
+  // this pass reads every position each step anyway.
   bool due(const ParticleStore& p, const std::vector<Wall>& walls) const;
 
   // Keeps every interacting slot (bonds and contacts, with their history),
@@ -35,7 +37,12 @@ class NeighborUpdate {
   std::uint64_t rebuild_count() const { return rebuilds_; }
   std::size_t bytes() const { return reference_.capacity() * sizeof(float); }
 
+  void save(class ArchiveWriter& a) const;
+  void load(class ArchiveReader& a);
+
  private:
+  static void throw_non_finite(const ParticleStore& p);
+
   double skin_;
   bool built_ = false;
   std::uint64_t rebuilds_ = 0;

@@ -4,7 +4,10 @@
 #include <chrono>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "core/error.hpp"
+#include "core/serialize.hpp"
 #include "engine/bonding.hpp"
 #include "engine/integrator.hpp"
 #include "engine/time_step.hpp"
@@ -29,9 +32,17 @@ std::size_t Simulation::bond(double gamma) {
 }
 
 double Simulation::time_step() {
-  if (dt_ <= 0.0) {
+  if (dt_ <= 0.0 || !dt_checked_) {
     if (neighbors_.due(particles_, walls_)) neighbors_.rebuild(particles_, pairs_, walls_);
-    dt_ = choose_time_step(particles_, pairs_, walls_, material_, options_.time_step_safety);
+    const double stable = stability_time_step(particles_, pairs_, walls_, material_);
+    if (dt_ > 0.0 && dt_ > stable)
+      throw Error(fmt::format(
+          "engine.time_step = {:.4g} s is above the stability limit of this specimen ({:.4g} s): "
+          "the run would blow up; leave it out to have it chosen",
+          dt_, stable));
+    if (dt_ <= 0.0)
+      dt_ = choose_time_step(particles_, pairs_, walls_, material_, options_.time_step_safety);
+    dt_checked_ = true;
   }
   return dt_;
 }
@@ -63,6 +74,61 @@ void Simulation::step() {
   time_ += dt;
 }
 
+void Simulation::save(ArchiveWriter& a) const {
+  particles_.save(a);
+  pairs_.save(a);
+  neighbors_.save(a);
+  a.put(static_cast<std::uint64_t>(walls_.size()));
+  for (const Wall& w : walls_) {
+    a.put(w.axis);
+    a.put(w.side);
+    a.put(w.position);
+    a.put(w.velocity);
+    a.put(w.friction);
+    a.put(w.normal_force);
+    a.put(w.stiffness);
+    a.put(w.touching);
+    a.put(w.candidates);
+    a.put(w.shear_force);
+    a.put(w.reference_position);
+  }
+  a.put(dt_);
+  a.put(step_);
+  a.put(time_);
+  a.put(initial_bonds_);
+  a.put(cracks_);
+  a.put(tensile_cracks_);
+  a.put(shear_cracks_);
+}
+
+void Simulation::load(ArchiveReader& a) {
+  particles_.load(a);
+  pairs_.load(a);
+  neighbors_.load(a);
+  walls_.resize(a.get<std::uint64_t>());
+  for (Wall& w : walls_) {
+    a.get(w.axis);
+    a.get(w.side);
+    a.get(w.position);
+    a.get(w.velocity);
+    a.get(w.friction);
+    a.get(w.normal_force);
+    a.get(w.stiffness);
+    a.get(w.touching);
+    a.get(w.candidates);
+    a.get(w.shear_force);
+    a.get(w.reference_position);
+  }
+  a.get(dt_);
+  dt_checked_ = true;  // checked when the run began
+  a.get(step_);
+  a.get(time_);
+  a.get(initial_bonds_);
+  a.get(cracks_);
+  a.get(tensile_cracks_);
+  a.get(shear_cracks_);
+}
+
 std::size_t Simulation::memory_bytes() const {
   const ParticleStore& p = particles_;
   std::size_t b = pairs_.bytes() + neighbors_.bytes();
@@ -74,7 +140,11 @@ std::size_t Simulation::memory_bytes() const {
 }
 
 void Simulation::update_neighbors() {
-  if (neighbors_.due(particles_, walls_)) neighbors_.rebuild(particles_, pairs_, walls_);
+  try {
+    if (neighbors_.due(particles_, walls_)) neighbors_.rebuild(particles_, pairs_, walls_);
+  } catch (const NonFiniteState& e) {
+    throw NonFiniteState(fmt::format("at step {}: {}", step_, e.what()));
+  }
 }
 
 void Simulation::record_events() {

@@ -55,7 +55,10 @@ class Simulation {
 
   // The time step, chosen on first use (after bonds and walls are set up).
   double time_step();
-  void set_time_step(double dt) { dt_ = dt; }
+  void set_time_step(double dt) {
+    dt_ = dt;
+    dt_checked_ = false;
+  }
 
   std::uint64_t step_count() const { return step_; }
   double time() const { return time_; }
@@ -74,6 +77,12 @@ class Simulation {
   void set_stage_timing(bool on) { timing_ = on; }
   const StageTimes& stage_times() const { return times_; }
 
+  // The whole dynamic state (particles, interactions with their history,
+  // walls, neighbour lists, clock, cracks), bit for bit. load() expects a
+  // Simulation built from the same configuration.
+  void save(class ArchiveWriter& a) const;
+  void load(class ArchiveReader& a);
+
   // Forces a neighbour rebuild at the next step (after moving things by hand).
   void invalidate_neighbors() { neighbors_.invalidate(); }
   std::uint64_t neighbor_rebuilds() const { return neighbors_.rebuild_count(); }
@@ -91,6 +100,7 @@ class Simulation {
   NeighborUpdate neighbors_;
 
   double dt_ = 0.0;
+  bool dt_checked_ = false;  // a given time step is checked against the bonds once
   std::uint64_t step_ = 0;
   double time_ = 0.0;
   std::size_t initial_bonds_ = 0;

@@ -61,6 +61,22 @@ Config Config::parse(std::string_view text, const std::string& source,
                      const std::vector<std::string>& overrides) {
   Config c;
   c.source_ = source;
+  // TOML allows no control characters but tab, LF and CR; refusing them here
+  // also keeps them from toml++ 3.3, which asserts on a NUL inside a key
+  // (found by fuzz/fuzz_config.cpp).
+  std::size_t line = 1, column = 1;
+  for (const char ch : text) {
+    const auto u = static_cast<unsigned char>(ch);
+    if ((u < 0x20 && u != '\t' && u != '\n' && u != '\r') || u == 0x7f)
+      throw Error(fmt::format("{}:{}:{}: control character 0x{:02x} is not allowed in TOML", source,
+                              line, column, u));
+    if (ch == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
   try {
     c.table_ = toml::parse(text, source);
   } catch (const toml::parse_error& e) {

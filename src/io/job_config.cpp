@@ -27,6 +27,7 @@ SpecimenConfig read_specimen_config(Config& c) {
   p.pressure = c.number(sec, "packing_pressure", 1.0e-4, Range::open(0.0, 1e-2));
   p.floater_contacts =
       static_cast<int>(c.integer(sec, "floater_contacts", 3, Range::closed(0, 6)));
+  s.bonding.max_overlap = c.number(sec, "max_overlap", 0.05, Range::non_negative());
   // Bonding by gamma_int, or by the coordination number it should give; the
   // default is the granite of Table 3, N = 13.
   const auto gamma = c.optional_number(sec, "gamma_int", Range::closed(1.0, 3.0));
@@ -101,6 +102,9 @@ JobConfig read_job_config(Config& c) {
   j.output.dir = c.text(o, "dir", "");
   j.output.vtk_strain = c.number(o, "vtk_strain", 0.0, Range::non_negative());
   j.output.plots = c.flag(o, "plots", false);
+  j.output.checkpoint_minutes = c.number(o, "checkpoint_minutes", 10.0, Range::non_negative());
+  j.output.checkpoint_steps =
+      static_cast<std::uint64_t>(c.integer(o, "checkpoint_steps", 0, Range::closed(0, 1e12)));
   return j;
 }
 

@@ -175,6 +175,18 @@ void VtkSeries::write_frame(const Simulation& sim, const std::vector<CrackRecord
   write_collections();
 }
 
+void VtkSeries::save(ArchiveWriter& a) const {
+  a.put(reference_);
+  a.put(initial_bonds_);
+  a.put(times_);
+}
+
+void VtkSeries::load(ArchiveReader& a) {
+  a.get(reference_);
+  a.get(initial_bonds_);
+  a.get(times_);
+}
+
 void VtkSeries::write_collections() const {
   std::vector<std::string> kinds = {"particles", "cracks"};
   if (bonds_) kinds.push_back("bonds");

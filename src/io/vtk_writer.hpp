@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/serialize.hpp"
 #include "engine/simulation.hpp"
 #include "lab/lab_run.hpp"
 
@@ -28,6 +29,10 @@ class VtkSeries {
   void write_collections() const;
 
   std::size_t frames() const { return times_.size(); }
+
+  // For checkpoints: the reference positions and frames so far.
+  void save(ArchiveWriter& a) const;
+  void load(ArchiveReader& a);
 
  private:
   std::string dir_;

@@ -15,7 +15,9 @@ std::unique_ptr<LabTest> make_lab_test(const LabJob& job, const SpecimenShape& s
 
 LabJobResult run_lab_job(const Packing& packing, const LabJob& job,
                          const std::function<void(const Progress&)>& progress,
-                         const RecordHook& on_record) {
+                         const RecordHook& on_record,
+                         const std::function<void(LabRun&)>& before,
+                         const std::function<void(LabRun&)>& after) {
   std::unique_ptr<LabTest> test = make_lab_test(job, packing.shape);
   Specimen s = make_specimen(packing, job.material, job.engine, job.bonding);
   LabJobResult out;
@@ -26,7 +28,10 @@ LabJobResult run_lab_job(const Packing& packing, const LabJob& job,
   out.rmin = s.rmin;
   out.rmax = s.rmax;
   out.warnings = s.warnings;
-  out.result = run_lab_test(*test, *s.sim, job.lab, progress, on_record);
+  LabRun run(*test, *s.sim, job.lab);
+  if (before) before(run);
+  out.result = run.run(progress, on_record);
+  if (after) after(run);
   return out;
 }
 

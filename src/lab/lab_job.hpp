@@ -36,8 +36,12 @@ struct LabJobResult {
 // Makes the test object for job.test; throws Error for an unknown name.
 std::unique_ptr<LabTest> make_lab_test(const LabJob& job, const SpecimenShape& shape);
 
+// `before` sees the run before it starts (to load a checkpoint into it),
+// `after` when it has stopped (to checkpoint an interrupted run).
 LabJobResult run_lab_job(const Packing& packing, const LabJob& job,
                          const std::function<void(const Progress&)>& progress = {},
-                         const RecordHook& on_record = {});
+                         const RecordHook& on_record = {},
+                         const std::function<void(LabRun&)>& before = {},
+                         const std::function<void(LabRun&)>& after = {});
 
 }  // namespace rockdem

@@ -4,9 +4,17 @@
 #include <chrono>
 #include <cmath>
 
+#include <fmt/format.h>
+
+#include "core/serialize.hpp"
 #include "engine/energy.hpp"
 
 namespace rockdem {
+
+std::atomic<bool>& interrupt_flag() {
+  static std::atomic<bool> flag{false};
+  return flag;
+}
 
 bool PeakTracker::update(double strain, double stress, double min_peak_strain) {
   if (stress > peak_) {
@@ -21,104 +29,174 @@ bool PeakTracker::update(double strain, double stress, double min_peak_strain) {
   return past_ && stress <= fraction_ * peak_;
 }
 
-LabResult run_lab_test(LabTest& test, Simulation& sim, const LabOptions& o,
-                       const std::function<void(const Progress&)>& progress,
-                       const RecordHook& on_record) {
+LabRun::LabRun(LabTest& test, Simulation& sim, const LabOptions& options)
+    : test_(test), sim_(sim), o_(options), peak_(options.stop_fraction) {}
+
+const LabResult& LabRun::run(const std::function<void(const Progress&)>& progress,
+                             const RecordHook& on_record) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
-  test.setup(sim);
-  LabResult res;
-  res.time_step = sim.time_step();
-  res.strain_rate = test.strain_rate();
-  const auto every = static_cast<std::uint64_t>(
-      std::max(1.0, std::round(o.record_strain / (test.strain_rate() * res.time_step))));
-
-  PeakTracker peak(o.stop_fraction);
-  sim.set_stage_timing(true);
-  const StageTimes times0 = sim.stage_times();
-  const std::uint64_t rebuilds0 = sim.neighbor_rebuilds();
-  std::size_t cracks_seen = sim.cracks().size();
-  double sum_axial = 0.0, sum_lateral = 0.0;
-  std::uint64_t summed = 0, loading_steps = 0;
+  if (!started_) {
+    test_.setup(sim_);
+    res_.time_step = sim_.time_step();
+    res_.strain_rate = test_.strain_rate();
+    every_ = static_cast<std::uint64_t>(
+        std::max(1.0, std::round(o_.record_strain / (test_.strain_rate() * res_.time_step))));
+    cracks_seen_ = sim_.cracks().size();
+    first_step_ = sim_.step_count();
+    started_ = true;
+  }
+  res_.stop_reason.clear();
+  res_.interrupted = false;
+  sim_.set_stage_timing(true);
+  const StageTimes times0 = sim_.stage_times();
+  const std::uint64_t rebuilds0 = sim_.neighbor_rebuilds();
   auto last_report = start;
-  const std::uint64_t first_step = sim.step_count();
+  const std::uint64_t steps_here0 = sim_.step_count();
 
   for (;;) {
-    sim.step();
-    test.control(sim);
-    const std::uint64_t done = sim.step_count() - first_step;
+    if (interrupt_flag().load(std::memory_order_relaxed)) {
+      res_.stop_reason = "interrupted";
+      res_.interrupted = true;
+      break;
+    }
+    sim_.step();
+    test_.control(sim_);
+    const std::uint64_t done = sim_.step_count() - first_step_;
 
     // Cracks of this step, stamped with the current axial strain.
-    if (sim.cracks().size() > cracks_seen) {
-      const double eps = test.loading() ? test.axial_strain(sim) : 0.0;
-      for (; cracks_seen < sim.cracks().size(); ++cracks_seen)
-        res.cracks.push_back({sim.cracks()[cracks_seen], eps});
+    if (sim_.cracks().size() > cracks_seen_) {
+      const double eps = test_.loading() ? test_.axial_strain(sim_) : 0.0;
+      for (; cracks_seen_ < sim_.cracks().size(); ++cracks_seen_)
+        res_.cracks.push_back({sim_.cracks()[cracks_seen_], eps});
     }
-    if (!test.loading()) {
-      if (done >= o.max_steps) {
-        res.stop_reason = "maximum number of steps reached in the preparation stage";
+    if (!test_.loading()) {
+      if (done >= o_.max_steps) {
+        res_.stop_reason = "maximum number of steps reached in the preparation stage";
         break;
       }
       continue;
     }
-    ++loading_steps;
-    sum_axial += test.axial_stress(sim);
-    sum_lateral += test.lateral_stress(sim);
-    ++summed;
-    if (loading_steps % every != 0) continue;
+    ++loading_steps_;
+    sum_axial_ += test_.axial_stress(sim_);
+    sum_lateral_ += test_.lateral_stress(sim_);
+    ++summed_;
+    if (loading_steps_ % every_ != 0) continue;
 
-    Measurement m;
-    m.step = sim.step_count();
-    m.time = sim.time();
-    m.axial_strain = test.axial_strain(sim);
-    test.strains(sim, m.lateral_strain, m.volumetric_strain);
-    m.axial_stress = sum_axial / static_cast<double>(summed);
-    m.lateral_stress = sum_lateral / static_cast<double>(summed);
-    sum_axial = sum_lateral = 0.0;
-    summed = 0;
-    m.tensile_cracks = sim.tensile_cracks();
-    m.shear_cracks = sim.shear_cracks();
-    m.kinetic_energy = kinetic_energy(sim.particles());
-    m.unbalanced = unbalanced_force_ratio(sim.particles(), sim.interactions());
-    res.series.push_back(m);
-
+    record();
+    const Measurement& m = res_.series.back();
     const double q = m.axial_stress - m.lateral_stress;
-    const bool stop_peak = peak.update(m.axial_strain, q, 20.0 * o.record_strain);
-    if (stop_peak) res.stop_reason = "stress fell below the set fraction of the peak";
-    if (m.axial_strain >= o.max_strain) res.stop_reason = "maximum axial strain reached";
-    if (done >= o.max_steps) res.stop_reason = "maximum number of steps reached";
-    if (on_record) on_record(sim, res);  // stop_reason is set on the last record
+    if (peak_.update(m.axial_strain, q, 20.0 * o_.record_strain))
+      res_.stop_reason = "stress fell below the set fraction of the peak";
+    if (m.axial_strain >= o_.max_strain) res_.stop_reason = "maximum axial strain reached";
+    if (done >= o_.max_steps) res_.stop_reason = "maximum number of steps reached";
 
+    const double secs = std::chrono::duration<double>(clock::now() - start).count();
+    res_.steps = done;
+    res_.wall_seconds = wall_before_ + secs;
+    if (on_record) on_record(*this);  // stop_reason is set on the last record
     const auto now = clock::now();
-    if (progress && (now - last_report > std::chrono::milliseconds(500) || !res.stop_reason.empty())) {
+    if (progress && (now - last_report > std::chrono::milliseconds(500) || !res_.stop_reason.empty())) {
       last_report = now;
-      const double secs = std::chrono::duration<double>(now - start).count();
       Progress p;
-      p.step = sim.step_count();
-      p.steps_per_second = secs > 0 ? static_cast<double>(done) / secs : 0.0;
+      p.step = sim_.step_count();
+      p.steps_per_second = secs > 0 ? static_cast<double>(sim_.step_count() - steps_here0) / secs : 0.0;
       p.axial_strain = m.axial_strain;
       p.stress = q;
-      p.peak = peak.peak();
-      p.cracks = sim.cracks().size();
+      p.peak = peak_.peak();
+      p.cracks = sim_.cracks().size();
       // Before the peak the end is unknown: count against the strain limit.
       // After it, against the drop still to come.
-      double f = std::clamp(m.axial_strain / o.max_strain, 0.0, 1.0);
-      if (peak.past_peak() && peak.peak() > 0)
-        f = std::max(f, std::clamp((1.0 - q / peak.peak()) / (1.0 - o.stop_fraction), 0.0, 1.0));
-      p.fraction = res.stop_reason.empty() ? f : 1.0;
+      double f = std::clamp(m.axial_strain / o_.max_strain, 0.0, 1.0);
+      if (peak_.past_peak() && peak_.peak() > 0)
+        f = std::max(f, std::clamp((1.0 - q / peak_.peak()) / (1.0 - o_.stop_fraction), 0.0, 1.0));
+      p.fraction = res_.stop_reason.empty() ? f : 1.0;
       p.eta_seconds = f > 0.02 ? secs * (1.0 - f) / f : -1.0;
       progress(p);
     }
-    if (!res.stop_reason.empty()) break;
+    if (!res_.stop_reason.empty()) break;
   }
-  res.steps = sim.step_count() - first_step;
-  const StageTimes& t = sim.stage_times();
-  res.stage_seconds = {t.neighbors - times0.neighbors, t.interactions - times0.interactions,
-                       t.walls - times0.walls, t.integrate - times0.integrate,
-                       t.events - times0.events};
-  res.neighbor_rebuilds = sim.neighbor_rebuilds() - rebuilds0;
-  res.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
-  return res;
+  res_.steps = sim_.step_count() - first_step_;
+  const double secs = std::chrono::duration<double>(clock::now() - start).count();
+  res_.wall_seconds = wall_before_ + secs;
+  const StageTimes& t = sim_.stage_times();
+  res_.stage_seconds = {times_before_.neighbors + t.neighbors - times0.neighbors,
+                        times_before_.interactions + t.interactions - times0.interactions,
+                        times_before_.walls + t.walls - times0.walls,
+                        times_before_.integrate + t.integrate - times0.integrate,
+                        times_before_.events + t.events - times0.events};
+  res_.neighbor_rebuilds = rebuilds_before_ + sim_.neighbor_rebuilds() - rebuilds0;
+  // What a later resume adds to.
+  wall_before_ = res_.wall_seconds;
+  times_before_ = res_.stage_seconds;
+  rebuilds_before_ = res_.neighbor_rebuilds;
+  return res_;
+}
+
+void LabRun::record() {
+  Measurement m;
+  m.step = sim_.step_count();
+  m.time = sim_.time();
+  m.axial_strain = test_.axial_strain(sim_);
+  test_.strains(sim_, m.lateral_strain, m.volumetric_strain);
+  m.axial_stress = sum_axial_ / static_cast<double>(summed_);
+  m.lateral_stress = sum_lateral_ / static_cast<double>(summed_);
+  sum_axial_ = sum_lateral_ = 0.0;
+  summed_ = 0;
+  m.tensile_cracks = sim_.tensile_cracks();
+  m.shear_cracks = sim_.shear_cracks();
+  m.kinetic_energy = kinetic_energy(sim_.particles());
+  m.unbalanced = unbalanced_force_ratio(sim_.particles(), sim_.interactions());
+  res_.series.push_back(m);
+}
+
+void LabRun::save(ArchiveWriter& a) const {
+  sim_.save(a);
+  test_.save(a);
+  a.put(res_.series);
+  a.put(res_.cracks);
+  a.put(res_.time_step);
+  a.put(res_.strain_rate);
+  a.put(peak_);
+  a.put(started_);
+  a.put(every_);
+  a.put(first_step_);
+  a.put(loading_steps_);
+  a.put(summed_);
+  a.put(cracks_seen_);
+  a.put(sum_axial_);
+  a.put(sum_lateral_);
+  a.put(res_.wall_seconds);
+  a.put(res_.stage_seconds);
+  a.put(res_.neighbor_rebuilds);
+}
+
+void LabRun::load(ArchiveReader& a) {
+  sim_.load(a);
+  test_.load(a);
+  a.get(res_.series);
+  a.get(res_.cracks);
+  a.get(res_.time_step);
+  a.get(res_.strain_rate);
+  a.get(peak_);
+  a.get(started_);
+  a.get(every_);
+  a.get(first_step_);
+  a.get(loading_steps_);
+  a.get(summed_);
+  a.get(cracks_seen_);
+  a.get(sum_axial_);
+  a.get(sum_lateral_);
+  a.get(wall_before_);
+  a.get(times_before_);
+  a.get(rebuilds_before_);
+}
+
+LabResult run_lab_test(LabTest& test, Simulation& sim, const LabOptions& options,
+                       const std::function<void(const Progress&)>& progress,
+                       const RecordHook& on_record) {
+  LabRun run(test, sim, options);
+  return run.run(progress, on_record);
 }
 
 }  // namespace rockdem

@@ -1,6 +1,8 @@
-// The run loop of every lab test: step, control, record, stop after the peak.
+// The run loop of every lab test: step, control, record, stop after the
+// peak; with checkpoints it can stop and continue bit for bit.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -30,7 +32,8 @@ struct Progress {
 struct LabResult {
   std::vector<Measurement> series;
   std::vector<CrackRecord> cracks;
-  std::string stop_reason;
+  std::string stop_reason;  // empty while running
+  bool interrupted = false;  // stopped by a signal: the run can be resumed
   std::uint64_t steps = 0;
   double time_step = 0.0;
   double wall_seconds = 0.0;
@@ -39,21 +42,11 @@ struct LabResult {
   std::uint64_t neighbor_rebuilds = 0;
 };
 
-// Called after every record with the run so far (VTK frames, checkpoints);
-// on the last record, the result's stop_reason is already set.
-using RecordHook = std::function<void(const Simulation&, const LabResult&)>;
-
-// Runs test on sim until the stop rule ends it. `progress` is called about
-// twice a second of wall time.
-LabResult run_lab_test(LabTest& test, Simulation& sim, const LabOptions& options,
-                       const std::function<void(const Progress&)>& progress = {},
-                       const RecordHook& on_record = {});
-
 // The stop rule: track the peak of the deviator; stop once it has fallen to
 // `fraction` of the peak, or at the maximum strain.
 class PeakTracker {
  public:
-  explicit PeakTracker(double fraction) : fraction_(fraction) {}
+  explicit PeakTracker(double fraction = 0.5) : fraction_(fraction) {}
   // Feeds one record; true when the run should stop.
   bool update(double strain, double stress, double min_peak_strain);
   double peak() const { return peak_; }
@@ -65,5 +58,55 @@ class PeakTracker {
   double peak_ = 0.0, peak_strain_ = 0.0;
   bool past_ = false;
 };
+
+// Set by a signal handler: the run stops after the current step.
+std::atomic<bool>& interrupt_flag();
+
+class LabRun;
+// Called after every record with the run so far (VTK frames, checkpoints);
+// on the last record, the result's stop_reason is already set.
+using RecordHook = std::function<void(const LabRun&)>;
+
+class LabRun {
+ public:
+  LabRun(LabTest& test, Simulation& sim, const LabOptions& options);
+
+  // Sets the test up (first run) and steps until the stop rule, an
+  // interruption or the step limit ends the run.
+  const LabResult& run(const std::function<void(const Progress&)>& progress = {},
+                       const RecordHook& on_record = {});
+
+  const LabResult& result() const { return res_; }
+  const Simulation& sim() const { return sim_; }
+
+  // Everything needed to continue: the simulation, the test's own state and
+  // the loop's (records so far, peak, running sums). load() expects a
+  // LabRun made from the same configuration and packing, not yet run.
+  void save(ArchiveWriter& a) const;
+  void load(ArchiveReader& a);
+
+ private:
+  void record();
+  void report(const std::function<void(const Progress&)>& progress, bool last);
+
+  LabTest& test_;
+  Simulation& sim_;
+  LabOptions o_;
+  LabResult res_;
+  PeakTracker peak_;
+  bool started_ = false;
+  std::uint64_t every_ = 1, first_step_ = 0, loading_steps_ = 0, summed_ = 0;
+  std::size_t cracks_seen_ = 0;
+  double sum_axial_ = 0.0, sum_lateral_ = 0.0;
+  double wall_before_ = 0.0;  // wall seconds of the part run before a resume
+  StageTimes times_before_{};
+  std::uint64_t rebuilds_before_ = 0;
+};
+
+// Runs test on sim until the stop rule ends it. `progress` is called about
+// twice a second of wall time.
+LabResult run_lab_test(LabTest& test, Simulation& sim, const LabOptions& options,
+                       const std::function<void(const Progress&)>& progress = {},
+                       const RecordHook& on_record = {});
 
 }  // namespace rockdem

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/serialize.hpp"
 #include "engine/simulation.hpp"
 #include "geometry/specimen_shape.hpp"
 
@@ -70,6 +71,9 @@ class LabTest {
   virtual bool loading() const { return true; }
   // Axial strain rate used [1/s].
   virtual double strain_rate() const = 0;
+  // The test's own state for checkpoints (after setup()).
+  virtual void save(ArchiveWriter& a) const = 0;
+  virtual void load(ArchiveReader& a) = 0;
 };
 
 }  // namespace rockdem

@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "engine/bonding.hpp"
+#include "geometry/cell_grid.hpp"
 
 namespace rockdem {
 
@@ -17,6 +18,15 @@ Specimen make_specimen(const Packing& packing, const Material& material,
   s.sim = std::make_unique<Simulation>(to_particles(packing, material.density), material, engine);
   s.rmin = *std::min_element(packing.radius.begin(), packing.radius.end());
   s.rmax = *std::max_element(packing.radius.begin(), packing.radius.end());
+  for (const auto& [a, b] : find_pairs(packing.pos, packing.radius, 1.0, 0.0)) {
+    const double ra = packing.radius[a], rb = packing.radius[b];
+    const double overlap = ra + rb - norm(packing.pos[b] - packing.pos[a]);
+    if (overlap > bonding.max_overlap * std::min(ra, rb))
+      throw Error(fmt::format(
+          "spheres {} and {} overlap by {:.3g} m, {:.1f} % of the smaller radius (more than "
+          "specimen.max_overlap = {:g}): the packing is not a packing",
+          a, b, overlap, 100 * overlap / std::min(ra, rb), bonding.max_overlap));
+  }
   s.gamma = bonding.gamma;
   if (bonding.coordination > 0.0)
     s.gamma = gamma_for_coordination(s.sim->particles(), bonding.coordination).gamma;

@@ -14,6 +14,9 @@ namespace rockdem {
 struct BondingChoice {
   double gamma = 1.0;         // interaction range gamma_int
   double coordination = 0.0;  // when > 0, gamma is chosen to give this N instead
+  // Largest overlap of two spheres the specimen may have, as a fraction of
+  // the smaller radius: more means the packing is not a packing.
+  double max_overlap = 0.05;
 };
 
 struct Specimen {

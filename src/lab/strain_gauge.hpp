@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/serialize.hpp"
 #include "engine/simulation.hpp"
 
 namespace rockdem {
@@ -25,6 +26,14 @@ class BandGauge {
   // Best-fit strains along x and y (extension positive) since construction.
   void strains(const Simulation& sim, double& exx, double& eyy) const;
   std::size_t size() const { return members_.size(); }
+  void save(ArchiveWriter& a) const {
+    a.put(members_);
+    a.put(reference_);
+  }
+  void load(ArchiveReader& a) {
+    a.get(members_);
+    a.get(reference_);
+  }
 
  private:
   std::vector<std::uint32_t> members_;

@@ -44,6 +44,28 @@ void TensionTest::setup(Simulation& sim) {
   dt_ = sim.time_step();
 }
 
+void TensionTest::save(ArchiveWriter& a) const {
+  a.put(rate_);
+  a.put(free_length_);
+  a.put(speed_);
+  a.put(start_step_);
+  a.put(dt_);
+  a.put(top_);
+  a.put(bottom_);
+  gauge_.save(a);
+}
+
+void TensionTest::load(ArchiveReader& a) {
+  a.get(rate_);
+  a.get(free_length_);
+  a.get(speed_);
+  a.get(start_step_);
+  a.get(dt_);
+  a.get(top_);
+  a.get(bottom_);
+  gauge_.load(a);
+}
+
 double TensionTest::axial_strain(const Simulation& sim) const {
   // The zones move rigidly: their separation grows by 2 v t exactly.
   const double t = static_cast<double>(sim.step_count() - start_step_) * dt_;

@@ -28,6 +28,8 @@ class TensionTest final : public LabTest {
   double lateral_stress(const Simulation&) const override { return 0.0; }
   void strains(const Simulation& sim, double& lateral, double& volumetric) const override;
   double strain_rate() const override { return rate_; }
+  void save(ArchiveWriter& a) const override;
+  void load(ArchiveReader& a) override;
 
   double free_length() const { return free_length_; }
   const std::vector<std::uint32_t>& top_zone() const { return top_; }

@@ -101,6 +101,30 @@ void TriaxialTest::control(Simulation& sim) {
   walls[first_wall_ + 5].velocity = -axial_speed_;
 }
 
+void TriaxialTest::save(ArchiveWriter& a) const {
+  a.put(rate_);
+  a.put(servo_);
+  a.put(extent0_);
+  a.put(initial_);
+  a.put(axial_stage_);
+  a.put(settled_steps_);
+  a.put(iso_volumetric_);
+  a.put(axial_speed_);
+  a.put(first_wall_);
+}
+
+void TriaxialTest::load(ArchiveReader& a) {
+  a.get(rate_);
+  a.get(servo_);
+  a.get(extent0_);
+  a.get(initial_);
+  a.get(axial_stage_);
+  a.get(settled_steps_);
+  a.get(iso_volumetric_);
+  a.get(axial_speed_);
+  a.get(first_wall_);
+}
+
 double TriaxialTest::axial_strain(const Simulation& sim) const {
   return extent0_[2] > 0.0 ? 1.0 - extent(sim, 2) / extent0_[2] : 0.0;
 }

@@ -32,6 +32,8 @@ class TriaxialTest final : public LabTest {
   void strains(const Simulation& sim, double& lateral, double& volumetric) const override;
   bool loading() const override { return axial_stage_; }
   double strain_rate() const override { return rate_; }
+  void save(ArchiveWriter& a) const override;
+  void load(ArchiveReader& a) override;
 
   // Stress on wall k (0..5 = x-, x+, y-, y+, z-, z+) [Pa].
   double wall_stress(const Simulation& sim, int k) const;

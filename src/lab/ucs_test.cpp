@@ -47,6 +47,22 @@ void UcsTest::setup(Simulation& sim) {
   gauge_ = BandGauge(p, mid - 0.25 * height0_, mid + 0.25 * height0_);
 }
 
+void UcsTest::save(ArchiveWriter& a) const {
+  a.put(rate_);
+  a.put(height0_);
+  a.put(bottom_);
+  a.put(top_);
+  gauge_.save(a);
+}
+
+void UcsTest::load(ArchiveReader& a) {
+  a.get(rate_);
+  a.get(height0_);
+  a.get(bottom_);
+  a.get(top_);
+  gauge_.load(a);
+}
+
 double UcsTest::axial_strain(const Simulation& sim) const {
   const auto& w = sim.walls();
   return 1.0 - (w[top_].position - w[bottom_].position) / height0_;

@@ -25,6 +25,8 @@ class UcsTest final : public LabTest {
   double lateral_stress(const Simulation&) const override { return 0.0; }
   void strains(const Simulation& sim, double& lateral, double& volumetric) const override;
   double strain_rate() const override { return rate_; }
+  void save(ArchiveWriter& a) const override;
+  void load(ArchiveReader& a) override;
 
  private:
   SpecimenShape shape_;

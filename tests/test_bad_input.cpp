@@ -1,0 +1,103 @@
+// Bad input is refused with a message that says what and where: never a
+// crash, never a silent nonsense run.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "core/error.hpp"
+#include "helpers.hpp"
+#include "io/results.hpp"
+#include "lab/lab_job.hpp"
+
+namespace rockdem {
+namespace {
+
+namespace fs = std::filesystem;
+
+template <class F>
+std::string error_of(F f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(BadInput, OverlappingSpheresAreNamed) {
+  Packing p;
+  p.shape = SpecimenShape::prism(0.01, 0.01, 0.01);
+  p.pos = {{0.003, 0.005, 0.005}, {0.0046, 0.005, 0.005}, {0.008, 0.005, 0.005}};
+  p.radius = {0.001, 0.001, 0.001};  // first two overlap by 0.4 mm = 40 %
+  const std::string e = error_of([&] { make_specimen(p, Material{}, EngineOptions{}, BondingChoice{}); });
+  EXPECT_NE(e.find("spheres 0 and 1 overlap"), std::string::npos) << e;
+  EXPECT_NE(e.find("specimen.max_overlap"), std::string::npos) << e;
+}
+
+TEST(BadInput, EmptySpecimenIsRefused) {
+  const Packing p;
+  const std::string e = error_of([&] { make_specimen(p, Material{}, EngineOptions{}, BondingChoice{}); });
+  EXPECT_NE(e.find("no particles"), std::string::npos) << e;
+}
+
+TEST(BadInput, GammaBeyondTheRadiusRatioLimitWarns) {
+  BondingChoice b;
+  b.gamma = 1.6;
+  const Specimen s = make_specimen(test::small_packing(300), Material{}, EngineOptions{}, b);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("gamma_int = 1.6000 exceeds"), std::string::npos) << s.warnings[0];
+  b.gamma = 1.3;
+  EXPECT_TRUE(make_specimen(test::small_packing(300), Material{}, EngineOptions{}, b).warnings.empty());
+}
+
+TEST(BadInput, UnstableTimeStepIsRefusedBeforeAnyStep) {
+  EngineOptions e;
+  e.time_step = 1e-5;  // a hundred times the stable step
+  BondingChoice b;
+  b.gamma = 1.3;
+  Specimen s = make_specimen(test::small_packing(300), Material{}, e, b);
+  const std::string msg = error_of([&] { s.sim->step(); });
+  EXPECT_NE(msg.find("engine.time_step = 1e-05 s is above the stability limit"), std::string::npos)
+      << msg;
+  EXPECT_EQ(s.sim->step_count(), 0u);
+}
+
+TEST(BadInput, NegativeConfinementIsRefused) {
+  TriaxialOptions o;
+  o.confining_stress = -1e6;
+  const std::string e = error_of([&] { TriaxialTest(SpecimenShape::prism(1, 1, 2), o); });
+  EXPECT_NE(e.find("confining_stress = -1000000 must be >= 0"), std::string::npos) << e;
+}
+
+TEST(BadInput, NonFinitePositionsStopTheRunNamingStepAndParticle) {
+  LabJob job;
+  job.bonding.gamma = 1.3;
+  job.test = "tension";
+  const Packing& p = test::small_packing(300);
+  Specimen s = make_specimen(p, job.material, job.engine, job.bonding);
+  std::unique_ptr<LabTest> test = make_lab_test(job, p.shape);
+  LabRun run(*test, *s.sim, job.lab);
+  const std::string e = error_of([&] {
+    run.run({}, [&](const LabRun&) {
+      // The next record finds particle 42 gone to infinity.
+      s.sim->particles().pos[42].x = std::numeric_limits<double>::quiet_NaN();
+    });
+  });
+  // Caught at the very next step, while only particle 42 is gone.
+  EXPECT_NE(e.find("blew up: particle 42 (and 0 more)"), std::string::npos) << e;
+  EXPECT_NE(e.find("at step " + std::to_string(run.sim().step_count())), std::string::npos) << e;
+}
+
+TEST(BadInput, UnwritableResultsDirectoryIsRefused) {
+  const fs::path file = fs::temp_directory_path() / "rockdem_a_file";
+  std::ofstream(file) << "x";
+  const std::string e = error_of([&] { prepare_results_dir((file / "out").string(), false); });
+  EXPECT_NE(e.find("cannot create results directory"), std::string::npos) << e;
+  EXPECT_NE(e.find("rockdem_a_file"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace rockdem

@@ -1,0 +1,194 @@
+// Checkpoints: a run stopped mid-way and continued from its checkpoint
+// ends exactly as the uninterrupted run, bit for bit; bad input is refused
+// with a message that says what and where.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "core/error.hpp"
+#include "core/units.hpp"
+#include "helpers.hpp"
+#include "io/checkpoint_file.hpp"
+#include "lab/lab_job.hpp"
+
+namespace rockdem {
+namespace {
+
+namespace fs = std::filesystem;
+
+LabJob job_for(const std::string& test) {
+  LabJob job;
+  job.bonding.gamma = 1.4;
+  job.material.tensile_strength = 6e6;
+  job.material.cohesion = 60e6;
+  job.material.friction_angle = job.material.residual_friction_angle = deg_to_rad(25);
+  job.test = test;
+  job.triaxial.confining_stress = 5e6;
+  return job;
+}
+
+struct Finished {
+  LabResult result;
+  ParticleStore particles;
+};
+
+// Runs the job; when stop_at_record > 0, interrupts it there, saves, and
+// continues in a fresh specimen loaded from the checkpoint bytes.
+Finished run(const LabJob& job, std::size_t stop_at_record) {
+  const Packing& p = test::small_packing(600);
+  auto fresh = [&] { return make_specimen(p, job.material, job.engine, job.bonding); };
+  Specimen s = fresh();
+  std::unique_ptr<LabTest> test = make_lab_test(job, p.shape);
+  LabRun run(*test, *s.sim, job.lab);
+  if (stop_at_record == 0) {
+    run.run();
+    return {run.result(), s.sim->particles()};
+  }
+  run.run({}, [&](const LabRun& r) {
+    if (r.result().series.size() == stop_at_record) interrupt_flag().store(true);
+  });
+  interrupt_flag().store(false);
+  EXPECT_TRUE(run.result().interrupted);
+  EXPECT_EQ(run.result().series.size(), stop_at_record);
+  ArchiveWriter w;
+  run.save(w);
+
+  Specimen s2 = fresh();
+  std::unique_ptr<LabTest> test2 = make_lab_test(job, p.shape);
+  LabRun again(*test2, *s2.sim, job.lab);
+  ArchiveReader r(w.bytes());
+  again.load(r);
+  EXPECT_TRUE(r.done());
+  again.run();
+  return {again.result(), s2.sim->particles()};
+}
+
+void expect_identical(const Finished& a, const Finished& b) {
+  ASSERT_EQ(a.result.series.size(), b.result.series.size());
+  EXPECT_EQ(std::memcmp(a.result.series.data(), b.result.series.data(),
+                        a.result.series.size() * sizeof(Measurement)),
+            0);
+  ASSERT_EQ(a.result.cracks.size(), b.result.cracks.size());
+  for (std::size_t k = 0; k < a.result.cracks.size(); ++k) {  // field by field: structs have padding
+    const CrackRecord &x = a.result.cracks[k], &y = b.result.cracks[k];
+    ASSERT_EQ(x.event.step, y.event.step);
+    ASSERT_EQ(x.event.a, y.event.a);
+    ASSERT_EQ(x.event.b, y.event.b);
+    ASSERT_EQ(x.event.type, y.event.type);
+    ASSERT_EQ(x.event.position, y.event.position);
+    ASSERT_EQ(x.event.normal, y.event.normal);
+    ASSERT_EQ(x.axial_strain, y.axial_strain);
+  }
+  EXPECT_EQ(std::memcmp(a.particles.pos.data(), b.particles.pos.data(),
+                        a.particles.size() * sizeof(Vec3)),
+            0);
+  EXPECT_EQ(a.result.stop_reason, b.result.stop_reason);
+}
+
+TEST(Checkpoint, ResumedTensionIsBitIdenticalToTheUninterruptedRun) {
+  const LabJob job = job_for("tension");
+  const Finished whole = run(job, 0);
+  ASSERT_GT(whole.result.series.size(), 30u);
+  ASSERT_GT(whole.result.cracks.size(), 10u);
+  expect_identical(whole, run(job, whole.result.series.size() / 2));
+}
+
+TEST(Checkpoint, ResumedTriaxialKeepsTheServoStateExactly) {
+  LabJob job = job_for("triaxial");
+  job.lab.max_strain = 0.002;  // enough for the servo to work, short for the suite
+  const Finished whole = run(job, 0);
+  ASSERT_GT(whole.result.series.size(), 40u);
+  expect_identical(whole, run(job, 25));
+}
+
+TEST(Checkpoint, DamagedOrForeignFilesAreRefused) {
+  const std::string path = (fs::temp_directory_path() / "rockdem_bad_checkpoint.bin").string();
+  std::ofstream(path) << "not a checkpoint at all";
+  std::string test;
+  try {
+    read_checkpoint(path, test);
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a complete rockdem checkpoint"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+  }
+  write_checkpoint(path, "ucs", std::string(1000, 'x'));
+  {  // truncated
+    std::string bytes;
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    bytes = s.str();
+    std::ofstream(path, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  EXPECT_THROW(read_checkpoint(path, test), Error);
+}
+
+// --- the command line: Ctrl-C, then --resume ---
+
+std::string temp_dir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("rockdem_ckpt_" + name);
+  fs::remove_all(p);
+  return p.string();
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const char* kConfig =
+    "[specimen]\ncount = 800\nwidth = 0.0215\nheight = 0.043\ngamma_int = 1.4\n"
+    "[material]\ntensile_strength = 6e6\ncohesion_over_tensile = 10\nfriction_angle_deg = 25\n"
+    "[test]\ntype = \"ucs\"\n";
+
+TEST(Cli, InterruptedRunResumesToByteIdenticalResults) {
+  const std::string cfg = temp_dir("cfg.toml");
+  std::ofstream(cfg) << kConfig;
+  const std::string whole = temp_dir("whole"), part = temp_dir("part"), log = temp_dir("part.log");
+  ASSERT_EQ(std::system((std::string(ROCKDEM_BINARY) + " run " + cfg + " --out " + whole +
+                         " --quiet >/dev/null 2>&1").c_str()),
+            0);
+  // The same run, sent SIGINT part-way.
+  const pid_t pid = fork();
+  if (pid == 0) {
+    freopen(log.c_str(), "w", stderr);
+    freopen("/dev/null", "w", stdout);
+    execl(ROCKDEM_BINARY, ROCKDEM_BINARY, "run", cfg.c_str(), "--out", part.c_str(), "--quiet",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait until the run is under way (its config is written first).
+  for (int k = 0; k < 600 && !fs::exists(fs::path(part) / "config.toml"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  if (WEXITSTATUS(status) == 0) GTEST_SKIP() << "the run finished before the signal came";
+  ASSERT_EQ(WEXITSTATUS(status), 3);
+  EXPECT_NE(slurp(log).find("--resume"), std::string::npos) << slurp(log);
+  ASSERT_TRUE(fs::exists(fs::path(part) / kCheckpointName));
+  EXPECT_TRUE(fs::exists(fs::path(part) / "series.csv"));  // results so far are kept
+  ASSERT_EQ(std::system((std::string(ROCKDEM_BINARY) + " run --resume " + part +
+                         " --quiet >/dev/null 2>&1").c_str()),
+            0);
+  EXPECT_EQ(slurp(fs::path(part) / "series.csv"), slurp(fs::path(whole) / "series.csv"));
+  EXPECT_EQ(slurp(fs::path(part) / "cracks.csv"), slurp(fs::path(whole) / "cracks.csv"));
+  EXPECT_FALSE(fs::exists(fs::path(part) / kCheckpointName));  // finished
+}
+
+}  // namespace
+}  // namespace rockdem
