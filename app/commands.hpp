@@ -1,11 +1,42 @@
 // The subcommands of the rockdem command line, one file each.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "analysis/curve_analysis.hpp"
+
 namespace rockdem::app {
+
+// What `rockdem run` is asked (and what other commands ask it).
+struct RunArgs {
+  std::string config;
+  std::vector<std::string> set;
+  std::string out;
+  std::string tests;   // "tension,ucs": several tests, one subdirectory each
+  std::string resume;  // a results directory to continue from its checkpoint
+  bool force = false;
+  bool quiet = false;
+  bool plot = false;
+  int threads = -1;
+};
+
+struct RunOutcome {
+  std::string test;
+  CurveAnalysis analysis;
+  std::string dir;
+  bool interrupted = false;
+  std::uint64_t steps = 0;
+  double wall_seconds = 0.0;
+  double coordination = 0.0, gamma = 1.0;
+  std::size_t particles = 0;
+};
+
+// One test from a config (with overrides) into results directory out.
+RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::string out);
 
 // Each adds its subcommand to the parser; the callback runs it.
 void add_demo_command(CLI::App& app);
@@ -14,6 +45,7 @@ void add_pack_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
 void add_envelope_command(CLI::App& app);
+void add_validate_command(CLI::App& app);
 
 // Runs the plot script on a results directory; returns its exit code.
 int plot_results(const std::string& dir);

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   rockdem::app::add_pack_command(app);
   rockdem::app::add_bench_command(app);
   rockdem::app::add_envelope_command(app);
+  rockdem::app::add_validate_command(app);
   rockdem::app::add_plot_command(app);
   rockdem::app::add_demo_command(app);
   try {

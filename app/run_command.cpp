@@ -28,25 +28,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct RunArgs {
-  std::string config;
-  std::vector<std::string> set;
-  std::string out;
-  std::string tests;   // "tension,ucs": several tests, one subdirectory each
-  std::string resume;  // a results directory to continue from its checkpoint
-  bool force = false;
-  bool quiet = false;
-  bool plot = false;
-  int threads = -1;
-};
-
-struct RunOutcome {
-  std::string test;
-  CurveAnalysis analysis;
-  std::string dir;
-  bool interrupted = false;
-};
-
 std::string in(const std::string& dir, const char* name) { return (fs::path(dir) / name).string(); }
 
 void write_summary(const std::string& out, const JobConfig& job, const Config& cfg,
@@ -65,6 +46,8 @@ void write_summary(const std::string& out, const JobConfig& job, const Config& c
   write_summary_json(in(out, "summary.json"), job.job.test, sp, r.result, an, ao,
                      cfg.resolved_json(), thread_count());
 }
+
+}  // namespace
 
 RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::string out) {
   const bool resuming = !a.resume.empty();
@@ -187,7 +170,8 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
                "checkpoint are in {}; continue with: rockdem run --resume {}\n",
                r.result.steps, r.result.series.empty() ? 0.0 : 100 * r.result.series.back().axial_strain,
                out, out);
-    return {job.job.test, an, out, true};
+    return {job.job.test, an, out, true, r.result.steps, r.result.wall_seconds, r.coordination,
+            r.gamma, r.particles};
   }
   std::error_code ec;
   fs::remove(in(out, kCheckpointName), ec);  // finished: nothing to resume
@@ -213,8 +197,11 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   std::fflush(stdout);
   if (job.output.plots || a.plot)
     if (plot_results(out) != 0) throw Error(fmt::format("plotting '{}' failed", out));
-  return {job.job.test, an, out, false};
+  return {job.job.test, an, out, false, r.result.steps, r.result.wall_seconds, r.coordination,
+          r.gamma, r.particles};
 }
+
+namespace {
 
 // Exit code of a run that was interrupted (and can be resumed).
 constexpr int kInterruptedExit = 3;

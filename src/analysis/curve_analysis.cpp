@@ -72,30 +72,28 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
   a.cd_strain = s[cd].axial_strain;
   a.cracks_at_cd = s[cd].tensile_cracks + s[cd].shear_cracks;
 
-  // Crack initiation: departure of the crack volumetric strain from its
-  // elastic (fit range) level, scanned back from the peak.
-  const double k = (1.0 - 2.0 * a.poisson_ratio) / a.young_modulus;
-  std::vector<double> crack(a.peak_index + 1);
-  for (std::size_t i = 0; i <= a.peak_index; ++i) crack[i] = s[i].volumetric_strain - k * q(i);
-  double base = 0.0;
-  std::size_t nb = 0;
+  // Crack initiation: the volumetric strain leaves its linear elastic trend
+  // (eps_v against q over the start of the loading) by more than the
+  // threshold and does not come back before the peak.
+  std::vector<double> qs, ev, e1_initial, e3_initial;
   for (std::size_t i = 0; i <= a.peak_index; ++i) {
     const double r = q(i) / a.peak_stress;
-    if (r >= o.fit_from && r <= o.fit_to) {
-      base += crack[i];
-      ++nb;
-    }
+    if (r < o.fit_from || r > o.ci_fit_to) continue;
+    qs.push_back(q(i));
+    ev.push_back(s[i].volumetric_strain);
+    e1_initial.push_back(s[i].axial_strain);
+    e3_initial.push_back(s[i].lateral_strain);
   }
-  base = nb ? base / nb : 0.0;
-  const double total = base - crack[a.peak_index];  // > 0: dilatant departure at the peak
-  std::size_t ci = 0;
-  if (total > 0) {
-    const double limit = o.ci_threshold * total;
-    for (std::size_t i = a.peak_index + 1; i-- > 0;)
-      if (base - crack[i] <= limit) {
-        ci = i;
-        break;
-      }
+  a.initial_poisson_ratio = -fit_line(e1_initial, e3_initial).slope;
+  const LineFit trend = fit_line(qs, ev);
+  std::size_t ci = a.peak_index;
+  if (trend.n >= 2) {
+    for (std::size_t i = a.peak_index + 1; i-- > 0;) {
+      const double expected = trend.intercept + trend.slope * q(i);
+      const double departure = expected - s[i].volumetric_strain;  // > 0: dilatant
+      if (departure <= o.ci_threshold * std::abs(expected)) break;
+      ci = i;
+    }
   }
   a.ci_stress = q(ci);
   a.ci_strain = s[ci].axial_strain;

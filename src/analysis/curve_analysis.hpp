@@ -5,9 +5,9 @@
 // Chandler (1994) as the paper uses them (Section 4.1):
 //  - sigma_cd: volumetric strain reversal, the stress at the largest
 //    volumetric (compaction) strain before the peak;
-//  - sigma_ci: onset of dilatancy, where the crack volumetric strain
-//    eps_v - (1 - 2 nu) q / E departs from its elastic value by more than a
-//    set fraction of its departure at the peak.
+//  - sigma_ci: onset of dilatancy, where the volumetric strain departs from
+//    its linear elastic trend (fitted over the start of the loading, 10-25 %
+//    of the peak) by more than a set fraction, for good.
 #pragma once
 
 #include <vector>
@@ -19,7 +19,8 @@ namespace rockdem {
 struct CurveAnalysisOptions {
   double fit_from = 0.1;   // E and nu over this fraction of the peak ...
   double fit_to = 0.5;     // ... up to this one (pre-peak part)
-  double ci_threshold = 0.05;  // departure of the crack volumetric strain, fraction of its value at the peak
+  double ci_fit_to = 0.25;      // the elastic volumetric trend is fitted from fit_from to this
+  double ci_threshold = 0.03;   // departure from the trend, as a fraction of the trend's value
   bool compression = true;     // false for the tension test: no ci/cd
 };
 
@@ -32,6 +33,7 @@ struct CurveAnalysis {
   double residual_stress = 0.0;  // deviator at the last record [Pa]
   double young_modulus = 0.0;    // [Pa]
   double poisson_ratio = 0.0;
+  double initial_poisson_ratio = 0.0;  // over fit_from..ci_fit_to, before any dilatancy
   std::size_t fit_points = 0;
   double ci_stress = 0.0, ci_strain = 0.0;  // deviator and axial strain at crack initiation
   double cd_stress = 0.0, cd_strain = 0.0;  // at crack damage (volumetric reversal)

@@ -39,13 +39,21 @@ HoekBrown fit_hoek_brown(const std::vector<StrengthPoint>& pts, double known_sig
   const LineFit f = fit_line(x, y);
   HoekBrown hb;
   if (fix_s) {
-    hb.sigma_c = std::sqrt(std::max(f.intercept, 1.0));
+    // From the linearisation; when the data are nearly linear (a
+    // Mohr-Coulomb-like envelope) its intercept can come out near or below
+    // zero, and the lowest-confinement strength is the better start.
+    const auto lowest = std::min_element(pts.begin(), pts.end(), [](const auto& a, const auto& b) {
+      return a.sigma3 < b.sigma3;
+    });
+    const double from_fit = f.intercept > 0.0 ? std::sqrt(f.intercept) : 0.0;
+    const double from_point = std::max(lowest->sigma1 - lowest->sigma3, 1.0);
+    hb.sigma_c = from_fit > 0.25 * from_point ? from_fit : from_point;
     hb.s = 1.0;
   } else {
     hb.sigma_c = known_sigma_c;
     hb.s = std::max(f.intercept, 0.0) / (known_sigma_c * known_sigma_c);
   }
-  hb.m = f.slope / hb.sigma_c;
+  hb.m = std::max(f.slope / hb.sigma_c, 0.0);
   // Gauss-Newton with step halving on the sigma1 residuals, in units of the
   // start sigma_c. Parameters: (sigma_c, m) or (m, s).
   const double scale = hb.sigma_c;

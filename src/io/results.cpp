@@ -96,6 +96,7 @@ void write_summary_json(const std::string& path, const std::string& test,
   w.field("residual_stress", a.residual_stress);
   w.field("young_modulus", a.young_modulus);
   w.field("poisson_ratio", a.poisson_ratio);
+  w.field("initial_poisson_ratio", a.initial_poisson_ratio);
   w.key("modulus_fit_range").begin_array().value(ao.fit_from).value(ao.fit_to).end_array();
   w.field("modulus_fit_points", a.fit_points);
   if (!tension) {
