@@ -22,6 +22,9 @@ struct RunArgs {
   bool quiet = false;
   bool plot = false;
   int threads = -1;
+  // When set, E and nu are fitted over this stress range [Pa] instead of
+  // the ISRM fractions of the peak (calibration's elastic tests).
+  double fit_stress_from = 0.0, fit_stress_to = 0.0;
 };
 
 struct RunOutcome {
@@ -46,6 +49,7 @@ void add_bench_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
 void add_envelope_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
 
 // Runs the plot script on a results directory; returns its exit code.
 int plot_results(const std::string& dir);

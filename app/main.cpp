@@ -2,8 +2,8 @@
 #include <cstdio>
 #include <exception>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   rockdem::app::add_bench_command(app);
   rockdem::app::add_envelope_command(app);
   rockdem::app::add_validate_command(app);
+  rockdem::app::add_calibrate_command(app);
   rockdem::app::add_plot_command(app);
   rockdem::app::add_demo_command(app);
   try {

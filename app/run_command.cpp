@@ -28,7 +28,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string in(const std::string& dir, const char* name) { return (fs::path(dir) / name).string(); }
+std::string in(const std::string& dir, const char* name) {
+  return (fs::path(dir) / name).string();
+}
 
 void write_summary(const std::string& out, const JobConfig& job, const Config& cfg,
                    const Packing& packing, const LabJobResult& r, const CurveAnalysis& an,
@@ -66,8 +68,8 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   if (resuming) {
     state = read_checkpoint(in(out, kCheckpointName), state_test);
     if (state_test != job.job.test)
-      throw Error(fmt::format("{}: the checkpoint is of a {} test, the config of a {} test",
-                              out, state_test, job.job.test));
+      throw Error(fmt::format("{}: the checkpoint is of a {} test, the config of a {} test", out,
+                              state_test, job.job.test));
   } else {
     prepare_results_dir(out, a.force);
   }
@@ -118,10 +120,9 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     if (!so_far.stop_reason.empty()) return;
     const bool by_steps = job.output.checkpoint_steps > 0 &&
                           sim.step_count() - last_checkpoint_step >= job.output.checkpoint_steps;
-    const bool by_time =
-        job.output.checkpoint_minutes > 0.0 &&
-        std::chrono::duration<double>(clock::now() - last_checkpoint).count() >=
-            60.0 * job.output.checkpoint_minutes;
+    const bool by_time = job.output.checkpoint_minutes > 0.0 &&
+                         std::chrono::duration<double>(clock::now() - last_checkpoint).count() >=
+                             60.0 * job.output.checkpoint_minutes;
     if (by_steps || by_time) {
       save_checkpoint(run);
       last_checkpoint = clock::now();
@@ -146,13 +147,14 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   };
   LabJobResult r;
   try {
-    r = run_lab_job(packing, job.job, [&](const Progress& p) { line.lab(p); }, on_record, before,
-                    after);
+    r = run_lab_job(
+        packing, job.job, [&](const Progress& p) { line.lab(p); }, on_record, before, after);
   } catch (const Error& e) {
     line.done();
     if (fs::exists(in(out, kCheckpointName)))
-      throw Error(fmt::format("{}; the last good checkpoint is {} (step {}): rockdem run --resume {}",
-                              e.what(), in(out, kCheckpointName), last_checkpoint_step, out));
+      throw Error(
+          fmt::format("{}; the last good checkpoint is {} (step {}): rockdem run --resume {}",
+                      e.what(), in(out, kCheckpointName), last_checkpoint_step, out));
     throw;
   }
   line.done();
@@ -160,6 +162,8 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
 
   CurveAnalysisOptions ao;
   ao.compression = job.job.test != "tension";
+  ao.fit_stress_from = a.fit_stress_from;
+  ao.fit_stress_to = a.fit_stress_to;
   const CurveAnalysis an = analyse_curve(r.result.series, ao);
   write_series_csv(in(out, "series.csv"), r.result.series);
   write_cracks_csv(in(out, "cracks.csv"), r.result.cracks);
@@ -168,23 +172,26 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     fmt::print(stderr,
                "rockdem: interrupted at step {} (axial strain {:.4f} %): results so far and a "
                "checkpoint are in {}; continue with: rockdem run --resume {}\n",
-               r.result.steps, r.result.series.empty() ? 0.0 : 100 * r.result.series.back().axial_strain,
-               out, out);
-    return {job.job.test, an, out, true, r.result.steps, r.result.wall_seconds, r.coordination,
-            r.gamma, r.particles};
+               r.result.steps,
+               r.result.series.empty() ? 0.0 : 100 * r.result.series.back().axial_strain, out, out);
+    return {job.job.test,   an,      out,        true, r.result.steps, r.result.wall_seconds,
+            r.coordination, r.gamma, r.particles};
   }
   std::error_code ec;
   fs::remove(in(out, kCheckpointName), ec);  // finished: nothing to resume
 
   const bool tension = job.job.test == "tension";
-  fmt::print("{} test on {} spheres (gamma_int {:.3f}, N {:.2f}), {} steps in {}\n",
-             job.job.test, r.particles, r.gamma, r.coordination, r.result.steps,
+  fmt::print("{} test on {} spheres (gamma_int {:.3f}, N {:.2f}), {} steps in {}\n", job.job.test,
+             r.particles, r.gamma, r.coordination, r.result.steps,
              ProgressLine::duration(r.result.wall_seconds));
-  fmt::print("  {} {:.2f} MPa at {:.4f} % strain\n",
-             tension ? "tensile strength" : "peak deviator", an.peak_stress / 1e6,
-             100 * an.peak_strain);
-  fmt::print("  E {:.2f} GPa, nu {:.3f} (fit {:.0f}-{:.0f} % of the peak)\n", an.young_modulus / 1e9,
-             an.poisson_ratio, 100 * ao.fit_from, 100 * ao.fit_to);
+  fmt::print("  {} {:.2f} MPa at {:.4f} % strain\n", tension ? "tensile strength" : "peak deviator",
+             an.peak_stress / 1e6, 100 * an.peak_strain);
+  const std::string range =
+      ao.fit_stress_to > 0.0
+          ? fmt::format("{:.0f}-{:.0f} MPa", ao.fit_stress_from / 1e6, ao.fit_stress_to / 1e6)
+          : fmt::format("{:.0f}-{:.0f} % of the peak", 100 * ao.fit_from, 100 * ao.fit_to);
+  fmt::print("  E {:.2f} GPa, nu {:.3f} (fit {})\n", an.young_modulus / 1e9, an.poisson_ratio,
+             range);
   if (!tension)
     fmt::print("  crack initiation {:.1f} MPa ({:.2f} of peak), crack damage {:.1f} MPa ({:.2f})\n",
                an.ci_stress / 1e6, an.ci_stress / an.peak_stress, an.cd_stress / 1e6,
@@ -197,8 +204,8 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   std::fflush(stdout);
   if (job.output.plots || a.plot)
     if (plot_results(out) != 0) throw Error(fmt::format("plotting '{}' failed", out));
-  return {job.job.test, an, out, false, r.result.steps, r.result.wall_seconds, r.coordination,
-          r.gamma, r.particles};
+  return {job.job.test,   an,      out,        false, r.result.steps, r.result.wall_seconds,
+          r.coordination, r.gamma, r.particles};
 }
 
 namespace {
@@ -222,9 +229,8 @@ int run(const RunArgs& a) {
   // lab report gives.
   std::vector<RunOutcome> outcomes;
   std::stringstream list(a.tests);
-  const std::string base = a.out.empty()
-                               ? (fs::path("runs") / fs::path(a.config).stem()).string()
-                               : a.out;
+  const std::string base =
+      a.out.empty() ? (fs::path("runs") / fs::path(a.config).stem()).string() : a.out;
   for (std::string test; std::getline(list, test, ',');) {
     std::vector<std::string> set = a.set;
     set.push_back("test.type=" + test);
@@ -242,9 +248,11 @@ int run(const RunArgs& a) {
     fmt::print("E {:.1f} GPa, nu {:.3f} (UCS, {:.0f}-{:.0f} % of the peak), sigma_c {:.1f} MPa",
                ucs->analysis.young_modulus / 1e9, ucs->analysis.poisson_ratio, 10.0, 50.0,
                ucs->analysis.peak_stress / 1e6);
-  if (tension) fmt::print("{}sigma_t {:.2f} MPa", ucs ? ", " : "", tension->analysis.peak_stress / 1e6);
+  if (tension)
+    fmt::print("{}sigma_t {:.2f} MPa", ucs ? ", " : "", tension->analysis.peak_stress / 1e6);
   if (ucs && tension && tension->analysis.peak_stress > 0)
-    fmt::print(", sigma_c/sigma_t {:.1f}", ucs->analysis.peak_stress / tension->analysis.peak_stress);
+    fmt::print(", sigma_c/sigma_t {:.1f}",
+               ucs->analysis.peak_stress / tension->analysis.peak_stress);
   fmt::print("\n");
   return 0;
 }

@@ -51,8 +51,12 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
   std::vector<double> e1, sq, e3;
   for (std::size_t i = 0; i <= a.peak_index; ++i) {
     a.max_unbalanced_before_peak = std::max(a.max_unbalanced_before_peak, s[i].unbalanced);
-    const double r = q(i) / a.peak_stress;
-    if (r < o.fit_from || r > o.fit_to) continue;
+    if (o.fit_stress_to > 0.0) {
+      if (q(i) < o.fit_stress_from || q(i) > o.fit_stress_to) continue;
+    } else {
+      const double r = q(i) / a.peak_stress;
+      if (r < o.fit_from || r > o.fit_to) continue;
+    }
     e1.push_back(s[i].axial_strain);
     sq.push_back(q(i));
     e3.push_back(s[i].lateral_strain);

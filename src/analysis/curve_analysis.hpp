@@ -17,16 +17,19 @@
 namespace rockdem {
 
 struct CurveAnalysisOptions {
-  double fit_from = 0.1;   // E and nu over this fraction of the peak ...
-  double fit_to = 0.5;     // ... up to this one (pre-peak part)
-  double ci_fit_to = 0.25;      // the elastic volumetric trend is fitted from fit_from to this
-  double ci_threshold = 0.03;   // departure from the trend, as a fraction of the trend's value
+  double fit_from = 0.1;       // E and nu over this fraction of the peak ...
+  double fit_to = 0.5;         // ... up to this one (pre-peak part)
+  double ci_fit_to = 0.25;     // the elastic volumetric trend is fitted from fit_from to this
+  double ci_threshold = 0.03;  // departure from the trend, as a fraction of the trend's value
   bool compression = true;     // false for the tension test: no ci/cd
+  // When > 0: E and nu over this stress range [Pa] instead of the fractions
+  // of the peak (an elastic test stopped before the peak, calibration).
+  double fit_stress_from = 0.0, fit_stress_to = 0.0;
 };
 
 struct CurveAnalysis {
   bool valid = false;
-  double peak_stress = 0.0;     // of the deviator q = sigma1 - sigma3 [Pa]
+  double peak_stress = 0.0;  // of the deviator q = sigma1 - sigma3 [Pa]
   double peak_axial_stress = 0.0;
   double peak_strain = 0.0;
   std::size_t peak_index = 0;

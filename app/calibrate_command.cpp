@@ -1,0 +1,289 @@
+// `rockdem calibrate TARGETS.toml`: micro-parameters for a rock's laboratory
+// properties (analysis/calibration.hpp), each simulation a `rockdem run` of
+// the base config with the trial parameters, kept in the output directory
+// so that an interrupted search resumes where it stopped.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "analysis/calibration.hpp"
+#include "analysis/envelope_fits.hpp"
+#include "app/commands.hpp"
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "core/units.hpp"
+#include "io/config.hpp"
+#include "io/job_config.hpp"
+#include "io/results.hpp"
+
+namespace rockdem::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CalibrateArgs {
+  std::string targets;
+  std::vector<std::string> set;
+  std::string out;
+  int threads = 0;
+};
+
+std::vector<std::string> overrides(const MicroParams& p) {
+  return {fmt::format("specimen.coordination={:.6g}", p.coordination),
+          fmt::format("material.young_eq={:.6g}", p.young_eq),
+          fmt::format("material.kn_over_ks={:.6g}", p.kn_over_ks),
+          fmt::format("material.tensile_strength={:.6g}", p.tensile_strength),
+          fmt::format("material.cohesion={:.6g}", p.cohesion),
+          fmt::format("material.friction_angle_deg={:.6g}", p.friction_angle_deg)};
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs (or reuses) one probe of the search.
+class Simulations {
+ public:
+  Simulations(std::string base, std::vector<std::string> set, std::string out,
+              const CalibrationTargets& t, int threads)
+      : base_(std::move(base)),
+        set_(std::move(set)),
+        out_(std::move(out)),
+        t_(t),
+        threads_(threads) {}
+
+  Measured operator()(const MicroParams& p, Probe probe) {
+    ++count_;
+    const std::string dir =
+        (fs::path(out_) / fmt::format("sim-{:03d}-{}", count_, probe_name(probe))).string();
+    std::vector<std::string> set = set_;
+    for (const auto& s : overrides(p)) set.push_back(s);
+    const double sc = t_.compressive_strength;
+    RunArgs a;
+    a.config = base_;
+    a.force = true;
+    a.quiet = true;
+    a.threads = threads_;
+    if (probe == Probe::kTension) {
+      set.push_back("test.type=tension");
+    } else {
+      set.push_back("test.type=ucs");
+      a.fit_stress_from = 0.1 * sc;  // the ISRM range of the target strength
+      a.fit_stress_to = 0.5 * sc;
+    }
+    // The elastic probe stops once the stress has passed half the target.
+    if (probe == Probe::kElastic)
+      set.push_back(fmt::format("test.max_strain={:.6g}", 0.6 * sc / t_.young_modulus));
+    Measured m = Measured::none();
+    if (probe == Probe::kEnvelope) {
+      // Triaxial tests at the target's confinements, with the last UCS.
+      std::vector<StrengthPoint> pts{{0.0, last_ucs_}};
+      int k = 0;
+      for (double s3 : t_.confining) {
+        std::vector<std::string> tri = set;
+        tri.back() = "test.type=triaxial";
+        tri.push_back(fmt::format("test.confining_stress={:.6g}", s3));
+        pts.push_back({s3, s3 + run(a, tri, dir + fmt::format("-{}", k++)).analysis.peak_stress});
+      }
+      m.friction_angle_deg = rad_to_deg(fit_mohr_coulomb(pts).friction_angle);
+      m.hoek_brown_m = fit_hoek_brown(pts).m;
+      return m;
+    }
+    const RunOutcome o = run(a, set, dir);
+    m.young_modulus = o.analysis.young_modulus;
+    m.poisson_ratio = o.analysis.poisson_ratio;
+    if (probe == Probe::kTension) m.tensile_strength = o.analysis.peak_stress;
+    if (probe == Probe::kCompression) {
+      m.compressive_strength = o.analysis.peak_stress;
+      last_ucs_ = o.analysis.peak_stress;
+    }
+    return m;
+  }
+
+  int runs() const { return runs_; }
+  int reused() const { return reused_; }
+
+ private:
+  // A run whose overrides match the ones on disk is read back, not rerun.
+  RunOutcome run(const RunArgs& a, const std::vector<std::string>& set, const std::string& dir) {
+    std::string key;
+    for (const auto& s : set) key += s + "\n";
+    const std::string key_file = (fs::path(dir) / "overrides.txt").string();
+    const std::string result_file = (fs::path(dir) / "result.txt").string();
+    RunOutcome o;
+    if (read_text(key_file) == key) {
+      std::ifstream in(result_file);
+      CurveAnalysis& c = o.analysis;
+      if (in >> c.peak_stress >> c.young_modulus >> c.poisson_ratio) {
+        ++reused_;
+        return o;
+      }
+    }
+    o = run_one(a, set, dir);
+    ++runs_;
+    write_file_atomically(key_file, key);
+    write_file_atomically(result_file,
+                          fmt::format("{:.17g} {:.17g} {:.17g}\n", o.analysis.peak_stress,
+                                      o.analysis.young_modulus, o.analysis.poisson_ratio));
+    return o;
+  }
+
+  std::string base_;
+  std::vector<std::string> set_;
+  std::string out_;
+  const CalibrationTargets& t_;
+  int threads_;
+  int count_ = 0, runs_ = 0, reused_ = 0;
+  double last_ucs_ = 0.0;
+};
+
+std::string describe(const MicroParams& p) {
+  return fmt::format(
+      "N {:.2f}, E_eq {:.1f} GPa, kn/ks {:.2f}, t {:.2f} MPa, c {:.1f} MPa, phi {:.1f}",
+      p.coordination, p.young_eq / kGPa, p.kn_over_ks, p.tensile_strength / kMPa, p.cohesion / kMPa,
+      p.friction_angle_deg);
+}
+
+// What a probe answers, each with its difference to the target; the
+// tension test's own E and nu (not the targets, which are UCS values) are
+// left out.
+std::string measured(const Measured& m, Probe probe, const CalibrationTargets& t) {
+  std::string s;
+  auto add = [&](const char* name, double v, double target, double scale, const char* unit) {
+    if (!std::isfinite(v)) return;
+    s += fmt::format("{}{} {:.4g}{}", s.empty() ? "" : ", ", name, v / scale, unit);
+    if (target > 0) s += fmt::format(" ({:+.1f} %)", 100 * (v / target - 1));
+  };
+  if (probe != Probe::kTension && probe != Probe::kEnvelope) {
+    add("E", m.young_modulus, t.young_modulus, kGPa, " GPa");
+    add("nu", m.poisson_ratio, t.poisson_ratio, 1.0, "");
+  }
+  add("sigma_t", m.tensile_strength, t.tensile_strength, kMPa, " MPa");
+  add("sigma_c", m.compressive_strength, t.compressive_strength, kMPa, " MPa");
+  add("envelope phi", m.friction_angle_deg, t.friction_angle_deg.value_or(0), 1.0, " deg");
+  add("HB m", m.hoek_brown_m, t.hoek_brown_m.value_or(0), 1.0, "");
+  return s;
+}
+
+int calibrate_command(const CalibrateArgs& a) {
+  if (a.threads > 0) set_thread_count(a.threads);
+  Config cfg = Config::load(a.targets);
+  const char* sec = "calibrate";
+  const std::string base_rel = cfg.text(sec, "base", "");
+  if (base_rel.empty())
+    throw Error(fmt::format("{}: [calibrate] base = \"config.toml\" is required", a.targets));
+  const fs::path base = fs::path(a.targets).parent_path() / base_rel;
+  if (!fs::exists(base))
+    throw Error(
+        fmt::format("{}: base config '{}' not found", cfg.where(sec, "base"), base.string()));
+  CalibrationTargets t;
+  t.young_modulus = cfg.number(sec, "young_modulus", 69e9, Range::positive());
+  t.poisson_ratio = cfg.number(sec, "poisson_ratio", 0.26, Range::open(0.0, 0.5));
+  t.tensile_strength = cfg.number(sec, "tensile_strength", 9.3e6, Range::positive());
+  t.compressive_strength = cfg.number(sec, "compressive_strength", 200e6, Range::positive());
+  if (auto v = cfg.optional_number(sec, "friction_angle_deg", Range::open(0.0, 89.0)))
+    t.friction_angle_deg = *v;
+  if (auto v = cfg.optional_number(sec, "hoek_brown_m", Range::positive())) t.hoek_brown_m = *v;
+  t.confining = cfg.numbers(sec, "confining", {}, Range::positive());
+  t.tolerance = cfg.number(sec, "tolerance", 0.05, Range::open(0.0, 0.5));
+  t.max_simulations =
+      static_cast<int>(cfg.integer(sec, "max_simulations", 40, Range::closed(4, 1000)));
+  cfg.reject_unknown();
+  if ((t.friction_angle_deg || t.hoek_brown_m) && t.confining.empty())
+    throw Error(
+        fmt::format("{}: an envelope target needs [calibrate] confining = [..] (Pa)", a.targets));
+  if (t.friction_angle_deg && t.hoek_brown_m)
+    throw Error(fmt::format("{}: give friction_angle_deg or hoek_brown_m, not both", a.targets));
+
+  const std::string out =
+      a.out.empty() ? (fs::path("runs") / (fs::path(a.targets).stem().string())).string() : a.out;
+  fs::create_directories(out);
+  Simulations sims(base.string(), a.set, out, t, a.threads > 0 ? a.threads : -1);
+  std::string history = "| # | step | probe | parameters | measured |\n|---|---|---|---|---|\n";
+  MicroParams start = initial_guess(t);
+  {  // phi_b: the base config's, which the envelope step (if any) adjusts.
+    Config b = Config::load(base.string(), a.set);
+    start.friction_angle_deg = rad_to_deg(read_job_config(b).job.material.friction_angle);
+  }
+  fmt::print("calibrating {} to E {:.1f} GPa, nu {:.3f}, sigma_t {:.2f} MPa, sigma_c {:.1f} MPa\n",
+             base.string(), t.young_modulus / kGPa, t.poisson_ratio, t.tensile_strength / kMPa,
+             t.compressive_strength / kMPa);
+  fmt::print("first guess (Section 4, step 1): {}\n", describe(start));
+  std::fflush(stdout);
+  const CalibrationResult r = calibrate(t, start, std::ref(sims), [&](const CalibrationStep& s) {
+    fmt::print("  sim {:2d} [{}] {} -> {}\n", s.simulation, s.stage, describe(s.params),
+               measured(s.measured, s.probe, t));
+    std::fflush(stdout);
+    history +=
+        fmt::format("| {} | {} | {} | {} | {} |\n", s.simulation, s.stage, probe_name(s.probe),
+                    describe(s.params), measured(s.measured, s.probe, t));
+  });
+
+  // The calibrated config: the base with the parameters found.
+  Config final_cfg = Config::load(base.string(), [&] {
+    std::vector<std::string> set = a.set;
+    for (const auto& s : overrides(r.params)) set.push_back(s);
+    return set;
+  }());
+  read_job_config(final_cfg);
+  final_cfg.reject_unknown();
+  write_file_atomically((fs::path(out) / "calibrated.toml").string(),
+                        fmt::format("# calibrated by rockdem calibrate {} ({} simulations)\n",
+                                    a.targets, r.simulations) +
+                            final_cfg.resolved_toml());
+
+  auto row = [&](const char* name, double target, double got, double scale, const char* unit) {
+    return fmt::format("| {} | {:.4g} {} | {:.4g} {} | {:+.1f} % |\n", name, target / scale, unit,
+                       got / scale, unit, 100 * (got / target - 1));
+  };
+  std::string md = fmt::format(
+      "# Calibration of {}\n\n{} ({} simulations, {} run, {} reused "
+      "from an earlier run of the search).\n\n",
+      base.filename().string(), r.converged ? "Converged" : "Did not converge", r.simulations,
+      sims.runs(), sims.reused());
+  md += "| property | target | achieved | difference |\n|---|---|---|---|\n";
+  md += row("E (UCS, 10-50 % of sigma_c)", t.young_modulus, r.achieved.young_modulus, kGPa, "GPa");
+  md += row("nu", t.poisson_ratio, r.achieved.poisson_ratio, 1.0, "");
+  md += row("sigma_t", t.tensile_strength, r.achieved.tensile_strength, kMPa, "MPa");
+  md += row("sigma_c", t.compressive_strength, r.achieved.compressive_strength, kMPa, "MPa");
+  if (t.friction_angle_deg)
+    md += row("envelope phi", *t.friction_angle_deg, r.achieved.friction_angle_deg, 1.0, "deg");
+  if (t.hoek_brown_m) md += row("Hoek-Brown m", *t.hoek_brown_m, r.achieved.hoek_brown_m, 1.0, "");
+  md += fmt::format("\nParameters: {}.\n\nCalibrated config: `calibrated.toml`.\n",
+                    describe(r.params));
+  for (const auto& n : r.notes) md += "\n- " + n;
+  md += "\n\n## Search\n\n" + history;
+  write_file_atomically((fs::path(out) / "report.md").string(), md);
+
+  fmt::print("\n{} after {} simulations ({} run, {} reused)\n",
+             r.converged ? "converged" : "NOT converged", r.simulations, sims.runs(),
+             sims.reused());
+  fmt::print("  parameters: {}\n  achieved:   {}\n", describe(r.params),
+             measured(r.achieved, Probe::kCompression, t));
+  fmt::print("  {} and {} in {}\n", "calibrated.toml", "report.md", out);
+  return r.converged ? 0 : 4;
+}
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app) {
+  auto a = std::make_shared<CalibrateArgs>();
+  CLI::App* cmd =
+      app.add_subcommand("calibrate", "Find the micro-parameters for a rock's lab properties");
+  cmd->add_option("targets", a->targets, "TOML file with a [calibrate] section")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--set", a->set, "Override a value of the base config (repeatable)");
+  cmd->add_option("--out", a->out,
+                  "Directory of the search (default runs/NAME); rerunning resumes it");
+  cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)");
+  cmd->callback([a] { std::exit(calibrate_command(*a)); });
+}
+
+}  // namespace rockdem::app

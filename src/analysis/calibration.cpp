@@ -1,0 +1,179 @@
+#include "analysis/calibration.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace rockdem {
+
+Measured Measured::none() {
+  const double n = std::numeric_limits<double>::quiet_NaN();
+  return {n, n, n, n, n, n};
+}
+
+const char* probe_name(Probe p) {
+  switch (p) {
+    case Probe::kElastic:
+      return "elastic";
+    case Probe::kTension:
+      return "tension";
+    case Probe::kCompression:
+      return "compression";
+    case Probe::kEnvelope:
+      return "envelope";
+  }
+  return "?";
+}
+
+MicroParams initial_guess(const CalibrationTargets& t) {
+  MicroParams p;
+  const double ratio = t.compressive_strength / t.tensile_strength;
+  p.coordination = std::clamp(7.0 + 0.3 * ratio, 6.0, 14.0);  // Table 3: 20 -> 13, 10 -> 10
+  p.young_eq = t.young_modulus;                               // E ~ E_eq at N ~ 13
+  p.kn_over_ks = 2.5;
+  p.tensile_strength = 0.8 * t.tensile_strength;  // t ~ 0.8 sigma_t at high N (Tables 2, 3)
+  p.cohesion = ratio * p.tensile_strength;        // c/t = sigma_c/sigma_t (step 1)
+  p.friction_angle_deg = 25.0;                    // Table 2; the envelope step adjusts it
+  return p;
+}
+
+namespace {
+
+// Secant steps on log(parameter) -> log(measured): the first step uses a
+// guessed sensitivity, later ones the slope of the last two points. Steps
+// are bounded (a factor of 3 at most) and so is the parameter.
+class LogSecant {
+ public:
+  LogSecant(double sensitivity, double lo, double hi) : slope0_(sensitivity), lo_(lo), hi_(hi) {}
+
+  double next(double x, double measured, double target) {
+    const double lx = std::log(x), ly = std::log(measured);
+    double slope = slope0_;
+    if (has_ && std::abs(lx - lx0_) > 1e-9) {
+      const double s = (ly - ly0_) / (lx - lx0_);
+      if (s * slope0_ > 0 && std::abs(s) > 0.05 * std::abs(slope0_))
+        slope = s;  // same sign, not flat
+    }
+    lx0_ = lx;
+    ly0_ = ly;
+    has_ = true;
+    const double step = std::clamp((std::log(target) - ly) / slope, -std::log(3.0), std::log(3.0));
+    return std::clamp(std::exp(lx + step), lo_, hi_);
+  }
+
+ private:
+  double slope0_, lo_, hi_;
+  bool has_ = false;
+  double lx0_ = 0, ly0_ = 0;
+};
+
+bool within(double got, double want, double tol) {
+  return std::isfinite(got) && std::abs(got / want - 1.0) <= tol;
+}
+
+}  // namespace
+
+CalibrationResult calibrate(const CalibrationTargets& T, const MicroParams& start,
+                            const Evaluator& evaluate,
+                            const std::function<void(const CalibrationStep&)>& progress) {
+  if (!(T.young_modulus > 0 && T.poisson_ratio > 0 && T.tensile_strength > 0 &&
+        T.compressive_strength > T.tensile_strength))
+    throw Error("calibration targets: E, nu, sigma_t must be positive and sigma_c above sigma_t");
+  CalibrationResult r;
+  MicroParams p = start;
+  // Each step aims at half the tolerance, so the final runs land inside it.
+  const double aim = 0.5 * T.tolerance;
+  auto run = [&](const char* stage, Probe probe) {
+    if (r.simulations >= T.max_simulations)
+      throw Error(fmt::format("calibration: no convergence within {} simulations (see the history)",
+                              T.max_simulations));
+    const Measured m = evaluate(p, probe);
+    ++r.simulations;
+    r.history.push_back({r.simulations, stage, probe, p, m});
+    if (progress) progress(r.history.back());
+    return m;
+  };
+  const bool envelope = (T.friction_angle_deg || T.hoek_brown_m) && !T.confining.empty();
+
+  Measured last_compression = Measured::none(), last_tension = Measured::none(),
+           last_envelope = Measured::none();
+  for (int round = 0; round < 3; ++round) {
+    // Step 2: E_eq and kn/ks for E and nu. E scales with E_eq exactly at a
+    // fixed kn/ks; nu rises with kn/ks.
+    LogSecant nu_step(0.7, 1.0, 20.0);
+    for (int it = 0; it < 6; ++it) {
+      const Measured m = run("2: elastic (E_eq, kn/ks)", Probe::kElastic);
+      const bool ok_e = within(m.young_modulus, T.young_modulus, aim);
+      const bool ok_nu = within(m.poisson_ratio, T.poisson_ratio, aim);
+      if (ok_e && ok_nu) break;
+      if (!ok_nu) p.kn_over_ks = nu_step.next(p.kn_over_ks, m.poisson_ratio, T.poisson_ratio);
+      p.young_eq *= T.young_modulus / m.young_modulus;
+    }
+    // Step 3: t for sigma_t (brittle: sigma_t scales with t); c keeps c/t.
+    for (int it = 0; it < 3; ++it) {
+      last_tension = run("3: tension (t)", Probe::kTension);
+      if (within(last_tension.tensile_strength, T.tensile_strength, aim)) break;
+      const double f = T.tensile_strength / last_tension.tensile_strength;
+      p.tensile_strength *= f;
+      p.cohesion *= f;
+    }
+    // Step 4: c for sigma_c; the coordination number when c alone cannot.
+    LogSecant c_step(0.5, p.tensile_strength, 400.0 * p.tensile_strength);
+    for (int it = 0; it < 6; ++it) {
+      last_compression = run("4: compression (c, N)", Probe::kCompression);
+      if (within(last_compression.compressive_strength, T.compressive_strength, aim)) break;
+      const double before = p.cohesion;
+      p.cohesion =
+          c_step.next(p.cohesion, last_compression.compressive_strength, T.compressive_strength);
+      if (std::abs(p.cohesion / before - 1.0) < 1e-6) {
+        // c at its bound: interlocking (N) is what sets sigma_c/sigma_t.
+        const double dn =
+            last_compression.compressive_strength < T.compressive_strength ? 1.0 : -1.0;
+        p.coordination = std::clamp(p.coordination + dn, 4.0, 16.0);
+        r.notes.push_back(fmt::format("c reached its bound: N moved to {:.1f}", p.coordination));
+      }
+    }
+    // Step 4 (envelope): phi for the slope of the envelope.
+    if (envelope) {
+      LogSecant phi_step(0.5, 1.0, 60.0);
+      for (int it = 0; it < 5; ++it) {
+        last_envelope = run("4: envelope (phi)", Probe::kEnvelope);
+        const double got =
+            T.hoek_brown_m ? last_envelope.hoek_brown_m : last_envelope.friction_angle_deg;
+        const double want = T.hoek_brown_m ? *T.hoek_brown_m : *T.friction_angle_deg;
+        if (within(got, want, aim)) break;
+        p.friction_angle_deg = phi_step.next(p.friction_angle_deg, got, want);
+      }
+    }
+    // The full compression test measured E and nu too: once they still hold
+    // (changing c changes the pre-peak cracking), it is done.
+    const Measured& c = last_compression;
+    if (within(c.young_modulus, T.young_modulus, T.tolerance) &&
+        within(c.poisson_ratio, T.poisson_ratio, T.tolerance) &&
+        within(c.compressive_strength, T.compressive_strength, T.tolerance) &&
+        within(last_tension.tensile_strength, T.tensile_strength, T.tolerance))
+      break;
+  }
+  r.params = p;
+  r.achieved = last_compression;
+  r.achieved.tensile_strength = last_tension.tensile_strength;
+  r.achieved.friction_angle_deg = last_envelope.friction_angle_deg;
+  r.achieved.hoek_brown_m = last_envelope.hoek_brown_m;
+  const Measured& a = r.achieved;
+  r.converged = within(a.young_modulus, T.young_modulus, T.tolerance) &&
+                within(a.poisson_ratio, T.poisson_ratio, T.tolerance) &&
+                within(a.tensile_strength, T.tensile_strength, T.tolerance) &&
+                within(a.compressive_strength, T.compressive_strength, T.tolerance);
+  if (envelope) {
+    const double got = T.hoek_brown_m ? a.hoek_brown_m : a.friction_angle_deg;
+    const double want = T.hoek_brown_m ? *T.hoek_brown_m : *T.friction_angle_deg;
+    r.converged = r.converged && within(got, want, T.tolerance);
+  }
+  return r;
+}
+
+}  // namespace rockdem
