@@ -63,9 +63,10 @@ int bench(const BenchArgs& a) {
   sc.packing.shape = SpecimenShape::prism(0.05 * f, 0.05 * f, 0.10 * f);
   const Packing base = obtain_packing(sc);
   const Packing packing = tile_packing(base, tile[0], tile[1], tile[2]);
-  fmt::print("rockdem bench: {} spheres ({} x {} x {} tiles of {}), gamma_int 1.5, Table 2 row, "
-             "UCS from the bonded state, {} steps x {} repeats\n",
-             packing.size(), tile[0], tile[1], tile[2], base.size(), a.steps, a.repeat);
+  fmt::print(
+      "rockdem bench: {} spheres ({} x {} x {} tiles of {}), gamma_int 1.5, Table 2 row, "
+      "UCS from the bonded state, {} steps x {} repeats\n",
+      packing.size(), tile[0], tile[1], tile[2], base.size(), a.steps, a.repeat);
   const int saved = thread_count();
   std::vector<double> medians;
   for (int t : threads) {
@@ -79,25 +80,28 @@ int bench(const BenchArgs& a) {
       ns.push_back(last.ns_per_interaction);
       if (r == 0 && t == threads.front()) {
         const auto& pairs = w.specimen.sim->interactions();
-        fmt::print("  interactions {} (N = {:.2f}); held by the simulation {:.0f} B per particle "
-                   "(interaction arrays {:.0f})\n",
-                   last.interactions, w.specimen.coordination,
-                   static_cast<double>(w.specimen.sim->memory_bytes()) / packing.size(),
-                   static_cast<double>(pairs.bytes()) / packing.size());
+        fmt::print(
+            "  interactions {} (N = {:.2f}); held by the simulation {:.0f} B per particle "
+            "(interaction arrays {:.0f})\n",
+            last.interactions, w.specimen.coordination,
+            static_cast<double>(w.specimen.sim->memory_bytes()) / packing.size(),
+            static_cast<double>(pairs.bytes()) / packing.size());
       }
     }
     const double s = median(per_step);
     medians.push_back(s);
     const StageTimes& st = last.stages;
     const double tot = st.total();
-    fmt::print("  {} thread{}: {:.3f} ms/step, {:.0f} steps/s, {:.2f} ns per interaction per step "
-               "(median of {}; min {:.2f}, max {:.2f})\n",
-               t, t > 1 ? "s" : " ", 1e3 * s, 1.0 / s, median(ns), a.repeat,
-               *std::min_element(ns.begin(), ns.end()), *std::max_element(ns.begin(), ns.end()));
-    fmt::print("     stages: interactions {:.0f} %, integrate {:.0f} %, walls {:.0f} %, "
-               "neighbours {:.0f} %, cracks {:.0f} %\n",
-               100 * st.interactions / tot, 100 * st.integrate / tot,
-               100 * st.walls / tot, 100 * st.neighbors / tot, 100 * st.events / tot);
+    fmt::print(
+        "  {} thread{}: {:.3f} ms/step, {:.0f} steps/s, {:.2f} ns per interaction per step "
+        "(median of {}; min {:.2f}, max {:.2f})\n",
+        t, t > 1 ? "s" : " ", 1e3 * s, 1.0 / s, median(ns), a.repeat,
+        *std::min_element(ns.begin(), ns.end()), *std::max_element(ns.begin(), ns.end()));
+    fmt::print(
+        "     stages: interactions {:.0f} %, integrate {:.0f} %, walls {:.0f} %, "
+        "neighbours {:.0f} %, cracks {:.0f} %\n",
+        100 * st.interactions / tot, 100 * st.integrate / tot, 100 * st.walls / tot,
+        100 * st.neighbors / tot, 100 * st.events / tot);
   }
   if (medians.size() >= 2)
     fmt::print("  speed-up {} -> {} threads: {:.2f}\n", threads.front(), threads.back(),
@@ -112,11 +116,13 @@ int bench(const BenchArgs& a) {
 
 void add_bench_command(CLI::App& app) {
   auto a = std::make_shared<BenchArgs>();
-  CLI::App* cmd = app.add_subcommand("bench", "Time the fixed workload (10 000 spheres, gamma 1.5)");
+  CLI::App* cmd =
+      app.add_subcommand("bench", "Time the fixed workload (10 000 spheres, gamma 1.5)");
   cmd->add_option("--count", a->count, "Spheres of the base packing")->capture_default_str();
   cmd->add_option("--tile", a->tile, "Copies of the packing along x,y,z")->capture_default_str();
   cmd->add_option("--steps", a->steps, "Steps timed per run")->capture_default_str();
-  cmd->add_option("--repeat", a->repeat, "Runs per thread count (median reported)")->capture_default_str();
+  cmd->add_option("--repeat", a->repeat, "Runs per thread count (median reported)")
+      ->capture_default_str();
   cmd->add_option("--threads", a->threads, "Thread counts to time")->capture_default_str();
   cmd->callback([a] { std::exit(bench(*a)); });
 }

@@ -13,7 +13,6 @@
 #include "core/parallel.hpp"
 #include "core/units.hpp"
 #include "io/job_config.hpp"
-#include "io/json.hpp"
 #include "io/packing_cache.hpp"
 #include "io/packing_file.hpp"
 #include "io/results.hpp"
@@ -54,7 +53,9 @@ std::vector<double> parse_numbers(const std::string& s, const char* what) {
   return out;
 }
 
-std::string point_dir(double sigma3) { return fmt::format("sigma3_{:g}MPa", sigma3 / kMPa); }
+std::string point_dir(double sigma3) {
+  return fmt::format("sigma3_{:g}MPa", sigma3 / kMPa);
+}
 
 void write_point(const std::string& out, const EnvelopePoint& p, const Packing& packing,
                  const std::string& resolved_json) {
@@ -72,7 +73,8 @@ void write_point(const std::string& out, const EnvelopePoint& p, const Packing& 
   sp.shape = packing.shape.describe();
   sp.warnings = p.run.warnings;
   write_summary_json((fs::path(dir) / "summary.json").string(), p.sigma3 > 0 ? "triaxial" : "ucs",
-                     sp, p.run.result, p.analysis, CurveAnalysisOptions{}, resolved_json, thread_count());
+                     sp, p.run.result, p.analysis, CurveAnalysisOptions{}, resolved_json,
+                     thread_count());
 }
 
 int envelope(const EnvelopeArgs& a) {
@@ -92,8 +94,9 @@ int envelope(const EnvelopeArgs& a) {
       throw Error("--reference-hb needs sigma_c,m,s (MPa, -, -), e.g. 224,28,1");
   }
   const std::string out =
-      a.out.empty() ? (fs::path("runs") / (fs::path(a.config).stem().string() + "-envelope")).string()
-                    : a.out;
+      a.out.empty()
+          ? (fs::path("runs") / (fs::path(a.config).stem().string() + "-envelope")).string()
+          : a.out;
   prepare_results_dir(out, a.force);
   ProgressLine line("rockdem envelope", a.quiet);
   const Packing packing = obtain_packing(job.specimen, [&](double f, std::uint64_t) {
@@ -113,12 +116,12 @@ int envelope(const EnvelopeArgs& a) {
     ++finished;
     write_point(out, p, packing, resolved);
     line.done();
-    fmt::print("  sigma3 {:7.2f} MPa: peak sigma1 {:8.2f} MPa at {:.3f} %, E {:.1f} GPa, "
-               "nu {:.3f}, {} steps in {}  [{}/{}]\n",
-               p.sigma3 / kMPa, (p.sigma3 + p.analysis.peak_stress) / kMPa,
-               100 * p.analysis.peak_strain, p.analysis.young_modulus / 1e9,
-               p.analysis.poisson_ratio, p.run.result.steps,
-               ProgressLine::duration(p.run.result.wall_seconds), finished, confining.size());
+    fmt::print(
+        "  sigma3 {:7.2f} MPa: peak sigma1 {:8.2f} MPa at {:.3f} %, E {:.1f} GPa, "
+        "nu {:.3f}, {} steps in {}  [{}/{}]\n",
+        p.sigma3 / kMPa, (p.sigma3 + p.analysis.peak_stress) / kMPa, 100 * p.analysis.peak_strain,
+        p.analysis.young_modulus / 1e9, p.analysis.poisson_ratio, p.run.result.steps,
+        ProgressLine::duration(p.run.result.wall_seconds), finished, confining.size());
     std::fflush(stdout);
   });
 
@@ -128,35 +131,20 @@ int envelope(const EnvelopeArgs& a) {
       "shear_cracks_at_peak,steps,wall_seconds,dir\n";
   for (const EnvelopePoint& p : r.points) {
     const CurveAnalysis& c = p.analysis;
-    csv += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g},{:.9g},{:.9g},{},{},{},{:.3f},{}\n",
-                       p.sigma3, p.sigma3 + c.peak_stress, c.peak_stress, c.peak_strain,
-                       c.young_modulus, c.poisson_ratio, c.residual_stress, c.ci_stress,
-                       c.cd_stress, c.tensile_at_peak, c.shear_at_peak, p.run.result.steps,
-                       p.run.result.wall_seconds, point_dir(p.sigma3));
+    csv += fmt::format(
+        "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g},{:.9g},{:.9g},{},{},{},{:.3f},{}\n",
+        p.sigma3, p.sigma3 + c.peak_stress, c.peak_stress, c.peak_strain, c.young_modulus,
+        c.poisson_ratio, c.residual_stress, c.ci_stress, c.cd_stress, c.tensile_at_peak,
+        c.shear_at_peak, p.run.result.steps, p.run.result.wall_seconds, point_dir(p.sigma3));
   }
   write_file_atomically((fs::path(out) / "envelope.csv").string(), csv);
 
-  JsonWriter w;
-  w.begin_object();
-  w.key("hoek_brown").begin_object();
-  w.field("sigma_c", r.hoek_brown.sigma_c).field("m", r.hoek_brown.m).field("s", r.hoek_brown.s);
-  w.field("s_fixed", a.hb_sigma_c <= 0).field("rms", r.hoek_brown.rms).end_object();
-  w.key("mohr_coulomb").begin_object();
-  w.field("cohesion", r.mohr_coulomb.cohesion)
-      .field("friction_angle_deg", rad_to_deg(r.mohr_coulomb.friction_angle));
-  w.field("intercept", r.mohr_coulomb.intercept).field("slope", r.mohr_coulomb.slope);
-  w.field("rms", r.mohr_coulomb.rms).end_object();
-  w.key("bilinear").begin_object();
-  w.field("valid", r.bilinear.valid).field("break_sigma3", r.bilinear.break_sigma3);
-  w.field("slope_low", r.bilinear.slope_low).field("slope_high", r.bilinear.slope_high);
-  w.field("intercept", r.bilinear.intercept).field("rms", r.bilinear.rms).end_object();
+  EnvelopeFits fits{r.hoek_brown, a.hb_sigma_c <= 0, r.mohr_coulomb, r.bilinear, {}, {}};
   if (!ref.empty()) {
-    w.key("reference_hoek_brown").begin_object();
-    w.field("sigma_c", ref[0] * kMPa).field("m", ref[1]).field("s", ref[2]);
-    w.field("name", "reference").end_object();
+    fits.reference = {ref[0] * kMPa, ref[1], ref[2]};
+    fits.reference_name = "reference";
   }
-  w.end_object();
-  write_file_atomically((fs::path(out) / "fit.json").string(), w.str() + "\n");
+  write_envelope_fit_json((fs::path(out) / "fit.json").string(), fits);
 
   fmt::print("Hoek-Brown: sigma_c {:.1f} MPa, m {:.2f}, s {:.3f} (rms {:.2f} MPa)\n",
              r.hoek_brown.sigma_c / kMPa, r.hoek_brown.m, r.hoek_brown.s, r.hoek_brown.rms / kMPa);
@@ -176,13 +164,17 @@ int envelope(const EnvelopeArgs& a) {
 void add_envelope_command(CLI::App& app) {
   auto a = std::make_shared<EnvelopeArgs>();
   CLI::App* cmd = app.add_subcommand("envelope", "Triaxial series and failure envelope fits");
-  cmd->add_option("config", a->config, "TOML configuration file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("config", a->config, "TOML configuration file")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("--confining", a->confining, "Confining stresses [MPa], comma separated")
       ->capture_default_str();
   cmd->add_option("--set", a->set, "Override a config value: section.key=value (repeatable)");
   cmd->add_option("--out", a->out, "Results directory (default runs/NAME-envelope)");
-  cmd->add_option("--reference-hb", a->reference, "Reference Hoek-Brown sigma_c,m,s [MPa,-,-] for the plot");
-  cmd->add_option("--hb-sigma-c", a->hb_sigma_c, "Fit Hoek-Brown m and s for this sigma_c [MPa] (default: s = 1)");
+  cmd->add_option("--reference-hb", a->reference,
+                  "Reference Hoek-Brown sigma_c,m,s [MPa,-,-] for the plot");
+  cmd->add_option("--hb-sigma-c", a->hb_sigma_c,
+                  "Fit Hoek-Brown m and s for this sigma_c [MPa] (default: s = 1)");
   cmd->add_option("--concurrent", a->concurrent, "Tests run at once (default: one per core)");
   cmd->add_option("--threads", a->threads, "OpenMP threads in all (default: all cores)");
   cmd->add_flag("--force", a->force, "Replace the results already in the directory");

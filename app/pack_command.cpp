@@ -26,7 +26,8 @@ struct PackArgs {
 
 int pack(const PackArgs& a) {
   if (a.threads > 0) set_thread_count(a.threads);
-  Config cfg = a.config.empty() ? Config::parse("", "(defaults)", a.set) : Config::load(a.config, a.set);
+  Config cfg =
+      a.config.empty() ? Config::parse("", "(defaults)", a.set) : Config::load(a.config, a.set);
   // A full run config is fine too: its other sections are read and unused.
   const SpecimenConfig sc =
       a.config.empty() ? read_specimen_config(cfg) : read_job_config(cfg).specimen;
@@ -41,8 +42,9 @@ int pack(const PackArgs& a) {
   const Packing p = generate_packing(o, &steps);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   line.done();
-  write_packing(a.out, p, fmt::format("rockdem pack: {} spheres, Rmax/Rmin {}, seed {}", o.count,
-                                      o.radius_ratio, o.seed));
+  write_packing(a.out, p,
+                fmt::format("rockdem pack: {} spheres, Rmax/Rmin {}, seed {}", o.count,
+                            o.radius_ratio, o.seed));
   const PackingReport r = describe_packing(p, steps);
   const ParticleStore ps = to_particles(p, 1.0);
   fmt::print("{} spheres in a {}, Rmin {:.4g} m, Rmax {:.4g} m ({} steps, {:.1f} s)\n", r.count,
@@ -59,7 +61,8 @@ int pack(const PackArgs& a) {
 
 void add_pack_command(CLI::App& app) {
   auto a = std::make_shared<PackArgs>();
-  CLI::App* cmd = app.add_subcommand("pack", "Generate a dense sphere packing ([specimen] section)");
+  CLI::App* cmd =
+      app.add_subcommand("pack", "Generate a dense sphere packing ([specimen] section)");
   cmd->add_option("config", a->config, "TOML config whose [specimen] section to use (optional)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", a->set, "Override: specimen.key=value (repeatable)");

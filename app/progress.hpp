@@ -24,15 +24,19 @@ class ProgressLine {
     const auto now = std::chrono::steady_clock::now();
     if (!tty_ && now - last_ < std::chrono::seconds(10)) return;
     last_ = now;
-    if (tty_) fmt::print(stderr, "\r\033[K{} {}", label_, text);
-    else fmt::print(stderr, "{} {}\n", label_, text);
+    if (tty_)
+      fmt::print(stderr, "\r\033[K{} {}", label_, text);
+    else
+      fmt::print(stderr, "{} {}\n", label_, text);
     dirty_ = tty_;
   }
   void lab(const Progress& p) {
     std::string eta = p.eta_seconds < 0 ? "?" : duration(p.eta_seconds);
-    show(fmt::format("{:3.0f}%  {:6.0f} steps/s  ETA {}  eps1 {:.4f}%  stress {:.2f} MPa (peak {:.2f})  cracks {}",
-                     100 * p.fraction, p.steps_per_second, eta, 100 * p.axial_strain,
-                     p.stress / 1e6, p.peak / 1e6, p.cracks));
+    show(
+        fmt::format("{:3.0f}%  {:6.0f} steps/s  ETA {}  eps1 {:.4f}%  stress {:.2f} MPa (peak "
+                    "{:.2f})  cracks {}",
+                    100 * p.fraction, p.steps_per_second, eta, 100 * p.axial_strain, p.stress / 1e6,
+                    p.peak / 1e6, p.cracks));
   }
   void done() {
     if (dirty_) fmt::print(stderr, "\n");

@@ -134,15 +134,24 @@ class Runner {
       set_thread_count(threads);
       const RunOutcome o = run_one(ra, set, dir);
       const CurveAnalysis& c = o.analysis;
-      r.v = {{"peak", c.peak_stress},          {"peak_axial", c.peak_axial_stress},
-             {"peak_strain", c.peak_strain},   {"E", c.young_modulus},
-             {"nu", c.poisson_ratio},          {"nu0", c.initial_poisson_ratio},
-             {"ci", c.ci_stress},              {"cd", c.cd_stress},
-             {"cd_strain", c.cd_strain},       {"cracks_ci", double(c.cracks_at_ci)},
-             {"cracks_peak", double(c.cracks_at_peak)}, {"tensile_peak", double(c.tensile_at_peak)},
-             {"shear_peak", double(c.shear_at_peak)}, {"residual", c.residual_stress},
-             {"steps", double(o.steps)},       {"seconds", o.wall_seconds},
-             {"N", o.coordination},            {"gamma", o.gamma},
+      r.v = {{"peak", c.peak_stress},
+             {"peak_axial", c.peak_axial_stress},
+             {"peak_strain", c.peak_strain},
+             {"E", c.young_modulus},
+             {"nu", c.poisson_ratio},
+             {"nu0", c.initial_poisson_ratio},
+             {"ci", c.ci_stress},
+             {"cd", c.cd_stress},
+             {"cd_strain", c.cd_strain},
+             {"cracks_ci", double(c.cracks_at_ci)},
+             {"cracks_peak", double(c.cracks_at_peak)},
+             {"tensile_peak", double(c.tensile_at_peak)},
+             {"shear_peak", double(c.shear_at_peak)},
+             {"residual", c.residual_stress},
+             {"steps", double(o.steps)},
+             {"seconds", o.wall_seconds},
+             {"N", o.coordination},
+             {"gamma", o.gamma},
              {"particles", double(o.particles)}};
       save_result((fs::path(dir) / "result.txt").string(), r);
     }
@@ -163,26 +172,33 @@ std::string pct(double rockdem, double paper) {
   if (!std::isfinite(rockdem) || !std::isfinite(paper) || paper == 0.0) return "—";
   return fmt::format("{:+.1f} %", 100.0 * (rockdem / paper - 1.0));
 }
-double mpa(double pa) { return pa / kMPa; }
-double gpa(double pa) { return pa / kGPa; }
+double mpa(double pa) {
+  return pa / kMPa;
+}
+double gpa(double pa) {
+  return pa / kGPa;
+}
 
 struct Row2 {
   const char* gamma;
   double n_paper, e_eq, t;
 };
-const Row2 kTable2[] = {{"1.00", 6.1, 230e9, 22e6}, {"1.25", 10.0, 112e9, 11.5e6}, {"1.50", 13.8, 68e9, 7e6}};
+const Row2 kTable2[] = {
+    {"1.00", 6.1, 230e9, 22e6}, {"1.25", 10.0, 112e9, 11.5e6}, {"1.50", 13.8, 68e9, 7e6}};
 
 int validate(const ValidateArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::string> common;
-  if (a.quick)
-    common = {"specimen.count=800", "specimen.width=0.0215", "specimen.height=0.043"};
+  if (a.quick) common = {"specimen.count=800", "specimen.width=0.0215", "specimen.height=0.043"};
   Runner run(a, common);
-  auto table2 = [](const Row2& r) { return examples(fmt::format("table2-gamma{}.toml", r.gamma).c_str()); };
+  auto table2 = [](const Row2& r) {
+    return examples(fmt::format("table2-gamma{}.toml", r.gamma).c_str());
+  };
 
   // 1. Table 2 as printed, in tension.
   std::vector<Job> first;
-  for (const Row2& r : kTable2) first.push_back({fmt::format("t2-{}-tension-paper", r.gamma), table2(r), {}});
+  for (const Row2& r : kTable2)
+    first.push_back({fmt::format("t2-{}-tension-paper", r.gamma), table2(r), {}});
   run.run(first);
 
   // rockdem's own E_eq and t for each row (the paper adjusted only these two
@@ -207,24 +223,36 @@ int validate(const ValidateArgs& a) {
     };
     jobs.push_back({"t2-" + g + "-tension", table2(r), with({})});
     jobs.push_back({"t2-" + g + "-ucs-mu0.5", table2(r), with({"test.type=ucs"})});
-    jobs.push_back({"t2-" + g + "-ucs-mu0", table2(r), with({"test.type=ucs", "test.platen_friction=0"})});
-    jobs.push_back({"t2-" + g + "-ucs-phi40", table2(r), with({"test.type=ucs", "material.friction_angle_deg=40"})});
-    jobs.push_back({"t2-" + g + "-ucs-ct50", table2(r), with({"test.type=ucs", "material.cohesion_over_tensile=50"})});
+    jobs.push_back(
+        {"t2-" + g + "-ucs-mu0", table2(r), with({"test.type=ucs", "test.platen_friction=0"})});
+    jobs.push_back({"t2-" + g + "-ucs-phi40", table2(r),
+                    with({"test.type=ucs", "material.friction_angle_deg=40"})});
+    jobs.push_back({"t2-" + g + "-ucs-ct50", table2(r),
+                    with({"test.type=ucs", "material.cohesion_over_tensile=50"})});
     for (int s3 : {10, 30, 60})
       jobs.push_back({fmt::format("t2-{}-triaxial-{}", g, s3), table2(r),
                       with({"test.type=triaxial", fmt::format("test.confining_stress={}e6", s3)})});
   }
   const std::string granite = examples("granite.toml"), printed = examples("granite-table3.toml"),
                     sandstone = examples("sandstone-table3.toml");
-  for (const auto& [name, cfg] : {std::pair{"granite", granite}, {"granite-printed", printed}, {"sandstone", sandstone}}) {
+  for (const auto& [name, cfg] :
+       {std::pair{"granite", granite}, {"granite-printed", printed}, {"sandstone", sandstone}}) {
     jobs.push_back({std::string(name) + "-tension", cfg, {"test.type=tension"}});
     jobs.push_back({std::string(name) + "-ucs", cfg, {"test.type=ucs"}});
   }
+  // Quasi-static? The granite at half the default loading rate.
+  jobs.push_back({"granite-tension-half-rate",
+                  granite,
+                  {"test.type=tension", "test.strain_per_transit=1e-6"}});
+  jobs.push_back(
+      {"granite-ucs-half-rate", granite, {"test.type=ucs", "test.strain_per_transit=2e-6"}});
   for (int s3 : {5, 20, 60})
-    jobs.push_back({fmt::format("granite-triaxial-{}", s3), granite,
+    jobs.push_back({fmt::format("granite-triaxial-{}", s3),
+                    granite,
                     {"test.type=triaxial", fmt::format("test.confining_stress={}e6", s3)}});
   for (int s3 : {150, 300})
-    jobs.push_back({fmt::format("granite-triaxial-{}", s3), granite,
+    jobs.push_back({fmt::format("granite-triaxial-{}", s3),
+                    granite,
                     {"test.type=triaxial", fmt::format("test.confining_stress={}e6", s3),
                      "test.max_strain=0.012"}});
   run.run(jobs);
@@ -232,54 +260,68 @@ int validate(const ValidateArgs& a) {
   // --- the report ---
   std::string md;
   auto line = [&](const std::string& s) { md += s + "\n"; };
-  const double hours = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 3600;
+  const double hours =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 3600;
   line("# rockdem against the paper");
   line("");
-  line(fmt::format("Produced by `rockdem validate{}` ({}). Every number below comes from a run of "
-                   "this command on rockdem's own specimen{}: the default packing (seed 1, Rmax/Rmin "
-                   "= 2, prism 1:1:2), generated by `rockdem pack`. Each row names the command that "
-                   "ran it (from the repository root) and its wall time on the 2-core machine of "
-                   "bench/RESULTS.md; the raw results are in `{}/`. Paper values are from "
-                   "`shared/paper/TARGETS.md`. The whole validation took {:.1f} h of wall time in "
-                   "this run (runs already finished are reused).",
-                   a.quick ? " --quick" : "", a.quick ? "800 spheres: a trial of the pipeline, not a validation" : "10 000 spheres",
-                   a.quick ? " of 800 spheres" : " of 10 000 spheres", a.out, hours));
+  line(fmt::format(
+      "Produced by `rockdem validate{}` ({}). Every number below comes from a run of "
+      "this command on rockdem's own specimen{}: the default packing (seed 1, Rmax/Rmin "
+      "= 2, prism 1:1:2), generated by `rockdem pack`. Each row names the command that "
+      "ran it (from the repository root) and its wall time on the 2-core machine of "
+      "bench/RESULTS.md; the raw results are in `{}/`. Paper values are from "
+      "`shared/paper/TARGETS.md`. The whole validation took {:.1f} h of wall time in "
+      "this run (runs already finished are reused).",
+      a.quick ? " --quick" : "",
+      a.quick ? "800 spheres: a trial of the pipeline, not a validation" : "10 000 spheres",
+      a.quick ? " of 800 spheres" : " of 10 000 spheres", a.out, hours));
   line("");
 
   line("## Table 2: one rock, three interaction ranges (direct tension)");
   line("");
-  line("The paper adjusted only E_eq and t between the rows to give the same macroscopic response "
-       "(E ≈ 69 GPa, σt ≈ 9.3 MPa). rockdem's packing differs from YADE's, so the rows are run "
-       "twice: with the paper's values, then with E_eq and t rescaled so the first run's E and σt "
-       "land on 69 GPa and 9.3 MPa (both scale exactly in the elastic-brittle law).");
+  line(
+      "The paper adjusted only E_eq and t between the rows to give the same macroscopic response "
+      "(E ≈ 69 GPa, σt ≈ 9.3 MPa). rockdem's packing differs from YADE's, so the rows are run "
+      "twice: with the paper's values, then with E_eq and t rescaled so the first run's E and σt "
+      "land on 69 GPa and 9.3 MPa (both scale exactly in the elastic-brittle law).");
   line("");
-  line("| γint | N paper | N rockdem | ΔN | E with paper values [GPa] | σt with paper values [MPa] | rockdem E_eq, t | E adjusted [GPa] | ΔE | σt adjusted [MPa] | Δσt | run |");
+  line(
+      "| γint | N paper | N rockdem | ΔN | E with paper values [GPa] | σt with paper values [MPa] "
+      "| rockdem E_eq, t | E adjusted [GPa] | ΔE | σt adjusted [MPa] | Δσt | run |");
   line("|---|---|---|---|---|---|---|---|---|---|---|---|");
   for (const Row2& r : kTable2) {
     const Result& p = run[fmt::format("t2-{}-tension-paper", r.gamma)];
     const Result& q = run[fmt::format("t2-{}-tension", r.gamma)];
     const auto& adj = adjusted[r.gamma];
-    line(fmt::format("| {} | {} | {:.2f} | {} | {:.1f} | {:.2f} | {}, {} | {:.1f} | {} | {:.2f} | {} | `{}` ({:.0f} s) |",
-                     r.gamma, r.n_paper, q.get("N"), pct(q.get("N"), r.n_paper), gpa(p.get("E")),
-                     mpa(p.get("peak")), adj[0].substr(adj[0].find('=') + 1), adj[1].substr(adj[1].find('=') + 1),
-                     gpa(q.get("E")), pct(q.get("E"), 69e9), mpa(q.get("peak")), pct(q.get("peak"), 9.3e6),
-                     run.command(fmt::format("t2-{}-tension", r.gamma)), q.get("seconds")));
+    line(
+        fmt::format("| {} | {} | {:.2f} | {} | {:.1f} | {:.2f} | {}, {} | {:.1f} | {} | {:.2f} | "
+                    "{} | `{}` ({:.0f} s) |",
+                    r.gamma, r.n_paper, q.get("N"), pct(q.get("N"), r.n_paper), gpa(p.get("E")),
+                    mpa(p.get("peak")), adj[0].substr(adj[0].find('=') + 1),
+                    adj[1].substr(adj[1].find('=') + 1), gpa(q.get("E")), pct(q.get("E"), 69e9),
+                    mpa(q.get("peak")), pct(q.get("peak"), 9.3e6),
+                    run.command(fmt::format("t2-{}-tension", r.gamma)), q.get("seconds")));
   }
   line("");
 
   line("## Fig. 7 and Fig. 9: platen friction and σc/σt against N");
   line("");
-  line("Adjusted Table 2 rows, uniaxial compression. The paper: any μ > 0 raises the UCS over "
-       "frictionless platens for every N, the more so the stronger; σc/σt rises with N.");
+  line(
+      "Adjusted Table 2 rows, uniaxial compression. The paper: any μ > 0 raises the UCS over "
+      "frictionless platens for every N, the more so the stronger; σc/σt rises with N.");
   line("");
-  line("| γint | N | UCS μ = 0 [MPa] | UCS μ = 0.5 [MPa] | gain | σt [MPa] | σc/σt (μ = 0.5) | runs |");
+  line(
+      "| γint | N | UCS μ = 0 [MPa] | UCS μ = 0.5 [MPa] | gain | σt [MPa] | σc/σt (μ = 0.5) | runs "
+      "|");
   line("|---|---|---|---|---|---|---|---|");
   for (const Row2& r : kTable2) {
     const std::string g = r.gamma;
-    const Result &u0 = run["t2-" + g + "-ucs-mu0"], &u5 = run["t2-" + g + "-ucs-mu0.5"], &t = run["t2-" + g + "-tension"];
-    line(fmt::format("| {} | {:.2f} | {:.1f} | {:.1f} | {} | {:.2f} | {:.1f} | {:.0f} s + {:.0f} s |", g, u5.get("N"),
-                     mpa(u0.get("peak")), mpa(u5.get("peak")), pct(u5.get("peak"), u0.get("peak")),
-                     mpa(t.get("peak")), u5.get("peak") / t.get("peak"), u0.get("seconds"), u5.get("seconds")));
+    const Result &u0 = run["t2-" + g + "-ucs-mu0"], &u5 = run["t2-" + g + "-ucs-mu0.5"],
+                 &t = run["t2-" + g + "-tension"];
+    line(fmt::format(
+        "| {} | {:.2f} | {:.1f} | {:.1f} | {} | {:.2f} | {:.1f} | {:.0f} s + {:.0f} s |", g,
+        u5.get("N"), mpa(u0.get("peak")), mpa(u5.get("peak")), pct(u5.get("peak"), u0.get("peak")),
+        mpa(t.get("peak")), u5.get("peak") / t.get("peak"), u0.get("seconds"), u5.get("seconds")));
   }
   line("");
   line(fmt::format("Commands: `{}`, and the same with `--set test.platen_friction=0`.",
@@ -288,30 +330,37 @@ int validate(const ValidateArgs& a) {
 
   line("## Figs. 10 and 11: σc/σt against φ and against c/t");
   line("");
-  line("The paper: φ barely changes σc/σt; c/t does little at N = 6.1 (σc/σt saturates near 5) "
-       "while at high N σc/σt passes 20. Checked here: σc/σt at N ≈ 6 with high c/t stays below 7, "
-       "at N ≈ 13.8 with high c/t it exceeds 15.");
+  line(
+      "The paper: φ barely changes σc/σt; c/t does little at N = 6.1 (σc/σt saturates near 5) "
+      "while at high N σc/σt passes 20. Checked here: σc/σt at N ≈ 6 with high c/t stays below 7, "
+      "at N ≈ 13.8 with high c/t it exceeds 15.");
   line("");
   line("| γint | N | σc/σt, φ = 25°, c/t = 10 | φ = 40° | c/t = 50 |");
   line("|---|---|---|---|---|");
   for (const Row2& r : kTable2) {
     const std::string g = r.gamma;
     const double st = run["t2-" + g + "-tension"].get("peak");
-    line(fmt::format("| {} | {:.2f} | {:.1f} | {:.1f} | {:.1f} |", g, run["t2-" + g + "-ucs-mu0.5"].get("N"),
-                     run["t2-" + g + "-ucs-mu0.5"].get("peak") / st, run["t2-" + g + "-ucs-phi40"].get("peak") / st,
+    line(fmt::format("| {} | {:.2f} | {:.1f} | {:.1f} | {:.1f} |", g,
+                     run["t2-" + g + "-ucs-mu0.5"].get("N"),
+                     run["t2-" + g + "-ucs-mu0.5"].get("peak") / st,
+                     run["t2-" + g + "-ucs-phi40"].get("peak") / st,
                      run["t2-" + g + "-ucs-ct50"].get("peak") / st));
   }
   line("");
-  line(fmt::format("Commands: `{}`; `{}`.", run.command("t2-1.50-ucs-phi40"), run.command("t2-1.50-ucs-ct50")));
+  line(fmt::format("Commands: `{}`; `{}`.", run.command("t2-1.50-ucs-phi40"),
+                   run.command("t2-1.50-ucs-ct50")));
   line("");
 
   line("## Fig. 12: envelopes for the three N");
   line("");
-  line("Peak σ1 [MPa] (σ3 = 0 is the UCS between μ = 0.5 platens); Hoek–Brown fit with s = 1; the "
-       "paper: linear at N = 6.1, non-linear (Hoek–Brown-like) for γint > 1. Lac du Bonnet "
-       "reference: σc = 224 MPa, m = 28, s = 1.");
+  line(
+      "Peak σ1 [MPa] (σ3 = 0 is the UCS between μ = 0.5 platens); Hoek–Brown fit with s = 1; the "
+      "paper: linear at N = 6.1, non-linear (Hoek–Brown-like) for γint > 1. Lac du Bonnet "
+      "reference: σc = 224 MPa, m = 28, s = 1.");
   line("");
-  line("| γint | σ3 = 0 | 10 | 30 | 60 | Hoek–Brown σc [MPa], m | Mohr–Coulomb c [MPa], φ [°] | curvature: slope 0-10 / 30-60 |");
+  line(
+      "| γint | σ3 = 0 | 10 | 30 | 60 | Hoek–Brown σc [MPa], m | Mohr–Coulomb c [MPa], φ [°] | "
+      "curvature: slope 0-10 / 30-60 |");
   line("|---|---|---|---|---|---|---|---|");
   for (const Row2& r : kTable2) {
     const std::string g = r.gamma;
@@ -322,9 +371,11 @@ int validate(const ValidateArgs& a) {
     const MohrCoulomb mc = fit_mohr_coulomb(pts);
     const double s_low = (pts[1].sigma1 - pts[0].sigma1) / (pts[1].sigma3 - pts[0].sigma3);
     const double s_high = (pts[3].sigma1 - pts[2].sigma1) / (pts[3].sigma3 - pts[2].sigma3);
-    line(fmt::format("| {} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f}, {:.1f} | {:.1f}, {:.1f} | {:.2f} / {:.2f} |", g,
-                     mpa(pts[0].sigma1), mpa(pts[1].sigma1), mpa(pts[2].sigma1), mpa(pts[3].sigma1),
-                     mpa(hb.sigma_c), hb.m, mpa(mc.cohesion), rad_to_deg(mc.friction_angle), s_low, s_high));
+    line(fmt::format(
+        "| {} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f}, {:.1f} | {:.1f}, {:.1f} | {:.2f} / "
+        "{:.2f} |",
+        g, mpa(pts[0].sigma1), mpa(pts[1].sigma1), mpa(pts[2].sigma1), mpa(pts[3].sigma1),
+        mpa(hb.sigma_c), hb.m, mpa(mc.cohesion), rad_to_deg(mc.friction_angle), s_low, s_high));
   }
   line("");
   line(fmt::format("Command of a point: `{}`.", run.command("t2-1.50-triaxial-30")));
@@ -332,48 +383,74 @@ int validate(const ValidateArgs& a) {
 
   line("## Table 3: the calibrated rocks");
   line("");
-  line("Table 1 (laboratory, Lac du Bonnet): E 69 GPa, ν 0.26, σc 200 MPa, σt 9.3 MPa; the "
-       "paper's granite model: UCS ≈ 190 MPa, σc/σt ≈ 20; sandstone model σc/σt ≈ 10. "
-       "`granite` is Table 3 with c = 160 MPa (see examples/granite.toml for why), "
-       "`granite-printed` is Table 3 as printed (c = 1600 MPa).");
+  line(
+      "Table 1 (laboratory, Lac du Bonnet): E 69 GPa, ν 0.26, σc 200 MPa, σt 9.3 MPa; the "
+      "paper's granite model: UCS ≈ 190 MPa, σc/σt ≈ 20; sandstone model σc/σt ≈ 10. "
+      "`granite` is Table 3 with c = 160 MPa (see examples/granite.toml for why), "
+      "`granite-printed` is Table 3 as printed (c = 1600 MPa).");
   line("");
-  line("| rock | N | E [GPa] (UCS, 10-50 %) | ν (10-50 %) | ν (10-25 %) | σt [MPa] | σc [MPa] | σc/σt | target σc/σt | time |");
+  line(
+      "| rock | N | E [GPa] (UCS, 10-50 %) | ν (10-50 %) | ν (10-25 %) | σt [MPa] | σc [MPa] | "
+      "σc/σt | target σc/σt | time |");
   line("|---|---|---|---|---|---|---|---|---|---|");
-  for (const auto& [name, target] : {std::pair{"granite", 20.0}, {"granite-printed", 20.0}, {"sandstone", 10.0}}) {
+  for (const auto& [name, target] :
+       {std::pair{"granite", 20.0}, {"granite-printed", 20.0}, {"sandstone", 10.0}}) {
     const Result &t = run[std::string(name) + "-tension"], &u = run[std::string(name) + "-ucs"];
-    line(fmt::format("| {} | {:.2f} | {:.1f} | {:.3f} | {:.3f} | {:.2f} | {:.1f} | {:.1f} | {:.0f} | {:.0f} s |", name,
-                     u.get("N"), gpa(u.get("E")), u.get("nu"), u.get("nu0"), mpa(t.get("peak")), mpa(u.get("peak")),
-                     u.get("peak") / t.get("peak"), target, t.get("seconds") + u.get("seconds")));
+    line(fmt::format(
+        "| {} | {:.2f} | {:.1f} | {:.3f} | {:.3f} | {:.2f} | {:.1f} | {:.1f} | {:.0f} | {:.0f} s |",
+        name, u.get("N"), gpa(u.get("E")), u.get("nu"), u.get("nu0"), mpa(t.get("peak")),
+        mpa(u.get("peak")), u.get("peak") / t.get("peak"), target,
+        t.get("seconds") + u.get("seconds")));
   }
   line("");
-  line(fmt::format("Granite differences: UCS {} against 190 MPa, σt {} against 9.3 MPa, E {} "
-                   "against 69 GPa, ν {} against 0.26. Commands: `{}`, `{}`.",
-                   pct(run["granite-ucs"].get("peak"), 190e6), pct(run["granite-tension"].get("peak"), 9.3e6),
-                   pct(run["granite-ucs"].get("E"), 69e9), pct(run["granite-ucs"].get("nu"), 0.26),
-                   run.command("granite-tension"), run.command("granite-ucs")));
+  line(fmt::format(
+      "Granite differences: UCS {} against 190 MPa, σt {} against 9.3 MPa, E {} "
+      "against 69 GPa, ν {} against 0.26. Commands: `{}`, `{}`.",
+      pct(run["granite-ucs"].get("peak"), 190e6), pct(run["granite-tension"].get("peak"), 9.3e6),
+      pct(run["granite-ucs"].get("E"), 69e9), pct(run["granite-ucs"].get("nu"), 0.26),
+      run.command("granite-tension"), run.command("granite-ucs")));
   line("");
 
+  {
+    const Result &t = run["granite-tension"], &th = run["granite-tension-half-rate"];
+    const Result &u = run["granite-ucs"], &uh = run["granite-ucs-half-rate"];
+    line(fmt::format(
+        "Quasi-static: at half the default loading rate the granite's σt is {:.2f} MPa ({} "
+        "against the default rate) and its UCS {:.1f} MPa ({}). Commands: `{}` ({:.0f} s), "
+        "`{}` ({:.0f} s).",
+        mpa(th.get("peak")), pct(th.get("peak"), t.get("peak")), mpa(uh.get("peak")),
+        pct(uh.get("peak"), u.get("peak")), run.command("granite-tension-half-rate"),
+        th.get("seconds"), run.command("granite-ucs-half-rate"), uh.get("seconds")));
+    line("");
+  }
   line("## Section 4.1: fracturing of the granite at σ3 = 5 MPa");
   line("");
   const Result& f = run["granite-triaxial-5"];
   line("| quantity | paper | rockdem | difference |");
   line("|---|---|---|---|");
-  line(fmt::format("| σci / σpk | 1/3 | {:.2f} | {} |", f.get("ci") / f.get("peak"), pct(f.get("ci") / f.get("peak"), 1.0 / 3)));
-  line(fmt::format("| cracks at σci / cracks at peak | ≈ 2 % | {:.1f} % | — |", 100 * f.get("cracks_ci") / f.get("cracks_peak")));
-  line(fmt::format("| σcd / σpk | 2/3 (lab 0.7) | {:.2f} | {} |", f.get("cd") / f.get("peak"), pct(f.get("cd") / f.get("peak"), 2.0 / 3)));
-  line(fmt::format("| axial strain at σcd | 0.32 % | {:.3f} % | {} |", 100 * f.get("cd_strain"), pct(f.get("cd_strain"), 0.0032)));
-  line(fmt::format("| crack type at peak | tensile only | {:.0f} tensile, {:.0f} shear | — |", f.get("tensile_peak"), f.get("shear_peak")));
+  line(fmt::format("| σci / σpk | 1/3 | {:.2f} | {} |", f.get("ci") / f.get("peak"),
+                   pct(f.get("ci") / f.get("peak"), 1.0 / 3)));
+  line(fmt::format("| cracks at σci / cracks at peak | ≈ 2 % | {:.1f} % | — |",
+                   100 * f.get("cracks_ci") / f.get("cracks_peak")));
+  line(fmt::format("| σcd / σpk | 2/3 (lab 0.7) | {:.2f} | {} |", f.get("cd") / f.get("peak"),
+                   pct(f.get("cd") / f.get("peak"), 2.0 / 3)));
+  line(fmt::format("| axial strain at σcd | 0.32 % | {:.3f} % | {} |", 100 * f.get("cd_strain"),
+                   pct(f.get("cd_strain"), 0.0032)));
+  line(fmt::format("| crack type at peak | tensile only | {:.0f} tensile, {:.0f} shear | — |",
+                   f.get("tensile_peak"), f.get("shear_peak")));
   line(fmt::format("| peak σ1 [MPa] | — | {:.1f} | — |", mpa(f.get("peak_axial"))));
   line("");
-  line(fmt::format("σci is where the volumetric strain leaves its linear trend of 10-25 % of the peak "
-                   "by 3 %; σcd is its reversal. Command: `{}` ({:.0f} s).",
-                   run.command("granite-triaxial-5"), f.get("seconds")));
+  line(fmt::format(
+      "σci is where the volumetric strain leaves its linear trend of 10-25 % of the peak "
+      "by 3 %; σcd is its reversal. Command: `{}` ({:.0f} s).",
+      run.command("granite-triaxial-5"), f.get("seconds")));
   line("");
 
   line("## Section 4.2: high confinement");
   line("");
   std::vector<StrengthPoint> g{{0.0, run["granite-ucs"].get("peak_axial")}};
-  for (int s3 : {5, 20, 60, 150, 300}) g.push_back({s3 * kMPa, run[fmt::format("granite-triaxial-{}", s3)].get("peak_axial")});
+  for (int s3 : {5, 20, 60, 150, 300})
+    g.push_back({s3 * kMPa, run[fmt::format("granite-triaxial-{}", s3)].get("peak_axial")});
   const BilinearEnvelope bi = fit_bilinear(g);
   const HoekBrown ghb = fit_hoek_brown({g.begin(), g.begin() + 4});
   line("| σ3 [MPa] | 0 | 5 | 20 | 60 | 150 | 300 |");
@@ -382,14 +459,29 @@ int validate(const ValidateArgs& a) {
   for (const auto& p : g) row += fmt::format(" {:.0f} |", mpa(p.sigma1));
   line(row);
   line("");
+  {  // The granite envelope as a directory `rockdem plot` draws (Fig. 12 style).
+    const fs::path dir = fs::path(a.out) / "granite-envelope";
+    fs::create_directories(dir);
+    std::string csv = "confining_stress,peak_axial_stress,dir\n";
+    for (const auto& p : g)
+      csv += fmt::format(
+          "{:.9g},{:.9g},{}\n", p.sigma3, p.sigma1,
+          p.sigma3 > 0 ? fmt::format("granite-triaxial-{:.0f}", mpa(p.sigma3)) : "granite-ucs");
+    write_file_atomically((dir / "envelope.csv").string(), csv);
+    EnvelopeFits fits{fit_hoek_brown(g),   true,
+                      fit_mohr_coulomb(g), bi,
+                      {224e6, 28.0, 1.0},  "laboratory, Martin & Chandler (1994)"};
+    write_envelope_fit_json((dir / "fit.json").string(), fits);
+  }
   const Result& h = run["granite-triaxial-300"];
-  line(fmt::format("Hoek–Brown fit to σ3 ≤ 20 MPa: σc {:.0f} MPa, m {:.1f} (laboratory: 224 MPa, m = 28). "
-                   "Bilinear fit: slope {:.2f} below σ3 = {:.0f} MPa, {:.2f} above (paper: the slope "
-                   "changes near the UCS, ≈ 190 MPa). At 300 MPa, at the peak: {:.0f} shear and {:.0f} "
-                   "tensile cracks, ratio {:.2f} (paper ≈ 2). Command: `{}` ({:.0f} s).",
-                   mpa(ghb.sigma_c), ghb.m, bi.slope_low, mpa(bi.break_sigma3), bi.slope_high,
-                   h.get("shear_peak"), h.get("tensile_peak"), h.get("shear_peak") / h.get("tensile_peak"),
-                   run.command("granite-triaxial-300"), h.get("seconds")));
+  line(fmt::format(
+      "Hoek–Brown fit to σ3 ≤ 20 MPa: σc {:.0f} MPa, m {:.1f} (laboratory: 224 MPa, m = 28). "
+      "Bilinear fit: slope {:.2f} below σ3 = {:.0f} MPa, {:.2f} above (paper: the slope "
+      "changes near the UCS, ≈ 190 MPa). At 300 MPa, at the peak: {:.0f} shear and {:.0f} "
+      "tensile cracks, ratio {:.2f} (paper ≈ 2). Command: `{}` ({:.0f} s).",
+      mpa(ghb.sigma_c), ghb.m, bi.slope_low, mpa(bi.break_sigma3), bi.slope_high,
+      h.get("shear_peak"), h.get("tensile_peak"), h.get("shear_peak") / h.get("tensile_peak"),
+      run.command("granite-triaxial-300"), h.get("seconds")));
   line("");
   write_file_atomically(a.report, md);
   fmt::print("validation report written to {}\n", a.report);
@@ -400,8 +492,10 @@ int validate(const ValidateArgs& a) {
 
 void add_validate_command(CLI::App& app) {
   auto a = std::make_shared<ValidateArgs>();
-  CLI::App* cmd = app.add_subcommand("validate", "Run the paper's studies and write docs/VALIDATION.md");
-  cmd->add_option("--out", a->out, "Directory for the runs (reused when run again)")->capture_default_str();
+  CLI::App* cmd =
+      app.add_subcommand("validate", "Run the paper's studies and write docs/VALIDATION.md");
+  cmd->add_option("--out", a->out, "Directory for the runs (reused when run again)")
+      ->capture_default_str();
   cmd->add_option("--report", a->report, "Markdown report to write")->capture_default_str();
   cmd->add_flag("--quick", a->quick, "800-sphere specimens: try the pipeline (not a validation)");
   cmd->add_flag("--fresh", a->fresh, "Run everything again instead of reusing finished runs");

@@ -29,12 +29,12 @@ void BM_Step(benchmark::State& state) {
   Simulation& sim = *w.specimen.sim;
   for (int k = 0; k < 50; ++k) sim.step();
   for (auto _ : state) sim.step();
-  const double interactions =
-      static_cast<double>(sim.interactions().size() - sim.interactions().count(InteractionKind::kNone));
+  const double interactions = static_cast<double>(sim.interactions().size() -
+                                                  sim.interactions().count(InteractionKind::kNone));
   state.counters["interactions"] = interactions;
-  state.counters["ns_per_interaction"] = benchmark::Counter(
-      interactions * static_cast<double>(state.iterations()) / 1e9,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_interaction"] =
+      benchmark::Counter(interactions * static_cast<double>(state.iterations()) / 1e9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   set_thread_count(saved);

@@ -25,8 +25,16 @@ def read_csv(path):
         rows = list(csv.DictReader(f))
     if not rows:
         return {}
-    return {k: np.array([float(r[k]) if k != "type" else (0.0 if r[k] == "tensile" else 1.0)
-                         for r in rows]) for k in rows[0]}
+    out = {}
+    for k in rows[0]:
+        if k == "type":  # crack type: 0 tensile, 1 shear
+            out[k] = np.array([0.0 if r[k] == "tensile" else 1.0 for r in rows])
+        else:
+            try:
+                out[k] = np.array([float(r[k]) for r in rows])
+            except ValueError:  # a text column such as envelope.csv's dir
+                out[k] = [r[k] for r in rows]
+    return out
 
 
 def plot_run(d, summary):

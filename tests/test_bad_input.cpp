@@ -32,14 +32,16 @@ TEST(BadInput, OverlappingSpheresAreNamed) {
   p.shape = SpecimenShape::prism(0.01, 0.01, 0.01);
   p.pos = {{0.003, 0.005, 0.005}, {0.0046, 0.005, 0.005}, {0.008, 0.005, 0.005}};
   p.radius = {0.001, 0.001, 0.001};  // first two overlap by 0.4 mm = 40 %
-  const std::string e = error_of([&] { make_specimen(p, Material{}, EngineOptions{}, BondingChoice{}); });
+  const std::string e =
+      error_of([&] { make_specimen(p, Material{}, EngineOptions{}, BondingChoice{}); });
   EXPECT_NE(e.find("spheres 0 and 1 overlap"), std::string::npos) << e;
   EXPECT_NE(e.find("specimen.max_overlap"), std::string::npos) << e;
 }
 
 TEST(BadInput, EmptySpecimenIsRefused) {
   const Packing p;
-  const std::string e = error_of([&] { make_specimen(p, Material{}, EngineOptions{}, BondingChoice{}); });
+  const std::string e =
+      error_of([&] { make_specimen(p, Material{}, EngineOptions{}, BondingChoice{}); });
   EXPECT_NE(e.find("no particles"), std::string::npos) << e;
 }
 
@@ -50,7 +52,8 @@ TEST(BadInput, GammaBeyondTheRadiusRatioLimitWarns) {
   ASSERT_EQ(s.warnings.size(), 1u);
   EXPECT_NE(s.warnings[0].find("gamma_int = 1.6000 exceeds"), std::string::npos) << s.warnings[0];
   b.gamma = 1.3;
-  EXPECT_TRUE(make_specimen(test::small_packing(300), Material{}, EngineOptions{}, b).warnings.empty());
+  EXPECT_TRUE(
+      make_specimen(test::small_packing(300), Material{}, EngineOptions{}, b).warnings.empty());
 }
 
 TEST(BadInput, UnstableTimeStepIsRefusedBeforeAnyStep) {

@@ -78,7 +78,8 @@ void expect_identical(const Finished& a, const Finished& b) {
                         a.result.series.size() * sizeof(Measurement)),
             0);
   ASSERT_EQ(a.result.cracks.size(), b.result.cracks.size());
-  for (std::size_t k = 0; k < a.result.cracks.size(); ++k) {  // field by field: structs have padding
+  for (std::size_t k = 0; k < a.result.cracks.size();
+       ++k) {  // field by field: structs have padding
     const CrackRecord &x = a.result.cracks[k], &y = b.result.cracks[k];
     ASSERT_EQ(x.event.step, y.event.step);
     ASSERT_EQ(x.event.a, y.event.a);
@@ -158,7 +159,8 @@ TEST(Cli, InterruptedRunResumesToByteIdenticalResults) {
   std::ofstream(cfg) << kConfig;
   const std::string whole = temp_dir("whole"), part = temp_dir("part"), log = temp_dir("part.log");
   ASSERT_EQ(std::system((std::string(ROCKDEM_BINARY) + " run " + cfg + " --out " + whole +
-                         " --quiet >/dev/null 2>&1").c_str()),
+                         " --quiet >/dev/null 2>&1")
+                            .c_str()),
             0);
   // The same run, sent SIGINT part-way.
   const pid_t pid = fork();
@@ -182,8 +184,9 @@ TEST(Cli, InterruptedRunResumesToByteIdenticalResults) {
   EXPECT_NE(slurp(log).find("--resume"), std::string::npos) << slurp(log);
   ASSERT_TRUE(fs::exists(fs::path(part) / kCheckpointName));
   EXPECT_TRUE(fs::exists(fs::path(part) / "series.csv"));  // results so far are kept
-  ASSERT_EQ(std::system((std::string(ROCKDEM_BINARY) + " run --resume " + part +
-                         " --quiet >/dev/null 2>&1").c_str()),
+  ASSERT_EQ(std::system(
+                (std::string(ROCKDEM_BINARY) + " run --resume " + part + " --quiet >/dev/null 2>&1")
+                    .c_str()),
             0);
   EXPECT_EQ(slurp(fs::path(part) / "series.csv"), slurp(fs::path(whole) / "series.csv"));
   EXPECT_EQ(slurp(fs::path(part) / "cracks.csv"), slurp(fs::path(whole) / "cracks.csv"));

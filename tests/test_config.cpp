@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -49,14 +50,14 @@ TEST(Config, ReadsValuesAndKeepsDefaults) {
   EXPECT_NEAR(j.job.material.friction_angle, 25.0 * 3.14159265358979 / 180, 1e-12);
   EXPECT_DOUBLE_EQ(j.job.material.residual_friction_angle, j.job.material.friction_angle);
   EXPECT_EQ(j.job.test, "tension");
-  EXPECT_DOUBLE_EQ(j.job.engine.damping, 0.4);        // default
-  EXPECT_DOUBLE_EQ(j.job.ucs.platen_friction, 0.5);   // default
+  EXPECT_DOUBLE_EQ(j.job.engine.damping, 0.4);       // default
+  EXPECT_DOUBLE_EQ(j.job.ucs.platen_friction, 0.5);  // default
 }
 
 TEST(Config, SetOverridesAFileValue) {
   const JobConfig j =
-      parse("[material]\nyoung_eq = 50e9\n", {"material.young_eq=60e9", "test.type=triaxial",
-                                               "test.confining_stress=5e6"});
+      parse("[material]\nyoung_eq = 50e9\n",
+            {"material.young_eq=60e9", "test.type=triaxial", "test.confining_stress=5e6"});
   EXPECT_DOUBLE_EQ(j.job.material.young_eq, 60e9);
   EXPECT_EQ(j.job.test, "triaxial");
   EXPECT_DOUBLE_EQ(j.job.triaxial.confining_stress, 5e6);
@@ -82,16 +83,18 @@ TEST(Config, OutOfRangeNamesKeyValueAndRange) {
   expect_error("[material]\nyoung_eq = -5e9\n", {"[material] young_eq", "-5", "must be > 0"});
   expect_error("[engine]\ndamping = 1.5\n", {"[engine] damping", "1.5", "in [0, 0.99]"});
   expect_error("[specimen]\ngamma_int = 0.8\n", {"[specimen] gamma_int", "0.8"});
-  expect_error("[test]\ntype = \"shear\"\n", {"[test] type", "\"shear\"", "tension, ucs, triaxial"});
+  expect_error("[test]\ntype = \"shear\"\n",
+               {"[test] type", "\"shear\"", "tension, ucs, triaxial"});
   expect_error("[test]\nstrain_rate = 0\n", {"[test] strain_rate", "0", "must be > 0"});
   expect_error("[test]\nconfining_stress = -1e6\n", {"[test] confining_stress", "must be >= 0"});
 }
 
 TEST(Config, ContradictoryKeysAreRefused) {
-  expect_error("[specimen]\ngamma_int = 1.2\ncoordination = 10\n",
-               {"gamma_int or coordination"});
+  expect_error("[specimen]\ngamma_int = 1.2\ncoordination = 10\n", {"gamma_int or coordination"});
   expect_error("[material]\ncohesion = 1e6\ncohesion_over_tensile = 10\n",
                {"cohesion or cohesion_over_tensile"});
+  expect_error("[test]\nstrain_rate = 1e-3\nstrain_per_transit = 1e-6\n",
+               {"[test] strain_per_transit", "strain_rate or strain_per_transit"});
 }
 
 TEST(Config, BadOverridesAreNamedAsSuch) {
@@ -191,6 +194,24 @@ TEST(Cli, PlotDrawsTheFiguresOfARunAndRefusesOtherDirectories) {
   std::string err;
   EXPECT_NE(run_cli("plot " + empty, &err), 0);
   EXPECT_NE(err.find("not a rockdem results directory"), std::string::npos) << err;
+}
+
+TEST(Cli, EnvelopeWritesItsFitsAndPlotDrawsThem) {
+  const std::string cfg = write_config(
+      "env.toml", "[specimen]\ncount = 200\nwidth = 0.0136\nheight = 0.027\ngamma_int = 1.3\n");
+  const std::string out = temp_dir("env_out");
+  ASSERT_EQ(run_cli("envelope " + cfg + " --confining 0,5 --quiet --out " + out), 0);
+  std::ifstream csv(fs::path(out) / "envelope.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 2);
+  std::ifstream fit(fs::path(out) / "fit.json");
+  const std::string json((std::istreambuf_iterator<char>(fit)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"hoek_brown\""), std::string::npos);
+  ASSERT_EQ(run_cli("plot " + out), 0);  // envelope.csv has a text column (dir)
+  EXPECT_GT(fs::file_size(fs::path(out) / "envelope.png"), 5000u);
 }
 
 }  // namespace

@@ -129,9 +129,9 @@ Simulation vibrating_cluster(double damping, std::size_t count, double speed, do
   for (std::size_t i = 0; i < sim.particles().size(); ++i) {
     sim.particles().vel[i] = {rng.uniform(-speed, speed), rng.uniform(-speed, speed),
                               rng.uniform(-speed, speed)};
-    sim.particles().angvel[i] = (1.0 / sim.particles().radius[i]) *
-                                Vec3{rng.uniform(-speed, speed), rng.uniform(-speed, speed),
-                                     rng.uniform(-speed, speed)};
+    sim.particles().angvel[i] =
+        (1.0 / sim.particles().radius[i]) *
+        Vec3{rng.uniform(-speed, speed), rng.uniform(-speed, speed), rng.uniform(-speed, speed)};
   }
   return sim;
 }
@@ -212,7 +212,8 @@ TEST(Engine, OneAndTwoThreadsGiveBitIdenticalResults) {
     ASSERT_EQ(a.size(), b.size());
     EXPECT_EQ(std::memcmp(a.pos.data(), b.pos.data(), a.size() * sizeof(Vec3)), 0) << interleave;
     EXPECT_EQ(std::memcmp(a.vel.data(), b.vel.data(), a.size() * sizeof(Vec3)), 0) << interleave;
-    EXPECT_EQ(std::memcmp(a.angvel.data(), b.angvel.data(), a.size() * sizeof(Vec3)), 0) << interleave;
+    EXPECT_EQ(std::memcmp(a.angvel.data(), b.angvel.data(), a.size() * sizeof(Vec3)), 0)
+        << interleave;
   }
 }
 

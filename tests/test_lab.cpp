@@ -24,7 +24,9 @@ LabJob small_job(const std::string& test) {
   return job;
 }
 
-const Packing& specimen() { return test::small_packing(1000); }
+const Packing& specimen() {
+  return test::small_packing(1000);
+}
 
 struct LabRun {
   LabJobResult r;
@@ -79,9 +81,9 @@ TEST(Tension, PeakScalesWithTheBondTensileStrength) {
 TEST(Tension, HalvingTheLoadingRateChangesThePeakByLessThanTwoPercent) {
   LabJob job = small_job("tension");
   const LabRun fast = run(job);
-  job.tension.strain_rate = 0.5 * fast.r.result.strain_rate;
+  job.tension.strain_per_transit = 0.5 * kTensionStrainPerTransit;  // test.strain_per_transit
   const LabRun slow = run(job);
-  EXPECT_NEAR(slow.r.result.strain_rate, 0.5 * fast.r.result.strain_rate, 1e-12);
+  EXPECT_NEAR(slow.r.result.strain_rate / fast.r.result.strain_rate, 0.5, 1e-12);
   EXPECT_LT(std::abs(slow.a.peak_stress / fast.a.peak_stress - 1.0), 0.02);
 }
 

@@ -77,14 +77,16 @@ TEST(Packing, RadiiAreUniformBetweenRminAndTwiceRmin) {
 }
 
 // The paper's specimen: 10 000 spheres, Rmax/Rmin = 2, prism 1:1:2.
-const Packing& paper_specimen() { return test::small_packing(10000); }
+const Packing& paper_specimen() {
+  return test::small_packing(10000);
+}
 
 TEST(Packing, TenThousandSphereSpecimenIsDenseWithSmallOverlapsAndThePapersCoordination) {
   const Packing& p = paper_specimen();
   const PackingReport r = describe_packing(p);
   ASSERT_EQ(r.count, 10000u);
-  EXPECT_LE(r.porosity, 0.37);        // measured 2 Rmax away from the walls
-  EXPECT_LE(r.max_overlap, 0.01);     // relative to Rmin
+  EXPECT_LE(r.porosity, 0.37);     // measured 2 Rmax away from the walls
+  EXPECT_LE(r.max_overlap, 0.01);  // relative to Rmin
   const ParticleStore ps = to_particles(p, 2640);
   // Table 2: gamma_int = 1, 1.25, 1.5 -> N = 6.1, 10.0, 13.8, within 10 %.
   EXPECT_NEAR(coordination_for_gamma(ps, 1.0), 6.1, 0.61);

@@ -42,11 +42,15 @@ ParsedVtu parse_vtu(const std::string& path) {
   const std::string header = file.substr(0, data_tag);
   ParsedVtu v;
   std::smatch m;
-  EXPECT_TRUE(std::regex_search(header, m, std::regex("NumberOfPoints=\"(\\d+)\" NumberOfCells=\"(\\d+)\"")));
+  EXPECT_TRUE(std::regex_search(header, m,
+                                std::regex("NumberOfPoints=\"(\\d+)\" NumberOfCells=\"(\\d+)\"")));
   v.points = std::stoul(m[1]);
   v.cells = std::stoul(m[2]);
-  const std::regex arr("<DataArray type=\"(\\w+)\"( Name=\"(\\w+)\")?( NumberOfComponents=\"(\\d+)\")? format=\"appended\" offset=\"(\\d+)\"/>");
-  for (auto it = std::sregex_iterator(header.begin(), header.end(), arr); it != std::sregex_iterator(); ++it) {
+  const std::regex arr(
+      "<DataArray type=\"(\\w+)\"( Name=\"(\\w+)\")?( NumberOfComponents=\"(\\d+)\")? "
+      "format=\"appended\" offset=\"(\\d+)\"/>");
+  for (auto it = std::sregex_iterator(header.begin(), header.end(), arr);
+       it != std::sregex_iterator(); ++it) {
     ParsedArray a;
     a.type = (*it)[1];
     a.components = (*it)[5].matched ? std::stoi((*it)[5]) : 1;
@@ -123,7 +127,8 @@ TEST(Vtk, FramesReadBackWithTheRightPointsCracksAndArrays) {
   std::stringstream text;
   text << pvd.rdbuf();
   std::size_t listed = 0;
-  for (std::size_t at = 0; (at = text.str().find("<DataSet", at)) != std::string::npos; ++at) ++listed;
+  for (std::size_t at = 0; (at = text.str().find("<DataSet", at)) != std::string::npos; ++at)
+    ++listed;
   EXPECT_EQ(listed, vtk.frames());
 }
 

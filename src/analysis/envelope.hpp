@@ -26,7 +26,7 @@ struct EnvelopeResult {
 };
 
 struct EnvelopeOptions {
-  int concurrent = 0;  // tests run at once; 0 = as many as cores
+  int concurrent = 0;               // tests run at once; 0 = as many as cores
   double hoek_brown_sigma_c = 0.0;  // > 0: fit m and s for this sigma_c (else s = 1)
 };
 

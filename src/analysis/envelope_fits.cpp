@@ -4,7 +4,12 @@
 #include <cmath>
 #include <limits>
 
+// GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512
+// packet code when it inlines the small solves below.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <Eigen/Dense>
+#pragma GCC diagnostic pop
 
 #include "analysis/curve_analysis.hpp"
 #include "core/error.hpp"
@@ -42,9 +47,8 @@ HoekBrown fit_hoek_brown(const std::vector<StrengthPoint>& pts, double known_sig
     // From the linearisation; when the data are nearly linear (a
     // Mohr-Coulomb-like envelope) its intercept can come out near or below
     // zero, and the lowest-confinement strength is the better start.
-    const auto lowest = std::min_element(pts.begin(), pts.end(), [](const auto& a, const auto& b) {
-      return a.sigma3 < b.sigma3;
-    });
+    const auto lowest = std::min_element(
+        pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.sigma3 < b.sigma3; });
     const double from_fit = f.intercept > 0.0 ? std::sqrt(f.intercept) : 0.0;
     const double from_point = std::max(lowest->sigma1 - lowest->sigma3, 1.0);
     hb.sigma_c = from_fit > 0.25 * from_point ? from_fit : from_point;
@@ -57,7 +61,8 @@ HoekBrown fit_hoek_brown(const std::vector<StrengthPoint>& pts, double known_sig
   // Gauss-Newton with step halving on the sigma1 residuals, in units of the
   // start sigma_c. Parameters: (sigma_c, m) or (m, s).
   const double scale = hb.sigma_c;
-  Eigen::Vector2d p = fix_s ? Eigen::Vector2d(hb.sigma_c / scale, hb.m) : Eigen::Vector2d(hb.m, hb.s);
+  Eigen::Vector2d p =
+      fix_s ? Eigen::Vector2d(hb.sigma_c / scale, hb.m) : Eigen::Vector2d(hb.m, hb.s);
   auto model = [&](const Eigen::Vector2d& q, double s3) {
     const double sc = fix_s ? q(0) : 1.0, m = fix_s ? q(1) : q(0), s = fix_s ? 1.0 : q(1);
     return s3 / scale + sc * std::sqrt(std::max(m * (s3 / scale) / sc + s, 0.0));

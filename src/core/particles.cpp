@@ -5,8 +5,12 @@
 
 namespace rockdem {
 
-double sphere_mass(double r, double rho) { return rho * 4.0 / 3.0 * kPi * r * r * r; }
-double sphere_inertia(double r, double mass) { return 0.4 * mass * r * r; }
+double sphere_mass(double r, double rho) {
+  return rho * 4.0 / 3.0 * kPi * r * r * r;
+}
+double sphere_inertia(double r, double mass) {
+  return 0.4 * mass * r * r;
+}
 
 void ParticleStore::add(const Vec3& x, double r, double rho) {
   pos.push_back(x);
@@ -33,7 +37,9 @@ void ParticleStore::reserve(std::size_t n) {
   flags.reserve(n);
 }
 
-void ParticleStore::clear() { *this = ParticleStore{}; }
+void ParticleStore::clear() {
+  *this = ParticleStore{};
+}
 
 void ParticleStore::save(ArchiveWriter& a) const {
   a.put(pos);

@@ -21,11 +21,11 @@ enum ParticleFlag : std::uint8_t {
 };
 
 struct ParticleStore {
-  std::vector<Vec3> pos;     // centre position [m]
-  std::vector<Vec3> vel;     // velocity [m/s] (at the half step in leapfrog)
-  std::vector<Vec3> angvel;  // angular velocity [rad/s]
-  std::vector<Vec3> force;   // resultant force of the current step [N]
-  std::vector<Vec3> torque;  // resultant torque of the current step [N m]
+  std::vector<Vec3> pos;        // centre position [m]
+  std::vector<Vec3> vel;        // velocity [m/s] (at the half step in leapfrog)
+  std::vector<Vec3> angvel;     // angular velocity [rad/s]
+  std::vector<Vec3> force;      // resultant force of the current step [N]
+  std::vector<Vec3> torque;     // resultant torque of the current step [N m]
   std::vector<double> radius;   // [m]
   std::vector<double> mass;     // [kg]
   std::vector<double> inertia;  // moment of inertia of the sphere, 2/5 m R^2 [kg m^2]

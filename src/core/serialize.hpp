@@ -41,7 +41,7 @@ class ArchiveWriter {
 
 class ArchiveReader {
  public:
-  explicit ArchiveReader(std::string bytes) : bytes_(std::move(bytes)) {}
+  explicit ArchiveReader(const std::string& bytes) : bytes_(bytes) {}
 
   template <class T>
   void get(T& v) {

@@ -45,6 +45,8 @@ struct ScalarWhere {
     if (cond) target = v;
   }
 };
-inline ScalarWhere where(bool cond, double& target) { return {cond, target}; }
+inline ScalarWhere where(bool cond, double& target) {
+  return {cond, target};
+}
 
 }  // namespace rockdem

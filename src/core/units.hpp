@@ -10,7 +10,11 @@ inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kMPa = 1.0e6;
 inline constexpr double kGPa = 1.0e9;
 
-constexpr double deg_to_rad(double deg) { return deg * kPi / 180.0; }
-constexpr double rad_to_deg(double rad) { return rad * 180.0 / kPi; }
+constexpr double deg_to_rad(double deg) {
+  return deg * kPi / 180.0;
+}
+constexpr double rad_to_deg(double rad) {
+  return rad * 180.0 / kPi;
+}
 
 }  // namespace rockdem

@@ -45,8 +45,8 @@ GammaChoice gamma_for_coordination(const ParticleStore& p, double target, double
   std::sort(ratio.begin(), ratio.end());
   const auto n = static_cast<double>(p.size());
   const auto wanted = static_cast<std::size_t>(std::llround(0.5 * target * n));
-  const auto at_one = static_cast<std::size_t>(
-      std::upper_bound(ratio.begin(), ratio.end(), 1.0) - ratio.begin());
+  const auto at_one =
+      static_cast<std::size_t>(std::upper_bound(ratio.begin(), ratio.end(), 1.0) - ratio.begin());
   if (wanted < at_one)
     throw Error(fmt::format(
         "coordination number {} is below what gamma_int = 1 already gives on this packing ({:.2f})",
@@ -60,6 +60,8 @@ GammaChoice gamma_for_coordination(const ParticleStore& p, double target, double
   return {0.5 * (last + next), coordination_number(wanted, p.size())};
 }
 
-double gamma_limit(double rmin, double rmax) { return 1.0 + rmin / rmax; }
+double gamma_limit(double rmin, double rmax) {
+  return 1.0 + rmin / rmax;
+}
 
 }  // namespace rockdem

@@ -14,12 +14,12 @@ inline const char* crack_type_name(CrackType t) {
 }
 
 struct CrackEvent {
-  std::uint64_t step;     // step at which the bond broke
-  std::uint32_t a, b;     // the two particles
+  std::uint64_t step;  // step at which the bond broke
+  std::uint32_t a, b;  // the two particles
   CrackType type;
-  Vec3 position;          // contact point [m]
-  Vec3 normal;            // unit normal of the bond (crack plane normal)
-  double radius;          // interaction radius min(Ra, Rb): the crack disc has area A_int [m]
+  Vec3 position;  // contact point [m]
+  Vec3 normal;    // unit normal of the bond (crack plane normal)
+  double radius;  // interaction radius min(Ra, Rb): the crack disc has area A_int [m]
 };
 
 }  // namespace rockdem

@@ -30,8 +30,8 @@ ROCKDEM_INLINE void leapfrog(double dt, double damping, const T& free, const T& 
 
 void integrate_leapfrog(ParticleStore& p, double dt, double damping) {
   const std::size_t n = p.size();
-  double* arrays[5] = {&p.vel.data()->x, &p.angvel.data()->x, &p.pos.data()->x,
-                       &p.force.data()->x, &p.torque.data()->x};
+  double* arrays[5] = {&p.vel.data()->x, &p.angvel.data()->x, &p.pos.data()->x, &p.force.data()->x,
+                       &p.torque.data()->x};
   const std::size_t packs = n / kPackWidth;
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < packs; ++b) {

@@ -68,15 +68,17 @@ void InteractionStore::build_adjacency(std::size_t particle_count) {
   for (std::size_t k = 0; k < size(); ++k) j_slot[fill[j[k]]++] = static_cast<std::uint32_t>(k);
 }
 
-void InteractionStore::rearrange(const std::vector<std::int32_t>& plan,
-                                 const std::vector<std::pair<std::uint32_t, std::uint32_t>>& added) {
+void InteractionStore::rearrange(
+    const std::vector<std::int32_t>& plan,
+    const std::vector<std::pair<std::uint32_t, std::uint32_t>>& added) {
   const PairState fresh{};
   auto remap = [&](auto& column, auto value_for_added) {
     using T = typename std::decay_t<decltype(column)>::value_type;
     std::vector<T> next(plan.size());
     for (std::size_t s = 0; s < plan.size(); ++s)
-      next[s] = plan[s] >= 0 ? column[static_cast<std::size_t>(plan[s])]
-                             : static_cast<T>(value_for_added(static_cast<std::size_t>(-1 - plan[s])));
+      next[s] = plan[s] >= 0
+                    ? column[static_cast<std::size_t>(plan[s])]
+                    : static_cast<T>(value_for_added(static_cast<std::size_t>(-1 - plan[s])));
     column.swap(next);
   };
   remap(i, [&](std::size_t b) { return added[b].first; });

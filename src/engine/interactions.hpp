@@ -52,8 +52,11 @@ struct InteractionStore {
   void push(std::uint32_t a, std::uint32_t b, const PairState& s);
 
   PairState state(std::size_t k) const {
-    return {d_eq[k], {shear_x[k], shear_y[k], shear_z[k]}, static_cast<double>(max_opening[k]),
-            kind[k], unbreakable[k] != 0};
+    return {d_eq[k],
+            {shear_x[k], shear_y[k], shear_z[k]},
+            static_cast<double>(max_opening[k]),
+            kind[k],
+            unbreakable[k] != 0};
   }
   void set_state(std::size_t k, const PairState& s) {
     d_eq[k] = s.d_eq;

@@ -68,17 +68,16 @@ void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants
     const auto small = small_turn<Pack>(kin.previous_normal, kin.normal, kin.twist);
 
     // An intact bond within its limits (Eqs. 1, 3, 6), or an unbreakable one.
-    const Pack bond = gather([&](std::size_t l) {
-      return s.kind[k + l] == InteractionKind::kBond ? 1.0 : 0.0;
-    });
+    const Pack bond =
+        gather([&](std::size_t l) { return s.kind[k + l] == InteractionKind::kBond ? 1.0 : 0.0; });
     const Pack fixed = gather([&](std::size_t l) { return s.unbreakable[k + l] ? 1.0 : 0.0; });
     const Pack un = Pack(&s.d_eq[k], aligned) - kin.distance;  // Eq. 8
-    const Pack fn = kn * un;                                  // Eq. 1
+    const Pack fn = kn * un;                                   // Eq. 1
     const Pack rmin = stdx::min(ra, rb);
     const Pack r2 = rmin * rmin;
     const Pack fs_max = fn * law.tan_b + law.c_pi * r2;  // Eq. 6
-    const auto within = (fn >= -(law.t_pi * r2)) & (fs_max >= 0.0) &
-                        (norm2(fs) <= fs_max * fs_max);  // Eqs. 3, 6
+    const auto within =
+        (fn >= -(law.t_pi * r2)) & (fs_max >= 0.0) & (norm2(fs) <= fs_max * fs_max);  // Eqs. 3, 6
     auto done = (bond == 1.0) & small & ((fixed == 1.0) | within);
     if (!brittle) done = decltype(done)(false);
 
@@ -263,8 +262,10 @@ void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConst
         for (std::size_t q = q0; q < q1; ++q) {
           const bool waits = pairs.j_offset[q] < pairs.j_offset[q + 1] &&
                              pairs.i[pairs.j_slot[pairs.j_offset[q]]] < my_first;
-          if (waits) deferred.push_back(static_cast<std::uint32_t>(q));
-          else gather(p, pairs, q);
+          if (waits)
+            deferred.push_back(static_cast<std::uint32_t>(q));
+          else
+            gather(p, pairs, q);
         }
       }  // implicit barrier: every slot is done
       for (std::uint32_t q : deferred) gather(p, pairs, q);

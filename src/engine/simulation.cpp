@@ -62,14 +62,17 @@ void Simulation::step() {
   const double dt = time_step();
   StageTimes& t = times_;
   const bool on = timing_;
-  timed(on, t.neighbors, [&] { update_neighbors(); });                         // 1. contacts (Verlet skin)
-  timed(on, t.interactions, [&] { interaction_stage(particles_, pairs_, law_, dt, events_, options_.interleave_above); });  // 2-3. bond law, per-particle sums
-  timed(on, t.walls, [&] { apply_wall_forces(particles_, walls_, material_, dt); });  // 4. platens, walls
-  timed(on, t.integrate, [&] {                                                  // 5. damping + leapfrog
+  timed(on, t.neighbors, [&] { update_neighbors(); });  // 1. contacts (Verlet skin)
+  timed(on, t.interactions, [&] {
+    interaction_stage(particles_, pairs_, law_, dt, events_, options_.interleave_above);
+  });  // 2-3. bond law, per-particle sums
+  timed(on, t.walls,
+        [&] { apply_wall_forces(particles_, walls_, material_, dt); });  // 4. platens, walls
+  timed(on, t.integrate, [&] {                                           // 5. damping + leapfrog
     integrate_leapfrog(particles_, dt, options_.damping);
     move_walls(walls_, dt);
   });
-  timed(on, t.events, [&] { record_events(); });                               // 6. cracks
+  timed(on, t.events, [&] { record_events(); });  // 6. cracks
   ++step_;
   time_ += dt;
 }
@@ -132,10 +135,12 @@ void Simulation::load(ArchiveReader& a) {
 std::size_t Simulation::memory_bytes() const {
   const ParticleStore& p = particles_;
   std::size_t b = pairs_.bytes() + neighbors_.bytes();
-  for (const auto* v : {&p.pos, &p.vel, &p.angvel, &p.force, &p.torque}) b += v->capacity() * sizeof(Vec3);
+  for (const auto* v : {&p.pos, &p.vel, &p.angvel, &p.force, &p.torque})
+    b += v->capacity() * sizeof(Vec3);
   for (const auto* v : {&p.radius, &p.mass, &p.inertia}) b += v->capacity() * sizeof(double);
   b += p.flags.capacity();
-  for (const Wall& w : walls_) b += w.candidates.capacity() * 4 + w.shear_force.capacity() * sizeof(Vec3);
+  for (const Wall& w : walls_)
+    b += w.candidates.capacity() * 4 + w.shear_force.capacity() * sizeof(Vec3);
   return b;
 }
 

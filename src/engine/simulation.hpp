@@ -22,10 +22,10 @@ struct StageTimes {
 };
 
 struct EngineOptions {
-  double damping = 0.4;            // Cundall local damping coefficient lambda
-  double time_step = 0.0;          // [s]; 0 = choose automatically
-  double time_step_safety = 0.5;   // times the P-wave estimate
-  double skin_factor = 0.2;        // Verlet skin as a fraction of Rmin
+  double damping = 0.4;           // Cundall local damping coefficient lambda
+  double time_step = 0.0;         // [s]; 0 = choose automatically
+  double time_step_safety = 0.5;  // times the P-wave estimate
+  double skin_factor = 0.2;       // Verlet skin as a fraction of Rmin
   // Slots above which the per-particle sums are interleaved with the slot
   // computations, chunk by chunk, for cache reuse. Once the interaction
   // arrays outgrow the last-level cache (~250 000 slots = 32 MB) this wins;

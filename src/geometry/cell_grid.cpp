@@ -43,7 +43,8 @@ void CellGrid::build(std::span<const Vec3> pos, double min_cell_size) {
   for (std::size_t c = 0; c < ncell; ++c) start_[c + 1] += start_[c];
   members_.resize(pos.size());
   std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-  for (std::size_t i = 0; i < pos.size(); ++i) members_[fill[cell[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < pos.size(); ++i)
+    members_[fill[cell[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 std::array<int, 3> CellGrid::cell_of(const Vec3& x) const {

@@ -23,7 +23,8 @@ constexpr double kMaxGrowth = 1.0e-4;    // largest relative radius growth per s
 
 void validate(const PackingOptions& o) {
   if (o.count == 0) throw Error("packing: count must be at least 1");
-  if (!(o.radius_ratio >= 1.0)) throw Error(fmt::format("packing: radius_ratio = {} must be >= 1", o.radius_ratio));
+  if (!(o.radius_ratio >= 1.0))
+    throw Error(fmt::format("packing: radius_ratio = {} must be >= 1", o.radius_ratio));
   if (!(o.shape.wx > 0 && o.shape.wy > 0 && o.shape.height > 0))
     throw Error("packing: the specimen dimensions must be positive");
   if (!(o.pressure > 0.0 && o.pressure < 1e-2))
@@ -109,7 +110,8 @@ std::vector<Vec3> place_without_overlap(const SpecimenShape& shape, const std::v
   const std::size_t n = u.size();
   const double umax = *std::max_element(u.begin(), u.end());
   const double h = 2.0 * umax * s;
-  const int nx = std::max(1, static_cast<int>(shape.wx / h)), ny = std::max(1, static_cast<int>(shape.wy / h)),
+  const int nx = std::max(1, static_cast<int>(shape.wx / h)),
+            ny = std::max(1, static_cast<int>(shape.wy / h)),
             nz = std::max(1, static_cast<int>(shape.height / h));
   std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(nx) * ny * nz);
   auto cell_index = [&](const Vec3& x, int& cx, int& cy, int& cz) {
@@ -148,7 +150,8 @@ std::vector<Vec3> place_without_overlap(const SpecimenShape& shape, const std::v
     pos[i] = x;
     int cx, cy, cz;
     cell_index(x, cx, cy, cz);
-    cells[(static_cast<std::size_t>(cz) * ny + cy) * nx + cx].push_back(static_cast<std::uint32_t>(i));
+    cells[(static_cast<std::size_t>(cz) * ny + cy) * nx + cx].push_back(
+        static_cast<std::uint32_t>(i));
   }
   return pos;
 }
@@ -222,9 +225,8 @@ class Compactor {
   // One step: neighbour check, contact forces, FIRE update.
   StepTotals step() {
     const std::size_t n = pos_.size();
-    const double moved = std::sqrt(parallel_max(n, [&](std::size_t i) {
-      return norm2(pos_[i] - rows_.reference[i]);
-    }));
+    const double moved = std::sqrt(
+        parallel_max(n, [&](std::size_t i) { return norm2(pos_[i] - rows_.reference[i]); }));
     // A gap may have closed by two displacements plus the growth of two radii.
     if (2.0 * moved + 2.0 * grown_since_build_ > skin_) {
       rows_.build(pos_, r_, skin_);
@@ -366,8 +368,9 @@ Packing generate_packing(const PackingOptions& o, std::uint64_t* steps_out) {
   const double s_dense = std::cbrt(kDenseFraction * shape.volume() / (4.0 / 3.0 * kPi * sum_u3));
   const double s = s_dense * std::cbrt(kStartFraction / kDenseFraction);
   if (2.0 * o.radius_ratio * s_dense > std::min({shape.wx, shape.wy, shape.height}))
-    throw Error(fmt::format("packing: {} spheres do not fit across the {} (largest diameter {:g} m)",
-                            n, shape.describe(), 2.0 * o.radius_ratio * s_dense));
+    throw Error(
+        fmt::format("packing: {} spheres do not fit across the {} (largest diameter {:g} m)", n,
+                    shape.describe(), 2.0 * o.radius_ratio * s_dense));
 
   std::vector<double> r(n);
   for (std::size_t i = 0; i < n; ++i) r[i] = s * u[i];

@@ -39,11 +39,11 @@ struct PackingOptions {
 struct PackingReport {
   std::size_t count = 0;
   double rmin = 0.0, rmax = 0.0;
-  double porosity = 0.0;          // measured away from the boundary
-  double mean_overlap = 0.0;      // over touching pairs, relative to Rmin
-  double max_overlap = 0.0;       // relative to Rmin
-  double coordination = 0.0;      // N at gamma_int = 1
-  std::uint64_t steps = 0;        // compaction steps
+  double porosity = 0.0;      // measured away from the boundary
+  double mean_overlap = 0.0;  // over touching pairs, relative to Rmin
+  double max_overlap = 0.0;   // relative to Rmin
+  double coordination = 0.0;  // N at gamma_int = 1
+  std::uint64_t steps = 0;    // compaction steps
 };
 
 // Frictionless compaction by radius growth between fixed walls: random

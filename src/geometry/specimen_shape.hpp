@@ -23,9 +23,7 @@ struct SpecimenShape {
 
   bool is_cylinder() const { return kind == Kind::kCylinder; }
   double diameter() const { return wx; }
-  double volume() const {
-    return is_cylinder() ? 0.25 * kPi * wx * wx * height : wx * wy * height;
-  }
+  double volume() const { return is_cylinder() ? 0.25 * kPi * wx * wx * height : wx * wy * height; }
   // Area of a cross-section normal to z.
   double cross_section() const { return is_cylinder() ? 0.25 * kPi * wx * wx : wx * wy; }
   Vec3 centre() const { return {0.5 * wx, 0.5 * wy, 0.5 * height}; }

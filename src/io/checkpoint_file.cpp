@@ -36,17 +36,19 @@ std::string read_checkpoint(const std::string& path, std::string& test) {
     if (a.get<std::string>() != kMagic) throw Error("");
     const auto version = a.get<std::uint32_t>();
     if (version != kVersion)
-      throw Error(fmt::format("'{}' is a checkpoint of format {}, this rockdem reads format {}", path,
-                              version, kVersion));
+      throw Error(fmt::format("'{}' is a checkpoint of format {}, this rockdem reads format {}",
+                              path, version, kVersion));
     const std::string made_by = a.get<std::string>();
     if (made_by != ROCKDEM_VERSION)
-      throw Error(fmt::format("'{}' was written by rockdem {}, this is {}: results would not "
-                              "continue bit for bit",
-                              path, made_by, ROCKDEM_VERSION));
+      throw Error(
+          fmt::format("'{}' was written by rockdem {}, this is {}: results would not "
+                      "continue bit for bit",
+                      path, made_by, ROCKDEM_VERSION));
     test = a.get<std::string>();
     return a.get<std::string>();
   } catch (const Error& e) {
-    if (std::string(e.what()).empty() || std::string(e.what()).find("truncated") != std::string::npos)
+    if (std::string(e.what()).empty() ||
+        std::string(e.what()).find("truncated") != std::string::npos)
       throw Error(fmt::format("'{}' is not a complete rockdem checkpoint", path));
     throw;
   }

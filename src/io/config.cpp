@@ -39,12 +39,18 @@ std::string node_text(const toml::node& n) {
 
 // Copies a parsed value into a table under key.
 void assign(toml::table& t, const std::string& key, const toml::node& n) {
-  if (auto v = n.as_integer()) t.insert_or_assign(key, v->get());
-  else if (auto f = n.as_floating_point()) t.insert_or_assign(key, f->get());
-  else if (auto b = n.as_boolean()) t.insert_or_assign(key, b->get());
-  else if (auto s = n.as_string()) t.insert_or_assign(key, s->get());
-  else if (auto a = n.as_array()) t.insert_or_assign(key, *a);
-  else if (auto tb = n.as_table()) t.insert_or_assign(key, *tb);
+  if (auto v = n.as_integer())
+    t.insert_or_assign(key, v->get());
+  else if (auto f = n.as_floating_point())
+    t.insert_or_assign(key, f->get());
+  else if (auto b = n.as_boolean())
+    t.insert_or_assign(key, b->get());
+  else if (auto s = n.as_string())
+    t.insert_or_assign(key, s->get());
+  else if (auto a = n.as_array())
+    t.insert_or_assign(key, *a);
+  else if (auto tb = n.as_table())
+    t.insert_or_assign(key, *tb);
 }
 
 }  // namespace
@@ -80,8 +86,8 @@ Config Config::parse(std::string_view text, const std::string& source,
   try {
     c.table_ = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw Error(fmt::format("{}:{}:{}: {}", source, e.source().begin.line,
-                            e.source().begin.column, e.description()));
+    throw Error(fmt::format("{}:{}:{}: {}", source, e.source().begin.line, e.source().begin.column,
+                            e.description()));
   }
   for (const std::string& o : overrides) {
     const auto eq = o.find('=');
@@ -158,21 +164,26 @@ std::optional<double> Config::optional_number(std::string_view section, std::str
   const toml::node* n = find(section, key);
   if (!n) return std::nullopt;
   double x;
-  if (auto i = n->as_integer()) x = static_cast<double>(i->get());
-  else if (auto f = n->as_floating_point()) x = f->get();
-  else fail(section, key, *n, "must be a number");
+  if (auto i = n->as_integer())
+    x = static_cast<double>(i->get());
+  else if (auto f = n->as_floating_point())
+    x = f->get();
+  else
+    fail(section, key, *n, "must be a number");
   if (!r.contains(x)) fail(section, key, *n, "must be " + r.describe());
   remember(section, key, fmt::format("{:.12g}", x), fmt::format("{:.12g}", x));
   return x;
 }
 
-std::int64_t Config::integer(std::string_view section, std::string_view key,
-                             std::int64_t fallback, const Range& r) {
+std::int64_t Config::integer(std::string_view section, std::string_view key, std::int64_t fallback,
+                             const Range& r) {
   const toml::node* n = find(section, key);
   std::int64_t x = fallback;
   if (n) {
-    if (auto i = n->as_integer()) x = i->get();
-    else fail(section, key, *n, "must be an integer");
+    if (auto i = n->as_integer())
+      x = i->get();
+    else
+      fail(section, key, *n, "must be an integer");
     if (!r.contains(static_cast<double>(x))) fail(section, key, *n, "must be " + r.describe());
   }
   remember(section, key, std::to_string(x), std::to_string(x));
@@ -184,8 +195,10 @@ std::string Config::text(std::string_view section, std::string_view key, std::st
   const toml::node* n = find(section, key);
   std::string x(fallback);
   if (n) {
-    if (auto s = n->as_string()) x = s->get();
-    else fail(section, key, *n, "must be a string");
+    if (auto s = n->as_string())
+      x = s->get();
+    else
+      fail(section, key, *n, "must be a string");
     if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), x) == allowed.end())
       fail(section, key, *n, fmt::format("must be one of {}", fmt::join(allowed, ", ")));
   }
@@ -197,8 +210,10 @@ bool Config::flag(std::string_view section, std::string_view key, bool fallback)
   const toml::node* n = find(section, key);
   bool x = fallback;
   if (n) {
-    if (auto b = n->as_boolean()) x = b->get();
-    else fail(section, key, *n, "must be true or false");
+    if (auto b = n->as_boolean())
+      x = b->get();
+    else
+      fail(section, key, *n, "must be true or false");
   }
   remember(section, key, x ? "true" : "false", x ? "true" : "false");
   return x;
@@ -214,10 +229,14 @@ std::vector<double> Config::numbers(std::string_view section, std::string_view k
     x.clear();
     for (const toml::node& e : *a) {
       double v;
-      if (auto i = e.as_integer()) v = static_cast<double>(i->get());
-      else if (auto f = e.as_floating_point()) v = f->get();
-      else fail(section, key, *n, "must be an array of numbers");
-      if (!r.contains(v)) fail(section, key, *n, fmt::format("every value must be {}", r.describe()));
+      if (auto i = e.as_integer())
+        v = static_cast<double>(i->get());
+      else if (auto f = e.as_floating_point())
+        v = f->get();
+      else
+        fail(section, key, *n, "must be an array of numbers");
+      if (!r.contains(v))
+        fail(section, key, *n, fmt::format("every value must be {}", r.describe()));
       x.push_back(v);
     }
   }

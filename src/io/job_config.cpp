@@ -25,21 +25,21 @@ SpecimenConfig read_specimen_config(Config& c) {
   }
   p.seed = static_cast<std::uint64_t>(c.integer(sec, "seed", 1, Range::at_least(0)));
   p.pressure = c.number(sec, "packing_pressure", 1.0e-4, Range::open(0.0, 1e-2));
-  p.floater_contacts =
-      static_cast<int>(c.integer(sec, "floater_contacts", 3, Range::closed(0, 6)));
+  p.floater_contacts = static_cast<int>(c.integer(sec, "floater_contacts", 3, Range::closed(0, 6)));
   s.bonding.max_overlap = c.number(sec, "max_overlap", 0.05, Range::non_negative());
   // Bonding by gamma_int, or by the coordination number it should give; the
   // default is the granite of Table 3, N = 13.
   const auto gamma = c.optional_number(sec, "gamma_int", Range::closed(1.0, 3.0));
   const auto n = c.optional_number(sec, "coordination", Range::open(0.0, 40.0));
   if (gamma && n)
-    throw Error(fmt::format("{}: give gamma_int or coordination, not both",
-                            c.where(sec, "coordination")));
+    throw Error(
+        fmt::format("{}: give gamma_int or coordination, not both", c.where(sec, "coordination")));
   if (gamma) {
     s.bonding.gamma = *gamma;
   } else {
     s.bonding.coordination = n.value_or(13.0);
-    if (!n) c.number(sec, "coordination", 13.0, Range::open(0.0, 40.0));  // into the resolved config
+    if (!n)
+      c.number(sec, "coordination", 13.0, Range::open(0.0, 40.0));  // into the resolved config
   }
   return s;
 }
@@ -76,7 +76,8 @@ JobConfig read_job_config(Config& c) {
   const char* eng = "engine";
   job.engine.damping = c.number(eng, "damping", 0.4, Range::closed(0.0, 0.99));
   job.engine.time_step = c.number(eng, "time_step", 0.0, Range::non_negative());
-  job.engine.time_step_safety = c.number(eng, "time_step_safety", 0.5, Range::open_closed(0.0, 1.0));
+  job.engine.time_step_safety =
+      c.number(eng, "time_step_safety", 0.5, Range::open_closed(0.0, 1.0));
   job.engine.skin_factor = c.number(eng, "skin", 0.2, Range::open_closed(0.0, 2.0));
   j.threads = static_cast<int>(c.integer(eng, "threads", 0, Range::closed(0, 1024)));
 
@@ -86,6 +87,15 @@ JobConfig read_job_config(Config& c) {
   // summary.json).
   const double rate = c.optional_number(t, "strain_rate", Range::positive()).value_or(0.0);
   job.tension.strain_rate = job.ucs.strain_rate = job.triaxial.strain_rate = rate;
+  // The same default as a strain per P-wave transit (halve it to check that
+  // a run is quasi-static).
+  if (auto s = c.optional_number(t, "strain_per_transit", Range::open(0.0, 1e-3))) {
+    if (rate > 0.0)
+      throw Error(fmt::format("{}: give strain_rate or strain_per_transit, not both",
+                              c.where(t, "strain_per_transit")));
+    job.tension.strain_per_transit = job.ucs.strain_per_transit = job.triaxial.strain_per_transit =
+        *s;
+  }
   // Every test's keys are read whatever the type, so that switching the type
   // with --set test.type=... never turns a key into an unknown one.
   job.tension.zone_fraction = c.number(t, "zone_fraction", 0.1, Range::open(0.0, 0.4));

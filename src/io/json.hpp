@@ -54,14 +54,26 @@ class JsonWriter {
     std::string q = "\"";
     for (char c : s) {
       switch (c) {
-        case '"': q += "\\\""; break;
-        case '\\': q += "\\\\"; break;
-        case '\n': q += "\\n"; break;
-        case '\t': q += "\\t"; break;
-        case '\r': q += "\\r"; break;
+        case '"':
+          q += "\\\"";
+          break;
+        case '\\':
+          q += "\\\\";
+          break;
+        case '\n':
+          q += "\\n";
+          break;
+        case '\t':
+          q += "\\t";
+          break;
+        case '\r':
+          q += "\\r";
+          break;
         default:
-          if (static_cast<unsigned char>(c) < 0x20) q += fmt::format("\\u{:04x}", c);
-          else q += c;
+          if (static_cast<unsigned char>(c) < 0x20)
+            q += fmt::format("\\u{:04x}", c);
+          else
+            q += c;
       }
     }
     return q + "\"";
@@ -78,8 +90,10 @@ class JsonWriter {
   JsonWriter& close(char c) {
     const bool empty = first_.back();
     first_.pop_back();
-    if (!empty) newline();
-    else out_.erase(out_.find_last_not_of(" \n") + 1);
+    if (!empty)
+      newline();
+    else
+      out_.erase(out_.find_last_not_of(" \n") + 1);
     out_ += c;
     return *this;
   }

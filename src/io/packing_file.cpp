@@ -82,14 +82,16 @@ Packing read_packing(const std::string& path) {
         used = 0;
       }
       if (used != token.size())
-        throw Error(fmt::format("{}:{}: '{}' is not a number (expected x y z r)", path, number, token));
+        throw Error(
+            fmt::format("{}:{}: '{}' is not a number (expected x y z r)", path, number, token));
     }
     if (got != 4 || !extra.empty())
       throw Error(fmt::format("{}:{}: expected 4 numbers (x y z r), found '{}'", path, number,
                               line.substr(first)));
     for (double x : v)
       if (!std::isfinite(x))
-        throw Error(fmt::format("{}:{}: non-finite value in '{}'", path, number, line.substr(first)));
+        throw Error(
+            fmt::format("{}:{}: non-finite value in '{}'", path, number, line.substr(first)));
     if (v[3] <= 0.0)
       throw Error(fmt::format("{}:{}: radius {} must be positive", path, number, v[3]));
     p.pos.push_back({v[0], v[1], v[2]});

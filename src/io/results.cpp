@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/units.hpp"
 #include "io/json.hpp"
 
 namespace rockdem {
@@ -71,10 +72,9 @@ void write_cracks_csv(const std::string& path, const std::vector<CrackRecord>& c
   write_file_atomically(path, out);
 }
 
-void write_summary_json(const std::string& path, const std::string& test,
-                        const SpecimenSummary& sp, const LabResult& r, const CurveAnalysis& a,
-                        const CurveAnalysisOptions& ao, const std::string& resolved_config_json,
-                        int threads) {
+void write_summary_json(const std::string& path, const std::string& test, const SpecimenSummary& sp,
+                        const LabResult& r, const CurveAnalysis& a, const CurveAnalysisOptions& ao,
+                        const std::string& resolved_config_json, int threads) {
   JsonWriter w;
   w.begin_object();
   w.field("rockdem_version", ROCKDEM_VERSION);
@@ -106,7 +106,8 @@ void write_summary_json(const std::string& path, const std::string& test,
     w.field("cracks_at_crack_damage", a.cracks_at_cd);
   }
   w.field("cracks_at_peak", a.cracks_at_peak);
-  w.field("tensile_cracks_at_peak", a.tensile_at_peak).field("shear_cracks_at_peak", a.shear_at_peak);
+  w.field("tensile_cracks_at_peak", a.tensile_at_peak)
+      .field("shear_cracks_at_peak", a.shear_at_peak);
   std::size_t tensile = 0, shear = 0;
   for (const auto& c : r.cracks) (c.event.type == CrackType::kTensile ? tensile : shear)++;
   w.field("tensile_cracks", tensile).field("shear_cracks", shear);
@@ -119,12 +120,37 @@ void write_summary_json(const std::string& path, const std::string& test,
   w.field("stop_reason", r.stop_reason);
   w.field("neighbor_rebuilds", r.neighbor_rebuilds);
   w.key("stage_seconds").begin_object();
-  w.field("neighbors", r.stage_seconds.neighbors).field("interactions", r.stage_seconds.interactions);
+  w.field("neighbors", r.stage_seconds.neighbors)
+      .field("interactions", r.stage_seconds.interactions);
   w.field("walls", r.stage_seconds.walls).field("integrate", r.stage_seconds.integrate);
   w.field("cracks", r.stage_seconds.events).end_object();
   w.field("records", r.series.size());
   w.end_object();
   w.key("config").raw(resolved_config_json);
+  w.end_object();
+  write_file_atomically(path, w.str() + "\n");
+}
+
+void write_envelope_fit_json(const std::string& path, const EnvelopeFits& f) {
+  JsonWriter w;
+  w.begin_object();
+  w.key("hoek_brown").begin_object();
+  w.field("sigma_c", f.hoek_brown.sigma_c).field("m", f.hoek_brown.m).field("s", f.hoek_brown.s);
+  w.field("s_fixed", f.s_fixed).field("rms", f.hoek_brown.rms).end_object();
+  w.key("mohr_coulomb").begin_object();
+  w.field("cohesion", f.mohr_coulomb.cohesion)
+      .field("friction_angle_deg", rad_to_deg(f.mohr_coulomb.friction_angle));
+  w.field("intercept", f.mohr_coulomb.intercept).field("slope", f.mohr_coulomb.slope);
+  w.field("rms", f.mohr_coulomb.rms).end_object();
+  w.key("bilinear").begin_object();
+  w.field("valid", f.bilinear.valid).field("break_sigma3", f.bilinear.break_sigma3);
+  w.field("slope_low", f.bilinear.slope_low).field("slope_high", f.bilinear.slope_high);
+  w.field("intercept", f.bilinear.intercept).field("rms", f.bilinear.rms).end_object();
+  if (!f.reference_name.empty()) {
+    w.key("reference_hoek_brown").begin_object();
+    w.field("sigma_c", f.reference.sigma_c).field("m", f.reference.m).field("s", f.reference.s);
+    w.field("name", f.reference_name).end_object();
+  }
   w.end_object();
   write_file_atomically(path, w.str() + "\n");
 }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "analysis/curve_analysis.hpp"
+#include "analysis/envelope_fits.hpp"
 #include "lab/lab_run.hpp"
 
 namespace rockdem {
@@ -29,6 +30,18 @@ void write_summary_json(const std::string& path, const std::string& test,
                         const SpecimenSummary& specimen, const LabResult& result,
                         const CurveAnalysis& analysis, const CurveAnalysisOptions& analysis_options,
                         const std::string& resolved_config_json, int threads);
+
+// An envelope directory's fit.json (what `rockdem plot` draws): the fits and,
+// if reference_name is not empty, a reference Hoek-Brown criterion.
+struct EnvelopeFits {
+  HoekBrown hoek_brown;
+  bool s_fixed = true;  // s = 1 was imposed, sigma_c and m fitted
+  MohrCoulomb mohr_coulomb;
+  BilinearEnvelope bilinear;
+  HoekBrown reference;
+  std::string reference_name;
+};
+void write_envelope_fit_json(const std::string& path, const EnvelopeFits& fits);
 
 // Writes text to path via a temporary file and a rename, so that a crash
 // never leaves a half-written file under the final name.

@@ -58,9 +58,10 @@ std::string data_arrays(const std::vector<VtuData::Array>& arrays, Appended& app
 void write_vtu(const std::string& path, const VtuData& d) {
   Appended app;
   const std::size_t npts = d.points.size() / 3, ncells = d.types.size();
-  std::string xml = "<?xml version=\"1.0\"?>\n"
-                    "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
-                    "header_type=\"UInt64\">\n  <UnstructuredGrid>\n";
+  std::string xml =
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+      "header_type=\"UInt64\">\n  <UnstructuredGrid>\n";
   xml += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", npts, ncells);
   xml += "      <PointData>\n" + data_arrays(d.point_data, app) + "      </PointData>\n";
   xml += "      <CellData>\n" + data_arrays(d.cell_data, app) + "      </CellData>\n";
@@ -70,7 +71,8 @@ void write_vtu(const std::string& path, const VtuData& d) {
       app.add(d.points));
   xml += "      <Cells>\n";
   xml += fmt::format(
-      "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"appended\" offset=\"{}\"/>\n",
+      "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"appended\" "
+      "offset=\"{}\"/>\n",
       app.add(d.connectivity));
   xml += fmt::format(
       "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"appended\" offset=\"{}\"/>\n",
@@ -155,7 +157,8 @@ void VtkSeries::write_frame(const Simulation& sim, const std::vector<CrackRecord
     step.push_back(static_cast<double>(r.event.step));
     strain.push_back(r.axial_strain);
   }
-  c.cell_data = {{"type", 1, true, type}, {"step", 1, false, step}, {"axial_strain", 1, false, strain}};
+  c.cell_data = {
+      {"type", 1, true, type}, {"step", 1, false, step}, {"axial_strain", 1, false, strain}};
   write_vtu((fs::path(dir_) / fmt::format("cracks_{:04d}.vtu", frame)).string(), c);
 
   if (bonds_) {
@@ -194,7 +197,8 @@ void VtkSeries::write_collections() const {
     std::string xml =
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\">\n  <Collection>\n";
     for (std::size_t f = 0; f < times_.size(); ++f)
-      xml += fmt::format("    <DataSet timestep=\"{:.9g}\" file=\"{}_{:04d}.vtu\"/>\n", times_[f], k, f);
+      xml += fmt::format("    <DataSet timestep=\"{:.9g}\" file=\"{}_{:04d}.vtu\"/>\n", times_[f],
+                         k, f);
     xml += "  </Collection>\n</VTKFile>\n";
     write_file_atomically((fs::path(dir_) / (k + ".pvd")).string(), xml);
   }

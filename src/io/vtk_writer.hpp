@@ -45,10 +45,10 @@ class VtkSeries {
 // A .vtu file with points, cells and named data arrays, written with raw
 // appended binary data (little-endian, UInt64 headers). Exposed for tests.
 struct VtuData {
-  std::vector<double> points;            // x y z per point
+  std::vector<double> points;  // x y z per point
   std::vector<std::int64_t> connectivity;
-  std::vector<std::int64_t> offsets;     // end of each cell in connectivity
-  std::vector<std::uint8_t> types;       // VTK cell types (1 vertex, 3 line, 7 polygon)
+  std::vector<std::int64_t> offsets;  // end of each cell in connectivity
+  std::vector<std::uint8_t> types;    // VTK cell types (1 vertex, 3 line, 7 polygon)
   struct Array {
     std::string name;
     int components;

@@ -24,7 +24,8 @@ BenchWorkload::BenchWorkload(BenchWorkload&&) noexcept = default;
 
 BenchWorkload make_bench_workload(const Packing& packing) {
   BenchWorkload w;
-  w.specimen = make_specimen(packing, table2_gamma15_material(), EngineOptions{}, BondingChoice{1.5, 0.0});
+  w.specimen =
+      make_specimen(packing, table2_gamma15_material(), EngineOptions{}, BondingChoice{1.5, 0.0});
   w.test = std::make_unique<UcsTest>(packing.shape, UcsOptions{0.5, 0.0});
   w.test->setup(*w.specimen.sim);
   return w;

@@ -34,7 +34,7 @@ struct StepTiming {
   double seconds_per_step = 0.0;
   double ns_per_interaction = 0.0;  // wall time per step / interacting slots
   std::size_t interactions = 0;
-  StageTimes stages;                // summed over the timed steps
+  StageTimes stages;  // summed over the timed steps
 };
 
 // Runs `warmup` steps, then times `steps` steps.

@@ -15,8 +15,7 @@ std::unique_ptr<LabTest> make_lab_test(const LabJob& job, const SpecimenShape& s
 
 LabJobResult run_lab_job(const Packing& packing, const LabJob& job,
                          const std::function<void(const Progress&)>& progress,
-                         const RecordHook& on_record,
-                         const std::function<void(LabRun&)>& before,
+                         const RecordHook& on_record, const std::function<void(LabRun&)>& before,
                          const std::function<void(LabRun&)>& after) {
   std::unique_ptr<LabTest> test = make_lab_test(job, packing.shape);
   Specimen s = make_specimen(packing, job.material, job.engine, job.bonding);

@@ -96,11 +96,13 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
     res_.wall_seconds = wall_before_ + secs;
     if (on_record) on_record(*this);  // stop_reason is set on the last record
     const auto now = clock::now();
-    if (progress && (now - last_report > std::chrono::milliseconds(500) || !res_.stop_reason.empty())) {
+    if (progress &&
+        (now - last_report > std::chrono::milliseconds(500) || !res_.stop_reason.empty())) {
       last_report = now;
       Progress p;
       p.step = sim_.step_count();
-      p.steps_per_second = secs > 0 ? static_cast<double>(sim_.step_count() - steps_here0) / secs : 0.0;
+      p.steps_per_second =
+          secs > 0 ? static_cast<double>(sim_.step_count() - steps_here0) / secs : 0.0;
       p.axial_strain = m.axial_strain;
       p.stress = q;
       p.peak = peak_.peak();

@@ -19,12 +19,12 @@ struct CrackRecord {
 };
 
 struct Progress {
-  double fraction;       // estimate of the part done, 0..1
+  double fraction;  // estimate of the part done, 0..1
   double steps_per_second;
-  double eta_seconds;    // estimate, < 0 when unknown
+  double eta_seconds;  // estimate, < 0 when unknown
   double axial_strain;
-  double stress;         // deviator (UCS, triaxial) or tensile stress [Pa]
-  double peak;           // so far [Pa]
+  double stress;  // deviator (UCS, triaxial) or tensile stress [Pa]
+  double peak;    // so far [Pa]
   std::size_t cracks;
   std::uint64_t step;
 };
@@ -32,13 +32,13 @@ struct Progress {
 struct LabResult {
   std::vector<Measurement> series;
   std::vector<CrackRecord> cracks;
-  std::string stop_reason;  // empty while running
+  std::string stop_reason;   // empty while running
   bool interrupted = false;  // stopped by a signal: the run can be resumed
   std::uint64_t steps = 0;
   double time_step = 0.0;
   double wall_seconds = 0.0;
   double strain_rate = 0.0;
-  StageTimes stage_seconds;          // wall time per stage of step()
+  StageTimes stage_seconds;  // wall time per stage of step()
   std::uint64_t neighbor_rebuilds = 0;
 };
 

@@ -22,12 +22,12 @@ namespace rockdem {
 
 struct Measurement {
   std::uint64_t step = 0;
-  double time = 0.0;           // [s]
-  double axial_strain = 0.0;   // eps1
-  double lateral_strain = 0.0; // eps3
+  double time = 0.0;            // [s]
+  double axial_strain = 0.0;    // eps1
+  double lateral_strain = 0.0;  // eps3
   double volumetric_strain = 0.0;
-  double axial_stress = 0.0;   // sigma1 [Pa], mean over the recording interval
-  double lateral_stress = 0.0; // sigma3 [Pa], mean over the recording interval
+  double axial_stress = 0.0;    // sigma1 [Pa], mean over the recording interval
+  double lateral_stress = 0.0;  // sigma3 [Pa], mean over the recording interval
   std::size_t tensile_cracks = 0, shear_cracks = 0;
   double kinetic_energy = 0.0;  // [J]
   double unbalanced = 0.0;      // unbalanced-force ratio
@@ -39,7 +39,8 @@ struct Measurement {
 // keeps runs equally quasi-static whatever the specimen's size.
 inline constexpr double kTensionStrainPerTransit = 2.0e-6;
 inline constexpr double kCompressionStrainPerTransit = 4.0e-6;
-inline double quasi_static_strain_rate(const Material& m, double length, double strain_per_transit) {
+inline double quasi_static_strain_rate(const Material& m, double length,
+                                       double strain_per_transit) {
   return strain_per_transit * std::sqrt(m.young_eq / m.density) / length;
 }
 

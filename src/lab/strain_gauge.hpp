@@ -38,7 +38,6 @@ class BandGauge {
  private:
   std::vector<std::uint32_t> members_;
   std::vector<Vec3> reference_;
-
 };
 
 }  // namespace rockdem

@@ -12,14 +12,15 @@ TensionTest::TensionTest(const SpecimenShape& shape, const TensionOptions& optio
       rate_(options.strain_rate),
       free_length_(shape.height * (1.0 - 2.0 * options.zone_fraction)) {
   if (!(options.zone_fraction > 0.0 && options.zone_fraction < 0.4))
-    throw Error(fmt::format("tension: zone_fraction = {} must be in (0, 0.4)", options.zone_fraction));
+    throw Error(
+        fmt::format("tension: zone_fraction = {} must be in (0, 0.4)", options.zone_fraction));
 }
 
 void TensionTest::setup(Simulation& sim) {
   ParticleStore& p = sim.particles();
   const double zone = options_.zone_fraction * shape_.height;
   if (rate_ <= 0.0)
-    rate_ = quasi_static_strain_rate(sim.material(), shape_.height, kTensionStrainPerTransit);
+    rate_ = quasi_static_strain_rate(sim.material(), shape_.height, options_.strain_per_transit);
   speed_ = 0.5 * rate_ * free_length_;
   std::vector<std::uint8_t> in_zone(p.size(), 0);
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -14,6 +14,7 @@ namespace rockdem {
 struct TensionOptions {
   double zone_fraction = 0.1;  // length of each end zone / specimen height
   double strain_rate = 0.0;    // over the free length [1/s]; 0 = quasi-static default
+  double strain_per_transit = kTensionStrainPerTransit;  // the quasi-static default
 };
 
 class TensionTest final : public LabTest {

@@ -12,13 +12,12 @@
 namespace rockdem {
 
 TriaxialTest::TriaxialTest(const SpecimenShape& shape, const TriaxialOptions& options)
-    : shape_(shape),
-      options_(options),
-      rate_(options.strain_rate) {
+    : shape_(shape), options_(options), rate_(options.strain_rate) {
   if (shape.is_cylinder())
     throw Error("triaxial: needs a prism specimen (six walls); use shape = \"prism\"");
   if (!(options.confining_stress >= 0.0))
-    throw Error(fmt::format("triaxial: confining_stress = {} must be >= 0", options.confining_stress));
+    throw Error(
+        fmt::format("triaxial: confining_stress = {} must be >= 0", options.confining_stress));
 }
 
 void TriaxialTest::setup(Simulation& sim) {
@@ -52,7 +51,7 @@ void TriaxialTest::setup(Simulation& sim) {
   // specimens widen faster than they shorten near the peak), and the
   // stiffness of one contact while a wall touches nothing.
   if (rate_ <= 0.0)
-    rate_ = quasi_static_strain_rate(sim.material(), initial_[2], kCompressionStrainPerTransit);
+    rate_ = quasi_static_strain_rate(sim.material(), initial_[2], options_.strain_per_transit);
   axial_speed_ = 0.5 * rate_ * initial_[2];
   ServoSettings servo;
   servo.gain = options_.servo_gain;
@@ -84,7 +83,8 @@ void TriaxialTest::control(Simulation& sim) {
     bool all_close = true;
     for (int k = 0; k < 6; ++k) {
       servo_[k].control(walls[first_wall_ + k], area(sim, k / 2), s3, dt);
-      all_close = all_close && std::abs(wall_stress(sim, k) - s3) <= options_.isotropic_tolerance * s3;
+      all_close =
+          all_close && std::abs(wall_stress(sim, k) - s3) <= options_.isotropic_tolerance * s3;
     }
     settled_steps_ = all_close ? settled_steps_ + 1 : 0;
     if (settled_steps_ < 200) return;
@@ -134,7 +134,8 @@ double TriaxialTest::axial_stress(const Simulation& sim) const {
 }
 
 double TriaxialTest::lateral_stress(const Simulation& sim) const {
-  return 0.25 * (wall_stress(sim, 0) + wall_stress(sim, 1) + wall_stress(sim, 2) + wall_stress(sim, 3));
+  return 0.25 *
+         (wall_stress(sim, 0) + wall_stress(sim, 1) + wall_stress(sim, 2) + wall_stress(sim, 3));
 }
 
 void TriaxialTest::strains(const Simulation& sim, double& lateral, double& volumetric) const {

@@ -15,6 +15,7 @@ namespace rockdem {
 struct TriaxialOptions {
   double confining_stress = 5.0e6;  // sigma3 [Pa]
   double strain_rate = 0.0;         // axial [1/s]; 0 = quasi-static default
+  double strain_per_transit = kCompressionStrainPerTransit;  // the quasi-static default
   double servo_gain = 0.5;
   double isotropic_tolerance = 0.01;  // relative error of every wall to end the isotropic stage
 };

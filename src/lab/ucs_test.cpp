@@ -10,9 +10,7 @@
 namespace rockdem {
 
 UcsTest::UcsTest(const SpecimenShape& shape, const UcsOptions& options)
-    : shape_(shape),
-      options_(options),
-      rate_(options.strain_rate) {
+    : shape_(shape), options_(options), rate_(options.strain_rate) {
   if (!(options.platen_friction >= 0.0))
     throw Error(fmt::format("ucs: platen_friction = {} must be >= 0", options.platen_friction));
 }
@@ -26,7 +24,7 @@ void UcsTest::setup(Simulation& sim) {
   }
   height0_ = hi - lo;
   if (rate_ <= 0.0)
-    rate_ = quasi_static_strain_rate(sim.material(), height0_, kCompressionStrainPerTransit);
+    rate_ = quasi_static_strain_rate(sim.material(), height0_, options_.strain_per_transit);
   const double speed = 0.5 * rate_ * height0_;
   Wall bottom;
   bottom.axis = 2;

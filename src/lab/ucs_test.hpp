@@ -10,7 +10,8 @@ namespace rockdem {
 
 struct UcsOptions {
   double platen_friction = 0.5;
-  double strain_rate = 0.0;  // [1/s]; 0 = quasi-static default
+  double strain_rate = 0.0;                                  // [1/s]; 0 = quasi-static default
+  double strain_per_transit = kCompressionStrainPerTransit;  // the quasi-static default
 };
 
 class UcsTest final : public LabTest {

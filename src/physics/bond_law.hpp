@@ -31,11 +31,11 @@ enum class PairEvent : std::uint8_t {
 
 // The history a pair carries from step to step.
 struct PairState {
-  double d_eq = 0.0;           // equilibrium distance D_eq (Eq. 8-9: the distance at bonding)
-  Vec3 shear_force{};          // Fs of Eq. 5, on b, in the tangent plane
-  double max_opening = 0.0;    // largest tensile opening -un reached (softening history)
+  double d_eq = 0.0;         // equilibrium distance D_eq (Eq. 8-9: the distance at bonding)
+  Vec3 shear_force{};        // Fs of Eq. 5, on b, in the tangent plane
+  double max_opening = 0.0;  // largest tensile opening -un reached (softening history)
   InteractionKind kind = InteractionKind::kNone;
-  bool unbreakable = false;    // bonds of the tension test's recovery zones
+  bool unbreakable = false;  // bonds of the tension test's recovery zones
 };
 
 // Magnitude of the tensile force of a bond at opening s = -un > 0 with the
@@ -46,18 +46,22 @@ struct PairState {
 // Returns a negative value when the bond ruptures.
 ROCKDEM_INLINE double bond_tension(const PairLaw& law, double s, double max_opening) {
   const double elastic = law.kn * s;
-  if (law.softening <= 0.0) return elastic > law.fn_max ? -1.0 : elastic;  // brittle: break at Fn,max
+  if (law.softening <= 0.0)
+    return elastic > law.fn_max ? -1.0 : elastic;  // brittle: break at Fn,max
   const double s_y = law.fn_max / law.kn;
   const double s_rupture = s_y * (1.0 + law.softening);
   if (s >= s_rupture) return -1.0;
   const double soft_line = law.fn_max - law.kn / law.softening * (s - s_y);  // Eq. 4
   double k = law.kn;
-  if (max_opening > s_y) k = (law.fn_max - law.kn / law.softening * (max_opening - s_y)) / max_opening;
+  if (max_opening > s_y)
+    k = (law.fn_max - law.kn / law.softening * (max_opening - s_y)) / max_opening;
   return std::min(k * s, soft_line);
 }
 
 // |v| > limit without a square root (limit may be negative).
-ROCKDEM_INLINE bool exceeds(const Vec3& v, double limit) { return limit < 0.0 || norm2(v) > limit * limit; }
+ROCKDEM_INLINE bool exceeds(const Vec3& v, double limit) {
+  return limit < 0.0 || norm2(v) > limit * limit;
+}
 
 // Eq. 5: the previous shear force carried into the current plane, plus the
 // increment -ks * dus (Fs opposes the sliding of b relative to a). This is
@@ -80,9 +84,9 @@ ROCKDEM_INLINE PairEvent apply_limits(const PairLaw& law, PairState& s, double u
       fn = 0.0;
       return PairEvent::kContactLost;
     }
-    fn = law.kn * un;                                   // Eq. 1
-    const double fs_max = fn * law.tan_contact;         // Eq. 7
-    if (exceeds(fs, fs_max)) fs *= fs_max / norm(fs);   // sliding
+    fn = law.kn * un;                                  // Eq. 1
+    const double fs_max = fn * law.tan_contact;        // Eq. 7
+    if (exceeds(fs, fs_max)) fs *= fs_max / norm(fs);  // sliding
     s.shear_force = fs;
     return PairEvent::kNone;
   }

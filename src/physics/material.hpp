@@ -11,26 +11,26 @@
 namespace rockdem {
 
 struct Material {
-  double density = 2640.0;            // rho of the particles [kg/m^3]
-  double young_eq = 68.0e9;           // E_eq, the equivalent modulus of Eq. 2 [Pa]
-  double kn_over_ks = 2.5;            // kn/ks
-  double tensile_strength = 8.0e6;    // t of Eq. 3 [Pa]
-  double cohesion = 1600.0e6;         // c of Eq. 6 [Pa]
+  double density = 2640.0;                            // rho of the particles [kg/m^3]
+  double young_eq = 68.0e9;                           // E_eq, the equivalent modulus of Eq. 2 [Pa]
+  double kn_over_ks = 2.5;                            // kn/ks
+  double tensile_strength = 8.0e6;                    // t of Eq. 3 [Pa]
+  double cohesion = 1600.0e6;                         // c of Eq. 6 [Pa]
   double friction_angle = deg_to_rad(10.0);           // phi_b of Eq. 6 [rad]
   double residual_friction_angle = deg_to_rad(10.0);  // phi_c of Eq. 7 [rad]
-  double softening = 0.0;             // zeta of Eq. 4; 0 = brittle
+  double softening = 0.0;                             // zeta of Eq. 4; 0 = brittle
 };
 
 // What the bond law needs for one pair, derived from the material and the
 // two radii. Cheap enough to recompute every step instead of storing it.
 struct PairLaw {
-  double kn;          // normal stiffness [N/m]
-  double ks;          // shear stiffness [N/m]
-  double fn_max;      // tensile limit t * A_int [N]
-  double cohesion;    // c * A_int [N]
-  double tan_bonded;  // tan(phi_b)
-  double tan_contact; // tan(phi_c)
-  double softening;   // zeta
+  double kn;           // normal stiffness [N/m]
+  double ks;           // shear stiffness [N/m]
+  double fn_max;       // tensile limit t * A_int [N]
+  double cohesion;     // c * A_int [N]
+  double tan_bonded;   // tan(phi_b)
+  double tan_contact;  // tan(phi_c)
+  double softening;    // zeta
 };
 
 // Interaction area A_int = pi * min(Ra, Rb)^2 (text after Eq. 3).

@@ -15,7 +15,8 @@ struct PairKinematicsT {
   Vec3T<T> previous_normal;  // the same one step earlier
   T distance;                // centre distance D [m]
   Vec3T<T> contact_point;    // middle of the gap (or overlap) on the line of centres [m]
-  Vec3T<T> shear_increment;  // tangential displacement of b relative to a at the contact point over the step [m]
+  Vec3T<T> shear_increment;  // tangential displacement of b relative to a at the contact point over
+                             // the step [m]
   T twist;                   // rotation of the pair about the normal over the step [rad]
 };
 using PairKinematics = PairKinematicsT<double>;
@@ -24,9 +25,9 @@ using PairKinematics = PairKinematicsT<double>;
 // leapfrog) act: x(n) - x(n-1) = v(n-1/2) dt, so the increment is exact for
 // the displacement the positions went through.
 template <class T>
-ROCKDEM_INLINE PairKinematicsT<T> pair_kinematics(Vec3T<T> xa, Vec3T<T> xb, T ra, T rb,
-                                                  Vec3T<T> va, Vec3T<T> vb, Vec3T<T> wa,
-                                                  Vec3T<T> wb, double dt) {
+ROCKDEM_INLINE PairKinematicsT<T> pair_kinematics(Vec3T<T> xa, Vec3T<T> xb, T ra, T rb, Vec3T<T> va,
+                                                  Vec3T<T> vb, Vec3T<T> wa, Vec3T<T> wb,
+                                                  double dt) {
   using std::sqrt;
   using V = Vec3T<T>;
   PairKinematicsT<T> k;

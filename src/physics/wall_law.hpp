@@ -24,9 +24,9 @@ inline WallLaw wall_law(const Material& m, double r, double friction) {
 }
 
 struct WallContactResult {
-  Vec3 force;          // on the particle [N]
-  Vec3 contact_point;  // on the wall plane [m]
-  double normal_force; // >= 0 [N]
+  Vec3 force;           // on the particle [N]
+  Vec3 contact_point;   // on the wall plane [m]
+  double normal_force;  // >= 0 [N]
 };
 
 // n points from the wall into the specimen; h is the distance of the centre
