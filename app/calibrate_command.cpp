@@ -29,6 +29,7 @@ struct CalibrateArgs {
   std::vector<std::string> set;
   std::string out;
   int threads = 0;
+  bool without_envelope = false;
 };
 
 std::vector<std::string> overrides(const MicroParams& p) {
@@ -195,6 +196,10 @@ int calibrate_command(const CalibrateArgs& a) {
   t.max_simulations =
       static_cast<int>(cfg.integer(sec, "max_simulations", 40, Range::closed(4, 1000)));
   cfg.reject_unknown();
+  if (a.without_envelope) {
+    t.friction_angle_deg.reset();
+    t.hoek_brown_m.reset();
+  }
   if ((t.friction_angle_deg || t.hoek_brown_m) && t.confining.empty())
     throw Error(
         fmt::format("{}: an envelope target needs [calibrate] confining = [..] (Pa)", a.targets));
@@ -283,6 +288,8 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--out", a->out,
                   "Directory of the search (default runs/NAME); rerunning resumes it");
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)");
+  cmd->add_flag("--without-envelope", a->without_envelope,
+                "Calibrate E, nu, sigma_t and sigma_c only (no triaxial tests)");
   cmd->callback([a] { std::exit(calibrate_command(*a)); });
 }
 

@@ -105,6 +105,7 @@ class Runner {
       }
     };
     std::vector<std::thread> pool;
+    pool.reserve(static_cast<std::size_t>(n));
     for (int t = 0; t < n; ++t) pool.emplace_back(worker);
     for (auto& t : pool) t.join();
     if (failure) std::rethrow_exception(failure);

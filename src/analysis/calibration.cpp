@@ -106,7 +106,10 @@ CalibrationResult calibrate(const CalibrationTargets& T, const MicroParams& star
     // fixed kn/ks; nu rises with kn/ks.
     LogSecant nu_step(0.7, 1.0, 20.0);
     for (int it = 0; it < 6; ++it) {
-      const Measured m = run("2: elastic (E_eq, kn/ks)", Probe::kElastic);
+      // After the first round, the last full compression test has measured
+      // E and nu with these very parameters.
+      const Measured m = round > 0 && it == 0 ? last_compression
+                                              : run("2: elastic (E_eq, kn/ks)", Probe::kElastic);
       const bool ok_e = within(m.young_modulus, T.young_modulus, aim);
       const bool ok_nu = within(m.poisson_ratio, T.poisson_ratio, aim);
       if (ok_e && ok_nu) break;

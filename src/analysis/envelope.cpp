@@ -63,6 +63,7 @@ EnvelopeResult run_envelope(const Packing& packing, const LabJob& base,
     }
   };
   std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(concurrent));
   for (int t = 0; t < concurrent; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
