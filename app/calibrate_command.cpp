@@ -57,7 +57,16 @@ class Simulations {
         set_(std::move(set)),
         out_(std::move(out)),
         t_(t),
-        threads_(threads) {}
+        threads_(threads) {
+    const std::string targets =
+        fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", t.young_modulus, t.poisson_ratio,
+                    t.tensile_strength, t.compressive_strength);
+    const std::string file = (fs::path(out_) / "targets.txt").string();
+    const std::string before = read_text(file);
+    stale_ = !before.empty() && before != targets;
+    if (stale_) fmt::print("the targets have changed since {} was made: no run is reused\n", out_);
+    write_file_atomically(file, targets);
+  }
 
   Measured operator()(const MicroParams& p, Probe probe) {
     ++count_;
@@ -111,21 +120,36 @@ class Simulations {
   int reused() const { return reused_; }
 
  private:
-  // A run whose overrides match the ones on disk is read back, not rerun.
+  // A finished simulation of the search's directory with the same
+  // overrides and the same resolved config (the base may have been edited)
+  // is read back, not rerun; targets.txt keeps the targets it was made for
+  // (they set the range E and nu are read over).
   RunOutcome run(const RunArgs& a, const std::vector<std::string>& set, const std::string& dir) {
     std::string key;
     for (const auto& s : set) key += s + "\n";
-    const std::string key_file = (fs::path(dir) / "overrides.txt").string();
-    const std::string result_file = (fs::path(dir) / "result.txt").string();
+    Config c = Config::load(a.config, set);
+    read_job_config(c);
+    c.reject_unknown();
+    const std::string config = "# resolved configuration of this run\n" + c.resolved_toml();
     RunOutcome o;
-    if (read_text(key_file) == key) {
-      std::ifstream in(result_file);
-      CurveAnalysis& c = o.analysis;
-      if (in >> c.peak_stress >> c.young_modulus >> c.poisson_ratio) {
-        ++reused_;
-        return o;
+    if (!stale_) {
+      for (const auto& entry : fs::directory_iterator(out_)) {
+        const fs::path d = entry.path();
+        if (!entry.is_directory() || read_text((d / "overrides.txt").string()) != key ||
+            read_text((d / "config.toml").string()) != config)
+          continue;
+        std::ifstream in(d / "result.txt");
+        CurveAnalysis& r = o.analysis;
+        if (in >> r.peak_stress >> r.young_modulus >> r.poisson_ratio) {
+          ++reused_;
+          return o;
+        }
       }
     }
+    const std::string key_file = (fs::path(dir) / "overrides.txt").string();
+    const std::string result_file = (fs::path(dir) / "result.txt").string();
+    fs::remove(key_file);  // an interrupted run leaves nothing that looks finished
+    fs::remove(result_file);
     o = run_one(a, set, dir);
     ++runs_;
     write_file_atomically(key_file, key);
@@ -141,6 +165,7 @@ class Simulations {
   const CalibrationTargets& t_;
   int threads_;
   int count_ = 0, runs_ = 0, reused_ = 0;
+  bool stale_ = false;
   double last_ucs_ = 0.0;
 };
 

@@ -2,6 +2,7 @@
 // then a synthetic round trip through real simulations on a small specimen.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "analysis/calibration.hpp"
@@ -49,6 +50,26 @@ TEST(Calibration, EnvelopeTargetSetsTheFrictionAngle) {
   EXPECT_TRUE(r.converged);
   EXPECT_NEAR(r.achieved.friction_angle_deg, 50.0, 50.0 * t.tolerance);
   EXPECT_NEAR(r.params.friction_angle_deg, (50.0 - 20.0) / 0.8, 2.0);
+}
+
+TEST(Calibration, MovesTheCoordinationWhenSigmaCNoLongerDependsOnC) {
+  // sigma_c saturates in c (all-tensile failure, Fig. 11): below the target
+  // at the first guess of N, so only more interlocking can reach it.
+  auto saturating = [](const MicroParams& p, Probe probe) {
+    Measured m = stand_in(p, probe);
+    if (probe == Probe::kCompression)
+      m.compressive_strength = p.tensile_strength * (1.5 * p.coordination - 6.0) *
+                               std::min(std::pow(p.cohesion / p.tensile_strength / 10.0, 0.4), 1.5);
+    return m;
+  };
+  CalibrationTargets t;
+  const MicroParams start = initial_guess(t);
+  const CalibrationResult r = calibrate(t, start, saturating);
+  EXPECT_TRUE(r.converged) << r.simulations << " simulations";
+  EXPECT_NEAR(r.achieved.compressive_strength / t.compressive_strength, 1.0, t.tolerance);
+  EXPECT_GE(r.params.coordination, start.coordination + 1.0);
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes.front().find("no longer changes with c"), std::string::npos) << r.notes.front();
 }
 
 TEST(Calibration, FirstGuessFollowsThePapersRule) {

@@ -71,6 +71,12 @@ class LogSecant {
   double lx0_ = 0, ly0_ = 0;
 };
 
+bool same(const MicroParams& a, const MicroParams& b) {
+  return a.coordination == b.coordination && a.young_eq == b.young_eq &&
+         a.kn_over_ks == b.kn_over_ks && a.tensile_strength == b.tensile_strength &&
+         a.cohesion == b.cohesion && a.friction_angle_deg == b.friction_angle_deg;
+}
+
 bool within(double got, double want, double tol) {
   return std::isfinite(got) && std::abs(got / want - 1.0) <= tol;
 }
@@ -101,15 +107,19 @@ CalibrationResult calibrate(const CalibrationTargets& T, const MicroParams& star
 
   Measured last_compression = Measured::none(), last_tension = Measured::none(),
            last_envelope = Measured::none();
-  for (int round = 0; round < 3; ++round) {
+  MicroParams compression_params = p;
+  // Rounds repeat steps 2-4 until every property holds at once (each step
+  // shifts the others a little); max_simulations bounds the whole search.
+  for (int round = 0; round < 6; ++round) {
     // Step 2: E_eq and kn/ks for E and nu. E scales with E_eq exactly at a
     // fixed kn/ks; nu rises with kn/ks.
     LogSecant nu_step(0.7, 1.0, 20.0);
     for (int it = 0; it < 6; ++it) {
-      // After the first round, the last full compression test has measured
-      // E and nu with these very parameters.
-      const Measured m = round > 0 && it == 0 ? last_compression
-                                              : run("2: elastic (E_eq, kn/ks)", Probe::kElastic);
+      // The last full compression test may have measured E and nu with
+      // these very parameters already.
+      const Measured m = round > 0 && it == 0 && same(compression_params, p)
+                             ? last_compression
+                             : run("2: elastic (E_eq, kn/ks)", Probe::kElastic);
       const bool ok_e = within(m.young_modulus, T.young_modulus, aim);
       const bool ok_nu = within(m.poisson_ratio, T.poisson_ratio, aim);
       if (ok_e && ok_nu) break;
@@ -125,21 +135,31 @@ CalibrationResult calibrate(const CalibrationTargets& T, const MicroParams& star
       p.cohesion *= f;
     }
     // Step 4: c for sigma_c; the coordination number when c alone cannot.
+    // Once the bonds no longer fail in shear, sigma_c no longer depends on
+    // c (Fig. 11 saturates): then only more interlocking raises it.
     LogSecant c_step(0.5, p.tensile_strength, 400.0 * p.tensile_strength);
+    double previous_sigma_c = 0.0;
+    bool moved_n = false;
     for (int it = 0; it < 6; ++it) {
       last_compression = run("4: compression (c, N)", Probe::kCompression);
-      if (within(last_compression.compressive_strength, T.compressive_strength, aim)) break;
+      compression_params = p;
+      const double sc = last_compression.compressive_strength;
+      if (within(sc, T.compressive_strength, aim)) break;
+      const bool saturated = it > 0 && std::abs(sc / previous_sigma_c - 1.0) < 0.005;
+      previous_sigma_c = sc;
       const double before = p.cohesion;
-      p.cohesion =
-          c_step.next(p.cohesion, last_compression.compressive_strength, T.compressive_strength);
-      if (std::abs(p.cohesion / before - 1.0) < 1e-6) {
-        // c at its bound: interlocking (N) is what sets sigma_c/sigma_t.
-        const double dn =
-            last_compression.compressive_strength < T.compressive_strength ? 1.0 : -1.0;
+      if (!saturated) p.cohesion = c_step.next(p.cohesion, sc, T.compressive_strength);
+      if (saturated || std::abs(p.cohesion / before - 1.0) < 1e-6) {
+        const double dn = sc < T.compressive_strength ? 1.0 : -1.0;
         p.coordination = std::clamp(p.coordination + dn, 4.0, 16.0);
-        r.notes.push_back(fmt::format("c reached its bound: N moved to {:.1f}", p.coordination));
+        r.notes.push_back(fmt::format(
+            "sigma_c {:.4g} MPa {}: N moved to {:.1f}", sc / 1e6,
+            saturated ? "no longer changes with c" : "with c at its bound", p.coordination));
+        moved_n = true;
+        break;  // a new N: E, nu and sigma_t first (next round)
       }
     }
+    if (moved_n) continue;
     // Step 4 (envelope): phi for the slope of the envelope.
     if (envelope) {
       LogSecant phi_step(0.5, 1.0, 60.0);
