@@ -54,6 +54,16 @@ def plot_run(d, summary):
         ax.plot(e3, q, "b-", label=r"vs $\varepsilon_3$")
         ax.plot(ev, q, "r-", label=r"vs $\varepsilon_v$")
         ax.axvline(0, color="0.7", lw=0.5)
+        # Frame the test up to a little after the peak: once the specimen has
+        # split, the lateral gauge follows flying fragments and would squash
+        # the curves that matter into a corner.
+        ip = int(np.argmax(q))
+        near = e1 <= 1.3 * e1[ip] if e1[ip] > 0 else np.ones_like(e1, dtype=bool)
+        lo = 1.5 * min(e3[: ip + 1].min(), ev[: ip + 1].min(), 0.0)
+        hi = max(e1[near].max(), ev[: ip + 1].max())
+        pad = 0.05 * (hi - lo)
+        ax.set_xlim(lo - pad, hi + pad)
+        ax.set_ylim(min(0.0, q.min()), 1.08 * q.max())
     ax.set_xlabel("strain [%]")
     ax.set_ylabel("stress [MPa]")
     conf = summary["config"].get("test", {}).get("confining_stress", 0) if test == "triaxial" else 0
