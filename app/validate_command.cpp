@@ -199,6 +199,27 @@ struct Row2 {
 const Row2 kTable2[] = {
     {"1.00", 6.1, 230e9, 22e6}, {"1.25", 10.0, 112e9, 11.5e6}, {"1.50", 13.8, 68e9, 7e6}};
 
+// An envelope as a directory `rockdem plot` draws (Fig. 12 style), from the
+// finished points (ids: the run of each point), against the laboratory
+// Hoek-Brown criterion of Lac du Bonnet.
+void write_envelope_dir(const fs::path& dir, const std::vector<StrengthPoint>& points,
+                        const std::vector<std::string>& ids) {
+  std::vector<StrengthPoint> done;
+  std::string csv = "confining_stress,peak_axial_stress,dir\n";
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (!std::isfinite(points[k].sigma1)) continue;
+    done.push_back(points[k]);
+    csv += fmt::format("{:.9g},{:.9g},{}\n", points[k].sigma3, points[k].sigma1, ids[k]);
+  }
+  if (done.size() < 3) return;
+  fs::create_directories(dir);
+  write_file_atomically((dir / "envelope.csv").string(), csv);
+  const EnvelopeFits fits{fit_hoek_brown(done),   true,
+                          fit_mohr_coulomb(done), fit_bilinear(done),
+                          {224e6, 28.0, 1.0},     "laboratory, Martin & Chandler (1994)"};
+  write_envelope_fit_json((dir / "fit.json").string(), fits);
+}
+
 int validate(const ValidateArgs& a) {
   std::vector<std::string> common;
   if (a.quick) common = {"specimen.count=800", "specimen.width=0.0215", "specimen.height=0.043"};
@@ -394,6 +415,9 @@ int validate(const ValidateArgs& a) {
     std::vector<StrengthPoint> pts{{0.0, run["t2-" + g + "-ucs-mu0.5"].get("peak_axial")}};
     for (int s3 : {10, 30, 60})
       pts.push_back({s3 * kMPa, run[fmt::format("t2-{}-triaxial-{}", g, s3)].get("peak_axial")});
+    write_envelope_dir(fs::path(a.out) / ("t2-" + g + "-envelope"), pts,
+                       {"t2-" + g + "-ucs-mu0.5", "t2-" + g + "-triaxial-10",
+                        "t2-" + g + "-triaxial-30", "t2-" + g + "-triaxial-60"});
     const HoekBrown hb = fit_hoek_brown(pts);
     const MohrCoulomb mc = fit_mohr_coulomb(pts);
     const double s_low = (pts[1].sigma1 - pts[0].sigma1) / (pts[1].sigma3 - pts[0].sigma3);
@@ -486,20 +510,9 @@ int validate(const ValidateArgs& a) {
   for (const auto& p : g) row += fmt::format(" {:.0f} |", mpa(p.sigma1));
   line(row);
   line("");
-  {  // The granite envelope as a directory `rockdem plot` draws (Fig. 12 style).
-    const fs::path dir = fs::path(a.out) / "granite-envelope";
-    fs::create_directories(dir);
-    std::string csv = "confining_stress,peak_axial_stress,dir\n";
-    for (const auto& p : g)
-      csv += fmt::format(
-          "{:.9g},{:.9g},{}\n", p.sigma3, p.sigma1,
-          p.sigma3 > 0 ? fmt::format("granite-triaxial-{:.0f}", mpa(p.sigma3)) : "granite-ucs");
-    write_file_atomically((dir / "envelope.csv").string(), csv);
-    EnvelopeFits fits{fit_hoek_brown(g),   true,
-                      fit_mohr_coulomb(g), bi,
-                      {224e6, 28.0, 1.0},  "laboratory, Martin & Chandler (1994)"};
-    write_envelope_fit_json((dir / "fit.json").string(), fits);
-  }
+  write_envelope_dir(fs::path(a.out) / "granite-envelope", g,
+                     {"granite-ucs", "granite-triaxial-5", "granite-triaxial-20",
+                      "granite-triaxial-60", "granite-triaxial-150", "granite-triaxial-300"});
   const Result& h = run["granite-triaxial-300"];
   line(fmt::format(
       "Hoek–Brown fit to σ3 ≤ 20 MPa: σc {:.0f} MPa, m {:.1f} (laboratory: 224 MPa, m = 28). "
