@@ -255,7 +255,9 @@ int calibrate_command(const CalibrateArgs& a) {
                     describe(s.params), measured(s.measured, s.probe, t));
   });
 
-  // The calibrated config: the base with the parameters found.
+  // The calibrated config: the base with the parameters found (under
+  // another name if a target was missed, so it is never taken for one).
+  const std::string config_name = r.converged ? "calibrated.toml" : "not-calibrated.toml";
   Config final_cfg = Config::load(base.string(), [&] {
     std::vector<std::string> set = a.set;
     for (const auto& s : overrides(r.params)) set.push_back(s);
@@ -263,8 +265,9 @@ int calibrate_command(const CalibrateArgs& a) {
   }());
   read_job_config(final_cfg);
   final_cfg.reject_unknown();
-  write_file_atomically((fs::path(out) / "calibrated.toml").string(),
-                        fmt::format("# calibrated by rockdem calibrate {} ({} simulations)\n",
+  write_file_atomically((fs::path(out) / config_name).string(),
+                        fmt::format("# {} by rockdem calibrate {} ({} simulations)\n",
+                                    r.converged ? "calibrated" : "NOT calibrated (see report.md)",
                                     a.targets, r.simulations) +
                             final_cfg.resolved_toml());
 
@@ -285,8 +288,8 @@ int calibrate_command(const CalibrateArgs& a) {
   if (t.friction_angle_deg)
     md += row("envelope phi", *t.friction_angle_deg, r.achieved.friction_angle_deg, 1.0, "deg");
   if (t.hoek_brown_m) md += row("Hoek-Brown m", *t.hoek_brown_m, r.achieved.hoek_brown_m, 1.0, "");
-  md += fmt::format("\nParameters: {}.\n\nCalibrated config: `calibrated.toml`.\n",
-                    describe(r.params));
+  md += fmt::format("\nParameters: {}.\n\nConfig with these parameters: `{}`.\n",
+                    describe(r.params), config_name);
   for (const auto& n : r.notes) md += "\n- " + n;
   md += "\n\n## Search\n\n" + history;
   write_file_atomically((fs::path(out) / "report.md").string(), md);
@@ -296,7 +299,8 @@ int calibrate_command(const CalibrateArgs& a) {
              sims.reused());
   fmt::print("  parameters: {}\n  achieved:   {}\n", describe(r.params),
              measured(r.achieved, Probe::kCompression, t));
-  fmt::print("  {} and {} in {}\n", "calibrated.toml", "report.md", out);
+  for (const auto& n : r.notes) fmt::print("  note: {}\n", n);
+  fmt::print("  {} and {} in {}\n", config_name, "report.md", out);
   return r.converged ? 0 : 4;
 }
 

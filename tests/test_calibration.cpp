@@ -83,15 +83,15 @@ TEST(Calibration, FirstGuessFollowsThePapersRule) {
   EXPECT_NEAR(initial_guess(sandstone).coordination, 10.0, 1e-9);  // Table 3: N = 10
 }
 
-TEST(Calibration, GivesUpWithAClearMessage) {
+TEST(Calibration, GivesUpWithAClearMessageAndKeepsWhatItFound) {
   CalibrationTargets t;
   t.max_simulations = 3;
-  try {
-    calibrate(t, initial_guess(t), stand_in);
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("within 3 simulations"), std::string::npos);
-  }
+  const CalibrationResult r = calibrate(t, initial_guess(t), stand_in);
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.simulations, 3);
+  EXPECT_EQ(r.history.size(), 3u);
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes.back().find("within 3 simulations"), std::string::npos) << r.notes.back();
 }
 
 constexpr std::size_t kRoundTripSpheres = 300;

@@ -71,6 +71,8 @@ class LogSecant {
   double lx0_ = 0, ly0_ = 0;
 };
 
+struct Exhausted {};  // the simulation budget is spent
+
 bool same(const MicroParams& a, const MicroParams& b) {
   return a.coordination == b.coordination && a.young_eq == b.young_eq &&
          a.kn_over_ks == b.kn_over_ks && a.tensile_strength == b.tensile_strength &&
@@ -94,9 +96,7 @@ CalibrationResult calibrate(const CalibrationTargets& T, const MicroParams& star
   // Each step aims at half the tolerance, so the final runs land inside it.
   const double aim = 0.5 * T.tolerance;
   auto run = [&](const char* stage, Probe probe) {
-    if (r.simulations >= T.max_simulations)
-      throw Error(fmt::format("calibration: no convergence within {} simulations (see the history)",
-                              T.max_simulations));
+    if (r.simulations >= T.max_simulations) throw Exhausted{};
     const Measured m = evaluate(p, probe);
     ++r.simulations;
     r.history.push_back({r.simulations, stage, probe, p, m});
@@ -110,78 +110,87 @@ CalibrationResult calibrate(const CalibrationTargets& T, const MicroParams& star
   MicroParams compression_params = p;
   // Rounds repeat steps 2-4 until every property holds at once (each step
   // shifts the others a little); max_simulations bounds the whole search.
-  for (int round = 0; round < 6; ++round) {
-    // Step 2: E_eq and kn/ks for E and nu. E scales with E_eq exactly at a
-    // fixed kn/ks; nu rises with kn/ks.
-    LogSecant nu_step(0.7, 1.0, 20.0);
-    for (int it = 0; it < 6; ++it) {
-      // The last full compression test may have measured E and nu with
-      // these very parameters already.
-      const Measured m = round > 0 && it == 0 && same(compression_params, p)
-                             ? last_compression
-                             : run("2: elastic (E_eq, kn/ks)", Probe::kElastic);
-      const bool ok_e = within(m.young_modulus, T.young_modulus, aim);
-      const bool ok_nu = within(m.poisson_ratio, T.poisson_ratio, aim);
-      if (ok_e && ok_nu) break;
-      if (!ok_nu) p.kn_over_ks = nu_step.next(p.kn_over_ks, m.poisson_ratio, T.poisson_ratio);
-      p.young_eq *= T.young_modulus / m.young_modulus;
-    }
-    // Step 3: t for sigma_t (brittle: sigma_t scales with t); c keeps c/t.
-    for (int it = 0; it < 3; ++it) {
-      last_tension = run("3: tension (t)", Probe::kTension);
-      if (within(last_tension.tensile_strength, T.tensile_strength, aim)) break;
-      const double f = T.tensile_strength / last_tension.tensile_strength;
-      p.tensile_strength *= f;
-      p.cohesion *= f;
-    }
-    // Step 4: c for sigma_c; the coordination number when c alone cannot.
-    // Once the bonds no longer fail in shear, sigma_c no longer depends on
-    // c (Fig. 11 saturates): then only more interlocking raises it.
-    LogSecant c_step(0.5, p.tensile_strength, 400.0 * p.tensile_strength);
-    double previous_sigma_c = 0.0;
-    bool moved_n = false;
-    for (int it = 0; it < 6; ++it) {
-      last_compression = run("4: compression (c, N)", Probe::kCompression);
-      compression_params = p;
-      const double sc = last_compression.compressive_strength;
-      if (within(sc, T.compressive_strength, aim)) break;
-      const bool saturated = it > 0 && std::abs(sc / previous_sigma_c - 1.0) < 0.005;
-      previous_sigma_c = sc;
-      const double before = p.cohesion;
-      if (!saturated) p.cohesion = c_step.next(p.cohesion, sc, T.compressive_strength);
-      if (saturated || std::abs(p.cohesion / before - 1.0) < 1e-6) {
-        const double dn = sc < T.compressive_strength ? 1.0 : -1.0;
-        p.coordination = std::clamp(p.coordination + dn, 4.0, 16.0);
-        r.notes.push_back(fmt::format(
-            "sigma_c {:.4g} MPa {}: N moved to {:.1f}", sc / 1e6,
-            saturated ? "no longer changes with c" : "with c at its bound", p.coordination));
-        moved_n = true;
-        break;  // a new N: E, nu and sigma_t first (next round)
+  bool exhausted = false;
+  try {
+    for (int round = 0; round < 6; ++round) {
+      // Step 2: E_eq and kn/ks for E and nu. E scales with E_eq exactly at a
+      // fixed kn/ks; nu rises with kn/ks.
+      LogSecant nu_step(0.7, 1.0, 20.0);
+      for (int it = 0; it < 6; ++it) {
+        // The last full compression test may have measured E and nu with
+        // these very parameters already.
+        const Measured m = round > 0 && it == 0 && same(compression_params, p)
+                               ? last_compression
+                               : run("2: elastic (E_eq, kn/ks)", Probe::kElastic);
+        const bool ok_e = within(m.young_modulus, T.young_modulus, aim);
+        const bool ok_nu = within(m.poisson_ratio, T.poisson_ratio, aim);
+        if (ok_e && ok_nu) break;
+        if (!ok_nu) p.kn_over_ks = nu_step.next(p.kn_over_ks, m.poisson_ratio, T.poisson_ratio);
+        p.young_eq *= T.young_modulus / m.young_modulus;
       }
-    }
-    if (moved_n) continue;
-    // Step 4 (envelope): phi for the slope of the envelope.
-    if (envelope) {
-      LogSecant phi_step(0.5, 1.0, 60.0);
-      for (int it = 0; it < 5; ++it) {
-        last_envelope = run("4: envelope (phi)", Probe::kEnvelope);
-        const double got =
-            T.hoek_brown_m ? last_envelope.hoek_brown_m : last_envelope.friction_angle_deg;
-        const double want = T.hoek_brown_m ? *T.hoek_brown_m : *T.friction_angle_deg;
-        if (within(got, want, aim)) break;
-        p.friction_angle_deg = phi_step.next(p.friction_angle_deg, got, want);
+      // Step 3: t for sigma_t (brittle: sigma_t scales with t); c keeps c/t.
+      for (int it = 0; it < 3; ++it) {
+        last_tension = run("3: tension (t)", Probe::kTension);
+        if (within(last_tension.tensile_strength, T.tensile_strength, aim)) break;
+        const double f = T.tensile_strength / last_tension.tensile_strength;
+        p.tensile_strength *= f;
+        p.cohesion *= f;
       }
+      // Step 4: c for sigma_c; the coordination number when c alone cannot.
+      // Once the bonds no longer fail in shear, sigma_c no longer depends on
+      // c (Fig. 11 saturates): then only more interlocking raises it.
+      LogSecant c_step(0.5, p.tensile_strength, 400.0 * p.tensile_strength);
+      double previous_sigma_c = 0.0;
+      bool moved_n = false;
+      for (int it = 0; it < 6; ++it) {
+        last_compression = run("4: compression (c, N)", Probe::kCompression);
+        compression_params = p;
+        const double sc = last_compression.compressive_strength;
+        if (within(sc, T.compressive_strength, aim)) break;
+        const bool saturated = it > 0 && std::abs(sc / previous_sigma_c - 1.0) < 0.005;
+        previous_sigma_c = sc;
+        const double before = p.cohesion;
+        if (!saturated) p.cohesion = c_step.next(p.cohesion, sc, T.compressive_strength);
+        if (saturated || std::abs(p.cohesion / before - 1.0) < 1e-6) {
+          const double dn = sc < T.compressive_strength ? 1.0 : -1.0;
+          p.coordination = std::clamp(p.coordination + dn, 4.0, 16.0);
+          r.notes.push_back(fmt::format(
+              "sigma_c {:.4g} MPa {}: N moved to {:.1f}", sc / 1e6,
+              saturated ? "no longer changes with c" : "with c at its bound", p.coordination));
+          moved_n = true;
+          break;  // a new N: E, nu and sigma_t first (next round)
+        }
+      }
+      if (moved_n) continue;
+      // Step 4 (envelope): phi for the slope of the envelope.
+      if (envelope) {
+        LogSecant phi_step(0.5, 1.0, 60.0);
+        for (int it = 0; it < 5; ++it) {
+          last_envelope = run("4: envelope (phi)", Probe::kEnvelope);
+          const double got =
+              T.hoek_brown_m ? last_envelope.hoek_brown_m : last_envelope.friction_angle_deg;
+          const double want = T.hoek_brown_m ? *T.hoek_brown_m : *T.friction_angle_deg;
+          if (within(got, want, aim)) break;
+          p.friction_angle_deg = phi_step.next(p.friction_angle_deg, got, want);
+        }
+      }
+      // The full compression test measured E and nu too: once they still hold
+      // (changing c changes the pre-peak cracking), it is done.
+      const Measured& c = last_compression;
+      if (within(c.young_modulus, T.young_modulus, T.tolerance) &&
+          within(c.poisson_ratio, T.poisson_ratio, T.tolerance) &&
+          within(c.compressive_strength, T.compressive_strength, T.tolerance) &&
+          within(last_tension.tensile_strength, T.tensile_strength, T.tolerance))
+        break;
     }
-    // The full compression test measured E and nu too: once they still hold
-    // (changing c changes the pre-peak cracking), it is done.
-    const Measured& c = last_compression;
-    if (within(c.young_modulus, T.young_modulus, T.tolerance) &&
-        within(c.poisson_ratio, T.poisson_ratio, T.tolerance) &&
-        within(c.compressive_strength, T.compressive_strength, T.tolerance) &&
-        within(last_tension.tensile_strength, T.tensile_strength, T.tolerance))
-      break;
+  } catch (const Exhausted&) {
+    exhausted = true;
+    r.notes.push_back(
+        fmt::format("no convergence within {} simulations: the parameters and "
+                    "properties are those of the last compression test",
+                    T.max_simulations));
   }
-  r.params = p;
+  r.params = exhausted ? compression_params : p;
   r.achieved = last_compression;
   r.achieved.tensile_strength = last_tension.tensile_strength;
   r.achieved.friction_angle_deg = last_envelope.friction_angle_deg;
