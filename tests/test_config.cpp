@@ -97,6 +97,10 @@ TEST(Config, ContradictoryKeysAreRefused) {
                {"[test] strain_per_transit", "strain_rate or strain_per_transit"});
 }
 
+TEST(Config, ControlCharactersAreRefusedBeforeParsing) {
+  expect_error("[material]\ndensity = 2640\x01\n", {"control character 0x01"});
+}
+
 TEST(Config, BadOverridesAreNamedAsSuch) {
   expect_error("", {"--set material.youngs", "unknown key"}, {"material.youngs=1"});
   expect_error("", {"--set material.young_eq", "must be > 0"}, {"material.young_eq=-1"});
