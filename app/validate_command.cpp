@@ -201,22 +201,24 @@ const Row2 kTable2[] = {
 
 // An envelope as a directory `rockdem plot` draws (Fig. 12 style), from the
 // finished points (ids: the run of each point), against the laboratory
-// Hoek-Brown criterion of Lac du Bonnet.
+// Hoek-Brown criterion of Lac du Bonnet; the fits use the points up to
+// fit_up_to.
 void write_envelope_dir(const fs::path& dir, const std::vector<StrengthPoint>& points,
-                        const std::vector<std::string>& ids) {
-  std::vector<StrengthPoint> done;
+                        const std::vector<std::string>& ids, double fit_up_to = 1e300) {
+  std::vector<StrengthPoint> done, fitted;
   std::string csv = "confining_stress,peak_axial_stress,dir\n";
   for (std::size_t k = 0; k < points.size(); ++k) {
     if (!std::isfinite(points[k].sigma1)) continue;
     done.push_back(points[k]);
+    if (points[k].sigma3 <= fit_up_to) fitted.push_back(points[k]);
     csv += fmt::format("{:.9g},{:.9g},{}\n", points[k].sigma3, points[k].sigma1, ids[k]);
   }
-  if (done.size() < 3) return;
+  if (fitted.size() < 3) return;
   fs::create_directories(dir);
   write_file_atomically((dir / "envelope.csv").string(), csv);
-  const EnvelopeFits fits{fit_hoek_brown(done),   true,
-                          fit_mohr_coulomb(done), fit_bilinear(done),
-                          {224e6, 28.0, 1.0},     "laboratory, Martin & Chandler (1994)"};
+  const EnvelopeFits fits{fit_hoek_brown(fitted),   true,
+                          fit_mohr_coulomb(fitted), fit_bilinear(done),
+                          {224e6, 28.0, 1.0},       "laboratory, Martin & Chandler (1994)"};
   write_envelope_fit_json((dir / "fit.json").string(), fits);
 }
 
@@ -512,10 +514,11 @@ int validate(const ValidateArgs& a) {
   line("");
   write_envelope_dir(fs::path(a.out) / "granite-envelope", g,
                      {"granite-ucs", "granite-triaxial-5", "granite-triaxial-20",
-                      "granite-triaxial-60", "granite-triaxial-150", "granite-triaxial-300"});
+                      "granite-triaxial-60", "granite-triaxial-150", "granite-triaxial-300"},
+                     60e6);  // as the report: the fits to sigma3 <= 60 MPa
   const Result& h = run["granite-triaxial-300"];
   line(fmt::format(
-      "Hoek–Brown fit to σ3 ≤ 20 MPa: σc {:.0f} MPa, m {:.1f} (laboratory: 224 MPa, m = 28). "
+      "Hoek–Brown fit to σ3 ≤ 60 MPa: σc {:.0f} MPa, m {:.1f} (laboratory: 224 MPa, m = 28). "
       "Bilinear fit: slope {:.2f} below σ3 = {:.0f} MPa, {:.2f} above (paper: the slope "
       "changes near the UCS, ≈ 190 MPa). At 300 MPa, at the peak: {:.0f} shear and {:.0f} "
       "tensile cracks, ratio {:.2f} (paper ≈ 2). Command: `{}` ({:.0f} s).",

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates the README's figures (docs/figures/*.png) from real runs: the
-# granite runs of `rockdem validate` (10 000 spheres; about two hours the
+# granite runs of `rockdem validate` (10 000 spheres; several hours the
 # first time, then it reuses the finished runs in runs/validation/):
 #   - the granite's uniaxial compression test (Table 3; stress-strain with
 #     lateral and volumetric strain, crack history with sigma_ci / sigma_cd,
