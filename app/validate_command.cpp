@@ -4,20 +4,18 @@
 // example config with overrides, so each row can be rerun by hand; finished
 // runs are kept in the output directory and reused when the command is run
 // again (--fresh runs everything anew).
-#include <atomic>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include <fmt/format.h>
 
 #include "analysis/envelope_fits.hpp"
 #include "app/commands.hpp"
+#include "core/concurrent_jobs.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/units.hpp"
@@ -87,29 +85,10 @@ class Runner {
       Config c = Config::load(j.config, with_common(j.set));
       obtain_packing(read_job_config(c).specimen);
     }
-    std::atomic<std::size_t> next{0};
     std::mutex m;
-    std::exception_ptr failure;
     const int n = a_.concurrent > 0 ? a_.concurrent : std::max(1, thread_count());
     const int threads_each = std::max(1, thread_count() / n);
-    auto worker = [&] {
-      for (;;) {
-        const std::size_t k = next++;
-        if (k >= jobs.size()) return;
-        try {
-          run_job(jobs[k], threads_each, m);
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(m);
-          if (!failure) failure = std::current_exception();
-          next = jobs.size();
-        }
-      }
-    };
-    std::vector<std::thread> pool;
-    pool.reserve(static_cast<std::size_t>(n));
-    for (int t = 0; t < n; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
+    run_concurrently(jobs.size(), n, [&](std::size_t k) { run_job(jobs[k], threads_each, m); });
   }
 
   const Result& operator[](const std::string& id) const { return results_.at(id); }

@@ -1,9 +1,8 @@
 #include "analysis/envelope.hpp"
 
-#include <atomic>
 #include <mutex>
-#include <thread>
 
+#include "core/concurrent_jobs.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 
@@ -33,40 +32,23 @@ EnvelopeResult run_envelope(const Packing& packing, const LabJob& base,
                                                    static_cast<int>(confinements.size())));
   // Cores shared out: each test gets its part (results do not depend on it).
   const int threads_each = std::max(1, cores / concurrent);
-  std::atomic<std::size_t> next{0};
   std::mutex report;
-  std::exception_ptr failure;
-  auto worker = [&] {
+  run_concurrently(confinements.size(), concurrent, [&](std::size_t k) {
     set_thread_count(threads_each);
-    for (;;) {
-      const std::size_t k = next++;
-      if (k >= confinements.size()) return;
-      try {
-        LabJob job = base;
-        EnvelopePoint& p = res.points[k];
-        p.sigma3 = confinements[k];
-        if (p.sigma3 > 0.0) {
-          job.test = "triaxial";
-          job.triaxial.confining_stress = p.sigma3;
-        } else {
-          job.test = "ucs";
-        }
-        p.run = run_lab_job(packing, job);
-        p.analysis = analyse_curve(p.run.result.series);
-        std::lock_guard<std::mutex> lock(report);
-        if (done) done(p);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(report);
-        if (!failure) failure = std::current_exception();
-        next = confinements.size();
-      }
+    LabJob job = base;
+    EnvelopePoint& p = res.points[k];
+    p.sigma3 = confinements[k];
+    if (p.sigma3 > 0.0) {
+      job.test = "triaxial";
+      job.triaxial.confining_stress = p.sigma3;
+    } else {
+      job.test = "ucs";
     }
-  };
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(concurrent));
-  for (int t = 0; t < concurrent; ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+    p.run = run_lab_job(packing, job);
+    p.analysis = analyse_curve(p.run.result.series);
+    std::lock_guard<std::mutex> lock(report);
+    if (done) done(p);
+  });
   fit_envelope(res, o.hoek_brown_sigma_c);
   return res;
 }
