@@ -33,6 +33,12 @@ class ArchiveWriter {
     bytes_.append(s);
   }
   void put(const std::vector<bool>&) = delete;  // not contiguous
+  // field(): put() under the name ArchiveReader gives get(), so that one
+  // list of fields can serve both directions.
+  template <class T>
+  void field(const T& v) {
+    put(v);
+  }
   const std::string& bytes() const { return bytes_; }
 
  private:
@@ -66,6 +72,10 @@ class ArchiveReader {
     need(n);
     s.assign(bytes_.data() + at_, n);
     at_ += n;
+  }
+  template <class T>
+  void field(T& v) {
+    get(v);
   }
   template <class T>
   T get() {

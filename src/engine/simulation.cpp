@@ -77,24 +77,32 @@ void Simulation::step() {
   time_ += dt;
 }
 
+namespace {
+
+// A wall's state, one list for save and load (they cannot drift apart).
+template <class Archive, class W>
+void wall_fields(Archive& a, W& w) {
+  a.field(w.axis);
+  a.field(w.side);
+  a.field(w.position);
+  a.field(w.velocity);
+  a.field(w.friction);
+  a.field(w.normal_force);
+  a.field(w.stiffness);
+  a.field(w.touching);
+  a.field(w.candidates);
+  a.field(w.shear_force);
+  a.field(w.reference_position);
+}
+
+}  // namespace
+
 void Simulation::save(ArchiveWriter& a) const {
   particles_.save(a);
   pairs_.save(a);
   neighbors_.save(a);
   a.put(static_cast<std::uint64_t>(walls_.size()));
-  for (const Wall& w : walls_) {
-    a.put(w.axis);
-    a.put(w.side);
-    a.put(w.position);
-    a.put(w.velocity);
-    a.put(w.friction);
-    a.put(w.normal_force);
-    a.put(w.stiffness);
-    a.put(w.touching);
-    a.put(w.candidates);
-    a.put(w.shear_force);
-    a.put(w.reference_position);
-  }
+  for (const Wall& w : walls_) wall_fields(a, w);
   a.put(dt_);
   a.put(step_);
   a.put(time_);
@@ -109,19 +117,7 @@ void Simulation::load(ArchiveReader& a) {
   pairs_.load(a);
   neighbors_.load(a);
   walls_.resize(a.get<std::uint64_t>());
-  for (Wall& w : walls_) {
-    a.get(w.axis);
-    a.get(w.side);
-    a.get(w.position);
-    a.get(w.velocity);
-    a.get(w.friction);
-    a.get(w.normal_force);
-    a.get(w.stiffness);
-    a.get(w.touching);
-    a.get(w.candidates);
-    a.get(w.shear_force);
-    a.get(w.reference_position);
-  }
+  for (Wall& w : walls_) wall_fields(a, w);
   a.get(dt_);
   dt_checked_ = true;  // checked when the run began
   a.get(step_);
