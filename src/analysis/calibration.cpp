@@ -104,6 +104,19 @@ CalibrationResult calibrate(const CalibrationTargets& T, const MicroParams& star
     return m;
   };
   const bool envelope = (T.friction_angle_deg || T.hoek_brown_m) && !T.confining.empty();
+  // The envelope target is a Hoek-Brown m or a Mohr-Coulomb angle.
+  const double envelope_target =
+      T.hoek_brown_m ? *T.hoek_brown_m : T.friction_angle_deg.value_or(0.0);
+  auto envelope_value = [&](const Measured& m) {
+    return T.hoek_brown_m ? m.hoek_brown_m : m.friction_angle_deg;
+  };
+  // E, nu, sigma_c of a compression test and sigma_t of a tension test.
+  auto meets_lab_targets = [&](const Measured& compression, const Measured& tension) {
+    return within(compression.young_modulus, T.young_modulus, T.tolerance) &&
+           within(compression.poisson_ratio, T.poisson_ratio, T.tolerance) &&
+           within(compression.compressive_strength, T.compressive_strength, T.tolerance) &&
+           within(tension.tensile_strength, T.tensile_strength, T.tolerance);
+  };
 
   Measured last_compression = Measured::none(), last_tension = Measured::none(),
            last_envelope = Measured::none();
@@ -167,21 +180,14 @@ CalibrationResult calibrate(const CalibrationTargets& T, const MicroParams& star
         LogSecant phi_step(0.5, 1.0, 60.0);
         for (int it = 0; it < 5; ++it) {
           last_envelope = run("4: envelope (phi)", Probe::kEnvelope);
-          const double got =
-              T.hoek_brown_m ? last_envelope.hoek_brown_m : last_envelope.friction_angle_deg;
-          const double want = T.hoek_brown_m ? *T.hoek_brown_m : *T.friction_angle_deg;
-          if (within(got, want, aim)) break;
-          p.friction_angle_deg = phi_step.next(p.friction_angle_deg, got, want);
+          if (within(envelope_value(last_envelope), envelope_target, aim)) break;
+          p.friction_angle_deg =
+              phi_step.next(p.friction_angle_deg, envelope_value(last_envelope), envelope_target);
         }
       }
       // The full compression test measured E and nu too: once they still hold
       // (changing c changes the pre-peak cracking), it is done.
-      const Measured& c = last_compression;
-      if (within(c.young_modulus, T.young_modulus, T.tolerance) &&
-          within(c.poisson_ratio, T.poisson_ratio, T.tolerance) &&
-          within(c.compressive_strength, T.compressive_strength, T.tolerance) &&
-          within(last_tension.tensile_strength, T.tensile_strength, T.tolerance))
-        break;
+      if (meets_lab_targets(last_compression, last_tension)) break;
     }
   } catch (const Exhausted&) {
     exhausted = true;
@@ -195,16 +201,8 @@ CalibrationResult calibrate(const CalibrationTargets& T, const MicroParams& star
   r.achieved.tensile_strength = last_tension.tensile_strength;
   r.achieved.friction_angle_deg = last_envelope.friction_angle_deg;
   r.achieved.hoek_brown_m = last_envelope.hoek_brown_m;
-  const Measured& a = r.achieved;
-  r.converged = within(a.young_modulus, T.young_modulus, T.tolerance) &&
-                within(a.poisson_ratio, T.poisson_ratio, T.tolerance) &&
-                within(a.tensile_strength, T.tensile_strength, T.tolerance) &&
-                within(a.compressive_strength, T.compressive_strength, T.tolerance);
-  if (envelope) {
-    const double got = T.hoek_brown_m ? a.hoek_brown_m : a.friction_angle_deg;
-    const double want = T.hoek_brown_m ? *T.hoek_brown_m : *T.friction_angle_deg;
-    r.converged = r.converged && within(got, want, T.tolerance);
-  }
+  r.converged = meets_lab_targets(r.achieved, r.achieved) &&
+                (!envelope || within(envelope_value(r.achieved), envelope_target, T.tolerance));
   return r;
 }
 
