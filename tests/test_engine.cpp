@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/random.hpp"
 #include "core/units.hpp"
@@ -116,13 +117,12 @@ TEST(Engine, RigidMotionOfABondedPairThroughStepCreatesNoForce) {
 
 // A small bonded specimen with random initial velocities.
 Simulation vibrating_cluster(double damping, std::size_t count, double speed, double gamma,
-                             double strength_scale = 1e6, bool interleave = false) {
+                             double strength_scale = 1e6) {
   Material m = test_material();
   m.tensile_strength *= strength_scale;  // stays elastic
   m.cohesion *= strength_scale;
   EngineOptions opt;
   opt.damping = damping;
-  if (interleave) opt.interleave_above = 0;
   Simulation sim(to_particles(test::small_packing(count), m.density), m, opt);
   sim.bond(gamma);
   Random rng(7);
@@ -164,7 +164,10 @@ TEST(Engine, LocalDampingBringsTheClusterToRest) {
   const double k0 = kinetic_energy(sim.particles());
   for (int k = 0; k < 20000; ++k) sim.step();
   EXPECT_LT(kinetic_energy(sim.particles()), 1e-8 * k0);
-  EXPECT_LT(unbalanced_force_ratio(sim.particles(), sim.interactions()), 1e-4);
+  EXPECT_THROW(sim.unbalanced_force_ratio(), Error);  // the step did not keep the slot forces
+  sim.keep_slot_forces();
+  sim.step();
+  EXPECT_LT(sim.unbalanced_force_ratio(), 1e-4);
 }
 
 TEST(Engine, ForcesAndMomentsOnAFreeClusterSumToZero) {
@@ -186,11 +189,11 @@ TEST(Engine, ForcesAndMomentsOnAFreeClusterSumToZero) {
 }
 
 // A run that breaks bonds, with new contacts and a wall, at a given thread
-// count, with the per-particle sums after all slots or interleaved.
-ParticleStore breaking_run(int threads, bool interleave) {
+// count.
+ParticleStore breaking_run(int threads) {
   const int saved = thread_count();
   set_thread_count(threads);
-  Simulation sim = vibrating_cluster(0.1, 400, 2.0, 1.3, 1.0, interleave);
+  Simulation sim = vibrating_cluster(0.1, 400, 2.0, 1.3, 1.0);
   Wall w;
   w.axis = 2;
   w.side = +1;
@@ -205,15 +208,17 @@ ParticleStore breaking_run(int threads, bool interleave) {
   return sim.particles();
 }
 
-TEST(Engine, OneAndTwoThreadsGiveBitIdenticalResults) {
-  const ParticleStore a = breaking_run(1, false);
-  for (const bool interleave : {false, true}) {
-    const ParticleStore b = breaking_run(2, interleave);
+// With more than one thread, the particles at the edges of the threads'
+// ranges are summed after the barrier from kept slot outputs; three threads
+// (on any machine) make two such edges.
+TEST(Engine, OneTwoAndThreeThreadsGiveBitIdenticalResults) {
+  const ParticleStore a = breaking_run(1);
+  for (const int threads : {2, 3}) {
+    const ParticleStore b = breaking_run(threads);
     ASSERT_EQ(a.size(), b.size());
-    EXPECT_EQ(std::memcmp(a.pos.data(), b.pos.data(), a.size() * sizeof(Vec3)), 0) << interleave;
-    EXPECT_EQ(std::memcmp(a.vel.data(), b.vel.data(), a.size() * sizeof(Vec3)), 0) << interleave;
-    EXPECT_EQ(std::memcmp(a.angvel.data(), b.angvel.data(), a.size() * sizeof(Vec3)), 0)
-        << interleave;
+    EXPECT_EQ(std::memcmp(a.pos.data(), b.pos.data(), a.size() * sizeof(Vec3)), 0) << threads;
+    EXPECT_EQ(std::memcmp(a.vel.data(), b.vel.data(), a.size() * sizeof(Vec3)), 0) << threads;
+    EXPECT_EQ(std::memcmp(a.angvel.data(), b.angvel.data(), a.size() * sizeof(Vec3)), 0) << threads;
   }
 }
 

@@ -26,6 +26,23 @@ inline int thread_count() {
 #endif
 }
 
+// Inside a parallel region: the number of threads of the team, and this
+// thread's number in it.
+inline std::size_t team_size() {
+#ifdef _OPENMP
+  return static_cast<std::size_t>(omp_get_num_threads());
+#else
+  return 1;
+#endif
+}
+inline std::size_t team_member() {
+#ifdef _OPENMP
+  return static_cast<std::size_t>(omp_get_thread_num());
+#else
+  return 0;
+#endif
+}
+
 inline void set_thread_count(int n) {
 #ifdef _OPENMP
   if (n > 0) omp_set_num_threads(n);

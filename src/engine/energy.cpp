@@ -1,5 +1,6 @@
 #include "engine/energy.hpp"
 
+#include "core/error.hpp"
 #include "core/parallel.hpp"
 
 namespace rockdem {
@@ -32,7 +33,10 @@ double elastic_energy(std::span<const Vec3> pos, std::span<const double> radius,
   });
 }
 
-double unbalanced_force_ratio(const ParticleStore& p, const InteractionStore& pairs) {
+double unbalanced_force_ratio(const ParticleStore& p, const InteractionStore& pairs,
+                              std::span<const double> slot_force_norm) {
+  if (slot_force_norm.size() != pairs.size())
+    throw Error("unbalanced_force_ratio: one force norm per slot expected");
   struct Acc {
     double sum = 0.0;
     double count = 0.0;
@@ -46,7 +50,7 @@ double unbalanced_force_ratio(const ParticleStore& p, const InteractionStore& pa
     return p.driven(q) ? Acc{} : Acc{norm(p.force[q]), 1.0};
   });
   const Acc contact = deterministic_sum<Acc>(pairs.size(), [&](std::size_t k) {
-    return pairs.kind[k] == InteractionKind::kNone ? Acc{} : Acc{norm(pairs.force(k)), 1.0};
+    return pairs.kind[k] == InteractionKind::kNone ? Acc{} : Acc{slot_force_norm[k], 1.0};
   });
   if (resultant.count == 0.0 || contact.count == 0.0 || contact.sum == 0.0) return 0.0;
   return (resultant.sum / resultant.count) / (contact.sum / contact.count);

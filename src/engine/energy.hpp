@@ -27,7 +27,10 @@ double elastic_energy(std::span<const Vec3> pos, std::span<const double> radius,
                       const InteractionStore& pairs, const Material& m);
 
 // Mean norm of the resultant force on the free particles over the mean norm
-// of the pair forces. Near 0 at equilibrium, order 1 in a dynamic event.
-double unbalanced_force_ratio(const ParticleStore& p, const InteractionStore& pairs);
+// of the pair forces (slot_force_norm[k] = |F| of slot k, kept by the step:
+// Simulation::keep_slot_forces). Near 0 at equilibrium, order 1 in a
+// dynamic event.
+double unbalanced_force_ratio(const ParticleStore& p, const InteractionStore& pairs,
+                              std::span<const double> slot_force_norm);
 
 }  // namespace rockdem

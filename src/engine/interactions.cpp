@@ -19,14 +19,6 @@ void each_column(InteractionStore& s, F f) {
   f(s.shear_z);
   f(s.kind);
   f(s.unbreakable);
-  f(s.force_x);
-  f(s.force_y);
-  f(s.force_z);
-  f(s.moment_x);
-  f(s.moment_y);
-  f(s.moment_z);
-  f(s.arm_i);
-  f(s.arm_j);
 }
 }  // namespace
 
@@ -48,8 +40,6 @@ void InteractionStore::push(std::uint32_t a, std::uint32_t b, const PairState& s
   shear_z.push_back(s.shear_force.z);
   kind.push_back(s.kind);
   unbreakable.push_back(s.unbreakable);
-  for (auto* v : {&force_x, &force_y, &force_z, &moment_x, &moment_y, &moment_z, &arm_i, &arm_j})
-    v->push_back(0.0);
 }
 
 void InteractionStore::build_adjacency(std::size_t particle_count) {
@@ -66,6 +56,10 @@ void InteractionStore::build_adjacency(std::size_t particle_count) {
   j_slot.resize(size());
   std::vector<std::uint32_t> fill(j_offset.begin(), j_offset.end() - 1);
   for (std::size_t k = 0; k < size(); ++k) j_slot[fill[j[k]]++] = static_cast<std::uint32_t>(k);
+  first_source.resize(particle_count);
+  for (std::size_t p = 0; p < particle_count; ++p)
+    first_source[p] =
+        j_offset[p] < j_offset[p + 1] ? i[j_slot[j_offset[p]]] : static_cast<std::uint32_t>(p);
 }
 
 void InteractionStore::rearrange(
@@ -90,11 +84,6 @@ void InteractionStore::rearrange(
   remap(shear_z, [&](std::size_t) { return 0.0; });
   remap(kind, [&](std::size_t) { return InteractionKind::kNone; });
   remap(unbreakable, [&](std::size_t) { return 0; });
-  // Outputs are rewritten by the next force stage: sized, not copied.
-  for (auto* v : {&force_x, &force_y, &force_z, &moment_x, &moment_y, &moment_z, &arm_i, &arm_j}) {
-    std::vector<double>().swap(*v);
-    v->assign(plan.size(), 0.0);
-  }
 }
 
 void InteractionStore::save(ArchiveWriter& a) const {
@@ -102,6 +91,7 @@ void InteractionStore::save(ArchiveWriter& a) const {
   a.put(i_begin);
   a.put(j_offset);
   a.put(j_slot);
+  a.put(first_source);
 }
 
 void InteractionStore::load(ArchiveReader& a) {
@@ -109,6 +99,7 @@ void InteractionStore::load(ArchiveReader& a) {
   a.get(i_begin);
   a.get(j_offset);
   a.get(j_slot);
+  a.get(first_source);
 }
 
 std::size_t InteractionStore::count(InteractionKind k) const {
@@ -119,7 +110,9 @@ std::size_t InteractionStore::bytes() const {
   std::size_t b = 0;
   each_column(const_cast<InteractionStore&>(*this),
               [&b](auto& v) { b += v.capacity() * sizeof(v[0]); });
-  return b + (i_begin.capacity() + j_offset.capacity() + j_slot.capacity()) * sizeof(std::uint32_t);
+  return b +
+         (i_begin.capacity() + j_offset.capacity() + j_slot.capacity() + first_source.capacity()) *
+             sizeof(std::uint32_t);
 }
 
 }  // namespace rockdem

@@ -2,9 +2,10 @@
 // the bonds, the frictional contacts, and the neighbour pairs within the
 // Verlet skin that may come into contact before the next rebuild (kind
 // kNone). One array per field (structure of arrays), so the force kernel
-// reads and writes them a SIMD pack at a time. Slots never move between
-// rebuilds, so the per-particle adjacency that gathers forces in a fixed
-// order stays valid.
+// reads and writes them a SIMD pack at a time. Only the state the law
+// carries from step to step is stored: the slot forces go straight into
+// the particle sums (engine/pair_forces.cpp). Slots never move between
+// rebuilds, so the per-particle adjacency below stays valid.
 #pragma once
 
 #include <cstddef>
@@ -28,15 +29,6 @@ struct InteractionStore {
   std::vector<InteractionKind> kind;
   std::vector<std::uint8_t> unbreakable;
 
-  // Written by the force stage, read by the gather: the force F on j (i
-  // gets -F) and what the torques need. Both arms lie along the normal n
-  // (the contact point is on the line of centres), so the torques are
-  // -arm_i (n x F) on i and -arm_j (n x F) on j, arm_i = (D + Ri - Rj)/2 and
-  // arm_j = D - arm_i: m = n x F is stored once with the two arm lengths.
-  std::vector<double> force_x, force_y, force_z;
-  std::vector<double> moment_x, moment_y, moment_z;
-  std::vector<double> arm_i, arm_j;
-
   // Which slots each particle p belongs to, in slot order (so the force sum
   // of every particle has the same order for any thread count): first the
   // slots where p is j, listed in j_slot[j_offset[p] .. j_offset[p+1]) (their
@@ -45,6 +37,9 @@ struct InteractionStore {
   std::vector<std::uint32_t> i_begin;
   std::vector<std::uint32_t> j_offset;
   std::vector<std::uint32_t> j_slot;
+  // The smallest i among the slots where p is j (p itself when there are
+  // none): which thread's slots p's sum starts with.
+  std::vector<std::uint32_t> first_source;
 
   std::size_t size() const { return i.size(); }
   void clear();
@@ -68,20 +63,6 @@ struct InteractionStore {
     unbreakable[k] = s.unbreakable;
   }
   Vec3 shear_force(std::size_t k) const { return {shear_x[k], shear_y[k], shear_z[k]}; }
-  Vec3 force(std::size_t k) const { return {force_x[k], force_y[k], force_z[k]}; }
-  Vec3 moment(std::size_t k) const { return {moment_x[k], moment_y[k], moment_z[k]}; }
-  Vec3 torque_i(std::size_t k) const { return -arm_i[k] * moment(k); }
-  Vec3 torque_j(std::size_t k) const { return -arm_j[k] * moment(k); }
-  void set_output(std::size_t k, const Vec3& f, const Vec3& m, double ai, double aj) {
-    force_x[k] = f.x;
-    force_y[k] = f.y;
-    force_z[k] = f.z;
-    moment_x[k] = m.x;
-    moment_y[k] = m.y;
-    moment_z[k] = m.z;
-    arm_i[k] = ai;
-    arm_j[k] = aj;
-  }
 
   void build_adjacency(std::size_t particle_count);
 

@@ -1,7 +1,9 @@
 #include "engine/pair_forces.hpp"
 
 #include <algorithm>
+#include <cstdint>
 
+#include "core/parallel.hpp"
 #include "core/simd.hpp"
 #include "physics/pair_kinematics.hpp"
 
@@ -19,9 +21,20 @@ namespace {
 // scalar type), and element-wise IEEE arithmetic gives the same bits in a
 // pack and in a double.
 constexpr std::size_t kBlock = 128;
+
+// Above this many slots the particle arrays no longer fit in the last-level
+// cache, and the particles j of the slots (in space-filling-curve order,
+// not in memory order) are fetched from memory at random: the vector pass
+// then asks for those of the slots kPrefetchSlots ahead. Below, the
+// requests only cost time. (Measured in bench/RESULTS.md.)
+constexpr std::size_t kPrefetchAbove = 250000;
+constexpr std::size_t kPrefetchSlots = 64;
 static_assert(kBlock % kPackWidth == 0);
 
-// What the vector pass leaves for the scalar one.
+// What the vector pass leaves for the scalar one, and what both leave for
+// the sums: per slot of the block, the force F on j (i gets -F), m = n x F
+// and the two arms (torques -arm_i m on i, -arm_j m on j; both arms lie
+// along n because the contact point is on the line of centres).
 struct BlockScratch {
   alignas(64) double dist[kBlock];
   alignas(64) double nx[kBlock], ny[kBlock], nz[kBlock];
@@ -31,6 +44,20 @@ struct BlockScratch {
   alignas(64) bool small[kBlock];  // the series of carry_shear_force_small hold
   std::uint32_t todo[kBlock];      // slots (block offsets) left to the scalar law
   std::size_t todo_count = 0;
+  alignas(64) double force_x[kBlock], force_y[kBlock], force_z[kBlock];
+  alignas(64) double moment_x[kBlock], moment_y[kBlock], moment_z[kBlock];
+  alignas(64) double arm_i[kBlock], arm_j[kBlock];
+
+  void set_output(std::size_t q, const Vec3& f, const Vec3& m, double ai, double aj) {
+    force_x[q] = f.x;
+    force_y[q] = f.y;
+    force_z[q] = f.z;
+    moment_x[q] = m.x;
+    moment_y[q] = m.y;
+    moment_z[q] = m.z;
+    arm_i[q] = ai;
+    arm_j[q] = aj;
+  }
 };
 
 // The trial shear force (Eq. 5) from the kinematics; T = double or Pack.
@@ -41,6 +68,12 @@ ROCKDEM_INLINE Vec3T<T> trial_shear(const LawConstants& law, const PairKinematic
          (kn * law.inv_kn_ks) * kin.shear_increment;
 }
 
+// GCC 12 reports a false -Wmaybe-uninitialized inside its own
+// _mm512_sqrt_pd (the undefined pass-through of the masked builtin) once
+// the kinematics are inlined here.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+template <bool kPrefetch>
 void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants& law, double dt,
                  std::size_t begin, std::size_t end, BlockScratch& out) {
   out.todo_count = 0;
@@ -56,6 +89,18 @@ void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants
     const std::size_t q = k - begin;
     const std::uint32_t* a = ii + k;
     const std::uint32_t* b = jj + k;
+    if (kPrefetch && k + kPrefetchSlots + kPackWidth <= s.size()) {
+      for (std::size_t l = 0; l < kPackWidth; ++l) {
+        const std::uint32_t ahead = jj[k + kPrefetchSlots + l];
+        __builtin_prefetch(p.pos.data() + ahead);
+        __builtin_prefetch(p.vel.data() + ahead);
+        __builtin_prefetch(p.angvel.data() + ahead);
+        __builtin_prefetch(rad + ahead);
+        __builtin_prefetch(p.force.data() + ahead);
+        __builtin_prefetch(p.torque.data() + ahead);
+        __builtin_prefetch(s.first_source.data() + ahead);
+      }
+    }
     const Pack ra = gather1(rad, a);
     const Pack rb = gather1(rad, b);
     const Vec3T<Pack> fs_old{Pack(&s.shear_x[k], aligned), Pack(&s.shear_y[k], aligned),
@@ -92,14 +137,14 @@ void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants
     sx.copy_to(&s.shear_x[k], aligned);
     sy.copy_to(&s.shear_y[k], aligned);
     sz.copy_to(&s.shear_z[k], aligned);
-    f.x.copy_to(&s.force_x[k], aligned);
-    f.y.copy_to(&s.force_y[k], aligned);
-    f.z.copy_to(&s.force_z[k], aligned);
-    m.x.copy_to(&s.moment_x[k], aligned);
-    m.y.copy_to(&s.moment_y[k], aligned);
-    m.z.copy_to(&s.moment_z[k], aligned);
-    la.copy_to(&s.arm_i[k], aligned);
-    (kin.distance - la).copy_to(&s.arm_j[k], aligned);
+    f.x.copy_to(out.force_x + q, aligned);
+    f.y.copy_to(out.force_y + q, aligned);
+    f.z.copy_to(out.force_z + q, aligned);
+    m.x.copy_to(out.moment_x + q, aligned);
+    m.y.copy_to(out.moment_y + q, aligned);
+    m.z.copy_to(out.moment_z + q, aligned);
+    la.copy_to(out.arm_i + q, aligned);
+    (kin.distance - la).copy_to(out.arm_j + q, aligned);
     if (all_of(done)) continue;
 
     // The rest: kinematics for the scalar law.
@@ -142,9 +187,10 @@ void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants
   }
 }
 
+#pragma GCC diagnostic pop
+
 void scalar_pass(const ParticleStore& p, InteractionStore& pairs, const LawConstants& law,
-                 double dt, std::size_t begin, const BlockScratch& in,
-                 std::vector<SlotEvent>& events) {
+                 double dt, std::size_t begin, BlockScratch& in, std::vector<SlotEvent>& events) {
   for (std::size_t t = 0; t < in.todo_count; ++t) {
     const std::size_t q = in.todo[t];
     const std::size_t k = begin + q;
@@ -156,7 +202,7 @@ void scalar_pass(const ParticleStore& p, InteractionStore& pairs, const LawConst
       // A neighbour within the skin: does it touch yet? (gamma_int = 1
       // after the first step, Section 2.2.)
       if (in.dist[q] >= ra + rb) {
-        pairs.set_output(k, {}, {}, 0.0, 0.0);
+        in.set_output(q, {}, {}, 0.0, 0.0);
         continue;
       }
       s = PairState{};
@@ -177,99 +223,172 @@ void scalar_pass(const ParticleStore& p, InteractionStore& pairs, const LawConst
     const Vec3 f = fn * n + s.shear_force;
     const Vec3 m = cross(n, f);
     const double la = 0.5 * (in.dist[q] + ra - rb);  // arm of a; b's is D - la
-    pairs.set_output(k, f, m, la, in.dist[q] - la);
+    in.set_output(q, f, m, la, in.dist[q] - la);
     if (ev != PairEvent::kNone) events.push_back({static_cast<std::uint32_t>(k), ev, n, c});
   }
 }
 
-// The slots of [begin, end) in blocks of kBlock (block boundaries fixed by
-// the slot index, so the same slots take the same path for any thread count).
-void compute_slots(const ParticleStore& p, InteractionStore& pairs, const LawConstants& law,
-                   double dt, std::size_t begin, std::size_t end, BlockScratch& scratch,
-                   std::vector<SlotEvent>& events) {
-  for (std::size_t b = begin; b < end;) {
+// Contiguous particle ranges with about the same number of slots each.
+void split_by_slots(const InteractionStore& s, std::size_t n, std::size_t threads,
+                    std::vector<ThreadShare>& shares) {
+  shares.assign(threads, {});
+  const std::size_t slots = s.size();
+  for (std::size_t t = 0; t < threads; ++t) {
+    const auto from =
+        std::lower_bound(s.i_begin.begin(), s.i_begin.begin() + n, t * slots / threads);
+    shares[t].first = t == 0 ? 0 : static_cast<std::size_t>(from - s.i_begin.begin());
+    if (t > 0) shares[t - 1].end = shares[t].first;
+  }
+  shares.back().end = n;
+}
+
+// Whether the thread of share t adds the slot forces straight into particle
+// q as it goes: q is its own and no slot of q belongs to an earlier thread.
+// Such slots come first in q's sum but are computed concurrently, so q is
+// summed after the barrier from the kept outputs instead.
+ROCKDEM_INLINE bool adds_directly(const InteractionStore& s, const ThreadShare& t, std::size_t q) {
+  return q < t.end && s.first_source[q] >= t.first;
+}
+
+// The sum of the particle whose slots as i are being added: they are
+// contiguous, so it is kept in registers from its first such slot to its
+// last (it already holds the slots where the particle is j, which all come
+// earlier).
+struct RunningSum {
+  std::size_t particle = SIZE_MAX;
+  Vec3 force, torque;
+
+  void flush(ParticleStore& p) const {
+    if (particle == SIZE_MAX) return;
+    p.force[particle] = force;
+    p.torque[particle] = torque;
+  }
+};
+
+// Adds the forces and torques of the block's slots to their particles, in
+// slot order. A particle's sum is therefore: first its slots as j (their i
+// is smaller, so they come earlier), then its slots as i, the same order
+// for any thread count.
+void add_block(ParticleStore& p, const InteractionStore& s, const ThreadShare& t, std::size_t begin,
+               std::size_t end, const BlockScratch& in, RunningSum& run,
+               std::vector<KeptSlot>& kept, std::uint32_t* kept_at, double* force_norm) {
+  for (std::size_t k = begin; k < end; ++k) {
+    const std::size_t q = k - begin;
+    const std::uint32_t a = s.i[k], b = s.j[k];
+    const Vec3 f{in.force_x[q], in.force_y[q], in.force_z[q]};
+    const Vec3 m{in.moment_x[q], in.moment_y[q], in.moment_z[q]};
+    const bool to_a = adds_directly(s, t, a), to_b = adds_directly(s, t, b);
+    if (to_b) {
+      p.force[b] += f;
+      p.torque[b] -= in.arm_j[q] * m;
+    }
+    if (to_a) {
+      if (run.particle != a) {
+        run.flush(p);
+        run = {a, p.force[a], p.torque[a]};
+      }
+      run.force -= f;
+      run.torque -= in.arm_i[q] * m;
+    }
+    if (!(to_a && to_b)) {
+      kept_at[k] = static_cast<std::uint32_t>(kept.size());
+      kept.push_back({static_cast<std::uint32_t>(k), in.arm_i[q], in.arm_j[q], f, m});
+    }
+    if (force_norm != nullptr) force_norm[k] = norm(f);
+  }
+}
+
+// The slots of share t in blocks of kBlock (block boundaries fixed by the
+// slot index), each block computed and at once added to its particles
+// while its outputs are in the L1 cache: the slot forces never go to memory.
+void compute_share(ParticleStore& p, InteractionStore& pairs, const LawConstants& law, double dt,
+                   const ThreadShare& t, BlockScratch& scratch, std::vector<SlotEvent>& events,
+                   std::vector<KeptSlot>& kept, std::uint32_t* kept_at, double* force_norm) {
+  std::size_t zeroed = t.first;  // the sums of [t.first, zeroed) are started
+  auto start_sums_to = [&](std::size_t stop) {
+    for (; zeroed < stop; ++zeroed) {
+      p.force[zeroed] = {0.0, 0.0, 0.0};
+      p.torque[zeroed] = {0.0, 0.0, 0.0};
+    }
+  };
+  RunningSum run;
+  const std::size_t end = pairs.i_begin[t.end];
+  for (std::size_t b = pairs.i_begin[t.first]; b < end;) {
     const std::size_t stop = std::min(end, (b / kBlock + 1) * kBlock);
-    vector_pass(p, pairs, law, dt, b, stop, scratch);
+    const std::uint32_t reach = *std::max_element(pairs.j.begin() + b, pairs.j.begin() + stop);
+    start_sums_to(std::min<std::size_t>(t.end, reach + 1));  // every particle the block adds to
+    if (pairs.size() > kPrefetchAbove)
+      vector_pass<true>(p, pairs, law, dt, b, stop, scratch);
+    else
+      vector_pass<false>(p, pairs, law, dt, b, stop, scratch);
     scalar_pass(p, pairs, law, dt, b, scratch, events);
+    add_block(p, pairs, t, b, stop, scratch, run, kept, kept_at, force_norm);
     b = stop;
   }
+  run.flush(p);
+  start_sums_to(t.end);  // particles without slots
 }
 
-// force[q] and torque[q]: the sum over q's slots in slot order: first those
-// where q is j (the force as written), then those where q is i (contiguous,
-// the opposite force).
-ROCKDEM_INLINE void gather(ParticleStore& p, const InteractionStore& s, std::size_t q) {
-  double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+// The kept output of slot k: in the list of the share that owns its i.
+const KeptSlot& kept_slot(const InteractionStore& s, const InteractionStageScratch& work,
+                          std::uint32_t k) {
+  const std::size_t a = s.i[k];
+  std::size_t owner = 0;
+  while (owner + 1 < work.shares.size() && work.shares[owner + 1].first <= a) ++owner;
+  return work.kept[owner][work.kept_at[k]];
+}
+
+// The sum of a particle that waited for the barrier, from the kept outputs
+// of all its slots, in the order add_block uses.
+void sum_kept(ParticleStore& p, const InteractionStore& s, const InteractionStageScratch& work,
+              std::size_t q) {
+  Vec3 f{0.0, 0.0, 0.0}, torque{0.0, 0.0, 0.0};
   for (std::uint32_t e = s.j_offset[q]; e < s.j_offset[q + 1]; ++e) {
-    const std::uint32_t k = s.j_slot[e];
-    fx += s.force_x[k];
-    fy += s.force_y[k];
-    fz += s.force_z[k];
-    tx -= s.arm_j[k] * s.moment_x[k];
-    ty -= s.arm_j[k] * s.moment_y[k];
-    tz -= s.arm_j[k] * s.moment_z[k];
+    const KeptSlot& o = kept_slot(s, work, s.j_slot[e]);
+    f += o.force;
+    torque -= o.arm_j * o.moment;
   }
   for (std::uint32_t k = s.i_begin[q]; k < s.i_begin[q + 1]; ++k) {
-    fx -= s.force_x[k];
-    fy -= s.force_y[k];
-    fz -= s.force_z[k];
-    tx -= s.arm_i[k] * s.moment_x[k];
-    ty -= s.arm_i[k] * s.moment_y[k];
-    tz -= s.arm_i[k] * s.moment_z[k];
+    const KeptSlot& o = kept_slot(s, work, k);
+    f -= o.force;
+    torque -= o.arm_i * o.moment;
   }
-  p.force[q] = {fx, fy, fz};
-  p.torque[q] = {tx, ty, tz};
+  p.force[q] = f;
+  p.torque[q] = torque;
 }
-
-// Particles per chunk when the gather is interleaved with the slots (see
-// EngineOptions::interleave_above).
-constexpr std::size_t kChunk = 512;
 
 }  // namespace
 
 void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConstants& law,
-                       double dt, std::vector<SlotEvent>& events, std::size_t interleave_above) {
-  const std::size_t n = p.size();
+                       double dt, std::vector<SlotEvent>& events, InteractionStageScratch& work,
+                       double* slot_force_norm) {
   const std::size_t first_new = events.size();
+  // The shares are fixed by the thread count asked for; a smaller team
+  // (OpenMP may give one) takes several each.
+  std::vector<ThreadShare>& shares = work.shares;
+  split_by_slots(pairs, p.size(), static_cast<std::size_t>(thread_count()), shares);
+  work.kept.resize(shares.size());
+  work.waiting.resize(shares.size());
+  if (work.kept_at.size() < pairs.size()) work.kept_at.resize(pairs.size());
 #pragma omp parallel
   {
     std::vector<SlotEvent> local;
     BlockScratch scratch;
-    if (pairs.size() <= interleave_above) {
-      // All slots (balanced over threads by blocks of slots), then all particles.
-      const std::size_t blocks = (pairs.size() + kBlock - 1) / kBlock;
-#pragma omp for schedule(static)
-      for (std::size_t b = 0; b < blocks; ++b)
-        compute_slots(p, pairs, law, dt, b * kBlock, std::min(pairs.size(), (b + 1) * kBlock),
-                      scratch, local);
-#pragma omp for schedule(static) nowait
-      for (std::size_t q = 0; q < n; ++q) gather(p, pairs, q);
-    } else {
-      // Slot (i, j) has i < j and slots are sorted by i, so once the slots
-      // of particles [0, c) are done, every particle below c has all of its
-      // slots. Each thread takes a contiguous range of chunks, computes the
-      // slots of a chunk and at once gathers its particles, except the few
-      // with a slot that belongs to an earlier thread's range: those wait
-      // for the barrier.
-      const std::size_t chunks = (n + kChunk - 1) / kChunk;
-      std::vector<std::uint32_t> deferred;
-      std::size_t my_first = n;  // first particle of this thread's range
-#pragma omp for schedule(static)
-      for (std::size_t c = 0; c < chunks; ++c) {
-        const std::size_t q0 = c * kChunk, q1 = std::min(n, q0 + kChunk);
-        my_first = std::min(my_first, q0);
-        compute_slots(p, pairs, law, dt, pairs.i_begin[q0], pairs.i_begin[q1], scratch, local);
-        for (std::size_t q = q0; q < q1; ++q) {
-          const bool waits = pairs.j_offset[q] < pairs.j_offset[q + 1] &&
-                             pairs.i[pairs.j_slot[pairs.j_offset[q]]] < my_first;
-          if (waits)
-            deferred.push_back(static_cast<std::uint32_t>(q));
-          else
-            gather(p, pairs, q);
-        }
-      }  // implicit barrier: every slot is done
-      for (std::uint32_t q : deferred) gather(p, pairs, q);
+    for (std::size_t w = team_member(); w < shares.size(); w += team_size()) {
+      work.kept[w].clear();
+      compute_share(p, pairs, law, dt, shares[w], scratch, local, work.kept[w], work.kept_at.data(),
+                    slot_force_norm);
+      work.waiting[w].clear();
+      for (std::size_t q = shares[w].first; q < shares[w].end; ++q)
+        if (!adds_directly(pairs, shares[w], q))
+          work.waiting[w].push_back(static_cast<std::uint32_t>(q));
     }
+#pragma omp barrier
+    // The waiting particles of every share, split evenly over the team.
+    const std::size_t me = team_member(), team = team_size();
+    for (const std::vector<std::uint32_t>& list : work.waiting)
+      for (std::size_t e = list.size() * me / team; e < list.size() * (me + 1) / team; ++e)
+        sum_kept(p, pairs, work, list[e]);
     if (!local.empty()) {
 #pragma omp critical(rockdem_pair_events)
       events.insert(events.end(), local.begin(), local.end());

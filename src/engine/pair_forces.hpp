@@ -1,7 +1,7 @@
 // The interaction stage: the bond law evaluated per slot (each slot writes
-// only itself), and the per-particle sum of the slot forces in a fixed
-// order (each particle writes only itself). No atomics, so the result is
-// the same for any number of threads.
+// only its own state), and the per-particle sums of the slot forces in a
+// fixed order. No atomics, so the result is the same for any number of
+// threads.
 #pragma once
 
 #include <cstdint>
@@ -21,15 +21,42 @@ struct SlotEvent {
   Vec3 point;
 };
 
+// One thread's share of the stage: the particles [first, end) and the slots
+// where they are i, which are contiguous because slots are sorted by i.
+struct ThreadShare {
+  std::size_t first = 0, end = 0;
+};
+
+// A slot's output kept for a particle summed after the barrier.
+struct KeptSlot {
+  std::uint32_t slot;
+  double arm_i, arm_j;
+  Vec3 force, moment;
+};
+
+// What the stage keeps from one step to the next so that a step allocates
+// nothing: per share, the kept slot outputs and the particles that wait
+// for the barrier (those with slots of an earlier share); per slot, where
+// its output is in its share's list when it was kept.
+struct InteractionStageScratch {
+  std::vector<ThreadShare> shares;
+  std::vector<std::vector<KeptSlot>> kept;
+  std::vector<std::vector<std::uint32_t>> waiting;
+  std::vector<std::uint32_t> kept_at;
+};
+
 // The interaction stage of a step: the bond law on every slot (it updates
-// the slot state and writes the slot's force and moment), neighbour slots
-// (kNone) whose spheres now overlap becoming frictional contacts with
-// D_eq = Ra + Rb; then, per particle, force and torque = the sum over its
-// slots in a fixed order (assigned, not added). The two are interleaved per
-// chunk of particles for cache reuse. Events are appended in slot order.
-// Above `interleave_above` slots the particles are gathered chunk by chunk
-// right after their slots are computed (see EngineOptions).
+// the slot state), neighbour slots (kNone) whose spheres now overlap
+// becoming frictional contacts with D_eq = Ra + Rb; and, per particle,
+// force and torque = the sum over its slots in slot order (assigned, not
+// added to). Each thread takes a contiguous range of particles and adds
+// its slots' forces as soon as a block of them is computed, so the slot
+// forces are never stored; the few particles that also have slots of an
+// earlier thread are summed after a barrier. Events are appended in slot
+// order. When slot_force_norm is not null, it receives |F| of every slot
+// (the unbalanced-force diagnostic needs it; it costs a square root each).
 void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConstants& law,
-                       double dt, std::vector<SlotEvent>& events, std::size_t interleave_above);
+                       double dt, std::vector<SlotEvent>& events, InteractionStageScratch& work,
+                       double* slot_force_norm);
 
 }  // namespace rockdem

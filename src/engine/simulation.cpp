@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "core/serialize.hpp"
 #include "engine/bonding.hpp"
+#include "engine/energy.hpp"
 #include "engine/integrator.hpp"
 #include "engine/time_step.hpp"
 #include "engine/wall_forces.hpp"
@@ -64,7 +65,12 @@ void Simulation::step() {
   const bool on = timing_;
   timed(on, t.neighbors, [&] { update_neighbors(); });  // 1. contacts (Verlet skin)
   timed(on, t.interactions, [&] {
-    interaction_stage(particles_, pairs_, law_, dt, events_, options_.interleave_above);
+    double* norms = nullptr;
+    if (keep_slot_forces_) {
+      slot_force_norm_.resize(pairs_.size());
+      norms = slot_force_norm_.data();
+    }
+    interaction_stage(particles_, pairs_, law_, dt, events_, stage_scratch_, norms);
   });  // 2-3. bond law, per-particle sums
   timed(on, t.walls,
         [&] { apply_wall_forces(particles_, walls_, material_, dt); });  // 4. platens, walls
@@ -75,6 +81,14 @@ void Simulation::step() {
   timed(on, t.events, [&] { record_events(); });  // 6. cracks
   ++step_;
   time_ += dt;
+  if (keep_slot_forces_) slot_forces_step_ = step_;
+  keep_slot_forces_ = false;
+}
+
+double Simulation::unbalanced_force_ratio() const {
+  if (step_ == 0 || slot_forces_step_ != step_)
+    throw Error("the unbalanced-force ratio needs keep_slot_forces() before the last step");
+  return rockdem::unbalanced_force_ratio(particles_, pairs_, slot_force_norm_);
 }
 
 namespace {
@@ -135,6 +149,10 @@ std::size_t Simulation::memory_bytes() const {
     b += v->capacity() * sizeof(Vec3);
   for (const auto* v : {&p.radius, &p.mass, &p.inertia}) b += v->capacity() * sizeof(double);
   b += p.flags.capacity();
+  b += slot_force_norm_.capacity() * sizeof(double);
+  for (const auto& v : stage_scratch_.kept) b += v.capacity() * sizeof(KeptSlot);
+  for (const auto& v : stage_scratch_.waiting) b += v.capacity() * sizeof(std::uint32_t);
+  b += stage_scratch_.kept_at.capacity() * sizeof(std::uint32_t);
   for (const Wall& w : walls_)
     b += w.candidates.capacity() * 4 + w.shear_force.capacity() * sizeof(Vec3);
   return b;

@@ -26,12 +26,6 @@ struct EngineOptions {
   double time_step = 0.0;         // [s]; 0 = choose automatically
   double time_step_safety = 0.5;  // times the P-wave estimate
   double skin_factor = 0.2;       // Verlet skin as a fraction of Rmin
-  // Slots above which the per-particle sums are interleaved with the slot
-  // computations, chunk by chunk, for cache reuse. Once the interaction
-  // arrays outgrow the last-level cache (~250 000 slots = 32 MB) this wins;
-  // below, two streaming passes are faster (measured: interleaving costs
-  // 25 % at 10^4 spheres and gains 10 % at 10^6). Results are the same.
-  std::size_t interleave_above = 250000;
 };
 
 class Simulation {
@@ -68,6 +62,14 @@ class Simulation {
   std::size_t tensile_cracks() const { return tensile_cracks_; }
   std::size_t shear_cracks() const { return shear_cracks_; }
   std::size_t initial_bonds() const { return initial_bonds_; }
+
+  // The unbalanced-force ratio (engine/energy.hpp) after the last step. The
+  // step does not keep the slot forces it needs unless asked before it:
+  // keep_slot_forces() makes the next step keep them (a square root and
+  // 8 bytes per slot); unbalanced_force_ratio() throws if the last step
+  // did not.
+  void keep_slot_forces() { keep_slot_forces_ = true; }
+  double unbalanced_force_ratio() const;
 
   // Bytes held for the particles, their interactions and the neighbour
   // state (the figure "memory per particle" counts).
@@ -108,7 +110,12 @@ class Simulation {
   bool timing_ = false;
   StageTimes times_;
 
+  bool keep_slot_forces_ = false;
+  std::uint64_t slot_forces_step_ = 0;  // the step count after the step that kept them
+  std::vector<double> slot_force_norm_;
+
   std::vector<SlotEvent> events_;  // scratch, this step's events
+  InteractionStageScratch stage_scratch_;
   std::vector<CrackEvent> cracks_;
   std::size_t tensile_cracks_ = 0, shear_cracks_ = 0;
 };

@@ -13,7 +13,7 @@ namespace rockdem {
 
 namespace {
 constexpr const char* kMagic = "ROCKDEM-CHECKPOINT";
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: slot forces no longer stored
 }  // namespace
 
 void write_checkpoint(const std::string& path, const std::string& test, const std::string& state) {

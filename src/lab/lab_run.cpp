@@ -60,6 +60,8 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
       res_.interrupted = true;
       break;
     }
+    // The unbalanced-force ratio of a record needs the slot forces of its step.
+    if ((loading_steps_ + 1) % every_ == 0) sim_.keep_slot_forces();
     sim_.step();
     test_.control(sim_);
     const std::uint64_t done = sim_.step_count() - first_step_;
@@ -148,7 +150,7 @@ void LabRun::record() {
   m.tensile_cracks = sim_.tensile_cracks();
   m.shear_cracks = sim_.shear_cracks();
   m.kinetic_energy = kinetic_energy(sim_.particles());
-  m.unbalanced = unbalanced_force_ratio(sim_.particles(), sim_.interactions());
+  m.unbalanced = sim_.unbalanced_force_ratio();
   res_.series.push_back(m);
 }
 
