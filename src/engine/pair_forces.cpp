@@ -22,12 +22,15 @@ namespace {
 // pack and in a double.
 constexpr std::size_t kBlock = 128;
 
-// Above this many slots the particle arrays no longer fit in the last-level
-// cache, and the particles j of the slots (in space-filling-curve order,
-// not in memory order) are fetched from memory at random: the vector pass
-// then asks for those of the slots kPrefetchSlots ahead. Below, the
-// requests only cost time. (Measured in bench/RESULTS.md.)
-constexpr std::size_t kPrefetchAbove = 250000;
+// Above this many slots the arrays no longer fit in the last-level cache.
+// Then (1) the slot forces go straight into the particle sums instead of
+// through memory, and (2) the particles j of the slots (in space-filling-
+// curve order, not in memory order) would come from memory at random, so
+// the vector pass asks for those of the slots kPrefetchSlots ahead. Below,
+// every slot's output is kept and each particle summed after the barrier
+// (no thread waits for another's slots), and prefetching only costs time.
+// Same sums either way. (Measured in bench/RESULTS.md.)
+constexpr std::size_t kOutOfCacheAbove = 250000;
 constexpr std::size_t kPrefetchSlots = 64;
 static_assert(kBlock % kPackWidth == 0);
 
@@ -44,9 +47,29 @@ struct BlockScratch {
   alignas(64) bool small[kBlock];  // the series of carry_shear_force_small hold
   std::uint32_t todo[kBlock];      // slots (block offsets) left to the scalar law
   std::size_t todo_count = 0;
-  alignas(64) double force_x[kBlock], force_y[kBlock], force_z[kBlock];
-  alignas(64) double moment_x[kBlock], moment_y[kBlock], moment_z[kBlock];
-  alignas(64) double arm_i[kBlock], arm_j[kBlock];
+  // Where the outputs go: this block's own arrays (out of cache, added at
+  // once) or the stored outputs of the step at the block's first slot.
+  double *force_x, *force_y, *force_z, *moment_x, *moment_y, *moment_z, *arm_i, *arm_j;
+  alignas(64) double own[8][kBlock];
+
+  void outputs_here() {
+    point_outputs_to(own[0], own[1], own[2], own[3], own[4], own[5], own[6], own[7]);
+  }
+  void outputs_to(SlotOutputs& o, std::size_t slot) {
+    point_outputs_to(&o.force_x[slot], &o.force_y[slot], &o.force_z[slot], &o.moment_x[slot],
+                     &o.moment_y[slot], &o.moment_z[slot], &o.arm_i[slot], &o.arm_j[slot]);
+  }
+  void point_outputs_to(double* fx, double* fy, double* fz, double* mx, double* my, double* mz,
+                        double* ai, double* aj) {
+    force_x = fx;
+    force_y = fy;
+    force_z = fz;
+    moment_x = mx;
+    moment_y = my;
+    moment_z = mz;
+    arm_i = ai;
+    arm_j = aj;
+  }
 
   void set_output(std::size_t q, const Vec3& f, const Vec3& m, double ai, double aj) {
     force_x[q] = f.x;
@@ -229,9 +252,9 @@ void scalar_pass(const ParticleStore& p, InteractionStore& pairs, const LawConst
 }
 
 // Contiguous particle ranges with about the same number of slots each.
-void split_by_slots(const InteractionStore& s, std::size_t n, std::size_t threads,
+void split_by_slots(const InteractionStore& s, std::size_t n, std::size_t threads, bool direct,
                     std::vector<ThreadShare>& shares) {
-  shares.assign(threads, {});
+  shares.assign(threads, {0, 0, direct});
   const std::size_t slots = s.size();
   for (std::size_t t = 0; t < threads; ++t) {
     const auto from =
@@ -247,7 +270,7 @@ void split_by_slots(const InteractionStore& s, std::size_t n, std::size_t thread
 // Such slots come first in q's sum but are computed concurrently, so q is
 // summed after the barrier from the kept outputs instead.
 ROCKDEM_INLINE bool adds_directly(const InteractionStore& s, const ThreadShare& t, std::size_t q) {
-  return q < t.end && s.first_source[q] >= t.first;
+  return t.direct && q < t.end && s.first_source[q] >= t.first;
 }
 
 // The sum of the particle whose slots as i are being added: they are
@@ -298,13 +321,49 @@ void add_block(ParticleStore& p, const InteractionStore& s, const ThreadShare& t
   }
 }
 
+// In cache: |F| of the block's slots, from the stored outputs.
+void store_norms(std::size_t begin, std::size_t end, const BlockScratch& in, double* force_norm) {
+  if (force_norm == nullptr) return;
+  for (std::size_t q = 0; q < end - begin; ++q)
+    force_norm[begin + q] = norm(Vec3{in.force_x[q], in.force_y[q], in.force_z[q]});
+}
+
+// In cache: force[q] and torque[q] from the stored outputs, in the order
+// add_block uses (slots where q is j, then the contiguous ones where q is i).
+ROCKDEM_INLINE void gather(ParticleStore& p, const InteractionStore& s, const SlotOutputs& o,
+                           std::size_t q) {
+  double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+  for (std::uint32_t e = s.j_offset[q]; e < s.j_offset[q + 1]; ++e) {
+    const std::uint32_t k = s.j_slot[e];
+    fx += o.force_x[k];
+    fy += o.force_y[k];
+    fz += o.force_z[k];
+    tx -= o.arm_j[k] * o.moment_x[k];
+    ty -= o.arm_j[k] * o.moment_y[k];
+    tz -= o.arm_j[k] * o.moment_z[k];
+  }
+  for (std::uint32_t k = s.i_begin[q]; k < s.i_begin[q + 1]; ++k) {
+    fx -= o.force_x[k];
+    fy -= o.force_y[k];
+    fz -= o.force_z[k];
+    tx -= o.arm_i[k] * o.moment_x[k];
+    ty -= o.arm_i[k] * o.moment_y[k];
+    tz -= o.arm_i[k] * o.moment_z[k];
+  }
+  p.force[q] = {fx, fy, fz};
+  p.torque[q] = {tx, ty, tz};
+}
+
 // The slots of share t in blocks of kBlock (block boundaries fixed by the
 // slot index), each block computed and at once added to its particles
 // while its outputs are in the L1 cache: the slot forces never go to memory.
 void compute_share(ParticleStore& p, InteractionStore& pairs, const LawConstants& law, double dt,
-                   const ThreadShare& t, BlockScratch& scratch, std::vector<SlotEvent>& events,
-                   std::vector<KeptSlot>& kept, std::uint32_t* kept_at, double* force_norm) {
-  std::size_t zeroed = t.first;  // the sums of [t.first, zeroed) are started
+                   InteractionStageScratch& work, std::size_t w, BlockScratch& scratch,
+                   std::vector<SlotEvent>& events, double* force_norm) {
+  const ThreadShare& t = work.shares[w];
+  std::vector<KeptSlot>& kept = work.kept[w];
+  std::uint32_t* kept_at = work.kept_at.data();
+  std::size_t zeroed = t.direct ? t.first : t.end;  // the sums of [t.first, zeroed) are started
   auto start_sums_to = [&](std::size_t stop) {
     for (; zeroed < stop; ++zeroed) {
       p.force[zeroed] = {0.0, 0.0, 0.0};
@@ -317,12 +376,19 @@ void compute_share(ParticleStore& p, InteractionStore& pairs, const LawConstants
     const std::size_t stop = std::min(end, (b / kBlock + 1) * kBlock);
     const std::uint32_t reach = *std::max_element(pairs.j.begin() + b, pairs.j.begin() + stop);
     start_sums_to(std::min<std::size_t>(t.end, reach + 1));  // every particle the block adds to
-    if (pairs.size() > kPrefetchAbove)
+    if (t.direct)
+      scratch.outputs_here();
+    else
+      scratch.outputs_to(work.outputs, b);
+    if (t.direct)
       vector_pass<true>(p, pairs, law, dt, b, stop, scratch);
     else
       vector_pass<false>(p, pairs, law, dt, b, stop, scratch);
     scalar_pass(p, pairs, law, dt, b, scratch, events);
-    add_block(p, pairs, t, b, stop, scratch, run, kept, kept_at, force_norm);
+    if (t.direct)
+      add_block(p, pairs, t, b, stop, scratch, run, kept, kept_at, force_norm);
+    else
+      store_norms(b, stop, scratch, force_norm);
     b = stop;
   }
   run.flush(p);
@@ -366,8 +432,14 @@ void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConst
   // The shares are fixed by the thread count asked for; a smaller team
   // (OpenMP may give one) takes several each.
   std::vector<ThreadShare>& shares = work.shares;
-  split_by_slots(pairs, p.size(), static_cast<std::size_t>(thread_count()), shares);
+  split_by_slots(pairs, p.size(), static_cast<std::size_t>(thread_count()),
+                 pairs.size() > kOutOfCacheAbove, shares);
   work.kept.resize(shares.size());
+  if (!shares.front().direct)
+    for (auto* v : {&work.outputs.force_x, &work.outputs.force_y, &work.outputs.force_z,
+                    &work.outputs.moment_x, &work.outputs.moment_y, &work.outputs.moment_z,
+                    &work.outputs.arm_i, &work.outputs.arm_j})
+      if (v->size() < pairs.size()) v->resize(pairs.size());
   work.waiting.resize(shares.size());
   if (work.kept_at.size() < pairs.size()) work.kept_at.resize(pairs.size());
 #pragma omp parallel
@@ -376,19 +448,24 @@ void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConst
     BlockScratch scratch;
     for (std::size_t w = team_member(); w < shares.size(); w += team_size()) {
       work.kept[w].clear();
-      compute_share(p, pairs, law, dt, shares[w], scratch, local, work.kept[w], work.kept_at.data(),
-                    slot_force_norm);
+      compute_share(p, pairs, law, dt, work, w, scratch, local, slot_force_norm);
       work.waiting[w].clear();
       for (std::size_t q = shares[w].first; q < shares[w].end; ++q)
         if (!adds_directly(pairs, shares[w], q))
           work.waiting[w].push_back(static_cast<std::uint32_t>(q));
     }
 #pragma omp barrier
-    // The waiting particles of every share, split evenly over the team.
     const std::size_t me = team_member(), team = team_size();
-    for (const std::vector<std::uint32_t>& list : work.waiting)
-      for (std::size_t e = list.size() * me / team; e < list.size() * (me + 1) / team; ++e)
-        sum_kept(p, pairs, work, list[e]);
+    if (shares.front().direct) {
+      // The waiting particles of every share, split evenly over the team.
+      for (const std::vector<std::uint32_t>& list : work.waiting)
+        for (std::size_t e = list.size() * me / team; e < list.size() * (me + 1) / team; ++e)
+          sum_kept(p, pairs, work, list[e]);
+    } else {
+      for (std::size_t w = me; w < shares.size(); w += team)
+        for (std::size_t q = shares[w].first; q < shares[w].end; ++q)
+          gather(p, pairs, work.outputs, q);
+    }
     if (!local.empty()) {
 #pragma omp critical(rockdem_pair_events)
       events.insert(events.end(), local.begin(), local.end());

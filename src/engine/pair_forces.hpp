@@ -23,8 +23,12 @@ struct SlotEvent {
 
 // One thread's share of the stage: the particles [first, end) and the slots
 // where they are i, which are contiguous because slots are sorted by i.
+// direct: its slot forces go straight into the particle sums as they are
+// computed (out of cache); otherwise all are kept and summed after the
+// barrier (engine/pair_forces.cpp).
 struct ThreadShare {
   std::size_t first = 0, end = 0;
+  bool direct = true;
 };
 
 // A slot's output kept for a particle summed after the barrier.
@@ -32,6 +36,12 @@ struct KeptSlot {
   std::uint32_t slot;
   double arm_i, arm_j;
   Vec3 force, moment;
+};
+
+// In cache: every slot's force F on j, m = n x F and the two arms, for the
+// per-particle sums after the barrier.
+struct SlotOutputs {
+  std::vector<double> force_x, force_y, force_z, moment_x, moment_y, moment_z, arm_i, arm_j;
 };
 
 // What the stage keeps from one step to the next so that a step allocates
@@ -43,16 +53,19 @@ struct InteractionStageScratch {
   std::vector<std::vector<KeptSlot>> kept;
   std::vector<std::vector<std::uint32_t>> waiting;
   std::vector<std::uint32_t> kept_at;
+  SlotOutputs outputs;
 };
 
 // The interaction stage of a step: the bond law on every slot (it updates
 // the slot state), neighbour slots (kNone) whose spheres now overlap
 // becoming frictional contacts with D_eq = Ra + Rb; and, per particle,
 // force and torque = the sum over its slots in slot order (assigned, not
-// added to). Each thread takes a contiguous range of particles and adds
-// its slots' forces as soon as a block of them is computed, so the slot
-// forces are never stored; the few particles that also have slots of an
-// earlier thread are summed after a barrier. Events are appended in slot
+// added to). Each thread takes a contiguous range of particles with their
+// slots. Out of cache, it adds its slots' forces to the particles as soon
+// as a block of them is computed, so slot forces never go to memory; the
+// few particles that also have slots of an earlier thread are summed after
+// a barrier from the kept outputs. In cache, every slot's output is stored
+// and every particle summed after the barrier (nobody waits for anybody). Events are appended in slot
 // order. When slot_force_norm is not null, it receives |F| of every slot
 // (the unbalanced-force diagnostic needs it; it costs a square root each).
 void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConstants& law,
