@@ -441,7 +441,8 @@ void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConst
                     &work.outputs.arm_i, &work.outputs.arm_j})
       if (v->size() < pairs.size()) v->resize(pairs.size());
   work.waiting.resize(shares.size());
-  if (work.kept_at.size() < pairs.size()) work.kept_at.resize(pairs.size());
+  if (shares.front().direct && work.kept_at.size() < pairs.size())
+    work.kept_at.resize(pairs.size());
 #pragma omp parallel
   {
     std::vector<SlotEvent> local;
@@ -450,9 +451,10 @@ void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConst
       work.kept[w].clear();
       compute_share(p, pairs, law, dt, work, w, scratch, local, slot_force_norm);
       work.waiting[w].clear();
-      for (std::size_t q = shares[w].first; q < shares[w].end; ++q)
-        if (!adds_directly(pairs, shares[w], q))
-          work.waiting[w].push_back(static_cast<std::uint32_t>(q));
+      if (shares[w].direct)  // in cache every particle is summed after the barrier
+        for (std::size_t q = shares[w].first; q < shares[w].end; ++q)
+          if (!adds_directly(pairs, shares[w], q))
+            work.waiting[w].push_back(static_cast<std::uint32_t>(q));
     }
 #pragma omp barrier
     const std::size_t me = team_member(), team = team_size();
