@@ -117,12 +117,13 @@ TEST(Engine, RigidMotionOfABondedPairThroughStepCreatesNoForce) {
 
 // A small bonded specimen with random initial velocities.
 Simulation vibrating_cluster(double damping, std::size_t count, double speed, double gamma,
-                             double strength_scale = 1e6) {
+                             double strength_scale = 1e6, bool direct_sums = false) {
   Material m = test_material();
   m.tensile_strength *= strength_scale;  // stays elastic
   m.cohesion *= strength_scale;
   EngineOptions opt;
   opt.damping = damping;
+  if (direct_sums) opt.direct_sums_above = 0;  // the out-of-cache path on a small cluster
   Simulation sim(to_particles(test::small_packing(count), m.density), m, opt);
   sim.bond(gamma);
   Random rng(7);
@@ -189,11 +190,11 @@ TEST(Engine, ForcesAndMomentsOnAFreeClusterSumToZero) {
 }
 
 // A run that breaks bonds, with new contacts and a wall, at a given thread
-// count.
-ParticleStore breaking_run(int threads) {
+// count, with the per-slot outputs stored and gathered or added directly.
+ParticleStore breaking_run(int threads, bool direct_sums) {
   const int saved = thread_count();
   set_thread_count(threads);
-  Simulation sim = vibrating_cluster(0.1, 400, 2.0, 1.3, 1.0);
+  Simulation sim = vibrating_cluster(0.1, 400, 2.0, 1.3, 1.0, direct_sums);
   Wall w;
   w.axis = 2;
   w.side = +1;
@@ -210,15 +211,22 @@ ParticleStore breaking_run(int threads) {
 
 // With more than one thread, the particles at the edges of the threads'
 // ranges are summed after the barrier from kept slot outputs; three threads
-// (on any machine) make two such edges.
+// (on any machine) make two such edges. Both ways of summing (stored
+// outputs in cache, direct sums out of cache) give the same bits.
 TEST(Engine, OneTwoAndThreeThreadsGiveBitIdenticalResults) {
-  const ParticleStore a = breaking_run(1);
-  for (const int threads : {2, 3}) {
-    const ParticleStore b = breaking_run(threads);
-    ASSERT_EQ(a.size(), b.size());
-    EXPECT_EQ(std::memcmp(a.pos.data(), b.pos.data(), a.size() * sizeof(Vec3)), 0) << threads;
-    EXPECT_EQ(std::memcmp(a.vel.data(), b.vel.data(), a.size() * sizeof(Vec3)), 0) << threads;
-    EXPECT_EQ(std::memcmp(a.angvel.data(), b.angvel.data(), a.size() * sizeof(Vec3)), 0) << threads;
+  const ParticleStore a = breaking_run(1, false);
+  for (const bool direct : {false, true}) {
+    for (const int threads : {1, 2, 3}) {
+      if (!direct && threads == 1) continue;  // the reference
+      const ParticleStore b = breaking_run(threads, direct);
+      ASSERT_EQ(a.size(), b.size());
+      EXPECT_EQ(std::memcmp(a.pos.data(), b.pos.data(), a.size() * sizeof(Vec3)), 0)
+          << threads << " threads, direct " << direct;
+      EXPECT_EQ(std::memcmp(a.vel.data(), b.vel.data(), a.size() * sizeof(Vec3)), 0)
+          << threads << " threads, direct " << direct;
+      EXPECT_EQ(std::memcmp(a.angvel.data(), b.angvel.data(), a.size() * sizeof(Vec3)), 0)
+          << threads << " threads, direct " << direct;
+    }
   }
 }
 

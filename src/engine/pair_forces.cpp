@@ -22,15 +22,13 @@ namespace {
 // pack and in a double.
 constexpr std::size_t kBlock = 128;
 
-// Above this many slots the arrays no longer fit in the last-level cache.
-// Then (1) the slot forces go straight into the particle sums instead of
-// through memory, and (2) the particles j of the slots (in space-filling-
-// curve order, not in memory order) would come from memory at random, so
-// the vector pass asks for those of the slots kPrefetchSlots ahead. Below,
-// every slot's output is kept and each particle summed after the barrier
-// (no thread waits for another's slots), and prefetching only costs time.
-// Same sums either way. (Measured in bench/RESULTS.md.)
-constexpr std::size_t kOutOfCacheAbove = 250000;
+// Above EngineOptions::direct_sums_above slots (default 250 000) the arrays
+// no longer fit in the last-level cache. Then (1) the slot forces go straight into the particle
+// sums instead of through memory, and (2) the particles j of the slots (in space-filling- curve
+// order, not in memory order) would come from memory at random, so the vector pass asks for those
+// of the slots kPrefetchSlots ahead. Below, every slot's output is kept and each particle summed
+// after the barrier (no thread waits for another's slots), and prefetching only costs time. Same
+// sums either way. (Measured in bench/RESULTS.md.)
 constexpr std::size_t kPrefetchSlots = 64;
 static_assert(kBlock % kPackWidth == 0);
 
@@ -355,15 +353,15 @@ ROCKDEM_INLINE void gather(ParticleStore& p, const InteractionStore& s, const Sl
 }
 
 // The slots of share t in blocks of kBlock (block boundaries fixed by the
-// slot index), each block computed and at once added to its particles
-// while its outputs are in the L1 cache: the slot forces never go to memory.
+// slot index). Out of cache each block is computed and at once added to
+// its particles while its outputs are in the L1 cache, so the slot forces
+// never go to memory; in cache the outputs are written to the step's
+// stored outputs for the sums after the barrier.
 void compute_share(ParticleStore& p, InteractionStore& pairs, const LawConstants& law, double dt,
                    InteractionStageScratch& work, std::size_t w, BlockScratch& scratch,
                    std::vector<SlotEvent>& events, double* force_norm) {
   const ThreadShare& t = work.shares[w];
-  std::vector<KeptSlot>& kept = work.kept[w];
-  std::uint32_t* kept_at = work.kept_at.data();
-  std::size_t zeroed = t.direct ? t.first : t.end;  // the sums of [t.first, zeroed) are started
+  std::size_t zeroed = t.first;  // the sums of [t.first, zeroed) are started
   auto start_sums_to = [&](std::size_t stop) {
     for (; zeroed < stop; ++zeroed) {
       p.force[zeroed] = {0.0, 0.0, 0.0};
@@ -374,25 +372,25 @@ void compute_share(ParticleStore& p, InteractionStore& pairs, const LawConstants
   const std::size_t end = pairs.i_begin[t.end];
   for (std::size_t b = pairs.i_begin[t.first]; b < end;) {
     const std::size_t stop = std::min(end, (b / kBlock + 1) * kBlock);
-    const std::uint32_t reach = *std::max_element(pairs.j.begin() + b, pairs.j.begin() + stop);
-    start_sums_to(std::min<std::size_t>(t.end, reach + 1));  // every particle the block adds to
-    if (t.direct)
+    if (t.direct) {
+      const std::uint32_t reach = *std::max_element(pairs.j.begin() + b, pairs.j.begin() + stop);
+      start_sums_to(std::min<std::size_t>(t.end, reach + 1));  // every particle the block adds to
       scratch.outputs_here();
-    else
-      scratch.outputs_to(work.outputs, b);
-    if (t.direct)
       vector_pass<true>(p, pairs, law, dt, b, stop, scratch);
-    else
+      scalar_pass(p, pairs, law, dt, b, scratch, events);
+      add_block(p, pairs, t, b, stop, scratch, run, work.kept[w], work.kept_at.data(), force_norm);
+    } else {
+      scratch.outputs_to(work.outputs, b);
       vector_pass<false>(p, pairs, law, dt, b, stop, scratch);
-    scalar_pass(p, pairs, law, dt, b, scratch, events);
-    if (t.direct)
-      add_block(p, pairs, t, b, stop, scratch, run, kept, kept_at, force_norm);
-    else
+      scalar_pass(p, pairs, law, dt, b, scratch, events);
       store_norms(b, stop, scratch, force_norm);
+    }
     b = stop;
   }
-  run.flush(p);
-  start_sums_to(t.end);  // particles without slots
+  if (t.direct) {
+    run.flush(p);
+    start_sums_to(t.end);  // particles without slots
+  }
 }
 
 // The kept output of slot k: in the list of the share that owns its i.
@@ -427,13 +425,13 @@ void sum_kept(ParticleStore& p, const InteractionStore& s, const InteractionStag
 
 void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConstants& law,
                        double dt, std::vector<SlotEvent>& events, InteractionStageScratch& work,
-                       double* slot_force_norm) {
+                       std::size_t direct_sums_above, double* slot_force_norm) {
   const std::size_t first_new = events.size();
   // The shares are fixed by the thread count asked for; a smaller team
   // (OpenMP may give one) takes several each.
   std::vector<ThreadShare>& shares = work.shares;
   split_by_slots(pairs, p.size(), static_cast<std::size_t>(thread_count()),
-                 pairs.size() > kOutOfCacheAbove, shares);
+                 pairs.size() > direct_sums_above, shares);
   work.kept.resize(shares.size());
   if (!shares.front().direct)
     for (auto* v : {&work.outputs.force_x, &work.outputs.force_y, &work.outputs.force_z,

@@ -61,15 +61,14 @@ struct InteractionStageScratch {
 // becoming frictional contacts with D_eq = Ra + Rb; and, per particle,
 // force and torque = the sum over its slots in slot order (assigned, not
 // added to). Each thread takes a contiguous range of particles with their
-// slots. Out of cache, it adds its slots' forces to the particles as soon
-// as a block of them is computed, so slot forces never go to memory; the
-// few particles that also have slots of an earlier thread are summed after
-// a barrier from the kept outputs. In cache, every slot's output is stored
-// and every particle summed after the barrier (nobody waits for anybody). Events are appended in slot
-// order. When slot_force_norm is not null, it receives |F| of every slot
-// (the unbalanced-force diagnostic needs it; it costs a square root each).
+// slots. Out of cache (above direct_sums_above slots), it adds its slots' forces to the particles
+// as soon as a block of them is computed, so slot forces never go to memory; the few particles that
+// also have slots of an earlier thread are summed after a barrier from the kept outputs. In cache,
+// every slot's output is stored and every particle summed after the barrier (nobody waits for
+// anybody). Events are appended in slot order. When slot_force_norm is not null, it receives |F| of
+// every slot (the unbalanced-force diagnostic needs it; it costs a square root each).
 void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConstants& law,
                        double dt, std::vector<SlotEvent>& events, InteractionStageScratch& work,
-                       double* slot_force_norm);
+                       std::size_t direct_sums_above, double* slot_force_norm);
 
 }  // namespace rockdem

@@ -70,7 +70,8 @@ void Simulation::step() {
       slot_force_norm_.resize(pairs_.size());
       norms = slot_force_norm_.data();
     }
-    interaction_stage(particles_, pairs_, law_, dt, events_, stage_scratch_, norms);
+    interaction_stage(particles_, pairs_, law_, dt, events_, stage_scratch_,
+                      options_.direct_sums_above, norms);
   });  // 2-3. bond law, per-particle sums
   timed(on, t.walls,
         [&] { apply_wall_forces(particles_, walls_, material_, dt); });  // 4. platens, walls

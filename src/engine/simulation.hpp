@@ -26,6 +26,12 @@ struct EngineOptions {
   double time_step = 0.0;         // [s]; 0 = choose automatically
   double time_step_safety = 0.5;  // times the P-wave estimate
   double skin_factor = 0.2;       // Verlet skin as a fraction of Rmin
+  // Slots above which the interaction arrays outgrow the last-level cache
+  // (~250 000 slots): the slot forces then go straight into the particle
+  // sums and the slots' particles are prefetched (engine/pair_forces.cpp).
+  // Below, the per-slot outputs are stored and gathered, which scales
+  // better on 2 threads there. Results are the same bit for bit.
+  std::size_t direct_sums_above = 250000;
 };
 
 class Simulation {
