@@ -23,12 +23,14 @@ namespace {
 constexpr std::size_t kBlock = 128;
 
 // Above EngineOptions::direct_sums_above slots (default 250 000) the arrays
-// no longer fit in the last-level cache. Then (1) the slot forces go straight into the particle
-// sums instead of through memory, and (2) the particles j of the slots (in space-filling- curve
-// order, not in memory order) would come from memory at random, so the vector pass asks for those
-// of the slots kPrefetchSlots ahead. Below, every slot's output is kept and each particle summed
-// after the barrier (no thread waits for another's slots), and prefetching only costs time. Same
-// sums either way. (Measured in bench/RESULTS.md.)
+// no longer fit in the last-level cache. Then (1) the slot forces go
+// straight into the particle sums instead of through memory, and (2) the
+// particles j of the slots (in space-filling-curve order, not in memory
+// order) would come from memory at random, so the vector pass asks for
+// those of the slots kPrefetchSlots ahead. Below, every slot's output is
+// stored and each particle summed after the barrier (no thread waits for
+// another's slots), and prefetching only costs time. Same sums either way.
+// (Measured in bench/RESULTS.md.)
 constexpr std::size_t kPrefetchSlots = 64;
 static_assert(kBlock % kPackWidth == 0);
 
@@ -250,9 +252,9 @@ void scalar_pass(const ParticleStore& p, InteractionStore& pairs, const LawConst
 }
 
 // Contiguous particle ranges with about the same number of slots each.
-void split_by_slots(const InteractionStore& s, std::size_t n, std::size_t threads, bool direct,
+void split_by_slots(const InteractionStore& s, std::size_t n, std::size_t threads,
                     std::vector<ThreadShare>& shares) {
-  shares.assign(threads, {0, 0, direct});
+  shares.assign(threads, {});
   const std::size_t slots = s.size();
   for (std::size_t t = 0; t < threads; ++t) {
     const auto from =
@@ -263,12 +265,12 @@ void split_by_slots(const InteractionStore& s, std::size_t n, std::size_t thread
   shares.back().end = n;
 }
 
-// Whether the thread of share t adds the slot forces straight into particle
-// q as it goes: q is its own and no slot of q belongs to an earlier thread.
-// Such slots come first in q's sum but are computed concurrently, so q is
-// summed after the barrier from the kept outputs instead.
+// Out of cache, whether the thread of share t adds the slot forces straight
+// into particle q as it goes: q is its own and no slot of q belongs to an
+// earlier thread. Such slots come first in q's sum but are computed
+// concurrently, so q is summed after the barrier from the kept outputs.
 ROCKDEM_INLINE bool adds_directly(const InteractionStore& s, const ThreadShare& t, std::size_t q) {
-  return t.direct && q < t.end && s.first_source[q] >= t.first;
+  return q < t.end && s.first_source[q] >= t.first;
 }
 
 // The sum of the particle whose slots as i are being added: they are
@@ -326,30 +328,25 @@ void store_norms(std::size_t begin, std::size_t end, const BlockScratch& in, dou
     force_norm[begin + q] = norm(Vec3{in.force_x[q], in.force_y[q], in.force_z[q]});
 }
 
-// In cache: force[q] and torque[q] from the stored outputs, in the order
-// add_block uses (slots where q is j, then the contiguous ones where q is i).
-ROCKDEM_INLINE void gather(ParticleStore& p, const InteractionStore& s, const SlotOutputs& o,
-                           std::size_t q) {
-  double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+// force[q] and torque[q]: the sum over q's slots in the order add_block
+// uses (the slots where q is j, then the contiguous ones where q is i), of
+// the outputs output_of(k) returns, stored (in cache) or kept (out of cache).
+template <class OutputOf>
+ROCKDEM_INLINE void sum_slots(ParticleStore& p, const InteractionStore& s, std::size_t q,
+                              OutputOf output_of) {
+  Vec3 f{0.0, 0.0, 0.0}, torque{0.0, 0.0, 0.0};
   for (std::uint32_t e = s.j_offset[q]; e < s.j_offset[q + 1]; ++e) {
-    const std::uint32_t k = s.j_slot[e];
-    fx += o.force_x[k];
-    fy += o.force_y[k];
-    fz += o.force_z[k];
-    tx -= o.arm_j[k] * o.moment_x[k];
-    ty -= o.arm_j[k] * o.moment_y[k];
-    tz -= o.arm_j[k] * o.moment_z[k];
+    const KeptSlot o = output_of(s.j_slot[e]);
+    f += o.force;
+    torque -= o.arm_j * o.moment;
   }
   for (std::uint32_t k = s.i_begin[q]; k < s.i_begin[q + 1]; ++k) {
-    fx -= o.force_x[k];
-    fy -= o.force_y[k];
-    fz -= o.force_z[k];
-    tx -= o.arm_i[k] * o.moment_x[k];
-    ty -= o.arm_i[k] * o.moment_y[k];
-    tz -= o.arm_i[k] * o.moment_z[k];
+    const KeptSlot o = output_of(k);
+    f -= o.force;
+    torque -= o.arm_i * o.moment;
   }
-  p.force[q] = {fx, fy, fz};
-  p.torque[q] = {tx, ty, tz};
+  p.force[q] = f;
+  p.torque[q] = torque;
 }
 
 // The slots of share t in blocks of kBlock (block boundaries fixed by the
@@ -361,6 +358,7 @@ void compute_share(ParticleStore& p, InteractionStore& pairs, const LawConstants
                    InteractionStageScratch& work, std::size_t w, BlockScratch& scratch,
                    std::vector<SlotEvent>& events, double* force_norm) {
   const ThreadShare& t = work.shares[w];
+  const bool direct = work.direct;
   std::size_t zeroed = t.first;  // the sums of [t.first, zeroed) are started
   auto start_sums_to = [&](std::size_t stop) {
     for (; zeroed < stop; ++zeroed) {
@@ -372,7 +370,7 @@ void compute_share(ParticleStore& p, InteractionStore& pairs, const LawConstants
   const std::size_t end = pairs.i_begin[t.end];
   for (std::size_t b = pairs.i_begin[t.first]; b < end;) {
     const std::size_t stop = std::min(end, (b / kBlock + 1) * kBlock);
-    if (t.direct) {
+    if (direct) {
       const std::uint32_t reach = *std::max_element(pairs.j.begin() + b, pairs.j.begin() + stop);
       start_sums_to(std::min<std::size_t>(t.end, reach + 1));  // every particle the block adds to
       scratch.outputs_here();
@@ -387,7 +385,7 @@ void compute_share(ParticleStore& p, InteractionStore& pairs, const LawConstants
     }
     b = stop;
   }
-  if (t.direct) {
+  if (direct) {
     run.flush(p);
     start_sums_to(t.end);  // particles without slots
   }
@@ -402,26 +400,15 @@ const KeptSlot& kept_slot(const InteractionStore& s, const InteractionStageScrat
   return work.kept[owner][work.kept_at[k]];
 }
 
-// The sum of a particle that waited for the barrier, from the kept outputs
-// of all its slots, in the order add_block uses.
-void sum_kept(ParticleStore& p, const InteractionStore& s, const InteractionStageScratch& work,
-              std::size_t q) {
-  Vec3 f{0.0, 0.0, 0.0}, torque{0.0, 0.0, 0.0};
-  for (std::uint32_t e = s.j_offset[q]; e < s.j_offset[q + 1]; ++e) {
-    const KeptSlot& o = kept_slot(s, work, s.j_slot[e]);
-    f += o.force;
-    torque -= o.arm_j * o.moment;
-  }
-  for (std::uint32_t k = s.i_begin[q]; k < s.i_begin[q + 1]; ++k) {
-    const KeptSlot& o = kept_slot(s, work, k);
-    f -= o.force;
-    torque -= o.arm_i * o.moment;
-  }
-  p.force[q] = f;
-  p.torque[q] = torque;
-}
-
 }  // namespace
+
+std::size_t InteractionStageScratch::bytes() const {
+  std::size_t b = kept_at.capacity() * sizeof(std::uint32_t);
+  for (const auto& v : kept) b += v.capacity() * sizeof(KeptSlot);
+  for (const auto& v : waiting) b += v.capacity() * sizeof(std::uint32_t);
+  for (const std::vector<double>* v : outputs.columns()) b += v->capacity() * sizeof(double);
+  return b;
+}
 
 void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConstants& law,
                        double dt, std::vector<SlotEvent>& events, InteractionStageScratch& work,
@@ -430,17 +417,14 @@ void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConst
   // The shares are fixed by the thread count asked for; a smaller team
   // (OpenMP may give one) takes several each.
   std::vector<ThreadShare>& shares = work.shares;
-  split_by_slots(pairs, p.size(), static_cast<std::size_t>(thread_count()),
-                 pairs.size() > direct_sums_above, shares);
+  split_by_slots(pairs, p.size(), static_cast<std::size_t>(thread_count()), shares);
+  work.direct = pairs.size() > direct_sums_above;
   work.kept.resize(shares.size());
-  if (!shares.front().direct)
-    for (auto* v : {&work.outputs.force_x, &work.outputs.force_y, &work.outputs.force_z,
-                    &work.outputs.moment_x, &work.outputs.moment_y, &work.outputs.moment_z,
-                    &work.outputs.arm_i, &work.outputs.arm_j})
-      if (v->size() < pairs.size()) v->resize(pairs.size());
   work.waiting.resize(shares.size());
-  if (shares.front().direct && work.kept_at.size() < pairs.size())
-    work.kept_at.resize(pairs.size());
+  if (work.direct && work.kept_at.size() < pairs.size()) work.kept_at.resize(pairs.size());
+  if (!work.direct)
+    for (std::vector<double>* v : work.outputs.columns())
+      if (v->size() < pairs.size()) v->resize(pairs.size());
 #pragma omp parallel
   {
     std::vector<SlotEvent> local;
@@ -449,22 +433,29 @@ void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConst
       work.kept[w].clear();
       compute_share(p, pairs, law, dt, work, w, scratch, local, slot_force_norm);
       work.waiting[w].clear();
-      if (shares[w].direct)  // in cache every particle is summed after the barrier
+      if (work.direct)  // in cache every particle is summed after the barrier
         for (std::size_t q = shares[w].first; q < shares[w].end; ++q)
           if (!adds_directly(pairs, shares[w], q))
             work.waiting[w].push_back(static_cast<std::uint32_t>(q));
     }
 #pragma omp barrier
     const std::size_t me = team_member(), team = team_size();
-    if (shares.front().direct) {
+    if (work.direct) {
       // The waiting particles of every share, split evenly over the team.
       for (const std::vector<std::uint32_t>& list : work.waiting)
         for (std::size_t e = list.size() * me / team; e < list.size() * (me + 1) / team; ++e)
-          sum_kept(p, pairs, work, list[e]);
+          sum_slots(p, pairs, list[e], [&](std::uint32_t k) { return kept_slot(pairs, work, k); });
     } else {
+      const SlotOutputs& o = work.outputs;
       for (std::size_t w = me; w < shares.size(); w += team)
         for (std::size_t q = shares[w].first; q < shares[w].end; ++q)
-          gather(p, pairs, work.outputs, q);
+          sum_slots(p, pairs, q, [&](std::uint32_t k) {
+            return KeptSlot{k,
+                            o.arm_i[k],
+                            o.arm_j[k],
+                            {o.force_x[k], o.force_y[k], o.force_z[k]},
+                            {o.moment_x[k], o.moment_y[k], o.moment_z[k]}};
+          });
     }
     if (!local.empty()) {
 #pragma omp critical(rockdem_pair_events)

@@ -4,6 +4,7 @@
 // threads.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -23,12 +24,8 @@ struct SlotEvent {
 
 // One thread's share of the stage: the particles [first, end) and the slots
 // where they are i, which are contiguous because slots are sorted by i.
-// direct: its slot forces go straight into the particle sums as they are
-// computed (out of cache); otherwise all are kept and summed after the
-// barrier (engine/pair_forces.cpp).
 struct ThreadShare {
   std::size_t first = 0, end = 0;
-  bool direct = true;
 };
 
 // A slot's output kept for a particle summed after the barrier.
@@ -42,18 +39,29 @@ struct KeptSlot {
 // per-particle sums after the barrier.
 struct SlotOutputs {
   std::vector<double> force_x, force_y, force_z, moment_x, moment_y, moment_z, arm_i, arm_j;
+
+  std::array<std::vector<double>*, 8> columns() {
+    return {&force_x, &force_y, &force_z, &moment_x, &moment_y, &moment_z, &arm_i, &arm_j};
+  }
+  std::array<const std::vector<double>*, 8> columns() const {
+    return {&force_x, &force_y, &force_z, &moment_x, &moment_y, &moment_z, &arm_i, &arm_j};
+  }
 };
 
 // What the stage keeps from one step to the next so that a step allocates
-// nothing: per share, the kept slot outputs and the particles that wait
-// for the barrier (those with slots of an earlier share); per slot, where
-// its output is in its share's list when it was kept.
+// nothing: whether this step sums directly (out of cache); per share, the
+// kept slot outputs and the particles that wait for the barrier (those with
+// slots of an earlier share); per slot, where its output is in its share's
+// list when it was kept; in cache, every slot's output.
 struct InteractionStageScratch {
+  bool direct = false;
   std::vector<ThreadShare> shares;
   std::vector<std::vector<KeptSlot>> kept;
   std::vector<std::vector<std::uint32_t>> waiting;
   std::vector<std::uint32_t> kept_at;
   SlotOutputs outputs;
+
+  std::size_t bytes() const;  // held (capacity), for the memory figures
 };
 
 // The interaction stage of a step: the bond law on every slot (it updates
@@ -61,12 +69,14 @@ struct InteractionStageScratch {
 // becoming frictional contacts with D_eq = Ra + Rb; and, per particle,
 // force and torque = the sum over its slots in slot order (assigned, not
 // added to). Each thread takes a contiguous range of particles with their
-// slots. Out of cache (above direct_sums_above slots), it adds its slots' forces to the particles
-// as soon as a block of them is computed, so slot forces never go to memory; the few particles that
-// also have slots of an earlier thread are summed after a barrier from the kept outputs. In cache,
-// every slot's output is stored and every particle summed after the barrier (nobody waits for
-// anybody). Events are appended in slot order. When slot_force_norm is not null, it receives |F| of
-// every slot (the unbalanced-force diagnostic needs it; it costs a square root each).
+// slots. Out of cache (above direct_sums_above slots), it adds its slots'
+// forces to the particles as soon as a block of them is computed, so slot
+// forces never go to memory; the few particles that also have slots of an
+// earlier thread are summed after a barrier from the kept outputs. In
+// cache, every slot's output is stored and every particle summed after the
+// barrier (nobody waits for anybody). Events are appended in slot order.
+// When slot_force_norm is not null, it receives |F| of every slot (the
+// unbalanced-force diagnostic needs it; it costs a square root each).
 void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConstants& law,
                        double dt, std::vector<SlotEvent>& events, InteractionStageScratch& work,
                        std::size_t direct_sums_above, double* slot_force_norm);

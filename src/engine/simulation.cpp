@@ -151,13 +151,7 @@ std::size_t Simulation::memory_bytes() const {
   for (const auto* v : {&p.radius, &p.mass, &p.inertia}) b += v->capacity() * sizeof(double);
   b += p.flags.capacity();
   b += slot_force_norm_.capacity() * sizeof(double);
-  for (const auto& v : stage_scratch_.kept) b += v.capacity() * sizeof(KeptSlot);
-  for (const auto& v : stage_scratch_.waiting) b += v.capacity() * sizeof(std::uint32_t);
-  b += stage_scratch_.kept_at.capacity() * sizeof(std::uint32_t);
-  const SlotOutputs& o = stage_scratch_.outputs;
-  for (const auto* v : {&o.force_x, &o.force_y, &o.force_z, &o.moment_x, &o.moment_y, &o.moment_z,
-                        &o.arm_i, &o.arm_j})
-    b += v->capacity() * sizeof(double);
+  b += stage_scratch_.bytes();
   for (const Wall& w : walls_)
     b += w.candidates.capacity() * 4 + w.shear_force.capacity() * sizeof(Vec3);
   return b;
