@@ -32,6 +32,12 @@ constexpr std::size_t kBlock = 128;
 // another's slots), and prefetching only costs time. Same sums either way.
 // (Measured in bench/RESULTS.md.)
 constexpr std::size_t kPrefetchSlots = 64;
+// And their slot state kStreamAhead slots ahead: with a dozen streams at
+// once (the slot arrays, the particles i) the hardware prefetcher falls
+// behind out of cache; asking for the lines evenly, pack by pack, saves
+// 7 % of the step at 10^6 spheres (asked for as a burst per block it saved
+// nothing; in cache it costs 1 %). Measured in bench/RESULTS.md.
+constexpr std::size_t kStreamAhead = 256;
 static_assert(kBlock % kPackWidth == 0);
 
 // What the vector pass leaves for the scalar one, and what both leave for
@@ -91,6 +97,28 @@ ROCKDEM_INLINE Vec3T<T> trial_shear(const LawConstants& law, const PairKinematic
          (kn * law.inv_kn_ks) * kin.shear_increment;
 }
 
+// Asks for both cache lines a particle's Vec3 may lie on: with 24-byte
+// elements a quarter of them straddle two lines (measured: 7 % of the step
+// at 10^6 spheres, bench/RESULTS.md).
+ROCKDEM_INLINE void prefetch_vec3(const Vec3* v) {
+  const char* first = reinterpret_cast<const char*>(v);
+  __builtin_prefetch(first);
+  __builtin_prefetch(first + sizeof(Vec3) - 1);
+}
+
+// The state of slot k (one line of each double array per pack of 8).
+ROCKDEM_INLINE void prefetch_slot_state(const InteractionStore& s, std::size_t k) {
+  __builtin_prefetch(s.d_eq.data() + k);
+  __builtin_prefetch(s.shear_x.data() + k);
+  __builtin_prefetch(s.shear_y.data() + k);
+  __builtin_prefetch(s.shear_z.data() + k);
+  __builtin_prefetch(s.i.data() + k);
+  __builtin_prefetch(s.j.data() + k);
+  __builtin_prefetch(s.max_opening.data() + k);
+  __builtin_prefetch(s.kind.data() + k);
+  __builtin_prefetch(s.unbreakable.data() + k);
+}
+
 // GCC 12 reports a false -Wmaybe-uninitialized inside its own
 // _mm512_sqrt_pd (the undefined pass-through of the masked builtin) once
 // the kinematics are inlined here.
@@ -115,14 +143,15 @@ void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants
     if (kPrefetch && k + kPrefetchSlots + kPackWidth <= s.size()) {
       for (std::size_t l = 0; l < kPackWidth; ++l) {
         const std::uint32_t ahead = jj[k + kPrefetchSlots + l];
-        __builtin_prefetch(p.pos.data() + ahead);
-        __builtin_prefetch(p.vel.data() + ahead);
-        __builtin_prefetch(p.angvel.data() + ahead);
+        prefetch_vec3(p.pos.data() + ahead);
+        prefetch_vec3(p.vel.data() + ahead);
+        prefetch_vec3(p.angvel.data() + ahead);
         __builtin_prefetch(rad + ahead);
-        __builtin_prefetch(p.force.data() + ahead);
-        __builtin_prefetch(p.torque.data() + ahead);
+        prefetch_vec3(p.force.data() + ahead);
+        prefetch_vec3(p.torque.data() + ahead);
         __builtin_prefetch(s.first_source.data() + ahead);
       }
+      if (k + kStreamAhead < s.size()) prefetch_slot_state(s, k + kStreamAhead);
     }
     const Pack ra = gather1(rad, a);
     const Pack rb = gather1(rad, b);
