@@ -106,7 +106,10 @@ ROCKDEM_INLINE void prefetch_vec3(const Vec3* v) {
   __builtin_prefetch(first + sizeof(Vec3) - 1);
 }
 
-// The state of slot k (one line of each double array per pack of 8).
+// The state of slot k: called once per pack of 8 slots, that is a new line
+// of each double array every call (the narrower arrays repeat a line, which
+// costs nothing). Written out, not as a loop: GCC 12 dropped such a loop of
+// prefetches here (check the disassembly when changing this).
 ROCKDEM_INLINE void prefetch_slot_state(const InteractionStore& s, std::size_t k) {
   __builtin_prefetch(s.d_eq.data() + k);
   __builtin_prefetch(s.shear_x.data() + k);
