@@ -86,6 +86,9 @@ class Simulations {
       set.push_back("test.type=ucs");
       a.fit_stress_from = 0.1 * sc;  // the ISRM range of the target strength
       a.fit_stress_to = 0.5 * sc;
+      // nu below crack initiation (about a third of the peak, the paper's
+      // Section 4.1), so that kn/ks is calibrated on elasticity.
+      a.initial_stress_to = 0.25 * sc;
     }
     // The elastic probe stops once the stress has passed half the target.
     if (probe == Probe::kElastic)
@@ -107,7 +110,8 @@ class Simulations {
     }
     const RunOutcome o = run(a, set, dir);
     m.young_modulus = o.analysis.young_modulus;
-    m.poisson_ratio = o.analysis.poisson_ratio;
+    m.poisson_ratio =
+        probe == Probe::kTension ? o.analysis.poisson_ratio : o.analysis.initial_poisson_ratio;
     if (probe == Probe::kTension) m.tensile_strength = o.analysis.peak_stress;
     if (probe == Probe::kCompression) {
       m.compressive_strength = o.analysis.peak_stress;
@@ -140,7 +144,8 @@ class Simulations {
           continue;
         std::ifstream in(d / "result.txt");
         CurveAnalysis& r = o.analysis;
-        if (in >> r.peak_stress >> r.young_modulus >> r.poisson_ratio) {
+        // (A result of an older build, without the initial nu, is run again.)
+        if (in >> r.peak_stress >> r.young_modulus >> r.poisson_ratio >> r.initial_poisson_ratio) {
           ++reused_;
           return o;
         }
@@ -154,8 +159,9 @@ class Simulations {
     ++runs_;
     write_file_atomically(key_file, key);
     write_file_atomically(result_file,
-                          fmt::format("{:.17g} {:.17g} {:.17g}\n", o.analysis.peak_stress,
-                                      o.analysis.young_modulus, o.analysis.poisson_ratio));
+                          fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", o.analysis.peak_stress,
+                                      o.analysis.young_modulus, o.analysis.poisson_ratio,
+                                      o.analysis.initial_poisson_ratio));
     return o;
   }
 

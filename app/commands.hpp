@@ -25,6 +25,8 @@ struct RunArgs {
   // When set, E and nu are fitted over this stress range [Pa] instead of
   // the ISRM fractions of the peak (calibration's elastic tests).
   double fit_stress_from = 0.0, fit_stress_to = 0.0;
+  // And the initial (crack-free) nu up to this stress [Pa] from fit_stress_from.
+  double initial_stress_to = 0.0;
 };
 
 struct RunOutcome {

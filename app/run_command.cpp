@@ -164,6 +164,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   ao.compression = job.job.test != "tension";
   ao.fit_stress_from = a.fit_stress_from;
   ao.fit_stress_to = a.fit_stress_to;
+  ao.initial_stress_to = a.initial_stress_to;
   const CurveAnalysis an = analyse_curve(r.result.series, ao);
   write_series_csv(in(out, "series.csv"), r.result.series);
   write_cracks_csv(in(out, "cracks.csv"), r.result.cracks);

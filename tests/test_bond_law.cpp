@@ -36,11 +36,11 @@ struct Pair {
     state.d_eq = xb.x;
   }
   // Shears b relative to a by du along y without moving any centre: sphere a
-  // spins about z so that its contact point moves by -du (pure shear, the
+  // spins about z so that its surface point on the line of centres, at Ra
+  // (the spin arm of YADE's kinematics), moves by -du (pure shear, the
   // normal does not turn).
   PairEvent shear(double du, double& fn) {
-    const double la = 0.5 * (xb.x + kRa - kRb);
-    const Vec3 wa{0, 0, -du / (la * dt)};
+    const Vec3 wa{0, 0, -du / (kRa * dt)};
     const PairKinematics k = pair_kinematics({}, xb, kRa, kRb, {}, {}, wa, {}, dt);
     return apply_pair_law(law, state, k, fn);
   }
@@ -252,6 +252,30 @@ TEST(BondLaw, RigidRotationCarriesTheShearForceWithoutChangingIt) {
   const Vec3 expected = rotate_about(fs0, axis, total);
   EXPECT_LT(norm(s.shear_force - expected), 1e-5 * norm(fs0));
   EXPECT_NEAR(norm(s.shear_force), norm(fs0), 1e-5 * norm(fs0));
+}
+
+TEST(BondLaw, ShearKinematicsAreYadesAndAgreeWithContactPointArmsForTouchingSpheres) {
+  // b translates along y and both spheres spin about z, over one step.
+  const double dt = 1e-7, v = 0.02, wa = 30.0, wb = -20.0;
+  for (double gap : {0.0, 2.5e-4}) {
+    const double d = kRa + kRb + gap;
+    const Vec3 xb{d, v * dt, 0};
+    const Vec3 vb{0, v, 0}, w_a{0, 0, wa}, w_b{0, 0, wb};
+    const PairKinematics yade = pair_kinematics({}, xb, kRa, kRb, {}, vb, w_a, w_b, dt);
+    const PairKinematics arms = pair_kinematics({}, xb, kRa, kRb, {}, vb, w_a, w_b, dt, true);
+    // YADE's Ig2_Sphere_Sphere_ScGeom: (Ra + Rb)/D times the translation,
+    // spins with arms Ra and Rb: (w x r n) moves a's surface point by +wa Ra.
+    const double yade_dy = dt * ((kRa + kRb) / d * v - (kRa * wa + kRb * wb));
+    // Contact point in the middle of the gap: arms Ra + gap/2 and Rb + gap/2.
+    const double arms_dy = dt * (v - ((kRa + 0.5 * gap) * wa + (kRb + 0.5 * gap) * wb));
+    EXPECT_NEAR(yade.shear_increment.y, yade_dy, 1e-6 * std::abs(yade_dy)) << "gap " << gap;
+    EXPECT_NEAR(arms.shear_increment.y, arms_dy, 1e-6 * std::abs(arms_dy)) << "gap " << gap;
+    if (gap == 0.0)
+      EXPECT_NEAR(yade.shear_increment.y, arms.shear_increment.y, 1e-15);
+    else
+      EXPECT_GT(std::abs(yade.shear_increment.y - arms.shear_increment.y),
+                1e-3 * std::abs(yade_dy));
+  }
 }
 
 TEST(BondLaw, SpinAboutTheNormalTwistsTheShearForce) {

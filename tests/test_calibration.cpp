@@ -2,6 +2,8 @@
 // then a synthetic round trip through real simulations on a small specimen.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -65,7 +67,18 @@ TEST(Calibration, MovesTheCoordinationWhenSigmaCNoLongerDependsOnC) {
   CalibrationTargets t;
   const MicroParams start = initial_guess(t);
   const CalibrationResult r = calibrate(t, start, saturating);
-  EXPECT_TRUE(r.converged) << r.simulations << " simulations";
+  std::string history;
+  for (const CalibrationStep& h : r.history)
+    history += fmt::format(
+        "  {:2d} {:<26} N {:5.2f} E_eq {:.3g} kn/ks {:.3f} t {:.3g} c {:.3g} -> E {:.3g} nu {:.3f} "
+        "st {:.3g} sc {:.3g}\n",
+        h.simulation, h.stage, h.params.coordination, h.params.young_eq, h.params.kn_over_ks,
+        h.params.tensile_strength, h.params.cohesion, h.measured.young_modulus,
+        h.measured.poisson_ratio, h.measured.tensile_strength, h.measured.compressive_strength);
+  EXPECT_TRUE(r.converged) << r.simulations << " simulations; targets E " << t.young_modulus
+                           << " nu " << t.poisson_ratio << " st " << t.tensile_strength << " sc "
+                           << t.compressive_strength << "\n"
+                           << history;
   EXPECT_NEAR(r.achieved.compressive_strength / t.compressive_strength, 1.0, t.tolerance);
   EXPECT_GE(r.params.coordination, start.coordination + 1.0);
   ASSERT_FALSE(r.notes.empty());
@@ -116,11 +129,12 @@ Measured simulate(const MicroParams& p, Probe probe, double sigma_c_target) {
   if (probe != Probe::kTension) {  // ISRM range of the target strength
     o.fit_stress_from = 0.1 * sigma_c_target;
     o.fit_stress_to = 0.5 * sigma_c_target;
+    o.initial_stress_to = 0.25 * sigma_c_target;  // nu below crack initiation
   }
   const CurveAnalysis a = analyse_curve(r.result.series, o);
   Measured m = Measured::none();
   m.young_modulus = a.young_modulus;
-  m.poisson_ratio = a.poisson_ratio;
+  m.poisson_ratio = probe == Probe::kTension ? a.poisson_ratio : a.initial_poisson_ratio;
   if (probe == Probe::kTension) m.tensile_strength = a.peak_stress;
   if (probe == Probe::kCompression) m.compressive_strength = a.peak_stress;
   return m;
@@ -146,7 +160,18 @@ TEST(Calibration, SyntheticRoundTripThroughRealSimulations) {
       calibrate(t, initial_guess(t), [&](const MicroParams& p, Probe probe) {
         return simulate(p, probe, t.compressive_strength);
       });
-  EXPECT_TRUE(r.converged) << r.simulations << " simulations";
+  std::string history;
+  for (const CalibrationStep& h : r.history)
+    history += fmt::format(
+        "  {:2d} {:<26} N {:5.2f} E_eq {:.3g} kn/ks {:.3f} t {:.3g} c {:.3g} -> E {:.3g} nu {:.3f} "
+        "st {:.3g} sc {:.3g}\n",
+        h.simulation, h.stage, h.params.coordination, h.params.young_eq, h.params.kn_over_ks,
+        h.params.tensile_strength, h.params.cohesion, h.measured.young_modulus,
+        h.measured.poisson_ratio, h.measured.tensile_strength, h.measured.compressive_strength);
+  EXPECT_TRUE(r.converged) << r.simulations << " simulations; targets E " << t.young_modulus
+                           << " nu " << t.poisson_ratio << " st " << t.tensile_strength << " sc "
+                           << t.compressive_strength << "\n"
+                           << history;
   EXPECT_NEAR(r.achieved.young_modulus / t.young_modulus, 1.0, t.tolerance);
   EXPECT_NEAR(r.achieved.poisson_ratio / t.poisson_ratio, 1.0, t.tolerance);
   EXPECT_NEAR(r.achieved.tensile_strength / t.tensile_strength, 1.0, t.tolerance);

@@ -76,6 +76,75 @@ TEST(Engine, TwoBondedSpheresPulledApartFollowKnAndBreakAtTheTensileLimit) {
   EXPECT_EQ(norm(sim.particles().force[0]), 0.0);
 }
 
+TEST(Engine, AnOverlappingPairPulledPastRuptureEndsWithZeroForce) {
+  // Two bonded spheres overlapping by 5 um, much more than the rupture
+  // opening Fn,max/kn (~0.3 um): after the tensile crack they still overlap,
+  // and the new contact they form starts at its current distance, so
+  // nothing pushes them apart (YADE's JCFpm; the paper's "no lock-in").
+  const double r = 1e-3, overlap = 5e-6;
+  ParticleStore p;
+  p.add({0, 0, 0}, r, 2640);
+  p.add({2 * r - overlap, 0, 0}, r, 2640);
+  p.flags[0] = p.flags[1] = kVelocityDriven;
+  p.vel[1] = {0.01, 0, 0};
+  EngineOptions opt;
+  opt.damping = 0.0;
+  opt.time_step = 1e-7;
+  const Material m = test_material();
+  Simulation sim(std::move(p), m, opt);
+  ASSERT_EQ(sim.bond(1.0), 1u);
+  const PairLaw law = LawConstants(m).pair(r, r);
+  double peak = 0.0;
+  while (sim.cracks().empty() && sim.step_count() < 1000) {
+    sim.step();
+    peak = std::max(peak, std::abs(sim.particles().force[1].x));
+  }
+  ASSERT_EQ(sim.tensile_cracks(), 1u);
+  EXPECT_LE(peak, law.fn_max);  // the last force before the break, within one step of Fn,max
+  EXPECT_GT(peak, law.fn_max - law.kn * 0.01 * 1e-7);
+  // Still overlapping for the next ~4 700 steps: force zero all along.
+  for (int k = 0; k < 2000; ++k) {
+    sim.step();
+    ASSERT_LT(norm(sim.particles().pos[1] - sim.particles().pos[0]), 2 * r);
+    ASSERT_EQ(norm(sim.particles().force[1]), 0.0) << "step " << sim.step_count();
+  }
+}
+
+TEST(Engine, ANewContactStartsWithZeroForceAndPushesBackFromThere) {
+  // Two unbonded spheres approaching: the contact made on the first step
+  // they overlap carries kn (D_eq - D) with D_eq the distance at that step.
+  const double r = 1e-3, v = 0.01, dt = 1e-7;
+  ParticleStore p;
+  p.add({0, 0, 0}, r, 2640);
+  p.add({2 * r + 3.5e-8, 0, 0}, r, 2640);
+  p.flags[0] = p.flags[1] = kVelocityDriven;
+  p.vel[1] = {-v, 0, 0};
+  EngineOptions opt;
+  opt.damping = 0.0;
+  opt.time_step = dt;
+  const Material m = test_material();
+  Simulation sim(std::move(p), m, opt);
+  ASSERT_EQ(sim.bond(1.0), 0u);
+  const PairLaw law = LawConstants(m).pair(r, r);
+  double d_first = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const double d = norm(sim.particles().pos[1] - sim.particles().pos[0]);
+    sim.step();
+    if (d > 2 * r) {
+      EXPECT_EQ(norm(sim.particles().force[1]), 0.0);
+      continue;
+    }
+    if (d_first == 0.0) {
+      d_first = d;
+      EXPECT_EQ(sim.particles().force[1].x, 0.0);  // made at this distance: no force yet
+    }
+    EXPECT_NEAR(sim.particles().force[1].x, law.kn * (d_first - d), 1e-9 * law.kn * 2e-6);
+  }
+  EXPECT_GT(d_first, 0.0);
+  EXPECT_LT(d_first, 2 * r);
+  EXPECT_GT(sim.particles().force[1].x, 0.0);  // pushed back
+}
+
 TEST(Engine, RigidMotionOfABondedPairThroughStepCreatesNoForce) {
   // Translated and rotated by 120 degrees about an oblique axis in 20 000
   // steps. The positions are set to the exact rigid motion before each step
@@ -117,8 +186,10 @@ TEST(Engine, RigidMotionOfABondedPairThroughStepCreatesNoForce) {
 
 // A small bonded specimen with random initial velocities.
 Simulation vibrating_cluster(double damping, std::size_t count, double speed, double gamma,
-                             double strength_scale = 1e6, bool direct_sums = false) {
+                             double strength_scale = 1e6, bool direct_sums = false,
+                             bool contact_point_arms = false) {
   Material m = test_material();
+  m.contact_point_arms = contact_point_arms;
   m.tensile_strength *= strength_scale;  // stays elastic
   m.cohesion *= strength_scale;
   EngineOptions opt;
@@ -146,18 +217,37 @@ double total_energy_step(Simulation& sim) {
          elastic_energy(before.pos, before.radius, sim.interactions(), sim.material());
 }
 
-TEST(Engine, UndampedVibratingClusterConservesEnergy) {
-  Simulation sim = vibrating_cluster(0.0, 300, 0.05, 1.5);
+// The largest relative drift of the total energy over `steps` undamped steps.
+double energy_drift(Simulation& sim, int steps) {
   const double e0 = total_energy_step(sim);
   double worst = 0.0;
-  for (int k = 0; k < 10000; ++k) {
+  for (int k = 0; k < steps; ++k) {
     const double e = total_energy_step(sim);
     worst = std::max(worst, std::abs(e - e0) / e0);
   }
-  EXPECT_LT(worst, 0.005);
   EXPECT_GT(elastic_energy(sim.particles().pos, sim.particles().radius, sim.interactions(),
                            sim.material()),
             0.05 * e0);  // energy really moves between kinetic and elastic
+  return worst;
+}
+
+TEST(Engine, UndampedVibratingClusterConservesEnergy) {
+  // Bonds with gaps (gamma 1.5), with the energy-consistent kinematics
+  // (material.shear_kinematics = "contact_point"): the integrator and the
+  // law together conserve energy.
+  Simulation sim = vibrating_cluster(0.0, 300, 0.05, 1.5, 1e6, false, true);
+  EXPECT_LT(energy_drift(sim, 10000), 0.005);
+}
+
+TEST(Engine, YadesShearKinematicsDoNotConserveEnergyAcrossGaps) {
+  // The same cluster with YADE's kinematics (the default, the paper's
+  // code): the shear increment of a gapped bond is measured with spin arms
+  // Ra, Rb and a scaled translation while its torques act at the contact
+  // point, so the shear forces do work the bonds do not store. The drift is
+  // a property of the paper's model, measured in docs/PARITY.md; this test
+  // keeps the option's reason to exist visible.
+  Simulation sim = vibrating_cluster(0.0, 300, 0.05, 1.5);
+  EXPECT_GT(energy_drift(sim, 10000), 0.02);
 }
 
 TEST(Engine, LocalDampingBringsTheClusterToRest) {

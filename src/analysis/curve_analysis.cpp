@@ -88,6 +88,15 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
     e1_initial.push_back(s[i].axial_strain);
     e3_initial.push_back(s[i].lateral_strain);
   }
+  if (o.initial_stress_to > 0.0) {
+    e1_initial.clear();
+    e3_initial.clear();
+    for (std::size_t i = 0; i <= a.peak_index; ++i) {
+      if (q(i) < o.fit_stress_from || q(i) > o.initial_stress_to) continue;
+      e1_initial.push_back(s[i].axial_strain);
+      e3_initial.push_back(s[i].lateral_strain);
+    }
+  }
   a.initial_poisson_ratio = -fit_line(e1_initial, e3_initial).slope;
   const LineFit trend = fit_line(qs, ev);
   std::size_t ci = a.peak_index;

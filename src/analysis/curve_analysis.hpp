@@ -25,6 +25,10 @@ struct CurveAnalysisOptions {
   // When > 0: E and nu over this stress range [Pa] instead of the fractions
   // of the peak (an elastic test stopped before the peak, calibration).
   double fit_stress_from = 0.0, fit_stress_to = 0.0;
+  // When > 0: initial_poisson_ratio over [fit_stress_from, this] [Pa]
+  // instead of fit_from..ci_fit_to of the peak (calibration: below crack
+  // initiation, whether or not the test reached its peak).
+  double initial_stress_to = 0.0;
 };
 
 struct CurveAnalysis {

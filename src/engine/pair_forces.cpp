@@ -162,7 +162,8 @@ void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants
                              Pack(&s.shear_z[k], aligned)};
     const PairKinematicsT<Pack> kin = pair_kinematics<Pack>(
         gather3(p.pos.data(), a), gather3(p.pos.data(), b), ra, rb, gather3(p.vel.data(), a),
-        gather3(p.vel.data(), b), gather3(p.angvel.data(), a), gather3(p.angvel.data(), b), dt);
+        gather3(p.vel.data(), b), gather3(p.angvel.data(), a), gather3(p.angvel.data(), b), dt,
+        law.contact_point_arms);
     const Pack kn = law.normal_stiffness(ra, rb);
     const Vec3T<Pack> fs = trial_shear<Pack>(law, kin, kn, fs_old);
     const auto small = small_turn<Pack>(kin.previous_normal, kin.normal, kin.twist);
@@ -222,8 +223,9 @@ void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants
   for (; k < end; ++k) {
     const std::size_t q = k - begin;
     const std::uint32_t a = ii[k], b = jj[k];
-    const PairKinematics kin = pair_kinematics<double>(p.pos[a], p.pos[b], rad[a], rad[b], p.vel[a],
-                                                       p.vel[b], p.angvel[a], p.angvel[b], dt);
+    const PairKinematics kin =
+        pair_kinematics<double>(p.pos[a], p.pos[b], rad[a], rad[b], p.vel[a], p.vel[b], p.angvel[a],
+                                p.angvel[b], dt, law.contact_point_arms);
     const double kn = law.normal_stiffness(rad[a], rad[b]);
     const Vec3 fs = trial_shear<double>(law, kin, kn, s.shear_force(k));
     out.dist[q] = kin.distance;
@@ -255,21 +257,25 @@ void scalar_pass(const ParticleStore& p, InteractionStore& pairs, const LawConst
     const Vec3 c{in.cx[q], in.cy[q], in.cz[q]};
     if (s.kind == InteractionKind::kNone) {
       // A neighbour within the skin: does it touch yet? (gamma_int = 1
-      // after the first step, Section 2.2.)
-      if (in.dist[q] >= ra + rb) {
+      // after the first step, Section 2.2.) A new contact, also one where a
+      // bond broke while its spheres overlap, starts at its current distance,
+      // with zero force: no lock-in stress (Section 2.1; YADE's JCFpm sets
+      // initD = penetrationDepth on a fresh interaction).
+      if (in.dist[q] > ra + rb) {
         in.set_output(q, {}, {}, 0.0, 0.0);
         continue;
       }
       s = PairState{};
       s.kind = InteractionKind::kContact;
-      s.d_eq = ra + rb;
+      s.d_eq = in.dist[q];
     }
     const Vec3 n{in.nx[q], in.ny[q], in.nz[q]};
     const PairLaw pl = law.pair(ra, rb, in.kn[q]);
     Vec3 fs{in.fx[q], in.fy[q], in.fz[q]};
     if (!in.small[q]) {  // a large turn in one step: the exact carry
-      const PairKinematics kin = pair_kinematics<double>(p.pos[a], p.pos[b], ra, rb, p.vel[a],
-                                                         p.vel[b], p.angvel[a], p.angvel[b], dt);
+      const PairKinematics kin =
+          pair_kinematics<double>(p.pos[a], p.pos[b], ra, rb, p.vel[a], p.vel[b], p.angvel[a],
+                                  p.angvel[b], dt, law.contact_point_arms);
       fs = trial_shear_force(pl, s, kin);
     }
     double fn = 0.0;

@@ -63,6 +63,8 @@ Material read_material_config(Config& c) {
   m.friction_angle = deg_to_rad(phi);
   m.residual_friction_angle = deg_to_rad(phi_c);
   m.softening = c.number(sec, "softening", 0.0, Range::non_negative());
+  m.contact_point_arms =
+      c.text(sec, "shear_kinematics", "yade", {"yade", "contact_point"}) == "contact_point";
   return m;
 }
 

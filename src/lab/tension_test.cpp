@@ -23,9 +23,16 @@ void TensionTest::setup(Simulation& sim) {
     rate_ = quasi_static_strain_rate(sim.material(), shape_.height, options_.strain_per_transit);
   speed_ = 0.5 * rate_ * free_length_;
   std::vector<std::uint8_t> in_zone(p.size(), 0);
+  const double mid = 0.5 * shape_.height;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double z = p.pos[i].z;
-    if (z > zone && z < shape_.height - zone) continue;
+    if (z > zone && z < shape_.height - zone) {
+      // The free length starts with the velocity field of the uniform strain
+      // rate (YADE's UniaxialStrainer with setSpeeds), not at rest: no wave
+      // from the ends at the first step.
+      p.vel[i] = {0.0, 0.0, speed_ * (z - mid) / (0.5 * free_length_)};
+      continue;
+    }
     const bool top = z >= shape_.height - zone;
     (top ? top_ : bottom_).push_back(static_cast<std::uint32_t>(i));
     p.flags[i] |= kVelocityDriven;
@@ -34,12 +41,15 @@ void TensionTest::setup(Simulation& sim) {
     in_zone[i] = 1;
   }
   if (top_.empty() || bottom_.empty()) throw Error("tension: an end zone holds no particle");
+  // The recovery zones: a bond with both ends in a zone cannot break (as a
+  // zone material of high strength does in YADE, where a bond takes the
+  // smaller strength of its two particles); a bond from a zone into the
+  // free length can.
   InteractionStore& pairs = sim.interactions();
   for (std::size_t k = 0; k < pairs.size(); ++k)
-    if (pairs.kind[k] == InteractionKind::kBond && (in_zone[pairs.i[k]] || in_zone[pairs.j[k]]))
+    if (pairs.kind[k] == InteractionKind::kBond && in_zone[pairs.i[k]] && in_zone[pairs.j[k]])
       pairs.unbreakable[k] = 1;
   // Lateral strain over the middle half of the free length.
-  const double mid = 0.5 * shape_.height;
   gauge_ = BandGauge(p, mid - 0.25 * free_length_, mid + 0.25 * free_length_);
   start_step_ = sim.step_count();
   dt_ = sim.time_step();

@@ -1,6 +1,8 @@
 // Direct tension (paper Section 3.1, Fig. 4a): the particles of the two end
-// zones move apart rigidly at constant speed; bonds touching a zone cannot
-// break (the paper's recovery zone), so failure happens in the free length.
+// zones move apart rigidly at constant speed, the free length between them
+// starting with the matching linear velocity field; bonds within a zone
+// cannot break (the paper's recovery zone), so failure happens in the free
+// length.
 #pragma once
 
 #include <cstdint>

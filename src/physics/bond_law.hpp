@@ -79,7 +79,10 @@ ROCKDEM_INLINE Vec3 trial_shear_force(const PairLaw& law, const PairState& s,
 ROCKDEM_INLINE PairEvent apply_limits(const PairLaw& law, PairState& s, double un, Vec3 fs,
                                       double& fn) {
   if (s.kind == InteractionKind::kContact) {
-    if (un <= 0.0) {  // an unbonded pair carries no tension: it separates
+    // An unbonded pair carries no tension: it separates once it is further
+    // apart than when it was made (YADE's JCFpm: D < 0 erases the
+    // interaction; at D = 0 it stays, with zero force).
+    if (un < 0.0) {
       s = PairState{};
       fn = 0.0;
       return PairEvent::kContactLost;
@@ -112,14 +115,15 @@ ROCKDEM_INLINE PairEvent apply_limits(const PairLaw& law, PairState& s, double u
   }
   const double fs_max = fn * law.tan_bonded + law.cohesion;  // Eq. 6
   if (exceeds(fs, fs_max)) {
-    const double mag = norm(fs);
-    // Shear crack: a pair in compression stays as a frictional contact
-    // sliding at Fn tan(phi_c); a pair in tension has nothing left.
-    if (fn > 0.0) {
+    // Shear crack. On the step it breaks the force is held at the bonded
+    // limit Fs,max, and a pair that is not in tension stays as a frictional
+    // contact (Eq. 7 from the next step on) with its D_eq; a pair in tension
+    // has nothing left. Both as YADE's
+    // Law2_ScGeom_JCFpmPhys_JointedCohesiveFrictionalPM::go.
+    if (un >= 0.0) {
       s.kind = InteractionKind::kContact;
       s.max_opening = 0.0;
-      const double cap = fn * law.tan_contact;
-      s.shear_force = mag > 0.0 ? (cap / mag) * fs : Vec3{};
+      s.shear_force = (fs_max / norm(fs)) * fs;
     } else {
       s = PairState{};
       fn = 0.0;

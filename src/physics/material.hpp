@@ -19,6 +19,10 @@ struct Material {
   double friction_angle = deg_to_rad(10.0);           // phi_b of Eq. 6 [rad]
   double residual_friction_angle = deg_to_rad(10.0);  // phi_c of Eq. 7 [rad]
   double softening = 0.0;                             // zeta of Eq. 4; 0 = brittle
+  // Shear kinematics (physics/pair_kinematics.hpp): false = YADE's (the
+  // paper's code), true = spin arms to the contact point, energy-consistent
+  // for bonds with a gap. An option, off by default.
+  bool contact_point_arms = false;
 };
 
 // What the bond law needs for one pair, derived from the material and the
@@ -49,6 +53,7 @@ inline double normal_stiffness(double young_eq, double ra, double rb) {
 // Precomputed material constants, so the per-pair work is a few products.
 struct LawConstants {
   double two_e, inv_kn_ks, t_pi, c_pi, tan_b, tan_c, zeta;
+  bool contact_point_arms;
 
   explicit LawConstants(const Material& m)
       : two_e(2.0 * m.young_eq),
@@ -57,7 +62,8 @@ struct LawConstants {
         c_pi(m.cohesion * kPi),
         tan_b(std::tan(m.friction_angle)),
         tan_c(std::tan(m.residual_friction_angle)),
-        zeta(m.softening) {}
+        zeta(m.softening),
+        contact_point_arms(m.contact_point_arms) {}
 
   template <class T>
   ROCKDEM_INLINE T normal_stiffness(T ra, T rb) const {

@@ -24,10 +24,18 @@ using PairKinematics = PairKinematicsT<double>;
 // dt is the step over which the velocities (half-step velocities of the
 // leapfrog) act: x(n) - x(n-1) = v(n-1/2) dt, so the increment is exact for
 // the displacement the positions went through.
+//
+// contact_point_arms chooses the kinematics of the shear increment:
+//  - false (default, the paper's code): YADE's, below;
+//  - true: the arms of the spins run to the contact point (those of the
+//    torques) and the translation is not scaled. Only then do the shear
+//    force's work and its elastic energy balance for a bond with a gap: with
+//    YADE's arms a gapped bond creates or destroys energy (docs/PARITY.md
+//    measures it). Both agree for touching spheres.
 template <class T>
 ROCKDEM_INLINE PairKinematicsT<T> pair_kinematics(Vec3T<T> xa, Vec3T<T> xb, T ra, T rb, Vec3T<T> va,
-                                                  Vec3T<T> vb, Vec3T<T> wa, Vec3T<T> wb,
-                                                  double dt) {
+                                                  Vec3T<T> vb, Vec3T<T> wa, Vec3T<T> wb, double dt,
+                                                  bool contact_point_arms = false) {
   using std::sqrt;
   using V = Vec3T<T>;
   PairKinematicsT<T> k;
@@ -37,24 +45,31 @@ ROCKDEM_INLINE PairKinematicsT<T> pair_kinematics(Vec3T<T> xa, Vec3T<T> xb, T ra
   // the previous normal needs no storage.
   const V d_prev = d - dt * dv;
   const T len = sqrt(norm2(d)), len_prev = sqrt(norm2(d_prev));
-  const T inv_d = 1.0 / len;  // two independent divisions: shorter dependency chain
+  const T inv_d = 1.0 / len, inv_prev = 1.0 / len_prev;  // independent: short dependency chain
   k.distance = len;
   k.normal = inv_d * d;
-  k.previous_normal = (1.0 / len_prev) * d_prev;
+  k.previous_normal = inv_prev * d_prev;
   // Contact point halfway through the gap: a distance (D + Ra - Rb)/2 from a.
   const T la = 0.5 * (len + ra - rb);
   k.contact_point = xa + la * k.normal;
-  // Relative displacement of the two material points at the contact point
-  // over the step, with the arms taken at mid-step: then a rigid rotation of
-  // the pair gives zero to third order in the step's rotation angle (arms at
-  // the end of the step leave a second-order slip that adds up over a large
-  // rotation).
+  // Relative displacement at the contact over the step, as YADE's
+  // ScGeom::getIncidentVel computes it for Ig2_Sphere_Sphere_ScGeom
+  // (avoidGranularRatcheting): the translation scaled by (Ra + Rb)/D and the
+  // spins with arms Ra and Rb, so that a bond with a gap (gamma_int > 1) has
+  // the shear stiffness of the paper's code. The scale is YADE's, (Ra + Rb)/D
+  // at the end of the step; the arms lie along the mid-step normal (YADE:
+  // the end-of-step one), with 1/|d_mid| taken as the mean of 1/D and
+  // 1/D_prev, which makes a rigid rotation of the pair slip-free to third
+  // order in the step's rotation angle instead of second (docs/PARITY.md:
+  // the difference stays below 1e-9 of the force in the parity cases).
   const V d_mid = d - (0.5 * dt) * dv;
-  const V arm_a = (la * inv_d) * d_mid;
-  const V arm_b = arm_a - d_mid;
-  const V du = dt * (dv + cross(wb, arm_b) - cross(wa, arm_a));
+  const V n_mid = (0.5 * (inv_d + inv_prev)) * d_mid;
+  const T scale = contact_point_arms ? T(1.0) : (ra + rb) * inv_d;
+  const T arm_a = contact_point_arms ? la : ra;
+  const T arm_b = contact_point_arms ? len - la : rb;
+  const V du = dt * (scale * dv - cross(arm_a * wa + arm_b * wb, n_mid));
   k.shear_increment = du - dot(du, k.normal) * k.normal;
-  k.twist = 0.5 * dt * inv_d * dot(wa + wb, d_mid);
+  k.twist = 0.5 * dt * dot(wa + wb, n_mid);
   return k;
 }
 

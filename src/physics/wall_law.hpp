@@ -16,10 +16,12 @@ struct WallLaw {
   double friction;  // Coulomb coefficient mu
 };
 
-// kn of Eq. 2 for a sphere of radius r against a wall, the limit Rb -> infinity
-// of 2 E Ra Rb/(Ra + Rb), i.e. 2 E r.
+// kn = E r: YADE's sphere-box contact (Ig2_Box_Sphere_ScGeom gives both
+// radii as r, so Ip2_FrictMat_FrictMat_FrictPhys's 2 E1 R1 E2 R2/(E1 R1 +
+// E2 R2) is E r for a wall of the particles' modulus), and ks = kn/(kn/ks)
+// as for the bonds.
 inline WallLaw wall_law(const Material& m, double r, double friction) {
-  const double kn = 2.0 * m.young_eq * r;
+  const double kn = m.young_eq * r;
   return {kn, kn / m.kn_over_ks, friction};
 }
 
@@ -34,22 +36,26 @@ struct WallContactResult {
 // velocity and angular velocity, and the wall moves only along n, so the
 // sliding velocity is the particle's tangential velocity at the contact point.
 // shear_force carries the friction history and is updated in place.
+// As YADE's Ig2_Box_Sphere_ScGeom with Law2_ScGeom_FrictPhys_CundallStrack:
+// the contact point is in the middle of the overlap, and the shear force is
+// turned about n by half the particle's spin about n (ScGeom's twist with a
+// wall that does not spin).
 inline WallContactResult apply_wall_law(const WallLaw& law, const Vec3& x, double r, double h,
                                         const Vec3& n, const Vec3& v, const Vec3& w, double dt,
                                         Vec3& shear_force) {
-  WallContactResult out{{}, x - h * n, 0.0};
+  const Vec3 arm = (-0.5 * (r + h)) * n;  // centre to contact point
+  WallContactResult out{{}, x + arm, 0.0};
   const double overlap = r - h;
-  if (overlap <= 0.0) {
+  if (overlap < 0.0) {
     shear_force = {};
     return out;
   }
   out.normal_force = law.kn * overlap;
   Vec3 fs{};
   if (law.friction > 0.0) {
-    const Vec3 arm = -h * n;
     const Vec3 vc = v + cross(w, arm);
     const Vec3 vt = vc - dot(vc, n) * n;
-    fs = carry_shear_force(shear_force, n, n, 0.0) - (law.ks * dt) * vt;
+    fs = carry_shear_force(shear_force, n, n, 0.5 * dt * dot(w, n)) - (law.ks * dt) * vt;
     const double cap = law.friction * out.normal_force;
     const double mag = norm(fs);
     if (mag > cap) fs *= cap / mag;
