@@ -247,7 +247,10 @@ TEST(Engine, YadesShearKinematicsDoNotConserveEnergyAcrossGaps) {
   // a property of the paper's model, measured in docs/PARITY.md; this test
   // keeps the option's reason to exist visible.
   Simulation sim = vibrating_cluster(0.0, 300, 0.05, 1.5);
-  EXPECT_GT(energy_drift(sim, 10000), 0.02);
+  const double drift = energy_drift(sim, 10000);
+  EXPECT_GT(drift, 0.02);
+  std::printf("  YADE's kinematics, gamma 1.5, 10 000 undamped steps: energy drift %.1f %%\n",
+              100 * drift);
 }
 
 TEST(Engine, LocalDampingBringsTheClusterToRest) {

@@ -1,5 +1,8 @@
 #include "lab/tension_test.hpp"
 
+#include <algorithm>
+#include <limits>
+
 #include <fmt/format.h>
 
 #include "core/error.hpp"
@@ -22,10 +25,14 @@ void TensionTest::setup(Simulation& sim) {
   if (rate_ <= 0.0)
     rate_ = quasi_static_strain_rate(sim.material(), shape_.height, options_.strain_per_transit);
   speed_ = 0.5 * rate_ * free_length_;
+  // Heights from the specimen's bottom, the lowest sphere surface (a packing
+  // read from a file need not start at z = 0).
+  double lo = std::numeric_limits<double>::max();
+  for (std::size_t i = 0; i < p.size(); ++i) lo = std::min(lo, p.pos[i].z - p.radius[i]);
   std::vector<std::uint8_t> in_zone(p.size(), 0);
   const double mid = 0.5 * shape_.height;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const double z = p.pos[i].z;
+    const double z = p.pos[i].z - lo;
     if (z > zone && z < shape_.height - zone) {
       // The free length starts with the velocity field of the uniform strain
       // rate (YADE's UniaxialStrainer with setSpeeds), not at rest: no wave
@@ -50,7 +57,7 @@ void TensionTest::setup(Simulation& sim) {
     if (pairs.kind[k] == InteractionKind::kBond && in_zone[pairs.i[k]] && in_zone[pairs.j[k]])
       pairs.unbreakable[k] = 1;
   // Lateral strain over the middle half of the free length.
-  gauge_ = BandGauge(p, mid - 0.25 * free_length_, mid + 0.25 * free_length_);
+  gauge_ = BandGauge(p, lo + mid - 0.25 * free_length_, lo + mid + 0.25 * free_length_);
   start_step_ = sim.step_count();
   dt_ = sim.time_step();
 }

@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# The YADE parity suite (issue 15, docs/PARITY.md): the paper's own code,
+# YADE's JCFpm (Debian package yade), and rockdem side by side on the same
+# spheres with the same parameters.
+#
+#   bash scripts/yade_parity.sh            # few-sphere cases + 10 000-sphere tension (~15 min)
+#   bash scripts/yade_parity.sh --ucs      # and the Table 3 granite UCS (YADE: under an hour)
+#   bash scripts/yade_parity.sh --scatter  # and the UCS at +-5 % time step in both codes
+#
+# 1. Few-sphere cases (tests/parity/cases.toml): YADE's forces and torques
+#    step by step into tests/parity/<case>.csv, then rockdem's test of them.
+# 2. A packing made by YADE (randomDensePack, ~10 500 spheres) into
+#    tests/parity/yade-packing.txt.
+# 3. Direct tension for the three rows of Table 2 (and the granite UCS) in
+#    both codes on that packing; YADE's curves recorded in tests/parity/10k/
+#    so that the CI suite checks rockdem against them without YADE.
+# 4. The comparison table in runs/parity/report.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+ucs=0
+scatter=0
+for a in "$@"; do
+  case "$a" in
+    --ucs) ucs=1 ;;
+    --scatter) ucs=1; scatter=1 ;;
+    *) echo "usage: $0 [--ucs] [--scatter]" >&2; exit 2 ;;
+  esac
+done
+
+if ! dpkg -s yade >/dev/null 2>&1; then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get install -y yade || { $sudo apt-get update && $sudo apt-get install -y yade; }
+fi
+bash scripts/setup.sh
+py=/usr/bin/python3  # Debian's, with numpy and matplotlib
+yade_run() { ROCKDEM_ROOT="$root" yade -j1 -n -x "$@" 2>&1 | grep -v -E "^(Welcome|Using python|TCP python|XMLRPC|Running script)"; }
+
+echo "== 1. few-sphere cases, step by step"
+yade_run scripts/parity/yade_cases.py "$root/tests/parity"
+build/rockdem_tests --gtest_filter='*YadeParity*Step*' --gtest_brief=1
+
+echo "== 2. a packing made by YADE"
+packing=tests/parity/yade-packing.txt
+tmp=$(mktemp -d)
+yade_run scripts/parity/yade_specimen.py "$tmp"
+mv "$tmp/yade-packing.txt" "$packing"
+rmdir "$tmp"
+
+out=runs/parity
+mkdir -p "$out" tests/parity/10k
+: >"$out/results.jsonl"
+# rockdem first (it fixes gamma_int, the time step and the strain rate),
+# then YADE with the same, then the comparison.
+side_by_side() {  # name config test [--set ...]
+  local name=$1 config=$2 test=$3
+  shift 3
+  build/rockdem run "$config" --set test.type="$test" --set specimen.packing="$packing" "$@" \
+    --out "$out/rockdem-$name" --force --quiet
+  yade_run scripts/parity/yade_lab.py "$root/$out/rockdem-$name" "$root/$out/yade-$name"
+  "$py" scripts/parity/compare.py "$out/rockdem-$name" "$out/yade-$name" --label "$name" \
+    | tee -a "$out/results.jsonl"
+}
+
+echo "== 3. 10 000 spheres: direct tension, Table 2"
+for g in 1.00 1.25 1.50; do
+  side_by_side "tension-gamma$g" "examples/table2-gamma$g.toml" tension
+  cp "$out/yade-tension-gamma$g.csv" "$out/yade-tension-gamma$g.json" tests/parity/10k/
+done
+if [ "$ucs" = 1 ]; then
+  echo "== 3b. 10 000 spheres: UCS, Table 3 granite"
+  # Twice rockdem's default loading rate, in both codes: YADE's run then
+  # takes under an hour (~30 ms per step on this machine).
+  ucs_rate=(--set test.strain_per_transit=8e-6)
+  side_by_side ucs-granite examples/granite-table3.toml ucs "${ucs_rate[@]}"
+  cp "$out/yade-ucs-granite.csv" "$out/yade-ucs-granite.json" tests/parity/10k/
+  if [ "$scatter" = 1 ]; then
+    dt=$("$py" -c "import json; print(json.load(open('$out/rockdem-ucs-granite/summary.json'))['run']['time_step'])")
+    for f in 0.95 1.05; do
+      side_by_side "ucs-granite-dt$f" examples/granite-table3.toml ucs "${ucs_rate[@]}" \
+        --set engine.time_step="$("$py" -c "print($dt * $f)")"
+    done
+  fi
+fi
+
+echo "== 4. report"
+"$py" scripts/parity/report.py "$out/results.jsonl" >"$out/report.md"
+cat "$out/report.md"

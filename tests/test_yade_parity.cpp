@@ -1,0 +1,256 @@
+// Parity with the paper's own code, step by step: the few-sphere cases of
+// tests/parity/cases.toml run through rockdem's whole step() and compared
+// with the forces and torques YADE's JCFpm gave on the same spheres
+// (tests/parity/<case>.csv, recorded by scripts/yade_parity.sh). Every
+// sphere is driven, so both codes see the same positions and the difference
+// is the law's alone. docs/PARITY.md lists the cases and the measured
+// differences.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "core/units.hpp"
+#include "engine/simulation.hpp"
+
+namespace rockdem {
+namespace {
+
+const std::string kDir = std::string(ROCKDEM_SOURCE_DIR) + "/tests/parity/";
+
+// Step by step, every component within this fraction of the largest force
+// (torque) of the case.
+constexpr double kTolerance = 1e-9;
+
+Vec3 vec(const toml::node_view<const toml::node>& n) {
+  Vec3 v{};
+  if (const toml::array* a = n.as_array())
+    for (std::size_t c = 0; c < 3; ++c) v[static_cast<int>(c)] = a->get(c)->value_or(0.0);
+  return v;
+}
+
+std::vector<std::vector<double>> read_csv(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<double>> rows;
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header) {  // the column names
+      header = false;
+      continue;
+    }
+    std::vector<double> row;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// Runs one case in rockdem: per step, the force on the last sphere and the
+// torques on every sphere (the columns of the YADE file after "step").
+std::vector<std::vector<double>> run_case(const toml::table& material, const toml::table& c) {
+  Material m;
+  m.density = material["density"].value_or(0.0);
+  m.young_eq = material["young_eq"].value_or(0.0);
+  m.kn_over_ks = material["kn_over_ks"].value_or(0.0);
+  m.tensile_strength = material["tensile_strength"].value_or(0.0);
+  m.cohesion = material["cohesion"].value_or(0.0);
+  m.friction_angle = deg_to_rad(material["friction_angle_deg"].value_or(0.0));
+  m.residual_friction_angle = m.friction_angle;
+
+  const toml::array& radii = *c["radii"].as_array();
+  ParticleStore p;
+  p.add(c["a"] ? vec(c["a"]) : Vec3{}, radii.get(0)->value_or(0.0), m.density);
+  if (radii.size() > 1) p.add(vec(c["b"]), radii.get(1)->value_or(0.0), m.density);
+  for (std::size_t i = 0; i < p.size(); ++i) p.flags[i] = kVelocityDriven;
+
+  EngineOptions opt;
+  opt.damping = 0.0;
+  opt.time_step = c["dt"].value_or(0.0);
+  Simulation sim(std::move(p), m, opt);
+  sim.bond(c["gamma"].value_or(1.0));
+  if (const auto mu = c["platen_friction"].value<double>()) {
+    Wall w;  // the plane z = 0, specimen above
+    w.axis = 2;
+    w.side = +1;
+    w.friction = *mu;
+    sim.walls().push_back(w);
+  }
+
+  const toml::array& phases = *c["phase"].as_array();
+  const auto steps = c["steps"].value_or(0);
+  std::vector<std::vector<double>> rows;
+  ParticleStore& q = sim.particles();
+  for (int step = 0; step < steps; ++step) {
+    for (const toml::node& n : phases) {
+      const toml::table& ph = *n.as_table();
+      if (ph["from"].value_or(-1) != step) continue;
+      q.vel[0] = vec(ph["va"]);
+      q.angvel[0] = vec(ph["wa"]);
+      if (q.size() > 1) {
+        q.vel[1] = vec(ph["vb"]);
+        q.angvel[1] = vec(ph["wb"]);
+      }
+    }
+    sim.step();
+    const Vec3 f = q.force[q.size() - 1];
+    std::vector<double> row{static_cast<double>(step), f.x, f.y, f.z};
+    for (std::size_t i = 0; i < q.size(); ++i)
+      for (int a = 0; a < 3; ++a) row.push_back(q.torque[i][a]);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+class YadeParity : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(YadeParity, ForcesAndTorquesEqualYadesStepByStep) {
+  const toml::table spec = toml::parse_file(kDir + "cases.toml");
+  const toml::table* found = nullptr;
+  for (const toml::node& n : *spec["case"].as_array())
+    if (n.as_table()->at_path("name").value_or(std::string()) == GetParam()) found = n.as_table();
+  ASSERT_NE(found, nullptr) << GetParam() << " is not in cases.toml";
+  const auto yade = read_csv(kDir + GetParam() + ".csv");
+  const auto ours = run_case(*spec["material"].as_table(), *found);
+  ASSERT_EQ(yade.size(), ours.size());
+  ASSERT_FALSE(yade.empty());
+
+  // Scales: the largest force and the largest torque YADE reports.
+  double f_scale = 0.0, t_scale = 0.0;
+  for (const auto& r : yade) {
+    for (std::size_t c = 1; c <= 3; ++c) f_scale = std::max(f_scale, std::abs(r[c]));
+    for (std::size_t c = 4; c < r.size(); ++c) t_scale = std::max(t_scale, std::abs(r[c]));
+  }
+  ASSERT_GT(f_scale, 0.0);  // every case loads its spheres
+  double worst_f = 0.0, worst_t = 0.0;
+  for (std::size_t s = 0; s < yade.size(); ++s) {
+    ASSERT_EQ(yade[s].size(), ours[s].size());
+    for (std::size_t c = 1; c < yade[s].size(); ++c) {
+      const double diff = std::abs(yade[s][c] - ours[s][c]);
+      double& worst = c <= 3 ? worst_f : worst_t;
+      const double scale = c <= 3 ? f_scale : t_scale;
+      worst = std::max(worst, scale > 0.0 ? diff / scale : diff);
+      ASSERT_LE(diff, kTolerance * (c <= 3 ? f_scale : std::max(t_scale, 1e-300)))
+          << GetParam() << ", step " << s << ", column " << c << ": YADE " << yade[s][c]
+          << ", rockdem " << ours[s][c];
+    }
+  }
+  RecordProperty("worst_force_difference", std::to_string(worst_f));
+  RecordProperty("worst_torque_difference", std::to_string(worst_t));
+  std::printf("  %s: worst difference %.2e of the peak force, %.2e of the peak torque\n",
+              GetParam().c_str(), worst_f, worst_t);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, YadeParity,
+                         ::testing::Values("tension_rupture", "overlap_rupture",
+                                           "shear_translation", "shear_rotation", "twist_and_roll",
+                                           "precompressed_sliding", "gapped_bond",
+                                           "sphere_platen"));
+
+// --- 10 000 spheres: the packing YADE made, the curves YADE recorded ---
+
+// A number after "key": in a JSON text (summary.json and YADE's record are
+// flat enough for this).
+double json_number(const std::string& text, const std::string& key) {
+  const std::size_t at = text.find("\"" + key + "\":");
+  if (at == std::string::npos) return std::nan("");
+  return std::stod(text.substr(at + key.size() + 3));
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Stress-strain columns of a CSV: rockdem's series.csv (axial_strain,
+// axial_stress minus lateral_stress) or YADE's record (axial_strain,
+// axial_stress).
+struct Curve {
+  std::vector<double> strain, stress;
+  double peak() const { return *std::max_element(stress.begin(), stress.end()); }
+  // Linear interpolation; NaN past the end.
+  double at(double e) const {
+    if (e <= strain.front()) return stress.front() * e / strain.front();
+    for (std::size_t k = 1; k < strain.size(); ++k)
+      if (strain[k] >= e)
+        return stress[k - 1] +
+               (e - strain[k - 1]) / (strain[k] - strain[k - 1]) * (stress[k] - stress[k - 1]);
+    return std::nan("");
+  }
+};
+
+Curve read_curve(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, header;
+  while (std::getline(in, header) && header[0] == '#') {
+  }
+  std::vector<std::string> names;
+  std::stringstream hs(header);
+  for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
+  auto column = [&](const std::string& n) {
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin());
+  };
+  const std::size_t e = column("axial_strain"), s = column("axial_stress"),
+                    l = column("lateral_stress");
+  Curve c;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) v.push_back(std::stod(cell));
+    c.strain.push_back(v[e]);
+    c.stress.push_back(v[s] - (l < v.size() ? v[l] : 0.0));
+  }
+  return c;
+}
+
+class YadeParity10k : public ::testing::TestWithParam<std::string> {};
+
+// Direct tension on YADE's 10 518-sphere packing for a row of Table 2: the
+// same bonds, the tensile strength within 3 % and the curve within 3 % of
+// the peak up to 90 % of YADE's (issue 15's checks).
+TEST_P(YadeParity10k, TensionMatchesYadesRecordedCurve) {
+  const std::string gamma = GetParam();
+  const std::string out =
+      (std::filesystem::temp_directory_path() / ("rockdem_parity_" + gamma)).string();
+  std::filesystem::remove_all(out);
+  const std::string cmd = std::string(ROCKDEM_BINARY) + " run " + ROCKDEM_SOURCE_DIR +
+                          "/examples/table2-gamma" + gamma +
+                          ".toml --set test.type=tension --set specimen.packing=" + kDir +
+                          "yade-packing.txt --out " + out + " --quiet >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const std::string yade_json = slurp(kDir + "10k/yade-tension-gamma" + gamma + ".json");
+  const std::string summary = slurp(out + "/summary.json");
+  EXPECT_EQ(json_number(summary, "bonds"), json_number(yade_json, "bonds"));
+  const Curve yade = read_curve(kDir + "10k/yade-tension-gamma" + gamma + ".csv");
+  const Curve ours = read_curve(out + "/series.csv");
+  const double peak = yade.peak();
+  EXPECT_NEAR(ours.peak() / peak, 1.0, 0.03) << "rockdem " << ours.peak() << ", YADE " << peak;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < yade.strain.size() && yade.stress[k] <= 0.9 * peak; ++k) {
+    const double s = ours.at(yade.strain[k]);
+    ASSERT_FALSE(std::isnan(s)) << "rockdem's curve ends before YADE's strain " << yade.strain[k];
+    worst = std::max(worst, std::abs(s - yade.stress[k]) / peak);
+  }
+  EXPECT_LT(worst, 0.03);
+  std::printf("  gamma %s: peak %.3f MPa (YADE %.3f), curve within %.2f %% of the peak\n",
+              gamma.c_str(), ours.peak() / 1e6, peak / 1e6, 100 * worst);
+  std::filesystem::remove_all(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(Table2, YadeParity10k, ::testing::Values("1.00", "1.25", "1.50"));
+
+}  // namespace
+}  // namespace rockdem
