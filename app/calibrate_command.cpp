@@ -322,7 +322,8 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--set", a->set, "Override a value of the base config (repeatable)");
   cmd->add_option("--out", a->out,
                   "Directory of the search (default runs/NAME); rerunning resumes it");
-  cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)");
+  cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(0, 1024));
   cmd->add_flag("--without-envelope", a->without_envelope,
                 "Calibrate E, nu, sigma_t and sigma_c only (no triaxial tests)");
   cmd->callback([a] { std::exit(calibrate_command(*a)); });

@@ -176,7 +176,8 @@ void add_envelope_command(CLI::App& app) {
   cmd->add_option("--hb-sigma-c", a->hb_sigma_c,
                   "Fit Hoek-Brown m and s for this sigma_c [MPa] (default: s = 1)");
   cmd->add_option("--concurrent", a->concurrent, "Tests run at once (default: one per core)");
-  cmd->add_option("--threads", a->threads, "OpenMP threads in all (default: all cores)");
+  cmd->add_option("--threads", a->threads, "OpenMP threads in all (default: all cores)")
+      ->check(CLI::Range(0, 1024));
   cmd->add_flag("--force", a->force, "Replace the results already in the directory");
   cmd->add_flag("--plot", a->plot, "Draw envelope.png at the end");
   cmd->add_flag("--quiet", a->quiet, "No progress line");

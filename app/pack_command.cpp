@@ -67,7 +67,8 @@ void add_pack_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", a->set, "Override: specimen.key=value (repeatable)");
   cmd->add_option("--out", a->out, "Packing file to write (x y z r)")->capture_default_str();
-  cmd->add_option("--threads", a->threads, "OpenMP threads (default: all)");
+  cmd->add_option("--threads", a->threads, "OpenMP threads (default: all)")
+      ->check(CLI::Range(0, 1024));
   cmd->add_flag("--quiet", a->quiet, "No progress line");
   cmd->callback([a] { std::exit(pack(*a)); });
 }

@@ -66,7 +66,16 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
 
   std::string state, state_test;
   if (resuming) {
-    state = read_checkpoint(in(out, kCheckpointName), state_test);
+    // The newest checkpoint, or the one before it when the newest does not
+    // verify (the run is deterministic: both lead to the same results).
+    try {
+      state = read_checkpoint(in(out, kCheckpointName), state_test);
+    } catch (const Error& e) {
+      if (!checkpoint_verifies(in(out, kPreviousCheckpointName))) throw;
+      fmt::print(stderr, "rockdem: warning: {}; resuming from the previous checkpoint {}\n",
+                 e.what(), in(out, kPreviousCheckpointName));
+      state = read_checkpoint(in(out, kPreviousCheckpointName), state_test);
+    }
     if (state_test != job.job.test)
       throw Error(fmt::format("{}: the checkpoint is of a {} test, the config of a {} test", out,
                               state_test, job.job.test));
@@ -99,7 +108,8 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     w.put(next_frame);
     w.put(static_cast<bool>(vtk));
     if (vtk) vtk->save(w);
-    write_checkpoint(in(out, kCheckpointName), job.job.test, w.bytes());
+    write_checkpoint(in(out, kCheckpointName), job.job.test, w.bytes(),
+                     in(out, kPreviousCheckpointName));
     write_series_csv(in(out, "series.csv"), run.result().series);  // results so far
     write_cracks_csv(in(out, "cracks.csv"), run.result().cracks);
   };
@@ -151,10 +161,13 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
         packing, job.job, [&](const Progress& p) { line.lab(p); }, on_record, before, after);
   } catch (const Error& e) {
     line.done();
-    if (fs::exists(in(out, kCheckpointName)))
-      throw Error(
-          fmt::format("{}; the last good checkpoint is {} (step {}): rockdem run --resume {}",
-                      e.what(), in(out, kCheckpointName), last_checkpoint_step, out));
+    // Named only when it verifies.
+    for (const char* name : {kCheckpointName, kPreviousCheckpointName})
+      if (checkpoint_verifies(in(out, name)))
+        throw Error(
+            fmt::format("{}; a good checkpoint is {} (written at or before step {}): "
+                        "rockdem run --resume {}",
+                        e.what(), in(out, name), last_checkpoint_step, out));
     throw;
   }
   line.done();
@@ -180,6 +193,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   }
   std::error_code ec;
   fs::remove(in(out, kCheckpointName), ec);  // finished: nothing to resume
+  fs::remove(in(out, kPreviousCheckpointName), ec);
 
   const bool tension = job.job.test == "tension";
   fmt::print("{} test on {} spheres (gamma_int {:.3f}, N {:.2f}), {} steps in {}\n", job.job.test,
@@ -272,7 +286,8 @@ void add_run_command(CLI::App& app) {
                   "Several tests on the same specimen, e.g. tension,ucs: one subdirectory each "
                   "and a combined report");
   cmd->add_flag("--force", a->force, "Replace the results already in the directory");
-  cmd->add_option("--threads", a->threads, "OpenMP threads (default: engine.threads, or all)");
+  cmd->add_option("--threads", a->threads, "OpenMP threads (default: engine.threads, or all)")
+      ->check(CLI::Range(0, 1024));
   cmd->add_flag("--quiet", a->quiet, "No progress line");
   cmd->add_flag("--plot", a->plot, "Draw the PNG figures at the end (as rockdem plot)");
   cmd->callback([a] { std::exit(run(*a)); });

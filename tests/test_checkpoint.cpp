@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "core/serialize.hpp"
 #include "core/units.hpp"
 #include "helpers.hpp"
 #include "io/checkpoint_file.hpp"
@@ -111,6 +112,13 @@ TEST(Checkpoint, ResumedTriaxialKeepsTheServoStateExactly) {
   expect_identical(whole, run(job, 25));
 }
 
+std::string slurp_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 TEST(Checkpoint, DamagedOrForeignFilesAreRefused) {
   const std::string path = (fs::temp_directory_path() / "rockdem_bad_checkpoint.bin").string();
   std::ofstream(path) << "not a checkpoint at all";
@@ -132,6 +140,52 @@ TEST(Checkpoint, DamagedOrForeignFilesAreRefused) {
     std::ofstream(path, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   }
   EXPECT_THROW(read_checkpoint(path, test), Error);
+
+  // One bit flipped near the end: the checksum refuses it.
+  write_checkpoint(path, "ucs", std::string(1000, 'x'));
+  {
+    std::string bytes = slurp_file(path);
+    bytes[bytes.size() - 20] ^= 0x01;
+    std::ofstream(path, std::ios::binary) << bytes;
+  }
+  try {
+    read_checkpoint(path, test);
+    ADD_FAILURE() << "a damaged checkpoint was read";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(checkpoint_verifies(path));
+
+  // A checkpoint of the format before the checksum (and before the YADE-parity
+  // law) is refused by name.
+  {
+    ArchiveWriter a;
+    a.put(std::string("ROCKDEM-CHECKPOINT"));
+    a.put(std::uint32_t{2});
+    a.put(std::string(ROCKDEM_VERSION));
+    std::ofstream(path, std::ios::binary) << a.bytes();
+  }
+  try {
+    read_checkpoint(path, test);
+    ADD_FAILURE() << "a format-2 checkpoint was read";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("format 2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Checkpoint, WritingKeepsThePreviousCheckpoint) {
+  const fs::path dir = fs::temp_directory_path() / "rockdem_rotation";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string now = (dir / kCheckpointName).string();
+  const std::string before = (dir / kPreviousCheckpointName).string();
+  write_checkpoint(now, "ucs", "first", before);
+  EXPECT_FALSE(fs::exists(before));
+  write_checkpoint(now, "ucs", "second", before);
+  std::string test;
+  EXPECT_EQ(read_checkpoint(now, test), "second");
+  EXPECT_EQ(read_checkpoint(before, test), "first");
+  fs::remove_all(dir);
 }
 
 // --- the command line: Ctrl-C, then --resume ---
@@ -152,7 +206,7 @@ std::string slurp(const std::string& path) {
 const char* kConfig =
     "[specimen]\ncount = 800\nwidth = 0.0215\nheight = 0.043\ngamma_int = 1.4\n"
     "[material]\ntensile_strength = 6e6\ncohesion_over_tensile = 10\nfriction_angle_deg = 25\n"
-    "[test]\ntype = \"ucs\"\n";
+    "[test]\ntype = \"ucs\"\n[output]\ncheckpoint_steps = 500\n";
 
 TEST(Cli, InterruptedRunResumesToByteIdenticalResults) {
   const std::string cfg = temp_dir("cfg.toml");
@@ -184,6 +238,16 @@ TEST(Cli, InterruptedRunResumesToByteIdenticalResults) {
   EXPECT_NE(slurp(log).find("--resume"), std::string::npos) << slurp(log);
   ASSERT_TRUE(fs::exists(fs::path(part) / kCheckpointName));
   EXPECT_TRUE(fs::exists(fs::path(part) / "series.csv"));  // results so far are kept
+  // A copy whose newest checkpoint has one bit flipped near its end: the
+  // checksum refuses it and the run resumes from the previous one.
+  ASSERT_TRUE(fs::exists(fs::path(part) / kPreviousCheckpointName));
+  const std::string damaged = temp_dir("damaged"), damaged_log = temp_dir("damaged.log");
+  fs::copy(part, damaged);
+  {
+    std::string bytes = slurp(fs::path(damaged) / kCheckpointName);
+    bytes[bytes.size() - 20] ^= 0x10;
+    std::ofstream(fs::path(damaged) / kCheckpointName, std::ios::binary) << bytes;
+  }
   ASSERT_EQ(std::system(
                 (std::string(ROCKDEM_BINARY) + " run --resume " + part + " --quiet >/dev/null 2>&1")
                     .c_str()),
@@ -191,6 +255,15 @@ TEST(Cli, InterruptedRunResumesToByteIdenticalResults) {
   EXPECT_EQ(slurp(fs::path(part) / "series.csv"), slurp(fs::path(whole) / "series.csv"));
   EXPECT_EQ(slurp(fs::path(part) / "cracks.csv"), slurp(fs::path(whole) / "cracks.csv"));
   EXPECT_FALSE(fs::exists(fs::path(part) / kCheckpointName));  // finished
+  EXPECT_FALSE(fs::exists(fs::path(part) / kPreviousCheckpointName));
+  ASSERT_EQ(std::system((std::string(ROCKDEM_BINARY) + " run --resume " + damaged +
+                         " --quiet >/dev/null 2>" + damaged_log)
+                            .c_str()),
+            0);
+  EXPECT_NE(slurp(damaged_log).find("checksum"), std::string::npos) << slurp(damaged_log);
+  EXPECT_NE(slurp(damaged_log).find("previous checkpoint"), std::string::npos);
+  EXPECT_EQ(slurp(fs::path(damaged) / "series.csv"), slurp(fs::path(whole) / "series.csv"));
+  EXPECT_EQ(slurp(fs::path(damaged) / "cracks.csv"), slurp(fs::path(whole) / "cracks.csv"));
 }
 
 }  // namespace

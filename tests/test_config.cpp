@@ -165,6 +165,34 @@ TEST(Cli, BadConfigIsRefusedAndNothingRuns) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(Config, AnUnknownSectionFromSetNamesTheSetArgument) {
+  Config c = Config::parse("[material]\ndensity = 2000.0\n", "rock.toml", {"foo.bar=1"});
+  read_material_config(c);
+  try {
+    c.reject_unknown();
+    ADD_FAILURE() << "an unknown section passed";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("--set foo.bar"), std::string::npos) << m;
+    EXPECT_EQ(m.find("rock.toml"), std::string::npos) << m;  // the file is not to blame
+  }
+}
+
+TEST(Cli, ThreadCountsOutsideTheDocumentedRangeAreRefused) {
+  // The same range as engine.threads, [0, 1024], for every command that runs.
+  const std::string cfg = write_config("threads.toml", kTinyTension);
+  for (const char* command : {"run", "envelope", "calibrate", "pack"})
+    for (const char* n : {"-3", "5000"}) {
+      const std::string out = temp_dir(std::string("threads_out_") + command + n);
+      std::string err;
+      EXPECT_NE(
+          run_cli(std::string(command) + " " + cfg + " --threads " + n + " --out " + out, &err), 0)
+          << command << " --threads " << n;
+      EXPECT_NE(err.find("--threads"), std::string::npos) << command << ": " << err;
+      EXPECT_FALSE(fs::exists(out)) << command;
+    }
+}
+
 TEST(Cli, RunWritesResultsAndNeverOverwritesThemSilently) {
   const std::string cfg = write_config("tiny.toml", kTinyTension);
   const std::string out = temp_dir("tiny_out");

@@ -87,6 +87,24 @@ TEST(Tension, HalvingTheLoadingRateChangesThePeakByLessThanTwoPercent) {
   EXPECT_LT(std::abs(slow.a.peak_stress / fast.a.peak_stress - 1.0), 0.02);
 }
 
+TEST(Tension, ASpecimenAwayFromTheOriginGivesTheSameTest) {
+  // A packing read from a file need not start at z = 0: the zones come from
+  // the specimen's own extent, so moving it changes nothing but round-off.
+  LabJob job = small_job("tension");
+  Packing moved = specimen();
+  for (Vec3& x : moved.pos) x += Vec3{0.3, -0.2, 1.0};
+  const LabJobResult here = run_lab_job(specimen(), job);
+  const LabJobResult there = run_lab_job(moved, job);
+  CurveAnalysisOptions o;
+  o.compression = false;
+  const CurveAnalysis a = analyse_curve(here.result.series, o);
+  const CurveAnalysis b = analyse_curve(there.result.series, o);
+  ASSERT_TRUE(a.valid && b.valid);
+  EXPECT_NEAR(b.peak_stress / a.peak_stress, 1.0, 0.01);
+  EXPECT_NEAR(b.young_modulus / a.young_modulus, 1.0, 0.01);
+  EXPECT_GT(b.peak_stress, 3e6);  // a real test, not zones that hold every particle
+}
+
 TEST(Lab, EveryCrackIsCountedOnceInTheSeries) {
   const LabRun t = run(small_job("tension"));
   const auto& cracks = t.r.result.cracks;

@@ -13,8 +13,8 @@ namespace rockdem {
 
 // Cundall's local damping on one degree of freedom (Potyondy & Cundall
 // 2004): F <- F - lambda sign(v) |F|, i.e. F (1 - lambda sign(F v)), with v
-// the velocity estimated at the current time, v(n-1/2) + dt/2 F/m.
-// T is double or a SIMD pack.
+// the velocity estimated at the current time, v(n-1/2) + dt/2 F/m, as
+// YADE's NewtonIntegrator::cundallDamp2nd. T is double or a SIMD pack.
 template <class T>
 ROCKDEM_INLINE T damp(const T& f, const T& v_half, const T& dt_over_2m, double lambda) {
   const T fv = f * (v_half + dt_over_2m * f);

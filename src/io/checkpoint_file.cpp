@@ -1,7 +1,10 @@
 #include "io/checkpoint_file.hpp"
 
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -13,17 +16,35 @@ namespace rockdem {
 
 namespace {
 constexpr const char* kMagic = "ROCKDEM-CHECKPOINT";
-constexpr std::uint32_t kVersion = 2;  // 2: slot forces no longer stored
+// 2: slot forces no longer stored; 3: the YADE-parity law (a state of the
+// law before it would not continue the same run) and a checksum.
+constexpr std::uint32_t kVersion = 3;
+
+// FNV-1a, 64 bits: any flipped bit changes it.
+std::uint64_t checksum(std::string_view bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
 }  // namespace
 
-void write_checkpoint(const std::string& path, const std::string& test, const std::string& state) {
+void write_checkpoint(const std::string& path, const std::string& test, const std::string& state,
+                      const std::string& previous) {
   ArchiveWriter a;
   a.put(std::string(kMagic));
   a.put(kVersion);
   a.put(std::string(ROCKDEM_VERSION));
   a.put(test);
   a.put(state);
-  write_file_atomically(path, a.bytes());
+  std::string bytes = a.bytes();
+  const std::uint64_t sum = checksum(bytes);
+  bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
+  if (!previous.empty() && std::filesystem::exists(path))
+    std::filesystem::rename(path, previous);  // the last good one stays until this one is on disk
+  write_file_atomically(path, bytes);
 }
 
 std::string read_checkpoint(const std::string& path, std::string& test) {
@@ -31,13 +52,22 @@ std::string read_checkpoint(const std::string& path, std::string& test) {
   if (!in) throw Error(fmt::format("cannot open checkpoint '{}'", path));
   std::stringstream s;
   s << in.rdbuf();
+  const std::string bytes = s.str();
   try {
-    ArchiveReader a(s.str());
+    ArchiveReader a(bytes);
     if (a.get<std::string>() != kMagic) throw Error("");
     const auto version = a.get<std::uint32_t>();
     if (version != kVersion)
-      throw Error(fmt::format("'{}' is a checkpoint of format {}, this rockdem reads format {}",
-                              path, version, kVersion));
+      throw Error(
+          fmt::format("'{}' is a checkpoint of format {}, this rockdem reads format {} (format {} "
+                      "checkpoints were written before {}): start the run again",
+                      path, version, kVersion, version,
+                      version < 3 ? "the law followed YADE's JCFpm" : "this rockdem"));
+    std::uint64_t sum = 0;
+    if (bytes.size() < sizeof sum) throw Error("");
+    std::memcpy(&sum, bytes.data() + bytes.size() - sizeof sum, sizeof sum);
+    if (checksum(std::string_view(bytes).substr(0, bytes.size() - sizeof sum)) != sum)
+      throw Error(fmt::format("'{}' is damaged: its checksum does not match its content", path));
     const std::string made_by = a.get<std::string>();
     if (made_by != ROCKDEM_VERSION)
       throw Error(
@@ -51,6 +81,16 @@ std::string read_checkpoint(const std::string& path, std::string& test) {
         std::string(e.what()).find("truncated") != std::string::npos)
       throw Error(fmt::format("'{}' is not a complete rockdem checkpoint", path));
     throw;
+  }
+}
+
+bool checkpoint_verifies(const std::string& path) {
+  try {
+    std::string test;
+    read_checkpoint(path, test);
+    return true;
+  } catch (const Error&) {
+    return false;
   }
 }
 

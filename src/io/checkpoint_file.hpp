@@ -1,6 +1,8 @@
-// Checkpoint files: a header (magic, format version, what the run is) and
-// the archive of the run's state. Written as a new file then renamed, so a
-// checkpoint on disk is always complete.
+// Checkpoint files: a header (magic, format version, what the run is), the
+// archive of the run's state and a checksum of all of it. Written as a new
+// file then renamed, so a checkpoint on disk is always complete; the one it
+// replaces is kept as the previous checkpoint, so a damaged file never costs
+// the run.
 #pragma once
 
 #include <string>
@@ -8,12 +10,18 @@
 namespace rockdem {
 
 inline constexpr const char* kCheckpointName = "checkpoint.bin";
+inline constexpr const char* kPreviousCheckpointName = "checkpoint.prev.bin";
 
-void write_checkpoint(const std::string& path, const std::string& test, const std::string& state);
+// Writes path; an existing file at path is first moved to previous.
+void write_checkpoint(const std::string& path, const std::string& test, const std::string& state,
+                      const std::string& previous = "");
 
 // Returns the state; throws Error (naming the file) when it is not a
-// rockdem checkpoint of this version or is truncated. test receives the
-// test the run is.
+// rockdem checkpoint of this version, is truncated, or fails its checksum.
+// test receives the test the run is.
 std::string read_checkpoint(const std::string& path, std::string& test);
+
+// True when path is a complete checkpoint of this version whose checksum holds.
+bool checkpoint_verifies(const std::string& path);
 
 }  // namespace rockdem

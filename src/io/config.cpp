@@ -260,7 +260,15 @@ void Config::reject_unknown() const {
     if (!section_known) {
       std::set<std::string> sections;
       for (const auto& [s, k] : known_) sections.insert(s);
-      throw Error(fmt::format("{}: unknown section [{}] (known sections: {})", source_, section,
+      // Blame the --set argument that made the section, if one did.
+      std::string origin = source_;
+      if (snode.is_table())
+        for (auto&& [k, v] : *snode.as_table())
+          if (overridden_.count({section, std::string(k.str())})) {
+            origin = fmt::format("--set {}.{}", section, k.str());
+            break;
+          }
+      throw Error(fmt::format("{}: unknown section [{}] (known sections: {})", origin, section,
                               fmt::join(sections, ", ")));
     }
     if (!snode.is_table())
