@@ -97,7 +97,10 @@ int envelope(const EnvelopeArgs& a) {
       a.out.empty()
           ? (fs::path("runs") / (fs::path(a.config).stem().string() + "-envelope")).string()
           : a.out;
-  prepare_results_dir(out, a.force);
+  const ResultsLock lock(out);
+  if (const std::size_t removed = prepare_results_dir(out, a.force); removed > 0)
+    fmt::print(stderr, "rockdem: --force: removed {} files and folders of the earlier run in {}\n",
+               removed, out);
   ProgressLine line("rockdem envelope", a.quiet);
   const Packing packing = obtain_packing(job.specimen, [&](double f, std::uint64_t) {
     line.show(fmt::format("packing {:3.0f}%", 100 * f));

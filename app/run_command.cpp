@@ -64,6 +64,8 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   if (out.empty())
     out = (fs::path("runs") / (fs::path(a.config).stem().string() + "-" + job.job.test)).string();
 
+  // One run at a time in a results directory.
+  const ResultsLock lock(out);
   std::string state, state_test;
   if (resuming) {
     // The newest checkpoint, or the one before it when the newest does not
@@ -79,8 +81,9 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     if (state_test != job.job.test)
       throw Error(fmt::format("{}: the checkpoint is of a {} test, the config of a {} test", out,
                               state_test, job.job.test));
-  } else {
-    prepare_results_dir(out, a.force);
+  } else if (const std::size_t removed = prepare_results_dir(out, a.force); removed > 0) {
+    fmt::print(stderr, "rockdem: --force: removed {} files and folders of the earlier run in {}\n",
+               removed, out);
   }
 
   ProgressLine line("rockdem " + job.job.test, a.quiet);

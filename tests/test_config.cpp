@@ -2,12 +2,17 @@
 // names the file, the key and the value; the command line does not run.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "core/error.hpp"
 #include "io/job_config.hpp"
@@ -191,6 +196,50 @@ TEST(Cli, ThreadCountsOutsideTheDocumentedRangeAreRefused) {
       EXPECT_NE(err.find("--threads"), std::string::npos) << command << ": " << err;
       EXPECT_FALSE(fs::exists(out)) << command;
     }
+}
+
+TEST(Cli, ForceLeavesOnlyTheNewRunsFilesAndKeepsTheUsers) {
+  const std::string cfg = write_config("force.toml", kTinyTension);
+  const std::string out = temp_dir("force_out");
+  ASSERT_EQ(run_cli("run " + cfg + " --out " + out + " --quiet --set output.vtk_strain=1e-5"), 0);
+  ASSERT_TRUE(fs::exists(fs::path(out) / "vtk"));
+  std::ofstream(fs::path(out) / "stress_strain.png") << "an old figure";
+  std::ofstream(fs::path(out) / "notes.txt") << "the user's own";
+  std::string err;
+  ASSERT_EQ(run_cli("run " + cfg + " --out " + out + " --quiet --force", &err), 0);
+  EXPECT_FALSE(fs::exists(fs::path(out) / "vtk"));  // not the new run's
+  EXPECT_FALSE(fs::exists(fs::path(out) / "stress_strain.png"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "notes.txt"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "summary.json"));
+  EXPECT_NE(err.find("removed"), std::string::npos) << err;  // said so
+  EXPECT_FALSE(fs::exists(fs::path(out) / ".rockdem.lock"));
+}
+
+TEST(Cli, ASecondRunIntoABusyDirectoryIsRefused) {
+  const std::string cfg =
+      write_config("busy.toml",
+                   "[specimen]\ncount = 800\nwidth = 0.0215\nheight = 0.043\ngamma_int = 1.4\n"
+                   "[test]\ntype = \"ucs\"\n");
+  const std::string out = temp_dir("busy_out");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    freopen("/dev/null", "w", stderr);
+    freopen("/dev/null", "w", stdout);
+    execl(ROCKDEM_BINARY, ROCKDEM_BINARY, "run", cfg.c_str(), "--out", out.c_str(), "--quiet",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int k = 0; k < 600 && !fs::exists(fs::path(out) / "config.toml"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::string err;
+  const int second = run_cli("run " + cfg + " --out " + out + " --quiet --force", &err);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);  // the first run is not disturbed
+  if (second == 0) GTEST_SKIP() << "the first run finished before the second started";
+  EXPECT_NE(err.find("in use by another rockdem run"), std::string::npos) << err;
+  EXPECT_TRUE(fs::exists(fs::path(out) / "summary.json"));
 }
 
 TEST(Cli, RunWritesResultsAndNeverOverwritesThemSilently) {

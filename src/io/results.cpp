@@ -1,5 +1,9 @@
 #include "io/results.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -13,16 +17,49 @@ namespace rockdem {
 
 namespace fs = std::filesystem;
 
-void prepare_results_dir(const std::string& dir, bool force) {
+constexpr const char* kLockName = ".rockdem.lock";
+
+namespace {
+// What a run (or an envelope, or a calibration) writes into its directory.
+bool written_by_rockdem(const fs::path& p) {
+  static const char* kNames[] = {
+      "series.csv",     "cracks.csv",          "summary.json", "config.toml", "packing.txt",
+      "checkpoint.bin", "checkpoint.prev.bin", "vtk",          "points.csv",  "fit.json",
+      "report.md"};
+  const std::string name = p.filename().string();
+  for (const char* n : kNames)
+    if (name == n) return true;
+  if (name == "envelope.csv" || name.rfind("sigma3_", 0) == 0) return true;  // an envelope's
+  const std::string ext = p.extension().string();
+  return ext == ".png" || ext == ".tmp";
+}
+}  // namespace
+
+std::size_t prepare_results_dir(const std::string& dir, bool force) {
   std::error_code ec;
+  std::size_t removed = 0;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec))
       throw Error(fmt::format("results path '{}' exists and is not a directory", dir));
-    if (!fs::is_empty(dir, ec) && !force)
+    bool holds = false;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.path().filename() != kLockName) holds = true;
+    if (holds && !force)
       throw Error(fmt::format(
           "results directory '{}' already holds results; choose another --out or pass --force "
           "to replace them",
           dir));
+    if (holds) {
+      std::vector<fs::path> old;
+      for (const auto& e : fs::directory_iterator(dir, ec))
+        if (written_by_rockdem(e.path())) old.push_back(e.path());
+      for (const fs::path& p : old) {
+        fs::remove_all(p, ec);
+        if (ec)
+          throw Error(fmt::format("--force: cannot remove '{}': {}", p.string(), ec.message()));
+        ++removed;
+      }
+    }
   }
   fs::create_directories(dir, ec);
   if (ec) throw Error(fmt::format("cannot create results directory '{}': {}", dir, ec.message()));
@@ -33,6 +70,36 @@ void prepare_results_dir(const std::string& dir, bool force) {
     if (!f) throw Error(fmt::format("results directory '{}' is not writable", dir));
   }
   fs::remove(probe, ec);
+  return removed;
+}
+
+ResultsLock::ResultsLock(const std::string& dir) : path_((fs::path(dir) / kLockName).string()) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw Error(fmt::format("cannot create the lock file '{}'", path_));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char pid[32] = {0};
+    const auto n = ::read(fd_, pid, sizeof pid - 1);
+    ::close(fd_);
+    fd_ = -1;
+    throw Error(fmt::format(
+        "results directory '{}' is in use by another rockdem run{}: wait for it to finish or "
+        "choose another --out",
+        dir,
+        n > 0 ? fmt::format(" (process {})", std::string(pid, static_cast<std::size_t>(n))) : ""));
+  }
+  const std::string me = std::to_string(::getpid());
+  if (::ftruncate(fd_, 0) == 0 && ::write(fd_, me.data(), me.size()) < 0) {
+    // The pid is only a courtesy for the message above.
+  }
+}
+
+ResultsLock::~ResultsLock() {
+  if (fd_ < 0) return;
+  std::error_code ec;
+  fs::remove(path_, ec);  // while still held: no other run can hold it now
+  ::close(fd_);
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {

@@ -12,8 +12,26 @@
 namespace rockdem {
 
 // Creates dir; if it already holds files, refuses unless force is set (then
-// the files rockdem writes are replaced, nothing else is touched).
-void prepare_results_dir(const std::string& dir, bool force);
+// the files an earlier run wrote there are removed, so that none of them is
+// taken for the new run's, and nothing else is touched). Returns how many
+// files and folders of an earlier run were removed.
+std::size_t prepare_results_dir(const std::string& dir, bool force);
+
+// An exclusive lock on a results directory for the life of the object (an
+// advisory lock on DIR/.rockdem.lock, released by the system if the process
+// dies): a second run into the same directory is refused with a message
+// saying so, before it writes anything.
+class ResultsLock {
+ public:
+  explicit ResultsLock(const std::string& dir);
+  ~ResultsLock();
+  ResultsLock(const ResultsLock&) = delete;
+  ResultsLock& operator=(const ResultsLock&) = delete;
+
+ private:
+  int fd_ = -1;
+  std::string path_;
+};
 
 void write_series_csv(const std::string& path, const std::vector<Measurement>& series);
 void write_cracks_csv(const std::string& path, const std::vector<CrackRecord>& cracks);
