@@ -193,5 +193,47 @@ TEST(PackingFile, BadLinesAreRefusedWithFileAndLine) {
   expect_read_error("# nothing\n", "holds no spheres");
 }
 
+TEST(PackingFile, AStraySphereFarFromTheBulkIsRefusedByLine) {
+  const Packing& p = test::small_packing(800);
+  const std::string path = temp_path("stray.txt");
+  {
+    std::ofstream f(path);
+    f.precision(17);
+    f << "# a packing with one stray sphere\n";
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec3 x = i == 500 ? Vec3{100.0, 0.01, 0.02} : p.pos[i];
+      f << x.x << ' ' << x.y << ' ' << x.z << ' ' << p.radius[i] << '\n';
+    }
+  }
+  try {
+    read_packing(path);
+    ADD_FAILURE() << "a stray sphere 100 m away was accepted";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("line 502"), std::string::npos) << m;  // the comment is line 1
+    EXPECT_NE(m.find("outside the bulk"), std::string::npos) << m;
+  }
+  // The same packing without it reads (no false alarm on a real specimen).
+  const std::string clean = temp_path("clean.txt");
+  write_packing(clean, p, "");
+  EXPECT_EQ(read_packing(clean).size(), p.size());
+}
+
+TEST(PackingFile, AShapeHeaderThatDisagreesWithTheSpheresIsRefused) {
+  const Packing& p = test::small_packing(800);
+  Packing wrong = p;
+  wrong.shape.height *= 2.0;  // the header claims twice the height
+  const std::string path = temp_path("wrong_shape.txt");
+  write_packing(path, wrong, "");
+  try {
+    read_packing(path);
+    ADD_FAILURE() << "a header of twice the height was accepted";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("header says " + wrong.shape.describe()), std::string::npos) << m;
+    EXPECT_NE(m.find("the spheres span"), std::string::npos) << m;  // both sizes named
+  }
+}
+
 }  // namespace
 }  // namespace rockdem

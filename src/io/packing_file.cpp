@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/error.hpp"
 
@@ -53,10 +54,55 @@ bool parse_shape(const std::string& line, SpecimenShape& shape) {
 }
 }  // namespace
 
+namespace {
+
+// A '# shape' header may differ from the spheres' extent by this fraction
+// (spheres a little inside the box, or pressing into its walls).
+constexpr double kShapeTolerance = 0.05;
+
+// Spheres far outside the bulk of the packing (a stray line, a unit slip)
+// would set the specimen's outline and ruin every measurement: refused by
+// line. The bulk is the 1st to 99th percentile of the centres on each axis;
+// a sphere more than 20 % of that span (plus its diameter) outside it is
+// an outlier. Small packings (under 100 spheres) are taken as they are.
+void reject_outliers(const std::string& path, const Packing& p,
+                     const std::vector<std::size_t>& line_of) {
+  const std::size_t n = p.size();
+  if (n < 100) return;
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> c(n);
+    for (std::size_t i = 0; i < n; ++i) c[i] = p.pos[i][a];
+    std::vector<double> sorted = c;
+    const std::size_t k1 = n / 100, k99 = n - 1 - n / 100;
+    std::nth_element(sorted.begin(), sorted.begin() + k1, sorted.end());
+    const double q1 = sorted[k1];
+    std::nth_element(sorted.begin(), sorted.begin() + k99, sorted.end());
+    const double q99 = sorted[k99];
+    const double margin = 0.2 * (q99 - q1);
+    std::vector<std::size_t> bad;
+    for (std::size_t i = 0; i < n; ++i)
+      if (c[i] < q1 - margin - 2 * p.radius[i] || c[i] > q99 + margin + 2 * p.radius[i])
+        bad.push_back(i);
+    if (bad.empty()) continue;
+    std::vector<std::string> where;
+    for (std::size_t b = 0; b < std::min<std::size_t>(bad.size(), 5); ++b)
+      where.push_back(fmt::format("line {} ({:g}, {:g}, {:g})", line_of[bad[b]], p.pos[bad[b]].x,
+                                  p.pos[bad[b]].y, p.pos[bad[b]].z));
+    throw Error(fmt::format(
+        "packing file '{}': {} sphere(s) lie far outside the bulk of the specimen ({} from "
+        "{:.6g} to {:.6g} m): {}{}; remove them",
+        path, bad.size(), "xyz"[a], q1, q99, fmt::join(where, ", "),
+        bad.size() > 5 ? ", ..." : ""));
+  }
+}
+
+}  // namespace
+
 Packing read_packing(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw Error(fmt::format("cannot open packing file '{}'", path));
   Packing p;
+  std::vector<std::size_t> line_of;  // of each sphere, for messages
   bool has_shape = false;
   std::string line;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
@@ -96,17 +142,28 @@ Packing read_packing(const std::string& path) {
       throw Error(fmt::format("{}:{}: radius {} must be positive", path, number, v[3]));
     p.pos.push_back({v[0], v[1], v[2]});
     p.radius.push_back(v[3]);
+    line_of.push_back(number);
   }
   if (p.size() == 0) throw Error(fmt::format("packing file '{}' holds no spheres", path));
-  if (!has_shape) {
-    Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
-            std::numeric_limits<double>::max()};
-    Vec3 hi{-lo.x, -lo.y, -lo.z};
-    for (std::size_t i = 0; i < p.size(); ++i)
-      for (int a = 0; a < 3; ++a) {
-        lo[a] = std::min(lo[a], p.pos[i][a] - p.radius[i]);
-        hi[a] = std::max(hi[a], p.pos[i][a] + p.radius[i]);
-      }
+  reject_outliers(path, p, line_of);
+  Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+          std::numeric_limits<double>::max()};
+  Vec3 hi{-lo.x, -lo.y, -lo.z};
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], p.pos[i][a] - p.radius[i]);
+      hi[a] = std::max(hi[a], p.pos[i][a] + p.radius[i]);
+    }
+  if (has_shape) {
+    // The header must describe the spheres that follow it.
+    const double want[3] = {p.shape.wx, p.shape.wy, p.shape.height};
+    for (int a = 0; a < 3; ++a)
+      if (std::abs((hi[a] - lo[a]) / want[a] - 1.0) > kShapeTolerance)
+        throw Error(fmt::format(
+            "packing file '{}': its '# shape' header says {} but the spheres span {:.6g} x "
+            "{:.6g} x {:.6g} m; correct or remove the header",
+            path, p.shape.describe(), hi.x - lo.x, hi.y - lo.y, hi.z - lo.z));
+  } else {
     for (Vec3& x : p.pos) x -= lo;
     p.shape = SpecimenShape::prism(hi.x - lo.x, hi.y - lo.y, hi.z - lo.z);
   }
