@@ -65,7 +65,24 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     out = (fs::path("runs") / (fs::path(a.config).stem().string() + "-" + job.job.test)).string();
 
   // One run at a time in a results directory.
+  const bool dir_existed = fs::exists(out);
   const ResultsLock lock(out);
+  // A run refused before its first step (a bad packing, an impossible
+  // specimen) leaves nothing behind: the files it wrote go, and so does the
+  // directory if this run made it. Dismissed once the test starts.
+  struct UndoUnstarted {
+    std::string dir;
+    bool made_dir, armed;
+    ~UndoUnstarted() {
+      if (!armed) return;
+      std::error_code ec;
+      for (const char* f : {"config.toml", "packing.txt"}) fs::remove(fs::path(dir) / f, ec);
+      bool empty = true;
+      for (const auto& e : fs::directory_iterator(dir, ec))
+        if (e.path().filename() != ".rockdem.lock") empty = false;
+      if (made_dir && empty) fs::remove_all(dir, ec);
+    }
+  } undo{out, !dir_existed, !resuming};
   std::string state, state_test;
   if (resuming) {
     // The newest checkpoint, or the one before it when the newest does not
@@ -143,6 +160,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     }
   };
   const auto before = [&](LabRun& run) {
+    undo.armed = false;  // the test has started: from here on its results are kept
     if (!resuming) return;
     ArchiveReader r(state);
     run.load(r);

@@ -242,6 +242,20 @@ TEST(Cli, ASecondRunIntoABusyDirectoryIsRefused) {
   EXPECT_TRUE(fs::exists(fs::path(out) / "summary.json"));
 }
 
+TEST(Cli, ARunRefusedBeforeItStartsLeavesNoResultsDirectory) {
+  const std::string packing = temp_dir("overlapping.txt");
+  std::ofstream(packing) << "0 0 0 0.001\n0.0005 0 0 0.001\n0.003 0 0 0.001\n";
+  const std::string cfg = write_config("overlapping.toml", kTinyTension);
+  const std::string out = temp_dir("overlapping_out");
+  std::string err;
+  EXPECT_NE(run_cli("run " + cfg + " --set specimen.packing=" + packing + " --out " + out, &err),
+            0);
+  EXPECT_NE(err.find("overlap"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out)) << "a refused run left " << out;
+  // So a corrected rerun into the same directory is not refused as "already holds results".
+  EXPECT_EQ(run_cli("run " + cfg + " --out " + out + " --quiet"), 0);
+}
+
 TEST(Cli, RunWritesResultsAndNeverOverwritesThemSilently) {
   const std::string cfg = write_config("tiny.toml", kTinyTension);
   const std::string out = temp_dir("tiny_out");
