@@ -1,7 +1,11 @@
 // `rockdem run CONFIG.toml [--set section.key=value ...] [--out DIR]`: one lab
 // test from a config, results written to DIR.
+#include <unistd.h>
 #include <chrono>
+
 #include <csignal>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -30,6 +34,18 @@ namespace {
 
 std::string in(const std::string& dir, const char* name) {
   return (fs::path(dir) / name).string();
+}
+
+// What a second Ctrl-C (or SIGTERM) prints as it stops the run at once:
+// kept ready in a plain buffer, since a signal handler may only write(2).
+char g_stop_hint[4096] = "rockdem: stopped at once\n";
+
+void set_stop_hint(const std::string& out) {
+  const std::string hint = fmt::format(
+      "rockdem: stopped at once, without a new checkpoint; if {} holds one (checkpoint.bin or "
+      "checkpoint.prev.bin), continue with: rockdem run --resume {}\n",
+      out, out);
+  std::snprintf(g_stop_hint, sizeof g_stop_hint, "%s", hint.c_str());
 }
 
 void write_summary(const std::string& out, const JobConfig& job, const Config& cfg,
@@ -63,6 +79,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   if (out.empty()) out = job.output.dir;
   if (out.empty())
     out = (fs::path("runs") / (fs::path(a.config).stem().string() + "-" + job.job.test)).string();
+  set_stop_hint(out);
 
   // One run at a time in a results directory.
   const bool dir_existed = fs::exists(out);
@@ -249,9 +266,14 @@ namespace {
 // Exit code of a run that was interrupted (and can be resumed).
 constexpr int kInterruptedExit = 3;
 
+// The first SIGINT/SIGTERM asks the run to stop at the next step with a
+// checkpoint; a second one stops at once, saying how to resume.
 extern "C" void on_signal(int sig) {
-  interrupt_flag().store(true);
-  std::signal(sig, SIG_DFL);  // a second one stops at once
+  if (interrupt_flag().exchange(true)) {
+    const ssize_t ignored = ::write(2, g_stop_hint, std::strlen(g_stop_hint));
+    (void)ignored;
+    ::_exit(128 + sig);
+  }
 }
 
 int run(const RunArgs& a) {

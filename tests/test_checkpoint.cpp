@@ -266,5 +266,32 @@ TEST(Cli, InterruptedRunResumesToByteIdenticalResults) {
   EXPECT_EQ(slurp(fs::path(damaged) / "cracks.csv"), slurp(fs::path(whole) / "cracks.csv"));
 }
 
+TEST(Cli, ASecondInterruptStopsAtOnceAndSaysHowToResume) {
+  const std::string cfg = temp_dir("twice.toml");
+  std::ofstream(cfg) << kConfig;
+  const std::string part = temp_dir("twice"), log = temp_dir("twice.log");
+  const std::string cache = temp_dir("twice_cache");  // no cached packing: a setup that lasts
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setenv("ROCKDEM_CACHE", cache.c_str(), 1);
+    freopen(log.c_str(), "w", stderr);
+    freopen("/dev/null", "w", stdout);
+    execl(ROCKDEM_BINARY, ROCKDEM_BINARY, "run", cfg.c_str(), "--out", part.c_str(), "--quiet",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int k = 0; k < 600 && !fs::exists(fs::path(part) / "config.toml"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  kill(pid, SIGINT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // two signals, not one pending
+  kill(pid, SIGINT);                                            // impatient: stop now
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  if (WEXITSTATUS(status) == 3) GTEST_SKIP() << "the first interrupt finished the run's checkpoint";
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
+  EXPECT_NE(slurp(log).find("rockdem run --resume " + part), std::string::npos) << slurp(log);
+}
+
 }  // namespace
 }  // namespace rockdem
