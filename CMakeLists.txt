@@ -55,6 +55,7 @@ if(ROCKDEM_TESTS)
   file(GLOB ROCKDEM_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*.cpp)
   add_executable(rockdem_tests ${ROCKDEM_TEST_SOURCES})
   target_link_libraries(rockdem_tests PRIVATE rockdem_lib GTest::gtest GTest::gtest_main)
+  target_include_directories(rockdem_tests PRIVATE ${PROJECT_SOURCE_DIR})  # app/ headers
   target_compile_definitions(rockdem_tests PRIVATE
     ROCKDEM_BINARY="$<TARGET_FILE:rockdem>")
   add_dependencies(rockdem_tests rockdem)

@@ -4,7 +4,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -44,10 +46,14 @@ class ProgressLine {
   }
   ~ProgressLine() { done(); }
 
+  // Whole seconds under an hour, whole minutes above: rounded first, then
+  // split, so 59.6 s is "1m00s" and never "60s" or "2m60s".
   static std::string duration(double s) {
-    if (s < 60) return fmt::format("{:.0f}s", s);
-    if (s < 3600) return fmt::format("{:.0f}m{:02.0f}s", std::floor(s / 60), std::fmod(s, 60));
-    return fmt::format("{:.0f}h{:02.0f}m", std::floor(s / 3600), std::fmod(s / 60, 60));
+    const long long t = std::llround(std::max(0.0, s));
+    if (t < 60) return fmt::format("{}s", t);
+    if (t < 3600) return fmt::format("{}m{:02}s", t / 60, t % 60);
+    const long long minutes = std::llround(std::max(0.0, s) / 60.0);
+    return fmt::format("{}h{:02}m", minutes / 60, minutes % 60);
   }
 
  private:
