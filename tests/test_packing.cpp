@@ -12,6 +12,7 @@
 #include "geometry/cell_grid.hpp"
 #include "geometry/space_filling_curve.hpp"
 #include "helpers.hpp"
+#include "io/packing_cache.hpp"
 #include "io/packing_file.hpp"
 
 namespace rockdem {
@@ -127,14 +128,18 @@ TEST(Packing, SpaceFillingOrderPutsNeighboursNearInMemory) {
     std::swap(shuffled.pos[i], shuffled.pos[j]);
     std::swap(shuffled.radius[i], shuffled.radius[j]);
   }
-  const std::vector<std::uint32_t> order = morton_order(shuffled.pos);
   Packing sorted = shuffled;
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    sorted.pos[k] = shuffled.pos[order[k]];
-    sorted.radius[k] = shuffled.radius[order[k]];
-  }
+  sort_along_space_filling_curve(sorted);
   EXPECT_LT(mean_index_distance(sorted), 0.2 * mean_index_distance(shuffled));
   EXPECT_LT(mean_index_distance(p), 0.2 * mean_index_distance(shuffled));
+  // A packing read from a file is put in the curve's order too.
+  const std::string path = temp_path("shuffled.txt");
+  write_packing(path, shuffled, "");
+  SpecimenConfig s;
+  s.packing_file = path;
+  const Packing read = obtain_packing(s, {});
+  ASSERT_EQ(read.size(), p.size());
+  EXPECT_LT(mean_index_distance(read), 0.2 * mean_index_distance(shuffled));
 }
 
 TEST(PackingFile, RoundTripIsExact) {

@@ -385,14 +385,23 @@ Packing generate_packing(const PackingOptions& o, std::uint64_t* steps_out) {
 
   Packing out;
   out.shape = shape;
-  const std::vector<std::uint32_t> order = morton_order(c.pos());
-  out.pos.resize(n);
-  out.radius.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    out.pos[k] = c.pos()[order[k]];
-    out.radius[k] = c.radius()[order[k]];
-  }
+  out.pos.assign(c.pos().begin(), c.pos().end());
+  out.radius.assign(c.radius().begin(), c.radius().end());
+  sort_along_space_filling_curve(out);
   return out;
+}
+
+void sort_along_space_filling_curve(Packing& p) {
+  const std::vector<std::uint32_t> order = morton_order(p.pos);
+  Packing sorted;
+  sorted.shape = p.shape;
+  sorted.pos.resize(p.size());
+  sorted.radius.resize(p.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    sorted.pos[k] = p.pos[order[k]];
+    sorted.radius[k] = p.radius[order[k]];
+  }
+  p = std::move(sorted);
 }
 
 double interior_porosity(const Packing& p, double margin, int resolution) {

@@ -56,6 +56,12 @@ struct PackingReport {
 // come out in space-filling-curve order.
 Packing generate_packing(const PackingOptions& options, std::uint64_t* steps = nullptr);
 
+// Puts the spheres in the order of a space-filling curve (Morton), so that
+// neighbours, and so bonded pairs, are near in memory: the engine's speed,
+// and its scaling over threads, depend on it. Generated packings come in
+// this order; a packing read from a file is put in it too.
+void sort_along_space_filling_curve(Packing& p);
+
 // Porosity inside the shape shrunk by `margin` on every side: the fraction of
 // the points of a regular lattice (`resolution` points along the shortest
 // side of that region) that lie in no sphere.

@@ -31,7 +31,13 @@ std::string packing_cache_name(const PackingOptions& o) {
 
 Packing obtain_packing(const SpecimenConfig& s,
                        const std::function<void(double, std::uint64_t)>& progress) {
-  if (!s.packing_file.empty()) return read_packing(s.packing_file);
+  if (!s.packing_file.empty()) {
+    // A file keeps its spheres, not its order (engine speed; the results
+    // directory's packing.txt is written in the new order).
+    Packing p = read_packing(s.packing_file);
+    sort_along_space_filling_curve(p);
+    return p;
+  }
   const std::string dir = packing_cache_dir();
   const fs::path cached = dir.empty() ? fs::path() : fs::path(dir) / packing_cache_name(s.packing);
   std::error_code ec;
