@@ -1,6 +1,8 @@
 // Specimens: dense packings, packing files, bonds by interaction range.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -140,6 +142,27 @@ TEST(Packing, SpaceFillingOrderPutsNeighboursNearInMemory) {
   const Packing read = obtain_packing(s, {});
   ASSERT_EQ(read.size(), p.size());
   EXPECT_LT(mean_index_distance(read), 0.2 * mean_index_distance(shuffled));
+}
+
+TEST(Packing, ASpecimenTooLargeForTheMachineIsRefusedBeforeAllocating) {
+  EXPECT_NO_THROW(check_memory_for(10000, 24e9));
+  try {
+    check_memory_for(100000000, 24e9);  // the largest count the config allows
+    ADD_FAILURE() << "10^8 spheres in 24 GB accepted";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("200.0 GB"), std::string::npos) << m;  // what it needs
+    EXPECT_NE(m.find("24.0 GB"), std::string::npos) << m;   // what there is
+  }
+  // And through obtain_packing, on this machine, at once (if it is smaller
+  // than the 200 GB such a specimen needs).
+  const double memory =
+      static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  if (memory < 150e9) {
+    SpecimenConfig s;
+    s.packing.count = 100000000;
+    EXPECT_THROW(obtain_packing(s, {}), Error);
+  }
 }
 
 TEST(PackingFile, RoundTripIsExact) {

@@ -29,8 +29,30 @@ std::string packing_cache_name(const PackingOptions& o) {
                      o.floater_contacts);
 }
 
+namespace {
+// Bytes a run holds per sphere at most, packing generation included (the
+// process peak of bench/RESULTS.md at 10^4 spheres, the largest per sphere).
+constexpr double kBytesPerSphere = 2000.0;
+
+double physical_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), size = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && size > 0 ? static_cast<double>(pages) * static_cast<double>(size) : 0.0;
+}
+}  // namespace
+
+void check_memory_for(std::size_t spheres, double available_bytes) {
+  if (available_bytes <= 0.0) available_bytes = physical_memory_bytes();
+  const double need = kBytesPerSphere * static_cast<double>(spheres);
+  if (available_bytes > 0.0 && need > 0.8 * available_bytes)
+    throw Error(
+        fmt::format("{} spheres need about {:.1f} GB (some {:.0f} bytes each) and this machine has "
+                    "{:.1f} GB of memory: use fewer spheres (specimen.count) or a larger machine",
+                    spheres, need / 1e9, kBytesPerSphere, available_bytes / 1e9));
+}
+
 Packing obtain_packing(const SpecimenConfig& s,
                        const std::function<void(double, std::uint64_t)>& progress) {
+  if (s.packing_file.empty()) check_memory_for(s.packing.count);
   if (!s.packing_file.empty()) {
     // A file keeps its spheres, not its order (engine speed; the results
     // directory's packing.txt is written in the new order).

@@ -17,6 +17,10 @@ std::string packing_cache_dir();
 // The file name a generated packing is cached under.
 std::string packing_cache_name(const PackingOptions& o);
 
+// Refuses, before anything is allocated, a specimen of `spheres` that would
+// not fit in memory (available_bytes: the machine's when 0), naming both.
+void check_memory_for(std::size_t spheres, double available_bytes = 0.0);
+
 Packing obtain_packing(const SpecimenConfig& s,
                        const std::function<void(double, std::uint64_t)>& progress = {});
 
