@@ -280,8 +280,9 @@ TEST(Cli, ASecondInterruptStopsAtOnceAndSaysHowToResume) {
           static_cast<char*>(nullptr));
     _exit(127);
   }
-  for (int k = 0; k < 600 && !fs::exists(fs::path(part) / "config.toml"); ++k)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  // Both while the packing is made (about a second with an empty cache),
+  // where the first cannot be acted on yet.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   kill(pid, SIGINT);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // two signals, not one pending
   kill(pid, SIGINT);                                            // impatient: stop now
