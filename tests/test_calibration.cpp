@@ -32,6 +32,21 @@ Measured stand_in(const MicroParams& p, Probe probe) {
   return m;
 }
 
+// The search, step by step, for a failure message.
+std::string describe(const CalibrationResult& r, const CalibrationTargets& t) {
+  std::string out =
+      fmt::format("{} simulations; targets E {:.4g} nu {:.4g} st {:.4g} sc {:.4g}\n", r.simulations,
+                  t.young_modulus, t.poisson_ratio, t.tensile_strength, t.compressive_strength);
+  for (const CalibrationStep& h : r.history)
+    out += fmt::format(
+        "  {:2d} {:<26} N {:5.2f} E_eq {:.3g} kn/ks {:.3f} t {:.3g} c {:.3g} -> E {:.3g} nu {:.3f} "
+        "st {:.3g} sc {:.3g}\n",
+        h.simulation, h.stage, h.params.coordination, h.params.young_eq, h.params.kn_over_ks,
+        h.params.tensile_strength, h.params.cohesion, h.measured.young_modulus,
+        h.measured.poisson_ratio, h.measured.tensile_strength, h.measured.compressive_strength);
+  return out;
+}
+
 TEST(Calibration, ReachesEveryTargetOnAStandIn) {
   CalibrationTargets t;  // Lac du Bonnet: 69 GPa, 0.26, 9.3 MPa, 200 MPa
   const CalibrationResult r = calibrate(t, initial_guess(t), stand_in);
@@ -67,18 +82,7 @@ TEST(Calibration, MovesTheCoordinationWhenSigmaCNoLongerDependsOnC) {
   CalibrationTargets t;
   const MicroParams start = initial_guess(t);
   const CalibrationResult r = calibrate(t, start, saturating);
-  std::string history;
-  for (const CalibrationStep& h : r.history)
-    history += fmt::format(
-        "  {:2d} {:<26} N {:5.2f} E_eq {:.3g} kn/ks {:.3f} t {:.3g} c {:.3g} -> E {:.3g} nu {:.3f} "
-        "st {:.3g} sc {:.3g}\n",
-        h.simulation, h.stage, h.params.coordination, h.params.young_eq, h.params.kn_over_ks,
-        h.params.tensile_strength, h.params.cohesion, h.measured.young_modulus,
-        h.measured.poisson_ratio, h.measured.tensile_strength, h.measured.compressive_strength);
-  EXPECT_TRUE(r.converged) << r.simulations << " simulations; targets E " << t.young_modulus
-                           << " nu " << t.poisson_ratio << " st " << t.tensile_strength << " sc "
-                           << t.compressive_strength << "\n"
-                           << history;
+  EXPECT_TRUE(r.converged) << describe(r, t);
   EXPECT_NEAR(r.achieved.compressive_strength / t.compressive_strength, 1.0, t.tolerance);
   EXPECT_GE(r.params.coordination, start.coordination + 1.0);
   ASSERT_FALSE(r.notes.empty());
@@ -160,18 +164,7 @@ TEST(Calibration, SyntheticRoundTripThroughRealSimulations) {
       calibrate(t, initial_guess(t), [&](const MicroParams& p, Probe probe) {
         return simulate(p, probe, t.compressive_strength);
       });
-  std::string history;
-  for (const CalibrationStep& h : r.history)
-    history += fmt::format(
-        "  {:2d} {:<26} N {:5.2f} E_eq {:.3g} kn/ks {:.3f} t {:.3g} c {:.3g} -> E {:.3g} nu {:.3f} "
-        "st {:.3g} sc {:.3g}\n",
-        h.simulation, h.stage, h.params.coordination, h.params.young_eq, h.params.kn_over_ks,
-        h.params.tensile_strength, h.params.cohesion, h.measured.young_modulus,
-        h.measured.poisson_ratio, h.measured.tensile_strength, h.measured.compressive_strength);
-  EXPECT_TRUE(r.converged) << r.simulations << " simulations; targets E " << t.young_modulus
-                           << " nu " << t.poisson_ratio << " st " << t.tensile_strength << " sc "
-                           << t.compressive_strength << "\n"
-                           << history;
+  EXPECT_TRUE(r.converged) << describe(r, t);
   EXPECT_NEAR(r.achieved.young_modulus / t.young_modulus, 1.0, t.tolerance);
   EXPECT_NEAR(r.achieved.poisson_ratio / t.poisson_ratio, 1.0, t.tolerance);
   EXPECT_NEAR(r.achieved.tensile_strength / t.tensile_strength, 1.0, t.tolerance);
