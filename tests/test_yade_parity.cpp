@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include "core/units.hpp"
@@ -251,6 +252,49 @@ TEST_P(YadeParity10k, TensionMatchesYadesRecordedCurve) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Table2, YadeParity10k, ::testing::Values("1.00", "1.25", "1.50"));
+
+// The Table 3 granite UCS on the same packing, at twice the default rate (as
+// YADE's recorded run), with the gamma_int YADE used: the same bonds, the
+// peak within 7 %, the curve within 3 % of the peak up to 70 % of YADE's.
+// (Up to 90 % the curves differ by 6-7 % of the peak at one local stress
+// drop near 75 %, whose timing differs by ~0.005 % strain; two rockdem runs
+// that differ only in the order of the force sums differ there by 3.9 %:
+// docs/PARITY.md.)
+TEST(YadeParity10kUcs, GraniteMatchesYadesRecordedCurve) {
+  const std::string out = (std::filesystem::temp_directory_path() / "rockdem_parity_ucs").string();
+  std::filesystem::remove_all(out);
+  const std::string yade_json = slurp(kDir + "10k/yade-ucs-granite.json");
+  const double gamma = json_number(yade_json, "gamma_int");
+  // examples/granite-table3.toml bonding by YADE's gamma_int instead of N = 13.
+  const std::string config = out + ".toml";
+  {
+    std::ifstream in(std::string(ROCKDEM_SOURCE_DIR) + "/examples/granite-table3.toml");
+    std::ofstream to(config);
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("coordination", 0) != 0) to << line << '\n';
+  }
+  const std::string cmd = std::string(ROCKDEM_BINARY) + " run " + config +
+                          " --set specimen.packing=" + kDir + "yade-packing.txt" +
+                          " --set test.strain_per_transit=8e-6 --out " + out + " --quiet" +
+                          fmt::format(" --set specimen.gamma_int={}", gamma) + " >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const std::string summary = slurp(out + "/summary.json");
+  EXPECT_EQ(json_number(summary, "bonds"), json_number(yade_json, "bonds"));
+  const Curve yade = read_curve(kDir + "10k/yade-ucs-granite.csv");
+  const Curve ours = read_curve(out + "/series.csv");
+  const double peak = yade.peak();
+  EXPECT_NEAR(ours.peak() / peak, 1.0, 0.07) << "rockdem " << ours.peak() << ", YADE " << peak;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < yade.strain.size() && yade.stress[k] <= 0.7 * peak; ++k) {
+    const double s = ours.at(yade.strain[k]);
+    ASSERT_FALSE(std::isnan(s));
+    worst = std::max(worst, std::abs(s - yade.stress[k]) / peak);
+  }
+  EXPECT_LT(worst, 0.03);
+  std::printf("  UCS: peak %.3f MPa (YADE %.3f), curve to 70 %% within %.2f %% of the peak\n",
+              ours.peak() / 1e6, peak / 1e6, 100 * worst);
+  std::filesystem::remove_all(out);
+}
 
 }  // namespace
 }  // namespace rockdem

@@ -25,8 +25,10 @@ class JsonWriter {
     after_key_ = true;
     return *this;
   }
+  // The shortest text that reads back as the same double: a value taken
+  // from summary.json (gamma_int, say) reproduces the run exactly.
   JsonWriter& value(double v) {
-    return raw(std::isfinite(v) ? fmt::format("{:.12g}", v) : std::string("null"));
+    return raw(std::isfinite(v) ? fmt::format("{}", v) : std::string("null"));
   }
   JsonWriter& value(int v) { return raw(std::to_string(v)); }
   JsonWriter& value(long v) { return raw(std::to_string(v)); }
