@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -217,6 +218,19 @@ Curve read_curve(const std::string& path) {
   return c;
 }
 
+// The largest |ours - YADE| at YADE's records up to `fraction` of its peak,
+// as a fraction of that peak; infinity if our curve ends before.
+double largest_difference(const Curve& yade, const Curve& ours, double fraction) {
+  const double peak = yade.peak();
+  double worst = 0.0;
+  for (std::size_t k = 0; k < yade.strain.size() && yade.stress[k] <= fraction * peak; ++k) {
+    const double s = ours.at(yade.strain[k]);
+    if (std::isnan(s)) return std::numeric_limits<double>::infinity();
+    worst = std::max(worst, std::abs(s - yade.stress[k]) / peak);
+  }
+  return worst;
+}
+
 class YadeParity10k : public ::testing::TestWithParam<std::string> {};
 
 // Direct tension on YADE's 10 518-sphere packing for a row of Table 2: the
@@ -239,12 +253,7 @@ TEST_P(YadeParity10k, TensionMatchesYadesRecordedCurve) {
   const Curve ours = read_curve(out + "/series.csv");
   const double peak = yade.peak();
   EXPECT_NEAR(ours.peak() / peak, 1.0, 0.03) << "rockdem " << ours.peak() << ", YADE " << peak;
-  double worst = 0.0;
-  for (std::size_t k = 0; k < yade.strain.size() && yade.stress[k] <= 0.9 * peak; ++k) {
-    const double s = ours.at(yade.strain[k]);
-    ASSERT_FALSE(std::isnan(s)) << "rockdem's curve ends before YADE's strain " << yade.strain[k];
-    worst = std::max(worst, std::abs(s - yade.stress[k]) / peak);
-  }
+  const double worst = largest_difference(yade, ours, 0.9);
   EXPECT_LT(worst, 0.03);
   std::printf("  gamma %s: peak %.3f MPa (YADE %.3f), curve within %.2f %% of the peak\n",
               gamma.c_str(), ours.peak() / 1e6, peak / 1e6, 100 * worst);
@@ -284,12 +293,7 @@ TEST(YadeParity10kUcs, GraniteMatchesYadesRecordedCurve) {
   const Curve ours = read_curve(out + "/series.csv");
   const double peak = yade.peak();
   EXPECT_NEAR(ours.peak() / peak, 1.0, 0.07) << "rockdem " << ours.peak() << ", YADE " << peak;
-  double worst = 0.0;
-  for (std::size_t k = 0; k < yade.strain.size() && yade.stress[k] <= 0.7 * peak; ++k) {
-    const double s = ours.at(yade.strain[k]);
-    ASSERT_FALSE(std::isnan(s));
-    worst = std::max(worst, std::abs(s - yade.stress[k]) / peak);
-  }
+  const double worst = largest_difference(yade, ours, 0.7);
   EXPECT_LT(worst, 0.03);
   std::printf("  UCS: peak %.3f MPa (YADE %.3f), curve to 70 %% within %.2f %% of the peak\n",
               ours.peak() / 1e6, peak / 1e6, 100 * worst);
