@@ -96,7 +96,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
       for (const char* f : {"config.toml", "packing.txt"}) fs::remove(fs::path(dir) / f, ec);
       bool empty = true;
       for (const auto& e : fs::directory_iterator(dir, ec))
-        if (e.path().filename() != ".rockdem.lock") empty = false;
+        if (e.path().filename() != kResultsLockName) empty = false;
       if (made_dir && empty) fs::remove_all(dir, ec);
     }
   } undo{out, !dir_existed, !resuming};

@@ -11,21 +11,19 @@
 
 #include "core/error.hpp"
 #include "core/units.hpp"
+#include "io/checkpoint_file.hpp"
 #include "io/json.hpp"
 
 namespace rockdem {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kLockName = ".rockdem.lock";
-
 namespace {
 // What a run (or an envelope, or a calibration) writes into its directory.
 bool written_by_rockdem(const fs::path& p) {
   static const char* kNames[] = {
-      "series.csv",     "cracks.csv",          "summary.json", "config.toml", "packing.txt",
-      "checkpoint.bin", "checkpoint.prev.bin", "vtk",          "points.csv",  "fit.json",
-      "report.md"};
+      "series.csv", "cracks.csv", "summary.json",  "config.toml",           "packing.txt", "vtk",
+      "points.csv", "fit.json",   kCheckpointName, kPreviousCheckpointName, "report.md"};
   const std::string name = p.filename().string();
   for (const char* n : kNames)
     if (name == n) return true;
@@ -43,7 +41,7 @@ std::size_t prepare_results_dir(const std::string& dir, bool force) {
       throw Error(fmt::format("results path '{}' exists and is not a directory", dir));
     bool holds = false;
     for (const auto& e : fs::directory_iterator(dir, ec))
-      if (e.path().filename() != kLockName) holds = true;
+      if (e.path().filename() != kResultsLockName) holds = true;
     if (holds && !force)
       throw Error(fmt::format(
           "results directory '{}' already holds results; choose another --out or pass --force "
@@ -73,7 +71,8 @@ std::size_t prepare_results_dir(const std::string& dir, bool force) {
   return removed;
 }
 
-ResultsLock::ResultsLock(const std::string& dir) : path_((fs::path(dir) / kLockName).string()) {
+ResultsLock::ResultsLock(const std::string& dir)
+    : path_((fs::path(dir) / kResultsLockName).string()) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);

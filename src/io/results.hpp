@@ -17,6 +17,9 @@ namespace rockdem {
 // files and folders of an earlier run were removed.
 std::size_t prepare_results_dir(const std::string& dir, bool force);
 
+// The lock file of a results directory (not a result).
+inline constexpr const char* kResultsLockName = ".rockdem.lock";
+
 // An exclusive lock on a results directory for the life of the object (an
 // advisory lock on DIR/.rockdem.lock, released by the system if the process
 // dies): a second run into the same directory is refused with a message

@@ -9,8 +9,10 @@
 //    elongation of the free length.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -37,6 +39,20 @@ struct Measurement {
 // strain increment in the time a P wave needs to cross it (length L at
 // speed sqrt(E_eq / rho)), so the default is a strain per transit, which
 // keeps runs equally quasi-static whatever the specimen's size.
+// The specimen's extent along the loading axis z: its lowest and highest
+// sphere surfaces (a packing read from a file need not start at z = 0).
+struct AxialExtent {
+  double lo, hi;
+};
+inline AxialExtent axial_extent(const ParticleStore& p) {
+  AxialExtent e{std::numeric_limits<double>::max(), -std::numeric_limits<double>::max()};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    e.lo = std::min(e.lo, p.pos[i].z - p.radius[i]);
+    e.hi = std::max(e.hi, p.pos[i].z + p.radius[i]);
+  }
+  return e;
+}
+
 inline constexpr double kTensionStrainPerTransit = 2.0e-6;
 inline constexpr double kCompressionStrainPerTransit = 4.0e-6;
 inline double quasi_static_strain_rate(const Material& m, double length,

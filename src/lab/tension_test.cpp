@@ -27,8 +27,7 @@ void TensionTest::setup(Simulation& sim) {
   speed_ = 0.5 * rate_ * free_length_;
   // Heights from the specimen's bottom, the lowest sphere surface (a packing
   // read from a file need not start at z = 0).
-  double lo = std::numeric_limits<double>::max();
-  for (std::size_t i = 0; i < p.size(); ++i) lo = std::min(lo, p.pos[i].z - p.radius[i]);
+  const double lo = axial_extent(p).lo;
   std::vector<std::uint8_t> in_zone(p.size(), 0);
   const double mid = 0.5 * shape_.height;
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -17,11 +17,7 @@ UcsTest::UcsTest(const SpecimenShape& shape, const UcsOptions& options)
 
 void UcsTest::setup(Simulation& sim) {
   const ParticleStore& p = sim.particles();
-  double lo = std::numeric_limits<double>::max(), hi = -lo;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    lo = std::min(lo, p.pos[i].z - p.radius[i]);
-    hi = std::max(hi, p.pos[i].z + p.radius[i]);
-  }
+  const auto [lo, hi] = axial_extent(p);
   height0_ = hi - lo;
   if (rate_ <= 0.0)
     rate_ = quasi_static_strain_rate(sim.material(), height0_, options_.strain_per_transit);
