@@ -65,6 +65,42 @@ void write_summary(const std::string& out, const JobConfig& job, const Config& c
                      cfg.resolved_json(), thread_count());
 }
 
+// What a failed write of a finished test's results says: what to free, and
+// how to get the results without simulating again.
+std::string results_not_written(const std::string& out, const std::string& why, const LabResult& r,
+                                bool saved, std::uint64_t checkpoint_step) {
+  std::error_code ec;
+  const fs::space_info space = fs::space(out, ec);
+  // series.csv and cracks.csv take about 110 bytes a line.
+  const double need_kb =
+      (110.0 * static_cast<double>(r.series.size() + r.cracks.size()) + 20e3) / 1e3;
+  const std::string free_space =
+      ec ? fmt::format("free about {:.0f} kB where {} is", need_kb, out)
+         : fmt::format("free about {:.0f} kB where {} is ({:.0f} kB available now)", need_kb, out,
+                       static_cast<double>(space.available) / 1e3);
+  std::string msg = fmt::format("could not write the results of the finished test: {}. ", why);
+  if (saved) {
+    msg += fmt::format(
+        "Nothing simulated is lost: the finished test is saved in {}; {}, then write its "
+        "results with: rockdem run --resume {}",
+        in(out, kCheckpointName), free_space, out);
+  } else {
+    bool named = false;
+    for (const char* name : {kCheckpointName, kPreviousCheckpointName})
+      if (!named && checkpoint_verifies(in(out, name))) {
+        msg += fmt::format(
+            "The finished test could not be saved either; a good checkpoint is {} (step {} or "
+            "before): {}, then continue with: rockdem run --resume {}",
+            in(out, name), checkpoint_step, free_space, out);
+        named = true;
+      }
+    if (!named)
+      msg += fmt::format("The finished test could not be saved either: {} and run it again",
+                         free_space);
+  }
+  return msg;
+}
+
 }  // namespace
 
 RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::string out) {
@@ -132,14 +168,18 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     // Written first, so that an interrupted run can be continued from them.
     write_packing(in(out, "packing.txt"), packing, fmt::format("specimen of {}", a.config));
     write_file_atomically(in(out, "config.toml"),
-                          "# resolved configuration of this run\n" + cfg.resolved_toml());
+                          fmt::format("# resolved configuration of this run\n"
+                                      "# run with {} OpenMP thread(s) (results do not depend on "
+                                      "the count)\n",
+                                      thread_count()) +
+                              cfg.resolved_toml());
   }
 
   // ParaView frames every output.vtk_strain of axial strain (and the last);
   // checkpoints on the schedule of output.checkpoint_*.
   std::unique_ptr<VtkSeries> vtk;
   double next_frame = 0.0;
-  auto save_checkpoint = [&](const LabRun& run) {
+  auto save_state = [&](const LabRun& run) {
     ArchiveWriter w;
     run.save(w);
     w.put(next_frame);
@@ -147,6 +187,9 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     if (vtk) vtk->save(w);
     write_checkpoint(in(out, kCheckpointName), job.job.test, w.bytes(),
                      in(out, kPreviousCheckpointName));
+  };
+  auto save_checkpoint = [&](const LabRun& run) {
+    save_state(run);
     write_series_csv(in(out, "series.csv"), run.result().series);  // results so far
     write_cracks_csv(in(out, "cracks.csv"), run.result().cracks);
   };
@@ -176,6 +219,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
       last_checkpoint_step = sim.step_count();
     }
   };
+  bool was_finished = false;  // resumed from the checkpoint of a finished test
   const auto before = [&](LabRun& run) {
     undo.armed = false;  // the test has started: from here on its results are kept
     if (!resuming) return;
@@ -188,10 +232,26 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     }
     last_checkpoint_step = run.sim().step_count();
     line.done();
-    fmt::print(stderr, "rockdem: resuming {} at step {}\n", out, run.sim().step_count());
+    was_finished = run.finished();
+    if (was_finished)
+      fmt::print(stderr, "rockdem: {}: the test had finished; writing its results\n", out);
+    else
+      fmt::print(stderr, "rockdem: resuming {} at step {}\n", out, run.sim().step_count());
   };
+  // A finished test is saved before its results are written: a full disk
+  // at the end then costs no simulation.
+  std::string final_checkpoint_error;
   const auto after = [&](LabRun& run) {
-    if (run.result().interrupted) save_checkpoint(run);
+    if (run.result().interrupted) return save_checkpoint(run);
+    if (was_finished) return;  // its checkpoint is on disk already
+    try {
+      save_state(run);
+      last_checkpoint_step = run.sim().step_count();
+    } catch (const Error& e) {
+      final_checkpoint_error = e.what();
+      fmt::print(stderr, "rockdem: warning: the finished test could not be saved: {}\n",
+                 final_checkpoint_error);
+    }
   };
   LabJobResult r;
   try {
@@ -217,9 +277,14 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   ao.fit_stress_to = a.fit_stress_to;
   ao.initial_stress_to = a.initial_stress_to;
   const CurveAnalysis an = analyse_curve(r.result.series, ao);
-  write_series_csv(in(out, "series.csv"), r.result.series);
-  write_cracks_csv(in(out, "cracks.csv"), r.result.cracks);
-  write_summary(out, job, cfg, packing, r, an, ao);
+  try {
+    write_series_csv(in(out, "series.csv"), r.result.series);
+    write_cracks_csv(in(out, "cracks.csv"), r.result.cracks);
+    write_summary(out, job, cfg, packing, r, an, ao);
+  } catch (const Error& e) {
+    throw Error(results_not_written(out, e.what(), r.result, final_checkpoint_error.empty(),
+                                    last_checkpoint_step));
+  }
   if (r.result.interrupted) {
     fmt::print(stderr,
                "rockdem: interrupted at step {} (axial strain {:.4f} %): results so far and a "

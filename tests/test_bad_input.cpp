@@ -45,6 +45,35 @@ TEST(BadInput, EmptySpecimenIsRefused) {
   EXPECT_NE(e.find("no particles"), std::string::npos) << e;
 }
 
+TEST(BadInput, RadiiOfOtherUnitsAreRefused) {
+  // A radius of 1.5 km among millimetre spheres (found by the specimen
+  // fuzzer: the run then hung between records).
+  Packing p;
+  p.shape = SpecimenShape::prism(0.01, 0.01, 0.01);
+  p.pos = {{0.003, 0.005, 0.005}, {0.006, 0.005, 0.005}};
+  p.radius = {0.001, 1502.0};
+  const std::string e =
+      error_of([&] { make_specimen(p, Material{}, EngineOptions{}, BondingChoice{}); });
+  EXPECT_NE(e.find("Rmax/Rmin = 1.5e+06, at most 50"), std::string::npos) << e;
+  p.radius = {0.001, 0.0019};  // a real spread reads
+  EXPECT_EQ(make_specimen(p, Material{}, EngineOptions{}, BondingChoice{}).rmax, 0.0019);
+}
+
+TEST(BadInput, TheStepLimitHoldsBetweenRecords) {
+  LabJob job;
+  job.bonding.gamma = 1.3;
+  job.test = "ucs";
+  job.lab.record_strain = 0.009;  // the largest allowed: a record every many thousand steps
+  job.lab.max_steps = 200;
+  const Packing& p = test::small_packing(300);
+  Specimen s = make_specimen(p, job.material, job.engine, job.bonding);
+  std::unique_ptr<LabTest> test = make_lab_test(job, p.shape);
+  LabRun run(*test, *s.sim, job.lab);
+  const LabResult& r = run.run();
+  EXPECT_EQ(r.steps, 200u);
+  EXPECT_EQ(r.stop_reason, "maximum number of steps reached");
+}
+
 TEST(BadInput, GammaBeyondTheRadiusRatioLimitWarns) {
   BondingChoice b;
   b.gamma = 1.6;

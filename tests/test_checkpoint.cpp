@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,6 +14,9 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <vector>
+
+#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/serialize.hpp"
@@ -292,6 +296,121 @@ TEST(Cli, ASecondInterruptStopsAtOnceAndSaysHowToResume) {
   if (WEXITSTATUS(status) == 3) GTEST_SKIP() << "the first interrupt finished the run's checkpoint";
   EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
   EXPECT_NE(slurp(log).find("rockdem run --resume " + part), std::string::npos) << slurp(log);
+}
+
+// --- a full disk at the end: the finished test is saved before its results ---
+
+// Runs `rockdem ARGS` with a per-file size limit (0: none); returns the exit
+// code and leaves stderr in `log`.
+int run_limited(const std::vector<std::string>& args, const std::string& log,
+                std::size_t file_limit = 0) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (file_limit > 0) {
+      signal(SIGXFSZ, SIG_IGN);  // a write past the limit then fails with EFBIG
+      const rlimit lim{file_limit, file_limit};
+      setrlimit(RLIMIT_FSIZE, &lim);
+    }
+    freopen(log.c_str(), "w", stderr);
+    freopen("/dev/null", "w", stdout);
+    std::vector<char*> argv{const_cast<char*>(ROCKDEM_BINARY)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(ROCKDEM_BINARY, argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// A small filesystem of its own, unmounted at the end.
+struct SmallFilesystem {
+  std::string dir;
+  bool mounted = false;
+  SmallFilesystem(const std::string& path, std::uintmax_t bytes) : dir(path) {
+    fs::create_directories(dir);
+    mounted = std::system(fmt::format("mount -t tmpfs -o size={}k tmpfs {} 2>/dev/null",
+                                      (bytes + 1023) / 1024, dir)
+                              .c_str()) == 0;
+  }
+  bool grow(std::uintmax_t bytes) const {
+    return std::system(
+               fmt::format("mount -o remount,size={}k {} 2>/dev/null", (bytes + 1023) / 1024, dir)
+                   .c_str()) == 0;
+  }
+  ~SmallFilesystem() {
+    if (mounted) (void)std::system(("umount " + dir).c_str());
+    fs::remove_all(dir);
+  }
+};
+
+// Many records: the results (and the checkpoint, which holds them) are then
+// much larger than the specimen.
+const char* kLongSeriesConfig =
+    "[specimen]\ncount = 300\nwidth = 0.0215\nheight = 0.043\ngamma_int = 1.4\n"
+    "[material]\ntensile_strength = 6e6\ncohesion_over_tensile = 10\nfriction_angle_deg = 25\n"
+    "[test]\ntype = \"ucs\"\nrecord_strain = 2e-7\n";
+
+TEST(Cli, AFullDiskAtTheEndLosesNoSimulation) {
+  const std::string cfg = temp_dir("full.toml");
+  std::ofstream(cfg) << kLongSeriesConfig;
+  const std::string whole = temp_dir("full_whole"), log = temp_dir("full.log");
+  ASSERT_EQ(run_limited({"run", cfg, "--out", whole, "--quiet"}, log), 0) << slurp(log);
+  const auto size = [](const fs::path& p) { return fs::file_size(p); };
+  const std::uintmax_t series = size(fs::path(whole) / "series.csv");
+
+  // A filesystem with room for the specimen, its config and the finished
+  // test's checkpoint (about as large as series.csv), not for the results.
+  const std::uintmax_t start =
+      size(fs::path(whole) / "packing.txt") + size(fs::path(whole) / "config.toml") + 64 * 1024;
+  for (int k = 3;; ++k) {
+    ASSERT_LE(k, 6) << "no room found for the checkpoint without the results";
+    const std::uintmax_t room = start + k * series / 2;
+    const SmallFilesystem disk(temp_dir("full_disk"), room);
+    if (!disk.mounted) GTEST_SKIP() << "cannot mount a tmpfs here (not root)";
+    const std::string full = disk.dir + "/run";
+    EXPECT_EQ(run_limited({"run", cfg, "--out", full, "--quiet"}, log), 2) << slurp(log);
+    EXPECT_NE(slurp(log).find("No space left on device"), std::string::npos) << slurp(log);
+    EXPECT_NE(slurp(log).find("kB available now"), std::string::npos) << slurp(log);
+    EXPECT_FALSE(fs::exists(fs::path(full) / "series.csv.tmp"));
+    EXPECT_FALSE(fs::exists(fs::path(full) / (std::string(kCheckpointName) + ".tmp")));
+    if (slurp(log).find("could not be saved either") != std::string::npos) continue;  // more room
+
+    // What the user is told, and what --resume does once space is freed: the
+    // results, without a step more, equal to the run that had room.
+    EXPECT_NE(slurp(log).find("Nothing simulated is lost"), std::string::npos) << slurp(log);
+    EXPECT_NE(slurp(log).find("rockdem run --resume " + full), std::string::npos) << slurp(log);
+    ASSERT_TRUE(fs::exists(fs::path(full) / kCheckpointName));
+    ASSERT_TRUE(disk.grow(4 * room));
+    ASSERT_EQ(run_limited({"run", "--resume", full, "--quiet"}, log), 0) << slurp(log);
+    EXPECT_NE(slurp(log).find("the test had finished"), std::string::npos) << slurp(log);
+    EXPECT_EQ(slurp(fs::path(full) / "series.csv"), slurp(fs::path(whole) / "series.csv"));
+    EXPECT_EQ(slurp(fs::path(full) / "cracks.csv"), slurp(fs::path(whole) / "cracks.csv"));
+    EXPECT_FALSE(fs::exists(fs::path(full) / kCheckpointName));  // done: nothing to resume
+    break;
+  }
+}
+
+TEST(Cli, AFinishedTestThatCannotBeSavedStillWritesItsResults) {
+  // The default records: the checkpoint is the largest file, and a size
+  // limit below it (above every result file) fails the checkpoint alone.
+  const std::string cfg = temp_dir("nosave.toml");
+  std::ofstream(cfg) << "[specimen]\ncount = 300\nwidth = 0.0215\nheight = 0.043\n"
+                        "gamma_int = 1.4\n[test]\ntype = \"ucs\"\n";
+  const std::string whole = temp_dir("nosave_whole"), log = temp_dir("nosave.log");
+  ASSERT_EQ(run_limited({"run", cfg, "--out", whole, "--quiet"}, log), 0) << slurp(log);
+  std::uintmax_t largest = 0;
+  for (const auto& e : fs::directory_iterator(whole))
+    largest = std::max(largest, fs::file_size(e.path()));
+  const std::string part = temp_dir("nosave_part");
+  ASSERT_EQ(run_limited({"run", cfg, "--out", part, "--quiet"}, log, largest + 4096), 0)
+      << slurp(log);
+  EXPECT_NE(slurp(log).find("the finished test could not be saved"), std::string::npos)
+      << slurp(log);
+  EXPECT_FALSE(fs::exists(fs::path(part) / (std::string(kCheckpointName) + ".tmp")));
+  EXPECT_EQ(slurp(fs::path(part) / "series.csv"), slurp(fs::path(whole) / "series.csv"));
+  EXPECT_EQ(slurp(fs::path(part) / "cracks.csv"), slurp(fs::path(whole) / "cracks.csv"));
 }
 
 }  // namespace

@@ -198,6 +198,19 @@ TEST(Cli, ThreadCountsOutsideTheDocumentedRangeAreRefused) {
     }
 }
 
+TEST(Cli, ConfigTomlRecordsTheThreadsUsed) {
+  const std::string cfg = write_config("threads_used.toml", kTinyTension);
+  for (const char* n : {"1", "2"}) {
+    const std::string out = temp_dir(std::string("threads_used_") + n);
+    ASSERT_EQ(run_cli("run " + cfg + " --threads " + n + " --out " + out + " --quiet"), 0);
+    std::ifstream in(fs::path(out) / "config.toml");
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_NE(text.str().find(std::string("run with ") + n + " OpenMP thread"), std::string::npos)
+        << text.str();
+  }
+}
+
 TEST(Cli, ForceLeavesOnlyTheNewRunsFilesAndKeepsTheUsers) {
   const std::string cfg = write_config("force.toml", kTinyTension);
   const std::string out = temp_dir("force_out");

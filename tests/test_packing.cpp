@@ -144,6 +144,37 @@ TEST(Packing, SpaceFillingOrderPutsNeighboursNearInMemory) {
   EXPECT_LT(mean_index_distance(read), 0.2 * mean_index_distance(shuffled));
 }
 
+TEST(Packing, ADamagedCacheEntryIsMadeAgainNotUsed) {
+  const fs::path cache = fs::temp_directory_path() / "rockdem_test_damaged_cache";
+  fs::remove_all(cache);
+  setenv("ROCKDEM_CACHE", cache.c_str(), 1);
+  SpecimenConfig s;
+  s.packing.count = 300;
+  s.packing.shape = SpecimenShape::prism(0.0155, 0.0155, 0.031);
+  const Packing made = obtain_packing(s, {});
+  const fs::path entry = cache / packing_cache_name(s.packing);
+  ASSERT_TRUE(fs::exists(entry));
+  // One digit of one coordinate changed: still a valid packing file of the
+  // right count, but not the packing this seed gives.
+  std::stringstream text;
+  text << std::ifstream(entry).rdbuf();
+  std::string damaged = text.str();
+  const std::size_t line = damaged.find('\n', damaged.find("# shape")) + 1;
+  const std::size_t at = damaged.find(' ', line) - 3;  // a last digit of the first x
+  damaged[at] = damaged[at] == '1' ? '2' : '1';
+  std::ofstream(entry) << damaged;
+  ASSERT_EQ(read_packing(entry.string()).size(), made.size());
+  const Packing again = obtain_packing(s, {});
+  unsetenv("ROCKDEM_CACHE");
+  ASSERT_EQ(again.size(), made.size());
+  EXPECT_EQ(again.pos, made.pos);  // made again, the same as the first time
+  EXPECT_EQ(again.radius, made.radius);
+  std::stringstream rewritten;
+  rewritten << std::ifstream(entry).rdbuf();
+  EXPECT_EQ(rewritten.str(), text.str());  // and the cache entry repaired
+  fs::remove_all(cache);
+}
+
 TEST(Packing, ASpecimenTooLargeForTheMachineIsRefusedBeforeAllocating) {
   EXPECT_NO_THROW(check_memory_for(10000, 24e9));
   try {
@@ -196,6 +227,12 @@ TEST(PackingFile, ReadsAYadeTextExtFileWithCommentsAndNoShape) {
   EXPECT_NEAR(q.pos[0].y, 0.0015, 1e-15);
 }
 
+std::string write_text(const std::string& name, const std::string& content) {
+  const std::string path = temp_path(name);
+  std::ofstream(path) << content;
+  return path;
+}
+
 void expect_read_error(const std::string& content, const std::string& fragment) {
   const std::string path = temp_path("bad.txt");
   {
@@ -245,6 +282,20 @@ TEST(PackingFile, AStraySphereFarFromTheBulkIsRefusedByLine) {
   const std::string clean = temp_path("clean.txt");
   write_packing(clean, p, "");
   EXPECT_EQ(read_packing(clean).size(), p.size());
+}
+
+TEST(PackingFile, SpheresFillingLittleOfTheirBoxAreNoPacking) {
+  // Two spheres a kilometre apart (too few for the outlier test): refused
+  // with the figure, where sampling the specimen's porosity used to hang.
+  expect_read_error("0.001 0.004 1003 0.001\n0.004 0.002 0.003 0.0015\n",
+                    "fill 7.38e-05 % of their bounding box");
+  // A row of touching spheres, one sphere, and a real packing read.
+  EXPECT_EQ(read_packing(write_text("row.txt", "0 0 0 1\n2 0 0 1\n4 0 0 1\n")).size(), 3u);
+  EXPECT_EQ(read_packing(write_text("one.txt", "0 0 0 1\n")).size(), 1u);
+  const Packing& p = test::small_packing(800);
+  const std::string path = temp_path("dense.txt");
+  write_packing(path, p, "");
+  EXPECT_EQ(read_packing(path).size(), p.size());
 }
 
 TEST(PackingFile, AShapeHeaderThatDisagreesWithTheSpheresIsRefused) {

@@ -410,7 +410,12 @@ double interior_porosity(const Packing& p, double margin, int resolution) {
   const Vec3 hi{sh.wx - margin, sh.wy - margin, sh.height - margin};
   const double shortest = std::min({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
   if (!(shortest > 0.0)) throw Error("interior_porosity: the margin leaves no interior");
-  const double h = shortest / resolution;
+  // Samples spaced a resolution-th of the shortest side, at most 16
+  // resolution^3 of them (a slender box is sampled more coarsely).
+  double h = shortest / resolution;
+  const double cap = 16.0 * std::pow(resolution, 3.0);
+  const double wanted = (hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z) / (h * h * h);
+  if (wanted > cap) h *= std::cbrt(wanted / cap);
   const int nx = static_cast<int>((hi.x - lo.x) / h), ny = static_cast<int>((hi.y - lo.y) / h),
             nz = static_cast<int>((hi.z - lo.z) / h);
   CellGrid grid;

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "core/checksum.hpp"
 #include "core/error.hpp"
 #include "core/serialize.hpp"
 #include "io/results.hpp"
@@ -17,18 +18,10 @@ namespace rockdem {
 namespace {
 constexpr const char* kMagic = "ROCKDEM-CHECKPOINT";
 // 2: slot forces no longer stored; 3: the YADE-parity law (a state of the
-// law before it would not continue the same run) and a checksum.
-constexpr std::uint32_t kVersion = 3;
+// law before it would not continue the same run) and a checksum; 4: the end
+// of a finished run (its checkpoint is written before its results).
+constexpr std::uint32_t kVersion = 4;
 
-// FNV-1a, 64 bits: any flipped bit changes it.
-std::uint64_t checksum(std::string_view bytes) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (const char c : bytes) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 }  // namespace
 
 void write_checkpoint(const std::string& path, const std::string& test, const std::string& state,
@@ -40,7 +33,7 @@ void write_checkpoint(const std::string& path, const std::string& test, const st
   a.put(test);
   a.put(state);
   std::string bytes = a.bytes();
-  const std::uint64_t sum = checksum(bytes);
+  const std::uint64_t sum = fnv1a(bytes);
   bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
   if (!previous.empty() && std::filesystem::exists(path))
     std::filesystem::rename(path, previous);  // the last good one stays until this one is on disk
@@ -66,7 +59,7 @@ std::string read_checkpoint(const std::string& path, std::string& test) {
     std::uint64_t sum = 0;
     if (bytes.size() < sizeof sum) throw Error("");
     std::memcpy(&sum, bytes.data() + bytes.size() - sizeof sum, sizeof sum);
-    if (checksum(std::string_view(bytes).substr(0, bytes.size() - sizeof sum)) != sum)
+    if (fnv1a(std::string_view(bytes).substr(0, bytes.size() - sizeof sum)) != sum)
       throw Error(fmt::format("'{}' is damaged: its checksum does not match its content", path));
     const std::string made_by = a.get<std::string>();
     if (made_by != ROCKDEM_VERSION)

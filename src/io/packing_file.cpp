@@ -10,6 +10,7 @@
 #include <fmt/ranges.h>
 
 #include "core/error.hpp"
+#include "core/units.hpp"
 
 namespace rockdem {
 
@@ -59,6 +60,10 @@ namespace {
 // A '# shape' header may differ from the spheres' extent by this fraction
 // (spheres a little inside the box, or pressing into its walls).
 constexpr double kShapeTolerance = 0.05;
+
+// Least part of its bounding box a packing's spheres fill (a loose random
+// packing fills about 55 %).
+constexpr double kMinSolidFraction = 0.10;
 
 // Spheres far outside the bulk of the packing (a stray line, a unit slip)
 // would set the specimen's outline and ruin every measurement: refused by
@@ -154,6 +159,17 @@ Packing read_packing(const std::string& path) {
       lo[a] = std::min(lo[a], p.pos[i][a] - p.radius[i]);
       hi[a] = std::max(hi[a], p.pos[i][a] + p.radius[i]);
     }
+  // Spheres that fill a small part of their bounding box are no packing
+  // (a unit slip, a sphere misplaced among few): every test would measure
+  // empty space, and sampling it would take forever.
+  double solid = 0.0;
+  for (const double r : p.radius) solid += 4.0 / 3.0 * kPi * r * r * r;
+  const double box = (hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
+  if (solid < kMinSolidFraction * box)
+    throw Error(fmt::format(
+        "packing file '{}': its {} spheres fill {:.3g} % of their bounding box {:.6g} x {:.6g} x "
+        "{:.6g} m (a packing fills 50-65 %): a coordinate in other units, or spheres misplaced?",
+        path, p.size(), 100.0 * solid / box, hi.x - lo.x, hi.y - lo.y, hi.z - lo.z));
   if (has_shape) {
     // The header must describe the spheres that follow it.
     const double want[3] = {p.shape.wx, p.shape.wy, p.shape.height};

@@ -4,6 +4,8 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -103,16 +105,31 @@ ResultsLock::~ResultsLock() {
 
 void write_file_atomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
+  // A failed write leaves neither a partial file nor its .tmp behind, and
+  // says why (a full disk, a size limit, permissions).
+  const auto fail = [&](const char* what) {
+    const int err = errno;
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw Error(fmt::format("{} '{}': {}", what, tmp, std::strerror(err)));
+  };
+  errno = 0;
   {
     std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw Error(fmt::format("cannot write '{}'", tmp));
-    f << text;
+    if (!f) fail("cannot write");
+    f.write(text.data(), static_cast<std::streamsize>(text.size()));
     f.flush();
-    if (!f) throw Error(fmt::format("error while writing '{}'", tmp));
+    if (!f) fail("error while writing");
+    f.close();
+    if (!f) fail("error while closing");
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
-  if (ec) throw Error(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
+  if (ec) {
+    const std::string why = ec.message();
+    fs::remove(tmp, ec);
+    throw Error(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, why));
+  }
 }
 
 void write_series_csv(const std::string& path, const std::vector<Measurement>& series) {

@@ -34,14 +34,15 @@ LabRun::LabRun(LabTest& test, Simulation& sim, const LabOptions& options)
 
 const LabResult& LabRun::run(const std::function<void(const Progress&)>& progress,
                              const RecordHook& on_record) {
+  if (finished()) return res_;
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   if (!started_) {
     test_.setup(sim_);
     res_.time_step = sim_.time_step();
     res_.strain_rate = test_.strain_rate();
-    every_ = static_cast<std::uint64_t>(
-        std::max(1.0, std::round(o_.record_strain / (test_.strain_rate() * res_.time_step))));
+    every_ = static_cast<std::uint64_t>(std::clamp(
+        std::round(o_.record_strain / (test_.strain_rate() * res_.time_step)), 1.0, 1e15));
     cracks_seen_ = sim_.cracks().size();
     first_step_ = sim_.step_count();
     started_ = true;
@@ -61,7 +62,8 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
       break;
     }
     // The unbalanced-force ratio of a record needs the slot forces of its step.
-    if ((loading_steps_ + 1) % every_ == 0) sim_.keep_slot_forces();
+    if ((loading_steps_ + 1) % every_ == 0 || sim_.step_count() + 1 - first_step_ >= o_.max_steps)
+      sim_.keep_slot_forces();
     sim_.step();
     test_.control(sim_);
     const std::uint64_t done = sim_.step_count() - first_step_;
@@ -83,7 +85,9 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
     sum_axial_ += test_.axial_stress(sim_);
     sum_lateral_ += test_.lateral_stress(sim_);
     ++summed_;
-    if (loading_steps_ % every_ != 0) continue;
+    // The step limit holds between records too (a record interval can be
+    // long when the time step is tiny).
+    if (loading_steps_ % every_ != 0 && done < o_.max_steps) continue;
 
     record();
     const Measurement& m = res_.series.back();
@@ -173,6 +177,9 @@ void LabRun::save(ArchiveWriter& a) const {
   a.put(res_.wall_seconds);
   a.put(res_.stage_seconds);
   a.put(res_.neighbor_rebuilds);
+  a.put(res_.stop_reason);
+  a.put(res_.interrupted);
+  a.put(res_.steps);
 }
 
 void LabRun::load(ArchiveReader& a) {
@@ -194,6 +201,13 @@ void LabRun::load(ArchiveReader& a) {
   a.get(wall_before_);
   a.get(times_before_);
   a.get(rebuilds_before_);
+  // A finished run's checkpoint (written before its results) holds its end.
+  a.get(res_.stop_reason);
+  a.get(res_.interrupted);
+  a.get(res_.steps);
+  res_.wall_seconds = wall_before_;
+  res_.stage_seconds = times_before_;
+  res_.neighbor_rebuilds = rebuilds_before_;
 }
 
 LabResult run_lab_test(LabTest& test, Simulation& sim, const LabOptions& options,

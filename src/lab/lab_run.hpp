@@ -72,11 +72,13 @@ class LabRun {
   LabRun(LabTest& test, Simulation& sim, const LabOptions& options);
 
   // Sets the test up (first run) and steps until the stop rule, an
-  // interruption or the step limit ends the run.
+  // interruption or the step limit ends the run. A run that has ended (or
+  // was loaded from the checkpoint of one that had) returns its result as is.
   const LabResult& run(const std::function<void(const Progress&)>& progress = {},
                        const RecordHook& on_record = {});
 
   const LabResult& result() const { return res_; }
+  bool finished() const { return !res_.stop_reason.empty() && !res_.interrupted; }
   const Simulation& sim() const { return sim_; }
 
   // Everything needed to continue: the simulation, the test's own state and

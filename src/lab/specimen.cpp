@@ -10,14 +10,25 @@
 
 namespace rockdem {
 
+namespace {
+constexpr double kMaxRadiusRatio = 50.0;
+}  // namespace
+
 Specimen make_specimen(const Packing& packing, const Material& material,
                        const EngineOptions& engine, const BondingChoice& bonding) {
   if (packing.size() == 0) throw Error("the specimen has no particles");
   Specimen s;
   s.shape = packing.shape;
-  s.sim = std::make_unique<Simulation>(to_particles(packing, material.density), material, engine);
   s.rmin = *std::min_element(packing.radius.begin(), packing.radius.end());
   s.rmax = *std::max_element(packing.radius.begin(), packing.radius.end());
+  // The neighbour grid is sized by Rmax and the time step by Rmin: past
+  // this ratio a step costs as if every sphere met every other.
+  if (s.rmax > kMaxRadiusRatio * s.rmin)
+    throw Error(fmt::format(
+        "the spheres' radii range from {:.4g} to {:.4g} m (Rmax/Rmin = {:.3g}, at most {:g} "
+        "here; rock models use 1.5-6): is a radius in other units?",
+        s.rmin, s.rmax, s.rmax / s.rmin, kMaxRadiusRatio));
+  s.sim = std::make_unique<Simulation>(to_particles(packing, material.density), material, engine);
   for (const auto& [a, b] : find_pairs(packing.pos, packing.radius, 1.0, 0.0)) {
     const double ra = packing.radius[a], rb = packing.radius[b];
     const double overlap = ra + rb - norm(packing.pos[b] - packing.pos[a]);
