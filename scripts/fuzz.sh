@@ -21,7 +21,9 @@ $cxx $flags $defs fuzz/fuzz_config.cpp src/io/config.cpp src/io/job_config.cpp $
 # and a few steps, so it links the whole engine (objects rebuilt each time, two at a time).
 mkdir -p build-fuzz/obj
 objs=()
-for src in src/{core,engine,geometry,io,lab}/*.cpp; do  # not analysis/: no fits here
+# Only what a specimen and a lab test need (no fits, no result files).
+for src in src/{core,engine,geometry}/*.cpp src/io/packing_file.cpp \
+  src/lab/{lab_job,lab_run,specimen,strain_gauge,tension_test,triaxial_test,ucs_test}.cpp; do
   o="build-fuzz/obj/$(echo "$src" | tr / _).o"
   objs+=("$o")
   rm -f "$o"

@@ -298,6 +298,44 @@ TEST(Cli, ASecondInterruptStopsAtOnceAndSaysHowToResume) {
   EXPECT_NE(slurp(log).find("rockdem run --resume " + part), std::string::npos) << slurp(log);
 }
 
+TEST(Cli, SigtermDuringTheSetUpCheckpointsAtTheFirstStepAndResumes) {
+  // The promise of every phase: a SIGTERM while the packing is made (an
+  // empty cache) stops the run at its first step with a checkpoint.
+  const std::string cfg = temp_dir("setup_term.toml");
+  std::ofstream(cfg) << kConfig;
+  const std::string whole = temp_dir("setup_term_whole"), part = temp_dir("setup_term_part");
+  const std::string log = temp_dir("setup_term.log"), cache = temp_dir("setup_term_cache");
+  ASSERT_EQ(std::system((std::string(ROCKDEM_BINARY) + " run " + cfg + " --out " + whole +
+                         " --quiet >/dev/null 2>&1")
+                            .c_str()),
+            0);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setenv("ROCKDEM_CACHE", cache.c_str(), 1);
+    freopen(log.c_str(), "w", stderr);
+    freopen("/dev/null", "w", stdout);
+    execl(ROCKDEM_BINARY, ROCKDEM_BINARY, "run", cfg.c_str(), "--out", part.c_str(), "--quiet",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const bool in_set_up = !fs::exists(fs::path(part) / "packing.txt");
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << slurp(log);
+  if (!in_set_up) GTEST_SKIP() << "the packing was made before the signal came";
+  ASSERT_EQ(WEXITSTATUS(status), 3) << slurp(log);
+  ASSERT_TRUE(fs::exists(fs::path(part) / kCheckpointName));
+  ASSERT_EQ(std::system(
+                (std::string(ROCKDEM_BINARY) + " run --resume " + part + " --quiet >/dev/null 2>&1")
+                    .c_str()),
+            0);
+  EXPECT_EQ(slurp(fs::path(part) / "series.csv"), slurp(fs::path(whole) / "series.csv"));
+  EXPECT_EQ(slurp(fs::path(part) / "cracks.csv"), slurp(fs::path(whole) / "cracks.csv"));
+  fs::remove_all(cache);
+}
+
 // --- a full disk at the end: the finished test is saved before its results ---
 
 // Runs `rockdem ARGS` with a per-file size limit (0: none); returns the exit
