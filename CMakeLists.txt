@@ -44,10 +44,46 @@ target_compile_definitions(rockdem_lib PUBLIC
   ROCKDEM_VERSION="${PROJECT_VERSION}"
   ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The commands (app/) as a library: the rockdem executable and the Python
+# module run the very same code.
 file(GLOB ROCKDEM_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/app/*.cpp)
-add_executable(rockdem ${ROCKDEM_APP_SOURCES})
-target_include_directories(rockdem PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rockdem PRIVATE rockdem_lib CLI11::CLI11)
+list(REMOVE_ITEM ROCKDEM_APP_SOURCES ${PROJECT_SOURCE_DIR}/app/main.cpp)
+add_library(rockdem_app STATIC ${ROCKDEM_APP_SOURCES})
+target_include_directories(rockdem_app PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rockdem_app PUBLIC rockdem_lib CLI11::CLI11)
+add_executable(rockdem ${PROJECT_SOURCE_DIR}/app/main.cpp)
+target_link_libraries(rockdem PRIVATE rockdem_app)
+
+# The Python module (python/): built when pybind11 and Python's headers are
+# there (scripts/setup.sh installs them); `import rockdem` with
+# PYTHONPATH=build/python.
+option(ROCKDEM_PYTHON "Build the Python module (pybind11)" ON)
+if(ROCKDEM_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)  # Debian's, with NumPy and pytest
+  endif()
+  find_package(Python COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND AND Python_FOUND)
+    # Position-independent for the module; without semantic interposition
+    # the compiler still inlines and calls directly as in the executable.
+    set_target_properties(rockdem_lib rockdem_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(rockdem_lib PRIVATE -fno-semantic-interposition)
+    target_compile_options(rockdem_app PRIVATE -fno-semantic-interposition)
+    # NO_EXTRAS: no link-time optimisation of its own, the engine as the CLI has it.
+    pybind11_add_module(_rockdem NO_EXTRAS ${PROJECT_SOURCE_DIR}/python/rockdem_module.cpp)
+    target_link_libraries(_rockdem PRIVATE rockdem_app)
+    set_target_properties(_rockdem PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+                                              ${PROJECT_BINARY_DIR}/python/rockdem)
+    add_custom_command(TARGET _rockdem POST_BUILD
+      COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/python/rockdem
+              ${PROJECT_BINARY_DIR}/python/rockdem)
+    message(STATUS "rockdem: Python module for ${Python_EXECUTABLE}")
+  else()
+    message(STATUS "rockdem: no Python module (install pybind11-dev and python3-dev)")
+  endif()
+endif()
 
 if(ROCKDEM_TESTS)
   enable_testing()

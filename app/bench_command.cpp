@@ -124,7 +124,7 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--repeat", a->repeat, "Runs per thread count (median reported)")
       ->capture_default_str();
   cmd->add_option("--threads", a->threads, "Thread counts to time")->capture_default_str();
-  cmd->callback([a] { std::exit(bench(*a)); });
+  cmd->callback([a] { command_exit_code() = bench(*a); });
 }
 
 }  // namespace rockdem::app

@@ -326,7 +326,7 @@ void add_calibrate_command(CLI::App& app) {
       ->check(CLI::Range(0, 1024));
   cmd->add_flag("--without-envelope", a->without_envelope,
                 "Calibrate E, nu, sigma_t and sigma_c only (no triaxial tests)");
-  cmd->callback([a] { std::exit(calibrate_command(*a)); });
+  cmd->callback([a] { command_exit_code() = calibrate_command(*a); });
 }
 
 }  // namespace rockdem::app

@@ -43,6 +43,13 @@ struct RunOutcome {
 // One test from a config (with overrides) into results directory out.
 RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::string out);
 
+// The whole command line, as `rockdem ARGS...` runs it (the executable's
+// main and the Python module's rockdem.cli): returns the exit code.
+int run_command_line(int argc, const char* const* argv);
+
+// Where a subcommand's callback leaves its exit code.
+int& command_exit_code();
+
 // Each adds its subcommand to the parser; the callback runs it.
 void add_demo_command(CLI::App& app);
 void add_run_command(CLI::App& app);

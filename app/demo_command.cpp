@@ -45,7 +45,7 @@ int run_demo() {
 
 void add_demo_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("demo", "Two bonded spheres pulled to rupture");
-  cmd->callback([] { std::exit(run_demo()); });
+  cmd->callback([] { command_exit_code() = run_demo(); });
 }
 
 }  // namespace rockdem::app

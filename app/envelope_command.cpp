@@ -184,7 +184,7 @@ void add_envelope_command(CLI::App& app) {
   cmd->add_flag("--force", a->force, "Replace the results already in the directory");
   cmd->add_flag("--plot", a->plot, "Draw envelope.png at the end");
   cmd->add_flag("--quiet", a->quiet, "No progress line");
-  cmd->callback([a] { std::exit(envelope(*a)); });
+  cmd->callback([a] { command_exit_code() = envelope(*a); });
 }
 
 }  // namespace rockdem::app

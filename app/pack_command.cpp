@@ -70,7 +70,7 @@ void add_pack_command(CLI::App& app) {
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: all)")
       ->check(CLI::Range(0, 1024));
   cmd->add_flag("--quiet", a->quiet, "No progress line");
-  cmd->callback([a] { std::exit(pack(*a)); });
+  cmd->callback([a] { command_exit_code() = pack(*a); });
 }
 
 }  // namespace rockdem::app

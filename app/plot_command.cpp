@@ -52,7 +52,7 @@ void add_plot_command(CLI::App& app) {
   auto dir = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand("plot", "Draw the PNG figures of a results directory");
   cmd->add_option("dir", *dir, "A run or envelope results directory")->required();
-  cmd->callback([dir] { std::exit(plot_results(*dir)); });
+  cmd->callback([dir] { command_exit_code() = plot_results(*dir); });
 }
 
 }  // namespace rockdem::app

@@ -398,7 +398,7 @@ void add_run_command(CLI::App& app) {
       ->check(CLI::Range(0, 1024));
   cmd->add_flag("--quiet", a->quiet, "No progress line");
   cmd->add_flag("--plot", a->plot, "Draw the PNG figures at the end (as rockdem plot)");
-  cmd->callback([a] { std::exit(run(*a)); });
+  cmd->callback([a] { command_exit_code() = run(*a); });
 }
 
 }  // namespace rockdem::app

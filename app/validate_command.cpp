@@ -524,7 +524,7 @@ void add_validate_command(CLI::App& app) {
   cmd->add_flag("--report-only", a->report_only,
                 "Start no run: write the report from the finished runs, listing the others");
   cmd->add_option("--concurrent", a->concurrent, "Runs at once (default: one per core)");
-  cmd->callback([a] { std::exit(validate(*a)); });
+  cmd->callback([a] { command_exit_code() = validate(*a); });
 }
 
 }  // namespace rockdem::app

@@ -1,0 +1,160 @@
+"""rockdem from Python: the engine and the commands of the rockdem command line.
+
+Two ways in (docs/python.md):
+
+* the commands, as the command line runs them, returning their results:
+  ``run``, ``envelope``, ``calibrate`` (each writes its results directory,
+  exactly as ``rockdem run ...`` would, and reads it back);
+* a ``Simulation`` to step by hand: particle arrays as NumPy views, walls and
+  particle groups to move, fix or drive, a callback every k steps.
+
+Units are SI throughout (Pa, m, s), as in the config files.
+"""
+
+import json
+import os
+import tempfile
+
+import numpy as np
+
+from ._rockdem import (  # noqa: F401  (the public API)
+    Error,
+    Simulation,
+    Specimen,
+    Wall,
+    __version__,
+    cli,
+    set_threads,
+    threads,
+)
+
+__all__ = [
+    "Error", "Simulation", "Specimen", "Wall", "__version__", "cli", "set_threads", "threads",
+    "run", "envelope", "calibrate", "read_results", "settings",
+]
+
+# Exit codes of the command line.
+_INTERRUPTED = 3
+
+
+def settings(**sections):
+    """Config overrides from keywords: settings(material={"tensile_strength": 9e6})
+    gives ["material.tensile_strength=9000000.0"], the form of ``set=``."""
+    out = []
+    for section, values in sections.items():
+        for key, value in values.items():
+            if isinstance(value, str):
+                value = '"' + value + '"'
+            elif isinstance(value, bool):
+                value = "true" if value else "false"
+            out.append(f"{section}.{key}={value}")
+    return out
+
+
+def _read_csv(path):
+    """A CSV with a header line as a dict of NumPy columns (numbers as float64
+    or int64, words such as a crack's type as str)."""
+    with open(path) as f:
+        names = f.readline().strip().split(",")
+        rows = [line.rstrip("\n").split(",") for line in f if line.strip()]
+    columns = {}
+    for k, name in enumerate(names):
+        values = [r[k] for r in rows]
+        for kind in (np.int64, np.float64):
+            try:
+                columns[name] = np.array(values, dtype=kind)
+                break
+            except ValueError:
+                continue
+        else:
+            columns[name] = np.array(values, dtype=str)
+    return columns
+
+
+def read_results(directory):
+    """The results of one run directory: summary.json as a dict, series.csv and
+    cracks.csv as dicts of NumPy columns, and the directory itself."""
+    out = {"dir": directory}
+    with open(os.path.join(directory, "summary.json")) as f:
+        out["summary"] = json.load(f)
+    for name in ("series", "cracks"):
+        path = os.path.join(directory, name + ".csv")
+        out[name] = _read_csv(path) if os.path.exists(path) else {}
+    return out
+
+
+def _call(args, out):
+    code = cli(args)
+    if code == _INTERRUPTED:
+        raise KeyboardInterrupt(
+            f"rockdem interrupted: results so far and a checkpoint are in {out}; "
+            f"continue with rockdem.run(resume={out!r})")
+    if code != 0:
+        raise Error(f"rockdem {' '.join(args)} failed with exit code {code} (its message is above)")
+
+
+def _common(set, threads, force, quiet):
+    args = []
+    for s in set or []:
+        args += ["--set", s]
+    if threads is not None:
+        args += ["--threads", str(threads)]
+    if force:
+        args.append("--force")
+    if quiet:
+        args.append("--quiet")
+    return args
+
+
+def run(config=None, out=None, set=None, test=None, threads=None, force=False, quiet=True,
+        resume=None):
+    """One lab test, as ``rockdem run CONFIG --out OUT``: writes the results
+    directory and returns read_results() of it. ``test`` overrides test.type;
+    ``out`` defaults to a new temporary directory."""
+    if resume is not None:
+        _call(["run", "--resume", resume] + (["--quiet"] if quiet else []), resume)
+        return read_results(resume)
+    if config is None:
+        raise Error("give a config file to run (or resume=DIR)")
+    if out is None:
+        out = tempfile.mkdtemp(prefix="rockdem-")
+        force = True  # the directory was just made, empty
+    set = list(set or [])
+    if test is not None:
+        set.append(f'test.type="{test}"')
+    _call(["run", config, "--out", out] + _common(set, threads, force, quiet), out)
+    return read_results(out)
+
+
+def envelope(config, confining, out=None, set=None, threads=None, force=False, quiet=True,
+             concurrent=None):
+    """A failure envelope, as ``rockdem envelope CONFIG --confining ...``:
+    triaxial tests at the confining stresses (in MPa, as the command line takes
+    them); returns the envelope's points (envelope.csv) and fits (fit.json)."""
+    if out is None:
+        out = tempfile.mkdtemp(prefix="rockdem-envelope-")
+        force = True
+    args = ["envelope", config, "--confining", ",".join(f"{c:g}" for c in confining), "--out",
+            out] + _common(set, threads, force, quiet)
+    if concurrent is not None:
+        args += ["--concurrent", str(concurrent)]
+    _call(args, out)
+    result = {"dir": out, "points": _read_csv(os.path.join(out, "envelope.csv"))}
+    fit = os.path.join(out, "fit.json")
+    if os.path.exists(fit):
+        with open(fit) as f:
+            result["fit"] = json.load(f)
+    return result
+
+
+def calibrate(config, out=None, set=None, threads=None, extra=None):
+    """A calibration, as ``rockdem calibrate CONFIG``; ``extra`` is a list of
+    further command-line arguments. Returns the results directory's files."""
+    if out is None:
+        out = tempfile.mkdtemp(prefix="rockdem-calibrate-")
+    args = ["calibrate", config, "--out", out] + _common(set, threads, False, False) + list(
+        extra or [])
+    code = cli(args)
+    if code not in (0, 4):  # 4: did not converge; the best so far is still written
+        raise Error(f"rockdem calibrate failed with exit code {code} (its message is above)")
+    return {"dir": out, "converged": code == 0, "files": sorted(os.listdir(out))}

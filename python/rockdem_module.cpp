@@ -1,0 +1,382 @@
+// The Python module _rockdem (imported through python/rockdem/__init__.py):
+// the engine and the command line of rockdem, not a second implementation.
+// Layer on top: it includes the engine and the commands; they know nothing
+// of it.
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <csignal>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "app/commands.hpp"
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "engine/energy.hpp"
+#include "io/job_config.hpp"
+#include "io/packing_cache.hpp"
+#include "io/packing_file.hpp"
+#include "lab/lab_job.hpp"
+#include "lab/specimen.hpp"
+
+namespace py = pybind11;
+using namespace rockdem;
+
+namespace {
+
+// The command line in this process, with the signal handlers it installs
+// given back to Python afterwards.
+int command_line(const std::vector<std::string>& args) {
+  std::vector<const char*> argv{"rockdem"};
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  struct sigaction old_int {
+  }, old_term{};
+  sigaction(SIGINT, nullptr, &old_int);
+  sigaction(SIGTERM, nullptr, &old_term);
+  interrupt_flag() = false;
+  int code = 0;
+  {
+    py::gil_scoped_release unlocked;
+    code = app::run_command_line(static_cast<int>(argv.size()), argv.data());
+  }
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+  interrupt_flag() = false;
+  return code;
+}
+
+JobConfig job_of(const std::string& config, const std::vector<std::string>& set) {
+  Config c = config.empty() ? Config::parse("", "(defaults)", set) : Config::load(config, set);
+  JobConfig job = read_job_config(c);
+  c.reject_unknown();
+  return job;
+}
+
+// A read-only NumPy view of n Vec3 (x, y, z doubles) owned by `owner`.
+py::array vec3_view(const std::vector<Vec3>& v, py::handle owner) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double));
+  py::array a(py::dtype::of<double>(), {static_cast<py::ssize_t>(v.size()), py::ssize_t{3}},
+              {static_cast<py::ssize_t>(sizeof(Vec3)), static_cast<py::ssize_t>(sizeof(double))},
+              reinterpret_cast<const double*>(v.data()), owner);
+  a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+
+template <class T>
+py::array scalar_view(const std::vector<T>& v, py::handle owner) {
+  py::array a(py::dtype::of<T>(), {static_cast<py::ssize_t>(v.size())}, {sizeof(T)}, v.data(),
+              owner);
+  a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+
+py::array_t<double> vec3_copy(const std::vector<Vec3>& v) {
+  py::array_t<double> a({static_cast<py::ssize_t>(v.size()), py::ssize_t{3}});
+  auto m = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int k = 0; k < 3; ++k) m(static_cast<py::ssize_t>(i), k) = v[i][k];
+  return a;
+}
+
+Vec3 to_vec3(const std::vector<double>& v) {
+  if (v.size() != 3) throw Error("a vector needs 3 components (x, y, z)");
+  return {v[0], v[1], v[2]};
+}
+
+// A specimen's spheres: a packing.
+struct PySpecimen {
+  Packing packing;
+};
+
+// A bonded specimen being stepped, with the lab test (if any) controlling
+// its walls.
+class PySimulation {
+ public:
+  PySimulation(const PySpecimen& s, const std::string& config, const std::vector<std::string>& set)
+      : job_(job_of(config, set)) {
+    if (job_.threads > 0) set_thread_count(job_.threads);
+    packing_ = s.packing;
+    specimen_ = make_specimen(packing_, job_.job.material, job_.job.engine, job_.job.bonding);
+  }
+
+  Simulation& sim() { return *specimen_.sim; }
+  const Specimen& specimen() const { return specimen_; }
+
+  // The config's test (or `kind`): walls and zones set up, controlled at
+  // every step from now on.
+  void start_test(const std::string& kind) {
+    if (test_) throw Error("a test is already set up on this simulation");
+    LabJob j = job_.job;
+    if (!kind.empty()) j.test = kind;
+    test_ = make_lab_test(j, packing_.shape);
+    test_->setup(sim());
+  }
+  LabTest& test() {
+    if (!test_) throw Error("no test set up: call start_test() first");
+    return *test_;
+  }
+
+  // n steps with the GIL released; between chunks Python may run the
+  // callback and Ctrl-C raises KeyboardInterrupt (the model stays intact).
+  void step(std::uint64_t n, std::uint64_t every, const std::function<void()>& callback) {
+    const std::uint64_t chunk = every > 0 ? every : 200;
+    for (std::uint64_t done = 0; done < n;) {
+      const std::uint64_t k = std::min(chunk, n - done);
+      {
+        py::gil_scoped_release unlocked;
+        for (std::uint64_t s = 0; s < k; ++s) {
+          sim().step();
+          if (test_) test_->control(sim());
+        }
+      }
+      done += k;
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      if (every > 0 && callback) callback();
+    }
+  }
+
+  void drive(const std::vector<std::uint32_t>& ids, const Vec3& v, bool driven) {
+    ParticleStore& p = sim().particles();
+    for (const std::uint32_t i : ids) {
+      if (i >= p.size())
+        throw Error(fmt::format("particle {} does not exist ({} particles)", i, p.size()));
+      if (driven) {
+        p.flags[i] |= kVelocityDriven;
+        p.vel[i] = v;
+        p.angvel[i] = {};
+      } else {
+        p.flags[i] &= static_cast<std::uint8_t>(~kVelocityDriven);
+      }
+    }
+  }
+
+ private:
+  JobConfig job_;
+  Packing packing_;
+  Specimen specimen_;
+  std::unique_ptr<LabTest> test_;
+};
+
+struct PyWall {
+  std::shared_ptr<PySimulation> owner;
+  std::size_t k;
+  Wall& w() const {
+    std::vector<Wall>& ws = owner->sim().walls();
+    if (k >= ws.size()) throw Error("the wall no longer exists");
+    return ws[k];
+  }
+};
+
+}  // namespace
+
+PYBIND11_MODULE(_rockdem, m) {
+  m.doc() = "rockdem: bonded-particle DEM for rock (the engine of the rockdem command line)";
+  m.attr("__version__") = ROCKDEM_VERSION;
+  py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
+
+  m.def("cli", &command_line, py::arg("args"),
+        "Runs `rockdem ARGS...` in this process (the same code as the command line); returns "
+        "its exit code (0 done, 2 error, 3 interrupted with a checkpoint, 4 not converged).");
+  m.def("set_threads", &set_thread_count, py::arg("n"), "OpenMP threads for what follows.");
+  m.def("threads", &thread_count);
+
+  py::class_<PySpecimen>(m, "Specimen", "The spheres of a specimen (a packing).")
+      .def_static(
+          "from_config",
+          [](const std::string& config, const std::vector<std::string>& set) {
+            JobConfig job = job_of(config, set);
+            py::gil_scoped_release unlocked;
+            return PySpecimen{obtain_packing(job.specimen, {})};
+          },
+          py::arg("config") = "", py::arg("set") = std::vector<std::string>{},
+          "The specimen a run of this config uses: generated (and cached) or read from "
+          "specimen.packing.")
+      .def_static(
+          "read", [](const std::string& path) { return PySpecimen{read_packing(path)}; },
+          py::arg("path"), "Reads an `x y z r` packing file.")
+      .def(
+          "write",
+          [](const PySpecimen& s, const std::string& path) { write_packing(path, s.packing); },
+          py::arg("path"))
+      .def("__len__", [](const PySpecimen& s) { return s.packing.size(); })
+      .def_property_readonly("positions",
+                             [](const PySpecimen& s) { return vec3_copy(s.packing.pos); })
+      .def_property_readonly("radii",
+                             [](const PySpecimen& s) {
+                               return py::array_t<double>(
+                                   static_cast<py::ssize_t>(s.packing.radius.size()),
+                                   s.packing.radius.data());
+                             })
+      .def_property_readonly("shape",
+                             [](const PySpecimen& s) { return s.packing.shape.describe(); });
+
+  py::class_<PyWall>(m, "Wall", "A rigid plane wall (platen) of a simulation.")
+      .def_property_readonly("axis", [](const PyWall& w) { return w.w().axis; })
+      .def_property_readonly("side", [](const PyWall& w) { return w.w().side; })
+      .def_property(
+          "position", [](const PyWall& w) { return w.w().position; },
+          [](const PyWall& w, double x) {
+            w.w().position = x;
+            w.owner->sim().invalidate_neighbors();
+          })
+      .def_property(
+          "velocity", [](const PyWall& w) { return w.w().velocity; },
+          [](const PyWall& w, double v) { w.w().velocity = v; }, "along +axis [m/s]")
+      .def_property(
+          "friction", [](const PyWall& w) { return w.w().friction; },
+          [](const PyWall& w, double mu) { w.w().friction = mu; })
+      .def_property_readonly(
+          "normal_force", [](const PyWall& w) { return w.w().normal_force; },
+          "push of the particles on the wall [N]")
+      .def_property_readonly("touching", [](const PyWall& w) { return w.w().touching; });
+
+  py::class_<PySimulation, std::shared_ptr<PySimulation>>(m, "Simulation",
+                                                          "A bonded specimen being stepped.")
+      .def(py::init<const PySpecimen&, const std::string&, const std::vector<std::string>&>(),
+           py::arg("specimen"), py::arg("config") = "", py::arg("set") = std::vector<std::string>{},
+           "Bonds the specimen with the material, engine and bonding of the config (a TOML "
+           "file, plus `section.key=value` overrides as --set).")
+      .def("step", &PySimulation::step, py::arg("n") = 1, py::arg("every") = 0,
+           py::arg("callback") = std::function<void()>{},
+           "n time steps (the lab test's control after each); callback() every `every` steps.")
+      .def("start_test", &PySimulation::start_test, py::arg("test") = "",
+           "Sets up the config's lab test (or 'tension', 'ucs', 'triaxial'): its walls and "
+           "zones, controlled at every step from now on.")
+      .def_property_readonly("axial_strain",
+                             [](PySimulation& s) { return s.test().axial_strain(s.sim()); })
+      .def_property_readonly("axial_stress",
+                             [](PySimulation& s) { return s.test().axial_stress(s.sim()); })
+      .def_property_readonly("lateral_stress",
+                             [](PySimulation& s) { return s.test().lateral_stress(s.sim()); })
+      .def_property_readonly("lateral_strain",
+                             [](PySimulation& s) {
+                               double lateral = 0.0, volumetric = 0.0;
+                               s.test().strains(s.sim(), lateral, volumetric);
+                               return lateral;
+                             })
+      .def_property_readonly("strain_rate", [](PySimulation& s) { return s.test().strain_rate(); })
+      .def_property_readonly("walls",
+                             [](const std::shared_ptr<PySimulation>& s) {
+                               std::vector<PyWall> ws;
+                               for (std::size_t k = 0; k < s->sim().walls().size(); ++k)
+                                 ws.push_back({s, k});
+                               return ws;
+                             })
+      .def(
+          "fix",
+          [](PySimulation& s, const std::vector<std::uint32_t>& ids) { s.drive(ids, {}, true); },
+          py::arg("particles"), "Holds these particles still (velocity prescribed to zero).")
+      .def(
+          "set_velocity",
+          [](PySimulation& s, const std::vector<std::uint32_t>& ids, const std::vector<double>& v) {
+            s.drive(ids, to_vec3(v), true);
+          },
+          py::arg("particles"), py::arg("velocity"),
+          "Prescribes the velocity (x, y, z) [m/s] of these particles.")
+      .def(
+          "release",
+          [](PySimulation& s, const std::vector<std::uint32_t>& ids) { s.drive(ids, {}, false); },
+          py::arg("particles"), "Lets these particles move under their forces again.")
+      .def_property_readonly("positions",
+                             [](py::object self) {
+                               auto& s = self.cast<PySimulation&>();
+                               return vec3_view(s.sim().particles().pos, self);
+                             })
+      .def_property_readonly("velocities",
+                             [](py::object self) {
+                               auto& s = self.cast<PySimulation&>();
+                               return vec3_view(s.sim().particles().vel, self);
+                             })
+      .def_property_readonly("angular_velocities",
+                             [](py::object self) {
+                               auto& s = self.cast<PySimulation&>();
+                               return vec3_view(s.sim().particles().angvel, self);
+                             })
+      .def_property_readonly("forces",
+                             [](py::object self) {
+                               auto& s = self.cast<PySimulation&>();
+                               return vec3_view(s.sim().particles().force, self);
+                             })
+      .def_property_readonly("torques",
+                             [](py::object self) {
+                               auto& s = self.cast<PySimulation&>();
+                               return vec3_view(s.sim().particles().torque, self);
+                             })
+      .def_property_readonly("radii",
+                             [](py::object self) {
+                               auto& s = self.cast<PySimulation&>();
+                               return scalar_view(s.sim().particles().radius, self);
+                             })
+      .def(
+          "bonds",
+          [](PySimulation& s) {
+            // A copy: the interaction arrays are rearranged at every rebuild.
+            const InteractionStore& in = s.sim().interactions();
+            std::vector<std::uint32_t> i, j;
+            std::vector<std::uint8_t> kind;
+            for (std::size_t k = 0; k < in.i.size(); ++k)
+              if (in.kind[k] != InteractionKind::kNone) {
+                i.push_back(in.i[k]);
+                j.push_back(in.j[k]);
+                kind.push_back(static_cast<std::uint8_t>(in.kind[k]));
+              }
+            py::dict d;
+            d["i"] = py::array_t<std::uint32_t>(static_cast<py::ssize_t>(i.size()), i.data());
+            d["j"] = py::array_t<std::uint32_t>(static_cast<py::ssize_t>(j.size()), j.data());
+            d["kind"] =
+                py::array_t<std::uint8_t>(static_cast<py::ssize_t>(kind.size()), kind.data());
+            return d;
+          },
+          "The interactions now (a copy): endpoints i, j and kind (1 bond, 2 frictional "
+          "contact).")
+      .def(
+          "cracks",
+          [](PySimulation& s) {
+            const std::vector<CrackEvent>& c = s.sim().cracks();
+            const auto n = static_cast<py::ssize_t>(c.size());
+            py::array_t<std::uint64_t> step(n);
+            py::array_t<std::uint32_t> a(n), b(n);
+            py::array_t<std::uint8_t> type(n);
+            py::array_t<double> radius(n);
+            std::vector<Vec3> pos(c.size()), normal(c.size());
+            for (std::size_t k = 0; k < c.size(); ++k) {
+              step.mutable_at(k) = c[k].step;
+              a.mutable_at(k) = c[k].a;
+              b.mutable_at(k) = c[k].b;
+              type.mutable_at(k) = static_cast<std::uint8_t>(c[k].type);
+              radius.mutable_at(k) = c[k].radius;
+              pos[k] = c[k].position;
+              normal[k] = c[k].normal;
+            }
+            py::dict d;
+            d["step"] = step;
+            d["a"] = a;
+            d["b"] = b;
+            d["type"] = type;
+            d["position"] = vec3_copy(pos);
+            d["normal"] = vec3_copy(normal);
+            d["radius"] = radius;
+            return d;
+          },
+          "Every bond broken so far, in order (a copy): step, particles a, b, type (0 tensile, "
+          "1 shear), position, normal, radius.")
+      .def_property_readonly("time_step", [](PySimulation& s) { return s.sim().time_step(); })
+      .def_property_readonly("step_count", [](PySimulation& s) { return s.sim().step_count(); })
+      .def_property_readonly("time", [](PySimulation& s) { return s.sim().time(); })
+      .def_property_readonly("bond_count", [](PySimulation& s) { return s.specimen().bonds; })
+      .def_property_readonly("gamma", [](PySimulation& s) { return s.specimen().gamma; })
+      .def_property_readonly("coordination",
+                             [](PySimulation& s) { return s.specimen().coordination; })
+      .def_property_readonly("warnings", [](PySimulation& s) { return s.specimen().warnings; })
+      .def_property_readonly("tensile_cracks",
+                             [](PySimulation& s) { return s.sim().tensile_cracks(); })
+      .def_property_readonly("shear_cracks", [](PySimulation& s) { return s.sim().shear_cracks(); })
+      .def_property_readonly("kinetic_energy",
+                             [](PySimulation& s) { return kinetic_energy(s.sim().particles()); })
+      .def("__len__", [](PySimulation& s) { return s.sim().particles().size(); });
+}

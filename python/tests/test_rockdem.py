@@ -1,0 +1,177 @@
+"""The Python module: the same engine as the command line, bit for bit, and a
+Simulation one can step, read and drive. Run by scripts/test.sh:
+    PYTHONPATH=build/python python3 -m pytest python/tests
+"""
+
+import os
+import signal
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import rockdem
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+BINARY = os.environ.get("ROCKDEM_BINARY", os.path.join(ROOT, "build", "rockdem"))
+
+SMALL = """
+[specimen]
+count = 300
+width = 0.0155
+height = 0.031
+gamma_int = 1.3
+[material]
+tensile_strength = 6e6
+cohesion_over_tensile = 10
+friction_angle_deg = 25
+[test]
+type = "ucs"
+"""
+
+
+@pytest.fixture
+def config(tmp_path):
+    path = tmp_path / "small.toml"
+    path.write_text(SMALL)
+    return str(path)
+
+
+def test_version_is_the_command_lines():
+    out = subprocess.run([BINARY, "--version"], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "rockdem " + rockdem.__version__
+
+
+def test_run_is_bit_identical_to_the_command_line(config, tmp_path):
+    cli_dir, py_dir = tmp_path / "cli", tmp_path / "py"
+    subprocess.run([BINARY, "run", config, "--out", str(cli_dir), "--quiet"], check=True,
+                   capture_output=True)
+    result = rockdem.run(config, out=str(py_dir))
+    for name in ("series.csv", "cracks.csv", "packing.txt", "config.toml"):
+        assert (py_dir / name).read_bytes() == (cli_dir / name).read_bytes(), name
+    # What is returned is summary.json and series.csv, read back.
+    r, series = result["summary"]["results"], result["series"]
+    assert result["summary"]["test"] == "ucs"
+    q = series["axial_stress"] - series["lateral_stress"]
+    assert len(q) == result["summary"]["run"]["records"]
+    assert abs(q.max() - r["peak_stress"]) <= 1e-8 * r["peak_stress"]
+    assert len(result["cracks"]["step"]) == r["tensile_cracks"] + r["shear_cracks"]
+    assert set(result["cracks"]["type"]) <= {"tensile", "shear"}
+
+
+def test_errors_are_python_exceptions_with_the_command_lines_message(tmp_path, capfd):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[material]\nyoung_eq = -1\n")
+    with pytest.raises(rockdem.Error) as e:
+        rockdem.Simulation(rockdem.Specimen.read(_tiny_packing(tmp_path)), str(bad))
+    assert "young_eq" in str(e.value) and str(bad) in str(e.value)
+    with pytest.raises(rockdem.Error):
+        rockdem.run(str(bad), out=str(tmp_path / "out"))
+    assert "young_eq" in capfd.readouterr().err  # the command line's message, on stderr
+
+
+def _tiny_packing(tmp_path):
+    path = tmp_path / "grid.txt"
+    lines = []
+    for i in range(3):
+        for j in range(3):
+            for k in range(6):
+                lines.append(f"{2e-3 * i} {2e-3 * j} {2e-3 * k} 1e-3")
+    path.write_text("\n".join(lines) + "\n")
+    return str(path)
+
+
+def test_stepping_from_python_equals_the_run_loop(config):
+    """A UCS stepped by hand from Python reaches the same state, bit for bit,
+    as the same steps in one call."""
+    spec = rockdem.Specimen.from_config(config)
+    a = rockdem.Simulation(spec, config)
+    b = rockdem.Simulation(spec, config)
+    a.start_test()
+    b.start_test()
+    a.step(600)
+    seen = []
+    b.step(600, every=50, callback=lambda: seen.append(b.step_count))
+    assert seen == list(range(50, 601, 50))
+    assert np.array_equal(a.positions, b.positions)
+    assert np.array_equal(a.forces, b.forces)
+    assert a.axial_stress == b.axial_stress and a.axial_stress > 0
+
+
+def test_arrays_are_read_only_views_of_the_live_model(config):
+    spec = rockdem.Specimen.from_config(config)
+    sim = rockdem.Simulation(spec, config)
+    pos = sim.positions
+    assert pos.shape == (len(spec), 3) and not pos.flags.writeable
+    assert np.array_equal(sim.radii, spec.radii)
+    sim.set_velocity([0], [0.0, 0.0, 1.0])
+    z0 = pos[0, 2]
+    sim.step(10)
+    assert pos[0, 2] > z0  # the view follows the model without a copy
+    assert abs(pos[0, 2] - z0 - 10 * sim.time_step * 1.0) < 1e-12
+    with pytest.raises(ValueError):
+        pos[0, 0] = 1.0
+    bonds = sim.bonds()
+    assert len(bonds["i"]) == sim.bond_count and np.all(bonds["kind"] == 1)
+    assert np.all(bonds["i"] < bonds["j"])
+
+
+def test_walls_can_be_driven_and_fixed_particles_stay(config):
+    spec = rockdem.Specimen.from_config(config)
+    sim = rockdem.Simulation(spec, config)
+    sim.start_test("ucs")
+    walls = sim.walls
+    assert len(walls) == 2 and walls[0].axis == 2
+    v = walls[1].velocity
+    assert v < 0  # the top platen comes down
+    sim.fix([5, 6])
+    x5 = np.array(sim.positions[5])
+    sim.step(300)
+    assert np.array_equal(sim.positions[5], x5)
+    loaded = sim.axial_stress
+    walls[0].velocity, walls[1].velocity = -walls[0].velocity, -walls[1].velocity  # unload
+    sim.step(300)
+    assert sim.axial_stress < loaded
+
+
+def test_ctrl_c_raises_keyboardinterrupt_between_steps_with_the_model_intact(config):
+    spec = rockdem.Specimen.from_config(config)
+    sim = rockdem.Simulation(spec, config)
+    sim.start_test()
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        sim.step(10_000_000)
+    timer.cancel()
+    done = sim.step_count
+    assert 0 < done < 10_000_000
+    sim.step(10)  # still usable
+    assert sim.step_count == done + 10
+    assert np.all(np.isfinite(sim.positions))
+
+
+def test_the_crack_log_of_a_stepped_simulation(config):
+    spec = rockdem.Specimen.from_config(config)
+    sim = rockdem.Simulation(spec, config)
+    sim.start_test()
+    while sim.tensile_cracks + sim.shear_cracks < 20:
+        sim.step(500)
+    c = sim.cracks()
+    n = sim.tensile_cracks + sim.shear_cracks
+    assert len(c["step"]) == n and c["position"].shape == (n, 3)
+    assert np.all(np.diff(c["step"].astype(np.int64)) >= 0)  # in the order they broke
+    assert np.allclose(np.linalg.norm(c["normal"], axis=1), 1.0)
+    assert np.count_nonzero(c["type"] == 0) == sim.tensile_cracks
+    bonds = sim.bonds()
+    assert np.count_nonzero(bonds["kind"] == 1) == sim.bond_count - n
+
+
+def test_bad_arguments_are_refused_by_name(config):
+    sim = rockdem.Simulation(rockdem.Specimen.from_config(config), config)
+    with pytest.raises(rockdem.Error, match="particle 100000 does not exist"):
+        sim.fix([100000])
+    with pytest.raises(rockdem.Error, match="no test set up"):
+        sim.axial_stress
+    with pytest.raises(rockdem.Error, match="unknown test 'shear'"):
+        sim.start_test("shear")
