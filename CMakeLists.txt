@@ -105,7 +105,9 @@ if(ROCKDEM_BENCH)
   find_package(benchmark REQUIRED)
   file(GLOB ROCKDEM_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cpp)
   if(ROCKDEM_BENCH_SOURCES)
-    add_executable(rockdem_bench ${ROCKDEM_BENCH_SOURCES})
+    # Not built by default (the test command does not need it):
+    # cmake --build build --target rockdem_bench
+    add_executable(rockdem_bench EXCLUDE_FROM_ALL ${ROCKDEM_BENCH_SOURCES})
     target_link_libraries(rockdem_bench PRIVATE rockdem_lib benchmark::benchmark)
   endif()
 endif()

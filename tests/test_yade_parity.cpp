@@ -231,6 +231,11 @@ double largest_difference(const Curve& yade, const Curve& ours, double fraction)
   return worst;
 }
 
+// Every check below is on the peak and the curve before it: the runs stop
+// once the stress has fallen to 80 % of the peak rather than the default
+// 50 % (the suite's time; the peak itself is the same).
+constexpr const char* kStopSoonAfterThePeak = " --set test.stop_fraction=0.8";
+
 class YadeParity10k : public ::testing::TestWithParam<std::string> {};
 
 // Direct tension on YADE's 10 518-sphere packing for a row of Table 2: the
@@ -241,10 +246,10 @@ TEST_P(YadeParity10k, TensionMatchesYadesRecordedCurve) {
   const std::string out =
       (std::filesystem::temp_directory_path() / ("rockdem_parity_" + gamma)).string();
   std::filesystem::remove_all(out);
-  const std::string cmd = std::string(ROCKDEM_BINARY) + " run " + ROCKDEM_SOURCE_DIR +
-                          "/examples/table2-gamma" + gamma +
-                          ".toml --set test.type=tension --set specimen.packing=" + kDir +
-                          "yade-packing.txt --out " + out + " --quiet >/dev/null 2>&1";
+  const std::string cmd =
+      std::string(ROCKDEM_BINARY) + " run " + ROCKDEM_SOURCE_DIR + "/examples/table2-gamma" +
+      gamma + ".toml --set test.type=tension --set specimen.packing=" + kDir +
+      "yade-packing.txt --out " + out + kStopSoonAfterThePeak + " --quiet >/dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   const std::string yade_json = slurp(kDir + "10k/yade-tension-gamma" + gamma + ".json");
   const std::string summary = slurp(out + "/summary.json");
@@ -284,7 +289,8 @@ TEST(YadeParity10kUcs, GraniteMatchesYadesRecordedCurve) {
   }
   const std::string cmd = std::string(ROCKDEM_BINARY) + " run " + config +
                           " --set specimen.packing=" + kDir + "yade-packing.txt" +
-                          " --set test.strain_per_transit=8e-6 --out " + out + " --quiet" +
+                          " --set test.strain_per_transit=8e-6 --out " + out +
+                          kStopSoonAfterThePeak + " --quiet" +
                           fmt::format(" --set specimen.gamma_int={}", gamma) + " >/dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   const std::string summary = slurp(out + "/summary.json");
