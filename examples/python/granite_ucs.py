@@ -15,7 +15,8 @@ result = rockdem.run(os.path.join(here, "..", "granite.toml"), test="ucs",
                      set=[f"specimen.count={count}"], quiet=False)
 r = result["summary"]["results"]
 print(f"UCS {r['peak_stress'] / 1e6:.1f} MPa at {100 * r['peak_strain']:.3f} % strain, "
-      f"E {r['young_modulus'] / 1e9:.1f} GPa, nu {r['poisson_ratio']:.3f}")
+      f"E {r['young_modulus'] / 1e9:.1f} GPa, nu {r['poisson_ratio']:.3f} (10-50 % of the peak; "
+      f"{r['initial_poisson_ratio']:.3f} below crack initiation)")
 print(f"crack initiation {r['crack_initiation_stress'] / 1e6:.1f} MPa, "
       f"crack damage {r['crack_damage_stress'] / 1e6:.1f} MPa, "
       f"{r['tensile_cracks']} tensile and {r['shear_cracks']} shear cracks")
