@@ -207,6 +207,22 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
+// `rockdem run CFG --out OUT --quiet` in a child process, stderr in `log`,
+// with its own packing cache when `cache` is given.
+pid_t start_run(const std::string& cfg, const std::string& out, const std::string& log,
+                const std::string& cache = "") {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (!cache.empty()) setenv("ROCKDEM_CACHE", cache.c_str(), 1);
+    freopen(log.c_str(), "w", stderr);
+    freopen("/dev/null", "w", stdout);
+    execl(ROCKDEM_BINARY, ROCKDEM_BINARY, "run", cfg.c_str(), "--out", out.c_str(), "--quiet",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
 const char* kConfig =
     "[specimen]\ncount = 800\nwidth = 0.0215\nheight = 0.043\ngamma_int = 1.4\n"
     "[material]\ntensile_strength = 6e6\ncohesion_over_tensile = 10\nfriction_angle_deg = 25\n"
@@ -221,14 +237,7 @@ TEST(Cli, InterruptedRunResumesToByteIdenticalResults) {
                             .c_str()),
             0);
   // The same run, sent SIGINT part-way.
-  const pid_t pid = fork();
-  if (pid == 0) {
-    freopen(log.c_str(), "w", stderr);
-    freopen("/dev/null", "w", stdout);
-    execl(ROCKDEM_BINARY, ROCKDEM_BINARY, "run", cfg.c_str(), "--out", part.c_str(), "--quiet",
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t pid = start_run(cfg, part, log);
   // Wait until the run is under way (its config is written first).
   for (int k = 0; k < 600 && !fs::exists(fs::path(part) / "config.toml"); ++k)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -275,15 +284,7 @@ TEST(Cli, ASecondInterruptStopsAtOnceAndSaysHowToResume) {
   std::ofstream(cfg) << kConfig;
   const std::string part = temp_dir("twice"), log = temp_dir("twice.log");
   const std::string cache = temp_dir("twice_cache");  // no cached packing: a setup that lasts
-  const pid_t pid = fork();
-  if (pid == 0) {
-    setenv("ROCKDEM_CACHE", cache.c_str(), 1);
-    freopen(log.c_str(), "w", stderr);
-    freopen("/dev/null", "w", stdout);
-    execl(ROCKDEM_BINARY, ROCKDEM_BINARY, "run", cfg.c_str(), "--out", part.c_str(), "--quiet",
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t pid = start_run(cfg, part, log, cache);
   // Both while the packing is made (about a second with an empty cache),
   // where the first cannot be acted on yet.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -309,15 +310,7 @@ TEST(Cli, SigtermDuringTheSetUpCheckpointsAtTheFirstStepAndResumes) {
                          " --quiet >/dev/null 2>&1")
                             .c_str()),
             0);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    setenv("ROCKDEM_CACHE", cache.c_str(), 1);
-    freopen(log.c_str(), "w", stderr);
-    freopen("/dev/null", "w", stdout);
-    execl(ROCKDEM_BINARY, ROCKDEM_BINARY, "run", cfg.c_str(), "--out", part.c_str(), "--quiet",
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t pid = start_run(cfg, part, log, cache);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const bool in_set_up = !fs::exists(fs::path(part) / "packing.txt");
   kill(pid, SIGTERM);
