@@ -33,12 +33,15 @@ class ProgressLine {
     dirty_ = tty_;
   }
   void lab(const Progress& p) {
-    std::string eta = p.eta_seconds < 0 ? "?" : duration(p.eta_seconds);
-    show(
-        fmt::format("{:3.0f}%  {:6.0f} steps/s  ETA {}  eps1 {:.4f}%  stress {:.2f} MPa (peak "
-                    "{:.2f})  cracks {}",
-                    100 * p.fraction, p.steps_per_second, eta, 100 * p.axial_strain, p.stress / 1e6,
-                    p.peak / 1e6, p.cracks));
+    // No percent before the peak: the run ends a set drop after it.
+    const std::string phase =
+        p.past_peak ? fmt::format("{:3.0f}% of the post-peak drop, ETA {}", 100 * p.fraction,
+                                  p.eta_seconds < 0 ? "?" : duration(p.eta_seconds))
+                    : fmt::format("before the peak, at most {} more",
+                                  p.eta_max_seconds < 0 ? "?" : duration(p.eta_max_seconds));
+    show(fmt::format(
+        "{}  {:6.0f} steps/s  eps1 {:.4f}%  stress {:.2f} MPa (peak {:.2f})  cracks {}", phase,
+        p.steps_per_second, 100 * p.axial_strain, p.stress / 1e6, p.peak / 1e6, p.cracks));
   }
   void done() {
     if (dirty_) fmt::print(stderr, "\n");

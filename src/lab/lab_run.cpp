@@ -49,6 +49,7 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
   }
   res_.stop_reason.clear();
   res_.interrupted = false;
+  since_peak_ = -1.0;
   sim_.set_stage_timing(true);
   const StageTimes times0 = sim_.stage_times();
   const std::uint64_t rebuilds0 = sim_.neighbor_rebuilds();
@@ -113,13 +114,23 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
       p.stress = q;
       p.peak = peak_.peak();
       p.cracks = sim_.cracks().size();
-      // Before the peak the end is unknown: count against the strain limit.
-      // After it, against the drop still to come.
-      double f = std::clamp(m.axial_strain / o_.max_strain, 0.0, 1.0);
-      if (peak_.past_peak() && peak_.peak() > 0)
-        f = std::max(f, std::clamp((1.0 - q / peak_.peak()) / (1.0 - o_.stop_fraction), 0.0, 1.0));
-      p.fraction = res_.stop_reason.empty() ? f : 1.0;
-      p.eta_seconds = f > 0.02 ? secs * (1.0 - f) / f : -1.0;
+      // The strain limit bounds the end at the loading's constant rate.
+      const double eps = std::max(m.axial_strain, 1e-12);
+      p.eta_max_seconds = std::max(0.0, secs * (o_.max_strain - eps) / eps);
+      p.past_peak = peak_.past_peak() && peak_.peak() > 0;
+      if (!p.past_peak) {
+        since_peak_ = -1.0;
+      } else {
+        if (since_peak_ < 0.0) since_peak_ = secs;  // first report past this peak
+        const double f = std::clamp((1.0 - q / peak_.peak()) / (1.0 - o_.stop_fraction), 0.0, 1.0);
+        p.fraction = f;
+        if (f > 0.05)
+          p.eta_seconds = std::min((secs - since_peak_) * (1.0 - f) / f, p.eta_max_seconds);
+      }
+      if (!res_.stop_reason.empty()) {
+        p.fraction = 1.0;
+        p.eta_seconds = p.eta_max_seconds = 0.0;
+      }
       progress(p);
     }
     if (!res_.stop_reason.empty()) break;

@@ -18,15 +18,21 @@ struct CrackRecord {
   double axial_strain;  // of the test when the bond broke
 };
 
+// What a run reports as it goes. Before the peak the end is not known (the
+// run stops a set drop after a peak not yet seen): no fraction, only the
+// time to the strain limit, which bounds it. Past the peak, the part of the
+// drop to the stop fraction done, and an ETA from the drop's pace.
 struct Progress {
-  double fraction;  // estimate of the part done, 0..1
-  double steps_per_second;
-  double eta_seconds;  // estimate, < 0 when unknown
-  double axial_strain;
-  double stress;  // deviator (UCS, triaxial) or tensile stress [Pa]
-  double peak;    // so far [Pa]
-  std::size_t cracks;
-  std::uint64_t step;
+  bool past_peak = false;
+  double fraction = -1.0;  // of the post-peak drop done, 0..1; < 0 before the peak
+  double steps_per_second = 0.0;
+  double eta_seconds = -1.0;      // estimate past the peak, < 0 when unknown
+  double eta_max_seconds = -1.0;  // to the strain limit: the run ends by then
+  double axial_strain = 0.0;
+  double stress = 0.0;  // deviator (UCS, triaxial) or tensile stress [Pa]
+  double peak = 0.0;    // so far [Pa]
+  std::size_t cracks = 0;
+  std::uint64_t step = 0;
 };
 
 struct LabResult {
@@ -88,6 +94,7 @@ class LabRun {
   void load(ArchiveReader& a);
 
  private:
+  double since_peak_ = -1.0;  // wall seconds of run() at the first report past the peak
   void record();
   void report(const std::function<void(const Progress&)>& progress, bool last);
 
