@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -63,6 +65,14 @@ void write_summary(const std::string& out, const JobConfig& job, const Config& c
   sp.warnings = r.warnings;
   write_summary_json(in(out, "summary.json"), job.job.test, sp, r.result, an, ao,
                      cfg.resolved_json(), thread_count());
+}
+
+// A calibration or --tests runs many tests in one process: each kind of
+// warning (its text, numbers aside) is printed once; summary.json of every
+// run keeps its own.
+bool first_of_its_kind(const std::string& warning) {
+  static std::set<std::string> said;
+  return said.insert(std::regex_replace(warning, std::regex("[0-9][0-9.e+-]*"), "#")).second;
 }
 
 // What a failed write of a finished test's results says: what to free, and
@@ -269,7 +279,8 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     throw;
   }
   line.done();
-  for (const std::string& w : r.warnings) fmt::print(stderr, "rockdem: warning: {}\n", w);
+  for (const std::string& w : r.warnings)
+    if (first_of_its_kind(w)) fmt::print(stderr, "rockdem: warning: {}\n", w);
 
   CurveAnalysisOptions ao;
   ao.compression = job.job.test != "tension";

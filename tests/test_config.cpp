@@ -211,6 +211,24 @@ TEST(Cli, ConfigTomlRecordsTheThreadsUsed) {
   }
 }
 
+TEST(Cli, EachKindOfWarningIsPrintedOnceForManyTests) {
+  // gamma_int beyond the radius-ratio limit warns in every test of the
+  // specimen; two tests in one command say it once (summary.json, each).
+  const std::string cfg = write_config("warn_once.toml", kTinyTension);
+  const std::string out = temp_dir("warn_once_out");
+  std::string err;
+  ASSERT_EQ(run_cli("run " + cfg + " --tests tension,ucs --set specimen.gamma_int=1.6 --out " +
+                        out + " --quiet",
+                    &err),
+            0)
+      << err;
+  std::size_t count = 0;
+  for (std::size_t at = err.find("exceeds"); at != std::string::npos;
+       at = err.find("exceeds", at + 1))
+    ++count;
+  EXPECT_EQ(count, 1u) << err;
+}
+
 TEST(Cli, ForceLeavesOnlyTheNewRunsFilesAndKeepsTheUsers) {
   const std::string cfg = write_config("force.toml", kTinyTension);
   const std::string out = temp_dir("force_out");
