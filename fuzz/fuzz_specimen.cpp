@@ -12,8 +12,6 @@
 #include "core/error.hpp"
 #include "io/packing_file.hpp"
 #include "lab/lab_job.hpp"
-#include "lab/lab_run.hpp"
-#include "lab/specimen.hpp"
 
 namespace {
 
@@ -23,14 +21,12 @@ void run_a_few_steps(const rockdem::Packing& packing, const char* test,
   job.test = test;
   job.bonding = bonding;
   job.lab.max_steps = 40;
-  std::unique_ptr<rockdem::LabTest> t = rockdem::make_lab_test(job, packing.shape);
-  rockdem::Specimen s = rockdem::make_specimen(packing, job.material, job.engine, job.bonding);
-  rockdem::LabRun run(*t, *s.sim, job.lab);
-  run.run();
-  const rockdem::ParticleStore& p = s.sim->particles();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (!std::isfinite(p.pos[i].x) || !std::isfinite(p.pos[i].y) || !std::isfinite(p.pos[i].z))
-      __builtin_trap();
+  rockdem::run_lab_job(packing, job, {}, {}, {}, [](rockdem::LabRun& run) {
+    const rockdem::ParticleStore& p = run.sim().particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!std::isfinite(p.pos[i].x) || !std::isfinite(p.pos[i].y) || !std::isfinite(p.pos[i].z))
+        __builtin_trap();
+  });
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <csignal>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <fmt/format.h>
@@ -162,6 +163,19 @@ class PySimulation {
   std::unique_ptr<LabTest> test_;
 };
 
+// The getter of a read-only view of one particle array of a simulation:
+// n x 3 for vectors, n for scalars; the simulation is kept alive by it.
+template <class T>
+auto particle_view(std::vector<T> ParticleStore::*array) {
+  return [array](py::object self) {
+    const std::vector<T>& v = self.cast<PySimulation&>().sim().particles().*array;
+    if constexpr (std::is_same_v<T, Vec3>)
+      return vec3_view(v, self);
+    else
+      return scalar_view(v, self);
+  };
+}
+
 struct PyWall {
   std::shared_ptr<PySimulation> owner;
   std::size_t k;
@@ -282,36 +296,12 @@ PYBIND11_MODULE(_rockdem, m) {
           "release",
           [](PySimulation& s, const std::vector<std::uint32_t>& ids) { s.drive(ids, {}, false); },
           py::arg("particles"), "Lets these particles move under their forces again.")
-      .def_property_readonly("positions",
-                             [](py::object self) {
-                               auto& s = self.cast<PySimulation&>();
-                               return vec3_view(s.sim().particles().pos, self);
-                             })
-      .def_property_readonly("velocities",
-                             [](py::object self) {
-                               auto& s = self.cast<PySimulation&>();
-                               return vec3_view(s.sim().particles().vel, self);
-                             })
-      .def_property_readonly("angular_velocities",
-                             [](py::object self) {
-                               auto& s = self.cast<PySimulation&>();
-                               return vec3_view(s.sim().particles().angvel, self);
-                             })
-      .def_property_readonly("forces",
-                             [](py::object self) {
-                               auto& s = self.cast<PySimulation&>();
-                               return vec3_view(s.sim().particles().force, self);
-                             })
-      .def_property_readonly("torques",
-                             [](py::object self) {
-                               auto& s = self.cast<PySimulation&>();
-                               return vec3_view(s.sim().particles().torque, self);
-                             })
-      .def_property_readonly("radii",
-                             [](py::object self) {
-                               auto& s = self.cast<PySimulation&>();
-                               return scalar_view(s.sim().particles().radius, self);
-                             })
+      .def_property_readonly("positions", particle_view(&ParticleStore::pos))
+      .def_property_readonly("velocities", particle_view(&ParticleStore::vel))
+      .def_property_readonly("angular_velocities", particle_view(&ParticleStore::angvel))
+      .def_property_readonly("forces", particle_view(&ParticleStore::force))
+      .def_property_readonly("torques", particle_view(&ParticleStore::torque))
+      .def_property_readonly("radii", particle_view(&ParticleStore::radius))
       .def(
           "bonds",
           [](PySimulation& s) {

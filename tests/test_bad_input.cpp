@@ -65,11 +65,7 @@ TEST(BadInput, TheStepLimitHoldsBetweenRecords) {
   job.test = "ucs";
   job.lab.record_strain = 0.009;  // the largest allowed: a record every many thousand steps
   job.lab.max_steps = 200;
-  const Packing& p = test::small_packing(300);
-  Specimen s = make_specimen(p, job.material, job.engine, job.bonding);
-  std::unique_ptr<LabTest> test = make_lab_test(job, p.shape);
-  LabRun run(*test, *s.sim, job.lab);
-  const LabResult& r = run.run();
+  const LabResult r = run_lab_job(test::small_packing(300), job).result;
   EXPECT_EQ(r.steps, 200u);
   EXPECT_EQ(r.stop_reason, "maximum number of steps reached");
 }

@@ -207,20 +207,33 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-// `rockdem run CFG --out OUT --quiet` in a child process, stderr in `log`,
-// with its own packing cache when `cache` is given.
-pid_t start_run(const std::string& cfg, const std::string& out, const std::string& log,
-                const std::string& cache = "") {
+// `rockdem ARGS...` in a child process, stderr in `log`, stdout dropped;
+// with its own packing cache when `cache` is given and a per-file size
+// limit when `file_limit` > 0 (a write past it then fails with EFBIG).
+pid_t spawn(const std::vector<std::string>& args, const std::string& log,
+            const std::string& cache = "", std::size_t file_limit = 0) {
   const pid_t pid = fork();
   if (pid == 0) {
     if (!cache.empty()) setenv("ROCKDEM_CACHE", cache.c_str(), 1);
+    if (file_limit > 0) {
+      signal(SIGXFSZ, SIG_IGN);
+      const rlimit lim{file_limit, file_limit};
+      setrlimit(RLIMIT_FSIZE, &lim);
+    }
     freopen(log.c_str(), "w", stderr);
     freopen("/dev/null", "w", stdout);
-    execl(ROCKDEM_BINARY, ROCKDEM_BINARY, "run", cfg.c_str(), "--out", out.c_str(), "--quiet",
-          static_cast<char*>(nullptr));
+    std::vector<char*> argv{const_cast<char*>(ROCKDEM_BINARY)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(ROCKDEM_BINARY, argv.data());
     _exit(127);
   }
   return pid;
+}
+
+pid_t start_run(const std::string& cfg, const std::string& out, const std::string& log,
+                const std::string& cache = "") {
+  return spawn({"run", cfg, "--out", out, "--quiet"}, log, cache);
 }
 
 const char* kConfig =
@@ -331,25 +344,10 @@ TEST(Cli, SigtermDuringTheSetUpCheckpointsAtTheFirstStepAndResumes) {
 
 // --- a full disk at the end: the finished test is saved before its results ---
 
-// Runs `rockdem ARGS` with a per-file size limit (0: none); returns the exit
-// code and leaves stderr in `log`.
+// Runs `rockdem ARGS` to its end (spawn's file limit); returns the exit code.
 int run_limited(const std::vector<std::string>& args, const std::string& log,
                 std::size_t file_limit = 0) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (file_limit > 0) {
-      signal(SIGXFSZ, SIG_IGN);  // a write past the limit then fails with EFBIG
-      const rlimit lim{file_limit, file_limit};
-      setrlimit(RLIMIT_FSIZE, &lim);
-    }
-    freopen(log.c_str(), "w", stderr);
-    freopen("/dev/null", "w", stdout);
-    std::vector<char*> argv{const_cast<char*>(ROCKDEM_BINARY)};
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(ROCKDEM_BINARY, argv.data());
-    _exit(127);
-  }
+  const pid_t pid = spawn(args, log, "", file_limit);
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -28,12 +28,8 @@ TEST(Progress, NoFalsePercentBeforeThePeakAndTheDropAfterIt) {
   LabJob job;
   job.bonding.gamma = 1.3;
   job.test = "ucs";
-  const Packing& packing = test::small_packing(300);
-  Specimen s = make_specimen(packing, job.material, job.engine, job.bonding);
-  std::unique_ptr<LabTest> t = make_lab_test(job, packing.shape);
-  LabRun run(*t, *s.sim, job.lab);
   std::vector<Progress> seen;
-  run.run([&](const Progress& p) { seen.push_back(p); });
+  run_lab_job(test::small_packing(300), job, [&](const Progress& p) { seen.push_back(p); });
   ASSERT_FALSE(seen.empty());
   const Progress& last = seen.back();
   EXPECT_TRUE(last.past_peak);
