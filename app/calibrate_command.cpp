@@ -2,8 +2,10 @@
 // properties (analysis/calibration.hpp), each simulation a `rockdem run` of
 // the base config with the trial parameters, kept in the output directory
 // so that an interrupted search resumes where it stopped.
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -11,11 +13,13 @@
 #include "analysis/calibration.hpp"
 #include "analysis/envelope_fits.hpp"
 #include "app/commands.hpp"
+#include "app/progress.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/units.hpp"
 #include "io/config.hpp"
 #include "io/job_config.hpp"
+#include "io/json.hpp"
 #include "io/results.hpp"
 
 namespace rockdem::app {
@@ -79,6 +83,7 @@ class Simulations {
     a.config = base_;
     a.force = true;
     a.quiet = true;
+    a.figures = false;  // each simulation gets its report.html; figures: rockdem plot DIR
     a.threads = threads_;
     if (probe == Probe::kTension) {
       set.push_back("test.type=tension");
@@ -203,6 +208,83 @@ std::string measured(const Measured& m, Probe probe, const CalibrationTargets& t
   return s;
 }
 
+// What report.html and calibration.png read: the targets, the outcome and
+// the achieved values.
+void write_calibration_json(const std::string& path, const CalibrationTargets& t,
+                            const CalibrationResult& r, const std::string& config_name) {
+  JsonWriter w;
+  w.begin_object().field("rockdem_version", ROCKDEM_VERSION);
+  w.field("converged", r.converged).field("simulations", r.simulations);
+  w.field("tolerance", t.tolerance).field("config", config_name);
+  auto values = [&](const char* name, const Measured& m, bool envelope) {
+    w.key(name).begin_object();
+    w.field("young_modulus", m.young_modulus).field("poisson_ratio", m.poisson_ratio);
+    w.field("tensile_strength", m.tensile_strength);
+    w.field("compressive_strength", m.compressive_strength);
+    if (envelope) {
+      w.field("friction_angle_deg", m.friction_angle_deg).field("hoek_brown_m", m.hoek_brown_m);
+    }
+    w.end_object();
+  };
+  Measured target = Measured::none();
+  target.young_modulus = t.young_modulus;
+  target.poisson_ratio = t.poisson_ratio;
+  target.tensile_strength = t.tensile_strength;
+  target.compressive_strength = t.compressive_strength;
+  target.friction_angle_deg = t.friction_angle_deg.value_or(target.friction_angle_deg);
+  target.hoek_brown_m = t.hoek_brown_m.value_or(target.hoek_brown_m);
+  values("targets", target, true);
+  values("achieved", r.achieved, true);
+  w.key("notes").begin_array();
+  for (const auto& n : r.notes) w.value(n);
+  w.end_array().end_object();
+  write_file_atomically(path, w.str() + "\n");
+}
+
+// The closest the search has come so far: a compression test's E, nu and
+// sigma_c with the last tension test's sigma_t, by the largest relative
+// error (what convergence asks to be within the tolerance).
+class ClosestSoFar {
+ public:
+  explicit ClosestSoFar(const CalibrationTargets& t) : t_(t) {}
+
+  void add(const CalibrationStep& s) {
+    if (s.probe == Probe::kTension) tension_ = s.measured.tensile_strength;
+    if (s.probe != Probe::kCompression || !std::isfinite(tension_)) return;
+    const Measured& m = s.measured;
+    const std::pair<const char*, double> errors[] = {
+        {"E", m.young_modulus / t_.young_modulus - 1},
+        {"nu", m.poisson_ratio / t_.poisson_ratio - 1},
+        {"sigma_t", tension_ / t_.tensile_strength - 1},
+        {"sigma_c", m.compressive_strength / t_.compressive_strength - 1}};
+    double worst = 0;
+    const char* which = "";
+    for (const auto& [name, e] : errors)
+      if (!(std::abs(e) <= worst)) {  // NaN counts as the worst
+        worst = std::isfinite(e) ? std::abs(e) : 1e300;
+        which = name;
+      }
+    if (worst < best_) {
+      best_ = worst;
+      best_sim_ = s.simulation;
+      which_ = which;
+    }
+  }
+
+  std::string describe() const {
+    if (best_sim_ == 0) return "closest so far: none yet (a tension and a compression test)";
+    return fmt::format("closest so far: sim {} (largest error {:.1f} %, on {})", best_sim_,
+                       100 * best_, which_);
+  }
+
+ private:
+  const CalibrationTargets& t_;
+  double tension_ = std::numeric_limits<double>::quiet_NaN();
+  double best_ = 1e308;
+  int best_sim_ = 0;
+  std::string which_;
+};
+
 int calibrate_command(const CalibrateArgs& a) {
   if (a.threads > 0) set_thread_count(a.threads);
   Config cfg = Config::load(a.targets);
@@ -242,6 +324,11 @@ int calibrate_command(const CalibrateArgs& a) {
   fs::create_directories(out);
   Simulations sims(base.string(), a.set, out, t, a.threads > 0 ? a.threads : -1);
   std::string history = "| # | step | probe | parameters | measured |\n|---|---|---|---|---|\n";
+  // The same, machine-readable (calibration.png is drawn from it).
+  std::string history_csv =
+      "simulation,stage,probe,coordination,young_eq,kn_over_ks,tensile_strength_t,cohesion,"
+      "friction_angle_deg_b,young_modulus,poisson_ratio,tensile_strength,compressive_strength,"
+      "friction_angle_deg,hoek_brown_m\n";
   MicroParams start = initial_guess(t);
   {  // phi_b: the base config's, which the envelope step (if any) adjusts.
     Config b = Config::load(base.string(), a.set);
@@ -252,13 +339,34 @@ int calibrate_command(const CalibrateArgs& a) {
              t.compressive_strength / kMPa);
   fmt::print("first guess (Section 4, step 1): {}\n", describe(start));
   std::fflush(stdout);
+  const auto started = std::chrono::steady_clock::now();
+  ClosestSoFar closest(t);
   const CalibrationResult r = calibrate(t, start, std::ref(sims), [&](const CalibrationStep& s) {
-    fmt::print("  sim {:2d} [{}] {} -> {}\n", s.simulation, s.stage, describe(s.params),
-               measured(s.measured, s.probe, t));
+    closest.add(s);
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const int left = t.max_simulations - s.simulation;
+    fmt::print("  sim {:2d} of at most {} [{}] {} -> {}\n", s.simulation, t.max_simulations,
+               s.stage, describe(s.params), measured(s.measured, s.probe, t));
+    fmt::print("         {}; {} so far, at most {} more\n", closest.describe(),
+               ProgressLine::duration(elapsed),
+               ProgressLine::duration(elapsed / s.simulation * left));
     std::fflush(stdout);
     history +=
         fmt::format("| {} | {} | {} | {} | {} |\n", s.simulation, s.stage, probe_name(s.probe),
                     describe(s.params), measured(s.measured, s.probe, t));
+    const Measured& m = s.measured;
+    // The tension probe's E and nu are not the targets' (UCS values).
+    const bool elastic = s.probe != Probe::kTension && s.probe != Probe::kEnvelope;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    history_csv += fmt::format(
+        "{},\"{}\",{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},"
+        "{:.6g}\n",
+        s.simulation, s.stage, probe_name(s.probe), s.params.coordination, s.params.young_eq,
+        s.params.kn_over_ks, s.params.tensile_strength, s.params.cohesion,
+        s.params.friction_angle_deg, elastic ? m.young_modulus : nan,
+        elastic ? m.poisson_ratio : nan, m.tensile_strength, m.compressive_strength,
+        m.friction_angle_deg, m.hoek_brown_m);
   });
 
   // The calibrated config: the base with the parameters found (under
@@ -299,6 +407,9 @@ int calibrate_command(const CalibrateArgs& a) {
   for (const auto& n : r.notes) md += "\n- " + n;
   md += "\n\n## Search\n\n" + history;
   write_file_atomically((fs::path(out) / "report.md").string(), md);
+  write_file_atomically((fs::path(out) / "history.csv").string(), history_csv);
+  write_calibration_json((fs::path(out) / "calibration.json").string(), t, r, config_name);
+  present_results(out, true);
 
   fmt::print("\n{} after {} simulations ({} run, {} reused)\n",
              r.converged ? "converged" : "NOT converged", r.simulations, sims.runs(),
@@ -306,7 +417,7 @@ int calibrate_command(const CalibrateArgs& a) {
   fmt::print("  parameters: {}\n  achieved:   {}\n", describe(r.params),
              measured(r.achieved, Probe::kCompression, t));
   for (const auto& n : r.notes) fmt::print("  note: {}\n", n);
-  fmt::print("  {} and {} in {}\n", config_name, "report.md", out);
+  fmt::print("  {}, report.md and report.html in {}\n", config_name, out);
   return r.converged ? 0 : 4;
 }
 

@@ -20,7 +20,8 @@ struct RunArgs {
   std::string resume;  // a results directory to continue from its checkpoint
   bool force = false;
   bool quiet = false;
-  bool plot = false;
+  bool plot = false;    // figures even with output.plots = false
+  bool figures = true;  // false: report.html only (a calibration's simulations)
   int threads = -1;
   // When set, E and nu are fitted over this stress range [Pa] instead of
   // the ISRM fractions of the peak (calibration's elastic tests).
@@ -38,6 +39,7 @@ struct RunOutcome {
   double wall_seconds = 0.0;
   double coordination = 0.0, gamma = 1.0;
   std::size_t particles = 0;
+  double confining_stress = 0.0;  // sigma3 of a triaxial test [Pa]
 };
 
 // One test from a config (with overrides) into results directory out.
@@ -60,7 +62,12 @@ void add_envelope_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 
-// Runs the plot script on a results directory; returns its exit code.
-int plot_results(const std::string& dir);
+// Runs scripts/rockdem_plot.py on a results directory: the figures (with
+// `figures`) and report.html. Returns the script's exit code.
+int plot_results(const std::string& dir, bool figures);
+// The end of every command that writes results: the figures (with
+// `figures`) and report.html; a failure is a warning, since the results are
+// written already. Returns whether the page was made.
+bool present_results(const std::string& dir, bool figures);
 
 }  // namespace rockdem::app

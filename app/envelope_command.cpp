@@ -57,10 +57,20 @@ std::string point_dir(double sigma3) {
   return fmt::format("sigma3_{:g}MPa", sigma3 / kMPa);
 }
 
+// A point's directory is a run directory as `rockdem run` writes it, with
+// the config of that test (the envelope's, at this sigma3).
 void write_point(const std::string& out, const EnvelopePoint& p, const Packing& packing,
-                 const std::string& resolved_json) {
+                 const EnvelopeArgs& a, bool figures) {
   const std::string dir = (fs::path(out) / point_dir(p.sigma3)).string();
   prepare_results_dir(dir, true);
+  std::vector<std::string> set = a.set;
+  set.push_back(p.sigma3 > 0 ? "test.type=triaxial" : "test.type=ucs");
+  if (p.sigma3 > 0) set.push_back(fmt::format("test.confining_stress={:.17g}", p.sigma3));
+  Config cfg = Config::load(a.config, set);
+  read_job_config(cfg);
+  write_file_atomically(
+      (fs::path(dir) / "config.toml").string(),
+      "# resolved configuration of this point of the envelope\n" + cfg.resolved_toml());
   write_series_csv((fs::path(dir) / "series.csv").string(), p.run.result.series);
   write_cracks_csv((fs::path(dir) / "cracks.csv").string(), p.run.result.cracks);
   SpecimenSummary sp;
@@ -73,8 +83,9 @@ void write_point(const std::string& out, const EnvelopePoint& p, const Packing& 
   sp.shape = packing.shape.describe();
   sp.warnings = p.run.warnings;
   write_summary_json((fs::path(dir) / "summary.json").string(), p.sigma3 > 0 ? "triaxial" : "ucs",
-                     sp, p.run.result, p.analysis, CurveAnalysisOptions{}, resolved_json,
+                     sp, p.run.result, p.analysis, CurveAnalysisOptions{}, cfg.resolved_json(),
                      thread_count());
+  present_results(dir, figures);
 }
 
 int envelope(const EnvelopeArgs& a) {
@@ -102,22 +113,24 @@ int envelope(const EnvelopeArgs& a) {
     fmt::print(stderr, "rockdem: --force: removed {} files and folders of the earlier run in {}\n",
                removed, out);
   ProgressLine line("rockdem envelope", a.quiet);
-  const Packing packing = obtain_packing(job.specimen, [&](double f, std::uint64_t) {
-    line.show(fmt::format("packing {:3.0f}%", 100 * f));
-  });
+  const Packing packing =
+      obtain_packing(job.specimen, [&](const std::string& what, std::uint64_t steps) {
+        line.show(fmt::format("packing {} spheres: {} ({} steps)", job.specimen.packing.count, what,
+                              steps));
+      });
   line.done();
   write_packing((fs::path(out) / "packing.txt").string(), packing, "specimen of the envelope");
   write_file_atomically((fs::path(out) / "config.toml").string(),
                         "# resolved configuration of this envelope\n" + cfg.resolved_toml());
 
+  const bool figures = job.output.plots || a.plot;
   std::size_t finished = 0;
   EnvelopeOptions eo;
   eo.concurrent = a.concurrent;
   eo.hoek_brown_sigma_c = a.hb_sigma_c * kMPa;
-  const std::string resolved = cfg.resolved_json();
   EnvelopeResult r = run_envelope(packing, job.job, confining, eo, [&](const EnvelopePoint& p) {
     ++finished;
-    write_point(out, p, packing, resolved);
+    write_point(out, p, packing, a, figures);
     line.done();
     fmt::print(
         "  sigma3 {:7.2f} MPa: peak sigma1 {:8.2f} MPa at {:.3f} %, E {:.1f} GPa, "
@@ -157,8 +170,8 @@ int envelope(const EnvelopeArgs& a) {
   if (r.bilinear.valid)
     fmt::print("bilinear: slope {:.2f} below sigma3 = {:.1f} MPa, {:.2f} above\n",
                r.bilinear.slope_low, r.bilinear.break_sigma3 / kMPa, r.bilinear.slope_high);
-  fmt::print("results in {}\n", out);
-  if (a.plot) return plot_results(out);
+  present_results(out, figures);
+  fmt::print("results in {} (report.html)\n", out);
   return 0;
 }
 
@@ -182,7 +195,7 @@ void add_envelope_command(CLI::App& app) {
   cmd->add_option("--threads", a->threads, "OpenMP threads in all (default: all cores)")
       ->check(CLI::Range(0, 1024));
   cmd->add_flag("--force", a->force, "Replace the results already in the directory");
-  cmd->add_flag("--plot", a->plot, "Draw envelope.png at the end");
+  cmd->add_flag("--plot", a->plot, "Draw the figures even with output.plots = false");
   cmd->add_flag("--quiet", a->quiet, "No progress line");
   cmd->callback([a] { command_exit_code() = envelope(*a); });
 }

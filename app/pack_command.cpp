@@ -34,8 +34,8 @@ int pack(const PackArgs& a) {
   cfg.reject_unknown();
   ProgressLine line("rockdem pack", a.quiet);
   PackingOptions o = sc.packing;
-  o.progress = [&](double f, std::uint64_t steps) {
-    line.show(fmt::format("{:3.0f}%  {} steps", 100 * f, steps));
+  o.progress = [&](const std::string& what, std::uint64_t steps) {
+    line.show(fmt::format("{} ({} steps)", what, steps));
   };
   const auto t0 = std::chrono::steady_clock::now();
   std::uint64_t steps = 0;

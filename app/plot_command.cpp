@@ -1,5 +1,6 @@
-// `rockdem plot DIR`: the PNG figures of a results directory, drawn by
-// scripts/rockdem_plot.py with Debian's matplotlib.
+// `rockdem plot DIR`: the PNG figures and report.html of a results
+// directory, drawn by scripts/rockdem_plot.py with Debian's matplotlib; and
+// what every command does at its end (present_results).
 #include <unistd.h>
 
 #include <cstdio>
@@ -38,21 +39,43 @@ std::string quote(const std::string& s) {
 
 }  // namespace
 
-int plot_results(const std::string& dir) {
+int plot_results(const std::string& dir, bool figures) {
   if (!fs::is_directory(dir)) throw Error(fmt::format("'{}' is not a directory", dir));
   if (!fs::exists(script()))
     throw Error(fmt::format("plot script '{}' not found (set ROCKDEM_PLOT_SCRIPT)", script()));
-  const std::string cmd = python() + " " + quote(script()) + " " + quote(dir);
+  const std::string cmd = python() + " " + quote(script()) + (figures ? " " : " --report-only ") +
+                          quote(dir) + " >/dev/null";
   std::fflush(stdout);  // what was printed before comes before the script's lines
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
 }
 
+bool present_results(const std::string& dir, bool figures) {
+  std::string why;
+  try {
+    if (plot_results(dir, figures) == 0) return true;
+    why = fmt::format("{} failed (its message is above)", script());
+  } catch (const Error& e) {
+    why = e.what();
+  }
+  fmt::print(stderr,
+             "rockdem: warning: {} were not made: {}; the results are written (rockdem plot {} "
+             "tries again)\n",
+             figures ? "the figures and report.html" : "report.html", why, dir);
+  return false;
+}
+
 void add_plot_command(CLI::App& app) {
   auto dir = std::make_shared<std::string>();
-  CLI::App* cmd = app.add_subcommand("plot", "Draw the PNG figures of a results directory");
-  cmd->add_option("dir", *dir, "A run or envelope results directory")->required();
-  cmd->callback([dir] { command_exit_code() = plot_results(*dir); });
+  CLI::App* cmd = app.add_subcommand(
+      "plot", "Draw the PNG figures of a results directory and write its report.html");
+  cmd->add_option("dir", *dir, "A results directory (run, --tests, envelope, calibrate, validate)")
+      ->required();
+  cmd->callback([dir] {
+    const int rc = plot_results(*dir, true);
+    if (rc == 0) fmt::print("figures and {}\n", (fs::path(*dir) / "report.html").string());
+    command_exit_code() = rc;
+  });
 }
 
 }  // namespace rockdem::app

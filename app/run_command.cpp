@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -23,6 +24,7 @@
 #include "geometry/packing.hpp"
 #include "io/checkpoint_file.hpp"
 #include "io/job_config.hpp"
+#include "io/json.hpp"
 #include "io/packing_cache.hpp"
 #include "io/packing_file.hpp"
 #include "io/results.hpp"
@@ -169,9 +171,9 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   ProgressLine line("rockdem " + job.job.test, a.quiet);
   const Packing packing =
       resuming ? read_packing(in(out, "packing.txt"))
-               : obtain_packing(job.specimen, [&](double f, std::uint64_t steps) {
-                   line.show(fmt::format("packing {} spheres: {:3.0f}% ({} steps)",
-                                         job.specimen.packing.count, 100 * f, steps));
+               : obtain_packing(job.specimen, [&](const std::string& what, std::uint64_t steps) {
+                   line.show(fmt::format("packing {} spheres: {} ({} steps)",
+                                         job.specimen.packing.count, what, steps));
                  });
   line.done();
   if (!resuming) {
@@ -232,7 +234,11 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   bool was_finished = false;  // resumed from the checkpoint of a finished test
   const auto before = [&](LabRun& run) {
     undo.armed = false;  // the test has started: from here on its results are kept
-    if (!resuming) return;
+    if (!resuming) {
+      // Displacements count from the specimen as the test starts.
+      if (job.output.vtk_strain > 0.0) vtk = std::make_unique<VtkSeries>(in(out, "vtk"), run.sim());
+      return;
+    }
     ArchiveReader r(state);
     run.load(r);
     r.get(next_frame);
@@ -288,6 +294,18 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   ao.fit_stress_to = a.fit_stress_to;
   ao.initial_stress_to = a.initial_stress_to;
   const CurveAnalysis an = analyse_curve(r.result.series, ao);
+  auto outcome = [&](bool interrupted) {
+    return RunOutcome{job.job.test,
+                      an,
+                      out,
+                      interrupted,
+                      r.result.steps,
+                      r.result.wall_seconds,
+                      r.coordination,
+                      r.gamma,
+                      r.particles,
+                      job.job.triaxial.confining_stress};
+  };
   try {
     write_series_csv(in(out, "series.csv"), r.result.series);
     write_cracks_csv(in(out, "cracks.csv"), r.result.cracks);
@@ -302,8 +320,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
                "checkpoint are in {}; continue with: rockdem run --resume {}\n",
                r.result.steps,
                r.result.series.empty() ? 0.0 : 100 * r.result.series.back().axial_strain, out, out);
-    return {job.job.test,   an,      out,        true, r.result.steps, r.result.wall_seconds,
-            r.coordination, r.gamma, r.particles};
+    return outcome(true);
   }
   std::error_code ec;
   fs::remove(in(out, kCheckpointName), ec);  // finished: nothing to resume
@@ -331,10 +348,8 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
              r.result.stop_reason);
   fmt::print("  results in {}\n", out);
   std::fflush(stdout);
-  if (job.output.plots || a.plot)
-    if (plot_results(out) != 0) throw Error(fmt::format("plotting '{}' failed", out));
-  return {job.job.test,   an,      out,        false, r.result.steps, r.result.wall_seconds,
-          r.coordination, r.gamma, r.particles};
+  present_results(out, a.figures && (job.output.plots || a.plot));
+  return outcome(false);
 }
 
 namespace {
@@ -350,6 +365,55 @@ extern "C" void on_signal(int sig) {
     (void)ignored;
     ::_exit(128 + sig);
   }
+}
+
+// The lab report of several tests on one specimen: E and nu of the UCS
+// test, sigma_c, sigma_t and their ratio, the triaxial peaks; printed and
+// written to lab_report.json beside the tests' directories.
+void write_lab_report(const std::string& base, const std::string& config,
+                      const std::vector<RunOutcome>& outcomes) {
+  const RunOutcome* tension = nullptr;
+  const RunOutcome* ucs = nullptr;
+  for (const RunOutcome& o : outcomes) {
+    if (o.test == "tension") tension = &o;
+    if (o.test == "ucs") ucs = &o;
+  }
+  JsonWriter w;
+  w.begin_object().field("rockdem_version", ROCKDEM_VERSION).field("config", config);
+  w.key("tests").begin_object();
+  for (const RunOutcome& o : outcomes) w.field(o.test, fs::path(o.dir).filename().string());
+  w.end_object();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double sc = ucs ? ucs->analysis.peak_stress : nan;
+  const double st = tension ? tension->analysis.peak_stress : nan;
+  w.key("properties").begin_object();
+  w.field("young_modulus", ucs ? ucs->analysis.young_modulus : nan);
+  w.field("poisson_ratio", ucs ? ucs->analysis.poisson_ratio : nan);
+  w.field("compressive_strength", sc).field("tensile_strength", st);
+  w.field("strength_ratio", st > 0 ? sc / st : nan);
+  w.end_object();
+  w.key("triaxial").begin_array();
+  for (const RunOutcome& o : outcomes)
+    if (o.test == "triaxial")
+      w.begin_object()
+          .field("dir", fs::path(o.dir).filename().string())
+          .field("confining_stress", o.confining_stress)
+          .field("peak_axial_stress", o.confining_stress + o.analysis.peak_stress)
+          .end_object();
+  w.end_array().end_object();
+  write_file_atomically((fs::path(base) / "lab_report.json").string(), w.str() + "\n");
+
+  fmt::print("\n{}: ", config);
+  if (ucs)
+    fmt::print("E {:.1f} GPa, nu {:.3f} (UCS, {:.0f}-{:.0f} % of the peak), sigma_c {:.1f} MPa",
+               ucs->analysis.young_modulus / 1e9, ucs->analysis.poisson_ratio, 10.0, 50.0,
+               ucs->analysis.peak_stress / 1e6);
+  if (tension)
+    fmt::print("{}sigma_t {:.2f} MPa", ucs ? ", " : "", tension->analysis.peak_stress / 1e6);
+  if (ucs && tension && tension->analysis.peak_stress > 0)
+    fmt::print(", sigma_c/sigma_t {:.1f}",
+               ucs->analysis.peak_stress / tension->analysis.peak_stress);
+  fmt::print("\n");
 }
 
 int run(const RunArgs& a) {
@@ -371,23 +435,9 @@ int run(const RunArgs& a) {
     outcomes.push_back(run_one(a, set, (fs::path(base) / test).string()));
     if (outcomes.back().interrupted) return kInterruptedExit;
   }
-  const RunOutcome* tension = nullptr;
-  const RunOutcome* ucs = nullptr;
-  for (const RunOutcome& o : outcomes) {
-    if (o.test == "tension") tension = &o;
-    if (o.test == "ucs") ucs = &o;
-  }
-  fmt::print("\n{}: ", a.config);
-  if (ucs)
-    fmt::print("E {:.1f} GPa, nu {:.3f} (UCS, {:.0f}-{:.0f} % of the peak), sigma_c {:.1f} MPa",
-               ucs->analysis.young_modulus / 1e9, ucs->analysis.poisson_ratio, 10.0, 50.0,
-               ucs->analysis.peak_stress / 1e6);
-  if (tension)
-    fmt::print("{}sigma_t {:.2f} MPa", ucs ? ", " : "", tension->analysis.peak_stress / 1e6);
-  if (ucs && tension && tension->analysis.peak_stress > 0)
-    fmt::print(", sigma_c/sigma_t {:.1f}",
-               ucs->analysis.peak_stress / tension->analysis.peak_stress);
-  fmt::print("\n");
+  write_lab_report(base, a.config, outcomes);
+  present_results(base, false);  // the page shows each test's figures
+  fmt::print("  lab report: {}\n", (fs::path(base) / "report.html").string());
   return 0;
 }
 

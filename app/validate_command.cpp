@@ -199,6 +199,7 @@ void write_envelope_dir(const fs::path& dir, const std::vector<StrengthPoint>& p
                           fit_mohr_coulomb(fitted), fit_bilinear(done),
                           {224e6, 28.0, 1.0},       "laboratory, Martin & Chandler (1994)"};
   write_envelope_fit_json((dir / "fit.json").string(), fits);
+  present_results(dir.string(), true);
 }
 
 int validate(const ValidateArgs& a) {
@@ -506,7 +507,11 @@ int validate(const ValidateArgs& a) {
       run.command("granite-triaxial-300"), h.get("seconds")));
   line("");
   write_file_atomically(a.report, md);
-  fmt::print("validation report written to {}\n", a.report);
+  // The same report as one page beside the runs, with the envelopes' figures.
+  write_file_atomically((fs::path(a.out) / "report.md").string(), md);
+  present_results(a.out, false);
+  fmt::print("validation report written to {} and {}\n", a.report,
+             (fs::path(a.out) / "report.html").string());
   return 0;
 }
 

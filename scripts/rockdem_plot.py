@@ -1,23 +1,39 @@
 #!/usr/bin/env python3
-"""Figures of a rockdem results directory (what `rockdem plot DIR` runs).
+"""Figures and report page of a rockdem results directory (what `rockdem plot DIR` runs).
 
 A run directory (series.csv, summary.json, cracks.csv) gives
-  stress_strain.png  deviator against axial, lateral and volumetric strain (Fig. 14 style)
-  cracks.png         cumulative cracks by type against axial strain, sigma_ci and sigma_cd marked (Fig. 17)
-  crack_map.png      cracks in the central slab of the specimen, side view (Figs. 5, 8, 20)
+  stress_strain.png  stress against axial, lateral and volumetric strain, near the peak and
+                     over the whole test (Fig. 14 style)
+  cracks.png         cracks by type, as a percentage of the bonds, against axial strain, with the
+                     stress and sigma_ci, sigma_cd marked (Fig. 17)
+  crack_map.png      cracks in a central slab of stated thickness, side view (Figs. 5, 8, 20)
 An envelope directory (envelope.csv, fit.json) gives
   envelope.png       peak sigma1 against sigma3 with the Hoek-Brown and Mohr-Coulomb fits (Fig. 12)
+  mohr.png           the peak Mohr circles in the tau-sigma plane with the Mohr-Coulomb line
+A calibration directory (calibration.json, history.csv) gives
+  calibration.png    the error on each target against the simulation number
+Every directory then gets report.html (scripts/rockdem_report.py); with --report-only no figure
+is drawn (and matplotlib is not needed), the page shows the figures already there.
 """
 import csv
 import json
 import os
 import sys
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import rockdem_report
+
+MPA = 1e-6
+
+
+def pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
 
 
 def read_csv(path):
@@ -37,140 +53,238 @@ def read_csv(path):
     return out
 
 
-def plot_run(d, summary):
-    s = read_csv(os.path.join(d, "series.csv"))
-    test = summary["test"]
-    res = summary["results"]
+def save(fig, path, plt):
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def stress_label(test):
+    return "tensile stress" if test == "tension" else r"$\sigma_1-\sigma_3$"
+
+
+def plot_stress_strain(d, summary, s, plt):
+    test, res = summary["test"], summary["results"]
     tension = test == "tension"
-    mpa = 1e-6
-    q = (s["axial_stress"] - s["lateral_stress"]) * mpa
+    q = (s["axial_stress"] - s["lateral_stress"]) * MPA
     e1, e3, ev = 100 * s["axial_strain"], 100 * s["lateral_strain"], 100 * s["volumetric_strain"]
-    out = []
-
-    fig, ax = plt.subplots(figsize=(7, 5))
-    label = "tensile stress" if tension else r"$\sigma_1-\sigma_3$"
-    ax.plot(e1, q, "k-", label=label + r" vs $\varepsilon_1$")
-    if not tension:
-        ax.plot(e3, q, "b-", label=r"vs $\varepsilon_3$")
-        ax.plot(ev, q, "r-", label=r"vs $\varepsilon_v$")
-        ax.axvline(0, color="0.7", lw=0.5)
-        # Frame the test up to a little after the peak: once the specimen has
-        # split, the lateral gauge follows flying fragments and would squash
-        # the curves that matter into a corner.
-        ip = int(np.argmax(q))
-        near = e1 <= 1.3 * e1[ip] if e1[ip] > 0 else np.ones_like(e1, dtype=bool)
-        lo = 1.5 * min(e3[: ip + 1].min(), ev[: ip + 1].min(), 0.0)
-        hi = max(e1[near].max(), ev[: ip + 1].max())
-        pad = 0.05 * (hi - lo)
-        ax.set_xlim(lo - pad, hi + pad)
+    ip = int(np.argmax(q))
+    fig, axes = plt.subplots(1, 1 if tension else 2, figsize=(7 if tension else 12, 5), squeeze=False)
+    for k, ax in enumerate(axes[0]):
+        ax.plot(e1, q, "k-", label=stress_label(test) + r" vs $\varepsilon_1$")
+        if not tension:
+            ax.plot(e3, q, "b-", label=r"vs $\varepsilon_3$ (lateral)")
+            ax.plot(ev, q, "r-", label=r"vs $\varepsilon_v$ (volumetric)")
+            ax.axvline(0, color="0.7", lw=0.5)
+            ax.axhline(q[ip], color="0.8", lw=0.5, ls=":")
+        if k == 0 and not tension:
+            # To a little after the peak: the pre-peak dilatancy and the moduli.
+            near = e1 <= 1.3 * e1[ip] if e1[ip] > 0 else np.ones_like(e1, dtype=bool)
+            lo = 1.5 * min(e3[: ip + 1].min(), ev[: ip + 1].min(), 0.0)
+            hi = max(e1[near].max(), ev[: ip + 1].max())
+            pad = 0.05 * (hi - lo)
+            ax.set_xlim(lo - pad, hi + pad)
+            ax.set_title("to the peak")
+        elif not tension:
+            ax.set_title("whole test (post-peak: the gauges follow the fragments)")
         ax.set_ylim(min(0.0, q.min()), 1.08 * q.max())
-    ax.set_xlabel("strain [%]")
-    ax.set_ylabel("stress [MPa]")
-    conf = summary["config"].get("test", {}).get("confining_stress", 0) if test == "triaxial" else 0
-    title = f"{test}"
+        ax.set_xlabel("strain [%] (compression positive)")
+        ax.set_ylabel(stress_label(test) + " [MPa]")
+        ax.legend(loc="best", fontsize=8)
+        ax.grid(alpha=0.3)
     if test == "triaxial":
-        title += rf" $\sigma_3$ = {conf * mpa:g} MPa"
-    ax.set_title(title + f": peak {res['peak_stress'] * mpa:.1f} MPa, E {res['young_modulus'] / 1e9:.1f} GPa,"
-                 rf" $\nu$ {res['poisson_ratio']:.2f}")
-    ax.legend(loc="best", fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    out.append(os.path.join(d, "stress_strain.png"))
-    fig.savefig(out[-1], dpi=120)
-    plt.close(fig)
+        conf = summary["config"].get("test", {}).get("confining_stress", 0) * MPA
+        head = (rf"triaxial, $\sigma_3$ = {conf:g} MPa: peak $\sigma_1-\sigma_3$ = "
+                rf"{res['peak_stress'] * MPA:.1f} MPa ($\sigma_1$ = {res['peak_axial_stress'] * MPA:.1f} MPa)")
+    elif test == "ucs":
+        head = rf"UCS: $\sigma_c$ = {res['peak_stress'] * MPA:.1f} MPa"
+    else:
+        head = rf"direct tension: $\sigma_t$ = {res['peak_stress'] * MPA:.2f} MPa"
+    nu = res.get("poisson_ratio")
+    nu_text = rf"$\nu$ {nu:.2f}" if nu is not None else r"$\nu$ ?"
+    if nu is not None and not -1.0 < nu < 0.5:
+        nu_text += " (not elastic)"
+    e = res.get("young_modulus")
+    fig.suptitle(head + (f", E {e / 1e9:.1f} GPa, " if e else ", ") + nu_text, fontsize=11)
+    return save(fig, os.path.join(d, "stress_strain.png"), plt)
 
-    fig, ax = plt.subplots(figsize=(7, 5))
-    ax.plot(e1, s["tensile_cracks"], "b-", label="tensile cracks")
-    ax.plot(e1, s["shear_cracks"], "r-", label="shear cracks")
-    ax.plot(e1, s["tensile_cracks"] + s["shear_cracks"], "k--", lw=0.8, label="all")
+
+def plot_crack_history(d, summary, s, plt):
+    test, res = summary["test"], summary["results"]
+    bonds = summary.get("specimen", {}).get("bonds") or 0
+    scale, unit = (100.0 / bonds, "% of the {:,} bonds".format(bonds)) if bonds else (1.0, "count")
+    e1 = 100 * s["axial_strain"]
+    q = (s["axial_stress"] - s["lateral_stress"]) * MPA
+    t, sh = scale * s["tensile_cracks"], scale * s["shear_cracks"]
+    fig, ax = plt.subplots(figsize=(8, 5))
+    ax.plot(e1, t + sh, color="k", lw=2.5, alpha=0.35, label="all cracks")
+    ax.plot(e1, t, "b-", lw=1, label="tensile")
+    ax.plot(e1, sh, "r-", lw=1, label="shear")
     ax.set_xlabel(r"axial strain $\varepsilon_1$ [%]")
-    ax.set_ylabel("cumulative cracks")
+    ax.set_ylabel(f"cumulative cracks [{unit}]")
     ax2 = ax.twinx()
-    ax2.plot(e1, q, color="0.6", lw=1)
-    ax2.set_ylabel("stress [MPa]", color="0.4")
-    if not tension:
+    ax2.plot(e1, q, color="0.5", lw=1, ls="--", label=stress_label(test))
+    ax2.set_ylabel(stress_label(test) + " [MPa] (dashed)", color="0.35")
+    ax2.set_ylim(bottom=min(0.0, q.min()))
+    if test != "tension":
         for key, name, c in (("crack_initiation", r"$\sigma_{ci}$", "g"), ("crack_damage", r"$\sigma_{cd}$", "m")):
-            eps = 100 * res[key + "_strain"]
-            ax.axvline(eps, color=c, ls=":", lw=1)
-            ax2.annotate(f"{name} = {res[key + '_stress'] * mpa:.0f} MPa", (eps, res[key + "_stress"] * mpa),
-                         color=c, fontsize=8, xytext=(4, 4), textcoords="offset points")
-    ax.legend(loc="upper left", fontsize=8)
+            stress, strain = res.get(key + "_stress"), res.get(key + "_strain")
+            if stress is None or strain is None:
+                continue
+            # In the legend, not beside the line: sigma_ci and sigma_cd often lie close.
+            ax.axvline(100 * strain, color=c, ls=":", lw=1.2,
+                       label=f"{name} = {stress * MPA:.0f} MPa ({stress / res['peak_stress']:.2f} of the peak)")
+    lines = ax.get_legend_handles_labels()
+    lines2 = ax2.get_legend_handles_labels()
+    ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], loc="upper left", fontsize=8)
     ax.set_title("crack history")
-    fig.tight_layout()
-    out.append(os.path.join(d, "cracks.png"))
-    fig.savefig(out[-1], dpi=120)
-    plt.close(fig)
+    return save(fig, os.path.join(d, "cracks.png"), plt)
 
+
+def plot_crack_map(d, summary, plt):
     c = read_csv(os.path.join(d, "cracks.csv"))
-    fig, ax = plt.subplots(figsize=(4, 7))
+    spec = summary.get("config", {}).get("specimen", {})
+    width = spec.get("width") or 0.05
+    depth = spec.get("depth") or width
+    thickness = depth / 3
+    fig, ax = plt.subplots(figsize=(4.5, 7))
     if c:
-        yc = np.median(c["y"])
-        width = np.ptp(c["x"]) if len(c["x"]) > 1 else 1.0
-        sel = np.abs(c["y"] - yc) < width / 6
+        # The specimen spans 0..depth in y: the slab is its middle third.
+        sel = np.abs(c["y"] - depth / 2) < thickness / 2
         for t, colour, name in ((0.0, "b", "tensile"), (1.0, "r", "shear")):
             m = sel & (c["type"] == t)
             ax.scatter(1e3 * c["x"][m], 1e3 * c["z"][m], s=2, c=colour, label=f"{name} ({m.sum()})")
         ax.legend(loc="upper right", fontsize=7, markerscale=4)
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm]")
-    ax.set_ylabel("z [mm]")
-    ax.set_title("cracks, central slab")
-    fig.tight_layout()
-    out.append(os.path.join(d, "crack_map.png"))
-    fig.savefig(out[-1], dpi=120)
-    plt.close(fig)
-    return out
+    ax.set_ylabel("z [mm] (loading axis)")
+    ax.set_title(f"cracks in the central slab:\n{1e3 * thickness:.1f} mm thick "
+                 f"(middle third of {1e3 * depth:.0f} mm in y)", fontsize=10)
+    return save(fig, os.path.join(d, "crack_map.png"), plt)
 
 
-def plot_envelope(d):
+def plot_run(d, summary, plt):
+    s = read_csv(os.path.join(d, "series.csv"))
+    if not s:
+        return []
+    return [plot_stress_strain(d, summary, s, plt), plot_crack_history(d, summary, s, plt),
+            plot_crack_map(d, summary, plt)]
+
+
+def hoek_brown(x, sc, m, s):
+    return x + sc * np.sqrt(np.maximum(m * x / sc + s, 0))
+
+
+def plot_envelope(d, plt):
     e = read_csv(os.path.join(d, "envelope.csv"))
     with open(os.path.join(d, "fit.json")) as f:
         fit = json.load(f)
-    mpa = 1e-6
-    s3 = e["confining_stress"] * mpa
-    s1 = e["peak_axial_stress"] * mpa
+    s3 = e["confining_stress"] * MPA
+    s1 = e["peak_axial_stress"] * MPA
     x = np.linspace(0, max(s3.max(), 1) * 1.1, 200)
-    fig, ax = plt.subplots(figsize=(6, 5))
+    fig, ax = plt.subplots(figsize=(6.5, 5))
     ax.plot(s3, s1, "ko", label="rockdem peaks")
     hb = fit.get("hoek_brown")
-    if hb:
-        sc, m, s = hb["sigma_c"] * mpa, hb["m"], hb["s"]
-        ax.plot(x, x + sc * np.sqrt(np.maximum(m * x / sc + s, 0)), "b-",
-                label=rf"Hoek-Brown $\sigma_c$={sc:.0f} MPa, m={m:.1f}, s={s:.2f}")
+    if hb and hb.get("sigma_c"):
+        ax.plot(x, hoek_brown(x, hb["sigma_c"] * MPA, hb["m"], hb["s"]), "b-",
+                label=rf"Hoek-Brown $\sigma_c$={hb['sigma_c'] * MPA:.0f} MPa, m={hb['m']:.1f}, s={hb['s']:.2f}")
     mc = fit.get("mohr_coulomb")
-    if mc:
-        ax.plot(x, mc["intercept"] * mpa + mc["slope"] * x, "r--",
-                label=rf"Mohr-Coulomb c={mc['cohesion'] * mpa:.1f} MPa, $\phi$={mc['friction_angle_deg']:.1f}$^\circ$")
+    if mc and mc.get("slope"):
+        ax.plot(x, mc["intercept"] * MPA + mc["slope"] * x, "r--",
+                label=rf"Mohr-Coulomb c={mc['cohesion'] * MPA:.1f} MPa, $\phi$={mc['friction_angle_deg']:.1f}$^\circ$")
     ref = fit.get("reference_hoek_brown")
     if ref:
-        sc, m, s = ref["sigma_c"] * mpa, ref["m"], ref["s"]
-        ax.plot(x, x + sc * np.sqrt(np.maximum(m * x / sc + s, 0)), color="0.5", ls=":",
-                label=f"reference: {ref.get('name', 'Hoek-Brown')}")
+        ax.plot(x, hoek_brown(x, ref["sigma_c"] * MPA, ref["m"], ref["s"]), color="0.5", ls=":",
+                label=rf"{ref.get('name', 'reference')}: $\sigma_c$={ref['sigma_c'] * MPA:.0f} MPa, "
+                      rf"m={ref['m']:.1f}, s={ref['s']:.2f}")
     ax.set_xlabel(r"$\sigma_3$ [MPa]")
     ax.set_ylabel(r"$\sigma_1$ at peak [MPa]")
+    ax.set_title(r"failure envelope, $\sigma_1$-$\sigma_3$")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    path = os.path.join(d, "envelope.png")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return [path]
+    out = [save(fig, os.path.join(d, "envelope.png"), plt)]
+
+    fig, ax = plt.subplots(figsize=(8, 4.8))
+    a = np.linspace(0, np.pi, 181)
+    for lo, hi in zip(s3, s1):
+        c, r = (hi + lo) / 2, (hi - lo) / 2
+        ax.plot(c + r * np.cos(a), r * np.sin(a), "k-", lw=0.8)
+    smax = s1.max() * 1.05
+    if mc and mc.get("slope"):
+        sig = np.linspace(0, smax, 100)
+        ax.plot(sig, mc["cohesion"] * MPA + np.tan(np.radians(mc["friction_angle_deg"])) * sig, "r--",
+                label=rf"Mohr-Coulomb $\tau$ = {mc['cohesion'] * MPA:.1f} MPa + $\sigma$ tan {mc['friction_angle_deg']:.1f}$^\circ$")
+        ax.legend(fontsize=8, loc="upper left")
+    ax.set_xlim(min(0.0, s3.min()), smax)
+    ax.set_ylim(0, 0.6 * smax)
+    ax.set_aspect("equal")
+    ax.set_xlabel(r"normal stress $\sigma$ [MPa]")
+    ax.set_ylabel(r"shear stress $\tau$ [MPa]")
+    ax.set_title(f"Mohr circles at the peak ({len(s3)} tests)")
+    ax.grid(alpha=0.3)
+    out.append(save(fig, os.path.join(d, "mohr.png"), plt))
+    return out
+
+
+def plot_calibration(d, plt):
+    h = read_csv(os.path.join(d, "history.csv"))
+    with open(os.path.join(d, "calibration.json")) as f:
+        cal = json.load(f)
+    if not h:
+        return []
+    fig, ax = plt.subplots(figsize=(8, 5))
+    sims = h["simulation"]
+    for key, name, style in (("young_modulus", "E", "b"), ("poisson_ratio", r"$\nu$", "g"),
+                             ("tensile_strength", r"$\sigma_t$", "c"), ("compressive_strength", r"$\sigma_c$", "r"),
+                             ("friction_angle_deg", r"envelope $\phi$", "m"), ("hoek_brown_m", "Hoek-Brown m", "y")):
+        target = cal["targets"].get(key)
+        if not target or key not in h:
+            continue
+        v = h[key]
+        ok = np.isfinite(v)
+        if ok.any():
+            ax.plot(sims[ok], 100 * (v[ok] / target - 1), style + "o-", ms=4, lw=1, label=name)
+    tol = 100 * cal.get("tolerance", 0.05)
+    ax.axhspan(-tol, tol, color="0.9", label=f"within {tol:g} %")
+    best = cal.get("best_simulation")
+    if best:
+        ax.axvline(best, color="k", ls=":", lw=1, label=f"best: simulation {best}")
+    ax.axhline(0, color="0.5", lw=0.5)
+    ax.set_xlabel("simulation")
+    ax.set_ylabel("difference to the target [%]")
+    ax.set_title("calibration: " + ("converged" if cal.get("converged") else "not converged"))
+    ax.legend(fontsize=8, ncol=2)
+    ax.grid(alpha=0.3)
+    return [save(fig, os.path.join(d, "calibration.png"), plt)]
+
+
+def draw_figures(d):
+    plt = pyplot()
+    kind = rockdem_report.kind_of(d)
+    if kind == "envelope":
+        return plot_envelope(d, plt)
+    if kind == "calibration":
+        return plot_calibration(d, plt)
+    if kind == "run":
+        with open(os.path.join(d, "summary.json")) as f:
+            return plot_run(d, json.load(f), plt)
+    return []
 
 
 def main(argv):
-    if len(argv) != 2:
-        print("usage: rockdem_plot.py RESULTS_DIR", file=sys.stderr)
+    args = [a for a in argv[1:] if not a.startswith("--")]
+    report_only = "--report-only" in argv[1:]
+    if len(args) != 1:
+        print("usage: rockdem_plot.py [--report-only] RESULTS_DIR", file=sys.stderr)
         return 2
-    d = argv[1]
-    if os.path.isfile(os.path.join(d, "fit.json")) and os.path.isfile(os.path.join(d, "envelope.csv")):
-        out = plot_envelope(d)
-    elif os.path.isfile(os.path.join(d, "summary.json")) and os.path.isfile(os.path.join(d, "series.csv")):
-        with open(os.path.join(d, "summary.json")) as f:
-            out = plot_run(d, json.load(f))
-    else:
-        print(f"rockdem plot: '{d}' is not a rockdem results directory "
-              "(no summary.json + series.csv, nor fit.json + envelope.csv)", file=sys.stderr)
+    d = args[0]
+    if rockdem_report.kind_of(d) is None:
+        print(f"rockdem plot: '{d}' is not a rockdem results directory (no summary.json + series.csv, "
+              "fit.json + envelope.csv, lab_report.json, calibration.json or report.md)", file=sys.stderr)
         return 1
+    out = [] if report_only else draw_figures(d)
+    out.append(rockdem_report.write_report(d))
     for p in out:
         print(p)
     return 0

@@ -237,9 +237,12 @@ TEST(Cli, ForceLeavesOnlyTheNewRunsFilesAndKeepsTheUsers) {
   std::ofstream(fs::path(out) / "stress_strain.png") << "an old figure";
   std::ofstream(fs::path(out) / "notes.txt") << "the user's own";
   std::string err;
-  ASSERT_EQ(run_cli("run " + cfg + " --out " + out + " --quiet --force", &err), 0);
+  ASSERT_EQ(
+      run_cli("run " + cfg + " --out " + out + " --quiet --force --set output.plots=false", &err),
+      0);
   EXPECT_FALSE(fs::exists(fs::path(out) / "vtk"));  // not the new run's
   EXPECT_FALSE(fs::exists(fs::path(out) / "stress_strain.png"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "report.html"));  // written without figures too
   EXPECT_TRUE(fs::exists(fs::path(out) / "notes.txt"));
   EXPECT_TRUE(fs::exists(fs::path(out) / "summary.json"));
   EXPECT_NE(err.find("removed"), std::string::npos) << err;  // said so

@@ -298,7 +298,7 @@ class Compactor {
 // stopped (under 0.1 % radius growth in 5000 steps).
 void compact_to_pressure(Compactor& c, const PackingOptions& o, double s_dense, double s) {
   std::uint64_t steady = 0;
-  double s_checkpoint = s;
+  double s_checkpoint = s, growth = 1.0;
   for (std::uint64_t step = 0;; ++step) {
     if (c.steps() >= o.max_steps)
       throw Error(fmt::format("packing: did not settle in {} steps", o.max_steps));
@@ -310,12 +310,24 @@ void compact_to_pressure(Compactor& c, const PackingOptions& o, double s_dense, 
     if (step % 100 == 0) {
       steady = std::abs(error) < 0.05 ? steady + 1 : 0;
       if (step % 5000 == 0) {
-        const double growth = s / s_checkpoint - 1.0;
+        growth = s / s_checkpoint - 1.0;
         s_checkpoint = s;
         if (steady >= 50 && growth < 1e-3) return;
       }
     }
-    if (o.progress && step % 1000 == 0) o.progress(std::min(0.99, s / s_dense), c.steps());
+    // Two phases, said as they are: the radii grow towards the dense
+    // estimate (a fraction), then the jammed assembly settles (no fraction
+    // is known; the growth rate that ends it is).
+    if (o.progress && step % 1000 == 0) {
+      if (s < 0.98 * s_dense && steady == 0)
+        o.progress(fmt::format("growing the spheres: {:.0f} %", 100 * std::min(1.0, s / s_dense)),
+                   c.steps());
+      else
+        o.progress(fmt::format("settling at the target pressure: radius growth {:.2f} % per "
+                               "5000 steps, done below 0.10 %",
+                               100 * growth),
+                   c.steps());
+    }
   }
 }
 
@@ -341,6 +353,11 @@ std::size_t eliminate_floaters(Compactor& c, const PackingOptions& o, int needed
       ++floaters;
     }
     if (floaters == 0) break;
+    if (o.progress)
+      o.progress(fmt::format("floaters: {} spheres touch fewer than {} neighbours (round {}, "
+                             "at most 100)",
+                             floaters, needed, round + 1),
+                 c.steps());
     for (int k = 0; k < 200; ++k) {
       const StepTotals tot = c.step();
       const double error = 1.0 - c.pressure(tot) / o.pressure;
@@ -380,7 +397,7 @@ Packing generate_packing(const PackingOptions& o, std::uint64_t* steps_out) {
     const double rmin_now = *std::min_element(c.radius().begin(), c.radius().end());
     eliminate_floaters(c, o, o.floater_contacts, o.radius_ratio * rmin_now);
   }
-  if (o.progress) o.progress(1.0, c.steps());
+  if (o.progress) o.progress("done", c.steps());
   if (steps_out) *steps_out = c.steps();
 
   Packing out;

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "core/particles.hpp"
@@ -20,6 +21,8 @@ struct Packing {
   std::size_t size() const { return radius.size(); }
 };
 
+using PackingProgress = std::function<void(const std::string& what, std::uint64_t steps)>;
+
 struct PackingOptions {
   std::size_t count = 10000;
   double radius_ratio = 2.0;  // Rmax / Rmin, radii uniform in between
@@ -32,8 +35,10 @@ struct PackingOptions {
   // neighbours than this are enlarged until they do; 0 turns it off.
   int floater_contacts = 3;
   std::uint64_t max_steps = 400000;
-  // Called now and then with (fraction done estimate, steps so far).
-  std::function<void(double, std::uint64_t)> progress;
+  // Called now and then with what is being done (the phase and how far it
+  // is, e.g. "settling at the target pressure: radius growth 0.4 % per 5000
+  // steps, done below 0.1 %") and the steps so far.
+  PackingProgress progress;
 };
 
 struct PackingReport {

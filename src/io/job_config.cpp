@@ -113,7 +113,7 @@ JobConfig read_job_config(Config& c) {
   const char* o = "output";
   j.output.dir = c.text(o, "dir", "");
   j.output.vtk_strain = c.number(o, "vtk_strain", 0.0, Range::non_negative());
-  j.output.plots = c.flag(o, "plots", false);
+  j.output.plots = c.flag(o, "plots", true);
   j.output.checkpoint_minutes = c.number(o, "checkpoint_minutes", 10.0, Range::non_negative());
   j.output.checkpoint_steps =
       static_cast<std::uint64_t>(c.integer(o, "checkpoint_steps", 0, Range::closed(0, 1e12)));

@@ -76,8 +76,7 @@ std::uint64_t recorded_checksum(const fs::path& file) {
 }
 }  // namespace
 
-Packing obtain_packing(const SpecimenConfig& s,
-                       const std::function<void(double, std::uint64_t)>& progress) {
+Packing obtain_packing(const SpecimenConfig& s, const PackingProgress& progress) {
   if (s.packing_file.empty()) check_memory_for(s.packing.count);
   if (!s.packing_file.empty()) {
     // A file keeps its spheres, not its order (engine speed; the results

@@ -21,7 +21,6 @@ std::string packing_cache_name(const PackingOptions& o);
 // not fit in memory (available_bytes: the machine's when 0), naming both.
 void check_memory_for(std::size_t spheres, double available_bytes = 0.0);
 
-Packing obtain_packing(const SpecimenConfig& s,
-                       const std::function<void(double, std::uint64_t)>& progress = {});
+Packing obtain_packing(const SpecimenConfig& s, const PackingProgress& progress = {});
 
 }  // namespace rockdem

@@ -24,8 +24,9 @@ namespace {
 // What a run (or an envelope, or a calibration) writes into its directory.
 bool written_by_rockdem(const fs::path& p) {
   static const char* kNames[] = {
-      "series.csv", "cracks.csv", "summary.json",  "config.toml",           "packing.txt", "vtk",
-      "points.csv", "fit.json",   kCheckpointName, kPreviousCheckpointName, "report.md"};
+      "series.csv", "cracks.csv",  "summary.json",    "config.toml",   "packing.txt",
+      "vtk",        "points.csv",  "fit.json",        kCheckpointName, kPreviousCheckpointName,
+      "report.md",  "report.html", "lab_report.json", "history.csv",   "calibration.json"};
   const std::string name = p.filename().string();
   for (const char* n : kNames)
     if (name == n) return true;

@@ -1,0 +1,229 @@
+"""What a user opens: report.html in a real browser (Debian's chromium, headless) and the
+ParaView files read back by VTK's own reader (Debian's python3-vtk9). Run by scripts/test.sh.
+"""
+
+import csv
+import json
+import os
+import re
+import shutil
+import subprocess
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+BINARY = os.environ.get("ROCKDEM_BINARY", os.path.join(ROOT, "build", "rockdem"))
+REPORT = os.path.join(ROOT, "scripts", "rockdem_plot.py")
+
+# 300 spheres: a second a test. coordination (not gamma_int) so that calibrate may set it.
+TINY = """
+[specimen]
+count = 300
+width = 0.0155
+height = 0.031
+coordination = 9
+[material]
+tensile_strength = 6e6
+cohesion = 60e6
+friction_angle_deg = 25
+[test]
+type = "ucs"
+"""
+
+
+def rockdem(*args):
+    return subprocess.run([BINARY, *args], capture_output=True, text=True, check=True)
+
+
+def chromium():
+    for name in ("chromium", "chromium-browser"):
+        path = shutil.which(name)
+        if path:
+            return path
+    pytest.fail("chromium is not installed (scripts/setup.sh installs Debian's chromium)")
+
+
+def rendered_figures(root, pages):
+    """{page: (figures decoded, figures on the page)} as headless Chromium shows them: one
+    browser run for all, each page in a frame of an index page that reads the count each
+    page's own script leaves on its body."""
+    index = root / "rendered.html"
+    frames = "".join(f'<iframe src="{p}/report.html"></iframe>' for p in pages)
+    index.write_text("<html><body>" + frames + """<script>
+window.addEventListener('load', function () {
+  var out = [];
+  document.querySelectorAll('iframe').forEach(function (f) {
+    var b = f.contentDocument && f.contentDocument.body;
+    out.push(f.getAttribute('src') + '=' + (b && b.getAttribute('data-figures')));
+  });
+  document.body.setAttribute('data-pages', out.join(' '));
+});
+</script></body></html>""")
+    dom = subprocess.run([chromium(), "--headless", "--no-sandbox", "--disable-gpu",
+                          "--allow-file-access-from-files", "--dump-dom", "file://" + str(index)],
+                         capture_output=True, text=True, timeout=300).stdout
+    m = re.search(r'data-pages="([^"]*)"', dom)
+    assert m, "the index page's script did not run in the browser"
+    shown = {}
+    for item in m.group(1).split():
+        src, _, count = item.partition("=")
+        page = src[: -len("/report.html")]
+        c = re.fullmatch(r"(\d+)/(\d+)", count)
+        assert c, f"{page}: the page's script did not run in the browser ({count})"
+        shown[page] = (int(c.group(1)), int(c.group(2)))
+    return shown
+
+
+@pytest.fixture(scope="module")
+def results(tmp_path_factory):
+    """One of each results directory the commands write (figures drawn: the default)."""
+    d = tmp_path_factory.mktemp("outputs")
+    cfg = d / "tiny.toml"
+    cfg.write_text(TINY)
+    rockdem("run", str(cfg), "--tests", "tension,ucs", "--out", str(d / "tests"), "--quiet")
+    rockdem("envelope", str(cfg), "--confining", "0,4", "--out", str(d / "envelope"), "--quiet",
+            "--reference-hb", "50,10,1")
+    (d / "targets.toml").write_text('[calibrate]\nbase = "tiny.toml"\nyoung_modulus = 40e9\n'
+                                    "poisson_ratio = 0.15\ntensile_strength = 4.5e6\n"
+                                    "compressive_strength = 45e6\nmax_simulations = 4\n")
+    subprocess.run([BINARY, "calibrate", str(d / "targets.toml"), "--out", str(d / "calibration")],
+                   capture_output=True, text=True)  # 4 simulations: not converged, exit 4
+    return d
+
+
+# Each kind of page, with the figures it must show; the last has a figure
+# damaged on purpose, which the browser must count as not shown.
+PAGES = {"tests/ucs": 3, "tests": 4, "envelope": 2, "envelope/sigma3_4MPa": 3, "calibration": 1,
+         "damaged": 3}
+
+
+@pytest.fixture(scope="module")
+def rendered(results):
+    """What headless Chromium shows of each page."""
+    damaged = results / "damaged"
+    shutil.copytree(results / "tests" / "ucs", damaged)
+    (damaged / "cracks.png").write_bytes(b"\x89PNG\r\n\x1a\n not an image")
+    subprocess.run(["/usr/bin/python3", REPORT, "--report-only", str(damaged)], check=True,
+                   capture_output=True)
+    return rendered_figures(results, PAGES)
+
+
+@pytest.mark.parametrize("where", [w for w in PAGES if w != "damaged"])
+def test_every_report_renders_in_a_browser_with_its_figures(results, rendered, where):
+    page = results / where / "report.html"
+    text = page.read_text()
+    assert text.count("<img ") == PAGES[where]
+    # Self-contained: every image is inside the page.
+    assert text.count('src="data:image/png;base64,') == PAGES[where]
+    assert rendered[where] == (PAGES[where], PAGES[where])
+
+
+def test_a_figure_the_browser_cannot_decode_is_counted_as_missing(rendered):
+    assert rendered["damaged"] == (2, 3)
+
+
+def test_the_run_report_gives_the_numbers_warnings_and_config(results):
+    d = results / "tests" / "ucs"
+    s = json.loads((d / "summary.json").read_text())
+    page = (d / "report.html").read_text()
+    assert f"{s['results']['peak_stress'] * 1e-6:.1f} MPa" in page
+    assert f"{s['results']['young_modulus'] * 1e-9:.2f} GPa" in page
+    assert f"<td>{s['specimen']['bonds']:,}</td>" in page
+    for w in s["specimen"]["warnings"]:
+        assert w.replace('"', "&quot;").replace("'", "&#x27;") in page
+    assert "[material]" in page and "cohesion = 60000000" in page  # the resolved config
+    lab = (results / "tests" / "report.html").read_text()
+    both = json.loads((results / "tests" / "lab_report.json").read_text())["properties"]
+    assert f"{both['strength_ratio']:.1f}" in lab
+
+
+def test_a_poisson_ratio_outside_the_elastic_range_is_flagged_not_reported(results, tmp_path):
+    d = tmp_path / "ucs"
+    shutil.copytree(results / "tests" / "ucs", d)
+    s = json.loads((d / "summary.json").read_text())
+    assert "not an elastic value" not in (d / "report.html").read_text() or not -1 < s["results"]["poisson_ratio"] < 0.5
+    s["results"]["poisson_ratio"] = 0.8
+    (d / "summary.json").write_text(json.dumps(s))
+    subprocess.run(["/usr/bin/python3", REPORT, "--report-only", str(d)], check=True, capture_output=True)
+    assert "0.800 <span class=\"warn\">not an elastic value" in (d / "report.html").read_text()
+
+
+def test_the_envelope_report_names_the_reference_and_the_points(results):
+    page = (results / "envelope" / "report.html").read_text()
+    assert "reference Hoek-Brown</td><td>&sigma;<sub>c</sub> 50 MPa, m 10.00, s 1.00" in page
+    with open(results / "envelope" / "envelope.csv") as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        assert f"<td>{float(r['peak_axial_stress']) * 1e-6:.1f}</td>" in page
+    # The point's own summary records the test it ran (not the envelope config's).
+    s = json.loads((results / "envelope" / "sigma3_4MPa" / "summary.json").read_text())
+    assert s["test"] == "triaxial" and s["config"]["test"]["confining_stress"] == 4e6
+
+
+def test_calibration_history_is_machine_readable(results):
+    d = results / "calibration"
+    with open(d / "history.csv") as f:
+        rows = list(csv.DictReader(f))
+    cal = json.loads((d / "calibration.json").read_text())
+    assert len(rows) == cal["simulations"] == 4
+    assert not cal["converged"]
+    assert [int(r["simulation"]) for r in rows] == [1, 2, 3, 4]
+    assert all(float(r["young_modulus"]) > 0 for r in rows if r["probe"] == "elastic")
+
+
+def test_markdown_tables_become_html_tables():
+    import sys
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import rockdem_report
+    html = rockdem_report.markdown("# T\n\n| a | b |\n|---|---|\n| `x` | **y** |\n\n- one\n- two\n")
+    assert "<h2>T</h2>" in html
+    assert "<th>a</th><th>b</th>" in html and "<td><code>x</code></td><td><b>y</b></td>" in html
+    assert "<li>one</li><li>two</li>" in html
+
+
+def test_paraview_files_read_back_with_vtks_own_reader(tmp_path):
+    import vtk  # python3-vtk9, installed by scripts/setup.sh
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    cfg = tmp_path / "tiny.toml"
+    cfg.write_text(TINY)
+    out = tmp_path / "run"
+    rockdem("run", str(cfg), "--out", str(out), "--quiet", "--set", "output.vtk_strain=0.0005",
+            "--set", "output.plots=false")
+    summary = json.loads((out / "summary.json").read_text())
+    packing = np.loadtxt(out / "packing.txt", comments="#")
+    frames = {}
+    for kind in ("particles", "cracks"):
+        coll = ET.parse(out / "vtk" / f"{kind}.pvd").getroot()
+        sets = coll.find("Collection").findall("DataSet")
+        times = [float(s.get("timestep")) for s in sets]
+        assert len(sets) >= 2 and times == sorted(times)
+        frames[kind] = [out / "vtk" / s.get("file") for s in sets]
+
+    def read(path):
+        r = vtk.vtkXMLUnstructuredGridReader()
+        r.SetFileName(str(path))
+        r.Update()
+        assert r.GetErrorCode() == 0, path
+        return r.GetOutput()
+
+    for path in frames["particles"]:
+        g = read(path)
+        assert g.GetNumberOfPoints() == summary["specimen"]["particles"]
+        pd = g.GetPointData()
+        x = vtk_to_numpy(g.GetPoints().GetData())
+        u = vtk_to_numpy(pd.GetArray("displacement"))
+        # Displacements count from the packing the run started from.
+        np.testing.assert_allclose(x - u, packing[:, :3], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(vtk_to_numpy(pd.GetArray("radius")), packing[:, 3], rtol=1e-9)
+        damage = vtk_to_numpy(pd.GetArray("damage"))
+        assert damage.min() >= 0 and damage.max() <= 1
+    # The last frame holds every crack of cracks.csv, each a 12-sided disc.
+    g = read(frames["cracks"][-1])
+    tensile, shear = summary["results"]["tensile_cracks"], summary["results"]["shear_cracks"]
+    assert g.GetNumberOfCells() == tensile + shear > 0
+    assert all(g.GetCell(k).GetNumberOfPoints() == 12 for k in range(min(50, g.GetNumberOfCells())))
+    types = vtk_to_numpy(g.GetCellData().GetArray("type"))
+    assert (types == 0).sum() == tensile and (types == 1).sum() == shear

@@ -1,0 +1,400 @@
+#!/usr/bin/env python3
+"""report.html: one self-contained page per rockdem results directory.
+
+The page has the numbers a lab report gives, the figures (embedded, so the file can be mailed or
+archived alone), the warnings, the results of the runs below it, the resolved configuration and the
+list of files. It needs only Python's standard library; the figures are drawn beforehand by
+rockdem_plot.py (the page shows those present). No date or host is written: the same results give
+the same page.
+"""
+import base64
+import html
+import json
+import os
+import re
+import sys
+
+MPA = 1e-6
+
+# The figures in the order a reader wants them, with what each shows.
+FIGURES = [
+    ("stress_strain.png", "Stress against axial, lateral and volumetric strain: to the peak, and the whole test."),
+    ("cracks.png", "Cracks by type (percentage of the bonds) against axial strain, with the stress; "
+                   "crack initiation and crack damage marked."),
+    ("crack_map.png", "Cracks in the central slab of the specimen, seen from the side."),
+    ("envelope.png", "Peak strength against confinement with the Hoek-Brown and Mohr-Coulomb fits."),
+    ("mohr.png", "Mohr circles at the peak with the Mohr-Coulomb line."),
+    ("calibration.png", "Difference to each target along the calibration's simulations."),
+]
+
+
+def kind_of(d):
+    """What a results directory holds, from the files rockdem writes (None: not one of ours)."""
+    has = lambda name: os.path.isfile(os.path.join(d, name))  # noqa: E731
+    if has("fit.json") and has("envelope.csv"):
+        return "envelope"
+    if has("calibration.json"):
+        return "calibration"
+    if has("lab_report.json"):
+        return "tests"
+    if has("summary.json") and has("series.csv"):
+        return "run"
+    if has("report.md"):
+        return "document"
+    return None
+
+
+def load_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def esc(x):
+    return html.escape(str(x), quote=True)
+
+
+def num(v, fmt="{:.3g}", scale=1.0, unit=""):
+    if v is None or (isinstance(v, float) and v != v):
+        return "—"
+    return fmt.format(v * scale if scale != 1.0 else v) + (" " + unit if unit else "")
+
+
+def table(rows, head=None):
+    out = ["<table>"]
+    if head:
+        out.append("<tr>" + "".join(f"<th>{esc(h)}</th>" for h in head) + "</tr>")
+    for r in rows:
+        out.append("<tr>" + "".join(f"<td>{c}</td>" for c in r) + "</tr>")
+    out.append("</table>")
+    return "\n".join(out)
+
+
+def run_numbers(summary):
+    """The run's numbers as (section, rows of (quantity, value)) pairs; values are HTML."""
+    test, sp, r, run = summary["test"], summary.get("specimen", {}), summary.get("results", {}), summary.get("run", {})
+    rmin, rmax = sp.get("rmin"), sp.get("rmax")
+    specimen = [
+        ("shape", esc(sp.get("shape", "—"))),
+        ("spheres", num(sp.get("particles"), "{:,}")),
+        ("bonds", num(sp.get("bonds"), "{:,}")),
+        ("interaction range &gamma;<sub>int</sub>", num(sp.get("gamma_int"), "{:.4f}")),
+        ("coordination number N", num(sp.get("coordination_number"), "{:.2f}")),
+        ("porosity", num(sp.get("porosity"), "{:.3f}")),
+        ("R<sub>min</sub>, R<sub>max</sub>", f"{num(rmin, '{:.3f}', 1e3)} – {num(rmax, '{:.3f}', 1e3, 'mm')}"
+                                             + (f" (R<sub>max</sub>/R<sub>min</sub> {rmax / rmin:.3f})" if rmin and rmax else "")),
+    ]
+    peak = r.get("peak_stress")
+    nu = r.get("poisson_ratio")
+    nu_text = num(nu, "{:.3f}")
+    if nu is not None and not -1.0 < nu < 0.5:
+        nu_text += ' <span class="warn">not an elastic value: cracking inside the fit window</span>'
+    fit = r.get("modulus_fit_range")
+    fit_text = f" (secant fit {100 * fit[0]:.0f}–{100 * fit[1]:.0f} % of the peak)" if fit and fit[1] <= 1 else (
+        f" (fit {fit[0] * MPA:.0f}–{fit[1] * MPA:.0f} MPa)" if fit else "")
+
+    def of_peak(key):
+        v = r.get(key)
+        if v is None or not peak:
+            return num(v, "{:.1f}", MPA, "MPa") if v is None else num(v, "{:.1f}", MPA, "MPa")
+        return f"{v * MPA:.1f} MPa ({v / peak:.2f} of the peak)"
+
+    if test == "tension":
+        results = [("tensile strength &sigma;<sub>t</sub>", num(peak, "{:.2f}", MPA, "MPa")),
+                   ("strain at the peak", num(r.get("peak_strain"), "{:.4f}", 100, "%"))]
+    else:
+        results = [("peak &sigma;<sub>1</sub>&minus;&sigma;<sub>3</sub>" + (" = &sigma;<sub>c</sub>" if test == "ucs" else ""),
+                    num(peak, "{:.1f}", MPA, "MPa")),
+                   ("&sigma;<sub>1</sub> at the peak", num(r.get("peak_axial_stress"), "{:.1f}", MPA, "MPa")),
+                   ("axial strain at the peak", num(r.get("peak_strain"), "{:.4f}", 100, "%")),
+                   ("residual &sigma;<sub>1</sub>&minus;&sigma;<sub>3</sub>", num(r.get("residual_stress"), "{:.1f}", MPA, "MPa"))]
+    results += [("Young's modulus E", num(r.get("young_modulus"), "{:.2f}", 1e-9, "GPa") + esc(fit_text)),
+                ("Poisson's ratio &nu;", nu_text)]
+    if r.get("initial_poisson_ratio") is not None:
+        results.append(("initial &nu; (low stress)", num(r.get("initial_poisson_ratio"), "{:.3f}")))
+    if test != "tension":
+        results += [("crack initiation &sigma;<sub>ci</sub>", of_peak("crack_initiation_stress")),
+                    ("crack damage &sigma;<sub>cd</sub>", of_peak("crack_damage_stress")),
+                    ("cracks at &sigma;<sub>ci</sub> / &sigma;<sub>cd</sub> / peak",
+                     " / ".join(num(r.get(k), "{:,}") for k in ("cracks_at_crack_initiation", "cracks_at_crack_damage", "cracks_at_peak"))),
+                    ("tensile / shear cracks at the peak",
+                     f"{num(r.get('tensile_cracks_at_peak'), '{:,}')} / {num(r.get('shear_cracks_at_peak'), '{:,}')}")]
+    results.append(("tensile / shear cracks at the end",
+                    f"{num(r.get('tensile_cracks'), '{:,}')} / {num(r.get('shear_cracks'), '{:,}')}"))
+    if r.get("max_unbalanced_force_ratio_before_peak") is not None:
+        results.append(("largest unbalanced force ratio before the peak", num(r.get("max_unbalanced_force_ratio_before_peak"), "{:.3g}")))
+    runrows = [("steps", num(run.get("steps"), "{:,.0f}")),
+               ("time step", num(run.get("time_step"), "{:.3g}", 1.0, "s")),
+               ("strain rate", num(run.get("strain_rate"), "{:.3g}", 1.0, "1/s")),
+               ("wall time", num(run.get("wall_seconds"), "{:.1f}", 1.0, "s")),
+               ("OpenMP threads", num(run.get("threads"), "{:.0f}")),
+               ("stopped because", esc(run.get("stop_reason", "—")))]
+    return [("Specimen", specimen), ("Results", results), ("Run", runrows)]
+
+
+def sections_table(sections):
+    out = []
+    for title, rows in sections:
+        out.append(f"<h3>{esc(title)}</h3>")
+        out.append(table([(q, v) for q, v in rows]))
+    return "\n".join(out)
+
+
+def subruns(d):
+    """The run directories directly below d, sorted: (name, summary)."""
+    found = []
+    for name in sorted(os.listdir(d)):
+        p = os.path.join(d, name, "summary.json")
+        if os.path.isfile(p):
+            try:
+                found.append((name, load_json(p)))
+            except (OSError, ValueError):
+                continue
+    return found
+
+
+def subruns_table(d):
+    rows = []
+    for name, s in subruns(d):
+        r = s.get("results", {})
+        conf = s.get("config", {}).get("test", {}).get("confining_stress", 0) if s.get("test") == "triaxial" else 0
+        link = f'<a href="{esc(name)}/report.html">{esc(name)}</a>' if os.path.isfile(
+            os.path.join(d, name, "report.html")) else esc(name)
+        rows.append((link, esc(s.get("test", "")), num(conf, "{:g}", MPA),
+                     num(r.get("peak_stress"), "{:.2f}", MPA), num(r.get("young_modulus"), "{:.2f}", 1e-9),
+                     num(r.get("poisson_ratio"), "{:.3f}"), num(s.get("run", {}).get("steps"), "{:,.0f}"),
+                     esc(s.get("run", {}).get("stop_reason", ""))))
+    if not rows:
+        return ""
+    return "<h2>Runs in this directory</h2>\n" + table(
+        rows, ["run", "test", "σ3 [MPa]", "peak σ1−σ3 or σt [MPa]", "E [GPa]", "ν", "steps", "stopped because"])
+
+
+def warnings_of(d, kind):
+    ws = []
+    sources = [load_json(os.path.join(d, "summary.json"))] if kind == "run" else [s for _, s in subruns(d)]
+    for s in sources:
+        ws += s.get("specimen", {}).get("warnings", []) + s.get("warnings", [])
+    for name in ("lab_report.json", "calibration.json"):
+        if os.path.isfile(os.path.join(d, name)):
+            ws += load_json(os.path.join(d, name)).get("warnings", [])
+    seen, out = set(), []
+    for w in ws:
+        if w not in seen:
+            seen.add(w)
+            out.append(w)
+    return out
+
+
+def inline_md(text):
+    t = esc(text)
+    t = re.sub(r"`([^`]+)`", r"<code>\1</code>", t)
+    t = re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", t)
+    t = re.sub(r"\[([^\]]+)\]\(([^)]+)\)", r'<a href="\2">\1</a>', t)
+    return t
+
+
+def markdown(md):
+    """The markdown rockdem writes (headings, paragraphs, lists, tables) as HTML."""
+    out, para, rows, items = [], [], [], []
+
+    def flush():
+        if para:
+            out.append("<p>" + inline_md(" ".join(para)) + "</p>")
+            para.clear()
+        if items:
+            out.append("<ul>" + "".join(f"<li>{inline_md(i)}</li>" for i in items) + "</ul>")
+            items.clear()
+        if rows:
+            cells = [[c.strip() for c in r.strip().strip("|").split("|")] for r in rows]
+            body = [c for c in cells[1:] if not all(re.fullmatch(r":?-+:?", x or "-") for x in c)]
+            out.append(table([[inline_md(x) for x in c] for c in body], cells[0]))
+            rows.clear()
+
+    for line in md.splitlines():
+        s = line.strip()
+        if not s:
+            flush()
+        elif s.startswith("#"):
+            flush()
+            level = min(len(s) - len(s.lstrip("#")) + 1, 4)
+            out.append(f"<h{level}>{inline_md(s.lstrip('#').strip())}</h{level}>")
+        elif s.startswith("|"):
+            if para or items:
+                flush()
+            rows.append(s)
+        elif s.startswith("- ") or s.startswith("* "):
+            if para or rows:
+                flush()
+            items.append(s[2:])
+        elif items and line.startswith("  "):
+            items[-1] += " " + s
+        else:
+            if rows:
+                flush()
+            para.append(s)
+    flush()
+    return "\n".join(out)
+
+
+def figure_html(d, name, caption):
+    with open(os.path.join(d, name), "rb") as f:
+        data = base64.b64encode(f.read()).decode("ascii")
+    return (f'<figure><img src="data:image/png;base64,{data}" alt="{esc(name)}">'
+            f"<figcaption>{esc(name)}: {esc(caption)}</figcaption></figure>")
+
+
+def figures(d, kind):
+    out = [figure_html(d, n, c) for n, c in FIGURES if os.path.isfile(os.path.join(d, n))]
+    # The figures of what lies below, on the one page: each test's curves
+    # (--tests), each envelope (validate).
+    below = []
+    if kind == "tests":
+        below = [(name, FIGURES[:2]) for name, _ in subruns(d)]
+    elif kind == "document":
+        below = [(name, FIGURES[3:5]) for name in sorted(os.listdir(d))
+                 if kind_of(os.path.join(d, name)) == "envelope"]
+    for name, which in below:
+        for n, c in which:
+            if os.path.isfile(os.path.join(d, name, n)):
+                out.append(figure_html(os.path.join(d, name), n, c).replace(
+                    f"<figcaption>{esc(n)}", f"<figcaption>{esc(name)}/{esc(n)}"))
+    if not out:
+        return ('<h2>Figures</h2><p class="note">No figures were drawn for this directory '
+                "(output.plots = false); <code>rockdem plot DIR</code> draws them and remakes this page.</p>")
+    return "<h2>Figures</h2>\n" + "\n".join(out)
+
+
+def envelope_numbers(d):
+    fit = load_json(os.path.join(d, "fit.json"))
+    rows = []
+    hb, mc, bl = fit.get("hoek_brown", {}), fit.get("mohr_coulomb", {}), fit.get("bilinear", {})
+    rows.append(("Hoek-Brown", f"&sigma;<sub>c</sub> {num(hb.get('sigma_c'), '{:.1f}', MPA, 'MPa')}, "
+                               f"m {num(hb.get('m'), '{:.2f}')}, s {num(hb.get('s'), '{:.3f}')}"
+                               f"{' (s fixed)' if hb.get('s_fixed') else ''}, rms {num(hb.get('rms'), '{:.2f}', MPA, 'MPa')}"))
+    rows.append(("Mohr-Coulomb", f"c {num(mc.get('cohesion'), '{:.1f}', MPA, 'MPa')}, "
+                                 f"&phi; {num(mc.get('friction_angle_deg'), '{:.1f}')}&deg;, rms {num(mc.get('rms'), '{:.2f}', MPA, 'MPa')}"))
+    if bl.get("valid"):
+        rows.append(("bilinear", f"slope {bl['slope_low']:.2f} below &sigma;<sub>3</sub> = {bl['break_sigma3'] * MPA:.1f} MPa, "
+                                 f"{bl['slope_high']:.2f} above"))
+    ref = fit.get("reference_hoek_brown")
+    if ref:
+        name = ref.get("name", "reference")
+        rows.append(("reference Hoek-Brown" + ("" if name == "reference" else f" ({esc(name)})"),
+                     f"&sigma;<sub>c</sub> {ref['sigma_c'] * MPA:.0f} MPa, m {ref['m']:.2f}, s {ref['s']:.2f}"))
+    pts = []
+    with open(os.path.join(d, "envelope.csv")) as f:
+        head = f.readline().strip().split(",")
+        for line in f:
+            v = dict(zip(head, line.strip().split(",")))
+            fl = lambda k: float(v[k]) if v.get(k) not in (None, "") else None  # noqa: E731
+            pts.append((num(fl("confining_stress"), "{:g}", MPA), num(fl("peak_axial_stress"), "{:.1f}", MPA),
+                        num(fl("peak_strain"), "{:.3f}", 100), num(fl("young_modulus"), "{:.1f}", 1e-9),
+                        num(fl("poisson_ratio"), "{:.3f}"), esc(v.get("dir", ""))))
+    return ("<h2>Fits</h2>\n" + table(rows) + "\n<h2>Points</h2>\n" +
+            table(pts, ["σ3 [MPa]", "peak σ1 [MPa]", "strain at peak [%]", "E [GPa]", "ν", "directory"]))
+
+
+def tests_numbers(d):
+    lab = load_json(os.path.join(d, "lab_report.json"))
+    p = lab.get("properties", {})
+    rows = [("Young's modulus E (UCS)", num(p.get("young_modulus"), "{:.2f}", 1e-9, "GPa")),
+            ("Poisson's ratio &nu; (UCS)", num(p.get("poisson_ratio"), "{:.3f}")),
+            ("uniaxial compressive strength &sigma;<sub>c</sub>", num(p.get("compressive_strength"), "{:.1f}", MPA, "MPa")),
+            ("tensile strength &sigma;<sub>t</sub>", num(p.get("tensile_strength"), "{:.2f}", MPA, "MPa")),
+            ("&sigma;<sub>c</sub>/&sigma;<sub>t</sub>", num(p.get("strength_ratio"), "{:.1f}"))]
+    for t in lab.get("triaxial", []):
+        rows.append((f"peak &sigma;<sub>1</sub> at &sigma;<sub>3</sub> = {t['confining_stress'] * MPA:g} MPa",
+                     num(t.get("peak_axial_stress"), "{:.1f}", MPA, "MPa")))
+    return "<h2>Properties</h2>\n" + table(rows)
+
+
+def calibration_numbers(d):
+    cal = load_json(os.path.join(d, "calibration.json"))
+    rows = [("result", "converged" if cal.get("converged") else '<span class="warn">not converged</span>'),
+            ("simulations", num(cal.get("simulations"), "{}")),
+            ("config written", esc(cal.get("config", "")))]
+    return "<h2>Calibration</h2>\n" + table(rows)
+
+
+TITLES = {"run": "{test} test", "envelope": "Failure envelope", "tests": "Laboratory report",
+          "calibration": "Calibration", "document": "Report"}
+
+STYLE = """
+body{font-family:sans-serif;max-width:1150px;margin:1.5em auto;padding:0 1em;color:#222}
+h1{font-size:1.6em;margin-bottom:.2em} h2{border-bottom:1px solid #ccc;padding-bottom:.15em;margin-top:1.4em}
+table{border-collapse:collapse;margin:.5em 0} td,th{border:1px solid #ccc;padding:.25em .6em;text-align:left;vertical-align:top}
+th{background:#f2f2f2} code,pre{background:#f6f6f6} pre{padding:.6em;overflow-x:auto;font-size:.85em}
+figure{margin:1em 0} figure img{max-width:100%;border:1px solid #eee} figcaption{font-size:.9em;color:#555}
+.warn{color:#a40000;font-weight:bold} .note{color:#555} .sub{color:#555;margin-top:0}
+"""
+
+# Counts the figures the browser could decode: the page says so, and the
+# suite reads it back from headless Chromium.
+SCRIPT = """<script>
+window.addEventListener('load', function () {
+  var imgs = Array.prototype.slice.call(document.images);
+  var ok = imgs.filter(function (i) { return i.complete && i.naturalWidth > 0; }).length;
+  document.body.setAttribute('data-figures', ok + '/' + imgs.length);
+  var f = document.getElementById('figure-count');
+  if (f) f.textContent = ok + ' of ' + imgs.length + ' figures shown.';
+});
+</script>"""
+
+
+def write_report(d):
+    kind = kind_of(d)
+    if kind is None:
+        raise SystemExit(f"rockdem report: '{d}' is not a rockdem results directory")
+    parts = []
+    summary = load_json(os.path.join(d, "summary.json")) if kind == "run" else None
+    title = TITLES[kind].format(test=summary["test"].upper() if summary and summary["test"] == "ucs"
+                                else (summary["test"].capitalize() if summary else ""))
+    version = summary.get("rockdem_version") if summary else None
+    for name in ("lab_report.json", "calibration.json"):
+        if not version and os.path.isfile(os.path.join(d, name)):
+            version = load_json(os.path.join(d, name)).get("rockdem_version")
+    parts.append(f"<h1>{esc(title)}</h1>")
+    parts.append(f'<p class="sub">rockdem {esc(version or "")} results in <code>{esc(os.path.abspath(d))}</code>. '
+                 '<span id="figure-count"></span></p>')
+    ws = warnings_of(d, kind)
+    if ws:
+        parts.append("<h2>Warnings</h2>\n<ul>" + "".join(f'<li class="warn">{esc(w)}</li>' for w in ws) + "</ul>")
+    if kind == "run":
+        parts.append("<h2>Numbers</h2>\n" + sections_table(run_numbers(summary)))
+    elif kind == "envelope":
+        parts.append(envelope_numbers(d))
+    elif kind == "tests":
+        parts.append(tests_numbers(d))
+    elif kind == "calibration":
+        parts.append(calibration_numbers(d))
+    parts.append(figures(d, kind))
+    if os.path.isfile(os.path.join(d, "report.md")):
+        with open(os.path.join(d, "report.md")) as f:
+            parts.append('<div class="md">' + markdown(f.read()) + "</div>")
+    parts.append(subruns_table(d))
+    for name in ("calibrated.toml", "not-calibrated.toml", "config.toml"):
+        p = os.path.join(d, name)
+        if os.path.isfile(p):
+            with open(p) as f:
+                parts.append(f"<h2>Configuration ({esc(name)})</h2>\n<pre>{esc(f.read())}</pre>")
+            break
+    files = sorted(n for n in os.listdir(d) if n != "report.html" and not n.startswith("."))
+    parts.append("<h2>Files</h2>\n<ul>" + "".join(
+        f'<li><a href="{esc(n)}">{esc(n)}</a>' + ("/" if os.path.isdir(os.path.join(d, n)) else "") + "</li>"
+        for n in files) + "</ul>")
+    page = ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+            f"<title>{esc(title)} — rockdem</title><style>{STYLE}</style></head>\n<body>\n"
+            + "\n".join(p for p in parts if p) + "\n" + SCRIPT + "\n</body></html>\n")
+    path = os.path.join(d, "report.html")
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        f.write(page)
+    os.replace(tmp, path)
+    return path
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        print("usage: rockdem_report.py RESULTS_DIR", file=sys.stderr)
+        sys.exit(2)
+    print(write_report(sys.argv[1]))
