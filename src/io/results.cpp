@@ -203,6 +203,7 @@ void write_summary_json(const std::string& path, const std::string& test, const 
   w.field("wall_seconds", r.wall_seconds).field("threads", threads);
   w.field("stop_reason", r.stop_reason);
   w.field("neighbor_rebuilds", r.neighbor_rebuilds);
+  w.field("steps_with_fewer_threads", r.steps_with_fewer_threads);
   w.key("stage_seconds").begin_object();
   w.field("neighbors", r.stage_seconds.neighbors)
       .field("interactions", r.stage_seconds.interactions);

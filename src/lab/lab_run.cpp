@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "core/adaptive_threads.hpp"
 #include "core/serialize.hpp"
 #include "engine/energy.hpp"
 
@@ -56,6 +57,8 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
   auto last_report = start;
   const std::uint64_t steps_here0 = sim_.step_count();
 
+  AdaptiveThreads threads(o_.adapt_threads ? thread_count() : 1);
+  const std::uint64_t fewer0 = res_.steps_with_fewer_threads;
   for (;;) {
     if (interrupt_flag().load(std::memory_order_relaxed)) {
       res_.stop_reason = "interrupted";
@@ -66,6 +69,8 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
     if ((loading_steps_ + 1) % every_ == 0 || sim_.step_count() + 1 - first_step_ >= o_.max_steps)
       sim_.keep_slot_forces();
     sim_.step();
+    threads.step_done();
+    res_.steps_with_fewer_threads = fewer0 + threads.steps_with_fewer();
     test_.control(sim_);
     const std::uint64_t done = sim_.step_count() - first_step_;
 

@@ -46,6 +46,9 @@ struct LabResult {
   double strain_rate = 0.0;
   StageTimes stage_seconds;  // wall time per stage of step()
   std::uint64_t neighbor_rebuilds = 0;
+  // Steps that AdaptiveThreads ran with fewer threads than asked for, in
+  // this process (not kept by a checkpoint).
+  std::uint64_t steps_with_fewer_threads = 0;
 };
 
 // The stop rule: track the peak of the deviator; stop once it has fallen to

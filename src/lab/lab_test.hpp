@@ -66,6 +66,9 @@ struct LabOptions {
   double max_strain = 0.02;       // stop at this axial strain whatever happens
   double record_strain = 2.0e-6;  // axial strain between two records
   std::uint64_t max_steps = 50000000;
+  // Step with fewer OpenMP threads while they are faster (a busy machine):
+  // core/adaptive_threads.hpp. The results are the same either way.
+  bool adapt_threads = true;
 };
 
 class LabTest {

@@ -1,0 +1,85 @@
+// AdaptiveThreads on a clock the test drives: it keeps the thread count
+// that steps fastest, comes back when the load changes, and costs little
+// when the requested count is the fastest.
+#include <gtest/gtest.h>
+
+#include "core/adaptive_threads.hpp"
+#include "core/parallel.hpp"
+
+namespace rockdem {
+namespace {
+
+// Steps a governor for `seconds` of fake time, a step taking
+// step_time(threads) seconds; returns the fraction of steps run with fewer
+// threads than asked for.
+template <class StepTime>
+double run_for(AdaptiveThreads& g, double& now, double seconds, StepTime step_time) {
+  const std::uint64_t fewer0 = g.steps_with_fewer();
+  std::uint64_t steps = 0;
+  for (const double end = now + seconds; now < end; ++steps) {
+    now += step_time(g.threads());
+    g.step_done(now);
+  }
+  return static_cast<double>(g.steps_with_fewer() - fewer0) / static_cast<double>(steps);
+}
+
+TEST(AdaptiveThreads, OneThreadWhenTwoAreSlowerAsOnABusyMachine) {
+  const int before = thread_count();
+  double now = 0.0;
+  {
+    AdaptiveThreads g(2);
+    ASSERT_TRUE(g.active());
+    // Two threads 3x slower than one (a team mate descheduled at barriers).
+    const double fewer = run_for(g, now, 60.0, [](int n) { return n == 2 ? 3e-3 : 1e-3; });
+    EXPECT_GT(fewer, 0.9);
+    EXPECT_EQ(g.threads(), 1);
+    EXPECT_EQ(thread_count(), 1);  // what the engine's next step uses
+    // The machine becomes quiet: two threads 1.8x faster; within the
+    // longest time between probes (40 s) the governor is back at two.
+    run_for(g, now, 41.0, [](int n) { return n == 2 ? 0.55e-3 : 1e-3; });
+    const double later = run_for(g, now, 60.0, [](int n) { return n == 2 ? 0.55e-3 : 1e-3; });
+    EXPECT_LT(later, 0.05);  // probing with one thread: a few % of the steps
+    EXPECT_EQ(g.threads(), 2);
+  }
+  EXPECT_EQ(thread_count(), before);  // the caller's count is given back
+}
+
+TEST(AdaptiveThreads, ACollapsedCountCostsLittleTimeWhileItIsProbed) {
+  // Two threads 25x slower (the collapse of issue 21: 40 steps/s instead
+  // of 1000): the time spent stepping on them, first round included, is a
+  // few % of 200 s, and under 1 % after the first round.
+  double now = 0.0, on_two = 0.0, on_two_later = 0.0;
+  AdaptiveThreads g(2);
+  for (std::uint64_t k = 0; now < 200.0; ++k) {
+    const double dt = g.threads() == 2 ? 25e-3 : 1e-3;
+    now += dt;
+    if (g.threads() == 2) (now > 1.0 ? on_two_later : on_two) += dt;
+    g.step_done(now);
+  }
+  EXPECT_LT(on_two + on_two_later, 0.03 * 200.0);
+  EXPECT_LT(on_two_later, 0.01 * 200.0);
+}
+
+TEST(AdaptiveThreads, KeepsTheRequestedCountOnATieAndDoesNothingForOne) {
+  double now = 0.0;
+  AdaptiveThreads g(2);
+  // 2 % apart: within the timing noise, the requested count stays.
+  const double fewer = run_for(g, now, 60.0, [](int n) { return n == 2 ? 1.02e-3 : 1e-3; });
+  EXPECT_LT(fewer, 0.05);
+  AdaptiveThreads one(1);
+  EXPECT_FALSE(one.active());
+  EXPECT_EQ(one.threads(), 1);
+}
+
+TEST(AdaptiveThreads, TriesTheHalvesOfALargerCount) {
+  double now = 0.0;
+  AdaptiveThreads g(8);
+  // 4 threads fastest (say, 4 free cores of 8).
+  run_for(g, now, 30.0, [](int n) {
+    return n == 8 ? 4e-3 : n == 4 ? 1e-3 : n == 2 ? 1.5e-3 : 2.5e-3;
+  });
+  EXPECT_EQ(g.threads(), 4);
+}
+
+}  // namespace
+}  // namespace rockdem
