@@ -221,8 +221,14 @@ int validate(const ValidateArgs& a) {
   std::map<std::string, std::vector<std::string>> adjusted;
   for (const Row2& r : kTable2) {
     const Result& p = run[fmt::format("t2-{}-tension-paper", r.gamma)];
-    const double e_eq = r.e_eq * 69e9 / p.get("E");
-    const double t = r.t * 9.3e6 / p.get("peak");
+    double e_eq = r.e_eq * 69e9 / p.get("E");
+    double t = r.t * 9.3e6 / p.get("peak");
+    // (--report-only before those runs: the jobs that follow are listed as
+    // missing whatever their parameters; the printed values stand in.)
+    if (!std::isfinite(e_eq) || !std::isfinite(t)) {
+      e_eq = r.e_eq;
+      t = r.t;
+    }
     adjusted[r.gamma] = {fmt::format("material.young_eq={:.4g}", e_eq),
                          fmt::format("material.tensile_strength={:.4g}", t)};
   }
@@ -508,6 +514,7 @@ int validate(const ValidateArgs& a) {
   line("");
   write_file_atomically(a.report, md);
   // The same report as one page beside the runs, with the envelopes' figures.
+  fs::create_directories(a.out);
   write_file_atomically((fs::path(a.out) / "report.md").string(), md);
   present_results(a.out, false);
   fmt::print("validation report written to {} and {}\n", a.report,

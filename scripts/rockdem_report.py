@@ -259,8 +259,8 @@ def figures(d, kind):
                 out.append(figure_html(os.path.join(d, name), n, c).replace(
                     f"<figcaption>{esc(n)}", f"<figcaption>{esc(name)}/{esc(n)}"))
     if not out:
-        return ('<h2>Figures</h2><p class="note">No figures were drawn for this directory '
-                "(output.plots = false); <code>rockdem plot DIR</code> draws them and remakes this page.</p>")
+        return ('<h2>Figures</h2><p class="note">No figures in this directory (none are drawn with '
+                "output.plots = false; <code>rockdem plot DIR</code> draws them and remakes this page).</p>")
     return "<h2>Figures</h2>\n" + "\n".join(out)
 
 
@@ -349,6 +349,10 @@ def write_report(d):
     summary = load_json(os.path.join(d, "summary.json")) if kind == "run" else None
     title = TITLES[kind].format(test=summary["test"].upper() if summary and summary["test"] == "ucs"
                                 else (summary["test"].capitalize() if summary else ""))
+    if kind == "document":  # the report's own title
+        with open(os.path.join(d, "report.md")) as f:
+            first = next((line for line in f if line.startswith("# ")), "# Report")
+        title = first[2:].strip()
     version = summary.get("rockdem_version") if summary else None
     for name in ("lab_report.json", "calibration.json"):
         if not version and os.path.isfile(os.path.join(d, name)):

@@ -90,13 +90,18 @@ def results(tmp_path_factory):
                                     "compressive_strength = 45e6\nmax_simulations = 4\n")
     subprocess.run([BINARY, "calibrate", str(d / "targets.toml"), "--out", str(d / "calibration")],
                    capture_output=True, text=True)  # 4 simulations: not converged, exit 4
+    # validate's page from no finished run at all (the runs take hours): the
+    # report lists what is missing.
+    subprocess.run([BINARY, "validate", "--quick", "--report-only", "--out", str(d / "validation"),
+                    "--report", str(d / "VALIDATION.md")], check=True, capture_output=True,
+                   env=dict(os.environ, ROCKDEM_CACHE=str(d / "cache")))
     return d
 
 
 # Each kind of page, with the figures it must show; the last has a figure
 # damaged on purpose, which the browser must count as not shown.
 PAGES = {"tests/ucs": 3, "tests": 4, "envelope": 2, "envelope/sigma3_4MPa": 3, "calibration": 1,
-         "damaged": 3}
+         "validation": 0, "damaged": 3}
 
 
 @pytest.fixture(scope="module")
@@ -160,6 +165,14 @@ def test_the_envelope_report_names_the_reference_and_the_points(results):
     # The point's own summary records the test it ran (not the envelope config's).
     s = json.loads((results / "envelope" / "sigma3_4MPa" / "summary.json").read_text())
     assert s["test"] == "triaxial" and s["config"]["test"]["confining_stress"] == 4e6
+
+
+def test_the_validation_page_is_the_validation_report(results):
+    page = (results / "validation" / "report.html").read_text()
+    md = (results / "VALIDATION.md").read_text()
+    assert md == (results / "validation" / "report.md").read_text()
+    assert "<h2>rockdem against the paper</h2>" in page
+    assert page.count("<table>") >= md.count("\n|---") > 0  # its tables are tables
 
 
 def test_calibration_history_is_machine_readable(results):
