@@ -24,6 +24,7 @@ int run_command_line(int argc, const char* const* argv) {
   add_envelope_command(app);
   add_validate_command(app);
   add_calibrate_command(app);
+  add_study_command(app);
   add_plot_command(app);
   add_demo_command(app);
   command_exit_code() = 0;

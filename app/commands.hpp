@@ -40,6 +40,7 @@ struct RunOutcome {
   double coordination = 0.0, gamma = 1.0;
   std::size_t particles = 0;
   double confining_stress = 0.0;  // sigma3 of a triaxial test [Pa]
+  double rmin = 0.0, rmax = 0.0;  // the specimen's radii [m]
 };
 
 // One test from a config (with overrides) into results directory out.
@@ -61,6 +62,7 @@ void add_plot_command(CLI::App& app);
 void add_envelope_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
+void add_study_command(CLI::App& app);
 
 // Runs scripts/rockdem_plot.py on a results directory: the figures (with
 // `figures`) and report.html. Returns the script's exit code.

@@ -304,7 +304,9 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
                       r.coordination,
                       r.gamma,
                       r.particles,
-                      job.job.triaxial.confining_stress};
+                      job.job.triaxial.confining_stress,
+                      r.rmin,
+                      r.rmax};
   };
   try {
     write_series_csv(in(out, "series.csv"), r.result.series);

@@ -12,6 +12,8 @@ An envelope directory (envelope.csv, fit.json) gives
   mohr.png           the peak Mohr circles in the tau-sigma plane with the Mohr-Coulomb line
 A calibration directory (calibration.json, history.csv) gives
   calibration.png    the error on each target against the simulation number
+A resolution study (resolution.csv) gives
+  resolution.png     E, nu, sigma_t, sigma_c against the particles across the specimen
 Every directory then gets report.html (scripts/rockdem_report.py); with --report-only no figure
 is drawn (and matplotlib is not needed), the page shows the figures already there.
 """
@@ -259,6 +261,37 @@ def plot_calibration(d, plt):
     return [save(fig, os.path.join(d, "calibration.png"), plt)]
 
 
+def plot_resolution(d, plt):
+    r = read_csv(os.path.join(d, "resolution.csv"))
+    if not r:
+        return []
+    tests = np.array(r["test"])
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7.5))
+    for ax, (name, test, col, scale, unit) in zip(axes.flat, rockdem_report.STUDY_PROPERTIES):
+        m = (tests == test) & np.isfinite(r[col])
+        if not m.any():
+            ax.set_visible(False)
+            continue
+        x, y, n = r["particles_across"][m], r[col][m] * scale, r["spheres"][m]
+        ax.plot(x, y, "o", color="0.4", ms=4, label="one seed")
+        counts = np.unique(n)
+        means = np.array([y[n == c].mean() for c in counts])
+        across = np.array([x[n == c].mean() for c in counts])
+        ax.plot(across, means, "k-", lw=1.5, label="mean over seeds")
+        ax.axhspan(0.95 * means[-1], 1.05 * means[-1], color="0.9", label="finest ± 5 %")
+        ax.set_xscale("log")
+        # Ticks at the resolutions run: particles across, and the sphere count.
+        ax.set_xticks(across, [f"{a:.1f}\n({c:,.0f})" for a, c in zip(across, counts)])
+        ax.xaxis.set_minor_formatter(plt.NullFormatter())
+        ax.set_xlabel("particles across the specimen (spheres)")
+        ax.set_ylabel(f"{name} [{unit}]" if unit else name)
+        ax.set_title(f"{name} ({test})")
+        ax.grid(alpha=0.3, which="both")
+    axes.flat[0].legend(fontsize=8)
+    fig.suptitle("resolution study: the same rock and specimen, more and smaller spheres")
+    return [save(fig, os.path.join(d, "resolution.png"), plt)]
+
+
 def draw_figures(d):
     plt = pyplot()
     kind = rockdem_report.kind_of(d)
@@ -266,6 +299,8 @@ def draw_figures(d):
         return plot_envelope(d, plt)
     if kind == "calibration":
         return plot_calibration(d, plt)
+    if kind == "study":
+        return plot_resolution(d, plt)
     if kind == "run":
         with open(os.path.join(d, "summary.json")) as f:
             return plot_run(d, json.load(f), plt)

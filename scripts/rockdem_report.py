@@ -25,6 +25,8 @@ FIGURES = [
     ("envelope.png", "Peak strength against confinement with the Hoek-Brown and Mohr-Coulomb fits."),
     ("mohr.png", "Mohr circles at the peak with the Mohr-Coulomb line."),
     ("calibration.png", "Difference to each target along the calibration's simulations."),
+    ("resolution.png", "E, nu, sigma_t and sigma_c against the particles across the specimen: each "
+                       "seed a dot, the mean a line, the grey band 5 % about the finest resolution's mean."),
 ]
 
 
@@ -37,6 +39,8 @@ def kind_of(d):
         return "calibration"
     if has("lab_report.json"):
         return "tests"
+    if has("resolution.csv"):
+        return "study"
     if has("summary.json") and has("series.csv"):
         return "run"
     if has("report.md"):
@@ -317,7 +321,43 @@ def calibration_numbers(d):
 
 
 TITLES = {"run": "{test} test", "envelope": "Failure envelope", "tests": "Laboratory report",
-          "calibration": "Calibration", "document": "Report"}
+          "calibration": "Calibration", "study": "Resolution study", "document": "Report"}
+
+# The properties of a resolution study: (name, test, column, scale, unit).
+STUDY_PROPERTIES = [("E", "ucs", "young_modulus", 1e-9, "GPa"), ("ν", "ucs", "poisson_ratio", 1.0, ""),
+                    ("σt", "tension", "peak_stress", MPA, "MPa"), ("σc", "ucs", "peak_stress", MPA, "MPa")]
+
+
+def study_table(d):
+    """Per sphere count: the mean and the seeds' spread of each property, and the difference of
+    the mean to the finest resolution's."""
+    import csv
+    import statistics
+    with open(os.path.join(d, "resolution.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    counts = sorted({int(r["spheres"]) for r in rows})
+    finest = counts[-1]
+
+    def values(n, test, col):
+        return [float(r[col]) for r in rows if int(r["spheres"]) == n and r["test"] == test and r[col] not in ("", "nan")]
+
+    out = []
+    for n in counts:
+        across = [float(r["particles_across"]) for r in rows if int(r["spheres"]) == n]
+        cells = [f"{n:,}", f"{statistics.mean(across):.1f}", str(len({r['seed'] for r in rows if int(r['spheres']) == n}))]
+        for name, test, col, scale, unit in STUDY_PROPERTIES:
+            v, ref = values(n, test, col), values(finest, test, col)
+            if not v:
+                cells.append("—")
+                continue
+            m = statistics.mean(v)
+            spread = f" ± {statistics.stdev(v) * scale:.3g}" if len(v) > 1 else ""
+            diff = f" ({100 * (m / statistics.mean(ref) - 1):+.1f} %)" if ref and n != finest else ""
+            cells.append(f"{m * scale:.3g}{spread}{diff}")
+        out.append(cells)
+    head = ["spheres", "particles across", "seeds"] + [f"{p[0]} [{p[4]}]" if p[4] else p[0] for p in STUDY_PROPERTIES]
+    return ("<h2>Resolution</h2>\n<p>Mean ± standard deviation over the seeds; in brackets the difference "
+            "of the mean to the finest resolution's.</p>\n" + table(out, head))
 
 STYLE = """
 body{font-family:sans-serif;max-width:1150px;margin:1.5em auto;padding:0 1em;color:#222}
@@ -371,6 +411,8 @@ def write_report(d):
         parts.append(tests_numbers(d))
     elif kind == "calibration":
         parts.append(calibration_numbers(d))
+    elif kind == "study":
+        parts.append(study_table(d))
     parts.append(figures(d, kind))
     if os.path.isfile(os.path.join(d, "report.md")):
         with open(os.path.join(d, "report.md")) as f:

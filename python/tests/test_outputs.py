@@ -90,6 +90,8 @@ def results(tmp_path_factory):
                                     "compressive_strength = 45e6\nmax_simulations = 4\n")
     subprocess.run([BINARY, "calibrate", str(d / "targets.toml"), "--out", str(d / "calibration")],
                    capture_output=True, text=True)  # 4 simulations: not converged, exit 4
+    rockdem("study", "resolution", str(cfg), "--counts", "300,400", "--seeds", "1,2", "--out",
+            str(d / "study"), "--quiet")
     # validate's page from no finished run at all (the runs take hours): the
     # report lists what is missing.
     subprocess.run([BINARY, "validate", "--quick", "--report-only", "--out", str(d / "validation"),
@@ -101,7 +103,7 @@ def results(tmp_path_factory):
 # Each kind of page, with the figures it must show; the last has a figure
 # damaged on purpose, which the browser must count as not shown.
 PAGES = {"tests/ucs": 3, "tests": 4, "envelope": 2, "envelope/sigma3_4MPa": 3, "calibration": 1,
-         "validation": 0, "damaged": 3}
+         "validation": 0, "study": 1, "damaged": 3}
 
 
 @pytest.fixture(scope="module")
@@ -173,6 +175,26 @@ def test_the_validation_page_is_the_validation_report(results):
     assert md == (results / "validation" / "report.md").read_text()
     assert "<h2>rockdem against the paper</h2>" in page
     assert page.count("<table>") >= md.count("\n|---") > 0  # its tables are tables
+
+
+def test_the_resolution_study_tabulates_the_seeds_and_reuses_its_runs(results):
+    d = results / "study"
+    with open(d / "resolution.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 2 * 2 * 2  # counts x seeds x tests
+    assert {(int(r["spheres"]), int(r["seed"]), r["test"]) for r in rows} == {
+        (n, s, t) for n in (300, 400) for s in (1, 2) for t in ("tension", "ucs")}
+    across = {int(r["spheres"]): float(r["particles_across"]) for r in rows}
+    assert across[300] < across[400]  # more spheres in the same specimen: smaller ones
+    # The coarse row's sigma_c: the seeds' mean and its difference to the finest's.
+    sc = {n: np.mean([float(r["peak_stress"]) for r in rows if int(r["spheres"]) == n and r["test"] == "ucs"])
+          for n in (300, 400)}
+    page = (d / "report.html").read_text()
+    assert f"{sc[300] * 1e-6:.3g} ± " in page and f"({100 * (sc[300] / sc[400] - 1):+.1f} %)" in page
+    again = rockdem("study", "resolution", str(results / "tiny.toml"), "--counts", "300,400", "--seeds",
+                    "1,2", "--out", str(d), "--quiet")
+    assert "8 runs, 8 reused" in again.stdout
+    assert (d / "resolution.csv").read_text().count("\n") == 9
 
 
 def test_calibration_history_is_machine_readable(results):

@@ -1,0 +1,210 @@
+// `rockdem study resolution CONFIG`: the same rock at several resolutions
+// (sphere counts in the same specimen, N held by gamma_int as the config
+// asks), several packing seeds each, tension and UCS: E, nu, sigma_t and
+// sigma_c against the particles across the specimen, with the seeds'
+// scatter and the difference to the finest resolution (the paper's
+// Sections 2.1-2.2: resolution-independent from about 10 000 spheres).
+// Every run is a `rockdem run` into its own directory, kept and reused when
+// the command is run again with the same config (--fresh: all anew).
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "app/commands.hpp"
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "core/units.hpp"
+#include "io/config.hpp"
+#include "io/job_config.hpp"
+#include "io/results.hpp"
+
+namespace rockdem::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct StudyArgs {
+  std::string config;
+  std::vector<std::string> set;
+  std::string counts = "2500,5000,10000,20000";
+  std::string seeds = "1,2,3";
+  std::string tests = "tension,ucs";
+  std::string out;
+  int threads = 0;
+  bool fresh = false, quiet = false;
+};
+
+template <class T>
+std::vector<T> parse_list(const std::string& s, const char* what) {
+  std::vector<T> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) {
+    std::istringstream v(item);
+    T x{};
+    if (!(v >> x) || !v.eof() || x <= T{})
+      throw Error(fmt::format("--{} '{}': '{}' is not a positive number", what, s, item));
+    out.push_back(x);
+  }
+  if (out.empty()) throw Error(fmt::format("--{}: give at least one value", what));
+  return out;
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A resolved config without its comment lines (they name the thread count).
+std::string without_comments(const std::string& toml) {
+  std::string out;
+  std::istringstream in(toml);
+  for (std::string line; std::getline(in, line);)
+    if (line.empty() || line[0] != '#') out += line + "\n";
+  return out;
+}
+
+// What the table needs of one run (kept as result.txt beside its results).
+struct RunNumbers {
+  double young_modulus = NAN, poisson_ratio = NAN, peak = NAN, rmin = NAN, rmax = NAN;
+  double seconds = NAN;
+  std::uint64_t particles = 0, steps = 0;
+};
+
+bool read_numbers(const fs::path& file, RunNumbers& n) {
+  std::ifstream in(file);
+  return static_cast<bool>(in >> n.young_modulus >> n.poisson_ratio >> n.peak >> n.rmin >> n.rmax >>
+                           n.seconds >> n.particles >> n.steps);
+}
+
+void write_numbers(const fs::path& file, const RunNumbers& n) {
+  write_file_atomically(
+      file.string(),
+      fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.6g} {} {}\n", n.young_modulus,
+                  n.poisson_ratio, n.peak, n.rmin, n.rmax, n.seconds, n.particles, n.steps));
+}
+
+int resolution_study(const StudyArgs& a) {
+  if (a.threads > 0) set_thread_count(a.threads);
+  const auto counts = parse_list<std::size_t>(a.counts, "counts");
+  const auto seeds = parse_list<std::uint64_t>(a.seeds, "seeds");
+  std::vector<std::string> tests;
+  {
+    std::stringstream in(a.tests);
+    for (std::string t; std::getline(in, t, ',');) {
+      if (t != "tension" && t != "ucs" && t != "triaxial")
+        throw Error(fmt::format("--tests: '{}' is not tension, ucs or triaxial", t));
+      tests.push_back(t);
+    }
+  }
+  Config base = Config::load(a.config, a.set);
+  const JobConfig job = read_job_config(base);
+  base.reject_unknown();
+  const double width = job.specimen.packing.shape.wx;
+  const std::string out =
+      a.out.empty()
+          ? (fs::path("runs") / (fs::path(a.config).stem().string() + "-resolution")).string()
+          : a.out;
+  fs::create_directories(out);
+  fmt::print("resolution study of {}: {} spheres x {} seeds x {}, the specimen {}\n", a.config,
+             a.counts, seeds.size(), a.tests, job.specimen.packing.shape.describe());
+
+  std::string csv =
+      "spheres,seed,test,particles,particles_across,young_modulus,poisson_ratio,peak_stress,"
+      "steps,wall_seconds,dir\n";
+  std::size_t done = 0, reused = 0;
+  const std::size_t total = counts.size() * seeds.size() * tests.size();
+  for (std::size_t n : counts)
+    for (std::uint64_t seed : seeds)
+      for (const std::string& test : tests) {
+        const std::string name = fmt::format("n{}-seed{}-{}", n, seed, test);
+        const fs::path dir = fs::path(out) / name;
+        std::vector<std::string> set = a.set;
+        set.push_back(fmt::format("specimen.count={}", n));
+        set.push_back(fmt::format("specimen.seed={}", seed));
+        set.push_back("test.type=" + test);
+        Config c = Config::load(a.config, set);
+        read_job_config(c);
+        c.reject_unknown();
+        RunNumbers r;
+        // Reused when it finished with this very config.
+        const bool finished =
+            !a.fresh && read_numbers(dir / "result.txt", r) &&
+            without_comments(read_text(dir / "config.toml")) == without_comments(c.resolved_toml());
+        if (finished) {
+          ++reused;
+        } else {
+          fs::remove(dir / "result.txt");  // an interrupted run leaves nothing that looks finished
+          RunArgs ra;
+          ra.config = a.config;
+          ra.force = true;
+          ra.quiet = a.quiet;
+          ra.threads = a.threads > 0 ? a.threads : -1;
+          ra.figures = false;  // each run gets its report.html; the study draws its own figure
+          const RunOutcome o = run_one(ra, set, dir.string());
+          if (o.interrupted) return 3;
+          r = {o.analysis.young_modulus,
+               o.analysis.poisson_ratio,
+               o.analysis.peak_stress,
+               o.rmin,
+               o.rmax,
+               o.wall_seconds,
+               o.particles,
+               o.steps};
+          write_numbers(dir / "result.txt", r);
+        }
+        ++done;
+        // Uniform radii in [Rmin, Rmax]: the mean diameter is Rmin + Rmax.
+        const double across = width / (r.rmin + r.rmax);
+        fmt::print(
+            "  [{}/{}] {}: {} spheres, {:.1f} across, E {:.1f} GPa, nu {:.3f}, peak {:.2f} "
+            "MPa{}\n",
+            done, total, name, r.particles, across, r.young_modulus / kGPa, r.poisson_ratio,
+            r.peak / kMPa, finished ? " (reused)" : "");
+        std::fflush(stdout);
+        csv += fmt::format("{},{},{},{},{:.6g},{:.9g},{:.6g},{:.9g},{},{:.3f},{}\n", n, seed, test,
+                           r.particles, across, r.young_modulus, r.poisson_ratio, r.peak, r.steps,
+                           r.seconds, name);
+      }
+  write_file_atomically((fs::path(out) / "resolution.csv").string(), csv);
+  write_file_atomically((fs::path(out) / "config.toml").string(),
+                        "# resolved configuration of this study (count, seed and test are set "
+                        "per run)\n" +
+                            base.resolved_toml());
+  present_results(out, true);
+  fmt::print("resolution.csv, resolution.png and report.html in {} ({} runs, {} reused)\n", out,
+             done, reused);
+  return 0;
+}
+
+}  // namespace
+
+void add_study_command(CLI::App& app) {
+  CLI::App* study = app.add_subcommand("study", "Studies of the model itself");
+  study->require_subcommand(1);
+  auto a = std::make_shared<StudyArgs>();
+  CLI::App* cmd = study->add_subcommand(
+      "resolution", "The same rock at several sphere counts and seeds: E, nu, sigma_t, sigma_c");
+  cmd->add_option("config", a->config, "TOML configuration file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--counts", a->counts, "Sphere counts in the same specimen, comma separated")
+      ->capture_default_str();
+  cmd->add_option("--seeds", a->seeds, "Packing seeds, comma separated")->capture_default_str();
+  cmd->add_option("--tests", a->tests, "Tests on each specimen")->capture_default_str();
+  cmd->add_option("--set", a->set, "Override a config value: section.key=value (repeatable)");
+  cmd->add_option("--out", a->out, "Results directory (default runs/NAME-resolution)");
+  cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(0, 1024));
+  cmd->add_flag("--fresh", a->fresh, "Run everything again instead of reusing finished runs");
+  cmd->add_flag("--quiet", a->quiet, "No progress line");
+  cmd->callback([a] { command_exit_code() = resolution_study(*a); });
+}
+
+}  // namespace rockdem::app
