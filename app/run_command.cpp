@@ -3,6 +3,7 @@
 #include <unistd.h>
 #include <chrono>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -338,12 +339,21 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
       ao.fit_stress_to > 0.0
           ? fmt::format("{:.0f}-{:.0f} MPa", ao.fit_stress_from / 1e6, ao.fit_stress_to / 1e6)
           : fmt::format("{:.0f}-{:.0f} % of the peak", 100 * ao.fit_from, 100 * ao.fit_to);
-  fmt::print("  E {:.2f} GPa, nu {:.3f} (fit {})\n", an.young_modulus / 1e9, an.poisson_ratio,
-             range);
+  fmt::print(
+      "  E {:.2f} GPa, nu {:.3f}{} (fit {}; {} cracks inside it{})\n", an.young_modulus / 1e9,
+      an.poisson_ratio, an.poisson_is_elastic ? "" : " NOT ELASTIC: cracking in the fit window",
+      range, an.cracks_in_fit_window,
+      std::isfinite(an.first_crack_stress)
+          ? fmt::format(", the first at {:.2f} of the peak", an.first_crack_stress / an.peak_stress)
+          : std::string());
+  auto threshold = [&](double stress) {
+    return std::isfinite(stress)
+               ? fmt::format("{:.1f} MPa ({:.2f} of peak)", stress / 1e6, stress / an.peak_stress)
+               : std::string("not found");
+  };
   if (!tension)
-    fmt::print("  crack initiation {:.1f} MPa ({:.2f} of peak), crack damage {:.1f} MPa ({:.2f})\n",
-               an.ci_stress / 1e6, an.ci_stress / an.peak_stress, an.cd_stress / 1e6,
-               an.cd_stress / an.peak_stress);
+    fmt::print("  crack initiation {}, crack damage {}\n", threshold(an.ci_stress),
+               threshold(an.cd_stress));
   std::size_t shear = 0;
   for (const CrackRecord& c : r.result.cracks) shear += c.event.type == CrackType::kShear;
   fmt::print("  cracks: {} tensile, {} shear; stop: {}\n", r.result.cracks.size() - shear, shear,

@@ -98,8 +98,10 @@ def run_numbers(summary):
 
     def of_peak(key):
         v = r.get(key)
-        if v is None or not peak:
-            return num(v, "{:.1f}", MPA, "MPa") if v is None else num(v, "{:.1f}", MPA, "MPa")
+        if v is None:  # null: the analysis could not read it off (summary.json)
+            return '<span class="note">not found</span>'
+        if not peak:
+            return num(v, "{:.1f}", MPA, "MPa")
         return f"{v * MPA:.1f} MPa ({v / peak:.2f} of the peak)"
 
     if test == "tension":
@@ -113,6 +115,12 @@ def run_numbers(summary):
                    ("residual &sigma;<sub>1</sub>&minus;&sigma;<sub>3</sub>", num(r.get("residual_stress"), "{:.1f}", MPA, "MPa"))]
     results += [("Young's modulus E", num(r.get("young_modulus"), "{:.2f}", 1e-9, "GPa") + esc(fit_text)),
                 ("Poisson's ratio &nu;", nu_text)]
+    if r.get("cracks_in_fit_window") is not None:
+        first = r.get("first_crack_stress")
+        results.append(("cracks inside the E, &nu; fit window",
+                        num(r.get("cracks_in_fit_window"), "{:,}") +
+                        (f"; the first crack at {first / peak:.2f} of the peak" if first is not None and peak
+                         else "; no crack before the peak")))
     if r.get("initial_poisson_ratio") is not None:
         results.append(("initial &nu; (low stress)", num(r.get("initial_poisson_ratio"), "{:.3f}")))
     if test != "tension":

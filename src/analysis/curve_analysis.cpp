@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace rockdem {
 
@@ -49,6 +50,15 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
 
   // E and nu over the fit range of the rising part.
   std::vector<double> e1, sq, e3;
+  std::size_t window_first = s.size(), window_last = 0;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  a.first_crack_stress = a.first_crack_strain = nan;
+  for (std::size_t i = 0; i <= a.peak_index; ++i)
+    if (s[i].tensile_cracks + s[i].shear_cracks > 0) {
+      a.first_crack_stress = q(i);
+      a.first_crack_strain = s[i].axial_strain;
+      break;
+    }
   for (std::size_t i = 0; i <= a.peak_index; ++i) {
     a.max_unbalanced_before_peak = std::max(a.max_unbalanced_before_peak, s[i].unbalanced);
     if (o.fit_stress_to > 0.0) {
@@ -60,10 +70,17 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
     e1.push_back(s[i].axial_strain);
     sq.push_back(q(i));
     e3.push_back(s[i].lateral_strain);
+    window_first = std::min(window_first, i);
+    window_last = i;
+  }
+  if (window_first <= window_last) {
+    auto cracks = [&](std::size_t i) { return s[i].tensile_cracks + s[i].shear_cracks; };
+    a.cracks_in_fit_window = cracks(window_last) - cracks(window_first);
   }
   const LineFit stiffness = fit_line(e1, sq);
   a.young_modulus = stiffness.slope;
   a.poisson_ratio = -fit_line(e1, e3).slope;
+  a.poisson_is_elastic = a.poisson_ratio > -1.0 && a.poisson_ratio < 0.5;
   a.fit_points = stiffness.n;
   a.valid = stiffness.n >= 2 && a.young_modulus > 0;
   if (!o.compression || !a.valid) return a;
@@ -72,9 +89,6 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
   std::size_t cd = 0;
   for (std::size_t i = 0; i <= a.peak_index; ++i)
     if (s[i].volumetric_strain > s[cd].volumetric_strain) cd = i;
-  a.cd_stress = q(cd);
-  a.cd_strain = s[cd].axial_strain;
-  a.cracks_at_cd = s[cd].tensile_cracks + s[cd].shear_cracks;
 
   // Crack initiation: the volumetric strain leaves its linear elastic trend
   // (eps_v against q over the start of the loading) by more than the
@@ -108,9 +122,17 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
       ci = i;
     }
   }
-  a.ci_stress = q(ci);
-  a.ci_strain = s[ci].axial_strain;
-  a.cracks_at_ci = s[ci].tensile_cracks + s[ci].shear_cracks;
+  // Found only in the order of the definitions, sigma_ci < sigma_cd <
+  // peak: no reversal before the peak is no sigma_cd; no lasting departure
+  // from the trend before the reversal is no sigma_ci.
+  const bool cd_found = cd < a.peak_index && q(cd) < a.peak_stress;
+  const bool ci_found = trend.n >= 2 && ci < a.peak_index && (!cd_found || q(ci) < q(cd));
+  a.cd_stress = cd_found ? q(cd) : nan;
+  a.cd_strain = cd_found ? s[cd].axial_strain : nan;
+  a.cracks_at_cd = cd_found ? s[cd].tensile_cracks + s[cd].shear_cracks : 0;
+  a.ci_stress = ci_found ? q(ci) : nan;
+  a.ci_strain = ci_found ? s[ci].axial_strain : nan;
+  a.cracks_at_ci = ci_found ? s[ci].tensile_cracks + s[ci].shear_cracks : 0;
   return a;
 }
 

@@ -8,6 +8,12 @@
 //  - sigma_ci: onset of dilatancy, where the volumetric strain departs from
 //    its linear elastic trend (fitted over the start of the loading, 10-25 %
 //    of the peak) by more than a set fraction, for good.
+// What cannot be read off is said so: sigma_ci and sigma_cd are NaN ("not
+// found") unless sigma_ci < sigma_cd < peak (a curve without volumetric
+// reversal before the peak has no sigma_cd); nu outside (-1, 0.5) is not an
+// elastic property (cracking inside the fit window): poisson_is_elastic; the
+// cracks that fall inside the fit window are counted, and the first crack
+// located against it.
 #pragma once
 
 #include <vector>
@@ -44,6 +50,14 @@ struct CurveAnalysis {
   std::size_t fit_points = 0;
   double ci_stress = 0.0, ci_strain = 0.0;  // deviator and axial strain at crack initiation
   double cd_stress = 0.0, cd_strain = 0.0;  // at crack damage (volumetric reversal)
+  // An isotropic elastic nu lies in (-1, 0.5); outside, cracking inside the
+  // fit window made the lateral strain grow faster than elasticity can.
+  bool poisson_is_elastic = false;
+  // Cracks that formed between the first and the last record of the E, nu
+  // fit window, and the first crack of the test before the peak (deviator
+  // and axial strain; NaN when none).
+  std::size_t cracks_in_fit_window = 0;
+  double first_crack_stress = 0.0, first_crack_strain = 0.0;
   std::size_t cracks_at_ci = 0, cracks_at_cd = 0, cracks_at_peak = 0;
   std::size_t tensile_at_peak = 0, shear_at_peak = 0;
   double max_unbalanced_before_peak = 0.0;

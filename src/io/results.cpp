@@ -180,9 +180,18 @@ void write_summary_json(const std::string& path, const std::string& test, const 
   w.field("residual_stress", a.residual_stress);
   w.field("young_modulus", a.young_modulus);
   w.field("poisson_ratio", a.poisson_ratio);
+  w.field("poisson_ratio_is_elastic", a.poisson_is_elastic);
   w.field("initial_poisson_ratio", a.initial_poisson_ratio);
-  w.key("modulus_fit_range").begin_array().value(ao.fit_from).value(ao.fit_to).end_array();
+  // Fractions of the peak, or stresses [Pa] when a stress range was given.
+  if (ao.fit_stress_to > 0.0)
+    w.key("modulus_fit_range").begin_array().value(ao.fit_stress_from).value(ao.fit_stress_to);
+  else
+    w.key("modulus_fit_range").begin_array().value(ao.fit_from).value(ao.fit_to);
+  w.end_array();
   w.field("modulus_fit_points", a.fit_points);
+  w.field("cracks_in_fit_window", a.cracks_in_fit_window);
+  w.field("first_crack_stress", a.first_crack_stress)
+      .field("first_crack_strain", a.first_crack_strain);
   if (!tension) {
     w.field("crack_initiation_stress", a.ci_stress).field("crack_initiation_strain", a.ci_strain);
     w.field("crack_damage_stress", a.cd_stress).field("crack_damage_strain", a.cd_strain);

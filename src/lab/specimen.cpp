@@ -45,7 +45,8 @@ Specimen make_specimen(const Packing& packing, const Material& material,
   const double limit = gamma_limit(s.rmin, s.rmax);
   if (s.gamma > limit * (1.0 + 1e-9))
     s.warnings.push_back(fmt::format(
-        "gamma_int = {:.4f} exceeds {:.4f}, the limit of Rmax/Rmin = {:.3f}: spheres may lie "
+        "gamma_int = {:.4f} exceeds {:.4f}, the limit for this packing's radii (Rmax/Rmin = "
+        "{:.3f} as made): spheres may lie "
         "between bonded pairs (paper Section 2.2)",
         s.gamma, limit, s.rmax / s.rmin));
   s.bonds = s.sim->bond(s.gamma);

@@ -1,0 +1,114 @@
+// The curve analysis on synthetic records with known answers: E and nu of a
+// linear elastic part, sigma_ci where the volumetric strain leaves its
+// elastic trend, sigma_cd at its reversal, the cracks inside the fit window;
+// and what it must report as not found or not elastic.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "analysis/curve_analysis.hpp"
+
+namespace rockdem {
+namespace {
+
+constexpr double kE = 50e9, kNu = 0.2, kPeak = 100e6;
+
+struct Synthetic {
+  double ci = 40e6, cd = 75e6;  // onset of dilatancy and volumetric reversal [Pa]
+  // Extra lateral strain per Pa of deviator between ci and cd and after cd,
+  // as multiples of (1 - 2 nu) / (2 E): below 1 the specimen still
+  // compacts, above 1 it dilates.
+  double between = 0.5, after = 3.0;
+  double first_crack = 30e6;  // cracks from this deviator on, 1 per 0.1 MPa
+  bool dilatant = true;
+};
+
+// Compression positive; eps_v = eps1 + 2 eps3 (a prism); 1000 records to the
+// peak, 200 after it.
+std::vector<Measurement> record(const Synthetic& c) {
+  std::vector<Measurement> s;
+  const double unit = (1 - 2 * kNu) / (2 * kE);
+  auto extra = [&](double q) {  // the dilatant lateral strain (negative)
+    if (!c.dilatant || q <= c.ci) return 0.0;
+    if (q <= c.cd) return -c.between * unit * (q - c.ci);
+    return -c.between * unit * (c.cd - c.ci) - c.after * unit * (q - c.cd);
+  };
+  for (int i = 1; i <= 1200; ++i) {
+    const double q = i <= 1000 ? kPeak * i / 1000 : kPeak * (1.0 - 0.002 * (i - 1000));
+    const double up = i <= 1000 ? q : kPeak;  // after the peak the strains go on growing
+    Measurement m;
+    m.step = static_cast<std::uint64_t>(i);
+    m.axial_strain = up / kE + (i > 1000 ? 1e-6 * (i - 1000) : 0.0);
+    m.lateral_strain = -kNu * m.axial_strain + extra(up);
+    m.volumetric_strain = m.axial_strain + 2 * m.lateral_strain;
+    m.axial_stress = q;
+    if (up >= c.first_crack)
+      m.tensile_cracks = static_cast<std::size_t>((up - c.first_crack) / 1e5);
+    s.push_back(m);
+  }
+  return s;
+}
+
+TEST(CurveAnalysis, ReadsKnownModulusThresholdsAndCracksOffASyntheticRecord) {
+  const Synthetic c;
+  const CurveAnalysis a = analyse_curve(record(c));
+  ASSERT_TRUE(a.valid);
+  EXPECT_NEAR(a.peak_stress, kPeak, 1e-6 * kPeak);
+  EXPECT_NEAR(a.young_modulus, kE, 1e-6 * kE);  // eps1 is linear in q up to the peak
+  // Over 10-25 % of the peak the record is elastic: nu exactly.
+  EXPECT_NEAR(a.initial_poisson_ratio, kNu, 1e-9);
+  // Over 10-50 % the dilatancy from 40 MPa raises it, still within (-1, 0.5).
+  EXPECT_GT(a.poisson_ratio, kNu + 0.01);
+  EXPECT_TRUE(a.poisson_is_elastic);
+  // sigma_ci: the first record whose departure exceeds 3 % of the trend,
+  // a few MPa after the onset; sigma_cd: the reversal itself.
+  EXPECT_GT(a.ci_stress, c.ci);
+  EXPECT_LT(a.ci_stress, 1.1 * c.ci);
+  EXPECT_NEAR(a.cd_stress, c.cd, 0.2e6);
+  EXPECT_LT(a.ci_strain, a.cd_strain);
+  // Cracks from 30 MPa, 10 per MPa: 200 inside the 10-50 MPa window, the
+  // first at 0.30 of the peak.
+  EXPECT_NEAR(static_cast<double>(a.cracks_in_fit_window), 200.0, 2.0);
+  EXPECT_NEAR(a.first_crack_stress / a.peak_stress, 0.30, 0.002);
+}
+
+TEST(CurveAnalysis, NoReversalBeforeThePeakIsNoCrackDamageStress) {
+  Synthetic c;
+  c.after = 0.8;  // still compacting at the peak
+  const CurveAnalysis a = analyse_curve(record(c));
+  EXPECT_TRUE(std::isnan(a.cd_stress)) << a.cd_stress;
+  EXPECT_GT(a.ci_stress, c.ci);  // the onset of dilatancy is still there
+  EXPECT_LT(a.ci_stress, 1.1 * c.ci);
+}
+
+TEST(CurveAnalysis, AnElasticRecordHasNeitherThreshold) {
+  Synthetic c;
+  c.dilatant = false;
+  const CurveAnalysis a = analyse_curve(record(c));
+  EXPECT_TRUE(std::isnan(a.ci_stress)) << a.ci_stress;
+  EXPECT_TRUE(std::isnan(a.cd_stress)) << a.cd_stress;
+  EXPECT_EQ(a.cracks_at_ci, 0u);
+  EXPECT_NEAR(a.poisson_ratio, kNu, 1e-9);
+}
+
+TEST(CurveAnalysis, ANuAboveOneHalfIsFlaggedAsNotElastic) {
+  Synthetic c;
+  c.ci = 12e6;  // dilatant from the start of the window, strongly
+  c.between = 0.99;
+  c.cd = 15e6;
+  c.after = 12.0;
+  const CurveAnalysis a = analyse_curve(record(c));
+  EXPECT_GT(a.poisson_ratio, 0.5);
+  EXPECT_FALSE(a.poisson_is_elastic);
+}
+
+TEST(CurveAnalysis, NoCrackBeforeThePeakIsSaidSo) {
+  Synthetic c;
+  c.first_crack = 2 * kPeak;
+  const CurveAnalysis a = analyse_curve(record(c));
+  EXPECT_EQ(a.cracks_in_fit_window, 0u);
+  EXPECT_TRUE(std::isnan(a.first_crack_stress));
+}
+
+}  // namespace
+}  // namespace rockdem
