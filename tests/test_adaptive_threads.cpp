@@ -60,11 +60,31 @@ TEST(AdaptiveThreads, ACollapsedCountCostsLittleTimeWhileItIsProbed) {
   EXPECT_LT(on_two_later, 0.01 * 200.0);
 }
 
+TEST(AdaptiveThreads, AMomentsLoadDuringAProbeIsUndoneWithinASecond) {
+  // Two threads 1.4x faster, but another process takes a core during the
+  // first probe of the two-thread count: one thread is chosen, and dropped
+  // again at the confirmation a second later.
+  double now = 0.0;
+  AdaptiveThreads g(2);
+  std::uint64_t fewer_steps = 0;
+  for (int k = 0; now < 30.0; ++k) {
+    const bool loaded = now < 0.3;  // the first window only
+    now += g.threads() == 2 ? (loaded ? 3e-3 : 0.7e-3) : 1e-3;
+    if (g.threads() == 1) ++fewer_steps;
+    g.step_done(now);
+  }
+  EXPECT_EQ(g.threads(), 2);
+  // On one thread: the wrong choice for about a second, then the probe
+  // windows (0.25 s each, at 1, 2, 4, 8 and 16 s); kept 10 s it would be
+  // over 10 s.
+  EXPECT_LT(static_cast<double>(fewer_steps) * 1e-3, 3.0);
+}
+
 TEST(AdaptiveThreads, KeepsTheRequestedCountOnATieAndDoesNothingForOne) {
   double now = 0.0;
   AdaptiveThreads g(2);
-  // 2 % apart: within the timing noise, the requested count stays.
-  const double fewer = run_for(g, now, 60.0, [](int n) { return n == 2 ? 1.02e-3 : 1e-3; });
+  // 4 % apart: within the timing noise, the requested count stays.
+  const double fewer = run_for(g, now, 60.0, [](int n) { return n == 2 ? 1.04e-3 : 1e-3; });
   EXPECT_LT(fewer, 0.05);
   AdaptiveThreads one(1);
   EXPECT_FALSE(one.active());

@@ -6,8 +6,9 @@
 // governor times a quarter second of steps with the requested count and
 // with fewer (its halves, and 1) and keeps the fastest; a count that is
 // clearly slower is dropped after a first look. It times them again after
-// 10 s, and after twice as long each time the choice stands (up to 40 s),
-// since the load changes. Results do not depend on the thread count
+// 10 s (after 1 s when it has just changed its choice, which a moment's load
+// may have caused), and after twice as long each time the choice stands (up
+// to 40 s), since the load changes. Results do not depend on the thread count
 // (core/parallel.hpp), so switching changes the speed only.
 #pragma once
 
@@ -71,13 +72,15 @@ class AdaptiveThreads {
       switch_to(next_unprobed());
       return;
     }
-    // Every candidate timed: keep the fastest (the larger count on a tie
-    // within 3 %, since the timing is noisy). The same choice again is kept
-    // twice as long next time, up to kMaxKeepSeconds.
+    // Every candidate timed: keep the fastest (the larger count unless a
+    // smaller is 5 % faster: the timing is noisy). A new choice is checked
+    // again after kConfirmSeconds (another process may have had a core for
+    // just that window); a choice that stands is kept twice as long each
+    // time, up to kMaxKeepSeconds.
     std::size_t best = 0;
     for (std::size_t k = 1; k < rate_.size(); ++k)
-      if (rate_[k] > 1.03 * rate_[best]) best = k;
-    keep_ = best == choice_ ? std::min(2.0 * keep_, kMaxKeepSeconds) : kKeepSeconds;
+      if (rate_[k] > 1.05 * rate_[best]) best = k;
+    keep_ = best == choice_ ? std::min(2.0 * keep_, kMaxKeepSeconds) : kConfirmSeconds;
     choice_ = best;
     probing_ = false;
     switch_to(best);
@@ -88,8 +91,8 @@ class AdaptiveThreads {
   static constexpr std::uint64_t kUntimedSteps = 2;
   static constexpr double kFirstLook = 0.02;       // [s] of a candidate before dropping it
   static constexpr double kProbeSeconds = 0.25;    // a window per candidate
-  static constexpr double kKeepSeconds = 10.0;     // between probes, at first
-  static constexpr double kMaxKeepSeconds = 40.0;  // ... and at most
+  static constexpr double kConfirmSeconds = 1.0;   // after a new choice
+  static constexpr double kMaxKeepSeconds = 40.0;  // at most between probes
 
   // A round times the current choice first (a fresh yardstick), then the
   // others.
@@ -118,7 +121,7 @@ class AdaptiveThreads {
   std::vector<bool> done_;       // timed in this round
   std::size_t current_ = 0, choice_ = 0, probed_ = 0;
   bool probing_ = true;
-  double best_rate_ = 0.0, keep_ = kKeepSeconds;
+  double best_rate_ = 0.0, keep_ = 5.0;  // the requested count, confirmed: 10 s
   std::uint64_t steps_ = 0, fewer_ = 0;
   double since_ = 0.0;
 };

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "core/adaptive_threads.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/random.hpp"
@@ -256,6 +257,7 @@ class Compactor {
     });
     fire_.step(pos_, vel_, force_, inv_mass_);
     ++steps_;
+    threads_.step_done();
     return tot;
   }
 
@@ -289,6 +291,10 @@ class Compactor {
   NeighborRows rows_;
   double grown_since_build_ = 0.0;
   std::uint64_t steps_ = 0;
+  // A small packing's steps are a few microseconds: two threads spend them
+  // at barriers (800 spheres: 10.9 s on 2 threads, 5.0 s on 1), and a busy
+  // machine makes it worse. The packing is the same for any count.
+  AdaptiveThreads threads_{thread_count()};
 };
 
 // The radii grow at a rate steered by the pressure error (a servo on the
