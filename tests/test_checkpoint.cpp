@@ -239,7 +239,7 @@ pid_t start_run(const std::string& cfg, const std::string& out, const std::strin
 const char* kConfig =
     "[specimen]\ncount = 800\nwidth = 0.0215\nheight = 0.043\ngamma_int = 1.4\n"
     "[material]\ntensile_strength = 6e6\ncohesion_over_tensile = 10\nfriction_angle_deg = 25\n"
-    "[test]\ntype = \"ucs\"\n[output]\ncheckpoint_steps = 500\n";
+    "[test]\ntype = \"ucs\"\n[output]\ncheckpoint_steps = 500\nplots = false\n";
 
 TEST(Cli, InterruptedRunResumesToByteIdenticalResults) {
   const std::string cfg = temp_dir("cfg.toml");
@@ -379,7 +379,7 @@ struct SmallFilesystem {
 const char* kLongSeriesConfig =
     "[specimen]\ncount = 300\nwidth = 0.0215\nheight = 0.043\ngamma_int = 1.4\n"
     "[material]\ntensile_strength = 6e6\ncohesion_over_tensile = 10\nfriction_angle_deg = 25\n"
-    "[test]\ntype = \"ucs\"\nrecord_strain = 2e-7\n";
+    "[test]\ntype = \"ucs\"\nrecord_strain = 2e-7\n[output]\nplots = false\n";
 
 TEST(Cli, AFullDiskAtTheEndLosesNoSimulation) {
   const std::string cfg = temp_dir("full.toml");

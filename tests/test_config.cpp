@@ -156,9 +156,11 @@ std::string write_config(const std::string& name, const std::string& text) {
   return path;
 }
 
+// No figures: drawing them is tested once (python/tests/test_outputs.py and
+// the plot command's test below) and would add a second to every run here.
 const char* kTinyTension =
     "[specimen]\ncount = 300\nwidth = 0.0155\nheight = 0.031\ngamma_int = 1.3\n"
-    "[test]\ntype = \"tension\"\n";
+    "[test]\ntype = \"tension\"\n[output]\nplots = false\n";
 
 TEST(Cli, BadConfigIsRefusedAndNothingRuns) {
   const std::string cfg = write_config("bad.toml", "[material]\nyoung_eq = -1\n");
