@@ -45,13 +45,6 @@ std::vector<std::string> overrides(const MicroParams& p) {
           fmt::format("material.friction_angle_deg={:.6g}", p.friction_angle_deg)};
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Runs (or reuses) one probe of the search.
 class Simulations {
  public:
@@ -66,7 +59,7 @@ class Simulations {
         fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", t.young_modulus, t.poisson_ratio,
                     t.tensile_strength, t.compressive_strength);
     const std::string file = (fs::path(out_) / "targets.txt").string();
-    const std::string before = read_text(file);
+    const std::string before = read_text_if_any(file);
     stale_ = !before.empty() && before != targets;
     if (stale_) fmt::print("the targets have changed since {} was made: no run is reused\n", out_);
     write_file_atomically(file, targets);
@@ -144,8 +137,8 @@ class Simulations {
     if (!stale_) {
       for (const auto& entry : fs::directory_iterator(out_)) {
         const fs::path d = entry.path();
-        if (!entry.is_directory() || read_text((d / "overrides.txt").string()) != key ||
-            read_text((d / "config.toml").string()) != config)
+        if (!entry.is_directory() || read_text_if_any((d / "overrides.txt").string()) != key ||
+            read_text_if_any((d / "config.toml").string()) != config)
           continue;
         std::ifstream in(d / "result.txt");
         CurveAnalysis& r = o.analysis;

@@ -54,13 +54,6 @@ std::vector<T> parse_list(const std::string& s, const char* what) {
   return out;
 }
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // A resolved config without its comment lines (they name the thread count).
 std::string without_comments(const std::string& toml) {
   std::string out;
@@ -134,9 +127,9 @@ int resolution_study(const StudyArgs& a) {
         c.reject_unknown();
         RunNumbers r;
         // Reused when it finished with this very config.
-        const bool finished =
-            !a.fresh && read_numbers(dir / "result.txt", r) &&
-            without_comments(read_text(dir / "config.toml")) == without_comments(c.resolved_toml());
+        const bool finished = !a.fresh && read_numbers(dir / "result.txt", r) &&
+                              without_comments(read_text_if_any((dir / "config.toml").string())) ==
+                                  without_comments(c.resolved_toml());
         if (finished) {
           ++reused;
         } else {

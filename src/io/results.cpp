@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -102,6 +103,13 @@ ResultsLock::~ResultsLock() {
   std::error_code ec;
   fs::remove(path_, ec);  // while still held: no other run can hold it now
   ::close(fd_);
+}
+
+std::string read_text_if_any(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {

@@ -67,5 +67,7 @@ void write_envelope_fit_json(const std::string& path, const EnvelopeFits& fits);
 // Writes text to path via a temporary file and a rename, so that a crash
 // never leaves a half-written file under the final name.
 void write_file_atomically(const std::string& path, const std::string& text);
+// A whole text file; empty when it cannot be read (a run not made yet).
+std::string read_text_if_any(const std::string& path);
 
 }  // namespace rockdem
