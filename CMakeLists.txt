@@ -51,8 +51,23 @@ list(REMOVE_ITEM ROCKDEM_APP_SOURCES ${PROJECT_SOURCE_DIR}/app/main.cpp)
 add_library(rockdem_app STATIC ${ROCKDEM_APP_SOURCES})
 target_include_directories(rockdem_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rockdem_app PUBLIC rockdem_lib CLI11::CLI11)
-add_executable(rockdem ${PROJECT_SOURCE_DIR}/app/main.cpp)
-target_link_libraries(rockdem PRIVATE rockdem_app)
+# With MPI (Open MPI: libopenmpi-dev, which scripts/setup.sh installs), the
+# executable is also an MPI program: under mpirun its ranks share the
+# independent simulations of a command (mpi/, docs/cluster.md). Started
+# without mpirun it is the same program as without MPI.
+option(ROCKDEM_MPI "Build with MPI when it is found" ON)
+if(ROCKDEM_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
+if(ROCKDEM_MPI AND MPI_CXX_FOUND)
+  add_executable(rockdem ${PROJECT_SOURCE_DIR}/mpi/mpi_main.cpp ${PROJECT_SOURCE_DIR}/mpi/mpi_farm.cpp)
+  target_link_libraries(rockdem PRIVATE rockdem_app MPI::MPI_CXX)
+  message(STATUS "rockdem: with MPI (${MPIEXEC_EXECUTABLE})")
+else()
+  add_executable(rockdem ${PROJECT_SOURCE_DIR}/app/main.cpp)
+  target_link_libraries(rockdem PRIVATE rockdem_app)
+  message(STATUS "rockdem: without MPI (install libopenmpi-dev for mpirun)")
+endif()
 
 # The Python module (python/): built when pybind11 and Python's headers are
 # there (scripts/setup.sh installs them); `import rockdem` with
@@ -90,10 +105,13 @@ if(ROCKDEM_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB ROCKDEM_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*.cpp)
   add_executable(rockdem_tests ${ROCKDEM_TEST_SOURCES})
-  target_link_libraries(rockdem_tests PRIVATE rockdem_lib GTest::gtest GTest::gtest_main)
+  target_link_libraries(rockdem_tests PRIVATE rockdem_app GTest::gtest GTest::gtest_main)
   target_include_directories(rockdem_tests PRIVATE ${PROJECT_SOURCE_DIR})  # app/ headers
   target_compile_definitions(rockdem_tests PRIVATE
     ROCKDEM_BINARY="$<TARGET_FILE:rockdem>")
+  if(ROCKDEM_MPI AND MPI_CXX_FOUND)
+    target_compile_definitions(rockdem_tests PRIVATE ROCKDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
   add_dependencies(rockdem_tests rockdem)
   # One process for the whole suite, so the packings the tests share are made
   # once (tests/helpers.hpp caches them in memory).

@@ -13,6 +13,7 @@
 #include "analysis/calibration.hpp"
 #include "analysis/envelope_fits.hpp"
 #include "app/commands.hpp"
+#include "app/job_farm.hpp"
 #include "app/progress.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -94,14 +95,18 @@ class Simulations {
     Measured m = Measured::none();
     if (probe == Probe::kEnvelope) {
       // Triaxial tests at the target's confinements, with the last UCS.
+      // They run side by side (on the cores here, or on MPI ranks).
       std::vector<StrengthPoint> pts{{0.0, last_ucs_}};
-      int k = 0;
+      std::vector<RunJob> jobs;
       for (double s3 : t_.confining) {
-        std::vector<std::string> tri = set;
-        tri.back() = "test.type=triaxial";
-        tri.push_back(fmt::format("test.confining_stress={:.6g}", s3));
-        pts.push_back({s3, s3 + run(a, tri, dir + fmt::format("-{}", k++)).analysis.peak_stress});
+        RunJob tri{a, set, dir + fmt::format("-{}", jobs.size())};
+        tri.set.back() = "test.type=triaxial";
+        tri.set.push_back(fmt::format("test.confining_stress={:.6g}", s3));
+        jobs.push_back(std::move(tri));
       }
+      const std::vector<RunOutcome> runs = run_all(jobs);
+      for (std::size_t k = 0; k < runs.size(); ++k)
+        pts.push_back({t_.confining[k], t_.confining[k] + runs[k].analysis.peak_stress});
       m.friction_angle_deg = rad_to_deg(fit_mohr_coulomb(pts).friction_angle);
       m.hoek_brown_m = fit_hoek_brown(pts).m;
       return m;
@@ -122,45 +127,75 @@ class Simulations {
   int reused() const { return reused_; }
 
  private:
+  RunOutcome run(const RunArgs& a, const std::vector<std::string>& set, const std::string& dir) {
+    return run_all({RunJob{a, set, dir}}).front();
+  }
+
+  // Several at once: those finished before are read back, the rest run on
+  // the job farm (one at a time unless there are several).
+  std::vector<RunOutcome> run_all(const std::vector<RunJob>& jobs) {
+    std::vector<RunOutcome> out(jobs.size());
+    std::vector<RunJob> todo;
+    std::vector<std::size_t> which;
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+      if (reuse(jobs[k], out[k])) {
+        ++reused_;
+        continue;
+      }
+      // An interrupted run leaves nothing that looks finished.
+      fs::remove(fs::path(jobs[k].dir) / "overrides.txt");
+      fs::remove(fs::path(jobs[k].dir) / "result.txt");
+      todo.push_back(jobs[k]);
+      which.push_back(k);
+    }
+    std::string failed;
+    FarmPlan plan;
+    plan.concurrent = static_cast<int>(todo.size());
+    // One run alone keeps its threads as asked (--threads, or the config's).
+    if (todo.size() == 1) plan.threads_per_job = threads_ > 0 ? threads_ : thread_count();
+    run_on_farm(todo, plan, [&](std::size_t i, const RunOutcome& o, const std::string& error) {
+      if (!error.empty()) {
+        if (failed.empty()) failed = todo[i].dir + ": " + error;
+        return;
+      }
+      out[which[i]] = o;
+      ++runs_;
+      std::string key;
+      for (const auto& s : todo[i].set) key += s + "\n";
+      write_file_atomically((fs::path(todo[i].dir) / "overrides.txt").string(), key);
+      write_file_atomically((fs::path(todo[i].dir) / "result.txt").string(),
+                            fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", o.analysis.peak_stress,
+                                        o.analysis.young_modulus, o.analysis.poisson_ratio,
+                                        o.analysis.initial_poisson_ratio));
+    });
+    if (!failed.empty()) throw Error(failed);
+    return out;
+  }
+
   // A finished simulation of the search's directory with the same
   // overrides and the same resolved config (the base may have been edited)
   // is read back, not rerun; targets.txt keeps the targets it was made for
   // (they set the range E and nu are read over).
-  RunOutcome run(const RunArgs& a, const std::vector<std::string>& set, const std::string& dir) {
+  bool reuse(const RunJob& job, RunOutcome& o) const {
+    if (stale_) return false;
     std::string key;
-    for (const auto& s : set) key += s + "\n";
-    Config c = Config::load(a.config, set);
+    for (const auto& s : job.set) key += s + "\n";
+    Config c = Config::load(job.args.config, job.set);
     read_job_config(c);
     c.reject_unknown();
     const std::string config = "# resolved configuration of this run\n" + c.resolved_toml();
-    RunOutcome o;
-    if (!stale_) {
-      for (const auto& entry : fs::directory_iterator(out_)) {
-        const fs::path d = entry.path();
-        if (!entry.is_directory() || read_text_if_any((d / "overrides.txt").string()) != key ||
-            read_text_if_any((d / "config.toml").string()) != config)
-          continue;
-        std::ifstream in(d / "result.txt");
-        CurveAnalysis& r = o.analysis;
-        // (A result of an older build, without the initial nu, is run again.)
-        if (in >> r.peak_stress >> r.young_modulus >> r.poisson_ratio >> r.initial_poisson_ratio) {
-          ++reused_;
-          return o;
-        }
-      }
+    for (const auto& entry : fs::directory_iterator(out_)) {
+      const fs::path d = entry.path();
+      if (!entry.is_directory() || read_text_if_any((d / "overrides.txt").string()) != key ||
+          read_text_if_any((d / "config.toml").string()) != config)
+        continue;
+      std::ifstream in(d / "result.txt");
+      CurveAnalysis& r = o.analysis;
+      // (A result of an older build, without the initial nu, is run again.)
+      if (in >> r.peak_stress >> r.young_modulus >> r.poisson_ratio >> r.initial_poisson_ratio)
+        return true;
     }
-    const std::string key_file = (fs::path(dir) / "overrides.txt").string();
-    const std::string result_file = (fs::path(dir) / "result.txt").string();
-    fs::remove(key_file);  // an interrupted run leaves nothing that looks finished
-    fs::remove(result_file);
-    o = run_one(a, set, dir);
-    ++runs_;
-    write_file_atomically(key_file, key);
-    write_file_atomically(result_file,
-                          fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", o.analysis.peak_stress,
-                                      o.analysis.young_modulus, o.analysis.poisson_ratio,
-                                      o.analysis.initial_poisson_ratio));
-    return o;
+    return false;
   }
 
   std::string base_;

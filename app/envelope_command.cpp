@@ -1,16 +1,21 @@
 // `rockdem envelope CONFIG.toml --confining 0,5,10,20,40,60`: a triaxial
 // series (sigma3 in MPa; 0 is the config's UCS test), its Hoek-Brown,
 // Mohr-Coulomb and bilinear fits, envelope.csv and fit.json.
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <sstream>
 
 #include <fmt/format.h>
 
 #include "analysis/envelope.hpp"
 #include "app/commands.hpp"
+#include "app/job_farm.hpp"
 #include "app/progress.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "core/serialize.hpp"
 #include "core/units.hpp"
 #include "io/job_config.hpp"
 #include "io/packing_cache.hpp"
@@ -57,20 +62,118 @@ std::string point_dir(double sigma3) {
   return fmt::format("sigma3_{:g}MPa", sigma3 / kMPa);
 }
 
+// The resolved config of the point at sigma3 (its config.toml): the
+// envelope's, with that test.
+std::string point_config(const std::string& config, std::vector<std::string> set, double sigma3) {
+  set.push_back(sigma3 > 0 ? "test.type=triaxial" : "test.type=ucs");
+  if (sigma3 > 0) set.push_back(fmt::format("test.confining_stress={:.17g}", sigma3));
+  Config cfg = Config::load(config, set);
+  read_job_config(cfg);
+  return "# resolved configuration of this point of the envelope\n" + cfg.resolved_toml();
+}
+
+// A point as a farm job: the config and overrides (every rank reads the
+// same file), the confinement and the specimen's spheres (so that no rank
+// has to make the packing again).
+struct PointInput {
+  std::string config;
+  std::vector<std::string> set;
+  double sigma3 = 0.0;
+  Packing packing;
+};
+
+std::string encode_point_input(const PointInput& in) {
+  ArchiveWriter w;
+  w.put(in.config);
+  w.put(in.set);
+  w.put(in.sigma3);
+  w.put(in.packing.pos);
+  w.put(in.packing.radius);
+  w.put(in.packing.shape);
+  return w.bytes();
+}
+
+PointInput decode_point_input(const std::string& bytes) {
+  ArchiveReader r(bytes);
+  PointInput in;
+  r.get(in.config);
+  in.set = r.get<std::vector<std::string>>();
+  r.get(in.sigma3);
+  r.get(in.packing.pos);
+  r.get(in.packing.radius);
+  r.get(in.packing.shape);
+  return in;
+}
+
+// The point's whole run (series, cracks, ...) and the threads it ran on.
+template <class Archive, class Run>
+void point_run_fields(Archive& ar, Run& p, int& threads) {
+  auto& r = p.result;  // const when written, not when read
+  ar.field(r.series);
+  ar.field(r.cracks);
+  ar.field(r.stop_reason);
+  ar.field(r.interrupted);
+  ar.field(r.steps);
+  ar.field(r.time_step);
+  ar.field(r.wall_seconds);
+  ar.field(r.strain_rate);
+  ar.field(r.stage_seconds);
+  ar.field(r.neighbor_rebuilds);
+  ar.field(r.steps_with_fewer_threads);
+  ar.field(p.particles);
+  ar.field(p.bonds);
+  ar.field(p.gamma);
+  ar.field(p.coordination);
+  ar.field(p.rmin);
+  ar.field(p.rmax);
+  ar.field(p.warnings);
+  ar.field(threads);
+}
+
+// What a finished point leaves for a rerun of the envelope (point.txt):
+// the numbers envelope.csv and the fits take from it, exactly.
+void save_point(const std::string& dir, const EnvelopePoint& p) {
+  const CurveAnalysis& c = p.analysis;
+  write_file_atomically(
+      (fs::path(dir) / "point.txt").string(),
+      fmt::format("valid {:d}\npeak_stress {:.17g}\npeak_strain {:.17g}\nyoung_modulus {:.17g}\n"
+                  "poisson_ratio {:.17g}\nresidual_stress {:.17g}\nci_stress {:.17g}\n"
+                  "cd_stress {:.17g}\ntensile_at_peak {}\nshear_at_peak {}\nsteps {}\n"
+                  "wall_seconds {:.17g}\n",
+                  c.valid, c.peak_stress, c.peak_strain, c.young_modulus, c.poisson_ratio,
+                  c.residual_stress, c.ci_stress, c.cd_stress, c.tensile_at_peak, c.shear_at_peak,
+                  p.run.result.steps, p.run.result.wall_seconds));
+}
+
+bool load_point(const std::string& dir, EnvelopePoint& p) {
+  std::ifstream in(fs::path(dir) / "point.txt");
+  std::map<std::string, double> v;
+  std::string k;
+  double x = 0;
+  while (in >> k >> x) v[k] = x;
+  if (v.size() != 12) return false;
+  CurveAnalysis& c = p.analysis;
+  c.valid = v["valid"] != 0;
+  c.peak_stress = v["peak_stress"];
+  c.peak_strain = v["peak_strain"];
+  c.young_modulus = v["young_modulus"];
+  c.poisson_ratio = v["poisson_ratio"];
+  c.residual_stress = v["residual_stress"];
+  c.ci_stress = v["ci_stress"];
+  c.cd_stress = v["cd_stress"];
+  c.tensile_at_peak = static_cast<std::size_t>(v["tensile_at_peak"]);
+  c.shear_at_peak = static_cast<std::size_t>(v["shear_at_peak"]);
+  p.run.result.steps = static_cast<std::uint64_t>(v["steps"]);
+  p.run.result.wall_seconds = v["wall_seconds"];
+  return true;
+}
+
 // A point's directory is a run directory as `rockdem run` writes it, with
 // the config of that test (the envelope's, at this sigma3).
-void write_point(const std::string& out, const EnvelopePoint& p, const Packing& packing,
-                 const EnvelopeArgs& a, bool figures) {
-  const std::string dir = (fs::path(out) / point_dir(p.sigma3)).string();
+void write_point(const std::string& dir, const std::string& config, const EnvelopePoint& p,
+                 const Packing& packing, const Config& cfg, int threads, bool figures) {
   prepare_results_dir(dir, true);
-  std::vector<std::string> set = a.set;
-  set.push_back(p.sigma3 > 0 ? "test.type=triaxial" : "test.type=ucs");
-  if (p.sigma3 > 0) set.push_back(fmt::format("test.confining_stress={:.17g}", p.sigma3));
-  Config cfg = Config::load(a.config, set);
-  read_job_config(cfg);
-  write_file_atomically(
-      (fs::path(dir) / "config.toml").string(),
-      "# resolved configuration of this point of the envelope\n" + cfg.resolved_toml());
+  write_file_atomically((fs::path(dir) / "config.toml").string(), config);
   write_series_csv((fs::path(dir) / "series.csv").string(), p.run.result.series);
   write_cracks_csv((fs::path(dir) / "cracks.csv").string(), p.run.result.cracks);
   SpecimenSummary sp;
@@ -84,8 +187,31 @@ void write_point(const std::string& out, const EnvelopePoint& p, const Packing& 
   sp.warnings = p.run.warnings;
   write_summary_json((fs::path(dir) / "summary.json").string(), p.sigma3 > 0 ? "triaxial" : "ucs",
                      sp, p.run.result, p.analysis, CurveAnalysisOptions{}, cfg.resolved_json(),
-                     thread_count());
+                     threads);
+  save_point(dir, p);
   present_results(dir, figures);
+}
+
+}  // namespace
+
+std::string run_envelope_point_job(const std::string& bytes, int threads) {
+  const PointInput in = decode_point_input(bytes);
+  Config cfg = Config::load(in.config, in.set);
+  const LabJob job = envelope_point_job(read_job_config(cfg).job, in.sigma3);
+  LabJobResult run = run_lab_job(in.packing, job);
+  if (threads <= 0) threads = thread_count();
+  ArchiveWriter w;
+  point_run_fields(w, run, threads);
+  return w.bytes();
+}
+
+namespace {
+
+LabJobResult decode_point_run(const std::string& bytes, int& threads) {
+  ArchiveReader r(bytes);
+  LabJobResult run;
+  point_run_fields(r, run, threads);
+  return run;
 }
 
 int envelope(const EnvelopeArgs& a) {
@@ -98,6 +224,11 @@ int envelope(const EnvelopeArgs& a) {
     if (s < 0) throw Error(fmt::format("--confining: {} MPa is below zero", s));
     s *= kMPa;
   }
+  for (std::size_t i = 0; i < confining.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (point_dir(confining[i]) == point_dir(confining[j]))
+        throw Error(fmt::format("--confining '{}': {:g} MPa is given twice", a.confining,
+                                confining[i] / kMPa));
   std::vector<double> ref;
   if (!a.reference.empty()) {
     ref = parse_numbers(a.reference, "reference-hb");
@@ -108,10 +239,19 @@ int envelope(const EnvelopeArgs& a) {
       a.out.empty()
           ? (fs::path("runs") / (fs::path(a.config).stem().string() + "-envelope")).string()
           : a.out;
+  const std::string config_text =
+      "# resolved configuration of this envelope\n" + cfg.resolved_toml();
+  // The same envelope again (an earlier run stopped, or a point failed):
+  // the points already finished are kept and only the rest run.
+  const bool resuming =
+      !a.force && read_text_if_any((fs::path(out) / "config.toml").string()) == config_text;
   const ResultsLock lock(out);
-  if (const std::size_t removed = prepare_results_dir(out, a.force); removed > 0)
-    fmt::print(stderr, "rockdem: --force: removed {} files and folders of the earlier run in {}\n",
-               removed, out);
+  if (!resuming) {
+    if (const std::size_t removed = prepare_results_dir(out, a.force); removed > 0)
+      fmt::print(stderr,
+                 "rockdem: --force: removed {} files and folders of the earlier run in {}\n",
+                 removed, out);
+  }
   ProgressLine line("rockdem envelope", a.quiet);
   const Packing packing =
       obtain_packing(job.specimen, [&](const std::string& what, std::uint64_t steps) {
@@ -120,18 +260,50 @@ int envelope(const EnvelopeArgs& a) {
       });
   line.done();
   write_packing((fs::path(out) / "packing.txt").string(), packing, "specimen of the envelope");
-  write_file_atomically((fs::path(out) / "config.toml").string(),
-                        "# resolved configuration of this envelope\n" + cfg.resolved_toml());
+  write_file_atomically((fs::path(out) / "config.toml").string(), config_text);
 
   const bool figures = job.output.plots || a.plot;
-  std::size_t finished = 0;
-  EnvelopeOptions eo;
-  eo.concurrent = a.concurrent;
-  eo.hoek_brown_sigma_c = a.hb_sigma_c * kMPa;
-  EnvelopeResult r = run_envelope(packing, job.job, confining, eo, [&](const EnvelopePoint& p) {
-    ++finished;
-    write_point(out, p, packing, a, figures);
+  EnvelopeResult r;
+  r.points.resize(confining.size());
+  std::vector<std::string> configs(confining.size());
+  std::vector<std::size_t> to_run;  // the points not finished yet
+  std::vector<std::string> inputs;
+  const std::string config_path = fs::absolute(a.config).string();
+  for (std::size_t k = 0; k < confining.size(); ++k) {
+    EnvelopePoint& p = r.points[k];
+    p.sigma3 = confining[k];
+    configs[k] = point_config(a.config, a.set, p.sigma3);
+    const std::string dir = (fs::path(out) / point_dir(p.sigma3)).string();
+    if (resuming && read_text_if_any((fs::path(dir) / "config.toml").string()) == configs[k] &&
+        load_point(dir, p))
+      continue;
+    to_run.push_back(k);
+    inputs.push_back(encode_point_input({config_path, a.set, p.sigma3, packing}));
+  }
+  if (resuming)
+    fmt::print("{}: the same envelope as before; {} of {} points finished, running the rest\n", out,
+               confining.size() - to_run.size(), confining.size());
+
+  std::size_t finished = confining.size() - to_run.size();
+  std::vector<std::string> failures;
+  std::vector<bool> failed(confining.size(), false);
+  FarmPlan plan;
+  plan.concurrent = a.concurrent;
+  farm_backend().run(kEnvelopePointJob, inputs, plan, [&](std::size_t i, const FarmResult& res) {
+    EnvelopePoint& p = r.points[to_run[i]];
     line.done();
+    if (!res.ok) {
+      failed[to_run[i]] = true;
+      failures.push_back(fmt::format("sigma3 {:g} MPa: {}", p.sigma3 / kMPa, res.error));
+      fmt::print(stderr, "rockdem: sigma3 {:g} MPa failed: {}\n", p.sigma3 / kMPa, res.error);
+      return;
+    }
+    int threads = 0;
+    p.run = decode_point_run(res.output, threads);
+    p.analysis = analyse_curve(p.run.result.series);
+    ++finished;
+    write_point((fs::path(out) / point_dir(p.sigma3)).string(), configs[to_run[i]], p, packing, cfg,
+                threads, figures);
     fmt::print(
         "  sigma3 {:7.2f} MPa: peak sigma1 {:8.2f} MPa at {:.3f} %, E {:.1f} GPa, "
         "nu {:.3f}, {} steps in {}  [{}/{}]\n",
@@ -140,12 +312,16 @@ int envelope(const EnvelopeArgs& a) {
         ProgressLine::duration(p.run.result.wall_seconds), finished, confining.size());
     std::fflush(stdout);
   });
+  fit_envelope(r, a.hb_sigma_c * kMPa);
 
+  // envelope.csv and fit.json of the points finished (all, unless one failed).
   std::string csv =
       "confining_stress,peak_axial_stress,peak_deviator,peak_strain,young_modulus,poisson_ratio,"
       "residual_deviator,crack_initiation_stress,crack_damage_stress,tensile_cracks_at_peak,"
       "shear_cracks_at_peak,steps,wall_seconds,dir\n";
-  for (const EnvelopePoint& p : r.points) {
+  for (std::size_t k = 0; k < r.points.size(); ++k) {
+    if (failed[k]) continue;
+    const EnvelopePoint& p = r.points[k];
     const CurveAnalysis& c = p.analysis;
     csv += fmt::format(
         "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g},{:.9g},{:.9g},{},{},{},{:.3f},{}\n",
@@ -154,7 +330,6 @@ int envelope(const EnvelopeArgs& a) {
         c.shear_at_peak, p.run.result.steps, p.run.result.wall_seconds, point_dir(p.sigma3));
   }
   write_file_atomically((fs::path(out) / "envelope.csv").string(), csv);
-
   EnvelopeFits fits{r.hoek_brown, a.hb_sigma_c <= 0, r.mohr_coulomb, r.bilinear, {}, {}};
   if (!ref.empty()) {
     fits.reference = {ref[0] * kMPa, ref[1], ref[2]};
@@ -162,16 +337,24 @@ int envelope(const EnvelopeArgs& a) {
   }
   write_envelope_fit_json((fs::path(out) / "fit.json").string(), fits);
 
-  fmt::print("Hoek-Brown: sigma_c {:.1f} MPa, m {:.2f}, s {:.3f} (rms {:.2f} MPa)\n",
-             r.hoek_brown.sigma_c / kMPa, r.hoek_brown.m, r.hoek_brown.s, r.hoek_brown.rms / kMPa);
-  fmt::print("Mohr-Coulomb: c {:.1f} MPa, phi {:.1f} deg (rms {:.2f} MPa)\n",
-             r.mohr_coulomb.cohesion / kMPa, rad_to_deg(r.mohr_coulomb.friction_angle),
-             r.mohr_coulomb.rms / kMPa);
+  const auto fitted = std::count_if(r.points.begin(), r.points.end(),
+                                    [](const EnvelopePoint& p) { return p.analysis.valid; });
+  if (fitted < 2) {
+    fmt::print("no fit: {} point(s) with a peak, at least 2 needed\n", fitted);
+  } else {
+    fmt::print("Hoek-Brown: sigma_c {:.1f} MPa, m {:.2f}, s {:.3f} (rms {:.2f} MPa)\n",
+               r.hoek_brown.sigma_c / kMPa, r.hoek_brown.m, r.hoek_brown.s,
+               r.hoek_brown.rms / kMPa);
+    fmt::print("Mohr-Coulomb: c {:.1f} MPa, phi {:.1f} deg (rms {:.2f} MPa)\n",
+               r.mohr_coulomb.cohesion / kMPa, rad_to_deg(r.mohr_coulomb.friction_angle),
+               r.mohr_coulomb.rms / kMPa);
+  }
   if (r.bilinear.valid)
     fmt::print("bilinear: slope {:.2f} below sigma3 = {:.1f} MPa, {:.2f} above\n",
                r.bilinear.slope_low, r.bilinear.break_sigma3 / kMPa, r.bilinear.slope_high);
   present_results(out, figures);
   fmt::print("results in {} (report.html)\n", out);
+  throw_if_any_failed(failures, confining.size(), "points of the envelope", out);
   return 0;
 }
 

@@ -15,11 +15,14 @@
 #include <fmt/format.h>
 
 #include "app/commands.hpp"
+#include "app/job_farm.hpp"
+#include "app/progress.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/units.hpp"
 #include "io/config.hpp"
 #include "io/job_config.hpp"
+#include "io/packing_cache.hpp"
 #include "io/results.hpp"
 
 namespace rockdem::app {
@@ -108,63 +111,108 @@ int resolution_study(const StudyArgs& a) {
   fmt::print("resolution study of {}: {} spheres x {} seeds x {}, the specimen {}\n", a.config,
              a.counts, seeds.size(), a.tests, job.specimen.packing.shape.describe());
 
-  std::string csv =
-      "spheres,seed,test,particles,particles_across,young_modulus,poisson_ratio,peak_stress,"
-      "steps,wall_seconds,dir\n";
-  std::size_t done = 0, reused = 0;
-  const std::size_t total = counts.size() * seeds.size() * tests.size();
+  // Every run of the study: reused when it finished with this very config,
+  // else a job for the farm (one at a time here, one per rank under MPI).
+  struct Row {
+    std::string name, test;
+    std::size_t n;
+    std::uint64_t seed;
+    RunNumbers r;
+    bool reused = false, finished = false;
+  };
+  std::vector<Row> rows;
+  std::vector<RunJob> todo;
+  std::vector<std::size_t> todo_rows;
   for (std::size_t n : counts)
     for (std::uint64_t seed : seeds)
       for (const std::string& test : tests) {
-        const std::string name = fmt::format("n{}-seed{}-{}", n, seed, test);
-        const fs::path dir = fs::path(out) / name;
+        Row row{fmt::format("n{}-seed{}-{}", n, seed, test), test, n, seed, {}, false, false};
+        const fs::path dir = fs::path(out) / row.name;
         std::vector<std::string> set = a.set;
         set.push_back(fmt::format("specimen.count={}", n));
         set.push_back(fmt::format("specimen.seed={}", seed));
         set.push_back("test.type=" + test);
         Config c = Config::load(a.config, set);
-        read_job_config(c);
+        const JobConfig jc = read_job_config(c);
         c.reject_unknown();
-        RunNumbers r;
-        // Reused when it finished with this very config.
-        const bool finished = !a.fresh && read_numbers(dir / "result.txt", r) &&
-                              without_comments(read_text_if_any((dir / "config.toml").string())) ==
-                                  without_comments(c.resolved_toml());
-        if (finished) {
-          ++reused;
-        } else {
+        row.reused = row.finished =
+            !a.fresh && read_numbers(dir / "result.txt", row.r) &&
+            without_comments(read_text_if_any((dir / "config.toml").string())) ==
+                without_comments(c.resolved_toml());
+        if (!row.reused) {
           fs::remove(dir / "result.txt");  // an interrupted run leaves nothing that looks finished
-          RunArgs ra;
-          ra.config = a.config;
-          ra.force = true;
-          ra.quiet = a.quiet;
-          ra.threads = a.threads > 0 ? a.threads : -1;
-          ra.figures = false;  // each run gets its report.html; the study draws its own figure
-          const RunOutcome o = run_one(ra, set, dir.string());
-          if (o.interrupted) return 3;
-          r = {o.analysis.young_modulus,
-               o.analysis.poisson_ratio,
-               o.analysis.peak_stress,
-               o.rmin,
-               o.rmax,
-               o.wall_seconds,
-               o.particles,
-               o.steps};
-          write_numbers(dir / "result.txt", r);
+          // One at a time, before the runs: the packing cache is shared.
+          ProgressLine line("rockdem study", a.quiet);
+          obtain_packing(jc.specimen, [&](const std::string& what, std::uint64_t steps) {
+            line.show(
+                fmt::format("packing {} spheres, seed {}: {} ({} steps)", n, seed, what, steps));
+          });
+          line.done();
+          RunJob job;
+          job.args.config = a.config;
+          job.args.force = true;
+          job.args.quiet = a.quiet;
+          job.args.threads = a.threads > 0 ? a.threads : -1;
+          job.args.figures =
+              false;  // each run gets its report.html; the study draws its own figure
+          job.set = set;
+          job.dir = dir.string();
+          todo.push_back(std::move(job));
+          todo_rows.push_back(rows.size());
         }
-        ++done;
-        // Uniform radii in [Rmin, Rmax]: the mean diameter is Rmin + Rmax.
-        const double across = width / (r.rmin + r.rmax);
-        fmt::print(
-            "  [{}/{}] {}: {} spheres, {:.1f} across, E {:.1f} GPa, nu {:.3f}, peak {:.2f} "
-            "MPa{}\n",
-            done, total, name, r.particles, across, r.young_modulus / kGPa, r.poisson_ratio,
-            r.peak / kMPa, finished ? " (reused)" : "");
-        std::fflush(stdout);
-        csv += fmt::format("{},{},{},{},{:.6g},{:.9g},{:.6g},{:.9g},{},{:.3f},{}\n", n, seed, test,
-                           r.particles, across, r.young_modulus, r.poisson_ratio, r.peak, r.steps,
-                           r.seconds, name);
+        rows.push_back(std::move(row));
       }
+  std::size_t done = 0, reused = 0;
+  auto show = [&](const Row& row) {
+    ++done;
+    // Uniform radii in [Rmin, Rmax]: the mean diameter is Rmin + Rmax.
+    const RunNumbers& r = row.r;
+    fmt::print(
+        "  [{}/{}] {}: {} spheres, {:.1f} across, E {:.1f} GPa, nu {:.3f}, peak {:.2f} MPa{}\n",
+        done, rows.size(), row.name, r.particles, width / (r.rmin + r.rmax), r.young_modulus / kGPa,
+        r.poisson_ratio, r.peak / kMPa, row.reused ? " (reused)" : "");
+    std::fflush(stdout);
+  };
+  for (const Row& row : rows)
+    if (row.reused) {
+      ++reused;
+      show(row);
+    }
+  bool interrupted = false;
+  std::vector<std::string> failures;
+  FarmPlan plan;
+  plan.concurrent = 1;  // each run on all the threads, its progress line shown
+  run_on_farm(todo, plan, [&](std::size_t k, const RunOutcome& o, const std::string& error) {
+    Row& row = rows[todo_rows[k]];
+    if (!error.empty() || o.interrupted) {
+      interrupted = interrupted || o.interrupted;
+      if (!error.empty()) failures.push_back(row.name + ": " + error);
+      return;
+    }
+    row.r = {o.analysis.young_modulus,
+             o.analysis.poisson_ratio,
+             o.analysis.peak_stress,
+             o.rmin,
+             o.rmax,
+             o.wall_seconds,
+             o.particles,
+             o.steps};
+    write_numbers(fs::path(todo[k].dir) / "result.txt", row.r);
+    row.finished = true;
+    show(row);
+  });
+  if (interrupted) return 3;
+
+  std::string csv =
+      "spheres,seed,test,particles,particles_across,young_modulus,poisson_ratio,peak_stress,"
+      "steps,wall_seconds,dir\n";
+  for (const Row& row : rows) {
+    if (!row.finished) continue;
+    const RunNumbers& r = row.r;
+    csv += fmt::format("{},{},{},{},{:.6g},{:.9g},{:.6g},{:.9g},{},{:.3f},{}\n", row.n, row.seed,
+                       row.test, r.particles, width / (r.rmin + r.rmax), r.young_modulus,
+                       r.poisson_ratio, r.peak, r.steps, r.seconds, row.name);
+  }
   write_file_atomically((fs::path(out) / "resolution.csv").string(), csv);
   write_file_atomically((fs::path(out) / "config.toml").string(),
                         "# resolved configuration of this study (count, seed and test are set "
@@ -173,6 +221,7 @@ int resolution_study(const StudyArgs& a) {
   present_results(out, true);
   fmt::print("resolution.csv, resolution.png and report.html in {} ({} runs, {} reused)\n", out,
              done, reused);
+  throw_if_any_failed(failures, rows.size(), "runs", out);
   return 0;
 }
 

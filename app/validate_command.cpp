@@ -8,14 +8,13 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <mutex>
 #include <sstream>
 
 #include <fmt/format.h>
 
 #include "analysis/envelope_fits.hpp"
 #include "app/commands.hpp"
-#include "core/concurrent_jobs.hpp"
+#include "app/job_farm.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/units.hpp"
@@ -78,17 +77,57 @@ class Runner {
   Runner(const ValidateArgs& a, std::vector<std::string> common)
       : a_(a), common_(std::move(common)) {}
 
-  // Runs the jobs (concurrently, one thread each), reusing finished ones.
+  // Runs the jobs on the job farm (threads here, or MPI ranks), reusing
+  // finished ones. A run that fails does not stop the others; the failures
+  // are reported once all have finished (a rerun runs only them).
   void run(const std::vector<Job>& jobs) {
     // Make the packings first, one at a time (the cache is shared).
+    if (!a_.report_only)
+      for (const Job& j : jobs) {
+        Config c = Config::load(j.config, with_common(j.set));
+        obtain_packing(read_job_config(c).specimen);
+      }
+    std::vector<RunJob> todo;
+    std::vector<const Job*> todo_jobs;
     for (const Job& j : jobs) {
-      Config c = Config::load(j.config, with_common(j.set));
-      obtain_packing(read_job_config(c).specimen);
+      const std::string dir = (fs::path(a_.out) / j.id).string();
+      const std::vector<std::string> set = with_common(j.set);
+      std::string cmd = "rockdem run " + fs::relative(j.config, ROCKDEM_SOURCE_DIR).string();
+      for (const auto& s : set) cmd += " --set " + s;
+      commands_[j.id] = cmd;
+      Result r;
+      const bool finished = !a_.fresh && load_result((fs::path(dir) / "result.txt").string(), r);
+      if (finished || a_.report_only) {
+        results_[j.id] = r;
+        if (!finished) missing_.push_back(j.id);
+        continue;
+      }
+      RunJob rj;
+      rj.args.config = j.config;
+      rj.args.force = true;
+      rj.args.quiet = true;
+      rj.set = set;
+      rj.dir = dir;
+      todo.push_back(std::move(rj));
+      todo_jobs.push_back(&j);
     }
-    std::mutex m;
-    const int n = a_.concurrent > 0 ? a_.concurrent : std::max(1, thread_count());
-    const int threads_each = std::max(1, thread_count() / n);
-    run_concurrently(jobs.size(), n, [&](std::size_t k) { run_job(jobs[k], threads_each, m); });
+    FarmPlan plan;
+    plan.concurrent = a_.concurrent;
+    std::vector<std::string> failures;
+    run_on_farm(todo, plan, [&](std::size_t k, const RunOutcome& o, const std::string& error) {
+      const Job& j = *todo_jobs[k];
+      if (!error.empty()) {
+        failures.push_back(j.id + ": " + error);
+        fmt::print(stderr, "validate: {} failed: {}\n", j.id, error);
+        return;
+      }
+      const Result r = result_of(o);
+      save_result((fs::path(todo[k].dir) / "result.txt").string(), r);
+      results_[j.id] = r;
+      fmt::print("validate: {} done ({:.0f} s)\n", j.id, r.get("seconds"));
+      std::fflush(stdout);
+    });
+    throw_if_any_failed(failures, todo.size(), "runs", a_.out);
   }
 
   const Result& operator[](const std::string& id) const { return results_.at(id); }
@@ -102,55 +141,29 @@ class Runner {
     return set;
   }
 
-  void run_job(const Job& j, int threads, std::mutex& m) {
-    const std::string dir = (fs::path(a_.out) / j.id).string();
-    const std::vector<std::string> set = with_common(j.set);
-    std::string cmd = "rockdem run " + fs::relative(j.config, ROCKDEM_SOURCE_DIR).string();
-    for (const auto& s : set) cmd += " --set " + s;
+  static Result result_of(const RunOutcome& o) {
+    const CurveAnalysis& c = o.analysis;
     Result r;
-    const bool finished = !a_.fresh && load_result((fs::path(dir) / "result.txt").string(), r);
-    if (!finished && a_.report_only) {
-      std::lock_guard<std::mutex> lock(m);
-      results_[j.id] = r;
-      commands_[j.id] = cmd;
-      missing_.push_back(j.id);
-      return;
-    }
-    if (!finished) {
-      RunArgs ra;
-      ra.config = j.config;
-      ra.force = true;
-      ra.quiet = true;
-      ra.threads = threads;
-      set_thread_count(threads);
-      const RunOutcome o = run_one(ra, set, dir);
-      const CurveAnalysis& c = o.analysis;
-      r.v = {{"peak", c.peak_stress},
-             {"peak_axial", c.peak_axial_stress},
-             {"peak_strain", c.peak_strain},
-             {"E", c.young_modulus},
-             {"nu", c.poisson_ratio},
-             {"nu0", c.initial_poisson_ratio},
-             {"ci", c.ci_stress},
-             {"cd", c.cd_stress},
-             {"cd_strain", c.cd_strain},
-             {"cracks_ci", double(c.cracks_at_ci)},
-             {"cracks_peak", double(c.cracks_at_peak)},
-             {"tensile_peak", double(c.tensile_at_peak)},
-             {"shear_peak", double(c.shear_at_peak)},
-             {"residual", c.residual_stress},
-             {"steps", double(o.steps)},
-             {"seconds", o.wall_seconds},
-             {"N", o.coordination},
-             {"gamma", o.gamma},
-             {"particles", double(o.particles)}};
-      save_result((fs::path(dir) / "result.txt").string(), r);
-    }
-    std::lock_guard<std::mutex> lock(m);
-    results_[j.id] = r;
-    commands_[j.id] = cmd;
-    fmt::print("validate: {} done ({:.0f} s)\n", j.id, r.get("seconds"));
-    std::fflush(stdout);
+    r.v = {{"peak", c.peak_stress},
+           {"peak_axial", c.peak_axial_stress},
+           {"peak_strain", c.peak_strain},
+           {"E", c.young_modulus},
+           {"nu", c.poisson_ratio},
+           {"nu0", c.initial_poisson_ratio},
+           {"ci", c.ci_stress},
+           {"cd", c.cd_stress},
+           {"cd_strain", c.cd_strain},
+           {"cracks_ci", double(c.cracks_at_ci)},
+           {"cracks_peak", double(c.cracks_at_peak)},
+           {"tensile_peak", double(c.tensile_at_peak)},
+           {"shear_peak", double(c.shear_at_peak)},
+           {"residual", c.residual_stress},
+           {"steps", double(o.steps)},
+           {"seconds", o.wall_seconds},
+           {"N", o.coordination},
+           {"gamma", o.gamma},
+           {"particles", double(o.particles)}};
+    return r;
   }
 
   const ValidateArgs& a_;

@@ -1,9 +1,9 @@
 // A failure envelope: one lab test per confining stress (sigma3 = 0 is the
-// UCS test between the config's platens, sigma3 > 0 the triaxial test), run
-// side by side where cores allow, then fitted.
+// UCS test between the config's platens, sigma3 > 0 the triaxial test), each
+// an independent job (the envelope command runs them side by side, on
+// threads or MPI ranks), then fitted.
 #pragma once
 
-#include <functional>
 #include <vector>
 
 #include "analysis/curve_analysis.hpp"
@@ -25,18 +25,12 @@ struct EnvelopeResult {
   BilinearEnvelope bilinear;
 };
 
-struct EnvelopeOptions {
-  int concurrent = 0;               // tests run at once; 0 = as many as cores
-  double hoek_brown_sigma_c = 0.0;  // > 0: fit m and s for this sigma_c (else s = 1)
-};
+// The test of the point at sigma3: the base job's UCS at 0, its triaxial
+// test at that confinement above.
+LabJob envelope_point_job(const LabJob& base, double sigma3);
 
-// Runs the series; `done` is called (one at a time) as each point finishes,
-// `progress` with (points finished, points) as they do.
-EnvelopeResult run_envelope(const Packing& packing, const LabJob& base,
-                            const std::vector<double>& confinements, const EnvelopeOptions& options,
-                            const std::function<void(const EnvelopePoint&)>& done = {});
-
-// The fits of a finished series (peak sigma1 against sigma3).
+// The fits of a finished series (peak sigma1 against sigma3), over the
+// points whose analysis is valid (a point that failed has none).
 void fit_envelope(EnvelopeResult& r, double hoek_brown_sigma_c = 0.0);
 
 }  // namespace rockdem

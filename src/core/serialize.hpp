@@ -32,6 +32,10 @@ class ArchiveWriter {
     put(static_cast<std::uint64_t>(s.size()));
     bytes_.append(s);
   }
+  void put(const std::vector<std::string>& v) {
+    put(static_cast<std::uint64_t>(v.size()));
+    for (const std::string& s : v) put(s);
+  }
   void put(const std::vector<bool>&) = delete;  // not contiguous
   // field(): put() under the name ArchiveReader gives get(), so that one
   // list of fields can serve both directions.
@@ -72,6 +76,13 @@ class ArchiveReader {
     need(n);
     s.assign(bytes_.data() + at_, n);
     at_ += n;
+  }
+  void get(std::vector<std::string>& v) {
+    std::uint64_t n = 0;
+    get(n);
+    need(n * sizeof(std::uint64_t));  // each a size at least
+    v.resize(n);
+    for (std::string& s : v) get(s);
   }
   template <class T>
   void field(T& v) {

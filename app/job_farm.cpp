@@ -1,0 +1,168 @@
+#include "app/job_farm.hpp"
+
+#include <algorithm>
+#include <exception>
+#include <mutex>
+#include <type_traits>
+
+#include <fmt/format.h>
+
+#include "core/concurrent_jobs.hpp"
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "core/serialize.hpp"
+
+namespace rockdem::app {
+
+namespace {
+
+// This process's threads: `concurrent` workers, each job on its share of
+// the cores.
+class LocalFarm final : public FarmBackend {
+ public:
+  void run(const std::string& kind, const std::vector<std::string>& inputs, const FarmPlan& plan,
+           const FarmDone& done) override {
+    if (inputs.empty()) return;
+    const int cores = std::max(1, thread_count());
+    const int concurrent =
+        std::clamp(plan.concurrent > 0 ? std::min(plan.concurrent, cores) : cores, 1,
+                   static_cast<int>(inputs.size()));
+    const int threads =
+        plan.threads_per_job > 0 ? plan.threads_per_job : std::max(1, cores / concurrent);
+    std::mutex m;
+    run_concurrently(inputs.size(), concurrent, [&](std::size_t k) {
+      const FarmResult r = run_farm_job(kind, inputs[k], threads);
+      std::lock_guard<std::mutex> lock(m);
+      done(k, r);
+    });
+  }
+};
+
+FarmBackend*& installed() {
+  static FarmBackend* backend = nullptr;
+  return backend;
+}
+
+// One list of fields for both directions (ArchiveWriter::field / ArchiveReader::field).
+template <class Archive, class Args>
+void args_fields(Archive& ar, Args& a) {
+  ar.field(a.config);
+  ar.field(a.out);
+  ar.field(a.tests);
+  ar.field(a.resume);
+  ar.field(a.force);
+  ar.field(a.quiet);
+  ar.field(a.plot);
+  ar.field(a.figures);
+  ar.field(a.threads);
+  ar.field(a.fit_stress_from);
+  ar.field(a.fit_stress_to);
+  ar.field(a.initial_stress_to);
+}
+
+template <class Archive, class Outcome>
+void outcome_fields(Archive& ar, Outcome& o) {
+  static_assert(std::is_trivially_copyable_v<CurveAnalysis>);
+  ar.field(o.test);
+  ar.field(o.analysis);
+  ar.field(o.dir);
+  ar.field(o.interrupted);
+  ar.field(o.steps);
+  ar.field(o.wall_seconds);
+  ar.field(o.coordination);
+  ar.field(o.gamma);
+  ar.field(o.particles);
+  ar.field(o.confining_stress);
+  ar.field(o.rmin);
+  ar.field(o.rmax);
+}
+
+}  // namespace
+
+void set_farm_backend(FarmBackend* backend) {
+  installed() = backend;
+}
+
+FarmBackend& farm_backend() {
+  static LocalFarm local;
+  return installed() ? *installed() : local;
+}
+
+FarmResult run_farm_job(const std::string& kind, const std::string& input, int threads) {
+  FarmResult r;
+  try {
+    if (threads > 0) set_thread_count(threads);
+    if (kind == kRunJob) {
+      RunJob job = decode_run_job(input);
+      if (threads > 0) job.args.threads = threads;
+      r.output = encode_run_outcome(run_one(job.args, job.set, job.dir));
+    } else if (kind == kEnvelopePointJob) {
+      r.output = run_envelope_point_job(input, threads);
+    } else {
+      throw Error(fmt::format("job farm: no job of kind '{}'", kind));
+    }
+    r.ok = true;
+  } catch (const std::exception& e) {
+    r.error = e.what();
+  } catch (...) {
+    r.error = "an unknown error";
+  }
+  return r;
+}
+
+std::string encode_run_job(const RunJob& job) {
+  ArchiveWriter w;
+  args_fields(w, job.args);
+  w.put(job.set);
+  w.put(job.dir);
+  return w.bytes();
+}
+
+RunJob decode_run_job(const std::string& bytes) {
+  ArchiveReader r(bytes);
+  RunJob job;
+  args_fields(r, job.args);
+  job.set = r.get<std::vector<std::string>>();
+  r.get(job.dir);
+  return job;
+}
+
+std::string encode_run_outcome(const RunOutcome& o) {
+  ArchiveWriter w;
+  outcome_fields(w, o);
+  return w.bytes();
+}
+
+RunOutcome decode_run_outcome(const std::string& bytes) {
+  ArchiveReader r(bytes);
+  RunOutcome o;
+  outcome_fields(r, o);
+  return o;
+}
+
+std::vector<RunOutcome> run_on_farm(
+    const std::vector<RunJob>& jobs, const FarmPlan& plan,
+    const std::function<void(std::size_t, const RunOutcome&, const std::string&)>& done) {
+  std::vector<std::string> inputs;
+  inputs.reserve(jobs.size());
+  for (const RunJob& j : jobs) inputs.push_back(encode_run_job(j));
+  std::vector<RunOutcome> out(jobs.size());
+  farm_backend().run(kRunJob, inputs, plan, [&](std::size_t k, const FarmResult& r) {
+    if (r.ok) out[k] = decode_run_outcome(r.output);
+    if (done) done(k, out[k], r.ok ? std::string() : r.error);
+  });
+  return out;
+}
+
+void throw_if_any_failed(const std::vector<std::string>& failures, std::size_t total,
+                         const std::string& what, const std::string& dir) {
+  if (failures.empty()) return;
+  std::string list;
+  for (const auto& f : failures) list += "\n  " + f;
+  throw Error(
+      fmt::format("{} of {} {} failed:{}\nthe finished {} are kept in {}: the same "
+                  "command again runs only the missing ones",
+                  failures.size(), total, what, list, what, dir));
+}
+
+}  // namespace rockdem::app

@@ -1,0 +1,90 @@
+// The job farm: the independent simulations of an envelope, a validation, a
+// study or a calibration's triaxial points, handed to whoever is free. In
+// one process that is a few threads (core/concurrent_jobs.hpp); under
+// `mpirun` it is the MPI ranks (mpi/, a layer above this one that installs
+// itself with set_farm_backend). A job is named by its kind and described
+// by bytes, so that any rank can run it from the message alone; the serial
+// path goes through the same bytes, so both give the same results.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+
+namespace rockdem::app {
+
+// The kinds of job (run_farm_job's dispatch).
+inline constexpr const char* kRunJob = "run";                 // run_one into a directory
+inline constexpr const char* kEnvelopePointJob = "envelope";  // one point of an envelope
+
+// What a job answered: its output bytes, or the error it stopped with.
+struct FarmResult {
+  bool ok = false;
+  std::string output;
+  std::string error;
+};
+
+// How many jobs run at once in this process, and with how many threads each
+// (0: one job per core, the cores shared out; never more jobs than the
+// threads asked for in all, so that the cores are not oversubscribed).
+// Under MPI each rank runs one job at a time on the threads it has
+// (mpi/mpi_farm.cpp).
+struct FarmPlan {
+  int concurrent = 0;
+  int threads_per_job = 0;
+};
+
+using FarmDone = std::function<void(std::size_t job, const FarmResult&)>;
+
+// Where the jobs run: this process's threads (the default) or the ranks of
+// an MPI job.
+class FarmBackend {
+ public:
+  virtual ~FarmBackend() = default;
+  // Runs every job (a failure does not stop the others); done() is called
+  // once per job, one call at a time, in the order the jobs finish.
+  virtual void run(const std::string& kind, const std::vector<std::string>& inputs,
+                   const FarmPlan& plan, const FarmDone& done) = 0;
+};
+
+// nullptr: back to this process's threads.
+void set_farm_backend(FarmBackend* backend);
+FarmBackend& farm_backend();
+
+// Runs one job here: what every backend does with a job it is given.
+// threads > 0 sets the job's OpenMP threads (per calling thread).
+FarmResult run_farm_job(const std::string& kind, const std::string& input, int threads);
+
+// run_one as a farm job: the arguments in, the outcome out.
+struct RunJob {
+  RunArgs args;
+  std::vector<std::string> set;
+  std::string dir;
+};
+std::string encode_run_job(const RunJob& job);
+RunJob decode_run_job(const std::string& bytes);
+std::string encode_run_outcome(const RunOutcome& o);
+RunOutcome decode_run_outcome(const std::string& bytes);
+
+// The run_one jobs on the farm; done(k, outcome, error) as each finishes
+// (error empty on success). Returns the outcomes in the order of the jobs
+// (a failed job's is default). Each job's args.threads is used as given,
+// unless the plan or the backend sets the threads.
+std::vector<RunOutcome> run_on_farm(
+    const std::vector<RunJob>& jobs, const FarmPlan& plan,
+    const std::function<void(std::size_t, const RunOutcome&, const std::string&)>& done = {});
+
+// What a command says when some of its jobs failed (named in `failures`,
+// one line each) and the rest finished into dir: throws Error with it.
+// Nothing when none failed.
+void throw_if_any_failed(const std::vector<std::string>& failures, std::size_t total,
+                         const std::string& what, const std::string& dir);
+
+// The envelope's point job (envelope_command.cpp): input bytes in, output
+// bytes out.
+std::string run_envelope_point_job(const std::string& input, int threads);
+
+}  // namespace rockdem::app

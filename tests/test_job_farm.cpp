@@ -1,0 +1,229 @@
+// The job farm (app/job_farm.hpp): jobs survive the trip through bytes, a
+// failed job does not stop the others, and under mpirun the envelope's
+// results directory is the serial one's, byte for byte apart from wall times.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/job_farm.hpp"
+#include "core/error.hpp"
+
+namespace rockdem::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(JobFarm, ARunJobAndItsOutcomeSurviveTheirBytes) {
+  RunJob j;
+  j.args.config = "examples/granite.toml";
+  j.args.quiet = true;
+  j.args.threads = 3;
+  j.args.fit_stress_from = 1.5e7;
+  j.set = {"test.type=ucs", "specimen.count=800", ""};
+  j.dir = "runs/x";
+  const RunJob back = decode_run_job(encode_run_job(j));
+  EXPECT_EQ(back.args.config, j.args.config);
+  EXPECT_TRUE(back.args.quiet);
+  EXPECT_FALSE(back.args.force);
+  EXPECT_EQ(back.args.threads, 3);
+  EXPECT_EQ(back.args.fit_stress_from, 1.5e7);
+  EXPECT_EQ(back.set, j.set);
+  EXPECT_EQ(back.dir, j.dir);
+
+  RunOutcome o;
+  o.test = "triaxial";
+  o.analysis.peak_stress = 2.5e8;
+  o.analysis.valid = true;
+  o.steps = 12345;
+  o.particles = 800;
+  o.confining_stress = 5e6;
+  o.dir = "runs/x";
+  const RunOutcome ob = decode_run_outcome(encode_run_outcome(o));
+  EXPECT_EQ(ob.test, o.test);
+  EXPECT_EQ(ob.analysis.peak_stress, o.analysis.peak_stress);
+  EXPECT_TRUE(ob.analysis.valid);
+  EXPECT_EQ(ob.steps, o.steps);
+  EXPECT_EQ(ob.particles, o.particles);
+  EXPECT_EQ(ob.confining_stress, o.confining_stress);
+  EXPECT_EQ(ob.dir, o.dir);
+  // Truncated bytes are an error, not a half-read job.
+  const std::string bytes = encode_run_job(j);
+  EXPECT_THROW(decode_run_job(bytes.substr(0, bytes.size() / 2)), Error);
+}
+
+TEST(JobFarm, AFailedJobIsReportedAndTheOthersStillRun) {
+  // A run whose config does not exist fails; the job of an unknown kind
+  // fails; every job is answered once.
+  std::vector<RunJob> jobs(4);
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    jobs[k].args.config = "/nonexistent/rock.toml";
+    jobs[k].dir = (fs::temp_directory_path() / ("rockdem_farm_" + std::to_string(k))).string();
+  }
+  std::vector<int> answered(jobs.size(), 0);
+  std::vector<std::string> errors(jobs.size());
+  FarmPlan plan;
+  plan.concurrent = 2;
+  run_on_farm(jobs, plan, [&](std::size_t k, const RunOutcome&, const std::string& error) {
+    ++answered[k];
+    errors[k] = error;
+  });
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    EXPECT_EQ(answered[k], 1) << k;
+    EXPECT_NE(errors[k].find("/nonexistent/rock.toml"), std::string::npos) << errors[k];
+  }
+  const FarmResult r = run_farm_job("no-such-kind", "", 1);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("no-such-kind"), std::string::npos) << r.error;
+}
+
+// --- under mpirun ---
+
+std::string tmp(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("rockdem_mpi_" + name);
+  fs::remove_all(p);
+  return p.string();
+}
+
+int shell(const std::string& cmd, std::string* output = nullptr) {
+  const std::string log = tmp("log.txt");
+  const int rc = std::system((cmd + " >" + log + " 2>&1").c_str());
+  if (output) {
+    std::ifstream in(log);
+    std::stringstream s;
+    s << in.rdbuf();
+    *output = s.str();
+  }
+  return rc;
+}
+
+// A results directory as text, file by file, without what may differ from
+// one run to the next: wall times (and the per-stage times), and the
+// directory's own path.
+std::map<std::string, std::string> contents(const std::string& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file() || e.path().filename() == ".rockdem.lock") continue;
+    std::ifstream in(e.path());
+    std::string text, line;
+    int wall_column = -1;
+    bool in_stage_times = false;
+    for (int row = 0; std::getline(in, line); ++row) {
+      for (std::size_t at; (at = line.find(dir)) != std::string::npos;)
+        line.replace(at, dir.size(), "DIR");
+      if (in_stage_times) {
+        in_stage_times = line.find('}') == std::string::npos;
+        continue;
+      }
+      if (line.find("\"stage_seconds\"") != std::string::npos) {
+        in_stage_times = true;
+        continue;
+      }
+      if (e.path().extension() == ".csv") {
+        std::vector<std::string> cells;
+        std::stringstream cs(line);
+        for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
+        if (row == 0) {
+          auto it = std::find(cells.begin(), cells.end(), "wall_seconds");
+          if (it != cells.end()) wall_column = static_cast<int>(it - cells.begin());
+        }
+        if (wall_column >= 0 && wall_column < static_cast<int>(cells.size()))
+          cells[static_cast<std::size_t>(wall_column)] = "-";
+        line.clear();
+        for (const auto& c : cells) line += c + ",";
+      } else if (line.find("wall") != std::string::npos) {
+        continue;
+      }
+      text += line + "\n";
+    }
+    files[fs::relative(e.path(), dir).string()] = text;
+  }
+  return files;
+}
+
+void expect_same_directory(const std::string& serial, const std::string& mpi) {
+  const auto a = contents(serial), b = contents(mpi);
+  std::vector<std::string> names_a, names_b;
+  for (const auto& [n, t] : a) names_a.push_back(n);
+  for (const auto& [n, t] : b) names_b.push_back(n);
+  ASSERT_EQ(names_a, names_b);
+  EXPECT_GE(names_a.size(), 20u);  // 3 points x 6 files, and the envelope's own
+  for (const auto& [name, text] : a) EXPECT_EQ(text, b.at(name)) << name << " differs";
+}
+
+#ifdef ROCKDEM_MPIEXEC
+const std::string kMpirun =
+    std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ") + ROCKDEM_MPIEXEC +
+    " --oversubscribe -n 3 ";
+#endif
+
+const char* kTinyEnvelope =
+    "[specimen]\ncount = 300\nwidth = 0.0155\nheight = 0.031\ngamma_int = 1.3\n"
+    "[test]\ntype = \"ucs\"\n[output]\nplots = false\n";
+
+TEST(JobFarmMpi, TheEnvelopeOnThreeRanksIsTheSerialEnvelopeAndAStoppedOneResumes) {
+#ifndef ROCKDEM_MPIEXEC
+  GTEST_SKIP() << "built without MPI (scripts/setup.sh installs libopenmpi-dev)";
+#else
+  const std::string cfg = tmp("envelope.toml");
+  std::ofstream(cfg) << kTinyEnvelope;
+  const std::string bin = ROCKDEM_BINARY;
+  const std::string serial = tmp("serial"), ranks = tmp("ranks");
+  const std::string common = " --threads 1 --quiet --set specimen.seed=7 ";
+  ASSERT_EQ(shell(bin + " envelope " + cfg + " --confining 0,5,10" + common + "--out " + serial),
+            0);
+  // Two points on three ranks, then all three: the two are kept, only the
+  // third runs, and the directory is the serial one.
+  std::string said;
+  ASSERT_EQ(
+      shell(kMpirun + bin + " envelope " + cfg + " --confining 0,5" + common + "--out " + ranks,
+            &said),
+      0)
+      << said;
+  const auto first = contents(ranks);
+  ASSERT_EQ(
+      shell(kMpirun + bin + " envelope " + cfg + " --confining 0,5,10" + common + "--out " + ranks,
+            &said),
+      0)
+      << said;
+  EXPECT_NE(said.find("2 of 3 points finished"), std::string::npos) << said;
+  EXPECT_EQ(contents(ranks).at("sigma3_0MPa/point.txt"), first.at("sigma3_0MPa/point.txt"));
+  expect_same_directory(serial, ranks);
+#endif
+}
+
+TEST(JobFarmMpi, APointThatFailsOnARankIsReportedAndTheOthersAreKept) {
+#ifndef ROCKDEM_MPIEXEC
+  GTEST_SKIP() << "built without MPI (scripts/setup.sh installs libopenmpi-dev)";
+#else
+  // A cylinder has no side walls: its triaxial points fail, its UCS does not.
+  const std::string cfg = tmp("cylinder.toml");
+  std::ofstream(cfg) << "[specimen]\ncount = 300\nshape = \"cylinder\"\nwidth = 0.0155\n"
+                        "height = 0.031\ngamma_int = 1.3\n[test]\ntype = \"ucs\"\n"
+                        "[output]\nplots = false\n";
+  const std::string out = tmp("cylinder");
+  std::string said;
+  EXPECT_NE(shell(kMpirun + ROCKDEM_BINARY + " envelope " + cfg +
+                      " --confining 0,5,10 --threads 1 --quiet --out " + out,
+                  &said),
+            0);
+  EXPECT_NE(said.find("2 of 3 points of the envelope failed"), std::string::npos) << said;
+  EXPECT_NE(said.find("sigma3 5 MPa: triaxial: needs a prism"), std::string::npos) << said;
+  EXPECT_TRUE(fs::exists(fs::path(out) / "sigma3_0MPa" / "summary.json"));
+  EXPECT_FALSE(fs::exists(fs::path(out) / "sigma3_5MPa"));
+  std::ifstream csv(fs::path(out) / "envelope.csv");
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 2);  // the header and the UCS point
+#endif
+}
+
+}  // namespace
+}  // namespace rockdem::app
