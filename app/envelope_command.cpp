@@ -62,14 +62,18 @@ std::string point_dir(double sigma3) {
   return fmt::format("sigma3_{:g}MPa", sigma3 / kMPa);
 }
 
-// The resolved config of the point at sigma3 (its config.toml): the
-// envelope's, with that test.
-std::string point_config(const std::string& config, std::vector<std::string> set, double sigma3) {
+// The resolved config of the point at sigma3 (its config.toml, and the
+// copy in its summary.json): the envelope's, with that test.
+struct PointConfig {
+  std::string toml, json;
+};
+PointConfig point_config(const std::string& config, std::vector<std::string> set, double sigma3) {
   set.push_back(sigma3 > 0 ? "test.type=triaxial" : "test.type=ucs");
   if (sigma3 > 0) set.push_back(fmt::format("test.confining_stress={:.17g}", sigma3));
   Config cfg = Config::load(config, set);
   read_job_config(cfg);
-  return "# resolved configuration of this point of the envelope\n" + cfg.resolved_toml();
+  return {"# resolved configuration of this point of the envelope\n" + cfg.resolved_toml(),
+          cfg.resolved_json()};
 }
 
 // A point as a farm job: the config and overrides (every rank reads the
@@ -170,10 +174,10 @@ bool load_point(const std::string& dir, EnvelopePoint& p) {
 
 // A point's directory is a run directory as `rockdem run` writes it, with
 // the config of that test (the envelope's, at this sigma3).
-void write_point(const std::string& dir, const std::string& config, const EnvelopePoint& p,
-                 const Packing& packing, const Config& cfg, int threads, bool figures) {
+void write_point(const std::string& dir, const PointConfig& config, const EnvelopePoint& p,
+                 const Packing& packing, int threads, bool figures) {
   prepare_results_dir(dir, true);
-  write_file_atomically((fs::path(dir) / "config.toml").string(), config);
+  write_file_atomically((fs::path(dir) / "config.toml").string(), config.toml);
   write_series_csv((fs::path(dir) / "series.csv").string(), p.run.result.series);
   write_cracks_csv((fs::path(dir) / "cracks.csv").string(), p.run.result.cracks);
   SpecimenSummary sp;
@@ -186,8 +190,7 @@ void write_point(const std::string& dir, const std::string& config, const Envelo
   sp.shape = packing.shape.describe();
   sp.warnings = p.run.warnings;
   write_summary_json((fs::path(dir) / "summary.json").string(), p.sigma3 > 0 ? "triaxial" : "ucs",
-                     sp, p.run.result, p.analysis, CurveAnalysisOptions{}, cfg.resolved_json(),
-                     threads);
+                     sp, p.run.result, p.analysis, CurveAnalysisOptions{}, config.json, threads);
   save_point(dir, p);
   present_results(dir, figures);
 }
@@ -265,7 +268,7 @@ int envelope(const EnvelopeArgs& a) {
   const bool figures = job.output.plots || a.plot;
   EnvelopeResult r;
   r.points.resize(confining.size());
-  std::vector<std::string> configs(confining.size());
+  std::vector<PointConfig> configs(confining.size());
   std::vector<std::size_t> to_run;  // the points not finished yet
   std::vector<std::string> inputs;
   const std::string config_path = fs::absolute(a.config).string();
@@ -274,7 +277,7 @@ int envelope(const EnvelopeArgs& a) {
     p.sigma3 = confining[k];
     configs[k] = point_config(a.config, a.set, p.sigma3);
     const std::string dir = (fs::path(out) / point_dir(p.sigma3)).string();
-    if (resuming && read_text_if_any((fs::path(dir) / "config.toml").string()) == configs[k] &&
+    if (resuming && read_text_if_any((fs::path(dir) / "config.toml").string()) == configs[k].toml &&
         load_point(dir, p))
       continue;
     to_run.push_back(k);
@@ -302,7 +305,7 @@ int envelope(const EnvelopeArgs& a) {
     p.run = decode_point_run(res.output, threads);
     p.analysis = analyse_curve(p.run.result.series);
     ++finished;
-    write_point((fs::path(out) / point_dir(p.sigma3)).string(), configs[to_run[i]], p, packing, cfg,
+    write_point((fs::path(out) / point_dir(p.sigma3)).string(), configs[to_run[i]], p, packing,
                 threads, figures);
     fmt::print(
         "  sigma3 {:7.2f} MPa: peak sigma1 {:8.2f} MPa at {:.3f} %, E {:.1f} GPa, "
@@ -374,7 +377,9 @@ void add_envelope_command(CLI::App& app) {
                   "Reference Hoek-Brown sigma_c,m,s [MPa,-,-] for the plot");
   cmd->add_option("--hb-sigma-c", a->hb_sigma_c,
                   "Fit Hoek-Brown m and s for this sigma_c [MPa] (default: s = 1)");
-  cmd->add_option("--concurrent", a->concurrent, "Tests run at once (default: one per core)");
+  cmd->add_option(
+      "--concurrent", a->concurrent,
+      "Tests run at once, at most --threads (default: one per thread); under mpirun one per rank");
   cmd->add_option("--threads", a->threads, "OpenMP threads in all (default: all cores)")
       ->check(CLI::Range(0, 1024));
   cmd->add_flag("--force", a->force, "Replace the results already in the directory");

@@ -548,7 +548,9 @@ void add_validate_command(CLI::App& app) {
   cmd->add_flag("--fresh", a->fresh, "Run everything again instead of reusing finished runs");
   cmd->add_flag("--report-only", a->report_only,
                 "Start no run: write the report from the finished runs, listing the others");
-  cmd->add_option("--concurrent", a->concurrent, "Runs at once (default: one per core)");
+  cmd->add_option(
+      "--concurrent", a->concurrent,
+      "Runs at once, at most the threads (default: one per thread); under mpirun one per rank");
   cmd->callback([a] { command_exit_code() = validate(*a); });
 }
 
