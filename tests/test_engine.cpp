@@ -18,17 +18,7 @@
 namespace rockdem {
 namespace {
 
-Material test_material() {
-  Material m;
-  m.density = 2640;
-  m.young_eq = 68e9;
-  m.kn_over_ks = 2.5;
-  m.tensile_strength = 8e6;
-  m.cohesion = 80e6;
-  m.friction_angle = deg_to_rad(30);
-  m.residual_friction_angle = deg_to_rad(30);
-  return m;
-}
+using test::test_material;
 
 TEST(Engine, TwoBondedSpheresPulledApartFollowKnAndBreakAtTheTensileLimit) {
   const double ra = 1e-3, rb = 1.5e-3, gap = 2e-4;

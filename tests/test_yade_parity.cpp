@@ -14,6 +14,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -236,6 +237,17 @@ double largest_difference(const Curve& yade, const Curve& ours, double fraction)
 // 50 % (the suite's time; the peak itself is the same).
 constexpr const char* kStopSoonAfterThePeak = " --set test.stop_fraction=0.8";
 
+// The time step YADE ran a recorded curve with, to all its digits (its
+// "time_step"; scripts/parity/yade_lab.py takes it from rockdem's summary
+// of the run it mirrors): the same spheres, the same parameters and the
+// same step, whatever rockdem's own choice of step is now. All the digits
+// matter: the UCS peak on this packing moves by 12 % when the step is
+// rounded to the 6 digits of the CSV's header (a relative change of 4e-8),
+// while the curve up to 70 % of the peak stays within 1.2 %.
+std::string yade_time_step(const std::string& json) {
+  return fmt::format(" --set engine.time_step={:.17g}", json_number(json, "time_step"));
+}
+
 class YadeParity10k : public ::testing::TestWithParam<std::string> {};
 
 // Direct tension on YADE's 10 518-sphere packing for a row of Table 2: the
@@ -246,10 +258,12 @@ TEST_P(YadeParity10k, TensionMatchesYadesRecordedCurve) {
   const std::string out =
       (std::filesystem::temp_directory_path() / ("rockdem_parity_" + gamma)).string();
   std::filesystem::remove_all(out);
-  const std::string cmd =
-      std::string(ROCKDEM_BINARY) + " run " + ROCKDEM_SOURCE_DIR + "/examples/table2-gamma" +
-      gamma + ".toml --set test.type=tension --set specimen.packing=" + kDir +
-      "yade-packing.txt --out " + out + kStopSoonAfterThePeak + " --quiet >/dev/null 2>&1";
+  const std::string cmd = std::string(ROCKDEM_BINARY) + " run " + ROCKDEM_SOURCE_DIR +
+                          "/examples/table2-gamma" + gamma +
+                          ".toml --set test.type=tension --set specimen.packing=" + kDir +
+                          "yade-packing.txt --out " + out + kStopSoonAfterThePeak +
+                          yade_time_step(slurp(kDir + "10k/yade-tension-gamma" + gamma + ".json")) +
+                          " --quiet >/dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   const std::string yade_json = slurp(kDir + "10k/yade-tension-gamma" + gamma + ".json");
   const std::string summary = slurp(out + "/summary.json");
@@ -290,7 +304,7 @@ TEST(YadeParity10kUcs, GraniteMatchesYadesRecordedCurve) {
   const std::string cmd = std::string(ROCKDEM_BINARY) + " run " + config +
                           " --set specimen.packing=" + kDir + "yade-packing.txt" +
                           " --set test.strain_per_transit=8e-6 --out " + out +
-                          kStopSoonAfterThePeak + " --quiet" +
+                          yade_time_step(yade_json) + kStopSoonAfterThePeak + " --quiet" +
                           fmt::format(" --set specimen.gamma_int={}", gamma) + " >/dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   const std::string summary = slurp(out + "/summary.json");

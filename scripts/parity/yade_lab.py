@@ -153,7 +153,7 @@ peak_row = max(rows, key=lambda r: r[2])
 json.dump({"test": kind, "particles": len(ids), "bonds": bonds,
            "coordination_number": 2.0 * bonds / len(ids), "gamma_int": gamma,
            "peak_stress": peak_row[2], "peak_strain": peak_row[1], "steps": O.iter,
-           "seconds_per_step": seconds / max(1, O.iter - 1)},
+           "seconds_per_step": seconds / max(1, O.iter - 1), "time_step": dt},
           open(out + ".json", "w"), indent=1)
 print(kind, "peak %.4g MPa at %.4g %%, N %.3f, %d steps, %.2f ms/step"
       % (peak_row[2] / 1e6, 100 * peak_row[1], 2.0 * bonds / len(ids), O.iter,

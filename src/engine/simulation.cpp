@@ -35,7 +35,7 @@ std::size_t Simulation::bond(double gamma) {
 double Simulation::time_step() {
   if (dt_ <= 0.0 || !dt_checked_) {
     if (neighbors_.due(particles_, walls_)) neighbors_.rebuild(particles_, pairs_, walls_);
-    const double stable = stability_time_step(particles_, pairs_, walls_, material_);
+    const double stable = largest_stable_time_step(particles_, pairs_, walls_, material_);
     if (dt_ > 0.0 && dt_ > stable)
       throw Error(fmt::format(
           "engine.time_step = {:.4g} s is above the stability limit of this specimen ({:.4g} s): "

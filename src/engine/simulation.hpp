@@ -59,6 +59,12 @@ class Simulation {
     dt_ = dt;
     dt_checked_ = false;
   }
+  // The same without the stability check: for measuring where a specimen
+  // becomes unstable (tests/test_time_step.cpp), never for a run.
+  void set_time_step_unchecked(double dt) {
+    dt_ = dt;
+    dt_checked_ = true;
+  }
 
   std::uint64_t step_count() const { return step_; }
   double time() const { return time_; }

@@ -47,9 +47,14 @@ double stability_time_step(const ParticleStore& p, const InteractionStore& pairs
   return dt;
 }
 
+double largest_stable_time_step(const ParticleStore& p, const InteractionStore& pairs,
+                                const std::vector<Wall>& walls, const Material& m) {
+  return kStableMultiple * stability_time_step(p, pairs, walls, m);
+}
+
 double choose_time_step(const ParticleStore& p, const InteractionStore& pairs,
                         const std::vector<Wall>& walls, const Material& m, double safety) {
-  return std::min(safety * pwave_time_step(p, m), stability_time_step(p, pairs, walls, m));
+  return std::min(safety * pwave_time_step(p, m), largest_stable_time_step(p, pairs, walls, m));
 }
 
 }  // namespace rockdem
