@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <deque>
+#include <exception>
 #include <mutex>
 #include <thread>
 #include <utility>
@@ -67,14 +68,14 @@ void MpiFarm::run(const std::string& kind, const std::vector<std::string>& input
   // Rank 0's own share: a thread that takes the next job like any rank.
   std::mutex m;
   std::deque<std::pair<std::size_t, app::FarmResult>> finished_here;
+  std::atomic<bool> local_done{false};
   std::thread local([&] {
-    for (;;) {
-      const std::size_t k = next++;
-      if (k >= n) return;
+    for (std::size_t k; (k = next++) < n;) {
       app::FarmResult r = app::run_farm_job(kind, inputs[k], threads);
       std::lock_guard<std::mutex> lock(m);
       finished_here.emplace_back(k, std::move(r));
     }
+    local_done = true;
   });
 
   int busy = 0;  // ranks with a job
@@ -87,8 +88,20 @@ void MpiFarm::run(const std::string& kind, const std::vector<std::string>& input
   for (int r = 1; r < size_; ++r) hand_out(r);
 
   // Results as they come, from the ranks and from the thread here; done()
-  // is called on this thread only.
-  for (std::size_t received = 0; received < n;) {
+  // is called on this thread only. If done() throws (the results cannot be
+  // written), no new job is handed out, the running ones are waited for,
+  // and the error is passed on.
+  std::exception_ptr failure;
+  auto deliver = [&](std::size_t k, const app::FarmResult& r) {
+    if (failure) return;
+    try {
+      done(k, r);
+    } catch (...) {
+      failure = std::current_exception();
+      next = n;
+    }
+  };
+  for (;;) {
     int flag = 0;
     MPI_Status st;
     if (busy > 0) MPI_Iprobe(MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &flag, &st);
@@ -99,8 +112,7 @@ void MpiFarm::run(const std::string& kind, const std::vector<std::string>& input
       app::FarmResult r;
       in.get(r.ok);
       in.get(r.ok ? r.output : r.error);
-      done(static_cast<std::size_t>(k), r);
-      ++received;
+      deliver(static_cast<std::size_t>(k), r);
       hand_out(st.MPI_SOURCE);
       continue;
     }
@@ -109,14 +121,16 @@ void MpiFarm::run(const std::string& kind, const std::vector<std::string>& input
       auto [k, r] = std::move(finished_here.front());
       finished_here.pop_front();
       lock.unlock();
-      done(k, r);
-      ++received;
+      deliver(k, r);
       continue;
     }
+    // Every job answered: no rank busy, the thread here done, its queue empty.
+    if (busy == 0 && local_done) break;
     lock.unlock();
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   local.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 void MpiFarm::stop_workers() {
