@@ -243,6 +243,8 @@ void write_calibration_json(const std::string& path, const CalibrationTargets& t
   JsonWriter w;
   w.begin_object().field("rockdem_version", ROCKDEM_VERSION);
   w.field("converged", r.converged).field("simulations", r.simulations);
+  // Not converged: the parameters written are those of this simulation.
+  w.field("closest_simulation", r.closest.simulation);
   w.field("tolerance", t.tolerance).field("config", config_name);
   auto values = [&](const char* name, const Measured& m, bool envelope) {
     w.key(name).begin_object();
@@ -269,49 +271,15 @@ void write_calibration_json(const std::string& path, const CalibrationTargets& t
   write_file_atomically(path, w.str() + "\n");
 }
 
-// The closest the search has come so far: a compression test's E, nu and
-// sigma_c with the last tension test's sigma_t, by the largest relative
-// error (what convergence asks to be within the tolerance).
-class ClosestSoFar {
- public:
-  explicit ClosestSoFar(const CalibrationTargets& t) : t_(t) {}
-
-  void add(const CalibrationStep& s) {
-    if (s.probe == Probe::kTension) tension_ = s.measured.tensile_strength;
-    if (s.probe != Probe::kCompression || !std::isfinite(tension_)) return;
-    const Measured& m = s.measured;
-    const std::pair<const char*, double> errors[] = {
-        {"E", m.young_modulus / t_.young_modulus - 1},
-        {"nu", m.poisson_ratio / t_.poisson_ratio - 1},
-        {"sigma_t", tension_ / t_.tensile_strength - 1},
-        {"sigma_c", m.compressive_strength / t_.compressive_strength - 1}};
-    double worst = 0;
-    const char* which = "";
-    for (const auto& [name, e] : errors)
-      if (!(std::abs(e) <= worst)) {  // NaN counts as the worst
-        worst = std::isfinite(e) ? std::abs(e) : 1e300;
-        which = name;
-      }
-    if (worst < best_) {
-      best_ = worst;
-      best_sim_ = s.simulation;
-      which_ = which;
-    }
-  }
-
-  std::string describe() const {
-    if (best_sim_ == 0) return "closest so far: none yet (a tension and a compression test)";
-    return fmt::format("closest so far: sim {} (largest error {:.1f} %, on {})", best_sim_,
-                       100 * best_, which_);
-  }
-
- private:
-  const CalibrationTargets& t_;
-  double tension_ = std::numeric_limits<double>::quiet_NaN();
-  double best_ = 1e308;
-  int best_sim_ = 0;
-  std::string which_;
-};
+// The closest the search has come so far (analysis/calibration.hpp says by
+// what norm), for the progress lines.
+std::string describe(const ClosestSimulation& c) {
+  if (c.simulation == 0)
+    return "closest so far: none yet (a compression and a tension test of the same N, E_eq, "
+           "kn/ks and t)";
+  return fmt::format("closest so far: sim {} (largest error {:.1f} %, on {})", c.simulation,
+                     100 * c.error, c.on);
+}
 
 int calibrate_command(const CalibrateArgs& a) {
   if (a.threads > 0) set_thread_count(a.threads);
@@ -368,15 +336,13 @@ int calibrate_command(const CalibrateArgs& a) {
   fmt::print("first guess (Section 4, step 1): {}\n", describe(start));
   std::fflush(stdout);
   const auto started = std::chrono::steady_clock::now();
-  ClosestSoFar closest(t);
   const CalibrationResult r = calibrate(t, start, std::ref(sims), [&](const CalibrationStep& s) {
-    closest.add(s);
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     const int left = t.max_simulations - s.simulation;
     fmt::print("  sim {:2d} of at most {} [{}] {} -> {}\n", s.simulation, t.max_simulations,
                s.stage, describe(s.params), measured(s.measured, s.probe, t));
-    fmt::print("         {}; {} so far, at most {} more\n", closest.describe(),
+    fmt::print("         {}; {} so far, at most {} more\n", describe(s.closest),
                ProgressLine::duration(elapsed),
                ProgressLine::duration(elapsed / s.simulation * left));
     std::fflush(stdout);

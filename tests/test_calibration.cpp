@@ -111,6 +111,56 @@ TEST(Calibration, GivesUpWithAClearMessageAndKeepsWhatItFound) {
   EXPECT_NE(r.notes.back().find("within 3 simulations"), std::string::npos) << r.notes.back();
 }
 
+TEST(Calibration, WhenTheBudgetEndsTheClosestSimulationIsReturnedNotTheLast) {
+  // A stand-in whose sigma_c overshoots with c, so the search wanders; for
+  // every budget the result must be the closest compression test that has
+  // a tension test of the same N, E_eq, kn/ks and t, found again here.
+  auto wandering = [](const MicroParams& p, Probe probe) {
+    Measured m = stand_in(p, probe);
+    if (probe == Probe::kCompression)
+      m.compressive_strength *= 1.0 + 0.3 * std::sin(p.cohesion / 7e6);
+    return m;
+  };
+  CalibrationTargets t;
+  int budgets_where_closest_is_not_last = 0;
+  for (int budget = 6; budget <= 30; ++budget) {
+    t.max_simulations = budget;
+    const CalibrationResult r = calibrate(t, initial_guess(t), wandering);
+    if (r.converged) continue;
+    int expected = 0, last_compression = 0;
+    double best = 1e300;
+    for (const CalibrationStep& c : r.history) {
+      if (c.probe != Probe::kCompression) continue;
+      last_compression = c.simulation;
+      double sigma_t = std::nan("");
+      for (const CalibrationStep& s : r.history)
+        if (s.simulation < c.simulation && s.probe == Probe::kTension &&
+            s.params.coordination == c.params.coordination &&
+            s.params.young_eq == c.params.young_eq && s.params.kn_over_ks == c.params.kn_over_ks &&
+            s.params.tensile_strength == c.params.tensile_strength)
+          sigma_t = s.measured.tensile_strength;
+      if (!std::isfinite(sigma_t)) continue;
+      const double e =
+          std::max({std::abs(c.measured.young_modulus / t.young_modulus - 1),
+                    std::abs(c.measured.poisson_ratio / t.poisson_ratio - 1),
+                    std::abs(sigma_t / t.tensile_strength - 1),
+                    std::abs(c.measured.compressive_strength / t.compressive_strength - 1)});
+      if (e < best) best = e, expected = c.simulation;
+    }
+    ASSERT_EQ(r.closest.simulation, expected) << "budget " << budget << "\n" << describe(r, t);
+    if (expected == 0) continue;
+    const CalibrationStep& c = r.history[static_cast<std::size_t>(expected - 1)];
+    EXPECT_DOUBLE_EQ(r.closest.error, best);
+    EXPECT_EQ(r.params.cohesion, c.params.cohesion);
+    EXPECT_EQ(r.params.coordination, c.params.coordination);
+    EXPECT_EQ(r.achieved.compressive_strength, c.measured.compressive_strength);
+    EXPECT_NE(r.notes.back().find(fmt::format("simulation {} ", expected)), std::string::npos)
+        << r.notes.back();
+    if (expected != last_compression) ++budgets_where_closest_is_not_last;
+  }
+  EXPECT_GT(budgets_where_closest_is_not_last, 0);  // the case that used to go wrong
+}
+
 constexpr std::size_t kRoundTripSpheres = 300;
 
 // The real thing on a small specimen: known parameters -> measured

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -95,11 +97,41 @@ CalibrationResult calibrate(const CalibrationTargets& T, const MicroParams& star
   MicroParams p = start;
   // Each step aims at half the tolerance, so the final runs land inside it.
   const double aim = 0.5 * T.tolerance;
+  // Tension tests by the parameters that set them, for the closest pair.
+  std::vector<std::pair<MicroParams, double>> tensions;
+  auto same_tension = [](const MicroParams& a, const MicroParams& b) {
+    return a.coordination == b.coordination && a.young_eq == b.young_eq &&
+           a.kn_over_ks == b.kn_over_ks && a.tensile_strength == b.tensile_strength;
+  };
+  auto consider = [&](const MicroParams& params, Measured m, double sigma_t, int simulation) {
+    m.tensile_strength = sigma_t;
+    const std::pair<const char*, double> errors[] = {
+        {"E", m.young_modulus / T.young_modulus - 1},
+        {"nu", m.poisson_ratio / T.poisson_ratio - 1},
+        {"sigma_t", m.tensile_strength / T.tensile_strength - 1},
+        {"sigma_c", m.compressive_strength / T.compressive_strength - 1}};
+    ClosestSimulation c{simulation, 0.0, "", params, m};
+    for (const auto& [name, e] : errors) {
+      const double a = std::isfinite(e) ? std::abs(e) : 1e300;
+      if (a > c.error || c.on.empty()) {
+        c.error = a;
+        c.on = name;
+      }
+    }
+    if (r.closest.simulation == 0 || c.error < r.closest.error) r.closest = c;
+  };
   auto run = [&](const char* stage, Probe probe) {
     if (r.simulations >= T.max_simulations) throw Exhausted{};
     const Measured m = evaluate(p, probe);
     ++r.simulations;
-    r.history.push_back({r.simulations, stage, probe, p, m});
+    if (probe == Probe::kTension) tensions.emplace_back(p, m.tensile_strength);
+    if (probe == Probe::kCompression)
+      for (auto it = tensions.rbegin(); it != tensions.rend(); ++it)
+        if (same_tension(it->first, p)) {
+          consider(p, m, it->second, r.simulations);
+          break;
+        }
+    r.history.push_back({r.simulations, stage, probe, p, m, r.closest});
     if (progress) progress(r.history.back());
     return m;
   };
@@ -191,16 +223,33 @@ CalibrationResult calibrate(const CalibrationTargets& T, const MicroParams& star
     }
   } catch (const Exhausted&) {
     exhausted = true;
-    r.notes.push_back(
-        fmt::format("no convergence within {} simulations: the parameters and "
-                    "properties are those of the last compression test",
-                    T.max_simulations));
+    if (r.closest.simulation > 0)
+      r.notes.push_back(fmt::format(
+          "no convergence within {} simulations: the parameters and properties are those of the "
+          "closest, simulation {} (largest error {:.1f} %, on {})",
+          T.max_simulations, r.closest.simulation, 100 * r.closest.error, r.closest.on));
+    else
+      r.notes.push_back(
+          fmt::format("no convergence within {} simulations, and no compression test yet with a "
+                      "tension test of its parameters: the parameters are those of the last "
+                      "compression test (or the start)",
+                      T.max_simulations));
   }
   r.params = exhausted ? compression_params : p;
   r.achieved = last_compression;
   r.achieved.tensile_strength = last_tension.tensile_strength;
   r.achieved.friction_angle_deg = last_envelope.friction_angle_deg;
   r.achieved.hoek_brown_m = last_envelope.hoek_brown_m;
+  if (exhausted && r.closest.simulation > 0) {
+    r.params = r.closest.params;
+    r.achieved = r.closest.measured;
+    // The envelope, if measured with these very parameters.
+    for (const CalibrationStep& h : r.history)
+      if (h.probe == Probe::kEnvelope && same(h.params, r.params)) {
+        r.achieved.friction_angle_deg = h.measured.friction_angle_deg;
+        r.achieved.hoek_brown_m = h.measured.hoek_brown_m;
+      }
+  }
   r.converged = meets_lab_targets(r.achieved, r.achieved) &&
                 (!envelope || within(envelope_value(r.achieved), envelope_target, T.tolerance));
   return r;

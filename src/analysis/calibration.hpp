@@ -57,17 +57,34 @@ const char* probe_name(Probe p);
 
 using Evaluator = std::function<Measured(const MicroParams&, Probe)>;
 
+// The closest the search has come: a compression test (E, nu, sigma_c)
+// with the tension test (sigma_t) of the same N, E_eq, kn/ks and t (c and
+// phi do not change a tension test's brittle failure much), by the largest
+// relative error on the four lab targets, the norm convergence asks to be
+// within the tolerance.
+struct ClosestSimulation {
+  int simulation = 0;  // of the compression test; 0: none yet
+  double error = 0.0;  // largest |measured / target - 1|
+  std::string on;      // which target: "E", "nu", "sigma_t", "sigma_c"
+  MicroParams params;
+  Measured measured;  // its E, nu, sigma_c and the tension test's sigma_t
+};
+
 struct CalibrationStep {
   int simulation;     // running count, from 1
   std::string stage;  // which of the four steps
   Probe probe;
   MicroParams params;
   Measured measured;
+  ClosestSimulation closest;  // after this step
 };
 
 struct CalibrationResult {
+  // Converged: the parameters found. Not: those of the closest simulation
+  // (or of the last compression test when no pair was measured yet).
   MicroParams params;
-  Measured achieved;  // of the final verification runs
+  Measured achieved;  // what those parameters gave
+  ClosestSimulation closest;
   std::vector<CalibrationStep> history;
   bool converged = false;
   int simulations = 0;
