@@ -131,6 +131,13 @@ class Simulations {
     return run_all({RunJob{a, set, dir}}).front();
   }
 
+  // What a simulation's overrides.txt holds: its --set list, a line each.
+  static std::string overrides_key(const std::vector<std::string>& set) {
+    std::string key;
+    for (const auto& s : set) key += s + "\n";
+    return key;
+  }
+
   // Several at once: those finished before are read back, the rest run on
   // the job farm (one at a time unless there are several).
   std::vector<RunOutcome> run_all(const std::vector<RunJob>& jobs) {
@@ -151,8 +158,6 @@ class Simulations {
     std::string failed;
     FarmPlan plan;
     plan.concurrent = static_cast<int>(todo.size());
-    // One run alone keeps its threads as asked (--threads, or the config's).
-    if (todo.size() == 1) plan.threads_per_job = threads_ > 0 ? threads_ : thread_count();
     run_on_farm(todo, plan, [&](std::size_t i, const RunOutcome& o, const std::string& error) {
       if (!error.empty()) {
         if (failed.empty()) failed = todo[i].dir + ": " + error;
@@ -160,9 +165,8 @@ class Simulations {
       }
       out[which[i]] = o;
       ++runs_;
-      std::string key;
-      for (const auto& s : todo[i].set) key += s + "\n";
-      write_file_atomically((fs::path(todo[i].dir) / "overrides.txt").string(), key);
+      write_file_atomically((fs::path(todo[i].dir) / "overrides.txt").string(),
+                            overrides_key(todo[i].set));
       write_file_atomically((fs::path(todo[i].dir) / "result.txt").string(),
                             fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", o.analysis.peak_stress,
                                         o.analysis.young_modulus, o.analysis.poisson_ratio,
@@ -178,8 +182,7 @@ class Simulations {
   // (they set the range E and nu are read over).
   bool reuse(const RunJob& job, RunOutcome& o) const {
     if (stale_) return false;
-    std::string key;
-    for (const auto& s : job.set) key += s + "\n";
+    const std::string key = overrides_key(job.set);
     Config c = Config::load(job.args.config, job.set);
     read_job_config(c);
     c.reject_unknown();

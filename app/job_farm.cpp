@@ -94,7 +94,9 @@ FarmResult run_farm_job(const std::string& kind, const std::string& input, int t
     if (threads > 0) set_thread_count(threads);
     if (kind == kRunJob) {
       RunJob job = decode_run_job(input);
-      if (threads > 0) job.args.threads = threads;
+      // The farm's share caps what the run asks for; a run that asks for
+      // nothing (-1) takes its config's engine.threads, else the share.
+      if (threads > 0 && job.args.threads > threads) job.args.threads = threads;
       r.output = encode_run_outcome(run_one(job.args, job.set, job.dir));
     } else if (kind == kEnvelopePointJob) {
       r.output = run_envelope_point_job(input, threads);

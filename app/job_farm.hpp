@@ -71,8 +71,8 @@ RunOutcome decode_run_outcome(const std::string& bytes);
 
 // The run_one jobs on the farm; done(k, outcome, error) as each finishes
 // (error empty on success). Returns the outcomes in the order of the jobs
-// (a failed job's is default). Each job's args.threads is used as given,
-// unless the plan or the backend sets the threads.
+// (a failed job's is default). A job's args.threads is capped at the
+// threads the farm gives it (its share of the cores, or the rank's).
 std::vector<RunOutcome> run_on_farm(
     const std::vector<RunJob>& jobs, const FarmPlan& plan,
     const std::function<void(std::size_t, const RunOutcome&, const std::string&)>& done = {});
