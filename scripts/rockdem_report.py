@@ -137,6 +137,9 @@ def run_numbers(summary):
     runrows = [("steps", num(run.get("steps"), "{:,.0f}")),
                ("time step", num(run.get("time_step"), "{:.3g}", 1.0, "s")),
                ("strain rate", num(run.get("strain_rate"), "{:.3g}", 1.0, "1/s")),
+               ("loading", esc(run.get("loading", "constant")) +
+                (" (rate × {:.3g} to {:.3g} of the strain rate)".format(*run["rate_factor_range"])
+                 if run.get("loading") == "adaptive" and run.get("rate_factor_range") else "")),
                ("wall time", num(run.get("wall_seconds"), "{:.1f}", 1.0, "s")),
                ("OpenMP threads", num(run.get("threads"), "{:.0f}")),
                ("stopped because", esc(run.get("stop_reason", "—")))]

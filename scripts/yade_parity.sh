@@ -57,7 +57,9 @@ mkdir -p "$out" tests/parity/10k
 side_by_side() {  # name config test [--set ...]
   local name=$1 config=$2 test=$3
   shift 3
-  build/rockdem run "$config" --set test.type="$test" --set specimen.packing="$packing" "$@" \
+  # YADE loads at a constant rate: so does rockdem here (test.loading).
+  build/rockdem run "$config" --set test.type="$test" --set specimen.packing="$packing" \
+    --set test.loading=constant "$@" \
     --out "$out/rockdem-$name" --force --quiet
   yade_run scripts/parity/yade_lab.py "$root/$out/rockdem-$name" "$root/$out/yade-$name"
   "$py" scripts/parity/compare.py "$out/rockdem-$name" "$out/yade-$name" --label "$name" \

@@ -236,6 +236,8 @@ double largest_difference(const Curve& yade, const Curve& ours, double fraction)
 // once the stress has fallen to 80 % of the peak rather than the default
 // 50 % (the suite's time; the peak itself is the same).
 constexpr const char* kStopSoonAfterThePeak = " --set test.stop_fraction=0.8";
+// YADE loads at a constant rate: so does rockdem here (not its adaptive rate).
+constexpr const char* kConstantRate = " --set test.loading=constant";
 
 // The time step YADE ran a recorded curve with, to all its digits (its
 // "time_step"; scripts/parity/yade_lab.py takes it from rockdem's summary
@@ -261,7 +263,7 @@ TEST_P(YadeParity10k, TensionMatchesYadesRecordedCurve) {
   const std::string cmd = std::string(ROCKDEM_BINARY) + " run " + ROCKDEM_SOURCE_DIR +
                           "/examples/table2-gamma" + gamma +
                           ".toml --set test.type=tension --set specimen.packing=" + kDir +
-                          "yade-packing.txt --out " + out + kStopSoonAfterThePeak +
+                          "yade-packing.txt --out " + out + kStopSoonAfterThePeak + kConstantRate +
                           yade_time_step(slurp(kDir + "10k/yade-tension-gamma" + gamma + ".json")) +
                           " --quiet >/dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
@@ -301,11 +303,11 @@ TEST(YadeParity10kUcs, GraniteMatchesYadesRecordedCurve) {
     for (std::string line; std::getline(in, line);)
       if (line.rfind("coordination", 0) != 0) to << line << '\n';
   }
-  const std::string cmd = std::string(ROCKDEM_BINARY) + " run " + config +
-                          " --set specimen.packing=" + kDir + "yade-packing.txt" +
-                          " --set test.strain_per_transit=8e-6 --out " + out +
-                          yade_time_step(yade_json) + kStopSoonAfterThePeak + " --quiet" +
-                          fmt::format(" --set specimen.gamma_int={}", gamma) + " >/dev/null 2>&1";
+  const std::string cmd =
+      std::string(ROCKDEM_BINARY) + " run " + config + " --set specimen.packing=" + kDir +
+      "yade-packing.txt" + " --set test.strain_per_transit=8e-6 --out " + out +
+      yade_time_step(yade_json) + kStopSoonAfterThePeak + kConstantRate + " --quiet" +
+      fmt::format(" --set specimen.gamma_int={}", gamma) + " >/dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   const std::string summary = slurp(out + "/summary.json");
   EXPECT_EQ(json_number(summary, "bonds"), json_number(yade_json, "bonds"));

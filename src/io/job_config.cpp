@@ -99,6 +99,14 @@ JobConfig read_job_config(Config& c) {
     job.tension.strain_per_transit = job.ucs.strain_per_transit = job.triaxial.strain_per_transit =
         *s;
   }
+  // The adaptive loading rate (lab/loading_rate.hpp) unless the rate is
+  // given: a rate given is a rate held.
+  LoadingRateOptions& lr = job.lab.loading_rate;
+  lr.adaptive = c.text(t, "loading", rate > 0.0 ? "constant" : "adaptive",
+                       {"adaptive", "constant"}) == "adaptive";
+  lr.fastest = c.number(t, "fastest_rate_factor", lr.fastest, Range::closed(1.0, 100.0));
+  lr.slowest = c.number(t, "slowest_rate_factor", lr.slowest, Range::open_closed(0.0, 1.0));
+  lr.damage_per_strain = c.number(t, "damage_per_strain", lr.damage_per_strain, Range::positive());
   // Every test's keys are read whatever the type, so that switching the type
   // with --set test.type=... never turns a key into an unknown one.
   job.tension.zone_fraction = c.number(t, "zone_fraction", 0.1, Range::open(0.0, 0.4));

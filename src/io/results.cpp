@@ -144,12 +144,12 @@ void write_file_atomically(const std::string& path, const std::string& text) {
 void write_series_csv(const std::string& path, const std::vector<Measurement>& series) {
   std::string out =
       "step,time,axial_strain,lateral_strain,volumetric_strain,axial_stress,lateral_stress,"
-      "tensile_cracks,shear_cracks,kinetic_energy,unbalanced_force_ratio\n";
+      "tensile_cracks,shear_cracks,kinetic_energy,unbalanced_force_ratio,rate_factor\n";
   for (const Measurement& m : series)
-    out += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.6g},{:.6g}\n", m.step,
-                       m.time, m.axial_strain, m.lateral_strain, m.volumetric_strain,
+    out += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.6g},{:.6g},{:.6g}\n",
+                       m.step, m.time, m.axial_strain, m.lateral_strain, m.volumetric_strain,
                        m.axial_stress, m.lateral_stress, m.tensile_cracks, m.shear_cracks,
-                       m.kinetic_energy, m.unbalanced);
+                       m.kinetic_energy, m.unbalanced, m.rate_factor);
   write_file_atomically(path, out);
 }
 
@@ -217,6 +217,11 @@ void write_summary_json(const std::string& path, const std::string& test, const 
 
   w.key("run").begin_object();
   w.field("time_step", r.time_step).field("steps", r.steps).field("strain_rate", r.strain_rate);
+  // The loading rate: the base strain_rate times each record's rate_factor.
+  w.field("loading", r.adaptive_rate ? "adaptive" : "constant");
+  const RateFactorRange factors = rate_factor_range(r.series);
+  w.key("rate_factor_range").begin_array().value(factors.slowest).value(factors.fastest);
+  w.end_array();
   w.field("wall_seconds", r.wall_seconds).field("threads", threads);
   w.field("stop_reason", r.stop_reason);
   w.field("neighbor_rebuilds", r.neighbor_rebuilds);

@@ -31,7 +31,11 @@ bool PeakTracker::update(double strain, double stress, double min_peak_strain) {
 }
 
 LabRun::LabRun(LabTest& test, Simulation& sim, const LabOptions& options)
-    : test_(test), sim_(sim), o_(options), peak_(options.stop_fraction) {}
+    : test_(test),
+      sim_(sim),
+      o_(options),
+      peak_(options.stop_fraction),
+      rate_(options.loading_rate, 0) {}
 
 const LabResult& LabRun::run(const std::function<void(const Progress&)>& progress,
                              const RecordHook& on_record) {
@@ -39,15 +43,17 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   if (!started_) {
+    rate_ = LoadingRate(o_.loading_rate, sim_.interactions().count(InteractionKind::kBond));
+    test_.set_rate_factor(sim_, rate_.factor());  // before setup: the start velocities use it
     test_.setup(sim_);
     res_.time_step = sim_.time_step();
     res_.strain_rate = test_.strain_rate();
-    every_ = static_cast<std::uint64_t>(std::clamp(
-        std::round(o_.record_strain / (test_.strain_rate() * res_.time_step)), 1.0, 1e15));
-    cracks_seen_ = sim_.cracks().size();
+    set_rate(rate_.factor());
+    cracks_seen_ = cracks_at_record_ = sim_.cracks().size();
     first_step_ = sim_.step_count();
     started_ = true;
   }
+  res_.adaptive_rate = o_.loading_rate.adaptive;
   res_.stop_reason.clear();
   res_.interrupted = false;
   since_peak_ = -1.0;
@@ -66,7 +72,7 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
       break;
     }
     // The unbalanced-force ratio of a record needs the slot forces of its step.
-    if ((loading_steps_ + 1) % every_ == 0 || sim_.step_count() + 1 - first_step_ >= o_.max_steps)
+    if (since_record_ + 1 >= every_ || sim_.step_count() + 1 - first_step_ >= o_.max_steps)
       sim_.keep_slot_forces();
     sim_.step();
     threads.step_done();
@@ -88,15 +94,22 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
       continue;
     }
     ++loading_steps_;
+    ++since_record_;
     sum_axial_ += test_.axial_stress(sim_);
     sum_lateral_ += test_.lateral_stress(sim_);
     ++summed_;
     // The step limit holds between records too (a record interval can be
     // long when the time step is tiny).
-    if (loading_steps_ % every_ != 0 && done < o_.max_steps) continue;
+    if (since_record_ < every_ && done < o_.max_steps) continue;
 
+    const double strain_before = res_.series.empty() ? 0.0 : res_.series.back().axial_strain;
     record();
     const Measurement& m = res_.series.back();
+    // The loading rate for the next interval, from the bonds that broke in
+    // this one.
+    set_rate(
+        rate_.update(sim_.cracks().size() - cracks_at_record_, m.axial_strain - strain_before));
+    cracks_at_record_ = sim_.cracks().size();
     const double q = m.axial_stress - m.lateral_stress;
     if (peak_.update(m.axial_strain, q, 20.0 * o_.record_strain))
       res_.stop_reason = "stress fell below the set fraction of the peak";
@@ -119,9 +132,13 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
       p.stress = q;
       p.peak = peak_.peak();
       p.cracks = sim_.cracks().size();
-      // The strain limit bounds the end at the loading's constant rate.
-      const double eps = std::max(m.axial_strain, 1e-12);
-      p.eta_max_seconds = std::max(0.0, secs * (o_.max_strain - eps) / eps);
+      // The strain limit bounds the end: the rest of it at the slowest rate
+      // the loading can take.
+      const double slowest = o_.loading_rate.adaptive ? o_.loading_rate.slowest : 1.0;
+      const double left_steps =
+          (o_.max_strain - m.axial_strain) / (slowest * res_.strain_rate * res_.time_step);
+      p.eta_max_seconds =
+          p.steps_per_second > 0 ? std::max(0.0, left_steps / p.steps_per_second) : -1.0;
       p.past_peak = peak_.past_peak() && peak_.peak() > 0;
       if (!p.past_peak) {
         since_peak_ = -1.0;
@@ -157,7 +174,14 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
   return res_;
 }
 
+void LabRun::set_rate(double factor) {
+  test_.set_rate_factor(sim_, factor);
+  every_ = static_cast<std::uint64_t>(std::clamp(
+      std::round(o_.record_strain / (factor * res_.strain_rate * res_.time_step)), 1.0, 1e15));
+}
+
 void LabRun::record() {
+  since_record_ = 0;
   Measurement m;
   m.step = sim_.step_count();
   m.time = sim_.time();
@@ -171,6 +195,7 @@ void LabRun::record() {
   m.shear_cracks = sim_.shear_cracks();
   m.kinetic_energy = kinetic_energy(sim_.particles());
   m.unbalanced = sim_.unbalanced_force_ratio();
+  m.rate_factor = rate_.factor();  // the rate of the interval this record closes
   res_.series.push_back(m);
 }
 
@@ -184,6 +209,9 @@ void LabRun::save(ArchiveWriter& a) const {
   a.put(peak_);
   a.put(started_);
   a.put(every_);
+  a.put(since_record_);
+  a.put(cracks_at_record_);
+  rate_.save(a);
   a.put(first_step_);
   a.put(loading_steps_);
   a.put(summed_);
@@ -208,6 +236,9 @@ void LabRun::load(ArchiveReader& a) {
   a.get(peak_);
   a.get(started_);
   a.get(every_);
+  a.get(since_record_);
+  a.get(cracks_at_record_);
+  rate_.load(a);
   a.get(first_step_);
   a.get(loading_steps_);
   a.get(summed_);

@@ -43,8 +43,9 @@ struct LabResult {
   std::uint64_t steps = 0;
   double time_step = 0.0;
   double wall_seconds = 0.0;
-  double strain_rate = 0.0;
-  StageTimes stage_seconds;  // wall time per stage of step()
+  double strain_rate = 0.0;    // the base rate [1/s]; each record has its factor on it
+  bool adaptive_rate = false;  // lab/loading_rate.hpp
+  StageTimes stage_seconds;    // wall time per stage of step()
   std::uint64_t neighbor_rebuilds = 0;
   // Steps that AdaptiveThreads ran with fewer threads than asked for, in
   // this process (not kept by a checkpoint).
@@ -99,6 +100,7 @@ class LabRun {
  private:
   double since_peak_ = -1.0;  // wall seconds of run() at the first report past the peak
   void record();
+  void set_rate(double factor);
   void report(const std::function<void(const Progress&)>& progress, bool last);
 
   LabTest& test_;
@@ -106,8 +108,12 @@ class LabRun {
   LabOptions o_;
   LabResult res_;
   PeakTracker peak_;
+  LoadingRate rate_;
   bool started_ = false;
-  std::uint64_t every_ = 1, first_step_ = 0, loading_steps_ = 0, summed_ = 0;
+  // Steps between two records (every_, set by the rate so that records are
+  // record_strain apart) and since the last one.
+  std::uint64_t every_ = 1, since_record_ = 0, first_step_ = 0, loading_steps_ = 0, summed_ = 0;
+  std::size_t cracks_at_record_ = 0;
   std::size_t cracks_seen_ = 0;
   double sum_axial_ = 0.0, sum_lateral_ = 0.0;
   double wall_before_ = 0.0;  // wall seconds of the part run before a resume

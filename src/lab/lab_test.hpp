@@ -19,6 +19,7 @@
 #include "core/serialize.hpp"
 #include "engine/simulation.hpp"
 #include "geometry/specimen_shape.hpp"
+#include "lab/loading_rate.hpp"
 
 namespace rockdem {
 
@@ -33,6 +34,7 @@ struct Measurement {
   std::size_t tensile_cracks = 0, shear_cracks = 0;
   double kinetic_energy = 0.0;  // [J]
   double unbalanced = 0.0;      // unbalanced-force ratio
+  double rate_factor = 1.0;     // the loading rate over the test's base rate (loading_rate.hpp)
 };
 
 // The default loading rate: quasi-static means the specimen sees a tiny
@@ -53,6 +55,20 @@ inline AxialExtent axial_extent(const ParticleStore& p) {
   return e;
 }
 
+// The slowest and the fastest rate_factor of a record ({1, 1} for none).
+struct RateFactorRange {
+  double slowest = 1.0, fastest = 1.0;
+};
+inline RateFactorRange rate_factor_range(const std::vector<Measurement>& series) {
+  if (series.empty()) return {};
+  RateFactorRange r{series.front().rate_factor, series.front().rate_factor};
+  for (const Measurement& m : series) {
+    r.slowest = std::min(r.slowest, m.rate_factor);
+    r.fastest = std::max(r.fastest, m.rate_factor);
+  }
+  return r;
+}
+
 inline constexpr double kTensionStrainPerTransit = 2.0e-6;
 inline constexpr double kCompressionStrainPerTransit = 4.0e-6;
 inline double quasi_static_strain_rate(const Material& m, double length,
@@ -69,6 +85,8 @@ struct LabOptions {
   // Step with fewer OpenMP threads while they are faster (a busy machine):
   // core/adaptive_threads.hpp. The results are the same either way.
   bool adapt_threads = true;
+  // Fast while no bond breaks, slow in crack bursts (lab/loading_rate.hpp).
+  LoadingRateOptions loading_rate;
 };
 
 class LabTest {
@@ -89,8 +107,11 @@ class LabTest {
   // False while a preparation stage (isotropic compression) runs: no record,
   // no stop rule.
   virtual bool loading() const { return true; }
-  // Axial strain rate used [1/s].
+  // The base axial strain rate [1/s] (the quasi-static default or the
+  // configured rate) and the factor on it the loading runs at now: the
+  // adaptive loading rate sets it between records.
   virtual double strain_rate() const = 0;
+  virtual void set_rate_factor(Simulation& sim, double factor) = 0;
   // The test's own state for checkpoints (after setup()).
   virtual void save(ArchiveWriter& a) const = 0;
   virtual void load(ArchiveReader& a) = 0;

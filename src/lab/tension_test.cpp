@@ -36,13 +36,13 @@ void TensionTest::setup(Simulation& sim) {
       // The free length starts with the velocity field of the uniform strain
       // rate (YADE's UniaxialStrainer with setSpeeds), not at rest: no wave
       // from the ends at the first step.
-      p.vel[i] = {0.0, 0.0, speed_ * (z - mid) / (0.5 * free_length_)};
+      p.vel[i] = {0.0, 0.0, factor_ * speed_ * (z - mid) / (0.5 * free_length_)};
       continue;
     }
     const bool top = z >= shape_.height - zone;
     (top ? top_ : bottom_).push_back(static_cast<std::uint32_t>(i));
     p.flags[i] |= kVelocityDriven;
-    p.vel[i] = {0.0, 0.0, top ? speed_ : -speed_};
+    p.vel[i] = {0.0, 0.0, (top ? 1.0 : -1.0) * factor_ * speed_};
     p.angvel[i] = {};
     in_zone[i] = 1;
   }
@@ -57,16 +57,26 @@ void TensionTest::setup(Simulation& sim) {
       pairs.unbreakable[k] = 1;
   // Lateral strain over the middle half of the free length.
   gauge_ = BandGauge(p, lo + mid - 0.25 * free_length_, lo + mid + 0.25 * free_length_);
-  start_step_ = sim.step_count();
-  dt_ = sim.time_step();
+}
+
+void TensionTest::control(Simulation& sim) {
+  // The zones move rigidly: their separation grows by 2 v dt a step.
+  separation_ += 2.0 * factor_ * speed_ * sim.time_step();
+}
+
+void TensionTest::set_rate_factor(Simulation& sim, double factor) {
+  factor_ = factor;
+  ParticleStore& p = sim.particles();
+  for (std::uint32_t i : top_) p.vel[i].z = factor_ * speed_;
+  for (std::uint32_t i : bottom_) p.vel[i].z = -factor_ * speed_;
 }
 
 void TensionTest::save(ArchiveWriter& a) const {
   a.put(rate_);
   a.put(free_length_);
   a.put(speed_);
-  a.put(start_step_);
-  a.put(dt_);
+  a.put(factor_);
+  a.put(separation_);
   a.put(top_);
   a.put(bottom_);
   gauge_.save(a);
@@ -76,17 +86,15 @@ void TensionTest::load(ArchiveReader& a) {
   a.get(rate_);
   a.get(free_length_);
   a.get(speed_);
-  a.get(start_step_);
-  a.get(dt_);
+  a.get(factor_);
+  a.get(separation_);
   a.get(top_);
   a.get(bottom_);
   gauge_.load(a);
 }
 
-double TensionTest::axial_strain(const Simulation& sim) const {
-  // The zones move rigidly: their separation grows by 2 v t exactly.
-  const double t = static_cast<double>(sim.step_count() - start_step_) * dt_;
-  return 2.0 * speed_ * t / free_length_;
+double TensionTest::axial_strain(const Simulation&) const {
+  return separation_ / free_length_;
 }
 
 double TensionTest::axial_stress(const Simulation& sim) const {

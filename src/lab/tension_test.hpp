@@ -25,12 +25,13 @@ class TensionTest final : public LabTest {
 
   std::string name() const override { return "tension"; }
   void setup(Simulation& sim) override;
-  void control(Simulation&) override {}
+  void control(Simulation& sim) override;
   double axial_strain(const Simulation& sim) const override;
   double axial_stress(const Simulation& sim) const override;
   double lateral_stress(const Simulation&) const override { return 0.0; }
   void strains(const Simulation& sim, double& lateral, double& volumetric) const override;
   double strain_rate() const override { return rate_; }
+  void set_rate_factor(Simulation& sim, double factor) override;
   void save(ArchiveWriter& a) const override;
   void load(ArchiveReader& a) override;
 
@@ -43,9 +44,9 @@ class TensionTest final : public LabTest {
   TensionOptions options_;
   double rate_;
   double free_length_;
-  double speed_ = 0.0;  // of each zone [m/s]
-  std::uint64_t start_step_ = 0;
-  double dt_ = 0.0;
+  double speed_ = 0.0;       // of each zone at the base rate [m/s]
+  double factor_ = 1.0;      // on it (set_rate_factor)
+  double separation_ = 0.0;  // how far the zones have moved apart [m]
   std::vector<std::uint32_t> top_, bottom_;
   BandGauge gauge_;
 };

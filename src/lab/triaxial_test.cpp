@@ -97,8 +97,8 @@ void TriaxialTest::control(Simulation& sim) {
   if (extent0_[2] == 0.0)
     for (int a = 0; a < 3; ++a) extent0_[a] = extent(sim, a);
   for (int k = 0; k < 4; ++k) servo_[k].control(walls[first_wall_ + k], area(sim, k / 2), s3, dt);
-  walls[first_wall_ + 4].velocity = +axial_speed_;
-  walls[first_wall_ + 5].velocity = -axial_speed_;
+  walls[first_wall_ + 4].velocity = +factor_ * axial_speed_;
+  walls[first_wall_ + 5].velocity = -factor_ * axial_speed_;
 }
 
 void TriaxialTest::save(ArchiveWriter& a) const {
@@ -110,6 +110,7 @@ void TriaxialTest::save(ArchiveWriter& a) const {
   a.put(settled_steps_);
   a.put(iso_volumetric_);
   a.put(axial_speed_);
+  a.put(factor_);
   a.put(first_wall_);
 }
 
@@ -122,6 +123,7 @@ void TriaxialTest::load(ArchiveReader& a) {
   a.get(settled_steps_);
   a.get(iso_volumetric_);
   a.get(axial_speed_);
+  a.get(factor_);
   a.get(first_wall_);
 }
 

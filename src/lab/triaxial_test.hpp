@@ -33,6 +33,7 @@ class TriaxialTest final : public LabTest {
   void strains(const Simulation& sim, double& lateral, double& volumetric) const override;
   bool loading() const override { return axial_stage_; }
   double strain_rate() const override { return rate_; }
+  void set_rate_factor(Simulation&, double factor) override { factor_ = factor; }
   void save(ArchiveWriter& a) const override;
   void load(ArchiveReader& a) override;
 
@@ -54,7 +55,8 @@ class TriaxialTest final : public LabTest {
   bool axial_stage_ = false;
   int settled_steps_ = 0;
   double iso_volumetric_ = 0.0;
-  double axial_speed_ = 0.0;
+  double axial_speed_ = 0.0;  // of each platen at the base rate
+  double factor_ = 1.0;       // on it (set_rate_factor)
   std::size_t first_wall_ = 0;
 };
 

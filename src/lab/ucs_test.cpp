@@ -21,7 +21,7 @@ void UcsTest::setup(Simulation& sim) {
   height0_ = hi - lo;
   if (rate_ <= 0.0)
     rate_ = quasi_static_strain_rate(sim.material(), height0_, options_.strain_per_transit);
-  const double speed = 0.5 * rate_ * height0_;
+  const double speed = 0.5 * factor_ * rate_ * height0_;
   Wall bottom;
   bottom.axis = 2;
   bottom.side = +1;
@@ -43,6 +43,7 @@ void UcsTest::setup(Simulation& sim) {
 
 void UcsTest::save(ArchiveWriter& a) const {
   a.put(rate_);
+  a.put(factor_);
   a.put(height0_);
   a.put(bottom_);
   a.put(top_);
@@ -51,10 +52,19 @@ void UcsTest::save(ArchiveWriter& a) const {
 
 void UcsTest::load(ArchiveReader& a) {
   a.get(rate_);
+  a.get(factor_);
   a.get(height0_);
   a.get(bottom_);
   a.get(top_);
   gauge_.load(a);
+}
+
+void UcsTest::set_rate_factor(Simulation& sim, double factor) {
+  factor_ = factor;
+  if (height0_ <= 0.0) return;  // not set up yet: setup() uses it
+  const double speed = 0.5 * factor * rate_ * height0_;
+  sim.walls()[bottom_].velocity = +speed;
+  sim.walls()[top_].velocity = -speed;
 }
 
 double UcsTest::axial_strain(const Simulation& sim) const {

@@ -26,6 +26,7 @@ class UcsTest final : public LabTest {
   double lateral_stress(const Simulation&) const override { return 0.0; }
   void strains(const Simulation& sim, double& lateral, double& volumetric) const override;
   double strain_rate() const override { return rate_; }
+  void set_rate_factor(Simulation& sim, double factor) override;
   void save(ArchiveWriter& a) const override;
   void load(ArchiveReader& a) override;
 
@@ -33,6 +34,7 @@ class UcsTest final : public LabTest {
   SpecimenShape shape_;
   UcsOptions options_;
   double rate_;
+  double factor_ = 1.0;  // on rate_ (set_rate_factor)
   double height0_ = 0.0;
   std::size_t bottom_ = 0, top_ = 1;  // wall indices
   BandGauge gauge_;

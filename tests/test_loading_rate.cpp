@@ -1,0 +1,208 @@
+// The adaptive loading rate (lab/loading_rate.hpp): the controller on its
+// own, then in a lab test.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "analysis/curve_analysis.hpp"
+#include "helpers.hpp"
+#include "lab/lab_job.hpp"
+#include "lab/loading_rate.hpp"
+
+namespace rockdem {
+namespace {
+
+constexpr std::size_t kBonds = 10000;
+constexpr double kRecord = 2e-6;  // strain of a record interval
+
+// The cracks that give `damage` broken bonds per bond per unit strain over
+// one record interval.
+std::size_t cracks_for(double damage) {
+  return static_cast<std::size_t>(std::lround(damage * kBonds * kRecord));
+}
+
+TEST(LoadingRate, WhileNoBondBreaksTheLoadingRunsAtTheFastestRate) {
+  LoadingRateOptions o;
+  LoadingRate rate(o, kBonds);
+  EXPECT_EQ(rate.factor(), o.fastest);
+  for (int k = 0; k < 50; ++k) EXPECT_EQ(rate.update(0, kRecord), o.fastest);
+}
+
+TEST(LoadingRate, SteadyDamageSetsTheRateThatGivesTheTargetDamagePerStrain) {
+  LoadingRateOptions o;
+  o.damage_per_strain = 150.0;
+  for (double damage : {100.0, 150.0, 300.0}) {
+    LoadingRate rate(o, kBonds);
+    double f = 0.0;
+    for (int k = 0; k < 100; ++k) f = rate.update(cracks_for(damage), kRecord);
+    // 100 per strain -> 1.5 (within the clamp), 150 -> 1, 300 -> 0.5.
+    EXPECT_NEAR(f, o.damage_per_strain / damage, 1e-12) << damage;
+  }
+}
+
+TEST(LoadingRate, ABurstSlowsTheLoadingAtOnceAndItRecoversGradually) {
+  LoadingRateOptions o;
+  LoadingRate rate(o, kBonds);
+  ASSERT_EQ(rate.update(0, kRecord), o.fastest);
+  // One record with a burst of cracks: the slowest rate from the next record.
+  EXPECT_EQ(rate.update(cracks_for(100.0 * o.damage_per_strain), kRecord), o.slowest);
+  // Quiet again: the window still holds the burst for `window` records, then
+  // the rate rises by at most `rise` a record.
+  double f = o.slowest;
+  for (std::size_t k = 1; k < o.window; ++k) EXPECT_EQ(rate.update(0, kRecord), o.slowest);
+  for (int k = 0; k < 5; ++k) {
+    const double next = rate.update(0, kRecord);
+    EXPECT_NEAR(next, std::min(o.fastest, o.rise * f), 1e-12);
+    f = next;
+  }
+}
+
+TEST(LoadingRate, ConstantLoadingNeverChangesTheRate) {
+  LoadingRateOptions o;
+  o.adaptive = false;
+  LoadingRate rate(o, kBonds);
+  EXPECT_EQ(rate.factor(), 1.0);
+  EXPECT_EQ(rate.update(0, kRecord), 1.0);
+  EXPECT_EQ(rate.update(cracks_for(1e4), kRecord), 1.0);
+}
+
+TEST(LoadingRate, TheStateSurvivesACheckpoint) {
+  LoadingRateOptions o;
+  LoadingRate a(o, kBonds);
+  a.update(cracks_for(200.0), kRecord);
+  a.update(cracks_for(50.0), kRecord);
+  ArchiveWriter w;
+  a.save(w);
+  LoadingRate b(o, 0);
+  ArchiveReader r(w.bytes());
+  b.load(r);
+  EXPECT_EQ(b.factor(), a.factor());
+  for (std::size_t c : {0, 7, 2, 30, 0}) EXPECT_EQ(b.update(c, kRecord), a.update(c, kRecord)) << c;
+}
+
+// The lab tests below: the suite's granite-like material at gamma 1.5 on
+// 1 000 spheres.
+LabJob quasi_static_job(const std::string& test) {
+  LabJob job;
+  job.material = test::test_material();
+  job.bonding.gamma = 1.5;
+  job.test = test;
+  job.lab.stop_fraction = 0.5;
+  return job;
+}
+
+// In a lab test: the recorded strain is the strain the loading applied,
+// whatever the rate did, and the records stay record_strain apart.
+TEST(LoadingRate, TheRecordedStrainIsTheZonesSeparationWhateverTheRate) {
+  const LabJob job = quasi_static_job("tension");
+  const Packing& packing = test::small_packing(1000);
+  // A particle of each end zone (they move rigidly), picked at the first record.
+  std::uint32_t top = 0, bottom = 0;
+  double gap0 = 0.0, strain0 = 0.0, free_length = 0.0;
+  std::vector<double> applied, recorded;
+  const LabJobResult out = run_lab_job(packing, job, {}, [&](const LabRun& r) {
+    const ParticleStore& p = r.sim().particles();
+    const double strain = r.result().series.back().axial_strain;
+    if (r.result().series.size() == 1) {
+      for (std::uint32_t i = 0; i < p.size(); ++i) {
+        if (!(p.flags[i] & kVelocityDriven)) continue;
+        if (p.pos[i].z > p.pos[top].z) top = i;
+        if (p.pos[i].z < p.pos[bottom].z) bottom = i;
+      }
+      gap0 = p.pos[top].z - p.pos[bottom].z;
+      strain0 = strain;
+      free_length = packing.shape.height * (1.0 - 2.0 * job.tension.zone_fraction);
+    }
+    applied.push_back((p.pos[top].z - p.pos[bottom].z - gap0) / free_length);
+    recorded.push_back(strain - strain0);
+  });
+  const auto& series = out.result.series;
+  ASSERT_GT(series.size(), 20u);
+  const RateFactorRange factors = rate_factor_range(series);
+  EXPECT_EQ(factors.fastest, job.lab.loading_rate.fastest);  // the elastic start
+  EXPECT_LT(factors.slowest, 1.0);                           // cracking slowed it
+  for (std::size_t k = 1; k < series.size(); ++k) {
+    // To the round-off of the positions (~1e-17 m a step over ~1e4 steps),
+    // far below a record interval: a wrong factor would be off by a part of one.
+    EXPECT_NEAR(recorded[k], applied[k], 1e-5 * job.lab.record_strain) << k;
+    if (k + 1 < series.size()) {  // the last record may close a partial interval
+      EXPECT_NEAR(series[k].axial_strain - series[k - 1].axial_strain, job.lab.record_strain,
+                  0.05 * job.lab.record_strain)
+          << k;
+    }
+  }
+}
+
+// Quasi-static: the adaptive default against a constant loading at half the
+// base rate, on the same specimen. Direct tension is brittle and repeatable:
+// its peak and modulus hold to 1 %, in fewer steps. A compression test's peak
+// is not repeatable on one specimen (a 2 % change of the time step moves a
+// 10 000-sphere UCS peak at half the base rate from 191 to 165 MPa:
+// docs/loading_rate.md), so here its rising curve is compared, where the
+// adaptive rate changes most.
+LabJob at_half_the_base_rate(LabJob job) {
+  job.lab.loading_rate.adaptive = false;
+  job.tension.strain_per_transit *= 0.5;
+  job.ucs.strain_per_transit *= 0.5;
+  return job;
+}
+
+double peak(const LabResult& r) {
+  double p = 0.0;
+  for (const Measurement& m : r.series) p = std::max(p, m.axial_stress - m.lateral_stress);
+  return p;
+}
+
+TEST(LoadingRate, TensionPeakAndModulusHoldAtHalfTheRateInFewerSteps) {
+  const LabJob job = quasi_static_job("tension");
+  const LabJobResult fast = run_lab_job(test::small_packing(1000), job);
+  const LabJobResult slow = run_lab_job(test::small_packing(1000), at_half_the_base_rate(job));
+  EXPECT_NEAR(peak(fast.result) / peak(slow.result), 1.0, 0.01);
+  CurveAnalysisOptions o;
+  o.compression = false;
+  const CurveAnalysis a = analyse_curve(fast.result.series, o);
+  const CurveAnalysis b = analyse_curve(slow.result.series, o);
+  EXPECT_NEAR(a.young_modulus / b.young_modulus, 1.0, 0.01);
+  // The constant base rate would take half the slow run's steps: the
+  // adaptive one takes fewer (measured: 0.45 of the slow run's).
+  EXPECT_LT(static_cast<double>(fast.result.steps), 0.5 * static_cast<double>(slow.result.steps));
+}
+
+TEST(LoadingRate, UcsRisingCurveHoldsAtHalfTheRate) {
+  LabJob job = quasi_static_job("ucs");
+  job.lab.max_strain = 0.002;  // the rising part: peak ~0.45 %
+  const LabJobResult fast = run_lab_job(test::small_packing(1000), job);
+  const LabJobResult slow = run_lab_job(test::small_packing(1000), at_half_the_base_rate(job));
+  const auto& a = fast.result.series;
+  const auto& b = slow.result.series;
+  ASSERT_GT(a.size(), 500u);
+  // The adaptive run went fast and slowed down: the comparison covers both.
+  const RateFactorRange factors = rate_factor_range(a);
+  EXPECT_EQ(factors.fastest, job.lab.loading_rate.fastest);
+  EXPECT_LT(factors.slowest, 1.5);
+  // The same strains are recorded (record_strain apart): compare record by
+  // record, as a fraction of the stress reached.
+  const double top = peak(slow.result);
+  ASSERT_GT(top, 50e6);
+  double worst = 0.0;
+  std::size_t j = 0;
+  for (const Measurement& m : a) {
+    while (j + 1 < b.size() && b[j + 1].axial_strain <= m.axial_strain) ++j;
+    if (j + 1 >= b.size()) break;
+    const double t =
+        (m.axial_strain - b[j].axial_strain) / (b[j + 1].axial_strain - b[j].axial_strain);
+    const double other = b[j].axial_stress + t * (b[j + 1].axial_stress - b[j].axial_stress);
+    worst = std::max(worst, std::abs(m.axial_stress - other) / top);
+  }
+  EXPECT_LT(worst, 0.01);
+  EXPECT_LT(static_cast<double>(fast.result.steps), 0.5 * static_cast<double>(slow.result.steps));
+  std::printf(
+      "  UCS to 0.2 %% strain: within %.2f %% of the stress reached; %llu steps against "
+      "%llu at half the base rate\n",
+      100.0 * worst, static_cast<unsigned long long>(fast.result.steps),
+      static_cast<unsigned long long>(slow.result.steps));
+}
+
+}  // namespace
+}  // namespace rockdem
