@@ -23,7 +23,7 @@ mkdir -p build-fuzz/obj
 objs=()
 # Only what a specimen and a lab test need (no fits, no result files).
 for src in src/{core,engine,geometry}/*.cpp src/io/packing_file.cpp \
-  src/lab/{lab_job,lab_run,specimen,strain_gauge,tension_test,triaxial_test,ucs_test}.cpp; do
+  src/lab/{lab_job,lab_run,loading_rate,specimen,strain_gauge,tension_test,triaxial_test,ucs_test}.cpp; do
   o="build-fuzz/obj/$(echo "$src" | tr / _).o"
   objs+=("$o")
   rm -f "$o"
