@@ -41,12 +41,13 @@ void TensionTest::setup(Simulation& sim) {
     }
     const bool top = z >= shape_.height - zone;
     (top ? top_ : bottom_).push_back(static_cast<std::uint32_t>(i));
-    p.flags[i] |= kVelocityDriven;
-    p.vel[i] = {0.0, 0.0, (top ? 1.0 : -1.0) * factor_ * speed_};
+    p.flags[i] |= kVelocityDriven;  // at the zone speed: set_rate_factor below
+    p.vel[i] = {};
     p.angvel[i] = {};
     in_zone[i] = 1;
   }
   if (top_.empty() || bottom_.empty()) throw Error("tension: an end zone holds no particle");
+  set_rate_factor(sim, factor_);
   // The recovery zones: a bond with both ends in a zone cannot break (as a
   // zone material of high strength does in YADE, where a bond takes the
   // smaller strength of its two particles); a bond from a zone into the

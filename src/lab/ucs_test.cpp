@@ -21,21 +21,19 @@ void UcsTest::setup(Simulation& sim) {
   height0_ = hi - lo;
   if (rate_ <= 0.0)
     rate_ = quasi_static_strain_rate(sim.material(), height0_, options_.strain_per_transit);
-  const double speed = 0.5 * factor_ * rate_ * height0_;
   Wall bottom;
   bottom.axis = 2;
   bottom.side = +1;
   bottom.position = lo;
-  bottom.velocity = +speed;
   bottom.friction = options_.platen_friction;
   Wall top = bottom;
   top.side = -1;
   top.position = hi;
-  top.velocity = -speed;
   bottom_ = sim.walls().size();
   sim.walls().push_back(bottom);
   top_ = sim.walls().size();
   sim.walls().push_back(top);
+  set_rate_factor(sim, factor_);  // the platens' speeds
   sim.invalidate_neighbors();
   const double mid = 0.5 * (lo + hi);
   gauge_ = BandGauge(p, mid - 0.25 * height0_, mid + 0.25 * height0_);
