@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/units.hpp"
+#include "helpers.hpp"
 #include "physics/bond_law.hpp"
 
 namespace rockdem {
@@ -12,13 +13,10 @@ namespace {
 
 constexpr double kRa = 1.0e-3, kRb = 1.5e-3;
 
+// The suite's material with a residual friction below the bonded one, so
+// that sliding after a shear crack is told apart from the intact limit.
 Material granite() {
-  Material m;
-  m.young_eq = 68e9;
-  m.kn_over_ks = 2.5;
-  m.tensile_strength = 8e6;
-  m.cohesion = 80e6;
-  m.friction_angle = deg_to_rad(30.0);
+  Material m = test::test_material();
   m.residual_friction_angle = deg_to_rad(20.0);
   return m;
 }
