@@ -29,6 +29,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// From this sphere count up, the granite's E, sigma_t and sigma_c lie within
+// 5 % of the finest resolution's (docs/resolution.md).
+constexpr std::size_t kResolvedSpheres = 10000;
+
 struct CalibrateArgs {
   std::string targets;
   std::vector<std::string> set;
@@ -242,9 +246,14 @@ std::string measured(const Measured& m, Probe probe, const CalibrationTargets& t
 // What report.html and calibration.png read: the targets, the outcome and
 // the achieved values.
 void write_calibration_json(const std::string& path, const CalibrationTargets& t,
-                            const CalibrationResult& r, const std::string& config_name) {
+                            const CalibrationResult& r, const std::string& config_name,
+                            const std::string& specimen, const std::vector<std::string>& warnings) {
   JsonWriter w;
   w.begin_object().field("rockdem_version", ROCKDEM_VERSION);
+  w.field("specimen", specimen);
+  w.key("warnings").begin_array();
+  for (const auto& x : warnings) w.value(x);
+  w.end_array();
   w.field("converged", r.converged).field("simulations", r.simulations);
   // Not converged: the parameters written are those of this simulation.
   w.field("closest_simulation", r.closest.simulation);
@@ -329,10 +338,24 @@ int calibrate_command(const CalibrateArgs& a) {
       "friction_angle_deg_b,young_modulus,poisson_ratio,tensile_strength,compressive_strength,"
       "friction_angle_deg,hoek_brown_m\n";
   MicroParams start = initial_guess(t);
+  std::vector<std::string> warnings;
+  std::string specimen;
   {  // phi_b: the base config's, which the envelope step (if any) adjusts.
     Config b = Config::load(base.string(), a.set);
-    start.friction_angle_deg = rad_to_deg(read_job_config(b).job.material.friction_angle);
+    const JobConfig job = read_job_config(b);
+    start.friction_angle_deg = rad_to_deg(job.job.material.friction_angle);
+    // The search runs on the base config's specimen: the size the result is for.
+    const PackingOptions& p = job.specimen.packing;
+    specimen = fmt::format("{} spheres in {}", p.count, p.shape.describe());
+    if (job.specimen.packing_file.empty() && p.count < kResolvedSpheres)
+      warnings.push_back(fmt::format(
+          "calibrated on {} spheres: below {} spheres this model's UCS depends on the "
+          "resolution (docs/resolution.md: +15 % at 5 000 and +49 % at 2 500 spheres against "
+          "20 000 in the same prism); check the calibrated config on the specimen that will "
+          "be used",
+          p.count, kResolvedSpheres));
   }
+  for (const auto& w : warnings) fmt::print("warning: {}\n", w);
   fmt::print("calibrating {} to E {:.1f} GPa, nu {:.3f}, sigma_t {:.2f} MPa, sigma_c {:.1f} MPa\n",
              base.string(), t.young_modulus / kGPa, t.poisson_ratio, t.tensile_strength / kMPa,
              t.compressive_strength / kMPa);
@@ -388,9 +411,10 @@ int calibrate_command(const CalibrateArgs& a) {
   };
   std::string md = fmt::format(
       "# Calibration of {}\n\n{} ({} simulations, {} run, {} reused "
-      "from an earlier run of the search).\n\n",
+      "from an earlier run of the search), on the base config's specimen: {}.\n\n",
       base.filename().string(), r.converged ? "Converged" : "Did not converge", r.simulations,
-      sims.runs(), sims.reused());
+      sims.runs(), sims.reused(), specimen);
+  for (const auto& x : warnings) md += "**Warning:** " + x + ".\n\n";
   md += "| property | target | achieved | difference |\n|---|---|---|---|\n";
   md += row("E (UCS, 10-50 % of sigma_c)", t.young_modulus, r.achieved.young_modulus, kGPa, "GPa");
   md += row("nu", t.poisson_ratio, r.achieved.poisson_ratio, 1.0, "");
@@ -405,7 +429,8 @@ int calibrate_command(const CalibrateArgs& a) {
   md += "\n\n## Search\n\n" + history;
   write_file_atomically((fs::path(out) / "report.md").string(), md);
   write_file_atomically((fs::path(out) / "history.csv").string(), history_csv);
-  write_calibration_json((fs::path(out) / "calibration.json").string(), t, r, config_name);
+  write_calibration_json((fs::path(out) / "calibration.json").string(), t, r, config_name, specimen,
+                         warnings);
   present_results(out, true);
 
   fmt::print("\n{} after {} simulations ({} run, {} reused)\n",

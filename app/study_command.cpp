@@ -4,6 +4,10 @@
 // sigma_c against the particles across the specimen, with the seeds'
 // scatter and the difference to the finest resolution (the paper's
 // Sections 2.1-2.2: resolution-independent from about 10 000 spheres).
+// `rockdem study size CONFIG`: the same rock and grain size in specimens of
+// several widths (the sphere count grows with the volume): the strength
+// against the specimen size, beside the size effect of real rock, Hoek and
+// Brown's sigma_c(d) = sigma_c(50 mm) (50 mm / d)^0.18.
 // Every run is a `rockdem run` into its own directory, kept and reused when
 // the command is run again with the same config (--fresh: all anew).
 #include <cmath>
@@ -35,6 +39,7 @@ struct StudyArgs {
   std::string config;
   std::vector<std::string> set;
   std::string counts = "2500,5000,10000,20000";
+  std::string widths = "0.025,0.035,0.05,0.07";  // [m], the size study
   std::string seeds = "1,2,3";
   std::string tests = "tension,ucs";
   std::string out;
@@ -86,9 +91,48 @@ void write_numbers(const fs::path& file, const RunNumbers& n) {
                   n.poisson_ratio, n.peak, n.rmin, n.rmax, n.seconds, n.particles, n.steps));
 }
 
-int resolution_study(const StudyArgs& a) {
+// The specimens of a study: a sphere count with the overrides that make it.
+struct StudySpecimen {
+  std::string name;  // run directory prefix
+  std::size_t count;
+  double width;  // [m]
+  std::vector<std::string> set;
+};
+
+// Resolution: the config's specimen with each count.
+std::vector<StudySpecimen> resolution_specimens(const std::string& counts, double width) {
+  std::vector<StudySpecimen> out;
+  for (std::size_t n : parse_list<std::size_t>(counts, "counts"))
+    out.push_back({fmt::format("n{}", n), n, width, {fmt::format("specimen.count={}", n)}});
+  return out;
+}
+
+// Size: the config's specimen scaled to each width, its proportions kept,
+// and the count scaled with the volume so that the spheres keep their size.
+std::vector<StudySpecimen> size_specimens(const std::string& widths, const PackingOptions& base) {
+  const SpecimenShape& sh = base.shape;
+  std::vector<StudySpecimen> out;
+  for (double w : parse_list<double>(widths, "widths")) {
+    if (w > 2.0)
+      throw Error(
+          fmt::format("--widths: {} m is not a laboratory specimen (widths are in metres, "
+                      "e.g. 0.025,0.05)",
+                      w));
+    const double f = w / sh.wx;
+    const auto n = static_cast<std::size_t>(std::llround(double(base.count) * f * f * f));
+    if (n < 100)
+      throw Error(fmt::format("--widths: {} m holds only {} spheres of the config's size", w, n));
+    StudySpecimen s{fmt::format("w{:g}mm", 1e3 * w), n, w, {}};
+    s.set = {fmt::format("specimen.count={}", n), fmt::format("specimen.width={:.9g}", w),
+             fmt::format("specimen.height={:.9g}", sh.height * f)};
+    if (!sh.is_cylinder()) s.set.push_back(fmt::format("specimen.depth={:.9g}", sh.wy * f));
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+int series_study(const StudyArgs& a, bool size) {
   if (a.threads > 0) set_thread_count(a.threads);
-  const auto counts = parse_list<std::size_t>(a.counts, "counts");
   const auto seeds = parse_list<std::uint64_t>(a.seeds, "seeds");
   std::vector<std::string> tests;
   {
@@ -102,20 +146,27 @@ int resolution_study(const StudyArgs& a) {
   Config base = Config::load(a.config, a.set);
   const JobConfig job = read_job_config(base);
   base.reject_unknown();
-  const double width = job.specimen.packing.shape.wx;
+  const PackingOptions& packing = job.specimen.packing;
+  const std::vector<StudySpecimen> specimens =
+      size ? size_specimens(a.widths, packing) : resolution_specimens(a.counts, packing.shape.wx);
+  const std::string kind = size ? "size" : "resolution";
   const std::string out =
       a.out.empty()
-          ? (fs::path("runs") / (fs::path(a.config).stem().string() + "-resolution")).string()
+          ? (fs::path("runs") / (fs::path(a.config).stem().string() + "-" + kind)).string()
           : a.out;
   fs::create_directories(out);
-  fmt::print("resolution study of {}: {} spheres x {} seeds x {}, the specimen {}\n", a.config,
-             a.counts, seeds.size(), a.tests, job.specimen.packing.shape.describe());
+  if (size)
+    fmt::print("size study of {}: widths {} m (the spheres of {} in {}) x {} seeds x {}\n",
+               a.config, a.widths, packing.count, packing.shape.describe(), seeds.size(), a.tests);
+  else
+    fmt::print("resolution study of {}: {} spheres x {} seeds x {}, the specimen {}\n", a.config,
+               a.counts, seeds.size(), a.tests, packing.shape.describe());
 
   // Every run of the study: reused when it finished with this very config,
   // else a job for the farm (one at a time here, one per rank under MPI).
   struct Row {
     std::string name, test;
-    std::size_t n;
+    const StudySpecimen* specimen;
     std::uint64_t seed;
     RunNumbers r;
     bool reused = false, finished = false;
@@ -123,13 +174,14 @@ int resolution_study(const StudyArgs& a) {
   std::vector<Row> rows;
   std::vector<RunJob> todo;
   std::vector<std::size_t> todo_rows;
-  for (std::size_t n : counts)
+  for (const StudySpecimen& sp : specimens)
     for (std::uint64_t seed : seeds)
       for (const std::string& test : tests) {
-        Row row{fmt::format("n{}-seed{}-{}", n, seed, test), test, n, seed, {}, false, false};
+        Row row{
+            fmt::format("{}-seed{}-{}", sp.name, seed, test), test, &sp, seed, {}, false, false};
         const fs::path dir = fs::path(out) / row.name;
         std::vector<std::string> set = a.set;
-        set.push_back(fmt::format("specimen.count={}", n));
+        set.insert(set.end(), sp.set.begin(), sp.set.end());
         set.push_back(fmt::format("specimen.seed={}", seed));
         set.push_back("test.type=" + test);
         Config c = Config::load(a.config, set);
@@ -144,8 +196,8 @@ int resolution_study(const StudyArgs& a) {
           // One at a time, before the runs: the packing cache is shared.
           ProgressLine line("rockdem study", a.quiet);
           obtain_packing(jc.specimen, [&](const std::string& what, std::uint64_t steps) {
-            line.show(
-                fmt::format("packing {} spheres, seed {}: {} ({} steps)", n, seed, what, steps));
+            line.show(fmt::format("packing {} spheres, seed {}: {} ({} steps)", sp.count, seed,
+                                  what, steps));
           });
           line.done();
           RunJob job;
@@ -169,8 +221,8 @@ int resolution_study(const StudyArgs& a) {
     const RunNumbers& r = row.r;
     fmt::print(
         "  [{}/{}] {}: {} spheres, {:.1f} across, E {:.1f} GPa, nu {:.3f}, peak {:.2f} MPa{}\n",
-        done, rows.size(), row.name, r.particles, width / (r.rmin + r.rmax), r.young_modulus / kGPa,
-        r.poisson_ratio, r.peak / kMPa, row.reused ? " (reused)" : "");
+        done, rows.size(), row.name, r.particles, row.specimen->width / (r.rmin + r.rmax),
+        r.young_modulus / kGPa, r.poisson_ratio, r.peak / kMPa, row.reused ? " (reused)" : "");
     std::fflush(stdout);
   };
   for (const Row& row : rows)
@@ -203,29 +255,47 @@ int resolution_study(const StudyArgs& a) {
   });
   if (interrupted) return 3;
 
+  // The same columns for both studies (the size study's width varies).
   std::string csv =
-      "spheres,seed,test,particles,particles_across,young_modulus,poisson_ratio,peak_stress,"
-      "steps,wall_seconds,dir\n";
+      "spheres,seed,test,particles,width,particles_across,young_modulus,poisson_ratio,"
+      "peak_stress,steps,wall_seconds,dir\n";
   for (const Row& row : rows) {
     if (!row.finished) continue;
     const RunNumbers& r = row.r;
-    csv += fmt::format("{},{},{},{},{:.6g},{:.9g},{:.6g},{:.9g},{},{:.3f},{}\n", row.n, row.seed,
-                       row.test, r.particles, width / (r.rmin + r.rmax), r.young_modulus,
-                       r.poisson_ratio, r.peak, r.steps, r.seconds, row.name);
+    csv += fmt::format("{},{},{},{},{:.9g},{:.6g},{:.9g},{:.6g},{:.9g},{},{:.3f},{}\n",
+                       row.specimen->count, row.seed, row.test, r.particles, row.specimen->width,
+                       row.specimen->width / (r.rmin + r.rmax), r.young_modulus, r.poisson_ratio,
+                       r.peak, r.steps, r.seconds, row.name);
   }
-  write_file_atomically((fs::path(out) / "resolution.csv").string(), csv);
-  write_file_atomically((fs::path(out) / "config.toml").string(),
-                        "# resolved configuration of this study (count, seed and test are set "
-                        "per run)\n" +
-                            base.resolved_toml());
+  write_file_atomically((fs::path(out) / (kind + ".csv")).string(), csv);
+  write_file_atomically(
+      (fs::path(out) / "config.toml").string(),
+      fmt::format("# resolved configuration of this study ({} set per run)\n",
+                  size ? "size, count, seed and test are" : "count, seed and test are") +
+          base.resolved_toml());
   present_results(out, true);
-  fmt::print("resolution.csv, resolution.png and report.html in {} ({} runs, {} reused)\n", out,
-             done, reused);
+  fmt::print("{0}.csv, {0}.png and report.html in {1} ({2} runs, {3} reused)\n", kind, out, done,
+             reused);
   throw_if_any_failed(failures, rows.size(), "runs", out);
   return 0;
 }
 
 }  // namespace
+
+// The options both studies take, beside what they vary.
+void add_common_options(CLI::App* cmd, StudyArgs& a, const char* kind) {
+  cmd->add_option("config", a.config, "TOML configuration file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--seeds", a.seeds, "Packing seeds, comma separated")->capture_default_str();
+  cmd->add_option("--tests", a.tests, "Tests on each specimen")->capture_default_str();
+  cmd->add_option("--set", a.set, "Override a config value: section.key=value (repeatable)");
+  cmd->add_option("--out", a.out, fmt::format("Results directory (default runs/NAME-{})", kind));
+  cmd->add_option("--threads", a.threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(0, 1024));
+  cmd->add_flag("--fresh", a.fresh, "Run everything again instead of reusing finished runs");
+  cmd->add_flag("--quiet", a.quiet, "No progress line");
+}
 
 void add_study_command(CLI::App& app) {
   CLI::App* study = app.add_subcommand("study", "Studies of the model itself");
@@ -233,20 +303,21 @@ void add_study_command(CLI::App& app) {
   auto a = std::make_shared<StudyArgs>();
   CLI::App* cmd = study->add_subcommand(
       "resolution", "The same rock at several sphere counts and seeds: E, nu, sigma_t, sigma_c");
-  cmd->add_option("config", a->config, "TOML configuration file")
-      ->required()
-      ->check(CLI::ExistingFile);
   cmd->add_option("--counts", a->counts, "Sphere counts in the same specimen, comma separated")
       ->capture_default_str();
-  cmd->add_option("--seeds", a->seeds, "Packing seeds, comma separated")->capture_default_str();
-  cmd->add_option("--tests", a->tests, "Tests on each specimen")->capture_default_str();
-  cmd->add_option("--set", a->set, "Override a config value: section.key=value (repeatable)");
-  cmd->add_option("--out", a->out, "Results directory (default runs/NAME-resolution)");
-  cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")
-      ->check(CLI::Range(0, 1024));
-  cmd->add_flag("--fresh", a->fresh, "Run everything again instead of reusing finished runs");
-  cmd->add_flag("--quiet", a->quiet, "No progress line");
-  cmd->callback([a] { command_exit_code() = resolution_study(*a); });
+  add_common_options(cmd, *a, "resolution");
+  cmd->callback([a] { command_exit_code() = series_study(*a, false); });
+
+  auto b = std::make_shared<StudyArgs>();
+  b->tests = "ucs";
+  CLI::App* sz = study->add_subcommand(
+      "size", "The same rock and grain size in specimens of several widths: the size effect");
+  sz->add_option("--widths", b->widths,
+                 "Specimen widths [m], comma separated; the other sides and the sphere count "
+                 "scale with them")
+      ->capture_default_str();
+  add_common_options(sz, *b, "size");
+  sz->callback([b] { command_exit_code() = series_study(*b, true); });
 }
 
 }  // namespace rockdem::app

@@ -4,7 +4,9 @@
 // example config with overrides, so each row can be rerun by hand; finished
 // runs are kept in the output directory and reused when the command is run
 // again (--fresh runs everything anew).
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -66,9 +68,10 @@ void save_result(const std::string& path, const Result& r) {
 bool load_result(const std::string& path, Result& r) {
   std::ifstream in(path);
   if (!in) return false;
-  std::string k;
-  double x;
-  while (in >> k >> x) r.v[k] = x;
+  // By token, not `in >> double`: that stops at the first "nan" (a threshold
+  // not found) and would drop every value after it.
+  std::string k, x;
+  while (in >> k >> x) r.v[k] = std::strtod(x.c_str(), nullptr);
   return !r.v.empty();
 }
 
@@ -173,6 +176,9 @@ class Runner {
   std::vector<std::string> missing_;
 };
 
+// How far the triaxial tests above the UCS run (axial strain).
+constexpr double kHighConfinementStrain = 0.03;
+
 std::string pct(double rockdem, double paper) {
   if (!std::isfinite(rockdem) || !std::isfinite(paper) || paper == 0.0) return "—";
   return fmt::format("{:+.1f} %", 100.0 * (rockdem / paper - 1.0));
@@ -182,6 +188,39 @@ double mpa(double pa) {
 }
 double gpa(double pa) {
   return pa / kGPa;
+}
+
+// A run's figure in the report: `@@FIG:<run>/<file>@@` in the text, resolved
+// by with_figures() for each copy of the report.
+std::string figure(const std::string& run_id, const std::string& file, const std::string& alt) {
+  return fmt::format("![{}](@@FIG:{}/{}@@)", alt, run_id, file);
+}
+
+// The report with its figures: beside the runs (runs_dir set) they are the
+// runs' own files; in docs/ they are copied to docs/figures/validation-*.png
+// so that the page stands without the runs. A figure a run did not draw
+// (no Python plotting on the machine) leaves the link and a warning.
+std::string with_figures(std::string md, const fs::path& report, const std::string& runs_dir,
+                         bool copy) {
+  const std::string open = "@@FIG:", close = "@@";
+  for (std::size_t at = md.find(open); at != std::string::npos; at = md.find(open, at)) {
+    const std::size_t end = md.find(close, at + open.size());
+    const std::string rel = md.substr(at + open.size(), end - at - open.size());
+    std::string link = rel;
+    if (copy) {
+      std::string flat = rel;
+      std::replace(flat.begin(), flat.end(), '/', '-');
+      link = "figures/validation-" + flat;
+      const fs::path from = fs::path(runs_dir) / rel, to = report.parent_path() / link;
+      std::error_code ec;
+      fs::create_directories(to.parent_path(), ec);
+      if (!fs::exists(from) || !fs::copy_file(from, to, fs::copy_options::overwrite_existing, ec))
+        fmt::print(stderr, "validate: no figure {} (drawn by `rockdem plot {}`)\n", from.string(),
+                   from.parent_path().string());
+    }
+    md.replace(at, end + close.size() - at, link);
+  }
+  return md;
 }
 
 struct Row2 {
@@ -275,27 +314,43 @@ int validate(const ValidateArgs& a) {
     jobs.push_back({std::string(name) + "-tension", cfg, {"test.type=tension"}});
     jobs.push_back({std::string(name) + "-ucs", cfg, {"test.type=ucs"}});
   }
-  // Quasi-static? The granite at half the default loading rate.
+  // Quasi-static? Each test's slow-rate reference, a constant half of the
+  // base rate, against the default adaptive rate (up to 4x the base while
+  // nothing breaks, down to 1/4 while cracking; docs/loading_rate.md).
   jobs.push_back({"granite-tension-half-rate",
                   granite,
-                  {"test.type=tension", "test.strain_per_transit=1e-6"}});
-  jobs.push_back(
-      {"granite-ucs-half-rate", granite, {"test.type=ucs", "test.strain_per_transit=2e-6"}});
+                  {"test.type=tension", "test.loading=constant", "test.strain_per_transit=1e-6"}});
+  jobs.push_back({"granite-ucs-half-rate",
+                  granite,
+                  {"test.type=ucs", "test.loading=constant", "test.strain_per_transit=2e-6"}});
+  jobs.push_back({"granite-triaxial-5-half-rate",
+                  granite,
+                  {"test.type=triaxial", "test.confining_stress=5e6", "test.loading=constant",
+                   "test.strain_per_transit=2e-6"}});
   for (int s3 : {5, 20, 60})
     jobs.push_back({fmt::format("granite-triaxial-{}", s3),
                     granite,
                     {"test.type=triaxial", fmt::format("test.confining_stress={}e6", s3)}});
+  // Above the UCS the model hardens (the paper's Fig. 18): 1.2 % strain did
+  // not reach the peak at 150 or 300 MPa, so these run to 3 %.
   for (int s3 : {150, 300})
     jobs.push_back({fmt::format("granite-triaxial-{}", s3),
                     granite,
                     {"test.type=triaxial", fmt::format("test.confining_stress={}e6", s3),
-                     "test.max_strain=0.012"}});
+                     fmt::format("test.max_strain={}", kHighConfinementStrain)}});
   jobs.insert(jobs.end(), envelopes.begin(), envelopes.end());
   run.run(jobs);
 
   // --- the report ---
   std::string md;
   auto line = [&](const std::string& s) { md += s + "\n"; };
+  // A run's crack history and crack map side by side.
+  auto crack_figures = [&](const std::string& id) {
+    line(fmt::format("| {} | {} |", figure(id, "cracks.png", "crack history"),
+                     figure(id, "crack_map.png", "crack map")));
+    line("|---|---|");
+    line("");
+  };
   double run_seconds = 0.0;
   for (const auto& list : {first, jobs})
     for (const Job& j : list)
@@ -309,8 +364,10 @@ int validate(const ValidateArgs& a) {
       "= 2, prism 1:1:2), generated by `rockdem pack`. Each row names the command that "
       "ran it (from the repository root) and its wall time on the 2-core machine of "
       "bench/RESULTS.md; the raw results are in `{}/`. Paper values are from "
-      "`shared/paper/TARGETS.md`. The runs took {:.1f} h of wall time in all, two at a "
-      "time (`rockdem validate` reuses the runs that have finished).",
+      "`shared/paper/TARGETS.md`. The runs' wall times add up to {:.1f} h (by default as "
+      "many run at once as there are cores, one thread each; `rockdem validate` reuses the "
+      "runs that have finished). The law is YADE's JCFpm (docs/PARITY.md) and the tests load "
+      "at the adaptive rate (docs/loading_rate.md).",
       a.quick ? " --quick" : "",
       a.quick ? "800 spheres: a trial of the pipeline, not a validation" : "10 000 spheres",
       a.quick ? " of 800 spheres" : " of 10 000 spheres", a.out, hours));
@@ -463,18 +520,46 @@ int validate(const ValidateArgs& a) {
       run.command("granite-tension"), run.command("granite-ucs")));
   line("");
 
-  {
-    const Result &t = run["granite-tension"], &th = run["granite-tension-half-rate"];
-    const Result &u = run["granite-ucs"], &uh = run["granite-ucs-half-rate"];
-    line(fmt::format(
-        "Quasi-static: at half the default loading rate the granite's σt is {:.2f} MPa ({} "
-        "against the default rate) and its UCS {:.1f} MPa ({}). Commands: `{}` ({:.0f} s), "
-        "`{}` ({:.0f} s).",
-        mpa(th.get("peak")), pct(th.get("peak"), t.get("peak")), mpa(uh.get("peak")),
-        pct(uh.get("peak"), u.get("peak")), run.command("granite-tension-half-rate"),
-        th.get("seconds"), run.command("granite-ucs-half-rate"), uh.get("seconds")));
-    line("");
+  line("## Quasi-static: the default loading rate against a slow constant rate");
+  line("");
+  line(
+      "Each test at its default (the adaptive rate of docs/loading_rate.md) and at a constant "
+      "half of its base rate, the slow-rate reference; the granite of examples/granite.toml.");
+  line("");
+  line(
+      "| test | default: peak [MPa], steps | half rate, constant: peak [MPa], steps | peak "
+      "difference | steps saved |");
+  line("|---|---|---|---|---|");
+  for (const auto& [name, id] : {std::pair{"direct tension", "granite-tension"},
+                                 {"UCS", "granite-ucs"},
+                                 {"triaxial σ3 = 5 MPa (σ1 − σ3)", "granite-triaxial-5"}}) {
+    const Result &d = run[id], &h = run[std::string(id) + "-half-rate"];
+    line(fmt::format("| {} | {:.2f}, {:.0f} | {:.2f}, {:.0f} | {} | {:.1f}× |", name,
+                     mpa(d.get("peak")), d.get("steps"), mpa(h.get("peak")), h.get("steps"),
+                     pct(d.get("peak"), h.get("peak")), h.get("steps") / d.get("steps")));
   }
+  line("");
+  line(fmt::format(
+      "A UCS peak of one specimen is chaotic: near 0.28 % strain a local failure either runs "
+      "away or is arrested and the specimen reloads, so that single runs at one rate differ by "
+      "up to 15 % when only the time step changes by 2 %, while the rising curve agrees within "
+      "0.9 % to 70 % of the peak at every rate (docs/loading_rate.md measures it over four time "
+      "steps and four rates). Commands: `{}` ({:.0f} "
+      "s), `{}` ({:.0f} s), `{}` ({:.0f} s).",
+      run.command("granite-tension-half-rate"), run["granite-tension-half-rate"].get("seconds"),
+      run.command("granite-ucs-half-rate"), run["granite-ucs-half-rate"].get("seconds"),
+      run.command("granite-triaxial-5-half-rate"),
+      run["granite-triaxial-5-half-rate"].get("seconds")));
+  line("");
+  line("## Resolution");
+  line("");
+  line(
+      "The granite at 2 500 to 20 000 spheres in the same prism, three packing seeds each, is "
+      "docs/resolution.md (`rockdem study resolution`): from 10 000 spheres up E, σt and σc lie "
+      "within 5 % of the 20 000-sphere means. The same granite at a fixed grain size in "
+      "specimens 25 to 70 mm wide, against the size effect of rock, is docs/size.md (`rockdem "
+      "study size`).");
+  line("");
   line("## Section 4.1: fracturing of the granite at σ3 = 5 MPa");
   line("");
   const Result& f = run["granite-triaxial-5"];
@@ -497,6 +582,13 @@ int validate(const ValidateArgs& a) {
       "by 3 %; σcd is its reversal. Command: `{}` ({:.0f} s).",
       run.command("granite-triaxial-5"), f.get("seconds")));
   line("");
+  line(
+      "Fig. 17: the crack history at σ3 = 5 MPa with the phases II (linear elastic, to σci), III "
+      "(stable crack growth, to σcd) and IV (unstable, to the peak); phase I, the closure of "
+      "pre-existing cracks, has no counterpart in a specimen whose bonds are all intact at the "
+      "start. Beside it the cracks of the central third of the specimen (Fig. 20, left).");
+  line("");
+  crack_figures("granite-triaxial-5");
 
   line("## Section 4.2: high confinement");
   line("");
@@ -507,10 +599,24 @@ int validate(const ValidateArgs& a) {
   const HoekBrown ghb = fit_hoek_brown({g.begin(), g.begin() + 4});
   line("| σ3 [MPa] | 0 | 5 | 20 | 60 | 150 | 300 |");
   line("|---|---|---|---|---|---|---|");
-  std::string row = "| peak σ1 [MPa] |";
+  std::string row = "| peak σ1 [MPa] |", at = "| axial strain at the peak |";
   for (const auto& p : g) row += fmt::format(" {:.0f} |", mpa(p.sigma1));
+  at += fmt::format(" {:.2f} % |", 100 * run["granite-ucs"].get("peak_strain"));
+  std::vector<int> unreached;
+  for (int s3 : {5, 20, 60, 150, 300}) {
+    const double e = run[fmt::format("granite-triaxial-{}", s3)].get("peak_strain");
+    at += fmt::format(" {:.2f} % |", 100 * e);
+    if (s3 >= 150 && e >= 0.99 * kHighConfinementStrain) unreached.push_back(s3);
+  }
   line(row);
+  line(at);
   line("");
+  for (int s3 : unreached)
+    line(fmt::format(
+        "At σ3 = {} MPa the stress still rose at {:.0f} % axial strain, where the test stops: "
+        "its \"peak\" is the stress there, a lower bound of the strength.",
+        s3, 100 * kHighConfinementStrain));
+  if (!unreached.empty()) line("");
   write_envelope_dir(fs::path(a.out) / "granite-envelope", g,
                      {"granite-ucs", "granite-triaxial-5", "granite-triaxial-20",
                       "granite-triaxial-60", "granite-triaxial-150", "granite-triaxial-300"},
@@ -525,10 +631,16 @@ int validate(const ValidateArgs& a) {
       h.get("shear_peak"), h.get("tensile_peak"), h.get("shear_peak") / h.get("tensile_peak"),
       run.command("granite-triaxial-300"), h.get("seconds")));
   line("");
-  write_file_atomically(a.report, md);
+  line(
+      "Fig. 19 and Fig. 20 (right): the crack history at σ3 = 300 MPa and the cracks of the "
+      "central third of the specimen.");
+  line("");
+  crack_figures("granite-triaxial-300");
+  write_file_atomically(a.report, with_figures(md, a.report, a.out, true));
   // The same report as one page beside the runs, with the envelopes' figures.
   fs::create_directories(a.out);
-  write_file_atomically((fs::path(a.out) / "report.md").string(), md);
+  write_file_atomically((fs::path(a.out) / "report.md").string(),
+                        with_figures(md, a.report, a.out, false));
   present_results(a.out, false);
   fmt::print("validation report written to {} and {}\n", a.report,
              (fs::path(a.out) / "report.html").string());

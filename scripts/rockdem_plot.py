@@ -14,6 +14,8 @@ A calibration directory (calibration.json, history.csv) gives
   calibration.png    the error on each target against the simulation number
 A resolution study (resolution.csv) gives
   resolution.png     E, nu, sigma_t, sigma_c against the particles across the specimen
+A size study (size.csv) gives
+  size.png           E, sigma_t, sigma_c against the specimen width, with the size effect of rock
 Every directory then gets report.html (scripts/rockdem_report.py); with --report-only no figure
 is drawn (and matplotlib is not needed), the page shows the figures already there.
 """
@@ -130,6 +132,18 @@ def plot_crack_history(d, summary, s, plt):
     ax2.set_ylabel(stress_label(test) + " [MPa] (dashed)", color="0.35")
     ax2.set_ylim(bottom=min(0.0, q.min()))
     if test != "tension":
+        # The phases of the paper's Fig. 17 (after Martin and Chandler): II linear
+        # elastic to sigma_ci, III stable crack growth to sigma_cd, IV unstable
+        # growth to the peak. Phase I (closure of pre-existing cracks) has no
+        # counterpart in a specimen whose bonds are all intact at the start.
+        ci, cd = res.get("crack_initiation_strain"), res.get("crack_damage_strain")
+        pk = res.get("peak_strain")
+        if ci is not None and cd is not None and pk is not None and 0 < ci < cd < pk:
+            bounds = (0.0, 100 * ci, 100 * cd, 100 * pk)
+            for k, (a, b, shade) in enumerate(zip(bounds, bounds[1:], ("0.95", "0.89", "0.82"))):
+                ax.axvspan(a, b, color=shade, zorder=0)
+                ax.text((a + b) / 2, 0.97, ("II", "III", "IV")[k], transform=ax.get_xaxis_transform(),
+                        ha="center", va="top", fontsize=9, color="0.3")
         for key, name, c in (("crack_initiation", r"$\sigma_{ci}$", "g"), ("crack_damage", r"$\sigma_{cd}$", "m")):
             stress, strain = res.get(key + "_stress"), res.get(key + "_strain")
             if stress is None or strain is None:
@@ -145,23 +159,40 @@ def plot_crack_history(d, summary, s, plt):
 
 
 def plot_crack_map(d, summary, plt):
+    """The cracks of the central slab, side view: all of them, and beside them those that
+    formed after the peak (where a fault or splitting plane localises; Fig. 20), or, when the
+    test stopped at or just after its peak, those of the last quarter of its strain."""
     c = read_csv(os.path.join(d, "cracks.csv"))
     spec = summary.get("config", {}).get("specimen", {})
     width = spec.get("width") or 0.05
     depth = spec.get("depth") or width
     thickness = depth / 3
-    fig, ax = plt.subplots(figsize=(4.5, 7))
+    fig, axes = plt.subplots(1, 2, figsize=(8, 7), sharey=True)
+    late_title = "after the peak"
     if c:
         # The specimen spans 0..depth in y: the slab is its middle third.
         sel = np.abs(c["y"] - depth / 2) < thickness / 2
-        for t, colour, name in ((0.0, "b", "tensile"), (1.0, "r", "shear")):
-            m = sel & (c["type"] == t)
-            ax.scatter(1e3 * c["x"][m], 1e3 * c["z"][m], s=2, c=colour, label=f"{name} ({m.sum()})")
-        ax.legend(loc="upper right", fontsize=7, markerscale=4)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x [mm]")
-    ax.set_ylabel("z [mm] (loading axis)")
-    ax.set_title(f"cracks in the central slab:\n{1e3 * thickness:.1f} mm thick "
+        e = c["axial_strain"]
+        peak = summary.get("results", {}).get("peak_strain") or 0.0
+        late = e > peak
+        # A test stopped at (or just after) its peak has no post-peak to speak of.
+        if len(e) and e.max() - peak < 0.1 * e.max():
+            cut = 0.75 * e.max()
+            late = e > cut
+            late_title = f"in the last quarter of the test\n(strain > {100 * cut:.2f} %; the peak is at its end)"
+        for ax, which in zip(axes, (np.ones_like(sel), late)):
+            for t, colour, name in ((0.0, "b", "tensile"), (1.0, "r", "shear")):
+                m = sel & which & (c["type"] == t)
+                ax.scatter(1e3 * c["x"][m], 1e3 * c["z"][m], s=2, c=colour, label=f"{name} ({m.sum()})")
+            ax.legend(loc="upper right", fontsize=7, markerscale=4)
+    axes[0].set_title("all cracks", fontsize=10)
+    axes[1].set_title("cracks formed " + late_title, fontsize=10)
+    for ax in axes:
+        ax.set_xlim(0, 1e3 * width)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [mm]")
+    axes[0].set_ylabel("z [mm] (loading axis)")
+    fig.suptitle(f"cracks in the central slab, {1e3 * thickness:.1f} mm thick "
                  f"(middle third of {1e3 * depth:.0f} mm in y)", fontsize=10)
     return save(fig, os.path.join(d, "crack_map.png"), plt)
 
@@ -292,6 +323,42 @@ def plot_resolution(d, plt):
     return [save(fig, os.path.join(d, "resolution.png"), plt)]
 
 
+def plot_size(d, plt):
+    import csv as csvmod
+    with open(os.path.join(d, "size.csv"), newline="") as f:
+        rows = list(csvmod.DictReader(f))
+    if not rows:
+        return []
+    panels = [p for p in rockdem_report.STUDY_PROPERTIES if p[0] != "ν"]
+    panels = [p for p in panels if rockdem_report.size_means(rows, p[1], p[2])]
+    if not panels:
+        return []
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 4.2), squeeze=False)
+    for ax, (name, test, col, scale, unit) in zip(axes.flat, panels):
+        means = rockdem_report.size_means(rows, test, col)
+        w = np.array(list(means))
+        for x, v in means.items():
+            ax.plot([x] * len(v), np.array(v) * scale, "o", color="0.4", ms=4,
+                    label="one seed" if x == w[0] else None)
+        m = np.array([np.mean(v) for v in means.values()]) * scale
+        ax.plot(w, m, "k-", lw=1.5, label="mean over seeds")
+        if name in ("σc", "σt"):
+            ref = rockdem_report.size_reference_width(means)
+            x = np.geomspace(w.min() * 0.9, w.max() * 1.1, 50)
+            ax.plot(x, m[list(w).index(ref)] * (ref / x) ** rockdem_report.SIZE_EFFECT_EXPONENT, "b--",
+                    label=f"rock: (50/d)^0.18, at {ref:g} mm")
+        ax.set_xscale("log")
+        ax.set_xticks(w, [f"{x:g}" for x in w])
+        ax.xaxis.set_minor_formatter(plt.NullFormatter())
+        ax.set_xlabel("specimen width d [mm] (log scale)")
+        ax.set_ylabel(f"{name} [{unit}]" if unit else name)
+        ax.set_title(f"{name} ({test})")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7)
+    fig.suptitle("size study: the same rock and grain size, larger specimens")
+    return [save(fig, os.path.join(d, "size.png"), plt)]
+
+
 def draw_figures(d):
     plt = pyplot()
     kind = rockdem_report.kind_of(d)
@@ -301,6 +368,8 @@ def draw_figures(d):
         return plot_calibration(d, plt)
     if kind == "study":
         return plot_resolution(d, plt)
+    if kind == "size":
+        return plot_size(d, plt)
     if kind == "run":
         with open(os.path.join(d, "summary.json")) as f:
             return plot_run(d, json.load(f), plt)

@@ -27,6 +27,8 @@ FIGURES = [
     ("calibration.png", "Difference to each target along the calibration's simulations."),
     ("resolution.png", "E, nu, sigma_t and sigma_c against the particles across the specimen: each "
                        "seed a dot, the mean a line, the grey band 5 % about the finest resolution's mean."),
+    ("size.png", "Strength and stiffness against the specimen width at a fixed grain size: each seed a "
+                 "dot, the mean a line; dashed, the size effect of rock, sigma(50 mm) (50 mm / d)^0.18."),
 ]
 
 
@@ -41,6 +43,8 @@ def kind_of(d):
         return "tests"
     if has("resolution.csv"):
         return "study"
+    if has("size.csv"):
+        return "size"
     if has("summary.json") and has("series.csv"):
         return "run"
     if has("report.md"):
@@ -332,7 +336,8 @@ def calibration_numbers(d):
 
 
 TITLES = {"run": "{test} test", "envelope": "Failure envelope", "tests": "Laboratory report",
-          "calibration": "Calibration", "study": "Resolution study", "document": "Report"}
+          "calibration": "Calibration", "study": "Resolution study", "size": "Size study",
+          "document": "Report"}
 
 # The properties of a resolution study: (name, test, column, scale, unit).
 STUDY_PROPERTIES = [("E", "ucs", "young_modulus", 1e-9, "GPa"), ("ν", "ucs", "poisson_ratio", 1.0, ""),
@@ -369,6 +374,85 @@ def study_table(d):
     head = ["spheres", "particles across", "seeds"] + [f"{p[0]} [{p[4]}]" if p[4] else p[0] for p in STUDY_PROPERTIES]
     return ("<h2>Resolution</h2>\n<p>Mean ± standard deviation over the seeds; in brackets the difference "
             "of the mean to the finest resolution's.</p>\n" + table(out, head))
+
+# Hoek and Brown (1980): the UCS of a rock core of diameter d [mm] against a
+# 50 mm core's, sigma_c(d) = sigma_c(50) (50 / d)^0.18, from about 10 to 200 mm.
+SIZE_EFFECT_EXPONENT = 0.18
+
+
+def size_means(rows, test, col):
+    """Per width [mm]: the values over the seeds of one test's column."""
+    out = {}
+    for r in rows:
+        if r["test"] == test and r[col] not in ("", "nan"):
+            out.setdefault(1e3 * float(r["width"]), []).append(float(r[col]))
+    return dict(sorted(out.items()))
+
+
+def size_exponent(means):
+    """The least-squares exponent b of sigma ∝ d^-b over the widths' means (None below two)."""
+    import math
+    if len(means) < 2:
+        return None
+    x = [math.log(d) for d in means]
+    y = [math.log(sum(v) / len(v)) for v in means.values()]
+    mx, my = sum(x) / len(x), sum(y) / len(y)
+    sxx = sum((a - mx) ** 2 for a in x)
+    return -sum((a - mx) * (b - my) for a, b in zip(x, y)) / sxx if sxx > 0 else None
+
+
+def size_reference_width(means):
+    """The width the size effect is anchored at: 50 mm when it was run, else the middle one."""
+    widths = list(means)
+    return min(widths, key=lambda w: abs(w - 50.0))
+
+
+def size_table(d):
+    """Per width: spheres, the mean and spread of each property, the ratio of the strength to the
+    reference width's, and the ratio Hoek and Brown's size effect predicts."""
+    import csv
+    import statistics
+    with open(os.path.join(d, "size.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    widths = sorted({1e3 * float(r["width"]) for r in rows})
+    head = ["width [mm]", "spheres", "seeds"]
+    cols = []
+    for name, test, col, scale, unit in STUDY_PROPERTIES:
+        means = size_means(rows, test, col)
+        if means:
+            cols.append((name, test, col, scale, unit, means))
+            head.append(f"{name} [{unit}]" if unit else name)
+    strengths = [c for c in cols if c[0] in ("σc", "σt")]
+    for c in strengths:
+        head.append(f"{c[0]} / {c[0]}(ref)")
+    head.append("(50/d)^0.18 ratio")
+    ref = size_reference_width(strengths[0][5]) if strengths else widths[0]
+    out = []
+    for w in widths:
+        mine = [r for r in rows if abs(1e3 * float(r["width"]) - w) < 1e-9]
+        cells = [f"{w:g}", f"{int(mine[0]['spheres']):,}", str(len({r['seed'] for r in mine}))]
+        for name, test, col, scale, unit, means in cols:
+            v = means.get(w)
+            if not v:
+                cells.append("—")
+                continue
+            spread = f" ± {statistics.stdev(v) * scale:.3g}" if len(v) > 1 else ""
+            cells.append(f"{statistics.mean(v) * scale:.3g}{spread}")
+        for c in strengths:
+            v, r0 = c[5].get(w), c[5].get(ref)
+            cells.append(f"{statistics.mean(v) / statistics.mean(r0):.3f}" if v and r0 else "—")
+        cells.append(f"{(ref / w) ** SIZE_EFFECT_EXPONENT:.3f}")
+        out.append(cells)
+    fits = []
+    for c in strengths:
+        b = size_exponent(c[5])
+        if b is not None:
+            fits.append(f"{c[0]} ∝ d^−{b:.3f}" if b >= 0 else f"{c[0]} ∝ d^+{-b:.3f}")
+    return ("<h2>Size effect</h2>\n<p>The same rock and grain size at each width (the sphere count grows "
+            f"with the volume). Mean ± standard deviation over the seeds; the strength ratios are to the "
+            f"{ref:g} mm specimen's, beside Hoek and Brown's (50/d)^0.18 anchored there. Fitted over the "
+            f"widths: {', '.join(fits) or '—'} (rock: d^−0.18).</p>\n" + table(out, head))
+
 
 STYLE = """
 body{font-family:sans-serif;max-width:1150px;margin:1.5em auto;padding:0 1em;color:#222}
@@ -424,6 +508,8 @@ def write_report(d):
         parts.append(calibration_numbers(d))
     elif kind == "study":
         parts.append(study_table(d))
+    elif kind == "size":
+        parts.append(size_table(d))
     parts.append(figures(d, kind))
     if os.path.isfile(os.path.join(d, "report.md")):
         with open(os.path.join(d, "report.md")) as f:

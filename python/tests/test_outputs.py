@@ -92,6 +92,9 @@ def results(tmp_path_factory):
                    capture_output=True, text=True)  # 4 simulations: not converged, exit 4
     rockdem("study", "resolution", str(cfg), "--counts", "300,400", "--seeds", "1,2", "--out",
             str(d / "study"), "--quiet")
+    # The same grain size in a 12.4 mm and a 15.5 mm prism: 154 and 300 spheres.
+    rockdem("study", "size", str(cfg), "--widths", "0.0124,0.0155", "--seeds", "1,2", "--out",
+            str(d / "size"), "--quiet")
     # validate's page from no finished run at all (the runs take hours): the
     # report lists what is missing.
     subprocess.run([BINARY, "validate", "--quick", "--report-only", "--out", str(d / "validation"),
@@ -103,7 +106,7 @@ def results(tmp_path_factory):
 # Each kind of page, with the figures it must show; the last has a figure
 # damaged on purpose, which the browser must count as not shown.
 PAGES = {"tests/ucs": 3, "tests": 4, "envelope": 2, "envelope/sigma3_4MPa": 3, "calibration": 1,
-         "validation": 0, "study": 1, "damaged": 3}
+         "validation": 0, "study": 1, "size": 1, "damaged": 3}
 
 
 @pytest.fixture(scope="module")
@@ -172,9 +175,28 @@ def test_the_envelope_report_names_the_reference_and_the_points(results):
 def test_the_validation_page_is_the_validation_report(results):
     page = (results / "validation" / "report.html").read_text()
     md = (results / "VALIDATION.md").read_text()
-    assert md == (results / "validation" / "report.md").read_text()
+    beside = (results / "validation" / "report.md").read_text()
+    # The same text; its figures are the runs' own files beside the runs and
+    # copies under figures/ beside VALIDATION.md (docs/ stands without runs/).
+    links = re.findall(r"\]\(([^)]*\.png)\)", md)
+    assert links and all(re.fullmatch(r"figures/validation-granite-triaxial-(5|300)-crack(s|_map)\.png", x)
+                         for x in links)
+    assert re.sub(r"\]\(figures/validation-(granite-triaxial-\d+)-(crack(s|_map)\.png)\)", r"](\1/\2)", md) == beside
     assert "<h2>rockdem against the paper</h2>" in page
     assert page.count("<table>") >= md.count("\n|---") > 0  # its tables are tables
+
+
+def test_validate_reuses_a_finished_run_whose_threshold_was_not_found(tmp_path):
+    """A finished run's result.txt with a "nan" (sigma_ci not found) is read in full: the
+    values after it (the peak among them) reach the report."""
+    run = tmp_path / "runs" / "t2-1.00-tension-paper"
+    run.mkdir(parents=True)
+    (run / "result.txt").write_text("E 7.1e10\ncd nan\nci nan\npeak 8.2e6\nseconds 3\n")
+    subprocess.run([BINARY, "validate", "--quick", "--report-only", "--out", str(tmp_path / "runs"),
+                    "--report", str(tmp_path / "V.md")], check=True, capture_output=True,
+                   env=dict(os.environ, ROCKDEM_CACHE=str(tmp_path / "cache")))
+    row = next(line for line in (tmp_path / "V.md").read_text().splitlines() if line.startswith("| 1.00 | 6.1 |"))
+    assert "| 71.0 | 8.20 |" in row  # E and sigma_t with the paper's values
 
 
 def test_the_resolution_study_tabulates_the_seeds_and_reuses_its_runs(results):
@@ -197,6 +219,35 @@ def test_the_resolution_study_tabulates_the_seeds_and_reuses_its_runs(results):
     assert (d / "resolution.csv").read_text().count("\n") == 9
 
 
+def test_the_size_study_scales_the_specimen_at_a_fixed_grain_size(results):
+    d = results / "size"
+    with open(d / "size.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 2 * 2  # widths x seeds, UCS only by default
+    assert {r["test"] for r in rows} == {"ucs"}
+    spheres = {round(1e3 * float(r["width"]), 1): int(r["spheres"]) for r in rows}
+    assert spheres == {12.4: round(300 * 0.8 ** 3), 15.5: 300}  # the count follows the volume
+    across = {round(1e3 * float(r["width"]), 1): float(r["particles_across"]) for r in rows}
+    assert across[12.4] / across[15.5] == pytest.approx(0.8, rel=0.03)  # the same spheres
+    for r in rows:  # each run's specimen is the scaled prism (1:1:2 kept)
+        spec = json.loads((d / r["dir"] / "summary.json").read_text())["config"]["specimen"]
+        assert spec["height"] == pytest.approx(2 * float(r["width"]))
+        assert spec["depth"] == pytest.approx(float(r["width"]))
+    # The strength ratio to the 15.5 mm specimen and the (50/d)^0.18 ratio beside it.
+    sc = {w: np.mean([float(r["peak_stress"]) for r in rows if round(1e3 * float(r["width"]), 1) == w])
+          for w in (12.4, 15.5)}
+    page = (d / "report.html").read_text()
+    assert f"<td>{sc[12.4] / sc[15.5]:.3f}</td>" in page
+    assert f"<td>{(15.5 / 12.4) ** 0.18:.3f}</td>" in page
+
+
+def test_the_size_study_names_a_width_in_millimetres_as_an_error(results):
+    bad = subprocess.run([BINARY, "study", "size", str(results / "tiny.toml"), "--widths", "25,50"],
+                         capture_output=True, text=True)
+    assert bad.returncode != 0
+    assert "widths are in metres" in bad.stderr
+
+
 def test_calibration_history_is_machine_readable(results):
     d = results / "calibration"
     with open(d / "history.csv") as f:
@@ -206,6 +257,10 @@ def test_calibration_history_is_machine_readable(results):
     assert not cal["converged"]
     assert [int(r["simulation"]) for r in rows] == [1, 2, 3, 4]
     assert all(float(r["young_modulus"]) > 0 for r in rows if r["probe"] == "elastic")
+    # 300 spheres: below the resolution the resolution study found converged, said so.
+    assert cal["specimen"].startswith("300 spheres in ")
+    assert any(w.startswith("calibrated on 300 spheres: below 10000 spheres") for w in cal["warnings"])
+    assert "calibrated on 300 spheres" in (d / "report.html").read_text()
 
 
 def test_markdown_tables_become_html_tables():
