@@ -346,7 +346,9 @@ int calibrate_command(const CalibrateArgs& a) {
     start.friction_angle_deg = rad_to_deg(job.job.material.friction_angle);
     // The search runs on the base config's specimen: the size the result is for.
     const PackingOptions& p = job.specimen.packing;
-    specimen = fmt::format("{} spheres in {}", p.count, p.shape.describe());
+    specimen = job.specimen.packing_file.empty()
+                   ? fmt::format("{} spheres in {}", p.count, p.shape.describe())
+                   : "the packing of " + job.specimen.packing_file;
     if (job.specimen.packing_file.empty() && p.count < kResolvedSpheres)
       warnings.push_back(fmt::format(
           "calibrated on {} spheres: below {} spheres this model's UCS depends on the "

@@ -554,11 +554,10 @@ int validate(const ValidateArgs& a) {
   line("## Resolution");
   line("");
   line(
-      "The granite at 2 500 to 20 000 spheres in the same prism, three packing seeds each, is "
-      "docs/resolution.md (`rockdem study resolution`): from 10 000 spheres up E, σt and σc lie "
-      "within 5 % of the 20 000-sphere means. The same granite at a fixed grain size in "
-      "specimens 25 to 70 mm wide, against the size effect of rock, is docs/size.md (`rockdem "
-      "study size`).");
+      "The granite with more and smaller spheres in the same prism (several packing seeds "
+      "each) is docs/resolution.md (`rockdem study resolution`); the same granite at a fixed "
+      "grain size in specimens of several widths, against the size effect of rock, is "
+      "docs/size.md (`rockdem study size`).");
   line("");
   line("## Section 4.1: fracturing of the granite at σ3 = 5 MPa");
   line("");
