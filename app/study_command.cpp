@@ -146,6 +146,11 @@ int series_study(const StudyArgs& a, bool size) {
   Config base = Config::load(a.config, a.set);
   const JobConfig job = read_job_config(base);
   base.reject_unknown();
+  if (!job.specimen.packing_file.empty())
+    throw Error(fmt::format(
+        "{}: the {} study makes its own packings (count, size and seed vary), but the config "
+        "reads the packing '{}': remove specimen.packing",
+        a.config, size ? "size" : "resolution", job.specimen.packing_file));
   const PackingOptions& packing = job.specimen.packing;
   const std::vector<StudySpecimen> specimens =
       size ? size_specimens(a.widths, packing) : resolution_specimens(a.counts, packing.shape.wx);

@@ -246,6 +246,12 @@ def test_the_size_study_names_a_width_in_millimetres_as_an_error(results):
                          capture_output=True, text=True)
     assert bad.returncode != 0
     assert "widths are in metres" in bad.stderr
+    # A config that reads its packing cannot be scaled: said before anything runs.
+    (results / "with_file.toml").write_text(TINY.replace("[specimen]\n", '[specimen]\npacking = "p.txt"\n'))
+    bad = subprocess.run([BINARY, "study", "size", str(results / "with_file.toml")], capture_output=True,
+                         text=True)
+    assert bad.returncode != 0
+    assert "makes its own packings" in bad.stderr and "remove specimen.packing" in bad.stderr
 
 
 def test_calibration_history_is_machine_readable(results):
