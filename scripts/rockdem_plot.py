@@ -324,9 +324,7 @@ def plot_resolution(d, plt):
 
 
 def plot_size(d, plt):
-    import csv as csvmod
-    with open(os.path.join(d, "size.csv"), newline="") as f:
-        rows = list(csvmod.DictReader(f))
+    rows = rockdem_report.read_size_rows(d)
     if not rows:
         return []
     panels = [p for p in rockdem_report.STUDY_PROPERTIES if p[0] != "ν"]

@@ -380,6 +380,13 @@ def study_table(d):
 SIZE_EFFECT_EXPONENT = 0.18
 
 
+def read_size_rows(d):
+    """The rows of a size study's size.csv."""
+    import csv
+    with open(os.path.join(d, "size.csv"), newline="") as f:
+        return list(csv.DictReader(f))
+
+
 def size_means(rows, test, col):
     """Per width [mm]: the values over the seeds of one test's column."""
     out = {}
@@ -402,7 +409,7 @@ def size_exponent(means):
 
 
 def size_reference_width(means):
-    """The width the size effect is anchored at: 50 mm when it was run, else the middle one."""
+    """The width the size effect is anchored at: the one closest to 50 mm."""
     widths = list(means)
     return min(widths, key=lambda w: abs(w - 50.0))
 
@@ -410,10 +417,8 @@ def size_reference_width(means):
 def size_table(d):
     """Per width: spheres, the mean and spread of each property, the ratio of the strength to the
     reference width's, and the ratio Hoek and Brown's size effect predicts."""
-    import csv
     import statistics
-    with open(os.path.join(d, "size.csv"), newline="") as f:
-        rows = list(csv.DictReader(f))
+    rows = read_size_rows(d)
     widths = sorted({1e3 * float(r["width"]) for r in rows})
     head = ["width [mm]", "spheres", "seeds"]
     cols = []
