@@ -168,28 +168,48 @@ void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants
     const Vec3T<Pack> fs = trial_shear<Pack>(law, kin, kn, fs_old);
     const auto small = small_turn<Pack>(kin.previous_normal, kin.normal, kin.twist);
 
-    // An intact bond within its limits (Eqs. 1, 3, 6), or an unbreakable one.
-    const Pack bond =
-        gather([&](std::size_t l) { return s.kind[k + l] == InteractionKind::kBond ? 1.0 : 0.0; });
+    const Pack kind = gather([&](std::size_t l) { return static_cast<double>(s.kind[k + l]); });
     const Pack fixed = gather([&](std::size_t l) { return s.unbreakable[k + l] ? 1.0 : 0.0; });
     const Pack un = Pack(&s.d_eq[k], aligned) - kin.distance;  // Eq. 8
     const Pack fn = kn * un;                                   // Eq. 1
     const Pack rmin = stdx::min(ra, rb);
     const Pack r2 = rmin * rmin;
+    // An intact bond within its limits (Eqs. 1, 3, 6), or an unbreakable one.
     const Pack fs_max = fn * law.tan_b + law.c_pi * r2;  // Eq. 6
     const auto within =
         (fn >= -(law.t_pi * r2)) & (fs_max >= 0.0) & (norm2(fs) <= fs_max * fs_max);  // Eqs. 3, 6
-    auto done = (bond == 1.0) & small & ((fixed == 1.0) | within);
-    if (!brittle) done = decltype(done)(false);
+    auto bond_done =
+        (kind == static_cast<double>(InteractionKind::kBond)) & small & ((fixed == 1.0) | within);
+    if (!brittle) bond_done = decltype(bond_done)(false);
+    // A frictional contact that stays closed and does not slide (Eq. 7):
+    // after the peak most slots are broken bonds, contacts or apart.
+    const Pack fc_max = fn * law.tan_c;
+    const auto contact_done = (kind == static_cast<double>(InteractionKind::kContact)) & small &
+                              (un >= 0.0) & (fc_max >= 0.0) & (norm2(fs) <= fc_max * fc_max);
+    // A neighbour that does not touch: no force, no state.
+    const auto apart =
+        (kind == static_cast<double>(InteractionKind::kNone)) & (kin.distance > ra + rb);
+    const auto holds = bond_done | contact_done;  // the trial shear force is the new one
+    const auto done = holds | apart;
 
-    // Finished slots: forces and torques out, shear force kept.
-    const Vec3T<Pack> f = fn * kin.normal + fs;
-    const Vec3T<Pack> m = cross(kin.normal, f);
-    const Pack la = 0.5 * (kin.distance + ra - rb);  // arm of a; b's is D - la
+    // Finished slots: forces and torques out, shear force kept. These are
+    // the scalar pass's formulas, so either pass gives the same bits.
+    Vec3T<Pack> f = fn * kin.normal + fs;
+    Vec3T<Pack> m = cross(kin.normal, f);
+    Pack la = 0.5 * (kin.distance + ra - rb);  // arm of a; b's is D - la
+    Pack lb = kin.distance - la;
+    where(apart, f.x) = 0.0;
+    where(apart, f.y) = 0.0;
+    where(apart, f.z) = 0.0;
+    where(apart, m.x) = 0.0;
+    where(apart, m.y) = 0.0;
+    where(apart, m.z) = 0.0;
+    where(apart, la) = 0.0;
+    where(apart, lb) = 0.0;
     Pack sx(&s.shear_x[k], aligned), sy(&s.shear_y[k], aligned), sz(&s.shear_z[k], aligned);
-    where(done, sx) = fs.x;
-    where(done, sy) = fs.y;
-    where(done, sz) = fs.z;
+    where(holds, sx) = fs.x;
+    where(holds, sy) = fs.y;
+    where(holds, sz) = fs.z;
     sx.copy_to(&s.shear_x[k], aligned);
     sy.copy_to(&s.shear_y[k], aligned);
     sz.copy_to(&s.shear_z[k], aligned);
@@ -200,7 +220,7 @@ void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants
     m.y.copy_to(out.moment_y + q, aligned);
     m.z.copy_to(out.moment_z + q, aligned);
     la.copy_to(out.arm_i + q, aligned);
-    (kin.distance - la).copy_to(out.arm_j + q, aligned);
+    lb.copy_to(out.arm_j + q, aligned);
     if (all_of(done)) continue;
 
     // The rest: kinematics for the scalar law.

@@ -110,7 +110,9 @@ ROCKDEM_INLINE PairEvent apply_limits(const PairLaw& law, PairState& s, double u
       fn = 0.0;
       return PairEvent::kTensileCrack;
     }
-    if (opening > s.max_opening) s.max_opening = opening;
+    // Only the softening law reads its history (the brittle bonds the
+    // vector pass of engine/pair_forces.cpp finishes keep none either).
+    if (law.softening > 0.0 && opening > s.max_opening) s.max_opening = opening;
     fn = -tension;
   }
   const double fs_max = fn * law.tan_bonded + law.cohesion;  // Eq. 6
