@@ -53,29 +53,11 @@ struct BlockScratch {
   alignas(64) bool small[kBlock];  // the series of carry_shear_force_small hold
   std::uint32_t todo[kBlock];      // slots (block offsets) left to the scalar law
   std::size_t todo_count = 0;
-  // Where the outputs go: this block's own arrays (out of cache, added at
-  // once) or the stored outputs of the step at the block's first slot.
-  double *force_x, *force_y, *force_z, *moment_x, *moment_y, *moment_z, *arm_i, *arm_j;
-  alignas(64) double own[8][kBlock];
-
-  void outputs_here() {
-    point_outputs_to(own[0], own[1], own[2], own[3], own[4], own[5], own[6], own[7]);
-  }
-  void outputs_to(SlotOutputs& o, std::size_t slot) {
-    point_outputs_to(&o.force_x[slot], &o.force_y[slot], &o.force_z[slot], &o.moment_x[slot],
-                     &o.moment_y[slot], &o.moment_z[slot], &o.arm_i[slot], &o.arm_j[slot]);
-  }
-  void point_outputs_to(double* fx, double* fy, double* fz, double* mx, double* my, double* mz,
-                        double* ai, double* aj) {
-    force_x = fx;
-    force_y = fy;
-    force_z = fz;
-    moment_x = mx;
-    moment_y = my;
-    moment_z = mz;
-    arm_i = ai;
-    arm_j = aj;
-  }
+  // The outputs, column by column (out of cache they are added to the
+  // particles at once; in cache copied to the step's stored outputs).
+  alignas(64) double force_x[kBlock], force_y[kBlock], force_z[kBlock];
+  alignas(64) double moment_x[kBlock], moment_y[kBlock], moment_z[kBlock];
+  alignas(64) double arm_i[kBlock], arm_j[kBlock];
 
   void set_output(std::size_t q, const Vec3& f, const Vec3& m, double ai, double aj) {
     force_x[q] = f.x;
@@ -379,8 +361,13 @@ void add_block(ParticleStore& p, const InteractionStore& s, const ThreadShare& t
   }
 }
 
-// In cache: |F| of the block's slots, from the stored outputs.
-void store_norms(std::size_t begin, std::size_t end, const BlockScratch& in, double* force_norm) {
+// In cache: the block's outputs to the step's stored outputs, one line a
+// slot, and |F| of each.
+void store_block(std::size_t begin, std::size_t end, const BlockScratch& in, SlotOutput* out,
+                 double* force_norm) {
+  for (std::size_t q = 0; q < end - begin; ++q)
+    out[begin + q] = {in.force_x[q],  in.force_y[q],  in.force_z[q], in.moment_x[q],
+                      in.moment_y[q], in.moment_z[q], in.arm_i[q],   in.arm_j[q]};
   if (force_norm == nullptr) return;
   for (std::size_t q = 0; q < end - begin; ++q)
     force_norm[begin + q] = norm(Vec3{in.force_x[q], in.force_y[q], in.force_z[q]});
@@ -431,15 +418,13 @@ void compute_share(ParticleStore& p, InteractionStore& pairs, const LawConstants
     if (direct) {
       const std::uint32_t reach = *std::max_element(pairs.j.begin() + b, pairs.j.begin() + stop);
       start_sums_to(std::min<std::size_t>(t.end, reach + 1));  // every particle the block adds to
-      scratch.outputs_here();
       vector_pass<true>(p, pairs, law, dt, b, stop, scratch);
       scalar_pass(p, pairs, law, dt, b, scratch, events);
       add_block(p, pairs, t, b, stop, scratch, run, work.kept[w], work.kept_at.data(), force_norm);
     } else {
-      scratch.outputs_to(work.outputs, b);
       vector_pass<false>(p, pairs, law, dt, b, stop, scratch);
       scalar_pass(p, pairs, law, dt, b, scratch, events);
-      store_norms(b, stop, scratch, force_norm);
+      store_block(b, stop, scratch, work.outputs.data(), force_norm);
     }
     b = stop;
   }
@@ -464,7 +449,7 @@ std::size_t InteractionStageScratch::bytes() const {
   std::size_t b = kept_at.capacity() * sizeof(std::uint32_t);
   for (const auto& v : kept) b += v.capacity() * sizeof(KeptSlot);
   for (const auto& v : waiting) b += v.capacity() * sizeof(std::uint32_t);
-  for (const std::vector<double>* v : outputs.columns()) b += v->capacity() * sizeof(double);
+  b += outputs.capacity() * sizeof(SlotOutput);
   return b;
 }
 
@@ -480,9 +465,7 @@ void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConst
   work.kept.resize(shares.size());
   work.waiting.resize(shares.size());
   if (work.direct && work.kept_at.size() < pairs.size()) work.kept_at.resize(pairs.size());
-  if (!work.direct)
-    for (std::vector<double>* v : work.outputs.columns())
-      if (v->size() < pairs.size()) v->resize(pairs.size());
+  if (!work.direct && work.outputs.size() < pairs.size()) work.outputs.resize(pairs.size());
 #pragma omp parallel
   {
     std::vector<SlotEvent> local;
@@ -504,15 +487,16 @@ void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConst
         for (std::size_t e = list.size() * me / team; e < list.size() * (me + 1) / team; ++e)
           sum_slots(p, pairs, list[e], [&](std::uint32_t k) { return kept_slot(pairs, work, k); });
     } else {
-      const SlotOutputs& o = work.outputs;
+      const SlotOutput* out = work.outputs.data();
       for (std::size_t w = me; w < shares.size(); w += team)
         for (std::size_t q = shares[w].first; q < shares[w].end; ++q)
           sum_slots(p, pairs, q, [&](std::uint32_t k) {
+            const SlotOutput& o = out[k];
             return KeptSlot{k,
-                            o.arm_i[k],
-                            o.arm_j[k],
-                            {o.force_x[k], o.force_y[k], o.force_z[k]},
-                            {o.moment_x[k], o.moment_y[k], o.moment_z[k]}};
+                            o.arm_i,
+                            o.arm_j,
+                            {o.force_x, o.force_y, o.force_z},
+                            {o.moment_x, o.moment_y, o.moment_z}};
           });
     }
     if (!local.empty()) {

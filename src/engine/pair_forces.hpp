@@ -4,7 +4,6 @@
 // threads.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -36,16 +35,11 @@ struct KeptSlot {
 };
 
 // In cache: every slot's force F on j, m = n x F and the two arms, for the
-// per-particle sums after the barrier.
-struct SlotOutputs {
-  std::vector<double> force_x, force_y, force_z, moment_x, moment_y, moment_z, arm_i, arm_j;
-
-  std::array<std::vector<double>*, 8> columns() {
-    return {&force_x, &force_y, &force_z, &moment_x, &moment_y, &moment_z, &arm_i, &arm_j};
-  }
-  std::array<const std::vector<double>*, 8> columns() const {
-    return {&force_x, &force_y, &force_z, &moment_x, &moment_y, &moment_z, &arm_i, &arm_j};
-  }
+// per-particle sums after the barrier. One cache line per slot: the sums
+// read the slots where a particle is j at random, one line each (eight
+// separate arrays would cost eight).
+struct alignas(64) SlotOutput {
+  double force_x, force_y, force_z, moment_x, moment_y, moment_z, arm_i, arm_j;
 };
 
 // What the stage keeps from one step to the next so that a step allocates
@@ -59,7 +53,7 @@ struct InteractionStageScratch {
   std::vector<std::vector<KeptSlot>> kept;
   std::vector<std::vector<std::uint32_t>> waiting;
   std::vector<std::uint32_t> kept_at;
-  SlotOutputs outputs;
+  std::vector<SlotOutput> outputs;
 
   std::size_t bytes() const;  // held (capacity), for the memory figures
 };
