@@ -110,6 +110,7 @@ class Simulations {
     // nu below crack initiation (about a third of the peak, the paper's
     // Section 4.1) by default, so that kn/ks is calibrated on elasticity.
     a.initial_stress_to = poisson_fit_to_ * sc;
+    a.fit_strength = sc;  // a point weaker than the target reads them on its own peak
     jobs.push_back({a, set, dir + "-ucs"});
     jobs.back().set.push_back("test.type=ucs");
     if (envelope)

@@ -294,6 +294,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   ao.fit_stress_from = a.fit_stress_from;
   ao.fit_stress_to = a.fit_stress_to;
   ao.initial_stress_to = a.initial_stress_to;
+  ao.fit_strength = a.fit_strength;
   const CurveAnalysis an = analyse_curve(r.result.series, ao);
   auto outcome = [&](bool interrupted) {
     return RunOutcome{job.job.test,
@@ -337,7 +338,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
              an.peak_stress / 1e6, 100 * an.peak_strain);
   const std::string range =
       ao.fit_stress_to > 0.0
-          ? fmt::format("{:.0f}-{:.0f} MPa", ao.fit_stress_from / 1e6, ao.fit_stress_to / 1e6)
+          ? fmt::format("{:.0f}-{:.0f} MPa", an.fit_stress_from / 1e6, an.fit_stress_to / 1e6)
           : fmt::format("{:.0f}-{:.0f} % of the peak", 100 * ao.fit_from, 100 * ao.fit_to);
   fmt::print(
       "  E {:.2f} GPa, nu {:.3f}{} (fit {}; {} cracks inside it{})\n", an.young_modulus / 1e9,

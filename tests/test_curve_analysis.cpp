@@ -102,6 +102,36 @@ TEST(CurveAnalysis, ANuAboveOneHalfIsFlaggedAsNotElastic) {
   EXPECT_FALSE(a.poisson_is_elastic);
 }
 
+// A calibration sets its windows from the target strength: nu over 10-25 %
+// of a 200 MPa target is 20-50 MPa, inside the cracking of a point that
+// only reaches 100 MPa (dilatant from 40 MPa). Read on the point's own peak
+// (fit_strength), the windows are 10-25 and 10-50 MPa: elastic again.
+TEST(CurveAnalysis, StressWindowsOfAStrongerTargetAreScaledToAWeakerPeak) {
+  const Synthetic c;
+  const double target = 2 * kPeak;
+  CurveAnalysisOptions o;
+  o.fit_stress_from = 0.1 * target;
+  o.fit_stress_to = 0.5 * target;
+  o.initial_stress_to = 0.25 * target;
+  const CurveAnalysis fixed = analyse_curve(record(c), o);
+  EXPECT_GT(fixed.initial_poisson_ratio, kNu + 0.01);  // dilatancy inside the window
+  o.fit_strength = target;
+  const CurveAnalysis scaled = analyse_curve(record(c), o);
+  EXPECT_NEAR(scaled.initial_poisson_ratio, kNu, 1e-9);
+  EXPECT_NEAR(scaled.fit_stress_from, 0.1 * kPeak, 1e-6 * kPeak);
+  EXPECT_NEAR(scaled.fit_stress_to, 0.5 * kPeak, 1e-6 * kPeak);
+  EXPECT_NEAR(scaled.initial_stress_to, 0.25 * kPeak, 1e-6 * kPeak);
+  // A point at or above the target keeps the target's windows.
+  o.fit_strength = 0.8 * kPeak;
+  o.fit_stress_from = 0.08 * kPeak;
+  o.fit_stress_to = 0.4 * kPeak;
+  o.initial_stress_to = 0.2 * kPeak;
+  const CurveAnalysis strong = analyse_curve(record(c), o);
+  EXPECT_EQ(strong.fit_stress_from, o.fit_stress_from);
+  EXPECT_EQ(strong.fit_stress_to, o.fit_stress_to);
+  EXPECT_EQ(strong.initial_stress_to, o.initial_stress_to);
+}
+
 TEST(CurveAnalysis, NoCrackBeforeThePeakIsSaidSo) {
   Synthetic c;
   c.first_crack = 2 * kPeak;

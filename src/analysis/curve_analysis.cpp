@@ -48,6 +48,13 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
   a.tensile_at_peak = pk.tensile_cracks;
   a.shear_at_peak = pk.shear_cracks;
 
+  // The stress windows, on a weak test scaled to its own peak.
+  const double window_scale =
+      o.fit_strength > 0.0 && a.peak_stress < o.fit_strength ? a.peak_stress / o.fit_strength : 1.0;
+  a.fit_stress_from = window_scale * o.fit_stress_from;
+  a.fit_stress_to = window_scale * o.fit_stress_to;
+  a.initial_stress_to = window_scale * o.initial_stress_to;
+
   // E and nu over the fit range of the rising part.
   std::vector<double> e1, sq, e3;
   std::size_t window_first = s.size(), window_last = 0;
@@ -62,7 +69,7 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
   for (std::size_t i = 0; i <= a.peak_index; ++i) {
     a.max_unbalanced_before_peak = std::max(a.max_unbalanced_before_peak, s[i].unbalanced);
     if (o.fit_stress_to > 0.0) {
-      if (q(i) < o.fit_stress_from || q(i) > o.fit_stress_to) continue;
+      if (q(i) < a.fit_stress_from || q(i) > a.fit_stress_to) continue;
     } else {
       const double r = q(i) / a.peak_stress;
       if (r < o.fit_from || r > o.fit_to) continue;
@@ -106,7 +113,7 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
     e1_initial.clear();
     e3_initial.clear();
     for (std::size_t i = 0; i <= a.peak_index; ++i) {
-      if (q(i) < o.fit_stress_from || q(i) > o.initial_stress_to) continue;
+      if (q(i) < a.fit_stress_from || q(i) > a.initial_stress_to) continue;
       e1_initial.push_back(s[i].axial_strain);
       e3_initial.push_back(s[i].lateral_strain);
     }

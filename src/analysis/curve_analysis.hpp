@@ -35,6 +35,12 @@ struct CurveAnalysisOptions {
   // instead of fit_from..ci_fit_to of the peak (calibration: below crack
   // initiation, whether or not the test reached its peak).
   double initial_stress_to = 0.0;
+  // When > 0: the strength the stress windows above were set from (a
+  // calibration's target sigma_c). A test whose own peak is lower reads
+  // them scaled by peak / fit_strength, so that a weak point's windows
+  // stay as far below its own cracking as the target's are below the
+  // target's.
+  double fit_strength = 0.0;
 };
 
 struct CurveAnalysis {
@@ -48,6 +54,9 @@ struct CurveAnalysis {
   double poisson_ratio = 0.0;
   double initial_poisson_ratio = 0.0;  // over fit_from..ci_fit_to, before any dilatancy
   std::size_t fit_points = 0;
+  // The stress windows used [Pa] when they were given as stresses (after
+  // the scaling of fit_strength); 0 otherwise.
+  double fit_stress_from = 0.0, fit_stress_to = 0.0, initial_stress_to = 0.0;
   double ci_stress = 0.0, ci_strain = 0.0;  // deviator and axial strain at crack initiation
   double cd_stress = 0.0, cd_strain = 0.0;  // at crack damage (volumetric reversal)
   // An isotropic elastic nu lies in (-1, 0.5); outside, cracking inside the

@@ -190,10 +190,18 @@ void write_summary_json(const std::string& path, const std::string& test, const 
   w.field("poisson_ratio", a.poisson_ratio);
   w.field("poisson_ratio_is_elastic", a.poisson_is_elastic);
   w.field("initial_poisson_ratio", a.initial_poisson_ratio);
-  // Fractions of the peak, or stresses [Pa] when a stress range was given.
-  if (ao.fit_stress_to > 0.0)
-    w.key("modulus_fit_range").begin_array().value(ao.fit_stress_from).value(ao.fit_stress_to);
-  else
+  // Fractions of the peak, or the stresses [Pa] used when a stress range
+  // was given (scaled to a peak below fit_strength), with the initial nu's.
+  if (ao.fit_stress_to > 0.0) {
+    w.key("modulus_fit_range").begin_array().value(a.fit_stress_from).value(a.fit_stress_to);
+    if (ao.initial_stress_to > 0.0) {
+      w.end_array();
+      w.key("initial_poisson_fit_range")
+          .begin_array()
+          .value(a.fit_stress_from)
+          .value(a.initial_stress_to);
+    }
+  } else
     w.key("modulus_fit_range").begin_array().value(ao.fit_from).value(ao.fit_to);
   w.end_array();
   w.field("modulus_fit_points", a.fit_points);
