@@ -13,13 +13,15 @@ namespace {
 
 // The force stage runs over blocks of slots. A first, vector pass evaluates
 // the law for a SIMD pack of slots at a time (8 with AVX-512): kinematics,
-// trial shear force (Eq. 5) and, for the common case of an intact bond
-// that stays inside its limits, the final forces. The slots that need the
-// branches of the law (contacts, neighbours, a limit reached, a large turn)
-// are flagged and the second pass applies the scalar law to them alone.
+// trial shear force (Eq. 5) and, for the common cases, the final forces:
+// an intact bond inside its limits, a contact that stays closed and does
+// not slide, a neighbour apart (after the peak most slots are broken
+// bonds). The slots that need the branches of the law (a limit reached, a
+// new contact, a contact opening, a large turn, the softening history) are
+// flagged and the second pass applies the scalar law to them alone.
 // Both passes use the same formulas (physics/*.hpp, templated on the
 // scalar type), and element-wise IEEE arithmetic gives the same bits in a
-// pack and in a double.
+// pack and in a double (tests/test_pair_forces.cpp).
 constexpr std::size_t kBlock = 128;
 
 // Above EngineOptions::direct_sums_above slots (default 250 000) the arrays
