@@ -27,25 +27,38 @@ def source(rock):
     return " ".join(words)
 
 
-NOTES = """What the benchmark shows (2026-12-16, this machine):
+NOTES = """What the benchmark shows (2026-12-17, this machine; since that day a point weaker
+than the target reads its E and ν windows on its own σc, see below):
 
-- **E, σt and σc are met within 5 % for every rock**, in 6 to 18 simulations (3 to 9 points)
-  and 2 to 6 minutes of test time, from the paper's first guess (N from σc/σt).
+- **E, σt and σc are met within 5 % for every rock** (at most 4.3 %), in 6 to 10
+  simulations (3 to 5 points) and 2 to 3 minutes of test time, from the paper's first
+  guess (N from σc/σt). (With the target's windows on every point, 2026-12-16: 6 to 18
+  simulations.)
 - **ν is not**: read below crack initiation, the elastic ν of rockdem's bonded spheres
-  rises with kn/ks from 0.13 (kn/ks 2.5) to 0.15 (3.5) and levels off at 0.16–0.17 from
-  kn/ks ≈ 4.5 on, while σc keeps falling as (kn/ks)^−0.8 (bonded spheres: ν < 0.25 for
-  any kn/ks). Every rock here has ν ≥ 0.20, so the search says so up front, aims ν at
-  0.17 as a secondary target and stops once the other three are met; the best points
-  reach ν 0.14–0.16. That is the model's limit (spheres joined by normal and shear
+  rises with kn/ks from 0.13 (kn/ks 2.5) to 0.15 (3.5–4) and levels off at 0.16–0.17
+  from kn/ks ≈ 4.5 on, while σc keeps falling as (kn/ks)^−0.8 (bonded spheres: ν < 0.25
+  for any kn/ks). Every rock here has ν ≥ 0.20, so the search says so up front, aims ν
+  at 0.17 as a secondary target and stops once the other three are met; the best points
+  reach ν 0.14–0.17. That is the model's limit (spheres joined by normal and shear
   springs only), not the search's. `poisson_fit_to = 0.5` reads ν as a lab's tangent at
   50 % of σc (first cracks included) instead.
-- **On 10 000 spheres the same parameters keep E (+0.8 to +2.6 %), ν (+5 to +8 %) and σt
-  (−2.2 to −0.9 %)**, but σc falls by 4 to 27 %, the most for the rocks of high N (granite
-  −27 %, basalt −26 %, N ≈ 13.7–13.9; limestone −3.8 % at N 11.7): the resolution
-  dependence of this model's UCS (docs/resolution.md, docs/size.md), not of the search.
-  Calibrate on the specimen that will be used (the report names it and warns below
-  10 000 spheres); a 4 000-sphere calibration is a fast start, not the answer for a finer
-  specimen.
+- **A weak point's ν is now elastic too.** The windows are fractions of the target σc;
+  a point far below it (granite point 2: kn/ks 4.0, σc 105 MPa against 200) read them
+  inside its own cracking and gave ν 0.27 on 2026-12-16, a false lead towards high
+  kn/ks. Scaled to the point's own σc it reads 0.152. The searches now raise N instead
+  to keep σc up while kn/ks chases ν: N reaches the search's bound of 16 for the granite
+  and the basalt (γint 1.59 on 10 000 spheres, above the 1.5 of the paper's Section 2.2,
+  which the run warns about) and 15.2 for the marble.
+- **On 10 000 spheres the same parameters keep σt (−2.4 to +0.7 %) and ν (−8 to +8 %)**,
+  but E rises by 3 to 11 % and σc falls by 7 to 16 % (limestone, N 11.7: +3.1 % and
+  −6.8 %; the others, N 14.8–16: +6 to +11 % and −10 to −16 %): the resolution
+  dependence of this model (docs/resolution.md, docs/size.md), not of the search. Each
+  test's E is read over 10–50 % of its own σc when that is below the target's, so a
+  weaker 10 000-sphere test reads E lower on its curve, where it is stiffer (the
+  2026-12-16 run read the target's window everywhere: E +0.8 to +2.6 %). Calibrate on the
+  specimen that will be used (the report names it and warns below 10 000 spheres); a
+  4 000-sphere calibration is a fast start, not the answer for a finer specimen.
+- The next three were measured on 2026-12-16, with the target's windows on every point.
 - **With ν read like the lab's** (`poisson_fit_to = 0.5`: 10–50 % of the target σc, first
   cracks included) the granite converges on all four targets in 12 simulations (6 points,
   4 min of tests, 2 threads): E +0.6 %, ν 0.265 (+1.8 %), σt +2.8 %, σc +3.7 %, with
@@ -62,9 +75,9 @@ NOTES = """What the benchmark shows (2026-12-16, this machine):
   −4.4 %, σt +0.6 %, σc −2.1 %, m 27.1 (−3.1 %), with φb lowered from 10° to 4.5° and N
   raised to 14.2 — three simulations over the 25 of issue 17 (point 6, at 24, was not
   there yet: σc −15 %, m +37 %).
-- c hardly moves σc here (granite points 4 and 5: c 179 → 215 MPa at nearly the same
-  other parameters, σc 186.8 → 184.3 MPa): the bonds fail in tension, Fig. 11's saturated
-  branch; σc/σt is set by N and kn/ks, and the search moves N only when the other levers
+- c hardly moves σc here (2026-12-16's granite points 4 and 5: c 179 → 215 MPa at nearly
+  the same other parameters, σc 186.8 → 184.3 MPa): the bonds fail in tension, Fig. 11's
+  saturated branch; σc/σt is set by N and kn/ks, and the search moves N only when the other levers
   cannot reach the targets. The result is always the best point, by the largest error in
   units of its tolerance.
 """
@@ -137,8 +150,8 @@ def main():
           "parameters rerun on 10 000 spheres in the same prism (`--check-spheres 10000`). Made by",
           "", "```sh", "bash scripts/calibration_benchmark.sh   # two rocks at a time, one thread each",
           "```", "",
-          "Tolerances: 5 % on E, σt and σc, 10 % on ν (read over 10–25 % of the target σc, below",
-          "crack initiation). Differences are to the targets.", "",
+          "Tolerances: 5 % on E, σt and σc, 10 % on ν (read over 10–25 % of the target σc, or of a",
+          "weaker test's own σc, below crack initiation). Differences are to the targets.", "",
           "## The search, 4 000 spheres", "", search_table(out, rocks), "",
           "## The result on 10 000 spheres", "", check_table(out, rocks), "",
           NOTES, "## The rocks", ""]

@@ -6,7 +6,7 @@
 #   bash scripts/calibration_benchmark.sh [OUT] [ROCK ...]
 # OUT defaults to runs/calibration-benchmark; rerunning resumes (finished
 # simulations are reused). Two rocks run at a time, one thread each (about
-# 25 minutes in all on two cores; each search's test time is in the table).
+# 11 to 25 minutes in all on two cores; each search's test time is in the table).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-runs/calibration-benchmark}
