@@ -271,6 +271,14 @@ def test_calibration_history_is_machine_readable(results):
     assert cal["best_point"] == 1 + errors.index(min(errors))
     assert cal["best_error_in_tolerances"] == pytest.approx(min(errors), rel=1e-5)
     assert int(rows[-1]["best_point"]) == cal["best_point"]
+    # E over 10-50 % and nu over 10-25 % of the target sigma_c (45 MPa), or of a point's own
+    # sigma_c when that is lower: a weak point reads its windows below its own cracking.
+    for k in (1, 2):
+        with open(d / f"point-{k:02d}-ucs" / "summary.json") as f:
+            res = json.load(f)["results"]
+        scale = 45e6 * min(1.0, res["peak_stress"] / 45e6)
+        assert res["modulus_fit_range"] == pytest.approx([0.1 * scale, 0.5 * scale], rel=1e-9)
+        assert res["initial_poisson_fit_range"] == pytest.approx([0.1 * scale, 0.25 * scale], rel=1e-9)
     # --check-spheres: the best point's tests again on 400 spheres, beside it in the report.
     assert cal["check_spheres"] == 400
     with open(d / "check-400-ucs" / "summary.json") as f:

@@ -192,18 +192,16 @@ void write_summary_json(const std::string& path, const std::string& test, const 
   w.field("initial_poisson_ratio", a.initial_poisson_ratio);
   // Fractions of the peak, or the stresses [Pa] used when a stress range
   // was given (scaled to a peak below fit_strength), with the initial nu's.
+  auto range = [&](const char* key, double from, double to) {
+    w.key(key).begin_array().value(from).value(to).end_array();
+  };
   if (ao.fit_stress_to > 0.0) {
-    w.key("modulus_fit_range").begin_array().value(a.fit_stress_from).value(a.fit_stress_to);
-    if (ao.initial_stress_to > 0.0) {
-      w.end_array();
-      w.key("initial_poisson_fit_range")
-          .begin_array()
-          .value(a.fit_stress_from)
-          .value(a.initial_stress_to);
-    }
-  } else
-    w.key("modulus_fit_range").begin_array().value(ao.fit_from).value(ao.fit_to);
-  w.end_array();
+    range("modulus_fit_range", a.fit_stress_from, a.fit_stress_to);
+    if (ao.initial_stress_to > 0.0)
+      range("initial_poisson_fit_range", a.fit_stress_from, a.initial_stress_to);
+  } else {
+    range("modulus_fit_range", ao.fit_from, ao.fit_to);
+  }
   w.field("modulus_fit_points", a.fit_points);
   w.field("cracks_in_fit_window", a.cracks_in_fit_window);
   w.field("first_crack_stress", a.first_crack_stress)
