@@ -4,6 +4,7 @@
 // the base config with the trial parameters, run side by side on the job
 // farm and kept in the output directory, so that an interrupted search
 // resumes where it stopped.
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -18,9 +19,12 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/units.hpp"
+#include "engine/bonding.hpp"
+#include "geometry/packing.hpp"
 #include "io/config.hpp"
 #include "io/job_config.hpp"
 #include "io/json.hpp"
+#include "io/packing_cache.hpp"
 #include "io/results.hpp"
 
 namespace rockdem::app {
@@ -255,6 +259,7 @@ void write_calibration_json(const std::string& path, const CalibrationTargets& t
   JsonWriter w;
   w.begin_object().field("rockdem_version", ROCKDEM_VERSION);
   w.field("specimen", specimen);
+  w.field("max_coordination", t.max_coordination);
   w.key("warnings").begin_array();
   for (const auto& x : warnings) w.value(x);
   w.end_array();
@@ -362,6 +367,7 @@ int calibrate_command(const CalibrateArgs& a) {
   MicroParams start = initial_guess(t);
   std::vector<std::string> warnings;
   std::string specimen;
+  double gamma_max = 0.0;
   {  // phi_b: the base config's, which the envelope step (if any) adjusts.
     Config b = Config::load(base.string(), a.set);
     const JobConfig job = read_job_config(b);
@@ -382,6 +388,17 @@ int calibrate_command(const CalibrateArgs& a) {
           "20 000 in the same prism); check the calibrated config on the specimen that will "
           "be used",
           p.count, kResolvedSpheres));
+    // N's ceiling: the N of this specimen at the paper's largest interaction
+    // range (Section 2.2), on the packing the search's tests will use, less
+    // one bond (gamma_int for a given N lies halfway to the next bond's range).
+    const Packing packing = obtain_packing(job.specimen);
+    const auto [rmin, rmax] = std::minmax_element(packing.radius.begin(), packing.radius.end());
+    gamma_max = gamma_limit(*rmin, *rmax);
+    const double at_limit =
+        coordination_for_gamma(to_particles(packing, job.job.material.density), gamma_max);
+    t.max_coordination =
+        std::min(t.max_coordination, at_limit - 2.0 / static_cast<double>(packing.size()));
+    start.coordination = std::min(start.coordination, t.max_coordination);
   }
   if (t.poisson_out_of_reach())
     warnings.push_back(fmt::format(
@@ -395,6 +412,10 @@ int calibrate_command(const CalibrateArgs& a) {
   fmt::print("calibrating {} to E {:.1f} GPa, nu {:.3f}, sigma_t {:.2f} MPa, sigma_c {:.1f} MPa\n",
              base.string(), t.young_modulus / kGPa, t.poisson_ratio, t.tensile_strength / kMPa,
              t.compressive_strength / kMPa);
+  fmt::print(
+      "N at most {:.2f} (gamma_int {:.3f}, the largest for this specimen's radii, paper "
+      "Section 2.2)\n",
+      t.max_coordination, gamma_max);
   fmt::print("first guess (Section 4, step 1): {}\n", describe(start));
   std::fflush(stdout);
   const auto started = std::chrono::steady_clock::now();

@@ -159,6 +159,35 @@ TEST(Calibration, MovesTheCoordinationWhenSigmaCNoLongerDependsOnC) {
   EXPECT_GT(r.params.coordination, start.coordination + 0.5);  // c/t could not do it
 }
 
+// The same rock on a specimen whose largest interaction range (gamma_int
+// 1.5) gives N 13.2 only (unbounded, the search above takes N past 13.95):
+// it stays at or below 13.2 from the first point on (the first guess,
+// 13.45, is brought down) and reaches the targets by the other levers.
+TEST(Calibration, NeverSetsNAboveTheSpecimensLargestInteractionRange) {
+  auto saturating = [](const MicroParams& p, bool envelope) {
+    Measured m = stand_in(p, envelope);
+    m.compressive_strength = p.tensile_strength * (1.5 * p.coordination - 6.0) * 1.6 *
+                             std::min(std::pow(p.cohesion / p.tensile_strength / 10.0, 0.4), 1.2) /
+                             1.2;
+    return m;
+  };
+  CalibrationTargets t;
+  t.max_coordination = 13.2;
+  const MicroParams start = initial_guess(t);
+  ASSERT_GT(start.coordination, t.max_coordination);
+  const CalibrationResult r = calibrate(t, start, saturating);
+  ASSERT_FALSE(r.history.empty());
+  EXPECT_NEAR(r.history.front().params.coordination, t.max_coordination, 1e-9);
+  EXPECT_NE(r.history.front().why.find("N held at 13.2"), std::string::npos);
+  for (const CalibrationStep& h : r.history)
+    EXPECT_LE(h.params.coordination, t.max_coordination * (1 + 1e-5)) << describe(r, t);
+  EXPECT_TRUE(r.converged) << describe(r, t);
+  expect_within_targets(r, t);
+  // Below the search's own lowest N: said so.
+  t.max_coordination = 6.0;
+  EXPECT_THROW(calibrate(t, start, saturating), Error);
+}
+
 TEST(Calibration, ANuAboveTheModelsElasticLimitIsAimedAtTheLimitAndSaidSo) {
   // Bonded spheres: nu = (1 - ks/kn) / (4 + ks/kn) < 0.25 whatever kn/ks.
   auto bounded_nu = [](const MicroParams& p, bool envelope) {

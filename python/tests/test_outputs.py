@@ -271,6 +271,9 @@ def test_calibration_history_is_machine_readable(results):
     assert cal["best_point"] == 1 + errors.index(min(errors))
     assert cal["best_error_in_tolerances"] == pytest.approx(min(errors), rel=1e-5)
     assert int(rows[-1]["best_point"]) == cal["best_point"]
+    # N never above the specimen's N at the paper's largest interaction range (gamma_int 1.5).
+    assert 6.5 < cal["max_coordination"] <= 16
+    assert all(float(r["coordination"]) <= cal["max_coordination"] * (1 + 1e-5) for r in rows)
     # E over 10-50 % and nu over 10-25 % of the target sigma_c (45 MPa), or of a point's own
     # sigma_c when that is lower: a weak point reads its windows below its own cracking.
     for k in (1, 2):

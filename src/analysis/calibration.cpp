@@ -87,9 +87,18 @@ Levers to_levers(const MicroParams& p) {
           std::log(p.friction_angle_deg)};
 }
 
-MicroParams to_params(const Levers& u) {
+// The levers' upper bounds for these targets: N's no higher than the
+// specimen's N at the paper's largest interaction range.
+Levers upper_bounds(const CalibrationTargets& t) {
+  Levers high;
+  std::copy(std::begin(kHigh), std::end(kHigh), high.begin());
+  high[kN] = std::min(high[kN], std::log(t.max_coordination));
+  return high;
+}
+
+MicroParams to_params(const Levers& u, const Levers& high) {
   auto round6 = [](double v) { return std::stod(fmt::format("{:.6g}", v)); };
-  auto lever = [&](Lever j) { return std::exp(std::clamp(u[j], kLow[j], kHigh[j])); };
+  auto lever = [&](Lever j) { return std::exp(std::clamp(u[j], kLow[j], high[j])); };
   // Rounded, so that a config written with 6 digits gives these very values.
   MicroParams p;
   p.coordination = round6(lever(kN));
@@ -183,7 +192,8 @@ Model fit_model(const std::vector<Point>& points, std::size_t centre, int levers
 // bounds (a lever the step would push out is held at the edge and the
 // others solved for again, one lever at a time).
 Levers model_step(const Model& m, const Levers& centre, const Properties& target,
-                  const Properties& tol, int properties, int levers, double radius, bool hold_n) {
+                  const Properties& tol, int properties, int levers, double radius, bool hold_n,
+                  const Levers& high) {
   Levers step{};
   std::array<bool, kLevers> fixed{};
   fixed[kN] = hold_n;
@@ -214,7 +224,7 @@ Levers model_step(const Model& m, const Levers& centre, const Properties& target
       step[j] = s[j];
       const double reach = radius * kMaxStep[j];
       const double lo = std::max(-reach, kLow[j] - centre[j]);
-      const double hi = std::min(reach, kHigh[j] - centre[j]);
+      const double hi = std::min(reach, high[j] - centre[j]);
       const double excess = std::max(lo - s[j], s[j] - hi) / reach;
       if (excess > worst_excess) {
         worst_excess = excess;
@@ -224,7 +234,7 @@ Levers model_step(const Model& m, const Levers& centre, const Properties& target
     if (worst < 0) break;
     const double reach = radius * kMaxStep[worst];
     step[worst] = std::clamp(s[worst], std::max(-reach, kLow[worst] - centre[worst]),
-                             std::min(reach, kHigh[worst] - centre[worst]));
+                             std::min(reach, high[worst] - centre[worst]));
     fixed[worst] = true;
   }
   return step;
@@ -290,8 +300,19 @@ CalibrationResult calibrate(const CalibrationTargets& T, const MicroParams& star
 
   CalibrationResult r;
   std::vector<Point> points;
+  if (!(T.max_coordination > std::exp(kLow[kN])))
+    throw Error(fmt::format(
+        "calibration: the highest N the specimen allows ({:.3g}) is below the search's lowest "
+        "({:.3g})",
+        T.max_coordination, std::exp(kLow[kN])));
+  const Levers high = upper_bounds(T);
   MicroParams p = start;
   std::string why = "the paper's step 1: N from sigma_c/sigma_t, c/t = sigma_c/sigma_t";
+  if (p.coordination > T.max_coordination) {
+    p.coordination = T.max_coordination;
+    why += fmt::format(" (N held at {:.3g}, the specimen's at the largest gamma_int)",
+                       T.max_coordination);
+  }
   double radius = 1.0;      // the trust region, as a fraction of kMaxStep
   double best_aimed = 0.0;  // the best point's error against the aimed targets
   while (r.simulations + per_point <= T.max_simulations) {
@@ -342,13 +363,14 @@ CalibrationResult calibrate(const CalibrationTargets& T, const MicroParams& star
     // held, if the model says that the others reach every target inside
     // the trust region.
     const bool hold_n =
-        predicted_miss(model,
-                       model_step(model, centre, target, tol, properties, levers, radius, true),
-                       target, tol, properties, levers) <= 0.5;
-    const Levers step = model_step(model, centre, target, tol, properties, levers, radius, hold_n);
+        predicted_miss(
+            model, model_step(model, centre, target, tol, properties, levers, radius, true, high),
+            target, tol, properties, levers) <= 0.5;
+    const Levers step =
+        model_step(model, centre, target, tol, properties, levers, radius, hold_n, high);
     Levers next = centre;
     for (int j = 0; j < levers; ++j) next[j] += step[j];
-    MicroParams q = to_params(next);
+    MicroParams q = to_params(next, high);
     if (!envelope) q.friction_angle_deg = start.friction_angle_deg;
     // A point already run would answer the same again: the model cannot
     // tell more from here.

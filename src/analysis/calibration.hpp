@@ -42,6 +42,11 @@ struct CalibrationTargets {
   // and the strengths decide the step and the best point; convergence still
   // asks for the target itself.
   double poisson_limit = 0.0;
+  // The highest N the search may set: the N of the paper's largest
+  // interaction range on the specimen (Section 2.2: gamma_int <= 1 +
+  // Rmin/Rmax, 1.5 for Rmax/Rmin = 2; beyond it spheres fit between bonded
+  // pairs). `rockdem calibrate` measures it on the run's packing.
+  double max_coordination = 16.0;
 
   bool poisson_out_of_reach() const { return poisson_limit > 0 && poisson_ratio > poisson_limit; }
   double aimed_poisson_ratio() const {
