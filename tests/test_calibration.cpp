@@ -139,17 +139,19 @@ TEST(Calibration, HoekBrownTargetIsReachedByPhiAndN) {
   EXPECT_LT(r.params.friction_angle_deg, start.friction_angle_deg);
 }
 
+// sigma_c saturates in c (all-tensile failure, Fig. 11), from c/t = 15.8
+// on, below the first guess's c/t of 21.5.
+Measured saturating(const MicroParams& p, bool envelope) {
+  Measured m = stand_in(p, envelope);
+  m.compressive_strength = p.tensile_strength * (1.5 * p.coordination - 6.0) * 1.6 *
+                           std::min(std::pow(p.cohesion / p.tensile_strength / 10.0, 0.4), 1.2) /
+                           1.2;
+  return m;
+}
+
 TEST(Calibration, MovesTheCoordinationWhenSigmaCNoLongerDependsOnC) {
-  // sigma_c saturates in c (all-tensile failure, Fig. 11): below the target
-  // at the first guess of N, so only more interlocking can reach it.
-  auto saturating = [](const MicroParams& p, bool envelope) {
-    Measured m = stand_in(p, envelope);
-    // Saturated from c/t = 15.8 on, below the first guess's c/t of 21.5.
-    m.compressive_strength = p.tensile_strength * (1.5 * p.coordination - 6.0) * 1.6 *
-                             std::min(std::pow(p.cohesion / p.tensile_strength / 10.0, 0.4), 1.2) /
-                             1.2;
-    return m;
-  };
+  // sigma_c below the target at the first guess of N and saturated in c:
+  // only more interlocking can reach it.
   CalibrationTargets t;
   const MicroParams start = initial_guess(t);
   ASSERT_LT(saturating(start, false).compressive_strength, 0.9 * t.compressive_strength);
@@ -164,13 +166,6 @@ TEST(Calibration, MovesTheCoordinationWhenSigmaCNoLongerDependsOnC) {
 // it stays at or below 13.2 from the first point on (the first guess,
 // 13.45, is brought down) and reaches the targets by the other levers.
 TEST(Calibration, NeverSetsNAboveTheSpecimensLargestInteractionRange) {
-  auto saturating = [](const MicroParams& p, bool envelope) {
-    Measured m = stand_in(p, envelope);
-    m.compressive_strength = p.tensile_strength * (1.5 * p.coordination - 6.0) * 1.6 *
-                             std::min(std::pow(p.cohesion / p.tensile_strength / 10.0, 0.4), 1.2) /
-                             1.2;
-    return m;
-  };
   CalibrationTargets t;
   t.max_coordination = 13.2;
   const MicroParams start = initial_guess(t);
