@@ -28,37 +28,43 @@ def source(rock):
 
 
 NOTES = """What the benchmark shows (2026-12-17, this machine; since that day a point weaker
-than the target reads its E and ν windows on its own σc, see below):
+than the target reads its E and ν windows on its own σc, and N stays at or below the
+specimen's N at the paper's largest interaction range, see below):
 
-- **E, σt and σc are met within 5 % for every rock** (at most 4.3 %), in 6 to 10
-  simulations (3 to 5 points) and 2 to 3 minutes of test time, from the paper's first
-  guess (N from σc/σt). (With the target's windows on every point, 2026-12-16: 6 to 18
-  simulations.)
+- **E, σt and σc are met within 5 % for every rock** (at most 4.5 %), in 6 to 24
+  simulations (3 to 12 points) and 1 to 8 minutes of test time, from the paper's first
+  guess (N from σc/σt). (2026-12-16, with neither rule: 6 to 18 simulations.)
+- **N never exceeds the specimen's N at γint = 1.5** (Section 2.2: 1 + Rmin/Rmax; 13.21 on
+  these 4 000-sphere specimens, printed as "N at most"), and four of the five rocks end
+  there (the limestone at 11.7). Without that ceiling the same searches took N to the
+  search's bound of 16 (γint 1.59) for the granite and the basalt. The granite's 24
+  simulations are the scatter of one specimen at the ceiling: σc 219 and 183 MPa at
+  nearly the same parameters (points 7 and 6, kn/ks 2.55 and 2.56), so the model keeps
+  probing around its best point.
 - **ν is not**: read below crack initiation, the elastic ν of rockdem's bonded spheres
   rises with kn/ks from 0.13 (kn/ks 2.5) to 0.15 (3.5–4) and levels off at 0.16–0.17
   from kn/ks ≈ 4.5 on, while σc keeps falling as (kn/ks)^−0.8 (bonded spheres: ν < 0.25
   for any kn/ks). Every rock here has ν ≥ 0.20, so the search says so up front, aims ν
   at 0.17 as a secondary target and stops once the other three are met; the best points
-  reach ν 0.14–0.17. That is the model's limit (spheres joined by normal and shear
+  reach ν 0.13–0.16. That is the model's limit (spheres joined by normal and shear
   springs only), not the search's. `poisson_fit_to = 0.5` reads ν as a lab's tangent at
   50 % of σc (first cracks included) instead.
-- **A weak point's ν is now elastic too.** The windows are fractions of the target σc;
-  a point far below it (granite point 2: kn/ks 4.0, σc 105 MPa against 200) read them
-  inside its own cracking and gave ν 0.27 on 2026-12-16, a false lead towards high
-  kn/ks. Scaled to the point's own σc it reads 0.152. The searches now raise N instead
-  to keep σc up while kn/ks chases ν: N reaches the search's bound of 16 for the granite
-  and the basalt (γint 1.59 on 10 000 spheres, above the 1.5 of the paper's Section 2.2,
-  which the run warns about) and 15.2 for the marble.
-- **On 10 000 spheres the same parameters keep σt (−2.4 to +0.7 %) and ν (−8 to +8 %)**,
-  but E rises by 3 to 11 % and σc falls by 7 to 16 % (limestone, N 11.7: +3.1 % and
-  −6.8 %; the others, N 14.8–16: +6 to +11 % and −10 to −16 %): the resolution
-  dependence of this model (docs/resolution.md, docs/size.md), not of the search. Each
-  test's E is read over 10–50 % of its own σc when that is below the target's, so a
-  weaker 10 000-sphere test reads E lower on its curve, where it is stiffer (the
-  2026-12-16 run read the target's window everywhere: E +0.8 to +2.6 %). Calibrate on the
-  specimen that will be used (the report names it and warns below 10 000 spheres); a
-  4 000-sphere calibration is a fast start, not the answer for a finer specimen.
-- The next three were measured on 2026-12-16, with the target's windows on every point.
+- **A weak point's ν is elastic too.** The windows are fractions of the target σc; a
+  point far below it (2026-12-16's granite point 2: kn/ks 4.0, σc 105 MPa against 200)
+  read them inside its own cracking and gave ν 0.27, a false lead towards high kn/ks.
+  Scaled to the point's own σc it reads 0.15 (this run's point 2: kn/ks 3.4, σc 129 MPa,
+  ν 0.144).
+- **On 10 000 spheres the same parameters keep σt (−2.0 to −1.6 %) and ν (+1 to +7 %)**,
+  but E rises by 3 to 14 % and σc falls by 5.5 to 26 % (sandstone and limestone 5.5 and
+  6.8 %, marble, granite and basalt 21 to 26 %): the resolution dependence of this model
+  (docs/resolution.md, docs/size.md), not of the search. Each test's E is read over
+  10–50 % of its own σc when that is below the target's, so a weaker 10 000-sphere test
+  reads E lower on its curve, where it is stiffer (2026-12-16, with the target's window
+  everywhere: E +0.8 to +2.6 %). Calibrate on the specimen that will be used (the report
+  names it and warns below 10 000 spheres); a 4 000-sphere calibration is a fast start,
+  not the answer for a finer specimen.
+- The next three were measured on 2026-12-16, with neither rule (the target's windows on
+  every point, N up to 16).
 - **With ν read like the lab's** (`poisson_fit_to = 0.5`: 10–50 % of the target σc, first
   cracks included) the granite converges on all four targets in 12 simulations (6 points,
   4 min of tests, 2 threads): E +0.6 %, ν 0.265 (+1.8 %), σt +2.8 %, σc +3.7 %, with
