@@ -6,6 +6,7 @@
 // resumes where it stopped.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -396,8 +397,10 @@ int calibrate_command(const CalibrateArgs& a) {
     gamma_max = gamma_limit(*rmin, *rmax);
     const double at_limit =
         coordination_for_gamma(to_particles(packing, job.job.material.density), gamma_max);
+    // Rounded down to the 6 digits the search writes N with.
     t.max_coordination =
-        std::min(t.max_coordination, at_limit - 2.0 / static_cast<double>(packing.size()));
+        std::min(t.max_coordination,
+                 std::floor(1e4 * (at_limit - 2.0 / static_cast<double>(packing.size()))) / 1e4);
     start.coordination = std::min(start.coordination, t.max_coordination);
   }
   if (t.poisson_out_of_reach())

@@ -71,8 +71,10 @@ constexpr double kStepCost[kLevers] = {4.0, 1.0, 1.0, 1.0, 2.0, 1.0};
 constexpr double kMaxStep[kLevers] = {0.2, 1.0, 0.7, 1.0, 0.5, 0.7};
 
 // The bounds of the levers (log; E_eq and t have none): N from just above
-// what gamma_int = 1 gives on a dense packing to 16; kn/ks 1-10 (nu gains
-// little beyond, sigma_c loses much); c/t 0.5-500; phi_b 1-60 degrees.
+// what gamma_int = 1 gives on a dense packing to 16 (or the specimen's N
+// at the largest gamma_int, CalibrationTargets::max_coordination); kn/ks
+// 1-10 (nu gains little beyond, sigma_c loses much); c/t 0.5-500; phi_b
+// 1-60 degrees.
 const double kLow[kLevers] = {std::log(6.5), -1e300,        std::log(1.0),
                               -1e300,        std::log(0.5), std::log(1.0)};
 const double kHigh[kLevers] = {std::log(16.0), 1e300,           std::log(10.0),
