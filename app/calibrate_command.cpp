@@ -75,13 +75,21 @@ class Simulations {
         t_(t),
         poisson_fit_to_(poisson_fit_to),
         threads_(threads) {
+    // What the kept results were read with: the targets, and how E and nu
+    // are read from them (result.txt keeps the values, not the rule; a
+    // search made before weak points read their own sigma_c is not reused).
     const std::string targets =
-        fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} nu-to {:.17g}\n", t.young_modulus,
-                    t.poisson_ratio, t.tensile_strength, t.compressive_strength, poisson_fit_to);
+        fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} nu-to {:.17g} windows-on-the-weaker-peak\n",
+                    t.young_modulus, t.poisson_ratio, t.tensile_strength, t.compressive_strength,
+                    poisson_fit_to);
     const std::string file = (fs::path(out_) / "targets.txt").string();
     const std::string before = read_text_if_any(file);
     stale_ = !before.empty() && before != targets;
-    if (stale_) fmt::print("the targets have changed since {} was made: no run is reused\n", out_);
+    if (stale_)
+      fmt::print(
+          "the targets (or how E and nu are read) have changed since {} was made: no run is "
+          "reused\n",
+          out_);
     write_file_atomically(file, targets);
   }
 
