@@ -61,6 +61,7 @@ void write_summary(const std::string& out, const JobConfig& job, const Config& c
   sp.bonds = r.bonds;
   sp.gamma = r.gamma;
   sp.coordination = r.coordination;
+  sp.interior_coordination = r.interior_coordination;
   sp.porosity = describe_packing(packing).porosity;
   sp.rmin = r.rmin;
   sp.rmax = r.rmax;
@@ -331,8 +332,11 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   fs::remove(in(out, kPreviousCheckpointName), ec);
 
   const bool tension = job.job.test == "tension";
-  fmt::print("{} test on {} spheres (gamma_int {:.3f}, N {:.2f}), {} steps in {}\n", job.job.test,
-             r.particles, r.gamma, r.coordination, r.result.steps,
+  const std::string inside = r.interior_coordination > 0.0
+                                 ? fmt::format(", {:.2f} inside", r.interior_coordination)
+                                 : std::string();
+  fmt::print("{} test on {} spheres (gamma_int {:.3f}, N {:.2f}{}), {} steps in {}\n", job.job.test,
+             r.particles, r.gamma, r.coordination, inside, r.result.steps,
              ProgressLine::duration(r.result.wall_seconds));
   fmt::print("  {} {:.2f} MPa at {:.4f} % strain\n", tension ? "tensile strength" : "peak deviator",
              an.peak_stress / 1e6, 100 * an.peak_strain);

@@ -362,6 +362,10 @@ PYBIND11_MODULE(_rockdem, m) {
       .def_property_readonly("gamma", [](PySimulation& s) { return s.specimen().gamma; })
       .def_property_readonly("coordination",
                              [](PySimulation& s) { return s.specimen().coordination; })
+      .def_property_readonly(
+          "interior_coordination",
+          [](PySimulation& s) { return s.specimen().interior_coordination; },
+          "N of the particles deeper than 2 (Rmax + Rmin) below the surface (0: none)")
       .def_property_readonly("warnings", [](PySimulation& s) { return s.specimen().warnings; })
       .def_property_readonly("tensile_cracks",
                              [](PySimulation& s) { return s.sim().tensile_cracks(); })

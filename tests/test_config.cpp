@@ -100,6 +100,13 @@ TEST(Config, ContradictoryKeysAreRefused) {
                {"cohesion or cohesion_over_tensile"});
   expect_error("[test]\nstrain_rate = 1e-3\nstrain_per_transit = 1e-6\n",
                {"[test] strain_per_transit", "strain_rate or strain_per_transit"});
+  expect_error("[specimen]\ngamma_int = 1.2\ncoordination_of = \"interior\"\n",
+               {"[specimen] coordination_of", "with gamma_int given there is none"});
+  expect_error("[specimen]\ncoordination_of = \"surface\"\n", {"coordination_of", "interior"});
+  EXPECT_EQ(parse("[specimen]\ncoordination = 14\ncoordination_of = \"interior\"\n")
+                .job.bonding.coordination_of,
+            CoordinationOf::kInterior);
+  EXPECT_EQ(parse("").job.bonding.coordination_of, CoordinationOf::kAllParticles);
 }
 
 TEST(Config, ControlCharactersAreRefusedBeforeParsing) {

@@ -3,6 +3,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +18,7 @@
 #include "helpers.hpp"
 #include "io/packing_cache.hpp"
 #include "io/packing_file.hpp"
+#include "lab/specimen.hpp"
 
 namespace rockdem {
 namespace {
@@ -108,6 +111,84 @@ TEST(Packing, GammaForARequestedCoordinationGivesIt) {
   }
   EXPECT_THROW(gamma_for_coordination(ps, 2.0), Error);   // below what gamma = 1 gives
   EXPECT_THROW(gamma_for_coordination(ps, 80.0), Error);  // beyond gamma_max
+}
+
+std::vector<char> interior_of(const Packing& p) {
+  const PackingReport r = describe_packing(p);
+  return interior_particles(p.shape, p.pos, r.rmin, r.rmax);
+}
+
+TEST(Packing, GammaForAnInteriorCoordinationHoldsTheInteriorsN) {
+  const Packing& p = paper_specimen();
+  const ParticleStore ps = to_particles(p, 2640);
+  // Counting every particle is the plain search, to the bit.
+  const std::vector<char> all(p.size(), 1);
+  for (double target : {10.0, 13.0, 13.37, 13.8}) {
+    const GammaChoice plain = gamma_for_coordination(ps, target);
+    const GammaChoice counted = gamma_for_coordination(ps, target, all);
+    EXPECT_EQ(counted.gamma, plain.gamma) << target;
+    EXPECT_EQ(counted.coordination, plain.coordination) << target;
+    EXPECT_EQ(coordination_for_gamma(ps, plain.gamma, all),
+              coordination_for_gamma(ps, plain.gamma));
+  }
+  // Counting the interior: bonding at the gamma found gives the interior
+  // that N (to one bond end), and the whole specimen fewer: its surface
+  // particles lack their outer neighbours.
+  const std::vector<char> inside = interior_of(p);
+  const auto n_inside = static_cast<double>(std::count(inside.begin(), inside.end(), 1));
+  ASSERT_GT(n_inside, 0.1 * p.size());
+  ASSERT_LT(n_inside, 0.8 * p.size());
+  for (double target : {13.0, 14.0}) {
+    const GammaChoice g = gamma_for_coordination(ps, target, inside);
+    // One pair adds two ends: the nearest count is at most one end away.
+    EXPECT_LE(std::abs(coordination_for_gamma(ps, g.gamma, inside) - target) * n_inside,
+              1.0 + 1e-9);
+    EXPECT_EQ(coordination_for_gamma(ps, g.gamma, inside), g.coordination);
+    EXPECT_LT(coordination_for_gamma(ps, g.gamma), target - 0.5);
+  }
+  // N = 13 over all gives the interior more (14.1 measured).
+  EXPECT_GT(coordination_for_gamma(ps, gamma_for_coordination(ps, 13.0).gamma, inside), 13.5);
+  EXPECT_THROW(gamma_for_coordination(ps, 2.0, inside), Error);   // below what gamma = 1 gives
+  EXPECT_THROW(gamma_for_coordination(ps, 80.0, inside), Error);  // beyond gamma_max
+  EXPECT_THROW(gamma_for_coordination(ps, 13.0, std::vector<char>(p.size(), 0)), Error);
+}
+
+TEST(Packing, AnInteriorNNeedsTheSameGammaInASmallerSpecimenAndAnNOverAllDoesNot) {
+  // The same spheres (test::small_packing keeps the grain size) in a
+  // specimen of an eighth of the volume: a larger share near the surface.
+  const Packing &big = paper_specimen(), &small = test::small_packing(1250);
+  const ParticleStore pb = to_particles(big, 2640), psm = to_particles(small, 2640);
+  const double interior_big = gamma_for_coordination(pb, 14.0, interior_of(big)).gamma;
+  const double interior_small = gamma_for_coordination(psm, 14.0, interior_of(small)).gamma;
+  EXPECT_NEAR(interior_small / interior_big, 1.0, 0.01);
+  const double all_big = gamma_for_coordination(pb, 13.0).gamma;
+  const double all_small = gamma_for_coordination(psm, 13.0).gamma;
+  EXPECT_GT(all_small / all_big, 1.02);  // the smaller specimen's interior is bonded more
+}
+
+TEST(Packing, AnInteriorNOnASpecimenWithoutAnInteriorIsRefused) {
+  BondingChoice b;
+  b.coordination = 13.0;
+  b.coordination_of = CoordinationOf::kInterior;
+  const std::string e = [&] {
+    try {
+      make_specimen(test::small_packing(200), Material{}, EngineOptions{}, b);
+    } catch (const Error& x) {
+      return std::string(x.what());
+    }
+    return std::string("accepted");
+  }();
+  EXPECT_NE(e.find("lie deeper than 2 (Rmax + Rmin)"), std::string::npos) << e;
+  // The paper's N over all particles is still made, and says what is inside.
+  b.coordination_of = CoordinationOf::kAllParticles;
+  const Specimen s = make_specimen(test::small_packing(1250), Material{}, EngineOptions{}, b);
+  EXPECT_NEAR(s.coordination, 13.0, 0.01);
+  EXPECT_GT(s.interior_count, 10u);
+  EXPECT_GT(s.interior_coordination, 14.0);
+  b.coordination_of = CoordinationOf::kInterior;
+  const Specimen inner = make_specimen(test::small_packing(1250), Material{}, EngineOptions{}, b);
+  EXPECT_LE(std::abs(inner.interior_coordination - 13.0) * inner.interior_count, 1.0 + 1e-9);
+  EXPECT_LT(inner.coordination, 12.0);
 }
 
 TEST(Packing, GammaLimitOfTheRadiusRatio) {

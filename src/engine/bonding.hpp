@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 #include "core/particles.hpp"
 #include "engine/interactions.hpp"
@@ -30,6 +31,14 @@ struct GammaChoice {
 // needed and the next one. Throws Error when target is below N(1) or needs
 // gamma above gamma_max.
 GammaChoice gamma_for_coordination(const ParticleStore& p, double target, double gamma_max = 2.0);
+
+// The same, with N counted over the particles flagged in `counted` only:
+// the ends of their bonds over their number (a bond between two counted
+// particles counts twice). With every particle flagged it is the N above.
+double coordination_for_gamma(const ParticleStore& p, double gamma,
+                              const std::vector<char>& counted);
+GammaChoice gamma_for_coordination(const ParticleStore& p, double target,
+                                   const std::vector<char>& counted, double gamma_max = 2.0);
 
 // Largest gamma before a sphere of radius Rmin fits in the gap of a bonded
 // pair of Rmax spheres: (gamma - 1) 2 Rmax = 2 Rmin, i.e. 1 + Rmin/Rmax

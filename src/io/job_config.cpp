@@ -36,10 +36,20 @@ SpecimenConfig read_specimen_config(Config& c) {
         fmt::format("{}: give gamma_int or coordination, not both", c.where(sec, "coordination")));
   if (gamma) {
     s.bonding.gamma = *gamma;
+    if (c.has(sec, "coordination_of"))
+      throw Error(
+          fmt::format("{}: coordination_of says how a coordination is held; with gamma_int "
+                      "given there is none",
+                      c.where(sec, "coordination_of")));
   } else {
     s.bonding.coordination = n.value_or(13.0);
     if (!n)
       c.number(sec, "coordination", 13.0, Range::open(0.0, 40.0));  // into the resolved config
+    // N over all particles (the paper's) or over the interior's only
+    // (lab/specimen.hpp: the one that stays put as the spheres get smaller).
+    s.bonding.coordination_of = c.text(sec, "coordination_of", "all", {"all", "interior"}) == "all"
+                                    ? CoordinationOf::kAllParticles
+                                    : CoordinationOf::kInterior;
   }
   return s;
 }

@@ -174,6 +174,7 @@ void write_summary_json(const std::string& path, const std::string& test, const 
   w.key("specimen").begin_object();
   w.field("shape", sp.shape).field("particles", sp.particles).field("bonds", sp.bonds);
   w.field("gamma_int", sp.gamma).field("coordination_number", sp.coordination);
+  w.field("interior_coordination_number", sp.interior_coordination);
   w.field("porosity", sp.porosity).field("rmin", sp.rmin).field("rmax", sp.rmax);
   w.key("warnings").begin_array();
   for (const auto& s : sp.warnings) w.value(s);

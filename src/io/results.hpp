@@ -43,6 +43,7 @@ void write_cracks_csv(const std::string& path, const std::vector<CrackRecord>& c
 struct SpecimenSummary {
   std::size_t particles = 0, bonds = 0;
   double gamma = 1.0, coordination = 0.0, porosity = 0.0, rmin = 0.0, rmax = 0.0;
+  double interior_coordination = 0.0;  // N deeper than 2 (Rmax + Rmin) in; 0: no such particle
   std::string shape;
   std::vector<std::string> warnings;
 };

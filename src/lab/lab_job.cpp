@@ -24,6 +24,7 @@ LabJobResult run_lab_job(const Packing& packing, const LabJob& job,
   out.bonds = s.bonds;
   out.gamma = s.gamma;
   out.coordination = s.coordination;
+  out.interior_coordination = s.interior_coordination;
   out.rmin = s.rmin;
   out.rmax = s.rmax;
   out.warnings = s.warnings;

@@ -30,6 +30,7 @@ struct LabJobResult {
   LabResult result;
   std::size_t particles = 0, bonds = 0;
   double gamma = 1.0, coordination = 0.0, rmin = 0.0, rmax = 0.0;
+  double interior_coordination = 0.0;  // N of the interior particles (lab/specimen.hpp)
   std::vector<std::string> warnings;
 };
 

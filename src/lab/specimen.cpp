@@ -38,9 +38,20 @@ Specimen make_specimen(const Packing& packing, const Material& material,
           "specimen.max_overlap = {:g}): the packing is not a packing",
           a, b, overlap, 100 * overlap / std::min(ra, rb), bonding.max_overlap));
   }
+  const ParticleStore& particles = s.sim->particles();
+  const std::vector<char> interior = interior_particles(s.shape, particles.pos, s.rmin, s.rmax);
+  s.interior_count = static_cast<std::size_t>(std::count(interior.begin(), interior.end(), 1));
+  const bool by_interior = bonding.coordination_of == CoordinationOf::kInterior;
+  if (bonding.coordination > 0.0 && by_interior && s.interior_count < kMinInteriorParticles)
+    throw Error(fmt::format(
+        "specimen.coordination_of = \"interior\": only {} of the {} spheres lie deeper than "
+        "2 (Rmax + Rmin) = {:.3g} m below the surface (at least {} are needed); use more spheres "
+        "or count N over all of them (\"all\")",
+        s.interior_count, packing.size(), 2 * (s.rmax + s.rmin), kMinInteriorParticles));
   s.gamma = bonding.gamma;
   if (bonding.coordination > 0.0)
-    s.gamma = gamma_for_coordination(s.sim->particles(), bonding.coordination).gamma;
+    s.gamma = by_interior ? gamma_for_coordination(particles, bonding.coordination, interior).gamma
+                          : gamma_for_coordination(particles, bonding.coordination).gamma;
   if (s.gamma < 1.0) throw Error(fmt::format("gamma_int = {} must be >= 1", s.gamma));
   const double limit = gamma_limit(s.rmin, s.rmax);
   if (s.gamma > limit * (1.0 + 1e-9))
@@ -51,7 +62,17 @@ Specimen make_specimen(const Packing& packing, const Material& material,
         s.gamma, limit, s.rmax / s.rmin));
   s.bonds = s.sim->bond(s.gamma);
   s.coordination = coordination_number(s.bonds, packing.size());
+  if (s.interior_count > 0)
+    s.interior_coordination = coordination_for_gamma(particles, s.gamma, interior);
   return s;
+}
+
+std::vector<char> interior_particles(const SpecimenShape& shape, const std::vector<Vec3>& pos,
+                                     double rmin, double rmax) {
+  const double depth = 2.0 * (rmax + rmin);
+  std::vector<char> inside(pos.size());
+  for (std::size_t i = 0; i < pos.size(); ++i) inside[i] = shape.clearance(pos[i]) > depth ? 1 : 0;
+  return inside;
 }
 
 }  // namespace rockdem

@@ -11,9 +11,19 @@
 
 namespace rockdem {
 
+// Which particles the coordination number N is counted over when gamma_int
+// is chosen for it. The paper's N is over all of them. Particles near the
+// surface lack the neighbours outside and have fewer bonds (about 10.4
+// against 14 at N = 13), so holding that N while the spheres get smaller
+// (fewer of them near the surface) gives the interior fewer bonds: 14.9 at
+// 2 500 spheres, 14.2 at 10 000, 13.7 at 40 000 in the 50 mm granite prism
+// (docs/resolution.md). Counting the interior only holds the interior's N.
+enum class CoordinationOf { kAllParticles, kInterior };
+
 struct BondingChoice {
   double gamma = 1.0;         // interaction range gamma_int
   double coordination = 0.0;  // when > 0, gamma is chosen to give this N instead
+  CoordinationOf coordination_of = CoordinationOf::kAllParticles;
   // Largest overlap of two spheres the specimen may have, as a fraction of
   // the smaller radius: more means the packing is not a packing.
   double max_overlap = 0.05;
@@ -24,10 +34,23 @@ struct Specimen {
   SpecimenShape shape;
   double gamma = 1.0;
   double coordination = 0.0;  // N = 2 bonds / particles
+  // N of the interior particles (interior_particles(), none: 0).
+  double interior_coordination = 0.0;
+  std::size_t interior_count = 0;
   std::size_t bonds = 0;
   double rmin = 0.0, rmax = 0.0;
   std::vector<std::string> warnings;
 };
+
+// Flags the particles whose centre lies deeper below the specimen's surface
+// than 2 (Rmax + Rmin), the reach of a bond between two of the largest
+// spheres at the paper's largest gamma_int (1 + Rmin/Rmax): none of their
+// possible bond partners is cut away by the surface.
+std::vector<char> interior_particles(const SpecimenShape& shape, const std::vector<Vec3>& pos,
+                                     double rmin, double rmax);
+
+// Fewest interior particles an interior N is held over.
+inline constexpr std::size_t kMinInteriorParticles = 10;
 
 Specimen make_specimen(const Packing& packing, const Material& material,
                        const EngineOptions& engine, const BondingChoice& bonding);
