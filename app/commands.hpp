@@ -41,6 +41,7 @@ struct RunOutcome {
   std::uint64_t steps = 0;
   double wall_seconds = 0.0;
   double coordination = 0.0, gamma = 1.0;
+  double interior_coordination = 0.0;  // N deeper than 2 (Rmax + Rmin) in (lab/specimen.hpp)
   std::size_t particles = 0;
   double confining_stress = 0.0;  // sigma3 of a triaxial test [Pa]
   double rmin = 0.0, rmax = 0.0;  // the specimen's radii [m]

@@ -72,6 +72,7 @@ void outcome_fields(Archive& ar, Outcome& o) {
   ar.field(o.wall_seconds);
   ar.field(o.coordination);
   ar.field(o.gamma);
+  ar.field(o.interior_coordination);
   ar.field(o.particles);
   ar.field(o.confining_stress);
   ar.field(o.rmin);

@@ -306,6 +306,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
                       r.result.wall_seconds,
                       r.coordination,
                       r.gamma,
+                      r.interior_coordination,
                       r.particles,
                       job.job.triaxial.confining_stress,
                       r.rmin,

@@ -76,19 +76,26 @@ struct RunNumbers {
   double young_modulus = NAN, poisson_ratio = NAN, peak = NAN, rmin = NAN, rmax = NAN;
   double seconds = NAN;
   std::uint64_t particles = 0, steps = 0;
+  double gamma = NAN, coordination = NAN, interior_coordination = NAN;
 };
 
 bool read_numbers(const fs::path& file, RunNumbers& n) {
   std::ifstream in(file);
-  return static_cast<bool>(in >> n.young_modulus >> n.poisson_ratio >> n.peak >> n.rmin >> n.rmax >>
-                           n.seconds >> n.particles >> n.steps);
+  if (!(in >> n.young_modulus >> n.poisson_ratio >> n.peak >> n.rmin >> n.rmax >> n.seconds >>
+        n.particles >> n.steps))
+    return false;
+  // The bonding, written since 2026-12-17: an older run is reused without it.
+  if (!(in >> n.gamma >> n.coordination >> n.interior_coordination))
+    n.gamma = n.coordination = n.interior_coordination = NAN;
+  return true;
 }
 
 void write_numbers(const fs::path& file, const RunNumbers& n) {
   write_file_atomically(
       file.string(),
-      fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.6g} {} {}\n", n.young_modulus,
-                  n.poisson_ratio, n.peak, n.rmin, n.rmax, n.seconds, n.particles, n.steps));
+      fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.6g} {} {} {:.17g} {:.17g} {:.17g}\n",
+                  n.young_modulus, n.poisson_ratio, n.peak, n.rmin, n.rmax, n.seconds, n.particles,
+                  n.steps, n.gamma, n.coordination, n.interior_coordination));
 }
 
 // The specimens of a study: a sphere count with the overrides that make it.
@@ -253,7 +260,10 @@ int series_study(const StudyArgs& a, bool size) {
              o.rmax,
              o.wall_seconds,
              o.particles,
-             o.steps};
+             o.steps,
+             o.gamma,
+             o.coordination,
+             o.interior_coordination};
     write_numbers(fs::path(todo[k].dir) / "result.txt", row.r);
     row.finished = true;
     show(row);
@@ -263,14 +273,15 @@ int series_study(const StudyArgs& a, bool size) {
   // The same columns for both studies (the size study's width varies).
   std::string csv =
       "spheres,seed,test,particles,width,particles_across,young_modulus,poisson_ratio,"
-      "peak_stress,steps,wall_seconds,dir\n";
+      "peak_stress,steps,wall_seconds,gamma_int,coordination,interior_coordination,dir\n";
   for (const Row& row : rows) {
     if (!row.finished) continue;
     const RunNumbers& r = row.r;
-    csv += fmt::format("{},{},{},{},{:.9g},{:.6g},{:.9g},{:.6g},{:.9g},{},{:.3f},{}\n",
-                       row.specimen->count, row.seed, row.test, r.particles, row.specimen->width,
-                       row.specimen->width / (r.rmin + r.rmax), r.young_modulus, r.poisson_ratio,
-                       r.peak, r.steps, r.seconds, row.name);
+    csv += fmt::format(
+        "{},{},{},{},{:.9g},{:.6g},{:.9g},{:.6g},{:.9g},{},{:.3f},{:.9g},{:.6g},{:.6g},{}\n",
+        row.specimen->count, row.seed, row.test, r.particles, row.specimen->width,
+        row.specimen->width / (r.rmin + r.rmax), r.young_modulus, r.poisson_ratio, r.peak, r.steps,
+        r.seconds, r.gamma, r.coordination, r.interior_coordination, row.name);
   }
   write_file_atomically((fs::path(out) / (kind + ".csv")).string(), csv);
   write_file_atomically(

@@ -7,6 +7,9 @@ A run directory (series.csv, summary.json, cracks.csv) gives
   cracks.png         cracks by type, as a percentage of the bonds, against axial strain, with the
                      stress and sigma_ci, sigma_cd marked (Fig. 17)
   crack_map.png      cracks in a central slab of stated thickness, side view (Figs. 5, 8, 20)
+  deformation.png    with ParaView frames (output.vtk_strain): the last frame's central slab,
+                     spheres coloured by their displacement beyond the specimen's homogeneous
+                     deformation and by their broken bonds: where it localised (Fig. 20)
 An envelope directory (envelope.csv, fit.json) gives
   envelope.png       peak sigma1 against sigma3 with the Hoek-Brown and Mohr-Coulomb fits (Fig. 12)
   mohr.png           the peak Mohr circles in the tau-sigma plane with the Mohr-Coulomb line
@@ -197,12 +200,87 @@ def plot_crack_map(d, summary, plt):
     return save(fig, os.path.join(d, "crack_map.png"), plt)
 
 
+def read_vtu(path):
+    """The point arrays and points of a VTU file as rockdem writes it (src/io/vtk_writer.cpp:
+    raw appended data, a UInt64 byte count before each array)."""
+    import re
+
+    with open(path, "rb") as f:
+        raw = f.read()
+    start = raw.index(b'<AppendedData encoding="raw">')
+    base = raw.index(b"_", start) + 1
+    head = raw[:start].decode()
+    types = {"Float64": np.float64, "Int32": np.int32, "Int64": np.int64, "UInt8": np.uint8}
+    out = {}
+    for m in re.finditer(r'<DataArray type="(\w+)"(?: Name="(\w+)")? NumberOfComponents="(\d+)"'
+                         r' format="appended" offset="(\d+)"', head):
+        kind, name, comps, offset = m.group(1), m.group(2) or "points", int(m.group(3)), int(m.group(4))
+        at = base + offset
+        size = int(np.frombuffer(raw, np.uint64, 1, at)[0])
+        values = np.frombuffer(raw, types[kind], size // np.dtype(types[kind]).itemsize, at + 8)
+        out[name] = values.reshape(-1, comps) if comps > 1 else values
+    return out
+
+
+def plot_deformation(d, summary, plt):
+    """The central slab of the last ParaView frame: each sphere at its place, coloured by its
+    displacement beyond the homogeneous deformation that fits the whole specimen best (a band of
+    large values is a fault, a vertical seam a splitting plane), and by its share of broken bonds."""
+    import glob
+
+    frames = sorted(glob.glob(os.path.join(d, "vtk", "particles_*.vtu")))
+    if not frames:
+        return None
+    v = read_vtu(frames[-1])
+    x, u = v["points"], v["displacement"]
+    x0 = x - u
+    # u = A x0 + b by least squares over every sphere: what is left is not homogeneous.
+    design = np.hstack([x0, np.ones((len(x0), 1))])
+    coef, *_ = np.linalg.lstsq(design, u, rcond=None)
+    rest = np.linalg.norm(u - design @ coef, axis=1)
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle
+
+    spec = summary.get("config", {}).get("specimen", {})
+    depth = spec.get("depth") or spec.get("width") or 0.05
+    # The section y = depth / 2: each sphere it cuts, as the circle it cuts.
+    dy = x[:, 1] - depth / 2
+    r = v["radius"]
+    sel = np.abs(dy) < r
+    cut = np.sqrt(r[sel] ** 2 - dy[sel] ** 2)
+    series = read_csv(os.path.join(d, "series.csv"))
+    strain = series["axial_strain"][-1] if series else None
+    fig, axes = plt.subplots(1, 2, figsize=(8, 7), sharey=True)
+    top = np.percentile(rest, 99) if len(rest) else 1.0
+    for ax, values, cmap, vmax, label in (
+            (axes[0], 1e6 * rest[sel], "viridis", 1e6 * top, r"displacement beyond homogeneous [$\mu$m]"),
+            (axes[1], v["damage"][sel], "magma_r", 1.0, "broken share of the sphere's bonds")):
+        discs = PatchCollection([Circle((1e3 * a, 1e3 * b), 1e3 * c)
+                                 for a, b, c in zip(x[sel, 0], x[sel, 2], cut)], cmap=cmap)
+        discs.set_array(values)
+        discs.set_clim(0, vmax)
+        ax.add_collection(discs)
+        ax.autoscale_view()
+        fig.colorbar(discs, ax=ax, shrink=0.6, label=label)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [mm]")
+    axes[0].set_ylabel("z [mm] (loading axis)")
+    axes[0].set_title("non-homogeneous displacement", fontsize=10)
+    axes[1].set_title("damage", fontsize=10)
+    when = f" at {100 * strain:.2f} % axial strain" if strain is not None else ""
+    fig.suptitle(f"section y = {1e3 * depth / 2:.1f} mm of the last frame{when} "
+                 f"({os.path.basename(frames[-1])})", fontsize=10)
+    return save(fig, os.path.join(d, "deformation.png"), plt)
+
+
 def plot_run(d, summary, plt):
     s = read_csv(os.path.join(d, "series.csv"))
     if not s:
         return []
-    return [plot_stress_strain(d, summary, s, plt), plot_crack_history(d, summary, s, plt),
-            plot_crack_map(d, summary, plt)]
+    out = [plot_stress_strain(d, summary, s, plt), plot_crack_history(d, summary, s, plt),
+           plot_crack_map(d, summary, plt)]
+    deformation = plot_deformation(d, summary, plt)
+    return out + ([deformation] if deformation else [])
 
 
 def hoek_brown(x, sc, m, s):

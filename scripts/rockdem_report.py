@@ -22,6 +22,8 @@ FIGURES = [
     ("cracks.png", "Cracks by type (percentage of the bonds) against axial strain, with the stress; "
                    "crack initiation and crack damage marked."),
     ("crack_map.png", "Cracks in the central slab of the specimen, seen from the side."),
+    ("deformation.png", "The central slab of the last ParaView frame: displacement beyond the "
+     "homogeneous deformation, and damage."),
     ("envelope.png", "Peak strength against confinement with the Hoek-Brown and Mohr-Coulomb fits."),
     ("mohr.png", "Mohr circles at the peak with the Mohr-Coulomb line."),
     ("calibration.png", "Difference to each target along the calibration's simulations."),
@@ -365,6 +367,10 @@ def study_table(d):
     for n in counts:
         across = [float(r["particles_across"]) for r in rows if int(r["spheres"]) == n]
         cells = [f"{n:,}", f"{statistics.mean(across):.1f}", str(len({r['seed'] for r in rows if int(r['spheres']) == n}))]
+        # The bonding held (older studies did not write it).
+        for col, digits in (("gamma_int", "{:.3f}"), ("coordination", "{:.2f}"), ("interior_coordination", "{:.2f}")):
+            b = [float(r[col]) for r in rows if int(r["spheres"]) == n and r.get(col) not in (None, "", "nan")]
+            cells.append(digits.format(statistics.mean(b)) if b else "—")
         for name, test, col, scale, unit in STUDY_PROPERTIES:
             v, ref = values(n, test, col), values(finest, test, col)
             if not v:
@@ -375,7 +381,8 @@ def study_table(d):
             diff = f" ({100 * (m / statistics.mean(ref) - 1):+.1f} %)" if ref and n != finest else ""
             cells.append(f"{m * scale:.3g}{spread}{diff}")
         out.append(cells)
-    head = ["spheres", "particles across", "seeds"] + [f"{p[0]} [{p[4]}]" if p[4] else p[0] for p in STUDY_PROPERTIES]
+    head = (["spheres", "particles across", "seeds", "γint", "N", "N inside"]
+            + [f"{p[0]} [{p[4]}]" if p[4] else p[0] for p in STUDY_PROPERTIES])
     return ("<h2>Resolution</h2>\n<p>Mean ± standard deviation over the seeds; in brackets the difference "
             "of the mean to the finest resolution's.</p>\n" + table(out, head))
 

@@ -316,6 +316,9 @@ def test_paraview_files_read_back_with_vtks_own_reader(tmp_path):
     out = tmp_path / "run"
     rockdem("run", str(cfg), "--out", str(out), "--quiet", "--set", "output.vtk_strain=0.0005",
             "--set", "output.plots=false")
+    assert not (out / "deformation.png").exists()
+    rockdem("plot", str(out))  # with ParaView frames, the deformation section is drawn
+    assert (out / "deformation.png").stat().st_size > 10000
     summary = json.loads((out / "summary.json").read_text())
     packing = np.loadtxt(out / "packing.txt", comments="#")
     frames = {}
@@ -333,12 +336,18 @@ def test_paraview_files_read_back_with_vtks_own_reader(tmp_path):
         assert r.GetErrorCode() == 0, path
         return r.GetOutput()
 
+    import sys
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import rockdem_plot  # its own reader, for the deformation figure without VTK
     for path in frames["particles"]:
         g = read(path)
         assert g.GetNumberOfPoints() == summary["specimen"]["particles"]
         pd = g.GetPointData()
         x = vtk_to_numpy(g.GetPoints().GetData())
         u = vtk_to_numpy(pd.GetArray("displacement"))
+        mine = rockdem_plot.read_vtu(path)
+        assert np.array_equal(mine["points"], x) and np.array_equal(mine["displacement"], u)
+        assert np.array_equal(mine["damage"], vtk_to_numpy(pd.GetArray("damage")))
         # Displacements count from the packing the run started from.
         np.testing.assert_allclose(x - u, packing[:, :3], rtol=0, atol=1e-12)
         np.testing.assert_allclose(vtk_to_numpy(pd.GetArray("radius")), packing[:, 3], rtol=1e-9)

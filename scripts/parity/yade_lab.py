@@ -3,8 +3,9 @@
 # packing file, with the parameters, time step and strain rate of a rockdem
 # run (its summary.json and config.toml). Writes OUT.csv (strain, stress,
 # cracks per record) and OUT.json (bonds, peak, steps, seconds per step).
-#   yade -j1 -n -x scripts/parity/yade_lab.py RUNDIR OUT
+#   yade -j1 -n -x scripts/parity/yade_lab.py RUNDIR OUT [MAX_STRAIN]
 # RUNDIR: a rockdem results directory (packing.txt, summary.json, config.toml).
+# MAX_STRAIN: stop at this axial strain (YADE is slow: the start of a curve).
 import json
 import math
 import os
@@ -16,6 +17,7 @@ from yade import utils
 
 t_start = time.time()
 run_dir, out = sys.argv[1], sys.argv[2]
+max_strain = float(sys.argv[3]) if len(sys.argv) > 3 else math.inf
 summary = json.load(open(os.path.join(run_dir, "summary.json")))
 cfg = tomllib.load(open(os.path.join(run_dir, "config.toml"), "rb"))
 mat, test = cfg["material"], cfg["test"]
@@ -141,6 +143,8 @@ while O.iter < max_steps:
     rows.append((O.iter, axial_strain(), s, law.nbTensCracks, law.nbShearCracks))
     peak = max(peak, s)
     if peak > 0 and s < stop_fraction * peak and len(rows) > 10:
+        break
+    if rows[-1][1] >= max_strain:
         break
 seconds = time.time() - t0
 with open(out + ".csv", "w") as f:
