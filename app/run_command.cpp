@@ -352,6 +352,10 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
       std::isfinite(an.first_crack_stress)
           ? fmt::format(", the first at {:.2f} of the peak", an.first_crack_stress / an.peak_stress)
           : std::string());
+  if (std::isfinite(an.gauge_young_modulus))
+    fmt::print(
+        "  E {:.2f} GPa, nu {:.3f} by a gauge on the middle half (no platen contacts in it)\n",
+        an.gauge_young_modulus / 1e9, an.gauge_poisson_ratio);
   auto threshold = [&](double stress) {
     return std::isfinite(stress)
                ? fmt::format("{:.1f} MPa ({:.2f} of peak)", stress / 1e6, stress / an.peak_stress)

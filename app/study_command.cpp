@@ -77,6 +77,7 @@ struct RunNumbers {
   double seconds = NAN;
   std::uint64_t particles = 0, steps = 0;
   double gamma = NAN, coordination = NAN, interior_coordination = NAN;
+  double gauge_young_modulus = NAN;  // the middle half's, without the platen contacts
 };
 
 bool read_numbers(const fs::path& file, RunNumbers& n) {
@@ -84,18 +85,20 @@ bool read_numbers(const fs::path& file, RunNumbers& n) {
   if (!(in >> n.young_modulus >> n.poisson_ratio >> n.peak >> n.rmin >> n.rmax >> n.seconds >>
         n.particles >> n.steps))
     return false;
-  // The bonding, written since 2026-12-17: an older run is reused without it.
-  if (!(in >> n.gamma >> n.coordination >> n.interior_coordination))
-    n.gamma = n.coordination = n.interior_coordination = NAN;
+  // The bonding and the gauge's E, written since 2026-12-17: an older run is
+  // reused without them.
+  if (!(in >> n.gamma >> n.coordination >> n.interior_coordination >> n.gauge_young_modulus))
+    n.gamma = n.coordination = n.interior_coordination = n.gauge_young_modulus = NAN;
   return true;
 }
 
 void write_numbers(const fs::path& file, const RunNumbers& n) {
   write_file_atomically(
       file.string(),
-      fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.6g} {} {} {:.17g} {:.17g} {:.17g}\n",
-                  n.young_modulus, n.poisson_ratio, n.peak, n.rmin, n.rmax, n.seconds, n.particles,
-                  n.steps, n.gamma, n.coordination, n.interior_coordination));
+      fmt::format(
+          "{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.6g} {} {} {:.17g} {:.17g} {:.17g} {:.17g}\n",
+          n.young_modulus, n.poisson_ratio, n.peak, n.rmin, n.rmax, n.seconds, n.particles, n.steps,
+          n.gamma, n.coordination, n.interior_coordination, n.gauge_young_modulus));
 }
 
 // The specimens of a study: a sphere count with the overrides that make it.
@@ -263,7 +266,8 @@ int series_study(const StudyArgs& a, bool size) {
              o.steps,
              o.gamma,
              o.coordination,
-             o.interior_coordination};
+             o.interior_coordination,
+             o.analysis.gauge_young_modulus};
     write_numbers(fs::path(todo[k].dir) / "result.txt", row.r);
     row.finished = true;
     show(row);
@@ -273,15 +277,17 @@ int series_study(const StudyArgs& a, bool size) {
   // The same columns for both studies (the size study's width varies).
   std::string csv =
       "spheres,seed,test,particles,width,particles_across,young_modulus,poisson_ratio,"
-      "peak_stress,steps,wall_seconds,gamma_int,coordination,interior_coordination,dir\n";
+      "peak_stress,steps,wall_seconds,gamma_int,coordination,interior_coordination,"
+      "gauge_young_modulus,dir\n";
   for (const Row& row : rows) {
     if (!row.finished) continue;
     const RunNumbers& r = row.r;
     csv += fmt::format(
-        "{},{},{},{},{:.9g},{:.6g},{:.9g},{:.6g},{:.9g},{},{:.3f},{:.9g},{:.6g},{:.6g},{}\n",
+        "{},{},{},{},{:.9g},{:.6g},{:.9g},{:.6g},{:.9g},{},{:.3f},{:.9g},{:.6g},{:.6g},{:.9g},{}\n",
         row.specimen->count, row.seed, row.test, r.particles, row.specimen->width,
         row.specimen->width / (r.rmin + r.rmax), r.young_modulus, r.poisson_ratio, r.peak, r.steps,
-        r.seconds, r.gamma, r.coordination, r.interior_coordination, row.name);
+        r.seconds, r.gamma, r.coordination, r.interior_coordination, r.gauge_young_modulus,
+        row.name);
   }
   write_file_atomically((fs::path(out) / (kind + ".csv")).string(), csv);
   write_file_atomically(

@@ -269,8 +269,8 @@ PYBIND11_MODULE(_rockdem, m) {
                              [](PySimulation& s) { return s.test().lateral_stress(s.sim()); })
       .def_property_readonly("lateral_strain",
                              [](PySimulation& s) {
-                               double lateral = 0.0, volumetric = 0.0;
-                               s.test().strains(s.sim(), lateral, volumetric);
+                               double lateral = 0.0, volumetric = 0.0, gauge = 0.0;
+                               s.test().strains(s.sim(), lateral, volumetric, gauge);
                                return lateral;
                              })
       .def_property_readonly("strain_rate", [](PySimulation& s) { return s.test().strain_rate(); })

@@ -375,8 +375,12 @@ def plot_resolution(d, plt):
     if not r:
         return []
     tests = np.array(r["test"])
-    fig, axes = plt.subplots(2, 2, figsize=(10, 7.5))
-    for ax, (name, test, col, scale, unit) in zip(axes.flat, rockdem_report.STUDY_PROPERTIES):
+    panels = [p for p in rockdem_report.STUDY_PROPERTIES if p[2] in r]
+    columns = (len(panels) + 1) // 2
+    fig, axes = plt.subplots(2, columns, figsize=(5 * columns, 7.5), squeeze=False)
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    for ax, (name, test, col, scale, unit) in zip(axes.flat, panels):
         m = (tests == test) & np.isfinite(r[col])
         if not m.any():
             ax.set_visible(False)

@@ -346,8 +346,11 @@ TITLES = {"run": "{test} test", "envelope": "Failure envelope", "tests": "Labora
           "document": "Report"}
 
 # The properties of a resolution study: (name, test, column, scale, unit).
+# E gauge: the UCS modulus of the middle half read on its particles, without
+# the platen contacts (older studies did not write it).
 STUDY_PROPERTIES = [("E", "ucs", "young_modulus", 1e-9, "GPa"), ("ν", "ucs", "poisson_ratio", 1.0, ""),
-                    ("σt", "tension", "peak_stress", MPA, "MPa"), ("σc", "ucs", "peak_stress", MPA, "MPa")]
+                    ("σt", "tension", "peak_stress", MPA, "MPa"), ("σc", "ucs", "peak_stress", MPA, "MPa"),
+                    ("E gauge", "ucs", "gauge_young_modulus", 1e-9, "GPa")]
 
 
 def study_table(d):
@@ -361,7 +364,8 @@ def study_table(d):
     finest = counts[-1]
 
     def values(n, test, col):
-        return [float(r[col]) for r in rows if int(r["spheres"]) == n and r["test"] == test and r[col] not in ("", "nan")]
+        return [float(r[col]) for r in rows
+                if int(r["spheres"]) == n and r["test"] == test and r.get(col) not in (None, "", "nan")]
 
     out = []
     for n in counts:
@@ -402,7 +406,7 @@ def size_means(rows, test, col):
     """Per width [mm]: the values over the seeds of one test's column."""
     out = {}
     for r in rows:
-        if r["test"] == test and r[col] not in ("", "nan"):
+        if r["test"] == test and r.get(col) not in (None, "", "nan"):
             out.setdefault(1e3 * float(r["width"]), []).append(float(r[col]))
     return dict(sorted(out.items()))
 

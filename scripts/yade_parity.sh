@@ -6,6 +6,8 @@
 #   bash scripts/yade_parity.sh            # few-sphere cases + 10 000-sphere tension (~15 min)
 #   bash scripts/yade_parity.sh --ucs      # and the Table 3 granite UCS (YADE: under an hour)
 #   bash scripts/yade_parity.sh --scatter  # and the UCS at +-5 % time step in both codes
+#   bash scripts/yade_parity.sh --dense    # and the start of the granite UCS on rockdem's own
+#                                          # dense packing, to 0.13 % strain (YADE: ~25 min)
 #
 # 1. Few-sphere cases (tests/parity/cases.toml): YADE's forces and torques
 #    step by step into tests/parity/<case>.csv, then rockdem's test of them.
@@ -20,11 +22,13 @@ cd "$(dirname "$0")/.."
 root=$PWD
 ucs=0
 scatter=0
+dense=0
 for a in "$@"; do
   case "$a" in
     --ucs) ucs=1 ;;
     --scatter) ucs=1; scatter=1 ;;
-    *) echo "usage: $0 [--ucs] [--scatter]" >&2; exit 2 ;;
+    --dense) dense=1 ;;
+    *) echo "usage: $0 [--ucs] [--scatter] [--dense]" >&2; exit 2 ;;
   esac
 done
 
@@ -85,6 +89,17 @@ if [ "$ucs" = 1 ]; then
         --set engine.time_step="$("$py" -c "print($dt * $f)")"
     done
   fi
+fi
+
+if [ "$dense" = 1 ]; then
+  echo "== 3c. rockdem's own 10 000-sphere granite (examples/granite.toml): the start of the UCS"
+  # How many bonds break early, and when, on a dense packing: the same
+  # spheres, bonds and constant rate in both codes, YADE to 0.13 % strain.
+  build/rockdem run examples/granite.toml --set test.type=ucs --set test.loading=constant \
+    --set test.strain_per_transit=8e-6 --out "$out/rockdem-dense-ucs" --force --quiet
+  yade_run scripts/parity/yade_lab.py "$root/$out/rockdem-dense-ucs" "$root/$out/yade-dense-ucs" 0.0013
+  "$py" scripts/parity/crack_burst.py "$out/rockdem-dense-ucs" "$out/yade-dense-ucs" \
+    | tee "$out/dense-ucs.md"
 fi
 
 echo "== 4. report"

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "analysis/curve_analysis.hpp"
 
@@ -130,6 +131,22 @@ TEST(CurveAnalysis, StressWindowsOfAStrongerTargetAreScaledToAWeakerPeak) {
   EXPECT_EQ(strong.fit_stress_from, o.fit_stress_from);
   EXPECT_EQ(strong.fit_stress_to, o.fit_stress_to);
   EXPECT_EQ(strong.initial_stress_to, o.initial_stress_to);
+}
+
+TEST(CurveAnalysis, TheGaugeStrainGivesItsOwnModulusAndNoGaugeNone) {
+  std::vector<Measurement> s = record(Synthetic{});
+  const CurveAnalysis none = analyse_curve(s);
+  EXPECT_TRUE(std::isnan(none.gauge_young_modulus));
+  EXPECT_TRUE(std::isnan(none.gauge_poisson_ratio));
+  // A middle band 1.25 times stiffer than the platens' reading (their
+  // contacts are compliant): its E and nu over the same window.
+  for (Measurement& m : s) m.gauge_axial_strain = m.axial_strain / 1.25;
+  const CurveAnalysis a = analyse_curve(s);
+  EXPECT_NEAR(a.young_modulus, kE, 1e-6 * kE);
+  EXPECT_NEAR(a.gauge_young_modulus, 1.25 * kE, 1e-6 * kE);
+  EXPECT_NEAR(a.gauge_poisson_ratio, 1.25 * a.poisson_ratio, 1e-9);
+  s[150].gauge_axial_strain = std::numeric_limits<double>::quiet_NaN();  // inside 10-50 %
+  EXPECT_TRUE(std::isnan(analyse_curve(s).gauge_young_modulus));
 }
 
 TEST(CurveAnalysis, NoCrackBeforeThePeakIsSaidSo) {

@@ -8,6 +8,8 @@
 #include "core/units.hpp"
 #include "helpers.hpp"
 #include "lab/lab_job.hpp"
+#include "lab/specimen.hpp"
+#include "lab/strain_gauge.hpp"
 
 namespace rockdem {
 namespace {
@@ -122,6 +124,55 @@ TEST(Lab, EveryCrackIsCountedOnceInTheSeries) {
   std::set<std::pair<std::uint32_t, std::uint32_t>> bonds;
   for (const CrackRecord& r : cracks) bonds.insert({r.event.a, r.event.b});
   EXPECT_EQ(bonds.size(), cracks.size());
+}
+
+TEST(Lab, TheBandGaugeReadsAHomogeneousStrainExactly) {
+  const LabJob job = small_job("ucs");
+  Specimen s = make_specimen(specimen(), job.material, job.engine, job.bonding);
+  ParticleStore& p = s.sim->particles();
+  const BandGauge gauge(p, 0.025, 0.075);  // the middle half of the 0.1 m prism
+  ASSERT_GT(gauge.size(), 300u);
+  ASSERT_LT(gauge.size(), 700u);
+  const Vec3 e{2e-4, -1e-4, -7e-4};  // x, y, z, extension positive
+  for (Vec3& x : p.pos) x = {x.x * (1 + e.x) + 1e-3, x.y * (1 + e.y), x.z * (1 + e.z) - 2e-3};
+  double exx, eyy, ezz;
+  gauge.strains(*s.sim, exx, eyy, ezz);
+  EXPECT_NEAR(exx, e.x, 1e-12);
+  EXPECT_NEAR(eyy, e.y, 1e-12);
+  EXPECT_NEAR(ezz, e.z, 1e-12);  // a rigid shift drops out
+}
+
+TEST(Ucs, TheGaugeModulusLeavesOutThePlatenContactsAndIsTheTensionOne) {
+  // The bond network is linear before it cracks: the middle half of a UCS
+  // specimen has the modulus the direct tension test reads, and the
+  // platens' approach, which includes their contacts, reads a lower one.
+  const LabRun ucs_run = run(small_job("ucs"));
+  const LabRun tension_run = run(small_job("tension"));
+  ASSERT_TRUE(ucs_run.a.valid && tension_run.a.valid);
+  // On these 1 000 spheres the UCS cracks from 15 % of its peak: both
+  // moduli read below 12 % of the peaks, where nothing has broken.
+  CurveAnalysisOptions elastic;
+  elastic.fit_from = 0.02;
+  elastic.fit_to = 0.12;
+  const CurveAnalysis ucs = analyse_curve(ucs_run.r.result.series, elastic);
+  elastic.compression = false;
+  const CurveAnalysis tension = analyse_curve(tension_run.r.result.series, elastic);
+  ASSERT_EQ(ucs.cracks_in_fit_window + tension.cracks_in_fit_window, 0u);
+  EXPECT_NEAR(ucs.gauge_young_modulus, tension.gauge_young_modulus,
+              0.03 * tension.gauge_young_modulus);              // 78.8 and 79.6 GPa measured
+  EXPECT_LT(ucs.young_modulus, 0.8 * ucs.gauge_young_modulus);  // 47 GPa measured
+  // Every record has its gauge strain, and before the peak it is smaller
+  // than the platens' (compression positive in both).
+  for (const Measurement& m : ucs_run.r.result.series) {
+    ASSERT_TRUE(std::isfinite(m.gauge_axial_strain));
+    if (m.axial_strain > 0.0 && m.axial_strain < ucs_run.a.peak_strain) {
+      EXPECT_LT(m.gauge_axial_strain, m.axial_strain);
+    }
+  }
+  // The gauge's nu is the same band's lateral strain over its own axial
+  // strain: larger than the platens' nu by the ratio of the two moduli.
+  EXPECT_NEAR(ucs.gauge_poisson_ratio / ucs.poisson_ratio,
+              ucs.gauge_young_modulus / ucs.young_modulus, 0.05);
 }
 
 TEST(Ucs, FrictionalPlatensGiveAHigherStrengthThanFrictionless) {

@@ -56,7 +56,7 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
   a.initial_stress_to = window_scale * o.initial_stress_to;
 
   // E and nu over the fit range of the rising part.
-  std::vector<double> e1, sq, e3;
+  std::vector<double> e1, sq, e3, e1_gauge;
   std::size_t window_first = s.size(), window_last = 0;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   a.first_crack_stress = a.first_crack_strain = nan;
@@ -77,6 +77,7 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
     e1.push_back(s[i].axial_strain);
     sq.push_back(q(i));
     e3.push_back(s[i].lateral_strain);
+    e1_gauge.push_back(s[i].gauge_axial_strain);
     window_first = std::min(window_first, i);
     window_last = i;
   }
@@ -88,6 +89,11 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
   a.young_modulus = stiffness.slope;
   a.poisson_ratio = -fit_line(e1, e3).slope;
   a.poisson_is_elastic = a.poisson_ratio > -1.0 && a.poisson_ratio < 0.5;
+  const bool gauged = !e1_gauge.empty() && std::none_of(e1_gauge.begin(), e1_gauge.end(),
+                                                        [](double e) { return std::isnan(e); });
+  const LineFit gauge_stiffness = gauged ? fit_line(e1_gauge, sq) : LineFit{};
+  a.gauge_young_modulus = gauge_stiffness.n >= 2 ? gauge_stiffness.slope : nan;
+  a.gauge_poisson_ratio = gauge_stiffness.n >= 2 ? -fit_line(e1_gauge, e3).slope : nan;
   a.fit_points = stiffness.n;
   a.valid = stiffness.n >= 2 && a.young_modulus > 0;
   if (!o.compression || !a.valid) return a;

@@ -53,6 +53,10 @@ struct CurveAnalysis {
   double young_modulus = 0.0;    // [Pa]
   double poisson_ratio = 0.0;
   double initial_poisson_ratio = 0.0;  // over fit_from..ci_fit_to, before any dilatancy
+  // E and nu over the same window with the axial strain of the middle half
+  // read on its particles (Measurement::gauge_axial_strain), as an
+  // extensometer on the specimen reads it; NaN when the test has no gauge.
+  double gauge_young_modulus = 0.0, gauge_poisson_ratio = 0.0;
   std::size_t fit_points = 0;
   // The stress windows used [Pa] when they were given as stresses (after
   // the scaling of fit_strength); 0 otherwise.

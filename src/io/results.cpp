@@ -144,12 +144,14 @@ void write_file_atomically(const std::string& path, const std::string& text) {
 void write_series_csv(const std::string& path, const std::vector<Measurement>& series) {
   std::string out =
       "step,time,axial_strain,lateral_strain,volumetric_strain,axial_stress,lateral_stress,"
-      "tensile_cracks,shear_cracks,kinetic_energy,unbalanced_force_ratio,rate_factor\n";
+      "tensile_cracks,shear_cracks,kinetic_energy,unbalanced_force_ratio,rate_factor,"
+      "gauge_axial_strain\n";
   for (const Measurement& m : series)
-    out += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.6g},{:.6g},{:.6g}\n",
-                       m.step, m.time, m.axial_strain, m.lateral_strain, m.volumetric_strain,
-                       m.axial_stress, m.lateral_stress, m.tensile_cracks, m.shear_cracks,
-                       m.kinetic_energy, m.unbalanced, m.rate_factor);
+    out += fmt::format(
+        "{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.6g},{:.6g},{:.6g},{:.9g}\n", m.step,
+        m.time, m.axial_strain, m.lateral_strain, m.volumetric_strain, m.axial_stress,
+        m.lateral_stress, m.tensile_cracks, m.shear_cracks, m.kinetic_energy, m.unbalanced,
+        m.rate_factor, m.gauge_axial_strain);
   write_file_atomically(path, out);
 }
 
@@ -191,6 +193,8 @@ void write_summary_json(const std::string& path, const std::string& test, const 
   w.field("poisson_ratio", a.poisson_ratio);
   w.field("poisson_ratio_is_elastic", a.poisson_is_elastic);
   w.field("initial_poisson_ratio", a.initial_poisson_ratio);
+  w.field("gauge_young_modulus", a.gauge_young_modulus);
+  w.field("gauge_poisson_ratio", a.gauge_poisson_ratio);
   // Fractions of the peak, or the stresses [Pa] used when a stress range
   // was given (scaled to a peak below fit_strength), with the initial nu's.
   auto range = [&](const char* key, double from, double to) {

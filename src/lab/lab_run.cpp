@@ -186,7 +186,7 @@ void LabRun::record() {
   m.step = sim_.step_count();
   m.time = sim_.time();
   m.axial_strain = test_.axial_strain(sim_);
-  test_.strains(sim_, m.lateral_strain, m.volumetric_strain);
+  test_.strains(sim_, m.lateral_strain, m.volumetric_strain, m.gauge_axial_strain);
   m.axial_stress = sum_axial_ / static_cast<double>(summed_);
   m.lateral_stress = sum_lateral_ / static_cast<double>(summed_);
   sum_axial_ = sum_lateral_ = 0.0;

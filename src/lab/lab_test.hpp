@@ -25,8 +25,11 @@ namespace rockdem {
 
 struct Measurement {
   std::uint64_t step = 0;
-  double time = 0.0;            // [s]
-  double axial_strain = 0.0;    // eps1
+  double time = 0.0;          // [s]
+  double axial_strain = 0.0;  // eps1
+  // eps1 of the middle half by a gauge on its particles (NaN: none); the
+  // platens' approach above includes the compliance of their contacts.
+  double gauge_axial_strain = std::numeric_limits<double>::quiet_NaN();
   double lateral_strain = 0.0;  // eps3
   double volumetric_strain = 0.0;
   double axial_stress = 0.0;    // sigma1 [Pa], mean over the recording interval
@@ -102,8 +105,11 @@ class LabTest {
   // Instantaneous axial and lateral stress (averaged by the run loop).
   virtual double axial_stress(const Simulation& sim) const = 0;
   virtual double lateral_stress(const Simulation& sim) const = 0;
-  // Lateral and volumetric strain now (may cost a pass over the particles).
-  virtual void strains(const Simulation& sim, double& lateral, double& volumetric) const = 0;
+  // Lateral and volumetric strain now (may cost a pass over the particles),
+  // and the axial strain of the middle half of the specimen read by a gauge
+  // on its particles, in axial_strain()'s sign (NaN: the test has none).
+  virtual void strains(const Simulation& sim, double& lateral, double& volumetric,
+                       double& gauge_axial) const = 0;
   // False while a preparation stage (isotropic compression) runs: no record,
   // no stop rule.
   virtual bool loading() const { return true; }

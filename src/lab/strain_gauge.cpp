@@ -10,8 +10,8 @@ BandGauge::BandGauge(const ParticleStore& p, double z_lo, double z_hi) {
   }
 }
 
-void BandGauge::strains(const Simulation& sim, double& exx, double& eyy) const {
-  exx = eyy = 0.0;
+void BandGauge::strains(const Simulation& sim, double& exx, double& eyy, double& ezz) const {
+  exx = eyy = ezz = 0.0;
   const ParticleStore& p = sim.particles();
   const InteractionStore& pairs = sim.interactions();
   std::vector<std::uint8_t> attached(p.size(), 0);
@@ -28,18 +28,21 @@ void BandGauge::strains(const Simulation& sim, double& exx, double& eyy) const {
     }
   if (n < 2) return;
   mean *= 1.0 / static_cast<double>(n);
-  double sx = 0.0, sy = 0.0, sxx = 0.0, syy = 0.0;
+  double sx = 0.0, sy = 0.0, sz = 0.0, sxx = 0.0, syy = 0.0, szz = 0.0;
   for (std::size_t k = 0; k < members_.size(); ++k) {
     if (!attached[members_[k]]) continue;
     const Vec3 u = p.pos[members_[k]] - reference_[k];
-    const double dx = reference_[k].x - mean.x, dy = reference_[k].y - mean.y;
-    sx += dx * u.x;
-    sy += dy * u.y;
-    sxx += dx * dx;
-    syy += dy * dy;
+    const Vec3 d = reference_[k] - mean;
+    sx += d.x * u.x;
+    sy += d.y * u.y;
+    sz += d.z * u.z;
+    sxx += d.x * d.x;
+    syy += d.y * d.y;
+    szz += d.z * d.z;
   }
   if (sxx > 0.0) exx = sx / sxx;
   if (syy > 0.0) eyy = sy / syy;
+  if (szz > 0.0) ezz = sz / szz;
 }
 
 }  // namespace rockdem

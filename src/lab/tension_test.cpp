@@ -107,11 +107,13 @@ double TensionTest::axial_stress(const Simulation& sim) const {
   return 0.5 * (top + bottom) / shape_.cross_section();
 }
 
-void TensionTest::strains(const Simulation& sim, double& lateral, double& volumetric) const {
-  double exx, eyy;
-  gauge_.strains(sim, exx, eyy);
+void TensionTest::strains(const Simulation& sim, double& lateral, double& volumetric,
+                          double& gauge_axial) const {
+  double exx, eyy, ezz;
+  gauge_.strains(sim, exx, eyy, ezz);
   lateral = 0.5 * (exx + eyy);  // tension positive: negative when the specimen necks
   volumetric = axial_strain(sim) + exx + eyy;
+  gauge_axial = ezz;
 }
 
 }  // namespace rockdem

@@ -29,7 +29,8 @@ class TensionTest final : public LabTest {
   double axial_strain(const Simulation& sim) const override;
   double axial_stress(const Simulation& sim) const override;
   double lateral_stress(const Simulation&) const override { return 0.0; }
-  void strains(const Simulation& sim, double& lateral, double& volumetric) const override;
+  void strains(const Simulation& sim, double& lateral, double& volumetric,
+               double& gauge_axial) const override;
   double strain_rate() const override { return rate_; }
   void set_rate_factor(Simulation& sim, double factor) override;
   void save(ArchiveWriter& a) const override;

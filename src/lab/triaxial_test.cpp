@@ -140,7 +140,9 @@ double TriaxialTest::lateral_stress(const Simulation& sim) const {
          (wall_stress(sim, 0) + wall_stress(sim, 1) + wall_stress(sim, 2) + wall_stress(sim, 3));
 }
 
-void TriaxialTest::strains(const Simulation& sim, double& lateral, double& volumetric) const {
+void TriaxialTest::strains(const Simulation& sim, double& lateral, double& volumetric,
+                           double& gauge_axial) const {
+  gauge_axial = std::numeric_limits<double>::quiet_NaN();  // no gauge inside the cell (yet)
   const double ex = 1.0 - extent(sim, 0) / extent0_[0];
   const double ey = 1.0 - extent(sim, 1) / extent0_[1];
   lateral = 0.5 * (ex + ey);

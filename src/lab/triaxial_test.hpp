@@ -30,7 +30,8 @@ class TriaxialTest final : public LabTest {
   double axial_strain(const Simulation& sim) const override;
   double axial_stress(const Simulation& sim) const override;
   double lateral_stress(const Simulation& sim) const override;
-  void strains(const Simulation& sim, double& lateral, double& volumetric) const override;
+  void strains(const Simulation& sim, double& lateral, double& volumetric,
+               double& gauge_axial) const override;
   bool loading() const override { return axial_stage_; }
   double strain_rate() const override { return rate_; }
   void set_rate_factor(Simulation&, double factor) override { factor_ = factor; }

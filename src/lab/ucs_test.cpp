@@ -75,11 +75,13 @@ double UcsTest::axial_stress(const Simulation& sim) const {
   return 0.5 * (w[top_].normal_force + w[bottom_].normal_force) / shape_.cross_section();
 }
 
-void UcsTest::strains(const Simulation& sim, double& lateral, double& volumetric) const {
-  double exx, eyy;
-  gauge_.strains(sim, exx, eyy);
+void UcsTest::strains(const Simulation& sim, double& lateral, double& volumetric,
+                      double& gauge_axial) const {
+  double exx, eyy, ezz;
+  gauge_.strains(sim, exx, eyy, ezz);
   lateral = -0.5 * (exx + eyy);  // compression positive: negative when bulging
   volumetric = axial_strain(sim) - exx - eyy;
+  gauge_axial = -ezz;
 }
 
 }  // namespace rockdem
