@@ -327,28 +327,37 @@ int validate(const ValidateArgs& a) {
                   granite,
                   {"test.type=triaxial", "test.confining_stress=5e6", "test.loading=constant",
                    "test.strain_per_transit=2e-6"}});
-  for (int s3 : {5, 20, 60})
-    jobs.push_back({fmt::format("granite-triaxial-{}", s3),
-                    granite,
-                    {"test.type=triaxial", fmt::format("test.confining_stress={}e6", s3)}});
+  // The two of Fig. 20 write ParaView frames: the last one is drawn as the
+  // section of the deformation (deformation.png).
+  for (int s3 : {5, 20, 60}) {
+    Job j{fmt::format("granite-triaxial-{}", s3),
+          granite,
+          {"test.type=triaxial", fmt::format("test.confining_stress={}e6", s3)}};
+    if (s3 == 5) j.set.push_back("output.vtk_strain=0.001");
+    jobs.push_back(j);
+  }
   // Above the UCS the model hardens (the paper's Fig. 18): 1.2 % strain did
   // not reach the peak at 150 or 300 MPa, so these run to 3 %.
-  for (int s3 : {150, 300})
-    jobs.push_back({fmt::format("granite-triaxial-{}", s3),
-                    granite,
-                    {"test.type=triaxial", fmt::format("test.confining_stress={}e6", s3),
-                     fmt::format("test.max_strain={}", kHighConfinementStrain)}});
+  for (int s3 : {150, 300}) {
+    Job j{fmt::format("granite-triaxial-{}", s3),
+          granite,
+          {"test.type=triaxial", fmt::format("test.confining_stress={}e6", s3),
+           fmt::format("test.max_strain={}", kHighConfinementStrain)}};
+    if (s3 == 300) j.set.push_back("output.vtk_strain=0.005");
+    jobs.push_back(j);
+  }
   jobs.insert(jobs.end(), envelopes.begin(), envelopes.end());
   run.run(jobs);
 
   // --- the report ---
   std::string md;
   auto line = [&](const std::string& s) { md += s + "\n"; };
-  // A run's crack history and crack map side by side.
+  // A run's crack history, crack map and section of its deformation side by side.
   auto crack_figures = [&](const std::string& id) {
-    line(fmt::format("| {} | {} |", figure(id, "cracks.png", "crack history"),
-                     figure(id, "crack_map.png", "crack map")));
-    line("|---|---|");
+    line(fmt::format("| {} | {} | {} |", figure(id, "cracks.png", "crack history"),
+                     figure(id, "crack_map.png", "crack map"),
+                     figure(id, "deformation.png", "deformation section")));
+    line("|---|---|---|");
     line("");
   };
   double run_seconds = 0.0;
@@ -585,7 +594,10 @@ int validate(const ValidateArgs& a) {
       "Fig. 17: the crack history at σ3 = 5 MPa with the phases II (linear elastic, to σci), III "
       "(stable crack growth, to σcd) and IV (unstable, to the peak); phase I, the closure of "
       "pre-existing cracks, has no counterpart in a specimen whose bonds are all intact at the "
-      "start. Beside it the cracks of the central third of the specimen (Fig. 20, left).");
+      "start. Beside it the cracks of the central third of the specimen and the section y = "
+      "depth / 2 of the last frame, each sphere coloured by its displacement beyond the "
+      "specimen's best-fit homogeneous deformation and by its broken bonds (Fig. 20, left: "
+      "the paper's axial splitting).");
   line("");
   crack_figures("granite-triaxial-5");
 
@@ -631,8 +643,9 @@ int validate(const ValidateArgs& a) {
       run.command("granite-triaxial-300"), h.get("seconds")));
   line("");
   line(
-      "Fig. 19 and Fig. 20 (right): the crack history at σ3 = 300 MPa and the cracks of the "
-      "central third of the specimen.");
+      "Fig. 19 and Fig. 20 (right): the crack history at σ3 = 300 MPa, the cracks of the "
+      "central third of the specimen and the section of the deformation at 3 % strain (the "
+      "paper: an inclined shear fault).");
   line("");
   crack_figures("granite-triaxial-300");
   write_file_atomically(a.report, with_figures(md, a.report, a.out, true));
