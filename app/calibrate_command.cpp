@@ -27,6 +27,7 @@
 #include "io/json.hpp"
 #include "io/packing_cache.hpp"
 #include "io/results.hpp"
+#include "lab/specimen.hpp"
 
 namespace rockdem::app {
 
@@ -403,12 +404,21 @@ int calibrate_command(const CalibrateArgs& a) {
     const Packing packing = obtain_packing(job.specimen);
     const auto [rmin, rmax] = std::minmax_element(packing.radius.begin(), packing.radius.end());
     gamma_max = gamma_limit(*rmin, *rmax);
-    const double at_limit =
-        coordination_for_gamma(to_particles(packing, job.job.material.density), gamma_max);
+    // Counted as the config counts N (specimen.coordination_of).
+    const ParticleStore ps = to_particles(packing, job.job.material.density);
+    std::vector<char> counted(ps.size(), 1);
+    if (job.job.bonding.coordination_of == CoordinationOf::kInterior)
+      counted = interior_particles(packing.shape, ps.pos, *rmin, *rmax);
+    const auto n_counted = static_cast<double>(std::count(counted.begin(), counted.end(), 1));
+    if (n_counted < static_cast<double>(kMinInteriorParticles))
+      throw Error(
+          fmt::format("specimen.coordination_of = \"interior\": the {} spheres of the "
+                      "search's specimen have only {} deeper than 2 (Rmax + Rmin) inside",
+                      packing.size(), n_counted));
+    const double at_limit = coordination_for_gamma(ps, gamma_max, counted);
     // Rounded down to the 6 digits the search writes N with.
     t.max_coordination =
-        std::min(t.max_coordination,
-                 std::floor(1e4 * (at_limit - 2.0 / static_cast<double>(packing.size()))) / 1e4);
+        std::min(t.max_coordination, std::floor(1e4 * (at_limit - 2.0 / n_counted)) / 1e4);
     start.coordination = std::min(start.coordination, t.max_coordination);
   }
   if (t.poisson_out_of_reach())

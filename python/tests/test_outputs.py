@@ -255,6 +255,28 @@ def test_the_size_study_names_a_width_in_millimetres_as_an_error(results):
     assert "makes its own packings" in bad.stderr and "remove specimen.packing" in bad.stderr
 
 
+def test_a_calibration_holding_the_interiors_n_caps_it_at_the_interiors_limit(results):
+    # N counted over the interior (specimen.coordination_of): the ceiling is the
+    # interior's N at gamma_int 1 + Rmin/Rmax, above the ceiling over all particles,
+    # and every point's interior N stays under it.
+    (results / "interior.toml").write_text(
+        (results / "targets.toml").read_text().replace('base = "tiny.toml"', 'base = "tiny-interior.toml"'))
+    (results / "tiny-interior.toml").write_text(
+        TINY.replace("[specimen]\n", '[specimen]\ncoordination_of = "interior"\n'))
+    out = results / "calibration-interior"
+    subprocess.run([BINARY, "calibrate", str(results / "interior.toml"), "--out", str(out)],
+                   capture_output=True, text=True)  # 4 simulations: not converged, exit 4
+    ceiling = json.loads((out / "calibration.json").read_text())["max_coordination"]
+    over_all = json.loads((results / "calibration" / "calibration.json").read_text())["max_coordination"]
+    assert ceiling > over_all + 1.0
+    runs = sorted(out.glob("point-*-ucs"))
+    assert runs
+    for run in runs:
+        spec = json.loads((run / "summary.json").read_text())["specimen"]
+        assert spec["interior_coordination_number"] <= ceiling + 1e-4
+        assert spec["coordination_number"] < spec["interior_coordination_number"]
+
+
 def test_calibration_history_is_machine_readable(results):
     d = results / "calibration"
     with open(d / "history.csv") as f:
