@@ -7,9 +7,10 @@ A run directory (series.csv, summary.json, cracks.csv) gives
   cracks.png         cracks by type, as a percentage of the bonds, against axial strain, with the
                      stress and sigma_ci, sigma_cd marked (Fig. 17)
   crack_map.png      cracks in a central slab of stated thickness, side view (Figs. 5, 8, 20)
-  deformation.png    with ParaView frames (output.vtk_strain): the last frame's central slab,
-                     spheres coloured by their displacement beyond the specimen's homogeneous
-                     deformation and by their broken bonds: where it localised (Fig. 20)
+  deformation.png    with ParaView frames (output.vtk_strain): the section y = depth / 2 of the
+                     last frame, the spheres it cuts coloured by their displacement beyond the
+                     specimen's homogeneous deformation and by their broken bonds: where it
+                     localised (Fig. 20)
 An envelope directory (envelope.csv, fit.json) gives
   envelope.png       peak sigma1 against sigma3 with the Hoek-Brown and Mohr-Coulomb fits (Fig. 12)
   mohr.png           the peak Mohr circles in the tau-sigma plane with the Mohr-Coulomb line
@@ -223,9 +224,10 @@ def read_vtu(path):
 
 
 def plot_deformation(d, summary, plt):
-    """The central slab of the last ParaView frame: each sphere at its place, coloured by its
-    displacement beyond the homogeneous deformation that fits the whole specimen best (a band of
-    large values is a fault, a vertical seam a splitting plane), and by its share of broken bonds."""
+    """The section y = depth / 2 of the last ParaView frame: each sphere it cuts, at its place,
+    coloured by its displacement beyond the homogeneous deformation that fits the whole specimen
+    best (a band of large values is a fault, a vertical seam a splitting plane), and by its share
+    of broken bonds. None without frames."""
     import glob
 
     frames = sorted(glob.glob(os.path.join(d, "vtk", "particles_*.vtu")))
