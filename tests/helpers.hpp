@@ -20,8 +20,16 @@ inline const Packing& small_packing(std::size_t count, std::uint64_t seed = 1) {
   PackingOptions o;
   o.count = count;
   o.seed = seed;
-  const double f = std::cbrt(static_cast<double>(count) / 10000.0);
-  o.shape = SpecimenShape::prism(0.05 * f, 0.05 * f, 0.10 * f);
+  // The scale, correctly rounded: the compiler folds std::cbrt of a constant
+  // count exactly, while the library's cbrt at run time may be one ulp off
+  // (cbrt(0.1)), so an inlined and a called copy of this function made
+  // different packings and the suite's results depended on which test ran
+  // first. One Newton step in long double rounds both to the same double.
+  const double x = static_cast<double>(count) / 10000.0;
+  long double f = std::cbrt(x);
+  f -= (f * f * f - x) / (3 * f * f);
+  const auto scale = static_cast<double>(f);
+  o.shape = SpecimenShape::prism(0.05 * scale, 0.05 * scale, 0.10 * scale);
   return cache.emplace(std::make_pair(count, seed), generate_packing(o)).first->second;
 }
 
