@@ -180,9 +180,11 @@ def test_the_validation_page_is_the_validation_report(results):
     # The same text; its figures are the runs' own files beside the runs and
     # copies under figures/ beside VALIDATION.md (docs/ stands without runs/).
     links = re.findall(r"\]\(([^)]*\.png)\)", md)
-    assert links and all(re.fullmatch(r"figures/validation-granite-triaxial-(5|300)-crack(s|_map)\.png", x)
+    names = r"((cracks|crack_map|deformation)\.png)"
+    assert links and all(re.fullmatch(r"figures/validation-granite-triaxial-(5|300)-" + names, x)
                          for x in links)
-    assert re.sub(r"\]\(figures/validation-(granite-triaxial-\d+)-(crack(s|_map)\.png)\)", r"](\1/\2)", md) == beside
+    assert {x.rsplit("-", 1)[1] for x in links} == {"cracks.png", "crack_map.png", "deformation.png"}
+    assert re.sub(r"\]\(figures/validation-(granite-triaxial-\d+)-" + names + r"\)", r"](\1/\2)", md) == beside
     assert "<h2>rockdem against the paper</h2>" in page
     assert page.count("<table>") >= md.count("\n|---") > 0  # its tables are tables
 
