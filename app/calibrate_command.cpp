@@ -407,14 +407,12 @@ int calibrate_command(const CalibrateArgs& a) {
     // Counted as the config counts N (specimen.coordination_of).
     const ParticleStore ps = to_particles(packing, job.job.material.density);
     std::vector<char> counted(ps.size(), 1);
-    if (job.job.bonding.coordination_of == CoordinationOf::kInterior)
+    const auto count = [&] { return std::count(counted.begin(), counted.end(), 1); };
+    if (job.job.bonding.coordination_of == CoordinationOf::kInterior) {
       counted = interior_particles(packing.shape, ps.pos, *rmin, *rmax);
-    const auto n_counted = static_cast<double>(std::count(counted.begin(), counted.end(), 1));
-    if (n_counted < static_cast<double>(kMinInteriorParticles))
-      throw Error(
-          fmt::format("specimen.coordination_of = \"interior\": the {} spheres of the "
-                      "search's specimen have only {} deeper than 2 (Rmax + Rmin) inside",
-                      packing.size(), n_counted));
+      require_interior(static_cast<std::size_t>(count()), packing.size(), *rmin, *rmax);
+    }
+    const auto n_counted = static_cast<double>(count());
     const double at_limit = coordination_for_gamma(ps, gamma_max, counted);
     // Rounded down to the 6 digits the search writes N with.
     t.max_coordination =

@@ -42,12 +42,8 @@ Specimen make_specimen(const Packing& packing, const Material& material,
   const std::vector<char> interior = interior_particles(s.shape, particles.pos, s.rmin, s.rmax);
   s.interior_count = static_cast<std::size_t>(std::count(interior.begin(), interior.end(), 1));
   const bool by_interior = bonding.coordination_of == CoordinationOf::kInterior;
-  if (bonding.coordination > 0.0 && by_interior && s.interior_count < kMinInteriorParticles)
-    throw Error(fmt::format(
-        "specimen.coordination_of = \"interior\": only {} of the {} spheres lie deeper than "
-        "2 (Rmax + Rmin) = {:.3g} m below the surface (at least {} are needed); use more spheres "
-        "or count N over all of them (\"all\")",
-        s.interior_count, packing.size(), 2 * (s.rmax + s.rmin), kMinInteriorParticles));
+  if (bonding.coordination > 0.0 && by_interior)
+    require_interior(s.interior_count, packing.size(), s.rmin, s.rmax);
   s.gamma = bonding.gamma;
   if (bonding.coordination > 0.0)
     s.gamma = by_interior ? gamma_for_coordination(particles, bonding.coordination, interior).gamma
@@ -65,6 +61,15 @@ Specimen make_specimen(const Packing& packing, const Material& material,
   if (s.interior_count > 0)
     s.interior_coordination = coordination_for_gamma(particles, s.gamma, interior);
   return s;
+}
+
+void require_interior(std::size_t interior, std::size_t spheres, double rmin, double rmax) {
+  if (interior < kMinInteriorParticles)
+    throw Error(fmt::format(
+        "specimen.coordination_of = \"interior\": only {} of the {} spheres lie deeper than "
+        "2 (Rmax + Rmin) = {:.3g} m below the surface (at least {} are needed); use more spheres "
+        "or count N over all of them (\"all\")",
+        interior, spheres, 2 * (rmax + rmin), kMinInteriorParticles));
 }
 
 std::vector<char> interior_particles(const SpecimenShape& shape, const std::vector<Vec3>& pos,

@@ -49,8 +49,10 @@ struct Specimen {
 std::vector<char> interior_particles(const SpecimenShape& shape, const std::vector<Vec3>& pos,
                                      double rmin, double rmax);
 
-// Fewest interior particles an interior N is held over.
+// Fewest interior particles an interior N is held over; require_interior
+// throws Error, naming the counts, when a specimen has fewer.
 inline constexpr std::size_t kMinInteriorParticles = 10;
+void require_interior(std::size_t interior, std::size_t spheres, double rmin, double rmax);
 
 Specimen make_specimen(const Packing& packing, const Material& material,
                        const EngineOptions& engine, const BondingChoice& bonding);
