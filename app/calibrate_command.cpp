@@ -209,11 +209,12 @@ class Simulations {
     Config c = Config::load(job.args.config, job.set);
     read_job_config(c);
     c.reject_unknown();
-    const std::string config = "# resolved configuration of this run\n" + c.resolved_toml();
+    // (config.toml's comments name the thread count, which changes no result.)
+    const std::string config = without_comment_lines(c.resolved_toml());
     for (const auto& entry : fs::directory_iterator(out_)) {
       const fs::path d = entry.path();
       if (!entry.is_directory() || read_text_if_any((d / "overrides.txt").string()) != key ||
-          read_text_if_any((d / "config.toml").string()) != config)
+          without_comment_lines(read_text_if_any((d / "config.toml").string())) != config)
         continue;
       std::ifstream in(d / "result.txt");
       CurveAnalysis& r = o.analysis;

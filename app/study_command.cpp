@@ -62,15 +62,6 @@ std::vector<T> parse_list(const std::string& s, const char* what) {
   return out;
 }
 
-// A resolved config without its comment lines (they name the thread count).
-std::string without_comments(const std::string& toml) {
-  std::string out;
-  std::istringstream in(toml);
-  for (std::string line; std::getline(in, line);)
-    if (line.empty() || line[0] != '#') out += line + "\n";
-  return out;
-}
-
 // What the table needs of one run (kept as result.txt beside its results).
 struct RunNumbers {
   double young_modulus = NAN, poisson_ratio = NAN, peak = NAN, rmin = NAN, rmax = NAN;
@@ -204,8 +195,8 @@ int series_study(const StudyArgs& a, bool size) {
         c.reject_unknown();
         row.reused = row.finished =
             !a.fresh && read_numbers(dir / "result.txt", row.r) &&
-            without_comments(read_text_if_any((dir / "config.toml").string())) ==
-                without_comments(c.resolved_toml());
+            without_comment_lines(read_text_if_any((dir / "config.toml").string())) ==
+                without_comment_lines(c.resolved_toml());
         if (!row.reused) {
           fs::remove(dir / "result.txt");  // an interrupted run leaves nothing that looks finished
           // One at a time, before the runs: the packing cache is shared.

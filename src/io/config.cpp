@@ -308,4 +308,12 @@ std::string Config::resolved_json() const {
   return w.str();
 }
 
+std::string without_comment_lines(const std::string& toml) {
+  std::string out;
+  std::istringstream in(toml);
+  for (std::string line; std::getline(in, line);)
+    if (line.empty() || line[0] != '#') out += line + "\n";
+  return out;
+}
+
 }  // namespace rockdem

@@ -81,4 +81,9 @@ class Config {
   std::map<std::string, std::vector<std::vector<std::string>>> resolved_;
 };
 
+// A resolved config's text without its comment lines: what two runs compare
+// to know they ran the same config (a run's config.toml names in a comment
+// the thread count, which does not change its results).
+std::string without_comment_lines(const std::string& toml);
+
 }  // namespace rockdem
