@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 
 #include <fmt/format.h>
 
@@ -46,6 +46,15 @@ constexpr std::size_t kResolvedSpheres = 10000;
 // searches, N 10-16), below the bonded-sphere estimate (1 - ks/kn)/(4 +
 // ks/kn), while sigma_c keeps falling as (kn/ks)^-0.8.
 constexpr double kElasticPoissonLimit = 0.17;
+// The same with the axial strain of the gauge on the middle half
+// (calibrate.strain = "gauge"), which the platen contacts do not soften:
+// at N 13 on 4 000 spheres (10-25 % of 40 MPa, no crack inside) 0.150 at
+// kn/ks 2.5, 0.177 at 3.5, 0.198 at 5, 0.212 at 7, 0.224 at 10, 0.233 at
+// 15 (the platens': 0.122 ... 0.198); but sigma_c/sigma_t falls with kn/ks
+// and N is held below its ceiling, so a rock of sigma_c/sigma_t >= 10 gets
+// about 0.19-0.20 (the limestone's search aimed at 0.25, N 13.21: nu 0.198
+// at kn/ks 5.0 with sigma_c/sigma_t 9.3, 0.188-0.191 with 10.5-11.6).
+constexpr double kGaugePoissonLimit = 0.20;
 
 struct CalibrateArgs {
   std::string targets;
@@ -69,20 +78,21 @@ std::vector<std::string> overrides(const MicroParams& p) {
 class Simulations {
  public:
   Simulations(std::string base, std::vector<std::string> set, std::string out,
-              const CalibrationTargets& t, double poisson_fit_to, int threads)
+              const CalibrationTargets& t, double poisson_fit_to, bool gauge, int threads)
       : base_(std::move(base)),
         set_(std::move(set)),
         out_(std::move(out)),
         t_(t),
         poisson_fit_to_(poisson_fit_to),
+        gauge_(gauge),
         threads_(threads) {
     // What the kept results were read with: the targets, and how E and nu
     // are read from them (result.txt keeps the values, not the rule; a
     // search made before weak points read their own sigma_c is not reused).
     const std::string targets =
-        fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} nu-to {:.17g} windows-on-the-weaker-peak\n",
+        fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} nu-to {:.17g} windows-on-the-weaker-peak{}\n",
                     t.young_modulus, t.poisson_ratio, t.tensile_strength, t.compressive_strength,
-                    poisson_fit_to);
+                    poisson_fit_to, gauge ? " strain-of-the-gauge" : "");
     const std::string file = (fs::path(out_) / "targets.txt").string();
     const std::string before = read_text_if_any(file);
     stale_ = !before.empty() && before != targets;
@@ -137,8 +147,13 @@ class Simulations {
     Measured m = Measured::none();
     m.tensile_strength = runs[0].analysis.peak_stress;
     const CurveAnalysis& ucs = runs[1].analysis;
-    m.young_modulus = ucs.young_modulus;
-    m.poisson_ratio = ucs.initial_poisson_ratio;
+    m.young_modulus = gauge_ ? ucs.gauge_young_modulus : ucs.young_modulus;
+    m.poisson_ratio = gauge_ ? ucs.initial_gauge_poisson_ratio : ucs.initial_poisson_ratio;
+    if (gauge_ && !(std::isfinite(m.young_modulus) && std::isfinite(m.poisson_ratio)))
+      throw Error(fmt::format(
+          "{}-ucs: no gauge reading (E {:.4g}, nu {:.4g}) for calibrate.strain = \"gauge\"; "
+          "strain = \"platens\" reads E and nu from the platens",
+          dir, m.young_modulus, m.poisson_ratio));
     m.compressive_strength = ucs.peak_stress;
     if (envelope) {
       std::vector<StrengthPoint> pts{{0.0, ucs.peak_stress}};
@@ -190,10 +205,12 @@ class Simulations {
       ++runs_;
       write_file_atomically((fs::path(todo[i].dir) / "overrides.txt").string(),
                             overrides_key(todo[i].set));
-      write_file_atomically((fs::path(todo[i].dir) / "result.txt").string(),
-                            fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", o.analysis.peak_stress,
-                                        o.analysis.young_modulus, o.analysis.poisson_ratio,
-                                        o.analysis.initial_poisson_ratio));
+      write_file_atomically(
+          (fs::path(todo[i].dir) / "result.txt").string(),
+          fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", o.analysis.peak_stress,
+                      o.analysis.young_modulus, o.analysis.poisson_ratio,
+                      o.analysis.initial_poisson_ratio, o.analysis.gauge_young_modulus,
+                      o.analysis.initial_gauge_poisson_ratio));
     });
     if (!failed.empty()) throw Error(failed);
     return out;
@@ -216,13 +233,35 @@ class Simulations {
       if (!entry.is_directory() || read_text_if_any((d / "overrides.txt").string()) != key ||
           without_comment_lines(read_text_if_any((d / "config.toml").string())) != config)
         continue;
-      std::ifstream in(d / "result.txt");
+      // (A result of an older build, without the initial nu, is run again;
+      // without the gauge's E and nu, again when the gauge is read.)
+      const std::vector<double> v = numbers_of(read_text_if_any((d / "result.txt").string()));
+      if (v.size() < 4 || (gauge_ && v.size() < 6)) continue;
       CurveAnalysis& r = o.analysis;
-      // (A result of an older build, without the initial nu, is run again.)
-      if (in >> r.peak_stress >> r.young_modulus >> r.poisson_ratio >> r.initial_poisson_ratio)
-        return true;
+      r.peak_stress = v[0];
+      r.young_modulus = v[1];
+      r.poisson_ratio = v[2];
+      r.initial_poisson_ratio = v[3];
+      if (v.size() >= 6) {
+        r.gauge_young_modulus = v[4];
+        r.initial_gauge_poisson_ratio = v[5];
+      }
+      return true;
     }
     return false;
+  }
+
+  // The numbers of a result.txt line ("nan" included: a triaxial test has
+  // no gauge, and an istream does not read fmt's "nan").
+  static std::vector<double> numbers_of(const std::string& line) {
+    std::vector<double> v;
+    const char* p = line.c_str();
+    for (char* end = nullptr;; p = end) {
+      const double x = std::strtod(p, &end);
+      if (end == p) break;
+      v.push_back(x);
+    }
+    return v;
   }
 
   std::string base_;
@@ -230,6 +269,7 @@ class Simulations {
   std::string out_;
   const CalibrationTargets& t_;
   double poisson_fit_to_;
+  bool gauge_;  // E and nu from the gauge's axial strain, not the platens'
   int threads_;
   int count_ = 0, runs_ = 0, reused_ = 0;
   bool stale_ = false;
@@ -265,11 +305,14 @@ std::string measured(const Measured& m, const CalibrationTargets& t) {
 // the achieved values.
 void write_calibration_json(const std::string& path, const CalibrationTargets& t,
                             const CalibrationResult& r, const std::string& config_name,
-                            const std::string& specimen, const std::vector<std::string>& warnings,
-                            std::size_t check_spheres, const Measured& check) {
+                            const std::string& specimen, const std::string& strain,
+                            const std::vector<std::string>& warnings, std::size_t check_spheres,
+                            const Measured& check) {
   JsonWriter w;
   w.begin_object().field("rockdem_version", ROCKDEM_VERSION);
   w.field("specimen", specimen);
+  w.field("strain", strain);  // where E and nu were read: "gauge" or "platens"
+  w.field("poisson_limit", t.poisson_limit);
   w.field("max_coordination", t.max_coordination);
   w.key("warnings").begin_array();
   for (const auto& x : warnings) w.value(x);
@@ -346,7 +389,15 @@ int calibrate_command(const CalibrateArgs& a) {
   // stays below crack initiation; 0.5 reads it as a lab's tangent at 50 %,
   // first cracks included.
   const double poisson_fit_to = cfg.number(sec, "poisson_fit_to", 0.25, Range::open(0.1, 1.0));
-  if (poisson_fit_to <= 0.3) t.poisson_limit = kElasticPoissonLimit;
+  // E and nu from the axial strain of the middle half (a lab's strain
+  // gauges on the specimen) or from the platens' approach (summary.json's
+  // young_modulus, poisson_ratio).
+  const std::string strain = cfg.text(sec, "strain", "gauge");
+  if (strain != "gauge" && strain != "platens")
+    throw Error(fmt::format("{}: strain = \"{}\": use \"gauge\" or \"platens\"",
+                            cfg.where(sec, "strain"), strain));
+  const bool gauge = strain == "gauge";
+  if (poisson_fit_to <= 0.3) t.poisson_limit = gauge ? kGaugePoissonLimit : kElasticPoissonLimit;
   cfg.reject_unknown();
   if (a.without_envelope) {
     t.friction_angle_deg.reset();
@@ -366,7 +417,8 @@ int calibrate_command(const CalibrateArgs& a) {
   const std::string out =
       a.out.empty() ? (fs::path("runs") / (fs::path(a.targets).stem().string())).string() : a.out;
   fs::create_directories(out);
-  Simulations sims(base.string(), a.set, out, t, poisson_fit_to, a.threads > 0 ? a.threads : -1);
+  Simulations sims(base.string(), a.set, out, t, poisson_fit_to, gauge,
+                   a.threads > 0 ? a.threads : -1);
   std::string history =
       "| point | simulations | how chosen | parameters | measured | largest error |\n"
       "|---|---|---|---|---|---|\n";
@@ -422,12 +474,13 @@ int calibrate_command(const CalibrateArgs& a) {
   }
   if (t.poisson_out_of_reach())
     warnings.push_back(fmt::format(
-        "nu {:.3g} is above what this model's elastic response gives (it levels off at "
-        "{:.2f} from kn/ks 4.5 on while sigma_c keeps falling; bonded spheres stay below 0.25): "
+        "nu {:.3g} is above what this model's elastic response gives read {} (about {:.2f} "
+        "at the highest kn/ks, where sigma_c has fallen most; bonded spheres stay below 0.25): "
         "nu is aimed at {:.2f} as a secondary target and E, sigma_t, sigma_c decide; "
         "poisson_fit_to = 0.5 reads nu as a lab's tangent at 50 % of sigma_c instead, first "
         "cracks included",
-        t.poisson_ratio, t.poisson_limit, t.poisson_limit));
+        t.poisson_ratio, gauge ? "on the middle half" : "from the platens", t.poisson_limit,
+        t.poisson_limit));
   for (const auto& w : warnings) fmt::print("warning: {}\n", w);
   fmt::print("calibrating {} to E {:.1f} GPa, nu {:.3f}, sigma_t {:.2f} MPa, sigma_c {:.1f} MPa\n",
              base.string(), t.young_modulus / kGPa, t.poisson_ratio, t.tensile_strength / kMPa,
@@ -501,19 +554,25 @@ int calibrate_command(const CalibrateArgs& a) {
   std::string md = fmt::format(
       "# Calibration of {}\n\n{} ({} points, {} simulations: {} run, {} reused "
       "from an earlier run of the search), on the base config's specimen: {}. The result is "
-      "point {}, the best of the search (largest error {:.1f} %, on {}).\n\n",
+      "point {}, the best of the search (largest error {:.1f} %, on {}). E and nu are read "
+      "with {}.\n\n",
       base.filename().string(), r.converged ? "Converged" : "Did not converge", r.history.size(),
       r.simulations, sims.runs(), sims.reused(), specimen, r.best_point, 100 * r.error.relative,
-      r.error.on);
+      r.error.on,
+      gauge ? "the axial strain of the specimen's middle half, as strain gauges on a lab "
+              "specimen read it (strain = \"gauge\")"
+            : "the platens' approach as the axial strain (strain = \"platens\")");
   for (const auto& x : warnings) md += "**Warning:** " + x + ".\n\n";
   md += "| property | target | achieved | difference |";
   if (a.check_spheres > 0)
     md += fmt::format(" same parameters, {} spheres | difference |", a.check_spheres);
   md += a.check_spheres > 0 ? "\n|---|---|---|---|---|---|\n" : "\n|---|---|---|---|\n";
   const Measured& g = r.achieved;
-  md += row("E (UCS, 10-50 % of sigma_c)", t.young_modulus, g.young_modulus, check.young_modulus,
-            kGPa, "GPa");
-  const std::string nu_name = fmt::format("nu (10-{:.0f} % of sigma_c)", 100 * poisson_fit_to);
+  const char* strain_from = gauge ? "middle half" : "platens";
+  const std::string e_name = fmt::format("E (UCS, {}, 10-50 % of sigma_c)", strain_from);
+  md += row(e_name.c_str(), t.young_modulus, g.young_modulus, check.young_modulus, kGPa, "GPa");
+  const std::string nu_name =
+      fmt::format("nu ({}, 10-{:.0f} % of sigma_c)", strain_from, 100 * poisson_fit_to);
   md += row(nu_name.c_str(), t.poisson_ratio, g.poisson_ratio, check.poisson_ratio, 1.0, "");
   md += row("sigma_t", t.tensile_strength, g.tensile_strength, check.tensile_strength, kMPa, "MPa");
   md += row("sigma_c", t.compressive_strength, g.compressive_strength, check.compressive_strength,
@@ -530,7 +589,7 @@ int calibrate_command(const CalibrateArgs& a) {
   write_file_atomically((fs::path(out) / "report.md").string(), md);
   write_file_atomically((fs::path(out) / "history.csv").string(), history_csv);
   write_calibration_json((fs::path(out) / "calibration.json").string(), t, r, config_name, specimen,
-                         warnings, a.check_spheres, check);
+                         strain, warnings, a.check_spheres, check);
   present_results(out, true);
 
   fmt::print("\n{} after {} simulations ({} run, {} reused): the best point, {}\n",

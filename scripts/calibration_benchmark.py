@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""The calibration benchmark's table (scripts/calibration_benchmark.sh):
-reads OUT/ROCK/calibration.json and wall_seconds.txt for each rock and
+"""The calibration benchmark's tables (scripts/calibration_benchmark.sh):
+reads OUT/ROCK/calibration.json for each rock (and OUT-interior/ROCK, the
+same searches with N counted over the interior, when they are there) and
 writes docs/calibration_benchmark.md.
 
   python3 scripts/calibration_benchmark.py OUT ROCK [ROCK ...]
@@ -27,65 +28,55 @@ def source(rock):
     return " ".join(words)
 
 
-NOTES = """What the benchmark shows (2026-12-17, this machine; since that day a point weaker
-than the target reads its E and ν windows on its own σc, and N stays at or below the
-specimen's N at the paper's largest interaction range, see below):
+NOTES = """What the benchmark shows (2026-12-17, this machine; E and ν read on the middle
+half of the UCS specimen, `strain = "gauge"`, the default since that day):
 
-- **E, σt and σc are met within 5 % for every rock** (at most 4.5 %), in 6 to 24
-  simulations (3 to 12 points) and 1 to 8 minutes of test time, from the paper's first
-  guess (N from σc/σt). (2026-12-16, with neither rule: 6 to 18 simulations.)
-- **N never exceeds the specimen's N at γint = 1.5** (Section 2.2: 1 + Rmin/Rmax; 13.21 on
-  these 4 000-sphere specimens, printed as "N at most"), and four of the five rocks end
-  there (the limestone at 11.7). Without that ceiling the same searches took N to the
-  search's bound of 16 (γint 1.59) for the granite and the basalt. The granite's 24
-  simulations are the scatter of one specimen at the ceiling: σc 219 and 183 MPa at
-  nearly the same parameters (points 7 and 6, kn/ks 2.55 and 2.56), so the model keeps
-  probing around its best point.
-- **ν is not**: read below crack initiation, the elastic ν of rockdem's bonded spheres
-  rises with kn/ks from 0.13 (kn/ks 2.5) to 0.15 (3.5–4) and levels off at 0.16–0.17
-  from kn/ks ≈ 4.5 on, while σc keeps falling as (kn/ks)^−0.8 (bonded spheres: ν < 0.25
-  for any kn/ks). Every rock here has ν ≥ 0.20, so the search says so up front, aims ν
-  at 0.17 as a secondary target and stops once the other three are met; the best points
-  reach ν 0.13–0.16. That is the model's limit (spheres joined by normal and shear
-  springs only), not the search's. `poisson_fit_to = 0.5` reads ν as a lab's tangent at
-  50 % of σc (first cracks included) instead.
+- **E, σt and σc are met within 5 % for every rock** (at most 4.9 %), in 6 to 18
+  simulations (3 to 9 points) and 2 to 6 minutes of test time, from the paper's first
+  guess (N from σc/σt), and N never above the specimen's N at γint = 1.5 (Section 2.2:
+  1 + Rmin/Rmax; 13.21 on these 4 000-sphere specimens, printed as "N at most").
+- **The sandstone converges on all four targets** (8 simulations: E +4.9 %, ν 0.194
+  −3.0 %, σt +4.2 %, σc −0.8 %, with kn/ks 4.63) — the first rock to, on elasticity.
+- **Why the gauge.** The platens' approach includes the compliance of the platen
+  contacts: on 4 000 spheres at N 13 it reads E and ν both 14–19 % below the middle half
+  (kn/ks 2.5–15; docs/resolution.md measures the same at every resolution, and the
+  gauge's E is the tension test's). A lab's E and ν (the rocks below) come from strain
+  gauges or extensometers on the specimen's middle, so that is what is calibrated;
+  `strain = "platens"` reads them from the platens instead (the benchmark's table before
+  that day: ν best 0.13–0.16 against 0.16–0.19 now, and E on 10 000 spheres +3 to +14 %
+  against −3 to +10 % now).
+- **ν above about 0.20 is not reached**: the gauge's elastic ν rises with kn/ks, 0.150 at
+  2.5, 0.198 at 5, 0.224 at 10, 0.233 at 15 (N 13, below any crack), but σc/σt falls
+  with kn/ks while N is held below its ceiling, so a rock of σc/σt ≥ 10 gets about
+  0.19–0.20 at most (the limestone aimed at 0.25: ν 0.198 at kn/ks 5.0 with σc/σt 9.3,
+  0.188–0.191 with σc/σt 10.5–11.6). A target whose tolerance band lies wholly above
+  0.20 (the four ν of 0.25–0.27 here) is aimed at 0.20 as a secondary target (twice its
+  tolerance), said so up front, and the search stops once the other three are met; the
+  best points reach ν 0.164–0.173. That is the model's limit (spheres joined by normal
+  and shear springs only, with σc/σt set by N and kn/ks), not the search's.
+  `poisson_fit_to = 0.5` reads ν as a lab's tangent at 50 % of σc (first cracks
+  included) instead.
 - **A weak point's ν is elastic too.** The windows are fractions of the target σc; a
-  point far below it (2026-12-16's granite point 2: kn/ks 4.0, σc 105 MPa against 200)
-  read them inside its own cracking and gave ν 0.27, a false lead towards high kn/ks.
-  Scaled to the point's own σc it reads 0.15 (this run's point 2: kn/ks 3.4, σc 129 MPa,
-  ν 0.144).
-- **On 10 000 spheres the same parameters keep σt (−2.0 to −1.6 %) and ν (+1 to +7 %)**,
-  but E rises by 3 to 14 % and σc falls by 5.5 to 26 % (sandstone and limestone 5.5 and
-  6.8 %, marble, granite and basalt 21 to 26 %): the resolution dependence of this model
-  (docs/resolution.md, docs/size.md), not of the search. Each test's E is read over
-  10–50 % of its own σc when that is below the target's, so a weaker 10 000-sphere test
-  reads E lower on its curve, where it is stiffer (2026-12-16, with the target's window
-  everywhere: E +0.8 to +2.6 %). Calibrate on the specimen that will be used (the report
-  names it and warns below 10 000 spheres); a 4 000-sphere calibration is a fast start,
-  not the answer for a finer specimen.
-- The next three were measured on 2026-12-16, with neither rule (the target's windows on
-  every point, N up to 16).
-- **With ν read like the lab's** (`poisson_fit_to = 0.5`: 10–50 % of the target σc, first
-  cracks included) the granite converges on all four targets in 12 simulations (6 points,
-  4 min of tests, 2 threads): E +0.6 %, ν 0.265 (+1.8 %), σt +2.8 %, σc +3.7 %, with
-  N 11.61, E_eq 79.8 GPa, kn/ks 2.10, t 8.61 MPa, c 188 MPa. That ν is the dilatancy of the
-  first cracks as much as elasticity (it ran from 0.085 to 0.54 along the search).
-- **Calibrated on 10 000 spheres instead** (`rockdem calibrate examples/rocks/granite.toml
-  --threads 1`, the default specimen), the granite is met in 14 simulations (7 points,
-  20 min of tests): E −0.5 %, σt −0.1 %, σc +1.4 % (ν 0.138) with N 14.07, E_eq 69.1 GPa,
-  kn/ks 2.59, t 6.98 MPa, c 168 MPa; the paper's first guess alone already gave E −3.7 %,
-  σt +2.9 %, σc −2.0 % there.
-- **With the envelope target** (`rockdem calibrate examples/calibrate-granite.toml
-  --threads 1 --set specimen.count=4000`: Hoek–Brown m = 28 over σ3 = 0, 10, 30 MPa, four
-  tests a point), the granite is met in 28 simulations (7 points, 19 min of tests): E
-  −4.4 %, σt +0.6 %, σc −2.1 %, m 27.1 (−3.1 %), with φb lowered from 10° to 4.5° and N
-  raised to 14.2 — three simulations over the 25 of issue 17 (point 6, at 24, was not
-  there yet: σc −15 %, m +37 %).
-- c hardly moves σc here (2026-12-16's granite points 4 and 5: c 179 → 215 MPa at nearly
-  the same other parameters, σc 186.8 → 184.3 MPa): the bonds fail in tension, Fig. 11's
-  saturated branch; σc/σt is set by N and kn/ks, and the search moves N only when the other levers
-  cannot reach the targets. The result is always the best point, by the largest error in
-  units of its tolerance.
+  point far below it reads them on its own σc (scaled by its σc / the target's), so
+  that its ν too comes from below its own cracking (2026-12-16's granite point 2, kn/ks
+  4.0, σc 105 MPa against 200, read 0.27 inside its cracking on the target's windows).
+- **On 10 000 spheres, N over all particles**, the same parameters keep E (−3.5 to
+  +6.8 % against the targets), ν (within 1.3 % of the 4 000-sphere value, −4.3 % for the
+  granite) and σt (−1.5 to +2.2 %), but σc falls by 10 to 28 % for four rocks (the
+  limestone +2.5 %): the same N over all particles is a different rock at another
+  resolution — a coarser specimen has more of its particles near the surface, where
+  they have fewer bonds, so its interior has more (docs/resolution.md). Counting N over
+  the interior (next section) keeps the rock the same.
+- Measured on 2026-12-16 (the platens' E and ν, the target's windows on every point,
+  N up to 16): **with ν read like the lab's** (`poisson_fit_to = 0.5`) the granite
+  converged on all four targets in 12 simulations (E +0.6 %, ν 0.265, σt +2.8 %, σc
+  +3.7 %; that ν is the dilatancy of the first cracks as much as elasticity);
+  **calibrated on 10 000 spheres** it was met in 14 simulations (E −0.5 %, σt −0.1 %,
+  σc +1.4 %); **with a Hoek–Brown m = 28 target** (σ3 = 0, 10, 30 MPa, four tests a
+  point) in 28 simulations (m 27.1, φb lowered from 10° to 4.5°, N raised to 14.2).
+- The result is always the best point, by the largest error in units of its
+  tolerance; an interrupted search resumes with its finished simulations (since
+  2026-12-17: before, a rerun reused none, see the git log).
 """
 
 
@@ -146,6 +137,12 @@ def check_table(out, rocks):
     return "\n".join(lines)
 
 
+def tables(out, rocks, level):
+    """The search's table and the 10 000-sphere check's, under headings of this level."""
+    return [f"{level} The search, 4 000 spheres", "", search_table(out, rocks), "",
+            f"{level} The result on 10 000 spheres", "", check_table(out, rocks), ""]
+
+
 def main():
     if len(sys.argv) < 3:
         sys.exit(__doc__)
@@ -156,11 +153,18 @@ def main():
           "parameters rerun on 10 000 spheres in the same prism (`--check-spheres 10000`). Made by",
           "", "```sh", "bash scripts/calibration_benchmark.sh   # two rocks at a time, one thread each",
           "```", "",
-          "Tolerances: 5 % on E, σt and σc, 10 % on ν (read over 10–25 % of the target σc, or of a",
-          "weaker test's own σc, below crack initiation). Differences are to the targets.", "",
-          "## The search, 4 000 spheres", "", search_table(out, rocks), "",
-          "## The result on 10 000 spheres", "", check_table(out, rocks), "",
-          NOTES, "## The rocks", ""]
+          "Tolerances: 5 % on E, σt and σc, 10 % on ν. E and ν are read on the middle half of",
+          "the UCS specimen (`strain = \"gauge\"`), E over 10–50 % and ν over 10–25 % of the",
+          "target σc (or of a weaker test's own σc), below crack initiation. Differences are to",
+          "the targets.", ""] + tables(out, rocks, "##")
+    interior = out.rstrip("/") + "-interior"
+    if all(os.path.exists(os.path.join(interior, r, "calibration.json")) for r in rocks):
+        md += ["## N counted over the interior", "",
+               "The same searches with `--set specimen.coordination_of=interior`: N is the",
+               "coordination of the particles deeper than 2 (Rmax + Rmin), which is the same at",
+               "every resolution (docs/resolution.md), so the 4 000-sphere result is the same",
+               "rock on 10 000 spheres.", ""] + tables(interior, rocks, "###")
+    md += [NOTES, "## The rocks", ""]
     for rock in rocks:
         md.append(f"- **{rock}** (examples/rocks/{rock}.toml): {source(rock)}")
     md.append("")

@@ -183,14 +183,16 @@ TEST(Calibration, NeverSetsNAboveTheSpecimensLargestInteractionRange) {
   EXPECT_THROW(calibrate(t, start, saturating), Error);
 }
 
+// The stand-in with nu as bonded spheres give it, below 0.9 (1 - ks/kn) /
+// (4 + ks/kn) < 0.25 whatever kn/ks.
+Measured bounded_nu(const MicroParams& p, bool envelope) {
+  Measured m = stand_in(p, envelope);
+  const double x = 1.0 / p.kn_over_ks;
+  m.poisson_ratio = 0.9 * (1.0 - x) / (4.0 + x);
+  return m;
+}
+
 TEST(Calibration, ANuAboveTheModelsElasticLimitIsAimedAtTheLimitAndSaidSo) {
-  // Bonded spheres: nu = (1 - ks/kn) / (4 + ks/kn) < 0.25 whatever kn/ks.
-  auto bounded_nu = [](const MicroParams& p, bool envelope) {
-    Measured m = stand_in(p, envelope);
-    const double x = 1.0 / p.kn_over_ks;
-    m.poisson_ratio = 0.9 * (1.0 - x) / (4.0 + x);
-    return m;
-  };
   CalibrationTargets t;  // nu 0.26
   t.poisson_limit = 0.19;
   const CalibrationResult r = calibrate(t, initial_guess(t), bounded_nu);
@@ -203,6 +205,24 @@ TEST(Calibration, ANuAboveTheModelsElasticLimitIsAimedAtTheLimitAndSaidSo) {
   ASSERT_FALSE(r.notes.empty());
   EXPECT_NE(r.notes.back().find("every target but nu"), std::string::npos) << r.notes.back();
   EXPECT_LT(r.simulations, t.max_simulations) << "stops once nothing else is left to gain";
+}
+
+TEST(Calibration, ANuWhoseToleranceReachesTheLimitIsATargetLikeTheOthers) {
+  // The same model; nu 0.20 +- 10 % reaches down to 0.18, under the limit
+  // 0.19: pursued as it is, and met (0.9 (1 - x)/(4 + x) passes 0.18 at
+  // kn/ks 6.1, inside the search's bound of 20).
+  CalibrationTargets t;
+  t.poisson_ratio = 0.20;
+  t.poisson_limit = 0.19;
+  EXPECT_FALSE(t.poisson_out_of_reach());
+  EXPECT_EQ(t.aimed_poisson_ratio(), 0.20);
+  t.poisson_ratio = 0.212;  // 0.1908 at its lower edge: out of reach
+  EXPECT_TRUE(t.poisson_out_of_reach());
+  t.poisson_ratio = 0.20;
+  const CalibrationResult r = calibrate(t, initial_guess(t), bounded_nu);
+  EXPECT_TRUE(r.converged) << describe(r, t);
+  EXPECT_NEAR(r.achieved.poisson_ratio / 0.20, 1.0, t.poisson_tolerance) << describe(r, t);
+  EXPECT_GT(r.params.kn_over_ks, 5.0);
 }
 
 TEST(Calibration, FirstGuessFollowsThePapersRule) {

@@ -138,6 +138,7 @@ TEST(CurveAnalysis, TheGaugeStrainGivesItsOwnModulusAndNoGaugeNone) {
   const CurveAnalysis none = analyse_curve(s);
   EXPECT_TRUE(std::isnan(none.gauge_young_modulus));
   EXPECT_TRUE(std::isnan(none.gauge_poisson_ratio));
+  EXPECT_TRUE(std::isnan(none.initial_gauge_poisson_ratio));
   // A middle band 1.25 times stiffer than the platens' reading (their
   // contacts are compliant): its E and nu over the same window.
   for (Measurement& m : s) m.gauge_axial_strain = m.axial_strain / 1.25;
@@ -145,6 +146,15 @@ TEST(CurveAnalysis, TheGaugeStrainGivesItsOwnModulusAndNoGaugeNone) {
   EXPECT_NEAR(a.young_modulus, kE, 1e-6 * kE);
   EXPECT_NEAR(a.gauge_young_modulus, 1.25 * kE, 1e-6 * kE);
   EXPECT_NEAR(a.gauge_poisson_ratio, 1.25 * a.poisson_ratio, 1e-9);
+  // The initial nu (below crack initiation) on the gauge too, over either window.
+  EXPECT_NEAR(a.initial_gauge_poisson_ratio, 1.25 * a.initial_poisson_ratio, 1e-9);
+  CurveAnalysisOptions stresses;
+  stresses.fit_stress_from = 0.1 * kPeak;
+  stresses.fit_stress_to = 0.5 * kPeak;
+  stresses.initial_stress_to = 0.2 * kPeak;
+  const CurveAnalysis b = analyse_curve(s, stresses);
+  EXPECT_GT(b.initial_poisson_ratio, 0.0);
+  EXPECT_NEAR(b.initial_gauge_poisson_ratio, 1.25 * b.initial_poisson_ratio, 1e-9);
   s[150].gauge_axial_strain = std::numeric_limits<double>::quiet_NaN();  // inside 10-50 %
   EXPECT_TRUE(std::isnan(analyse_curve(s).gauge_young_modulus));
 }

@@ -279,6 +279,25 @@ def test_a_calibration_holding_the_interiors_n_caps_it_at_the_interiors_limit(re
         assert spec["coordination_number"] < spec["interior_coordination_number"]
 
 
+def test_an_envelope_calibration_run_again_reuses_every_test(results):
+    # The triaxial tests have no gauge (nan in result.txt): read back all the same,
+    # so that an interrupted envelope search resumes instead of running them again.
+    (results / "envelope-targets.toml").write_text(
+        (results / "targets.toml").read_text().replace("max_simulations = 4", "max_simulations = 3")
+        + "hoek_brown_m = 20\nconfining = [4e6]\n")
+    out = results / "calibration-envelope"
+    cmd = [BINARY, "calibrate", str(results / "envelope-targets.toml"), "--out", str(out)]
+    first = subprocess.run(cmd, capture_output=True, text=True)
+    assert first.returncode == 4, first.stdout + first.stderr  # one point: not converged
+    assert "(3 run, 0 reused)" in first.stdout
+    assert "nan" in (out / "point-01-triaxial-4MPa" / "result.txt").read_text()
+    achieved = json.loads((out / "calibration.json").read_text())["achieved"]
+    again = subprocess.run(cmd, capture_output=True, text=True)
+    assert again.returncode == 4, again.stdout + again.stderr
+    assert "(0 run, 3 reused)" in again.stdout
+    assert json.loads((out / "calibration.json").read_text())["achieved"] == achieved
+
+
 def test_calibration_history_is_machine_readable(results):
     d = results / "calibration"
     with open(d / "history.csv") as f:
@@ -306,6 +325,16 @@ def test_calibration_history_is_machine_readable(results):
         scale = 45e6 * min(1.0, res["peak_stress"] / 45e6)
         assert res["modulus_fit_range"] == pytest.approx([0.1 * scale, 0.5 * scale], rel=1e-9)
         assert res["initial_poisson_fit_range"] == pytest.approx([0.1 * scale, 0.25 * scale], rel=1e-9)
+    # E and nu are the gauge's (the middle half's axial strain, the default strain = "gauge"),
+    # as the best point's summary.json gives them, not the platens'.
+    assert cal["strain"] == "gauge"
+    with open(d / f"point-{cal['best_point']:02d}-ucs" / "summary.json") as f:
+        best = json.load(f)["results"]
+    assert cal["achieved"]["young_modulus"] == pytest.approx(best["gauge_young_modulus"], rel=1e-12)
+    assert cal["achieved"]["poisson_ratio"] == pytest.approx(best["initial_gauge_poisson_ratio"],
+                                                             rel=1e-12)
+    assert best["gauge_young_modulus"] != pytest.approx(best["young_modulus"], rel=1e-3)
+    assert "middle half" in (d / "report.md").read_text()
     # --check-spheres: the best point's tests again on 400 spheres, beside it in the report.
     assert cal["check_spheres"] == 400
     with open(d / "check-400-ucs" / "summary.json") as f:

@@ -73,11 +73,12 @@ constexpr double kMaxStep[kLevers] = {0.2, 1.0, 0.7, 1.0, 0.5, 0.7};
 // The bounds of the levers (log; E_eq and t have none): N from just above
 // what gamma_int = 1 gives on a dense packing to 16 (or the specimen's N
 // at the largest gamma_int, CalibrationTargets::max_coordination); kn/ks
-// 1-10 (nu gains little beyond, sigma_c loses much); c/t 0.5-500; phi_b
-// 1-60 degrees.
+// 1-20 (the gauge's nu at N 13 on 4 000 spheres: 0.150 at 2.5, 0.224 at
+// 10, 0.233 at 15, while sigma_c falls about as (kn/ks)^-0.8); c/t
+// 0.5-500; phi_b 1-60 degrees.
 const double kLow[kLevers] = {std::log(6.5), -1e300,        std::log(1.0),
                               -1e300,        std::log(0.5), std::log(1.0)};
-const double kHigh[kLevers] = {std::log(16.0), 1e300,           std::log(10.0),
+const double kHigh[kLevers] = {std::log(16.0), 1e300,           std::log(20.0),
                                1e300,          std::log(500.0), std::log(60.0)};
 
 Levers to_levers(const MicroParams& p) {

@@ -37,10 +37,10 @@ struct CalibrationTargets {
   double envelope_tolerance = 0.10;  // relative, on m or the friction angle
   int max_simulations = 25;          // lab tests in all (a point is 2 + confinements)
   // > 0: the highest nu the model can give where nu is read (the elastic
-  // response of bonded spheres stays below 0.25). A target above it is a
-  // secondary one: aimed at this value with twice its tolerance, so that E
-  // and the strengths decide the step and the best point; convergence still
-  // asks for the target itself.
+  // response of bonded spheres stays below 0.25). A target whose tolerance
+  // band lies wholly above it is a secondary one: aimed at this value with
+  // twice its tolerance, so that E and the strengths decide the step and
+  // the best point; convergence still asks for the target itself.
   double poisson_limit = 0.0;
   // The highest N the search may set: the N of the paper's largest
   // interaction range on the specimen (Section 2.2: gamma_int <= 1 +
@@ -48,7 +48,9 @@ struct CalibrationTargets {
   // pairs). `rockdem calibrate` measures it on the run's packing.
   double max_coordination = 16.0;
 
-  bool poisson_out_of_reach() const { return poisson_limit > 0 && poisson_ratio > poisson_limit; }
+  bool poisson_out_of_reach() const {
+    return poisson_limit > 0 && poisson_ratio * (1.0 - poisson_tolerance) > poisson_limit;
+  }
   double aimed_poisson_ratio() const {
     return poisson_out_of_reach() ? poisson_limit : poisson_ratio;
   }

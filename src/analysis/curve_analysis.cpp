@@ -106,7 +106,7 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
   // Crack initiation: the volumetric strain leaves its linear elastic trend
   // (eps_v against q over the start of the loading) by more than the
   // threshold and does not come back before the peak.
-  std::vector<double> qs, ev, e1_initial, e3_initial;
+  std::vector<double> qs, ev, e1_initial, e3_initial, e1_gauge_initial;
   for (std::size_t i = 0; i <= a.peak_index; ++i) {
     const double r = q(i) / a.peak_stress;
     if (r < o.fit_from || r > o.ci_fit_to) continue;
@@ -114,17 +114,22 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
     ev.push_back(s[i].volumetric_strain);
     e1_initial.push_back(s[i].axial_strain);
     e3_initial.push_back(s[i].lateral_strain);
+    e1_gauge_initial.push_back(s[i].gauge_axial_strain);
   }
   if (o.initial_stress_to > 0.0) {
     e1_initial.clear();
     e3_initial.clear();
+    e1_gauge_initial.clear();
     for (std::size_t i = 0; i <= a.peak_index; ++i) {
       if (q(i) < a.fit_stress_from || q(i) > a.initial_stress_to) continue;
       e1_initial.push_back(s[i].axial_strain);
       e3_initial.push_back(s[i].lateral_strain);
+      e1_gauge_initial.push_back(s[i].gauge_axial_strain);
     }
   }
   a.initial_poisson_ratio = -fit_line(e1_initial, e3_initial).slope;
+  a.initial_gauge_poisson_ratio =
+      gauged && e1_initial.size() >= 2 ? -fit_line(e1_gauge_initial, e3_initial).slope : nan;
   const LineFit trend = fit_line(qs, ev);
   std::size_t ci = a.peak_index;
   if (trend.n >= 2) {

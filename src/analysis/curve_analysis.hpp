@@ -57,6 +57,7 @@ struct CurveAnalysis {
   // read on its particles (Measurement::gauge_axial_strain), as an
   // extensometer on the specimen reads it; NaN when the test has no gauge.
   double gauge_young_modulus = 0.0, gauge_poisson_ratio = 0.0;
+  double initial_gauge_poisson_ratio = 0.0;  // the gauge's over initial_poisson_ratio's window
   std::size_t fit_points = 0;
   // The stress windows used [Pa] when they were given as stresses (after
   // the scaling of fit_strength); 0 otherwise.

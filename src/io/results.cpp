@@ -195,6 +195,7 @@ void write_summary_json(const std::string& path, const std::string& test, const 
   w.field("initial_poisson_ratio", a.initial_poisson_ratio);
   w.field("gauge_young_modulus", a.gauge_young_modulus);
   w.field("gauge_poisson_ratio", a.gauge_poisson_ratio);
+  w.field("initial_gauge_poisson_ratio", a.initial_gauge_poisson_ratio);
   // Fractions of the peak, or the stresses [Pa] used when a stress range
   // was given (scaled to a peak below fit_strength), with the initial nu's.
   auto range = [&](const char* key, double from, double to) {
