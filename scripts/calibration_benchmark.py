@@ -65,8 +65,23 @@ half of the UCS specimen, `strain = "gauge"`, the default since that day):
   granite) and σt (−1.5 to +2.2 %), but σc falls by 10 to 28 % for four rocks (the
   limestone +2.5 %): the same N over all particles is a different rock at another
   resolution — a coarser specimen has more of its particles near the surface, where
-  they have fewer bonds, so its interior has more (docs/resolution.md). Counting N over
-  the interior (next section) keeps the rock the same.
+  they have fewer bonds, so its interior has more (docs/resolution.md).
+- **Counted over the interior** (the second tables) the sandstone converges again (10
+  simulations) and holds on 10 000 spheres on all four targets (E +2.0 %, ν −1.3 %, σt
+  +2.2 %, σc −1.2 %); σt moves +0.9 to +2.8 % from 4 000 to 10 000 spheres (−0.5 to
+  −2.5 % over all), σc +0.7 to −19 % (mean of the magnitudes 8.1 % against 14.1 % over
+  all), E +2 to +9 %; the limestone's ν reaches 0.188.
+- **What is left of σc's change is mostly the failure mode of one specimen.** A UCS of
+  this model fails either at its first macroscopic failure or that failure is arrested
+  and it reloads to a second one, 10–30 % stronger and at a larger strain
+  (docs/resolution.md, docs/loading_rate.md). In nine of the ten pairs here the
+  10 000-sphere check peaks at 15–33 % less strain than the 4 000-sphere best point, and
+  eight of those nine are 5–28 % weaker (granite, interior: 209 MPa at 0.41 % against 170
+  at 0.29 %); the one pair that peaks at the same strain (the sandstone, interior: 0.363
+  and 0.358 %) agrees to 0.7 %. A search on one specimen picks parameters whose
+  specimen reached the target, in whichever mode, and a later failure is more often
+  the one that reaches it; a result for other specimens needs σc over several seeds
+  (`rockdem study resolution CONFIG --seeds 1,2,3`), which this benchmark does not do.
 - Measured on 2026-12-16 (the platens' E and ν, the target's windows on every point,
   N up to 16): **with ν read like the lab's** (`poisson_fit_to = 0.5`) the granite
   converged on all four targets in 12 simulations (E +0.6 %, ν 0.265, σt +2.8 %, σc
