@@ -251,8 +251,8 @@ class Simulations {
     return false;
   }
 
-  // The numbers of a result.txt line ("nan" included: a triaxial test has
-  // no gauge, and an istream does not read fmt's "nan").
+  // The numbers of a result.txt line ("nan" included, which fmt writes for
+  // a value a test could not read and an istream does not read back).
   static std::vector<double> numbers_of(const std::string& line) {
     std::vector<double> v;
     const char* p = line.c_str();

@@ -354,7 +354,8 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
           : std::string());
   if (std::isfinite(an.gauge_young_modulus))
     fmt::print(
-        "  E {:.2f} GPa, nu {:.3f} by a gauge on the middle half (no platen contacts in it)\n",
+        "  E {:.2f} GPa, nu {:.3f} by a gauge on the middle half (no platen or wall contacts in "
+        "it)\n",
         an.gauge_young_modulus / 1e9, an.gauge_poisson_ratio);
   auto threshold = [&](double stress) {
     return std::isfinite(stress)

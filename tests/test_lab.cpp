@@ -196,10 +196,29 @@ TEST(Triaxial, HoldsTheConfiningStressWithinOnePercentThroughThePeak) {
     const Measurement& m = t.r.result.series[i];
     EXPECT_NEAR(m.lateral_stress, 10e6, 0.01 * 10e6) << "record " << i;
   }
-  // Confinement makes it stronger than the frictionless UCS of the same specimen.
+  // The gauge on the middle half, set at the start of the axial stage, reads
+  // every record and less strain than the axial walls' approach, which
+  // includes their contacts: a stiffer E over the uncracked start.
+  for (const Measurement& m : t.r.result.series) {
+    ASSERT_TRUE(std::isfinite(m.gauge_axial_strain));
+    if (m.axial_strain > 0.0 && m.axial_strain < t.a.peak_strain) {
+      EXPECT_LT(m.gauge_axial_strain, m.axial_strain);
+    }
+  }
+  CurveAnalysisOptions elastic;
+  elastic.fit_from = 0.02;
+  elastic.fit_to = 0.12;
+  const CurveAnalysis a = analyse_curve(t.r.result.series, elastic);
+  EXPECT_GT(a.gauge_young_modulus, 1.1 * a.young_modulus);
+  // Confinement makes it stronger than the frictionless UCS of the same specimen ...
   job = small_job("ucs");
   job.ucs.platen_friction = 0.0;
-  EXPECT_GT(t.a.peak_axial_stress, run(job).a.peak_stress);
+  const LabRun ucs = run(job);
+  EXPECT_GT(t.a.peak_axial_stress, ucs.a.peak_stress);
+  // ... whose middle half has the same linear bond network: the same gauge
+  // E (78.5 and 78.8 GPa measured), where the walls' E is not the platens'.
+  const double ucs_gauge = analyse_curve(ucs.r.result.series, elastic).gauge_young_modulus;
+  EXPECT_NEAR(a.gauge_young_modulus, ucs_gauge, 0.03 * ucs_gauge);
 }
 
 }  // namespace

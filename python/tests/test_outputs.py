@@ -280,8 +280,8 @@ def test_a_calibration_holding_the_interiors_n_caps_it_at_the_interiors_limit(re
 
 
 def test_an_envelope_calibration_run_again_reuses_every_test(results):
-    # The triaxial tests have no gauge (nan in result.txt): read back all the same,
-    # so that an interrupted envelope search resumes instead of running them again.
+    # Every test of the search is read back, the triaxial ones too, so that an
+    # interrupted envelope search resumes instead of running them again.
     (results / "envelope-targets.toml").write_text(
         (results / "targets.toml").read_text().replace("max_simulations = 4", "max_simulations = 3")
         + "hoek_brown_m = 20\nconfining = [4e6]\n")
@@ -290,7 +290,7 @@ def test_an_envelope_calibration_run_again_reuses_every_test(results):
     first = subprocess.run(cmd, capture_output=True, text=True)
     assert first.returncode == 4, first.stdout + first.stderr  # one point: not converged
     assert "(3 run, 0 reused)" in first.stdout
-    assert "nan" in (out / "point-01-triaxial-4MPa" / "result.txt").read_text()
+    assert len((out / "point-01-triaxial-4MPa" / "result.txt").read_text().split()) == 6
     achieved = json.loads((out / "calibration.json").read_text())["achieved"]
     again = subprocess.run(cmd, capture_output=True, text=True)
     assert again.returncode == 4, again.stdout + again.stderr

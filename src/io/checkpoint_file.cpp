@@ -20,8 +20,9 @@ constexpr const char* kMagic = "ROCKDEM-CHECKPOINT";
 // 2: slot forces no longer stored; 3: the YADE-parity law (a state of the
 // law before it would not continue the same run) and a checksum; 4: the end
 // of a finished run (its checkpoint is written before its results); 5: the
-// adaptive loading rate's state; 6: the gauge's axial strain in each record.
-constexpr std::uint32_t kVersion = 6;
+// adaptive loading rate's state; 6: the gauge's axial strain in each record;
+// 7: the triaxial test's gauge.
+constexpr std::uint32_t kVersion = 7;
 
 }  // namespace
 

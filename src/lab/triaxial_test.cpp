@@ -94,8 +94,11 @@ void TriaxialTest::control(Simulation& sim) {
     for (int a = 0; a < 3; ++a) v *= extent(sim, a) / initial_[a];
     iso_volumetric_ = 1.0 - v;
   }
-  if (extent0_[2] == 0.0)
+  if (extent0_[2] == 0.0) {
     for (int a = 0; a < 3; ++a) extent0_[a] = extent(sim, a);
+    const double bottom = walls[first_wall_ + 4].position, height = extent0_[2];
+    gauge_ = BandGauge(sim.particles(), bottom + 0.25 * height, bottom + 0.75 * height);
+  }
   for (int k = 0; k < 4; ++k) servo_[k].control(walls[first_wall_ + k], area(sim, k / 2), s3, dt);
   walls[first_wall_ + 4].velocity = +factor_ * axial_speed_;
   walls[first_wall_ + 5].velocity = -factor_ * axial_speed_;
@@ -112,6 +115,7 @@ void TriaxialTest::save(ArchiveWriter& a) const {
   a.put(axial_speed_);
   a.put(factor_);
   a.put(first_wall_);
+  gauge_.save(a);
 }
 
 void TriaxialTest::load(ArchiveReader& a) {
@@ -125,6 +129,7 @@ void TriaxialTest::load(ArchiveReader& a) {
   a.get(axial_speed_);
   a.get(factor_);
   a.get(first_wall_);
+  gauge_.load(a);
 }
 
 double TriaxialTest::axial_strain(const Simulation& sim) const {
@@ -142,7 +147,9 @@ double TriaxialTest::lateral_stress(const Simulation& sim) const {
 
 void TriaxialTest::strains(const Simulation& sim, double& lateral, double& volumetric,
                            double& gauge_axial) const {
-  gauge_axial = std::numeric_limits<double>::quiet_NaN();  // no gauge inside the cell (yet)
+  double exx, eyy, ezz;
+  gauge_.strains(sim, exx, eyy, ezz);
+  gauge_axial = gauge_.size() > 0 ? -ezz : std::numeric_limits<double>::quiet_NaN();
   const double ex = 1.0 - extent(sim, 0) / extent0_[0];
   const double ey = 1.0 - extent(sim, 1) / extent0_[1];
   lateral = 0.5 * (ex + ey);

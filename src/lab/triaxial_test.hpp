@@ -2,13 +2,16 @@
 // six rigid frictionless walls. An isotropic stage brings all six to the
 // confining stress by servo control; then the two axial walls approach at
 // constant speed while the four lateral walls hold sigma3 by servo.
-// Strains are counted from the start of the axial stage.
+// Strains are counted from the start of the axial stage; the gauge on the
+// middle half (strain_gauge.hpp) reads eps1 away from the axial walls'
+// contacts, set on the particles there at that moment.
 #pragma once
 
 #include <array>
 
 #include "lab/lab_test.hpp"
 #include "lab/servo.hpp"
+#include "lab/strain_gauge.hpp"
 
 namespace rockdem {
 
@@ -59,6 +62,7 @@ class TriaxialTest final : public LabTest {
   double axial_speed_ = 0.0;  // of each platen at the base rate
   double factor_ = 1.0;       // on it (set_rate_factor)
   std::size_t first_wall_ = 0;
+  BandGauge gauge_;  // the middle half, from the start of the axial stage
 };
 
 }  // namespace rockdem
