@@ -40,11 +40,13 @@ namespace {
 // (10 000 against 40 000: +10.9 %).
 constexpr std::size_t kResolvedSpheres = 10000;
 
-// The highest nu the elastic part of a UCS test gives: on rockdem's
-// 4 000-sphere specimens nu (10-25 % of sigma_c) rises with kn/ks from 0.13
-// at 2.5 to 0.15 at 3.5 and levels off at 0.16-0.17 from 4.4 to 6.4 (two
-// searches, N 10-16), below the bonded-sphere estimate (1 - ks/kn)/(4 +
-// ks/kn), while sigma_c keeps falling as (kn/ks)^-0.8.
+// The highest nu the elastic part of a UCS test gives read from the
+// platens (calibrate.strain = "platens"): on rockdem's 4 000-sphere
+// specimens nu (10-25 % of sigma_c) rises with kn/ks from 0.13 at 2.5 to
+// 0.15 at 3.5 and reached 0.16-0.17 from 4.4 to 6.4 in two searches (N
+// 10-16), below the bonded-sphere estimate (1 - ks/kn)/(4 + ks/kn), while
+// sigma_c keeps falling as (kn/ks)^-0.8 (a crack-free scan at N 13: 0.166
+// at kn/ks 5, 0.190 at 10).
 constexpr double kElasticPoissonLimit = 0.17;
 // The same with the axial strain of the gauge on the middle half
 // (calibrate.strain = "gauge"), which the platen contacts do not soften:
