@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -237,7 +236,7 @@ class Simulations {
         continue;
       // (A result of an older build, without the initial nu, is run again;
       // without the gauge's E and nu, again when the gauge is read.)
-      const std::vector<double> v = numbers_of(read_text_if_any((d / "result.txt").string()));
+      const std::vector<double> v = numbers_in(read_text_if_any((d / "result.txt").string()));
       if (v.size() < 4 || (gauge_ && v.size() < 6)) continue;
       CurveAnalysis& r = o.analysis;
       r.peak_stress = v[0];
@@ -251,19 +250,6 @@ class Simulations {
       return true;
     }
     return false;
-  }
-
-  // The numbers of a result.txt line ("nan" included, which fmt writes for
-  // a value a test could not read and an istream does not read back).
-  static std::vector<double> numbers_of(const std::string& line) {
-    std::vector<double> v;
-    const char* p = line.c_str();
-    for (char* end = nullptr;; p = end) {
-      const double x = std::strtod(p, &end);
-      if (end == p) break;
-      v.push_back(x);
-    }
-    return v;
   }
 
   std::string base_;

@@ -12,7 +12,6 @@
 // the command is run again with the same config (--fresh: all anew).
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -72,14 +71,23 @@ struct RunNumbers {
 };
 
 bool read_numbers(const fs::path& file, RunNumbers& n) {
-  std::ifstream in(file);
-  if (!(in >> n.young_modulus >> n.poisson_ratio >> n.peak >> n.rmin >> n.rmax >> n.seconds >>
-        n.particles >> n.steps))
-    return false;
+  const std::vector<double> v = numbers_in(read_text_if_any(file.string()));
+  if (v.size() < 8) return false;
+  n.young_modulus = v[0];
+  n.poisson_ratio = v[1];
+  n.peak = v[2];
+  n.rmin = v[3];
+  n.rmax = v[4];
+  n.seconds = v[5];
+  n.particles = static_cast<std::uint64_t>(v[6]);
+  n.steps = static_cast<std::uint64_t>(v[7]);
   // The bonding and the gauge's E, written since 2026-12-17: an older run is
   // reused without them.
-  if (!(in >> n.gamma >> n.coordination >> n.interior_coordination >> n.gauge_young_modulus))
-    n.gamma = n.coordination = n.interior_coordination = n.gauge_young_modulus = NAN;
+  const bool bonding = v.size() >= 12;
+  n.gamma = bonding ? v[8] : NAN;
+  n.coordination = bonding ? v[9] : NAN;
+  n.interior_coordination = bonding ? v[10] : NAN;
+  n.gauge_young_modulus = bonding ? v[11] : NAN;
   return true;
 }
 

@@ -6,16 +6,22 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <thread>
 
+#include <fmt/format.h>
+
 #include "core/error.hpp"
+#include "io/config.hpp"
 #include "io/job_config.hpp"
+#include "io/results.hpp"
 
 namespace rockdem {
 namespace {
@@ -350,6 +356,22 @@ TEST(Cli, EnvelopeWritesItsFitsAndPlotDrawsThem) {
   EXPECT_NE(json.find("\"hoek_brown\""), std::string::npos);
   ASSERT_EQ(run_cli("plot " + out), 0);  // envelope.csv has a text column (dir)
   EXPECT_GT(fs::file_size(fs::path(out) / "envelope.png"), 5000u);
+}
+
+// What studies and calibrations compare and read back to reuse a run.
+TEST(ResultFiles, ConfigsCompareWithoutCommentsAndNumbersReadBackNanToo) {
+  EXPECT_EQ(without_comment_lines("# run with 2 OpenMP thread(s)\n[a]\nx = 1\n"),
+            without_comment_lines("# run with 1 OpenMP thread(s)\n[a]\nx = 1\n"));
+  EXPECT_NE(without_comment_lines("[a]\nx = 1\n"), without_comment_lines("[a]\nx = 2\n"));
+  const std::vector<double> v = numbers_in(
+      fmt::format("{:.17g} {} {} {}\n", 0.1, std::numeric_limits<double>::quiet_NaN(), 12, -3e-7));
+  ASSERT_EQ(v.size(), 4u);
+  EXPECT_EQ(v[0], 0.1);  // to the bit, as written with 17 digits
+  EXPECT_TRUE(std::isnan(v[1]));
+  EXPECT_EQ(v[2], 12.0);
+  EXPECT_EQ(v[3], -3e-7);
+  EXPECT_EQ(numbers_in("1 2 x 3").size(), 2u);  // up to the first that is not a number
+  EXPECT_TRUE(numbers_in("").empty());
 }
 
 }  // namespace

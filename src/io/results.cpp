@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -110,6 +111,17 @@ std::string read_text_if_any(const std::string& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+std::vector<double> numbers_in(const std::string& text) {
+  std::vector<double> v;
+  const char* p = text.c_str();
+  for (char* end = nullptr;; p = end) {
+    const double x = std::strtod(p, &end);
+    if (end == p) break;
+    v.push_back(x);
+  }
+  return v;
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {
