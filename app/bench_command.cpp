@@ -27,20 +27,6 @@ struct BenchArgs {
   std::string threads = "1,2";
 };
 
-std::vector<int> parse_list(const std::string& s, const char* what) {
-  std::vector<int> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');) {
-    try {
-      out.push_back(std::stoi(item));
-    } catch (const std::exception&) {
-      throw Error(fmt::format("--{} '{}': expected integers separated by commas", what, s));
-    }
-    if (out.back() <= 0) throw Error(fmt::format("--{} '{}': values must be positive", what, s));
-  }
-  return out;
-}
-
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -54,9 +40,9 @@ double peak_rss_bytes() {
 }
 
 int bench(const BenchArgs& a) {
-  const std::vector<int> tile = parse_list(a.tile, "tile");
+  const std::vector<int> tile = positive_comma_separated<int>(a.tile, "tile");
   if (tile.size() != 3) throw Error("--tile needs three integers, e.g. 2,2,2");
-  const std::vector<int> threads = parse_list(a.threads, "threads");
+  const std::vector<int> threads = positive_comma_separated<int>(a.threads, "threads");
   SpecimenConfig sc;
   sc.packing.count = a.count;
   const double f = std::cbrt(static_cast<double>(a.count) / 10000.0);

@@ -2,14 +2,46 @@
 #pragma once
 
 #include <cstdint>
+#include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
 #include "analysis/curve_analysis.hpp"
+#include "core/error.hpp"
 
 namespace rockdem::app {
+
+// The values of a comma-separated option ("--counts 2500,5000"), each item
+// whole a T (no sign for an unsigned T), at least one; else an Error that
+// names the option and the item.
+template <class T>
+std::vector<T> comma_separated(const std::string& s, const char* what) {
+  std::vector<T> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) {
+    std::istringstream v(item);
+    T x{};
+    const bool sign_ok = std::is_signed_v<T> || item.find('-') == std::string::npos;
+    if (!sign_ok || !(v >> x) || !v.eof())
+      throw Error(fmt::format("--{} '{}': '{}' is not a number", what, s, item));
+    out.push_back(x);
+  }
+  if (out.empty()) throw Error(fmt::format("--{}: give at least one value", what));
+  return out;
+}
+
+// The same, every value > 0.
+template <class T>
+std::vector<T> positive_comma_separated(const std::string& s, const char* what) {
+  std::vector<T> out = comma_separated<T>(s, what);
+  for (const T& x : out)
+    if (!(x > T{})) throw Error(fmt::format("--{} '{}': {} is not a positive number", what, s, x));
+  return out;
+}
 
 // What `rockdem run` is asked (and what other commands ask it).
 struct RunArgs {

@@ -40,24 +40,6 @@ struct EnvelopeArgs {
   bool force = false, plot = false, quiet = false;
 };
 
-std::vector<double> parse_numbers(const std::string& s, const char* what) {
-  std::vector<double> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');) {
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || item.empty())
-      throw Error(fmt::format("--{} '{}': '{}' is not a number", what, s, item));
-    out.push_back(v);
-  }
-  return out;
-}
-
 std::string point_dir(double sigma3) {
   return fmt::format("sigma3_{:g}MPa", sigma3 / kMPa);
 }
@@ -222,7 +204,7 @@ int envelope(const EnvelopeArgs& a) {
   Config cfg = Config::load(a.config, a.set);
   JobConfig job = read_job_config(cfg);
   cfg.reject_unknown();
-  std::vector<double> confining = parse_numbers(a.confining, "confining");
+  std::vector<double> confining = comma_separated<double>(a.confining, "confining");
   for (double& s : confining) {
     if (s < 0) throw Error(fmt::format("--confining: {} MPa is below zero", s));
     s *= kMPa;
@@ -234,7 +216,7 @@ int envelope(const EnvelopeArgs& a) {
                                 confining[i] / kMPa));
   std::vector<double> ref;
   if (!a.reference.empty()) {
-    ref = parse_numbers(a.reference, "reference-hb");
+    ref = comma_separated<double>(a.reference, "reference-hb");
     if (ref.size() != 3 || ref[0] <= 0 || ref[1] < 0 || ref[2] < 0)
       throw Error("--reference-hb needs sigma_c,m,s (MPa, -, -), e.g. 224,28,1");
   }

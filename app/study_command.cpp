@@ -46,21 +46,6 @@ struct StudyArgs {
   bool fresh = false, quiet = false;
 };
 
-template <class T>
-std::vector<T> parse_list(const std::string& s, const char* what) {
-  std::vector<T> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');) {
-    std::istringstream v(item);
-    T x{};
-    if (!(v >> x) || !v.eof() || x <= T{})
-      throw Error(fmt::format("--{} '{}': '{}' is not a positive number", what, s, item));
-    out.push_back(x);
-  }
-  if (out.empty()) throw Error(fmt::format("--{}: give at least one value", what));
-  return out;
-}
-
 // What the table needs of one run (kept as result.txt beside its results).
 struct RunNumbers {
   double young_modulus = NAN, poisson_ratio = NAN, peak = NAN, rmin = NAN, rmax = NAN;
@@ -111,7 +96,7 @@ struct StudySpecimen {
 // Resolution: the config's specimen with each count.
 std::vector<StudySpecimen> resolution_specimens(const std::string& counts, double width) {
   std::vector<StudySpecimen> out;
-  for (std::size_t n : parse_list<std::size_t>(counts, "counts"))
+  for (std::size_t n : positive_comma_separated<std::size_t>(counts, "counts"))
     out.push_back({fmt::format("n{}", n), n, width, {fmt::format("specimen.count={}", n)}});
   return out;
 }
@@ -121,7 +106,7 @@ std::vector<StudySpecimen> resolution_specimens(const std::string& counts, doubl
 std::vector<StudySpecimen> size_specimens(const std::string& widths, const PackingOptions& base) {
   const SpecimenShape& sh = base.shape;
   std::vector<StudySpecimen> out;
-  for (double w : parse_list<double>(widths, "widths")) {
+  for (double w : positive_comma_separated<double>(widths, "widths")) {
     if (w > 2.0)
       throw Error(
           fmt::format("--widths: {} m is not a laboratory specimen (widths are in metres, "
@@ -142,7 +127,7 @@ std::vector<StudySpecimen> size_specimens(const std::string& widths, const Packi
 
 int series_study(const StudyArgs& a, bool size) {
   if (a.threads > 0) set_thread_count(a.threads);
-  const auto seeds = parse_list<std::uint64_t>(a.seeds, "seeds");
+  const auto seeds = positive_comma_separated<std::uint64_t>(a.seeds, "seeds");
   std::vector<std::string> tests;
   {
     std::stringstream in(a.tests);

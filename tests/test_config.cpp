@@ -185,6 +185,24 @@ TEST(Cli, BadConfigIsRefusedAndNothingRuns) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(Cli, ABadListOfValuesNamesTheOptionAndTheItem) {
+  const std::string cfg = write_config("lists.toml", kTinyTension);
+  const std::string out = temp_dir("lists_out");
+  const std::pair<std::string, std::string> cases[] = {
+      {"study resolution " + cfg + " --counts 300,-5", "--counts '300,-5': '-5' is not a number"},
+      {"study resolution " + cfg + " --counts 0", "--counts '0': 0 is not a positive number"},
+      {"study size " + cfg + " --widths 0.02,2cm", "--widths '0.02,2cm': '2cm' is not a number"},
+      {"envelope " + cfg + " --confining 1,,2", "--confining '1,,2': '' is not a number"},
+      {"bench --threads 1,0", "--threads '1,0': 0 is not a positive number"}};
+  for (const auto& [args, message] : cases) {
+    std::string err;
+    EXPECT_NE(run_cli(args + (args.rfind("bench", 0) == 0 ? "" : " --out " + out), &err), 0)
+        << args;
+    EXPECT_NE(err.find(message), std::string::npos) << args << ": " << err;
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(Config, AnUnknownSectionFromSetNamesTheSetArgument) {
   Config c = Config::parse("[material]\ndensity = 2000.0\n", "rock.toml", {"foo.bar=1"});
   read_material_config(c);
