@@ -82,6 +82,15 @@ half of the UCS specimen, `strain = "gauge"`, the default since that day):
   specimen reached the target, in whichever mode, and a later failure is more often
   the one that reaches it; a result for other specimens needs σc over several seeds
   (`rockdem study resolution CONFIG --seeds 1,2,3`), which this benchmark does not do.
+- **With the envelope target, on the gauge** (`rockdem calibrate
+  examples/calibrate-granite.toml --threads 1 --set specimen.count=4000`: Hoek–Brown m = 28
+  over σ3 = 0, 10, 30 MPa, four tests a point, N over all), every target but ν is met at
+  point 10, simulation 40 (20 min of tests): E −2.0 %, σt −0.7 %, σc +3.5 %, m 26.3
+  (−6.0 %), ν 0.171, with N 13.21, φb 10°, c 127 MPa — over the 25 simulations of issue 17.
+  Points 4 to 8 sat with σc 8–20 % low and m 15–33 % high on nearly the same parameters
+  (N 12.1–13.1, kn/ks 2.45–2.65): the scatter of one specimen's σc (above) is as large as
+  the steps the search takes there; point 9 (N 12.82, σc +5.4 %, m −7.4 %) was the first
+  near every target.
 - Measured on 2026-12-16 (the platens' E and ν, the target's windows on every point,
   N up to 16): **with ν read like the lab's** (`poisson_fit_to = 0.5`) the granite
   converged on all four targets in 12 simulations (E +0.6 %, ν 0.265, σt +2.8 %, σc
