@@ -354,9 +354,10 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
           : std::string());
   if (std::isfinite(an.gauge_young_modulus))
     fmt::print(
-        "  E {:.2f} GPa, nu {:.3f} by a gauge on the middle half (no platen or wall contacts in "
+        "  E {:.2f} GPa, nu {:.3f}{} by a gauge on the middle half (no platen or wall contacts in "
         "it)\n",
-        an.gauge_young_modulus / 1e9, an.gauge_poisson_ratio);
+        an.gauge_young_modulus / 1e9, an.gauge_poisson_ratio,
+        an.gauge_poisson_is_elastic ? "" : " NOT ELASTIC: cracking in the fit window");
   auto threshold = [&](double stress) {
     return std::isfinite(stress)
                ? fmt::format("{:.1f} MPa ({:.2f} of peak)", stress / 1e6, stress / an.peak_stress)

@@ -95,9 +95,13 @@ def run_numbers(summary):
     ]
     peak = r.get("peak_stress")
     nu = r.get("poisson_ratio")
-    nu_text = num(nu, "{:.3f}")
-    if nu is not None and not -1.0 < nu < 0.5:
-        nu_text += ' <span class="warn">not an elastic value: cracking inside the fit window</span>'
+    def nu_with_flag(v):
+        text = num(v, "{:.3f}")
+        if v is not None and not -1.0 < v < 0.5:
+            text += ' <span class="warn">not an elastic value: cracking inside the fit window</span>'
+        return text
+
+    nu_text = nu_with_flag(nu)
     fit = r.get("modulus_fit_range")
     fit_text = f" (secant fit {100 * fit[0]:.0f}–{100 * fit[1]:.0f} % of the peak)" if fit and fit[1] <= 1 else (
         f" (fit {fit[0] * MPA:.0f}–{fit[1] * MPA:.0f} MPa)" if fit else "")
@@ -129,6 +133,10 @@ def run_numbers(summary):
                          else "; no crack before the peak")))
     if r.get("initial_poisson_ratio") is not None:
         results.append(("initial &nu; (low stress)", num(r.get("initial_poisson_ratio"), "{:.3f}")))
+    if r.get("gauge_young_modulus") is not None:  # the middle half, without the platen contacts
+        results += [("E, &nu; by a gauge on the middle half",
+                     num(r.get("gauge_young_modulus"), "{:.2f}", 1e-9, "GPa") + ", &nu; "
+                     + nu_with_flag(r.get("gauge_poisson_ratio")))]
     if test != "tension":
         results += [("crack initiation &sigma;<sub>ci</sub>", of_peak("crack_initiation_stress")),
                     ("crack damage &sigma;<sub>cd</sub>", of_peak("crack_damage_stress")),

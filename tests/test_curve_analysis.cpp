@@ -98,9 +98,33 @@ TEST(CurveAnalysis, ANuAboveOneHalfIsFlaggedAsNotElastic) {
   c.between = 0.99;
   c.cd = 15e6;
   c.after = 12.0;
-  const CurveAnalysis a = analyse_curve(record(c));
+  std::vector<Measurement> s = record(c);
+  for (Measurement& m : s) m.gauge_axial_strain = 0.9 * m.axial_strain;  // a stiffer gauge
+  const CurveAnalysis a = analyse_curve(s);
   EXPECT_GT(a.poisson_ratio, 0.5);
   EXPECT_FALSE(a.poisson_is_elastic);
+  // The gauge reads nu / 0.9 from the same lateral strain: not elastic either.
+  EXPECT_NEAR(a.gauge_poisson_ratio, a.poisson_ratio / 0.9, 1e-9);
+  EXPECT_FALSE(a.gauge_poisson_is_elastic);
+}
+
+TEST(CurveAnalysis, TheGaugesNuIsJudgedOnItsOwn) {
+  Synthetic c;
+  c.dilatant = false;
+  std::vector<Measurement> s = record(c);
+  const CurveAnalysis none = analyse_curve(s);
+  EXPECT_TRUE(std::isnan(none.gauge_poisson_ratio));  // no gauge on the record
+  EXPECT_FALSE(none.gauge_poisson_is_elastic);
+  // A gauge that reads a third of the axial strain makes nu 0.6 from the
+  // same lateral strain: the platens' 0.2 is elastic, the gauge's is not.
+  for (Measurement& m : s) m.gauge_axial_strain = m.axial_strain / 3;
+  const CurveAnalysis a = analyse_curve(s);
+  EXPECT_NEAR(a.poisson_ratio, kNu, 1e-9);
+  EXPECT_TRUE(a.poisson_is_elastic);
+  EXPECT_NEAR(a.gauge_poisson_ratio, 3 * kNu, 1e-9);
+  EXPECT_FALSE(a.gauge_poisson_is_elastic);
+  for (Measurement& m : s) m.gauge_axial_strain = m.axial_strain / 2;  // nu 0.4
+  EXPECT_TRUE(analyse_curve(s).gauge_poisson_is_elastic);
 }
 
 // A calibration sets its windows from the target strength: nu over 10-25 %

@@ -156,9 +156,18 @@ def test_a_poisson_ratio_outside_the_elastic_range_is_flagged_not_reported(resul
     s = json.loads((d / "summary.json").read_text())
     assert "not an elastic value" not in (d / "report.html").read_text() or not -1 < s["results"]["poisson_ratio"] < 0.5
     s["results"]["poisson_ratio"] = 0.8
+    s["results"]["gauge_poisson_ratio"] = 0.6
     (d / "summary.json").write_text(json.dumps(s))
     subprocess.run(["/usr/bin/python3", REPORT, "--report-only", str(d)], check=True, capture_output=True)
-    assert "0.800 <span class=\"warn\">not an elastic value" in (d / "report.html").read_text()
+    page = (d / "report.html").read_text()
+    assert "0.800 <span class=\"warn\">not an elastic value" in page
+    assert "&nu; 0.600 <span class=\"warn\">not an elastic value" in page  # the gauge's, alike
+
+
+def test_the_gauge_flag_in_summary_json_follows_the_gauges_nu(results):
+    for test in ("tension", "ucs"):
+        r = json.loads((results / "tests" / test / "summary.json").read_text())["results"]
+        assert r["gauge_poisson_ratio_is_elastic"] == (-1 < r["gauge_poisson_ratio"] < 0.5)
 
 
 def test_the_envelope_report_names_the_reference_and_the_points(results):

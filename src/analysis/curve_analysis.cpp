@@ -30,6 +30,10 @@ LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
   return f;
 }
 
+bool is_elastic_poisson_ratio(double nu) {
+  return nu > -1.0 && nu < 0.5;
+}  // false for NaN
+
 CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalysisOptions& o) {
   CurveAnalysis a;
   if (s.size() < 3) return a;
@@ -88,12 +92,13 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
   const LineFit stiffness = fit_line(e1, sq);
   a.young_modulus = stiffness.slope;
   a.poisson_ratio = -fit_line(e1, e3).slope;
-  a.poisson_is_elastic = a.poisson_ratio > -1.0 && a.poisson_ratio < 0.5;
+  a.poisson_is_elastic = is_elastic_poisson_ratio(a.poisson_ratio);
   const bool gauged = !e1_gauge.empty() && std::none_of(e1_gauge.begin(), e1_gauge.end(),
                                                         [](double e) { return std::isnan(e); });
   const LineFit gauge_stiffness = gauged ? fit_line(e1_gauge, sq) : LineFit{};
   a.gauge_young_modulus = gauge_stiffness.n >= 2 ? gauge_stiffness.slope : nan;
   a.gauge_poisson_ratio = gauge_stiffness.n >= 2 ? -fit_line(e1_gauge, e3).slope : nan;
+  a.gauge_poisson_is_elastic = is_elastic_poisson_ratio(a.gauge_poisson_ratio);
   a.fit_points = stiffness.n;
   a.valid = stiffness.n >= 2 && a.young_modulus > 0;
   if (!o.compression || !a.valid) return a;

@@ -66,7 +66,8 @@ struct CurveAnalysis {
   double cd_stress = 0.0, cd_strain = 0.0;  // at crack damage (volumetric reversal)
   // An isotropic elastic nu lies in (-1, 0.5); outside, cracking inside the
   // fit window made the lateral strain grow faster than elasticity can.
-  bool poisson_is_elastic = false;
+  // The gauge's nu is judged alike (false when the test has no gauge).
+  bool poisson_is_elastic = false, gauge_poisson_is_elastic = false;
   // Cracks that formed between the first and the last record of the E, nu
   // fit window, and the first crack of the test before the peak (deviator
   // and axial strain; NaN when none).
@@ -76,6 +77,9 @@ struct CurveAnalysis {
   std::size_t tensile_at_peak = 0, shear_at_peak = 0;
   double max_unbalanced_before_peak = 0.0;
 };
+
+// Whether nu can be an isotropic elastic material's: -1 < nu < 0.5.
+bool is_elastic_poisson_ratio(double nu);
 
 CurveAnalysis analyse_curve(const std::vector<Measurement>& series,
                             const CurveAnalysisOptions& options = {});

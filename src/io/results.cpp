@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -207,6 +208,11 @@ void write_summary_json(const std::string& path, const std::string& test, const 
   w.field("initial_poisson_ratio", a.initial_poisson_ratio);
   w.field("gauge_young_modulus", a.gauge_young_modulus);
   w.field("gauge_poisson_ratio", a.gauge_poisson_ratio);
+  w.key("gauge_poisson_ratio_is_elastic");  // null when the test has no gauge
+  if (std::isfinite(a.gauge_poisson_ratio))
+    w.value(a.gauge_poisson_is_elastic);
+  else
+    w.raw("null");
   w.field("initial_gauge_poisson_ratio", a.initial_gauge_poisson_ratio);
   // Fractions of the peak, or the stresses [Pa] used when a stress range
   // was given (scaled to a peak below fit_strength), with the initial nu's.
