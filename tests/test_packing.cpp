@@ -68,6 +68,20 @@ TEST(Packing, ThreadCountDoesNotChangeThePacking) {
   }
 }
 
+// The compaction stores its spheres along a space-filling curve but sums in
+// their original order: the packing is the one of the original storage.
+TEST(Packing, TheCompactionsStorageOrderDoesNotChangeThePacking) {
+  PackingOptions o = small_options(7);
+  const Packing along = generate_packing(o);
+  o.store_along_curve = false;
+  const Packing plain = generate_packing(o);
+  ASSERT_EQ(along.size(), plain.size());
+  for (std::size_t i = 0; i < along.size(); ++i) {
+    ASSERT_EQ(along.pos[i], plain.pos[i]) << i;
+    ASSERT_EQ(along.radius[i], plain.radius[i]) << i;
+  }
+}
+
 TEST(Packing, RadiiAreUniformBetweenRminAndTwiceRmin) {
   const Packing& p = test::small_packing(2000);
   const PackingReport r = describe_packing(p);

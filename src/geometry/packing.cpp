@@ -34,13 +34,17 @@ void validate(const PackingOptions& o) {
 
 // Neighbour lists of the compaction: pairs closer than the skin, stored
 // both ways in compressed rows, rebuilt when the sum of the largest
-// displacement and the radius growth could have closed the skin.
+// displacement and the radius growth could have closed the skin. Each row
+// lists its neighbours in the order of their original numbers (`original`),
+// the order in which a particle's contact forces are summed: which pairs
+// beyond contact are listed, and when the lists are rebuilt, then change no
+// bit of the packing (a pair apart adds nothing).
 struct NeighborRows {
   std::vector<std::uint32_t> offset, list;
   std::vector<Vec3> reference;
-  double growth_at_build = 1.0;
 
-  void build(const std::vector<Vec3>& pos, const std::vector<double>& r, double skin) {
+  void build(const std::vector<Vec3>& pos, const std::vector<double>& r, double skin,
+             const std::vector<std::uint32_t>& original) {
     const PairList pairs = find_pairs(pos, r, 1.0, skin);
     offset.assign(pos.size() + 1, 0);
     for (const auto& [a, b] : pairs) {
@@ -54,6 +58,10 @@ struct NeighborRows {
       list[fill[a]++] = b;
       list[fill[b]++] = a;
     }
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < pos.size(); ++i)
+      std::sort(list.begin() + offset[i], list.begin() + offset[i + 1],
+                [&](std::uint32_t x, std::uint32_t y) { return original[x] < original[y]; });
     reference = pos;
   }
 };
@@ -160,28 +168,30 @@ std::vector<Vec3> place_without_overlap(const SpecimenShape& shape, const std::v
 // FIRE, the fast inertial relaxation engine (Bitzek et al. 2006): damped
 // dynamics that steer the velocity toward the force and drop it whenever the
 // assembly starts climbing in energy. It relaxes a jammed packing several
-// times faster than local damping does. All sums are deterministic.
+// times faster than local damping does. A step is: the sums below over all
+// particles (deterministic), then `decide`, then `move` on every particle.
 struct Fire {
+  struct Sums {
+    double fv = 0, vv = 0, ff = 0;  // F.v, v.v, F.F
+    Sums& operator+=(const Sums& o) {
+      fv += o.fv;
+      vv += o.vv;
+      ff += o.ff;
+      return *this;
+    }
+  };
+  static Sums of(const Vec3& force, const Vec3& vel) {
+    return Sums{dot(force, vel), norm2(vel), norm2(force)};
+  }
+
   double dt, dt_max, alpha = 0.1;
   int downhill = 0;
+  double keep = 1.0, mix = 0.0;  // this step's velocity mixing
   Fire(double dt0, double dtmax) : dt(dt0), dt_max(dtmax) {}
 
-  void step(std::vector<Vec3>& pos, std::vector<Vec3>& vel, const std::vector<Vec3>& force,
-            double inv_mass) {
-    struct Sums {
-      double fv = 0, vv = 0, ff = 0;
-      Sums& operator+=(const Sums& o) {
-        fv += o.fv;
-        vv += o.vv;
-        ff += o.ff;
-        return *this;
-      }
-    };
-    const std::size_t n = pos.size();
-    const Sums s = deterministic_sum<Sums>(n, [&](std::size_t i) {
-      return Sums{dot(force[i], vel[i]), norm2(vel[i]), norm2(force[i])};
-    });
-    double mix = 0.0, keep = 1.0;
+  void decide(const Sums& s) {
+    mix = 0.0;
+    keep = 1.0;
     if (s.fv > 0.0) {
       keep = 1.0 - alpha;
       mix = s.ff > 0.0 ? alpha * std::sqrt(s.vv / s.ff) : 0.0;
@@ -195,73 +205,150 @@ struct Fire {
       alpha = 0.1;
       downhill = 0;
     }
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      vel[i] = keep * vel[i] + mix * force[i];
-      vel[i] += (dt * inv_mass) * force[i];
-      pos[i] += dt * vel[i];
-    }
+  }
+  void move(Vec3& pos, Vec3& vel, const Vec3& force, double inv_mass) const {
+    vel = keep * vel + mix * force;
+    vel += (dt * inv_mass) * force;
+    pos += dt * vel;
   }
 };
+
+std::vector<std::uint32_t> identity_order(std::size_t n) {
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+  return order;
+}
 
 // The compaction state and its dynamics: frictionless spheres in units
 // E = 1, rho = 1 between the specimen's walls. Only the final statics
 // matter, so every particle gets the mass of the smallest one (the large
 // ones then relax as fast as the small ones).
+//
+// The spheres are placed at random, so in their original order neighbours
+// lie anywhere in memory. They are stored along a space-filling curve of
+// their starting places instead (neighbours near in memory: 10 000 spheres
+// then step as fast per sphere as 3 000), while every sum runs in the
+// original order: the packing is the same, bit for bit, as in the original
+// order. The interface speaks original numbers.
 class Compactor {
  public:
-  Compactor(const SpecimenShape& shape, std::vector<Vec3> pos, std::vector<double> r,
-            double rmin_final)
+  Compactor(const SpecimenShape& shape, const std::vector<Vec3>& pos, const std::vector<double>& r,
+            double rmin_final, bool along_curve)
       : shape_(shape),
-        pos_(std::move(pos)),
-        vel_(pos_.size()),
-        force_(pos_.size()),
-        r_(std::move(r)),
+        original_(along_curve ? morton_order(pos) : identity_order(pos.size())),
+        slot_(pos.size()),
+        pos_(pos.size()),
+        vel_(pos.size()),
+        force_(pos.size()),
+        r_(pos.size()),
+        totals_(pos.size()),
         inv_mass_(1.0 / (4.0 / 3.0 * kPi * rmin_final * rmin_final * rmin_final)),
         skin_(0.2 * rmin_final),
         fire_(0.2 * rmin_final, 0.5 * rmin_final) {  // about half the critical step
-    rows_.build(pos_, r_, skin_);
+    for (std::size_t k = 0; k < pos.size(); ++k) {
+      slot_[original_[k]] = static_cast<std::uint32_t>(k);
+      pos_[k] = pos[original_[k]];
+      r_[k] = r[original_[k]];
+    }
+    rows_.build(pos_, r_, skin_, original_);
   }
 
-  // One step: neighbour check, contact forces, FIRE update.
+  // One step: neighbour check, contact forces, FIRE update, in one
+  // parallel region (each region costs a fork and a join, as much as the
+  // sums between them on this machine). The sums run over blocks of the
+  // original order as deterministic_sum's do (core/parallel.hpp).
   StepTotals step() {
     const std::size_t n = pos_.size();
-    const double moved = std::sqrt(
-        parallel_max(n, [&](std::size_t i) { return norm2(pos_[i] - rows_.reference[i]); }));
     // A gap may have closed by two displacements plus the growth of two radii.
-    if (2.0 * moved + 2.0 * grown_since_build_ > skin_) {
-      rows_.build(pos_, r_, skin_);
+    if (2.0 * moved_ + 2.0 * grown_since_build_ > skin_) {
+      rows_.build(pos_, r_, skin_, original_);
       grown_since_build_ = 0.0;
     }
-    const StepTotals tot = deterministic_sum<StepTotals>(n, [&](std::size_t i) {
-      StepTotals t;
-      Vec3 f{};
-      for (std::uint32_t e = rows_.offset[i]; e < rows_.offset[i + 1]; ++e) {
-        const std::uint32_t j = rows_.list[e];
-        const Vec3 d = pos_[i] - pos_[j];
-        const double reach = r_[i] + r_[j];
-        const double d2 = norm2(d);
-        if (d2 >= reach * reach) continue;
-        const double dist = std::sqrt(d2);
-        const double kn = 2.0 * r_[i] * r_[j] / reach;  // Eq. 2 with E = 1
-        const double fn = kn * (reach - dist);
-        f += (fn / dist) * d;
-        t.virial += 0.5 * fn * dist;  // each pair is seen from both sides
-        t.contact += 0.5 * fn;
-        t.contacts += 0.5;
-      }
-      f += wall_force(shape_, pos_[i], r_[i], t.virial);
-      force_[i] = f;
-      t.resultant = norm(f);
-      return t;
-    });
-    fire_.step(pos_, vel_, force_, inv_mass_);
+    const std::size_t blocks = (n + kReductionBlock - 1) / kReductionBlock;
+    block_totals_.assign(blocks, StepTotals{});
+    block_fire_.assign(blocks, Fire::Sums{});
+    StepTotals tot;
+    moved2_ = 0.0;
+#pragma omp parallel
+    step_on_team(blocks, tot);
+    moved_ = std::sqrt(moved2_);
     ++steps_;
     threads_.step_done();
     return tot;
   }
 
-  double pressure(const StepTotals& t) const { return t.virial / (3.0 * shape_.volume()); }
+  // The step's work for each member of the team.
+  void step_on_team(std::size_t blocks, StepTotals& tot) {
+    const std::size_t n = pos_.size();
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      StepTotals t;
+      Vec3 f{};
+      contact_forces(i, f, t);
+      f += wall_force(shape_, pos_[i], r_[i], t.virial);
+      force_[i] = f;
+      t.resultant = norm(f);
+      totals_[i] = t;
+    }
+#pragma omp for schedule(static)
+    for (std::size_t b = 0; b < blocks; ++b) {
+      StepTotals t;
+      Fire::Sums fire;
+      for (std::size_t i = b * kReductionBlock; i < std::min(n, (b + 1) * kReductionBlock); ++i) {
+        const std::uint32_t k = slot_[i];
+        t += totals_[k];
+        fire += Fire::of(force_[k], vel_[k]);
+      }
+      block_totals_[b] = t;
+      block_fire_[b] = fire;
+    }
+#pragma omp single
+    tot = sum_blocks_and_decide();
+    double moved2 = 0.0;
+#pragma omp for schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i) {
+      fire_.move(pos_[i], vel_[i], force_[i], inv_mass_);
+      moved2 = std::max(moved2, norm2(pos_[i] - rows_.reference[i]));
+    }
+#pragma omp critical(rockdem_compaction_moved)
+    moved2_ = std::max(moved2_, moved2);  // a maximum: the same in any order
+  }
+
+  // The blocks' sums in order; FIRE's decision from its own.
+  StepTotals sum_blocks_and_decide() {
+    StepTotals tot;
+    Fire::Sums fire;
+    for (std::size_t b = 0; b < block_totals_.size(); ++b) {
+      tot += block_totals_[b];
+      fire += block_fire_[b];
+    }
+    fire_.decide(fire);
+    return tot;
+  }
+
+  double pressure(const StepTotals& t) const {
+    return t.virial / (3.0 * shape_.volume());
+  }
+
+  // The contact forces on stored particle i, added to f and t in the order
+  // of its row. (SIMD packs of the row, with the sums taken lane by lane,
+  // gave the same bits and were 10 % slower on 3 000 spheres.)
+  void contact_forces(std::size_t i, Vec3& f, StepTotals& t) const {
+    for (std::uint32_t e = rows_.offset[i]; e < rows_.offset[i + 1]; ++e) {
+      const std::uint32_t j = rows_.list[e];
+      const Vec3 d = pos_[i] - pos_[j];
+      const double reach = r_[i] + r_[j];
+      const double d2 = norm2(d);
+      if (d2 >= reach * reach) continue;
+      const double dist = std::sqrt(d2);
+      const double kn = 2.0 * r_[i] * r_[j] / reach;  // Eq. 2 with E = 1
+      const double fn = kn * (reach - dist);
+      f += (fn / dist) * d;
+      t.virial += 0.5 * fn * dist;  // each pair is seen from both sides
+      t.contact += 0.5 * fn;
+      t.contacts += 0.5;
+    }
+  }
 
   // Scales every radius by factor.
   void scale_radii(double factor) {
@@ -272,20 +359,51 @@ class Compactor {
     }
     grown_since_build_ += std::max(0.0, (factor - 1.0) / factor * rmax);
   }
-  // Sets one radius (floater elimination).
+  // Sets the radius of original particle i (floater elimination).
   void set_radius(std::size_t i, double r) {
-    grown_since_build_ += std::max(0.0, r - r_[i]);
-    r_[i] = r;
+    const std::uint32_t k = slot_[i];
+    grown_since_build_ += std::max(0.0, r - r_[k]);
+    r_[k] = r;
   }
 
-  const std::vector<Vec3>& pos() const { return pos_; }
-  const std::vector<double>& radius() const { return r_; }
-  std::uint64_t steps() const { return steps_; }
+  // How many spheres each sphere touches, in the original order.
+  std::vector<int> touching() const {
+    std::vector<int> stored(pos_.size(), 0);
+    for (const auto& [a, b] : find_pairs(pos_, r_, 1.0, 0.0)) {
+      ++stored[a];
+      ++stored[b];
+    }
+    return in_original_order(stored);
+  }
+
+  // Positions and radii in the original order.
+  std::vector<Vec3> pos() const {
+    return in_original_order(pos_);
+  }
+  std::vector<double> radius() const {
+    return in_original_order(r_);
+  }
+  std::uint64_t steps() const {
+    return steps_;
+  }
 
  private:
+  template <class T>
+  std::vector<T> in_original_order(const std::vector<T>& stored) const {
+    std::vector<T> out(stored.size());
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = stored[slot_[i]];
+    return out;
+  }
+
   SpecimenShape shape_;
+  std::vector<std::uint32_t> original_, slot_;  // stored k holds original_[k]; i is at slot_[i]
   std::vector<Vec3> pos_, vel_, force_;
   std::vector<double> r_;
+  std::vector<StepTotals> totals_;  // this step's, per stored particle
+  std::vector<StepTotals> block_totals_;
+  std::vector<Fire::Sums> block_fire_;
+  double moved_ = 0.0;   // the largest displacement since the lists were built
+  double moved2_ = 0.0;  // its square, as the team finds it
   double inv_mass_, skin_;
   Fire fire_;
   NeighborRows rows_;
@@ -345,15 +463,10 @@ void compact_to_pressure(Compactor& c, const PackingOptions& o, double s_dense, 
 std::size_t eliminate_floaters(Compactor& c, const PackingOptions& o, int needed, double rmax) {
   std::size_t floaters = 0;
   for (int round = 0; round < 100; ++round) {
-    const std::vector<Vec3>& pos = c.pos();
-    const std::vector<double>& r = c.radius();
-    std::vector<int> touching(pos.size(), 0);
-    for (const auto& [a, b] : find_pairs(pos, r, 1.0, 0.0)) {
-      ++touching[a];
-      ++touching[b];
-    }
+    const std::vector<double> r = c.radius();
+    const std::vector<int> touching = c.touching();
     floaters = 0;
-    for (std::size_t i = 0; i < pos.size(); ++i) {
+    for (std::size_t i = 0; i < r.size(); ++i) {
       if (touching[i] >= needed || r[i] >= rmax) continue;
       c.set_radius(i, std::min(1.005 * r[i], rmax));
       ++floaters;
@@ -397,10 +510,11 @@ Packing generate_packing(const PackingOptions& o, std::uint64_t* steps_out) {
 
   std::vector<double> r(n);
   for (std::size_t i = 0; i < n; ++i) r[i] = s * u[i];
-  Compactor c(shape, place_without_overlap(shape, u, s, rng), r, s_dense);
+  Compactor c(shape, place_without_overlap(shape, u, s, rng), r, s_dense, o.store_along_curve);
   compact_to_pressure(c, o, s_dense, s);
   if (o.floater_contacts > 0) {
-    const double rmin_now = *std::min_element(c.radius().begin(), c.radius().end());
+    const std::vector<double> radii = c.radius();
+    const double rmin_now = *std::min_element(radii.begin(), radii.end());
     eliminate_floaters(c, o, o.floater_contacts, o.radius_ratio * rmin_now);
   }
   if (o.progress) o.progress("done", c.steps());
@@ -408,8 +522,8 @@ Packing generate_packing(const PackingOptions& o, std::uint64_t* steps_out) {
 
   Packing out;
   out.shape = shape;
-  out.pos.assign(c.pos().begin(), c.pos().end());
-  out.radius.assign(c.radius().begin(), c.radius().end());
+  out.pos = c.pos();
+  out.radius = c.radius();
   sort_along_space_filling_curve(out);
   return out;
 }

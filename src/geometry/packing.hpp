@@ -35,6 +35,10 @@ struct PackingOptions {
   // neighbours than this are enlarged until they do; 0 turns it off.
   int floater_contacts = 3;
   std::uint64_t max_steps = 400000;
+  // The compaction keeps its spheres along a space-filling curve of their
+  // starting places (faster); false keeps them in their random order. The
+  // packing is the same bit for bit (a test holds it to that).
+  bool store_along_curve = true;
   // Called now and then with what is being done (the phase and how far it
   // is, e.g. "settling at the target pressure: radius growth 0.4 % per 5000
   // steps, done below 0.1 %") and the steps so far.
