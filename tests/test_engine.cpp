@@ -11,6 +11,7 @@
 #include "core/random.hpp"
 #include "core/units.hpp"
 #include "engine/energy.hpp"
+#include "engine/integrator.hpp"
 #include "engine/simulation.hpp"
 #include "geometry/cell_grid.hpp"
 #include "helpers.hpp"
@@ -309,6 +310,47 @@ TEST(Engine, OneTwoAndThreeThreadsGiveBitIdenticalResults) {
           << threads << " threads, direct " << direct;
       EXPECT_EQ(std::memcmp(a.angvel.data(), b.angvel.data(), a.size() * sizeof(Vec3)), 0)
           << threads << " threads, direct " << direct;
+    }
+  }
+}
+
+// The integrator reads the Vec3 arrays as flat packs of components; it
+// must give every particle, in a full pack or in the tail, driven or free,
+// the bits of the one-particle formulas (damp and the leapfrog kick-drift).
+TEST(Engine, TheLeapfrogOnPacksGivesTheOneParticleBits) {
+  Random rng(3);
+  ParticleStore p;
+  const std::size_t n = 3 * kPackWidth + 5;  // full packs and a tail
+  auto random_vec = [&](double scale) {
+    return Vec3{scale * (rng.uniform() - 0.5), scale * (rng.uniform() - 0.5),
+                scale * (rng.uniform() - 0.5)};
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    p.add(random_vec(0.1), 1e-3 * (1.0 + rng.uniform()), 2650.0);
+    p.vel[i] = random_vec(1.0);
+    p.angvel[i] = random_vec(100.0);
+    p.force[i] = random_vec(10.0);
+    p.torque[i] = random_vec(0.01);
+    if (i % 7 == 3) p.flags[i] = kVelocityDriven;
+  }
+  p.force[5].y = 0.0;  // a component without force: no damping sign
+  const ParticleStore before = p;
+  const double dt = 1e-7, lambda = 0.7;
+  integrate_leapfrog(p, dt, lambda);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double free = before.driven(i) ? 0.0 : 1.0;
+    const double dt_m = free * (dt / before.mass[i]), dt_i = free * (dt / before.inertia[i]);
+    for (int a = 0; a < 3; ++a) {
+      const double v =
+          before.vel[i][a] + dt_m * damp(before.force[i][a], before.vel[i][a], 0.5 * dt_m, lambda);
+      const double w = before.angvel[i][a] +
+                       dt_i * damp(before.torque[i][a], before.angvel[i][a], 0.5 * dt_i, lambda);
+      ASSERT_EQ(p.vel[i][a], v) << i << " " << a;
+      ASSERT_EQ(p.angvel[i][a], w) << i << " " << a;
+      ASSERT_EQ(p.pos[i][a], before.pos[i][a] + dt * v) << i << " " << a;
+    }
+    if (before.driven(i)) {
+      EXPECT_EQ(p.vel[i], before.vel[i]);  // driven: velocity held
     }
   }
 }

@@ -28,26 +28,42 @@ ROCKDEM_INLINE void leapfrog(double dt, double damping, const T& free, const T& 
 
 }  // namespace
 
+// The velocity, spin and position arrays are read as flat arrays of
+// doubles, three per particle: the x, y and z of a particle get the same
+// operations, so a pack of 8 consecutive doubles is 8 components of 3
+// particles, loaded and stored whole. (Gathering each component of 8
+// particles lane by lane took 15 gathers and 9 scatters a pack.) The
+// arithmetic is the per-particle one, so the bits are.
 void integrate_leapfrog(ParticleStore& p, double dt, double damping) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays read as flat arrays");
   const std::size_t n = p.size();
   double* arrays[5] = {&p.vel.data()->x, &p.angvel.data()->x, &p.pos.data()->x, &p.force.data()->x,
                        &p.torque.data()->x};
-  const std::size_t packs = n / kPackWidth;
+  constexpr std::size_t W = kPackWidth;
+  const std::size_t blocks = n / W;  // W particles, 3 packs of components
 #pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < packs; ++b) {
-    const std::size_t q = b * kPackWidth;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t q = b * W;
     const Pack free = gather([&](std::size_t l) { return p.driven(q + l) ? 0.0 : 1.0; });
-    leapfrog<Pack>(
-        dt, damping, free, Pack(&p.mass[q], stdx::element_aligned),
-        Pack(&p.inertia[q], stdx::element_aligned),
-        [&](int arr, int a) {
-          return gather([&](std::size_t l) { return arrays[arr][3 * (q + l) + a]; });
-        },
-        [&](int arr, int a, const Pack& v) {
-          for (std::size_t l = 0; l < kPackWidth; ++l) arrays[arr][3 * (q + l) + a] = v[l];
-        });
+    alignas(64) double dt_m[W], dt_i[W];
+    (free * (dt / Pack(&p.mass[q], stdx::element_aligned))).copy_to(dt_m, stdx::vector_aligned);
+    (free * (dt / Pack(&p.inertia[q], stdx::element_aligned))).copy_to(dt_i, stdx::vector_aligned);
+    for (std::size_t s = 0; s < 3; ++s) {
+      const std::size_t e = 3 * q + W * s;  // the first component of this pack
+      const Pack m([&](auto l) { return dt_m[(l + W * s) / 3]; });
+      const Pack i([&](auto l) { return dt_i[(l + W * s) / 3]; });
+      auto load = [&](int arr) { return Pack(arrays[arr] + e, stdx::element_aligned); };
+      Pack v = load(0), w = load(1), x = load(2);
+      const Pack f = load(3), t = load(4);
+      v = v + m * damp(f, v, 0.5 * m, damping);
+      w = w + i * damp(t, w, 0.5 * i, damping);
+      x = x + dt * v;
+      v.copy_to(arrays[0] + e, stdx::element_aligned);
+      w.copy_to(arrays[1] + e, stdx::element_aligned);
+      x.copy_to(arrays[2] + e, stdx::element_aligned);
+    }
   }
-  for (std::size_t q = packs * kPackWidth; q < n; ++q) {
+  for (std::size_t q = blocks * W; q < n; ++q) {
     leapfrog<double>(
         dt, damping, p.driven(q) ? 0.0 : 1.0, p.mass[q], p.inertia[q],
         [&](int arr, int a) { return arrays[arr][3 * q + a]; },
