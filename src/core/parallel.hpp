@@ -55,18 +55,26 @@ inline constexpr std::size_t kReductionBlock = 2048;
 
 // Sum of term(i) for i in [0, n), bit-identical for any thread count.
 // T must support T{} and +=.
+// A single block (n <= kReductionBlock: a platen's few hundred contacts) is
+// summed by the calling thread: a team would leave all but one member idle
+// and cost a fork and a join each step. Same additions, same bits.
 template <class T, class Term>
 T deterministic_sum(std::size_t n, Term term) {
   const std::size_t blocks = (n + kReductionBlock - 1) / kReductionBlock;
-  std::vector<T> partial(blocks, T{});
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < blocks; ++b) {
+  auto block_sum = [&](std::size_t b) {
     T s{};
     const std::size_t end = std::min(n, (b + 1) * kReductionBlock);
     for (std::size_t i = b * kReductionBlock; i < end; ++i) s += term(i);
-    partial[b] = s;
-  }
+    return s;
+  };
   T total{};
+  if (blocks <= 1) {
+    if (blocks == 1) total += block_sum(0);
+    return total;
+  }
+  std::vector<T> partial(blocks, T{});
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b) partial[b] = block_sum(b);
   for (const T& s : partial) total += s;
   return total;
 }
