@@ -71,27 +71,32 @@ PairList find_pairs(std::span<const Vec3> pos, std::span<const double> radius, d
   CellGrid grid;
   grid.build(pos, 2.0 * gamma * rmax + gap);
 
-  // Two passes (count, then fill) so the parallel result is laid out in
-  // particle order without locks.
-  std::vector<std::uint32_t> count(n + 1, 0);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t c = 0;
-    grid.for_each_near(pos[i], [&](std::uint32_t j) {
-      if (j > i && within(pos[i], pos[j], radius[i], radius[j], gamma, gap)) ++c;
-    });
-    count[i + 1] = c;
+  // One pass: each chunk of particles collects its pairs in its own list,
+  // and the lists are joined in chunk order, so the result is laid out in
+  // particle order without locks. (A count pass and a fill pass did the
+  // search twice; the price is the pairs held twice while they are joined.)
+  constexpr std::size_t kChunk = 256;
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  std::vector<PairList> found(chunks);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    PairList& out = found[c];
+    for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
+      const std::size_t first = out.size();
+      grid.for_each_near(pos[i], [&](std::uint32_t j) {
+        if (j > i && within(pos[i], pos[j], radius[i], radius[j], gamma, gap))
+          out.emplace_back(static_cast<std::uint32_t>(i), j);
+      });
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+    }
   }
-  for (std::size_t i = 0; i < n; ++i) count[i + 1] += count[i];
-  PairList pairs(count[n]);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t k = count[i];
-    grid.for_each_near(pos[i], [&](std::uint32_t j) {
-      if (j > i && within(pos[i], pos[j], radius[i], radius[j], gamma, gap))
-        pairs[k++] = {static_cast<std::uint32_t>(i), j};
-    });
-    std::sort(pairs.begin() + count[i], pairs.begin() + count[i + 1]);
+  std::size_t total = 0;
+  for (const PairList& f : found) total += f.size();
+  PairList pairs;
+  pairs.reserve(total);
+  for (PairList& f : found) {
+    pairs.insert(pairs.end(), f.begin(), f.end());
+    PairList().swap(f);
   }
   return pairs;
 }
