@@ -6,24 +6,15 @@ namespace rockdem {
 
 namespace {
 
-// One particle (T = double) or a pack of particles starting at q (T = Pack);
-// `free` is 0 for velocity-driven particles, whose velocities stay while
-// their positions still drift.
-template <class T, class Load, class Store>
-ROCKDEM_INLINE void leapfrog(double dt, double damping, const T& free, const T& mass,
-                             const T& inertia, Load load, Store store) {
-  const T dt_m = free * (dt / mass);
-  const T dt_i = free * (dt / inertia);
-  for (int a = 0; a < 3; ++a) {
-    T v = load(0, a), w = load(1, a), x = load(2, a);
-    const T f = load(3, a), t = load(4, a);
-    v = v + dt_m * damp(f, v, 0.5 * dt_m, damping);
-    w = w + dt_i * damp(t, w, 0.5 * dt_i, damping);
-    x = x + dt * v;
-    store(0, a, v);
-    store(1, a, w);
-    store(2, a, x);
-  }
+// One component (T = double) or a pack of components (T = Pack) of
+// velocity v, spin w and position x, kicked by force f and torque t with
+// dt/m and dt/I (0 for a velocity-driven particle), then drifted.
+template <class T>
+ROCKDEM_INLINE void kick_drift(T& v, T& w, T& x, const T& f, const T& t, const T& dt_m,
+                               const T& dt_i, double dt, double damping) {
+  v = v + dt_m * damp(f, v, 0.5 * dt_m, damping);
+  w = w + dt_i * damp(t, w, 0.5 * dt_i, damping);
+  x = x + dt * v;
 }
 
 }  // namespace
@@ -54,20 +45,18 @@ void integrate_leapfrog(ParticleStore& p, double dt, double damping) {
       const Pack i([&](auto l) { return dt_i[(l + W * s) / 3]; });
       auto load = [&](int arr) { return Pack(arrays[arr] + e, stdx::element_aligned); };
       Pack v = load(0), w = load(1), x = load(2);
-      const Pack f = load(3), t = load(4);
-      v = v + m * damp(f, v, 0.5 * m, damping);
-      w = w + i * damp(t, w, 0.5 * i, damping);
-      x = x + dt * v;
+      kick_drift(v, w, x, load(3), load(4), m, i, dt, damping);
       v.copy_to(arrays[0] + e, stdx::element_aligned);
       w.copy_to(arrays[1] + e, stdx::element_aligned);
       x.copy_to(arrays[2] + e, stdx::element_aligned);
     }
   }
-  for (std::size_t q = blocks * W; q < n; ++q) {
-    leapfrog<double>(
-        dt, damping, p.driven(q) ? 0.0 : 1.0, p.mass[q], p.inertia[q],
-        [&](int arr, int a) { return arrays[arr][3 * q + a]; },
-        [&](int arr, int a, double v) { arrays[arr][3 * q + a] = v; });
+  for (std::size_t q = blocks * W; q < n; ++q) {  // the last particles, one at a time
+    const double free = p.driven(q) ? 0.0 : 1.0;
+    const double dt_m = free * (dt / p.mass[q]), dt_i = free * (dt / p.inertia[q]);
+    for (std::size_t e = 3 * q; e < 3 * q + 3; ++e)
+      kick_drift(arrays[0][e], arrays[1][e], arrays[2][e], arrays[3][e], arrays[4][e], dt_m, dt_i,
+                 dt, damping);
   }
 }
 
