@@ -30,9 +30,10 @@ LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
   return f;
 }
 
+// False for NaN (a test without a gauge).
 bool is_elastic_poisson_ratio(double nu) {
   return nu > -1.0 && nu < 0.5;
-}  // false for NaN
+}
 
 CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalysisOptions& o) {
   CurveAnalysis a;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include <fmt/format.h>
 
@@ -213,12 +214,6 @@ struct Fire {
   }
 };
 
-std::vector<std::uint32_t> identity_order(std::size_t n) {
-  std::vector<std::uint32_t> order(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
-  return order;
-}
-
 // The compaction state and its dynamics: frictionless spheres in units
 // E = 1, rho = 1 between the specimen's walls. Only the final statics
 // matter, so every particle gets the mass of the smallest one (the large
@@ -226,16 +221,16 @@ std::vector<std::uint32_t> identity_order(std::size_t n) {
 //
 // The spheres are placed at random, so in their original order neighbours
 // lie anywhere in memory. They are stored along a space-filling curve of
-// their starting places instead (neighbours near in memory: 10 000 spheres
-// then step as fast per sphere as 3 000), while every sum runs in the
-// original order: the packing is the same, bit for bit, as in the original
-// order. The interface speaks original numbers.
+// their starting places instead (neighbours near in memory: 5 % faster on 2
+// threads at 10 000 spheres, nothing measurable on 1), while every sum runs
+// in the original order: the packing is the same, bit for bit, as in the
+// original order. The interface speaks original numbers.
 class Compactor {
  public:
   Compactor(const SpecimenShape& shape, const std::vector<Vec3>& pos, const std::vector<double>& r,
             double rmin_final, bool along_curve)
       : shape_(shape),
-        original_(along_curve ? morton_order(pos) : identity_order(pos.size())),
+        original_(along_curve ? morton_order(pos) : std::vector<std::uint32_t>(pos.size())),
         slot_(pos.size()),
         pos_(pos.size()),
         vel_(pos.size()),
@@ -245,6 +240,7 @@ class Compactor {
         inv_mass_(1.0 / (4.0 / 3.0 * kPi * rmin_final * rmin_final * rmin_final)),
         skin_(0.2 * rmin_final),
         fire_(0.2 * rmin_final, 0.5 * rmin_final) {  // about half the critical step
+    if (!along_curve) std::iota(original_.begin(), original_.end(), 0u);
     for (std::size_t k = 0; k < pos.size(); ++k) {
       slot_[original_[k]] = static_cast<std::uint32_t>(k);
       pos_[k] = pos[original_[k]];
@@ -254,13 +250,13 @@ class Compactor {
   }
 
   // One step: neighbour check, contact forces, FIRE update, in one
-  // parallel region (each region costs a fork and a join, as much as the
-  // sums between them on this machine). The sums run over blocks of the
-  // original order as deterministic_sum's do (core/parallel.hpp).
+  // parallel region (five regions, one per loop, each forked and joined a
+  // team). The sums run over blocks of the original order as
+  // deterministic_sum's do (core/parallel.hpp).
   StepTotals step() {
     const std::size_t n = pos_.size();
     // A gap may have closed by two displacements plus the growth of two radii.
-    if (2.0 * moved_ + 2.0 * grown_since_build_ > skin_) {
+    if (2.0 * std::sqrt(moved2_) + 2.0 * grown_since_build_ > skin_) {
       rows_.build(pos_, r_, skin_, original_);
       grown_since_build_ = 0.0;
     }
@@ -271,7 +267,6 @@ class Compactor {
     moved2_ = 0.0;
 #pragma omp parallel
     step_on_team(blocks, tot);
-    moved_ = std::sqrt(moved2_);
     ++steps_;
     threads_.step_done();
     return tot;
@@ -402,8 +397,7 @@ class Compactor {
   std::vector<StepTotals> totals_;  // this step's, per stored particle
   std::vector<StepTotals> block_totals_;
   std::vector<Fire::Sums> block_fire_;
-  double moved_ = 0.0;   // the largest displacement since the lists were built
-  double moved2_ = 0.0;  // its square, as the team finds it
+  double moved2_ = 0.0;  // the largest squared displacement since the lists were built
   double inv_mass_, skin_;
   Fire fire_;
   NeighborRows rows_;
