@@ -52,8 +52,9 @@ struct BlockScratch {
   alignas(64) double cx[kBlock], cy[kBlock], cz[kBlock];
   alignas(64) double fx[kBlock], fy[kBlock], fz[kBlock];  // trial shear force on j
   alignas(64) double kn[kBlock];
-  alignas(64) bool small[kBlock];  // the series of carry_shear_force_small hold
-  std::uint32_t todo[kBlock];      // slots (block offsets) left to the scalar law
+  alignas(64) double ra[kBlock], rb[kBlock];  // radii of i and j
+  alignas(64) bool small[kBlock];             // the series of carry_shear_force_small hold
+  std::uint32_t todo[kBlock];                 // slots (block offsets) left to the scalar law
   std::size_t todo_count = 0;
   // The outputs, column by column (out of cache they are added to the
   // particles at once; in cache copied to the step's stored outputs).
@@ -106,24 +107,32 @@ ROCKDEM_INLINE void prefetch_slot_state(const InteractionStore& s, std::size_t k
   __builtin_prefetch(s.unbreakable.data() + k);
 }
 
+// Lane l holds bytes[l] as a double (kinds and flags of consecutive slots).
+ROCKDEM_INLINE Pack bytes_to_pack(const std::uint8_t* bytes) {
+  using Bytes = stdx::fixed_size_simd<std::uint8_t, kPackWidth>;
+  return stdx::static_simd_cast<Pack>(Bytes(bytes, stdx::element_aligned));
+}
+
 // GCC 12 reports a false -Wmaybe-uninitialized inside its own
 // _mm512_sqrt_pd (the undefined pass-through of the masked builtin) once
 // the kinematics are inlined here.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// The vector pass over a block runs in two loops over its packs: first the
+// kinematics and trial shear force (Eq. 5) of every pack into the scratch,
+// then the law's common cases from it. In one loop the body (some 850
+// instructions a pack) was too long for the core to overlap one pack's
+// chain of square roots and divisions with the next pack's work; the two
+// loops take about 2 % less of the bench step (bench/RESULTS.md).
 template <bool kPrefetch>
-void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants& law, double dt,
-                 std::size_t begin, std::size_t end, BlockScratch& out) {
-  out.todo_count = 0;
+ROCKDEM_INLINE void kinematics_packs(const ParticleStore& p, const InteractionStore& s,
+                                     const LawConstants& law, double dt, std::size_t begin,
+                                     std::size_t end, BlockScratch& out) {
   const std::uint32_t* ii = s.i.data();
   const std::uint32_t* jj = s.j.data();
   const double* rad = p.radius.data();
   constexpr auto aligned = stdx::element_aligned;
-  // The common case can be finished here only for the brittle law: the
-  // softening law keeps a history the scalar pass updates.
-  const bool brittle = law.zeta <= 0.0;
-  std::size_t k = begin;
-  for (; k + kPackWidth <= end; k += kPackWidth) {
+  for (std::size_t k = begin; k < end; k += kPackWidth) {
     const std::size_t q = k - begin;
     const std::uint32_t* a = ii + k;
     const std::uint32_t* b = jj + k;
@@ -150,12 +159,46 @@ void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants
         law.contact_point_arms);
     const Pack kn = law.normal_stiffness(ra, rb);
     const Vec3T<Pack> fs = trial_shear<Pack>(law, kin, kn, fs_old);
-    const auto small = small_turn<Pack>(kin.previous_normal, kin.normal, kin.twist);
+    ra.copy_to(out.ra + q, aligned);
+    rb.copy_to(out.rb + q, aligned);
+    kin.distance.copy_to(out.dist + q, aligned);
+    kin.normal.x.copy_to(out.nx + q, aligned);
+    kin.normal.y.copy_to(out.ny + q, aligned);
+    kin.normal.z.copy_to(out.nz + q, aligned);
+    kin.contact_point.x.copy_to(out.cx + q, aligned);
+    kin.contact_point.y.copy_to(out.cy + q, aligned);
+    kin.contact_point.z.copy_to(out.cz + q, aligned);
+    fs.x.copy_to(out.fx + q, aligned);
+    fs.y.copy_to(out.fy + q, aligned);
+    fs.z.copy_to(out.fz + q, aligned);
+    kn.copy_to(out.kn + q, aligned);
+    small_turn<Pack>(kin.previous_normal, kin.normal, kin.twist).copy_to(out.small + q, aligned);
+  }
+}
 
-    const Pack kind = gather([&](std::size_t l) { return static_cast<double>(s.kind[k + l]); });
-    const Pack fixed = gather([&](std::size_t l) { return s.unbreakable[k + l] ? 1.0 : 0.0; });
-    const Pack un = Pack(&s.d_eq[k], aligned) - kin.distance;  // Eq. 8
-    const Pack fn = kn * un;                                   // Eq. 1
+// The common cases of the law for the packs of [begin, end), from the
+// kinematics in the scratch: forces out and state kept where the slot is
+// finished, the rest listed in out.todo for the scalar law.
+ROCKDEM_INLINE void common_case_packs(InteractionStore& s, const LawConstants& law,
+                                      std::size_t begin, std::size_t end, BlockScratch& out) {
+  constexpr auto aligned = stdx::element_aligned;
+  // The common case can be finished here only for the brittle law: the
+  // softening law keeps a history the scalar pass updates.
+  const bool brittle = law.zeta <= 0.0;
+  for (std::size_t k = begin; k < end; k += kPackWidth) {
+    const std::size_t q = k - begin;
+    const Pack ra(out.ra + q, aligned), rb(out.rb + q, aligned);
+    const Pack distance(out.dist + q, aligned);
+    const Vec3T<Pack> normal{Pack(out.nx + q, aligned), Pack(out.ny + q, aligned),
+                             Pack(out.nz + q, aligned)};
+    const Vec3T<Pack> fs{Pack(out.fx + q, aligned), Pack(out.fy + q, aligned),
+                         Pack(out.fz + q, aligned)};
+    const Pack kn(out.kn + q, aligned);
+    const stdx::native_simd_mask<double> small(out.small + q, aligned);
+    const Pack kind = bytes_to_pack(reinterpret_cast<const std::uint8_t*>(s.kind.data() + k));
+    const Pack fixed = bytes_to_pack(s.unbreakable.data() + k);  // 0 or 1
+    const Pack un = Pack(&s.d_eq[k], aligned) - distance;        // Eq. 8
+    const Pack fn = kn * un;                                     // Eq. 1
     const Pack rmin = stdx::min(ra, rb);
     const Pack r2 = rmin * rmin;
     // An intact bond within its limits (Eqs. 1, 3, 6), or an unbreakable one.
@@ -171,17 +214,16 @@ void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants
     const auto contact_done = (kind == static_cast<double>(InteractionKind::kContact)) & small &
                               (un >= 0.0) & (fc_max >= 0.0) & (norm2(fs) <= fc_max * fc_max);
     // A neighbour that does not touch: no force, no state.
-    const auto apart =
-        (kind == static_cast<double>(InteractionKind::kNone)) & (kin.distance > ra + rb);
+    const auto apart = (kind == static_cast<double>(InteractionKind::kNone)) & (distance > ra + rb);
     const auto holds = bond_done | contact_done;  // the trial shear force is the new one
     const auto done = holds | apart;
 
     // Finished slots: forces and torques out, shear force kept. These are
     // the scalar pass's formulas, so either pass gives the same bits.
-    Vec3T<Pack> f = fn * kin.normal + fs;
-    Vec3T<Pack> m = cross(kin.normal, f);
-    Pack la = 0.5 * (kin.distance + ra - rb);  // arm of a; b's is D - la
-    Pack lb = kin.distance - la;
+    Vec3T<Pack> f = fn * normal + fs;
+    Vec3T<Pack> m = cross(normal, f);
+    Pack la = 0.5 * (distance + ra - rb);  // arm of a; b's is D - la
+    Pack lb = distance - la;
     where(apart, f.x) = 0.0;
     where(apart, f.y) = 0.0;
     where(apart, f.z) = 0.0;
@@ -206,25 +248,23 @@ void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants
     la.copy_to(out.arm_i + q, aligned);
     lb.copy_to(out.arm_j + q, aligned);
     if (all_of(done)) continue;
-
-    // The rest: kinematics for the scalar law.
-    kin.distance.copy_to(out.dist + q, aligned);
-    kin.normal.x.copy_to(out.nx + q, aligned);
-    kin.normal.y.copy_to(out.ny + q, aligned);
-    kin.normal.z.copy_to(out.nz + q, aligned);
-    kin.contact_point.x.copy_to(out.cx + q, aligned);
-    kin.contact_point.y.copy_to(out.cy + q, aligned);
-    kin.contact_point.z.copy_to(out.cz + q, aligned);
-    fs.x.copy_to(out.fx + q, aligned);
-    fs.y.copy_to(out.fy + q, aligned);
-    fs.z.copy_to(out.fz + q, aligned);
-    kn.copy_to(out.kn + q, aligned);
-    small.copy_to(out.small + q, aligned);
     for (std::size_t l = 0; l < kPackWidth; ++l)
       if (!done[l]) out.todo[out.todo_count++] = static_cast<std::uint32_t>(q + l);
   }
+}
+
+template <bool kPrefetch>
+void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants& law, double dt,
+                 std::size_t begin, std::size_t end, BlockScratch& out) {
+  out.todo_count = 0;
+  const std::size_t packs_end = begin + (end - begin) / kPackWidth * kPackWidth;
+  kinematics_packs<kPrefetch>(p, s, law, dt, begin, packs_end, out);
+  common_case_packs(s, law, begin, packs_end, out);
+  const std::uint32_t* ii = s.i.data();
+  const std::uint32_t* jj = s.j.data();
+  const double* rad = p.radius.data();
   // The tail of the last block, one slot at a time, all by the scalar law.
-  for (; k < end; ++k) {
+  for (std::size_t k = packs_end; k < end; ++k) {
     const std::size_t q = k - begin;
     const std::uint32_t a = ii[k], b = jj[k];
     const PairKinematics kin =
