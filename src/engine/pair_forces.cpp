@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cstdint>
+#if defined(__AVX512VL__)
+#include <immintrin.h>
+#endif
 
 #include "core/parallel.hpp"
 #include "core/simd.hpp"
@@ -436,6 +439,40 @@ ROCKDEM_INLINE void sum_slots(ParticleStore& p, const InteractionStore& s, std::
   p.torque[q] = torque;
 }
 
+// sum_slots for the stored outputs (in cache), four lanes at a time: (Fx,
+// Fy, Fz) and (mx, my, mz) each in one register, the fourth lane zero. Each
+// lane does the scalar code's additions and products in its order, so the
+// sums have the same bits.
+ROCKDEM_INLINE void sum_stored_slots(ParticleStore& p, const InteractionStore& s, std::size_t q,
+                                     const SlotOutput* out) {
+#if defined(__AVX512VL__)
+  __m256d f = _mm256_setzero_pd(), torque = _mm256_setzero_pd();
+  for (std::uint32_t e = s.j_offset[q]; e < s.j_offset[q + 1]; ++e) {
+    const SlotOutput& o = out[s.j_slot[e]];
+    f = _mm256_add_pd(f, _mm256_maskz_load_pd(0x7, &o.force_x));
+    torque = _mm256_sub_pd(
+        torque, _mm256_mul_pd(_mm256_set1_pd(o.arm_j), _mm256_maskz_loadu_pd(0x7, &o.moment_x)));
+  }
+  for (std::uint32_t k = s.i_begin[q]; k < s.i_begin[q + 1]; ++k) {
+    const SlotOutput& o = out[k];
+    f = _mm256_sub_pd(f, _mm256_maskz_load_pd(0x7, &o.force_x));
+    torque = _mm256_sub_pd(
+        torque, _mm256_mul_pd(_mm256_set1_pd(o.arm_i), _mm256_maskz_loadu_pd(0x7, &o.moment_x)));
+  }
+  _mm256_mask_storeu_pd(&p.force[q].x, 0x7, f);
+  _mm256_mask_storeu_pd(&p.torque[q].x, 0x7, torque);
+#else
+  sum_slots(p, s, q, [&](std::uint32_t k) {
+    const SlotOutput& o = out[k];
+    return KeptSlot{k,
+                    o.arm_i,
+                    o.arm_j,
+                    {o.force_x, o.force_y, o.force_z},
+                    {o.moment_x, o.moment_y, o.moment_z}};
+  });
+#endif
+}
+
 // The slots of share t in blocks of kBlock (block boundaries fixed by the
 // slot index). Out of cache each block is computed and at once added to
 // its particles while its outputs are in the L1 cache, so the slot forces
@@ -532,14 +569,7 @@ void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConst
       const SlotOutput* out = work.outputs.data();
       for (std::size_t w = me; w < shares.size(); w += team)
         for (std::size_t q = shares[w].first; q < shares[w].end; ++q)
-          sum_slots(p, pairs, q, [&](std::uint32_t k) {
-            const SlotOutput& o = out[k];
-            return KeptSlot{k,
-                            o.arm_i,
-                            o.arm_j,
-                            {o.force_x, o.force_y, o.force_z},
-                            {o.moment_x, o.moment_y, o.moment_z}};
-          });
+          sum_stored_slots(p, pairs, q, out);
     }
     if (!local.empty()) {
 #pragma omp critical(rockdem_pair_events)
