@@ -36,6 +36,13 @@ ROCKDEM_INLINE Pack gather1(const double* array, const std::uint32_t* index) {
   return gather([&](std::size_t l) { return array[index[l]]; });
 }
 
+// Lane l holds bytes[l] as a double, for kPackWidth consecutive bytes (one
+// conversion of the whole pack, not one per lane).
+ROCKDEM_INLINE Pack bytes_to_pack(const std::uint8_t* bytes) {
+  using Bytes = stdx::fixed_size_simd<std::uint8_t, kPackWidth>;
+  return stdx::static_simd_cast<Pack>(Bytes(bytes, stdx::element_aligned));
+}
+
 // where(mask, x) = v for plain doubles too, so templates read the same for
 // both: x = cond ? v : x.
 struct ScalarWhere {

@@ -110,12 +110,6 @@ ROCKDEM_INLINE void prefetch_slot_state(const InteractionStore& s, std::size_t k
   __builtin_prefetch(s.unbreakable.data() + k);
 }
 
-// Lane l holds bytes[l] as a double (kinds and flags of consecutive slots).
-ROCKDEM_INLINE Pack bytes_to_pack(const std::uint8_t* bytes) {
-  using Bytes = stdx::fixed_size_simd<std::uint8_t, kPackWidth>;
-  return stdx::static_simd_cast<Pack>(Bytes(bytes, stdx::element_aligned));
-}
-
 // GCC 12 reports a false -Wmaybe-uninitialized inside its own
 // _mm512_sqrt_pd (the undefined pass-through of the masked builtin) once
 // the kinematics are inlined here.
