@@ -55,7 +55,7 @@ struct BlockScratch {
   alignas(64) double cx[kBlock], cy[kBlock], cz[kBlock];
   alignas(64) double fx[kBlock], fy[kBlock], fz[kBlock];  // trial shear force on j
   alignas(64) double kn[kBlock];
-  alignas(64) double ra[kBlock], rb[kBlock];  // radii of i and j
+  alignas(64) double ra[kBlock], rb[kBlock];  // radii of i and j (the packs' slots only)
   alignas(64) bool small[kBlock];             // the series of carry_shear_force_small hold
   std::uint32_t todo[kBlock];                 // slots (block offsets) left to the scalar law
   std::size_t todo_count = 0;
@@ -117,10 +117,11 @@ ROCKDEM_INLINE void prefetch_slot_state(const InteractionStore& s, std::size_t k
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 // The vector pass over a block runs in two loops over its packs: first the
 // kinematics and trial shear force (Eq. 5) of every pack into the scratch,
-// then the law's common cases from it. In one loop the body (some 850
-// instructions a pack) was too long for the core to overlap one pack's
+// then the law's common cases from it. One loop's body (some 850
+// instructions a pack) left the core little room to overlap one pack's
 // chain of square roots and divisions with the next pack's work; the two
-// loops take about 2 % less of the bench step (bench/RESULTS.md).
+// loops take about 2 % less of the bench step (bench/RESULTS.md), the
+// chain inside the kinematics is what remains.
 template <bool kPrefetch>
 ROCKDEM_INLINE void kinematics_packs(const ParticleStore& p, const InteractionStore& s,
                                      const LawConstants& law, double dt, std::size_t begin,
