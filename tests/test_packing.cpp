@@ -54,6 +54,15 @@ TEST(Packing, SameSeedGivesAByteIdenticalFileAndAnotherSeedAnotherOne) {
   EXPECT_NE(slurp(a), slurp(c));
 }
 
+// Every sphere of a at the place and with the radius of b's, bit for bit.
+void expect_same_packing(const Packing& a, const Packing& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.pos[i], b.pos[i]) << i;
+    ASSERT_EQ(a.radius[i], b.radius[i]) << i;
+  }
+}
+
 TEST(Packing, ThreadCountDoesNotChangeThePacking) {
   const int saved = thread_count();
   set_thread_count(1);
@@ -61,11 +70,7 @@ TEST(Packing, ThreadCountDoesNotChangeThePacking) {
   set_thread_count(2);
   const Packing two = generate_packing(small_options(5));
   set_thread_count(saved);
-  ASSERT_EQ(one.size(), two.size());
-  for (std::size_t i = 0; i < one.size(); ++i) {
-    ASSERT_EQ(one.pos[i], two.pos[i]);
-    ASSERT_EQ(one.radius[i], two.radius[i]);
-  }
+  expect_same_packing(one, two);
 }
 
 // The compaction stores its spheres along a space-filling curve but sums in
@@ -75,11 +80,17 @@ TEST(Packing, TheCompactionsStorageOrderDoesNotChangeThePacking) {
   const Packing along = generate_packing(o);
   o.store_along_curve = false;
   const Packing plain = generate_packing(o);
-  ASSERT_EQ(along.size(), plain.size());
-  for (std::size_t i = 0; i < along.size(); ++i) {
-    ASSERT_EQ(along.pos[i], plain.pos[i]) << i;
-    ASSERT_EQ(along.radius[i], plain.radius[i]) << i;
-  }
+  expect_same_packing(along, plain);
+}
+
+// The contact loop over packs of particles (a row per lane) sums each
+// particle's contacts in its row's order, as the loop over rows does.
+TEST(Packing, TheVectorContactLoopGivesTheRowByRowPacking) {
+  PackingOptions o = small_options(11);
+  const Packing packs = generate_packing(o);
+  o.contact_packs = false;
+  const Packing rows = generate_packing(o);
+  expect_same_packing(packs, rows);
 }
 
 TEST(Packing, RadiiAreUniformBetweenRminAndTwiceRmin) {

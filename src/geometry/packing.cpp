@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <span>
 
 #include <fmt/format.h>
 
@@ -11,6 +12,7 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/random.hpp"
+#include "core/simd.hpp"
 #include "core/units.hpp"
 #include "geometry/cell_grid.hpp"
 #include "geometry/space_filling_curve.hpp"
@@ -40,12 +42,19 @@ void validate(const PackingOptions& o) {
 // the order in which a particle's contact forces are summed: which pairs
 // beyond contact are listed, and when the lists are rebuilt, then change no
 // bit of the packing (a pair apart adds nothing).
+//
+// The vector contact loop reads the same rows kPackWidth particles at a
+// time: pack p's rows side by side (entry k of lane l at
+// pack_list[pack_offset[p] + k * kPackWidth + l], lane l the row of
+// particle p * kPackWidth + l), each padded to the pack's longest row with
+// `pad`, the number of a sphere far away that touches nothing.
 struct NeighborRows {
   std::vector<std::uint32_t> offset, list;
+  std::vector<std::uint32_t> pack_offset, pack_list;
   std::vector<Vec3> reference;
 
-  void build(const std::vector<Vec3>& pos, const std::vector<double>& r, double skin,
-             const std::vector<std::uint32_t>& original) {
+  void build(std::span<const Vec3> pos, std::span<const double> r, double skin,
+             const std::vector<std::uint32_t>& original, std::uint32_t pad) {
     const PairList pairs = find_pairs(pos, r, 1.0, skin);
     offset.assign(pos.size() + 1, 0);
     for (const auto& [a, b] : pairs) {
@@ -63,7 +72,28 @@ struct NeighborRows {
     for (std::size_t i = 0; i < pos.size(); ++i)
       std::sort(list.begin() + offset[i], list.begin() + offset[i + 1],
                 [&](std::uint32_t x, std::uint32_t y) { return original[x] < original[y]; });
-    reference = pos;
+    reference.assign(pos.begin(), pos.end());
+    build_packs(pad);
+  }
+
+  void build_packs(std::uint32_t pad) {
+    const std::size_t packs = (offset.size() - 1) / kPackWidth;
+    pack_offset.assign(packs + 1, 0);
+    for (std::size_t p = 0; p < packs; ++p) {
+      std::uint32_t longest = 0;
+      for (std::size_t l = 0; l < kPackWidth; ++l) {
+        const std::size_t i = p * kPackWidth + l;
+        longest = std::max(longest, offset[i + 1] - offset[i]);
+      }
+      pack_offset[p + 1] = pack_offset[p] + longest * static_cast<std::uint32_t>(kPackWidth);
+    }
+    pack_list.assign(pack_offset.back(), pad);
+    for (std::size_t p = 0; p < packs; ++p)
+      for (std::size_t l = 0; l < kPackWidth; ++l) {
+        const std::size_t i = p * kPackWidth + l;
+        for (std::uint32_t k = 0; k < offset[i + 1] - offset[i]; ++k)
+          pack_list[pack_offset[p] + k * kPackWidth + l] = list[offset[i] + k];
+      }
   }
 };
 
@@ -228,15 +258,17 @@ struct Fire {
 class Compactor {
  public:
   Compactor(const SpecimenShape& shape, const std::vector<Vec3>& pos, const std::vector<double>& r,
-            double rmin_final, bool along_curve)
+            double rmin_final, bool along_curve, bool contact_packs)
       : shape_(shape),
         original_(along_curve ? morton_order(pos) : std::vector<std::uint32_t>(pos.size())),
         slot_(pos.size()),
-        pos_(pos.size()),
-        vel_(pos.size()),
-        force_(pos.size()),
-        r_(pos.size()),
-        totals_(pos.size()),
+        n_(pos.size()),
+        packs_(contact_packs ? n_ / kPackWidth : 0),
+        pos_(n_ + 1, kFar),  // the last: the rows' padding
+        vel_(n_),
+        force_(n_),
+        r_(n_ + 1, 0.0),
+        sums_(n_),
         inv_mass_(1.0 / (4.0 / 3.0 * kPi * rmin_final * rmin_final * rmin_final)),
         skin_(0.2 * rmin_final),
         fire_(0.2 * rmin_final, 0.5 * rmin_final) {  // about half the critical step
@@ -246,7 +278,7 @@ class Compactor {
       pos_[k] = pos[original_[k]];
       r_[k] = r[original_[k]];
     }
-    rows_.build(pos_, r_, skin_, original_);
+    build_rows();
   }
 
   // One step: neighbour check, contact forces, FIRE update, in one
@@ -254,10 +286,10 @@ class Compactor {
   // team). The sums run over blocks of the original order as
   // deterministic_sum's do (core/parallel.hpp).
   StepTotals step() {
-    const std::size_t n = pos_.size();
+    const std::size_t n = n_;
     // A gap may have closed by two displacements plus the growth of two radii.
     if (2.0 * std::sqrt(moved2_) + 2.0 * grown_since_build_ > skin_) {
-      rows_.build(pos_, r_, skin_, original_);
+      build_rows();
       grown_since_build_ = 0.0;
     }
     const std::size_t blocks = (n + kReductionBlock - 1) / kReductionBlock;
@@ -272,18 +304,22 @@ class Compactor {
     return tot;
   }
 
+  // GCC 12 reports a false -Wmaybe-uninitialized inside its own
+  // _mm512_sqrt_pd (the undefined pass-through of the masked builtin) once
+  // contact_forces_pack is compiled (from here to its end).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
   // The step's work for each member of the team.
   void step_on_team(std::size_t blocks, StepTotals& tot) {
-    const std::size_t n = pos_.size();
+    const std::size_t n = n_, packs = packs_;
+#pragma omp for schedule(static) nowait
+    for (std::size_t p = 0; p < packs; ++p) contact_forces_pack(p);
 #pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = packs * kPackWidth; i < n; ++i) {
       StepTotals t;
       Vec3 f{};
       contact_forces(i, f, t);
-      f += wall_force(shape_, pos_[i], r_[i], t.virial);
-      force_[i] = f;
-      t.resultant = norm(f);
-      totals_[i] = t;
+      finish_particle(i, f, t);
     }
 #pragma omp for schedule(static)
     for (std::size_t b = 0; b < blocks; ++b) {
@@ -291,8 +327,10 @@ class Compactor {
       Fire::Sums fire;
       for (std::size_t i = b * kReductionBlock; i < std::min(n, (b + 1) * kReductionBlock); ++i) {
         const std::uint32_t k = slot_[i];
-        t += totals_[k];
-        fire += Fire::of(force_[k], vel_[k]);
+        // A random line, often the other core's: asked for 16 particles ahead.
+        if (i + 16 < n) __builtin_prefetch(&sums_[slot_[i + 16]]);
+        t += sums_[k].totals;
+        fire += sums_[k].fire;
       }
       block_totals_[b] = t;
       block_fire_[b] = fire;
@@ -324,6 +362,70 @@ class Compactor {
   double pressure(const StepTotals& t) const {
     return t.virial / (3.0 * shape_.volume());
   }
+
+  // Stored particle i's force and totals, from its contact forces f and t:
+  // the walls' added, then the resultant.
+  ROCKDEM_INLINE void finish_particle(std::size_t i, Vec3 f, StepTotals t) {
+    f += wall_force(shape_, pos_[i], r_[i], t.virial);
+    force_[i] = f;
+    t.resultant = norm(f);
+    // Lines the other core read in the last step's sums: taken for writing
+    // ahead. Field by field: a struct built on the stack and copied whole
+    // made the loads wait on its narrower stores (23 s against 15 s on 1
+    // thread for the packing).
+    if (i + 8 < n_) __builtin_prefetch(&sums_[i + 8], 1);
+    ParticleSums& s = sums_[i];
+    s.totals.virial = t.virial;
+    s.totals.resultant = t.resultant;
+    s.totals.contact = t.contact;
+    s.totals.contacts = t.contacts;
+    const Fire::Sums fire = Fire::of(f, vel_[i]);
+    s.fire.fv = fire.fv;
+    s.fire.vv = fire.vv;
+    s.fire.ff = fire.ff;
+  }
+
+  // The contact forces on the kPackWidth stored particles of pack p, one per
+  // lane, each lane running through its own row in the row's order: every
+  // lane's sums are contact_forces' (below), bit for bit. About twice as
+  // fast as one row after another, whose contact test is a branch taken at
+  // random and whose square root and divisions form one chain.
+  void contact_forces_pack(std::size_t p) {
+    const std::size_t i0 = p * kPackWidth;
+    const Vec3T<Pack> xi{gather([&](std::size_t l) { return pos_[i0 + l].x; }),
+                         gather([&](std::size_t l) { return pos_[i0 + l].y; }),
+                         gather([&](std::size_t l) { return pos_[i0 + l].z; })};
+    const Pack ri(&r_[i0], stdx::element_aligned);
+    Vec3T<Pack> f{Pack(0.0), Pack(0.0), Pack(0.0)};
+    Pack virial(0.0), contact(0.0), contacts(0.0);
+    for (std::uint32_t e = rows_.pack_offset[p]; e < rows_.pack_offset[p + 1]; e += kPackWidth) {
+      const std::uint32_t* j = &rows_.pack_list[e];
+      const Vec3T<Pack> d = xi - gather3(pos_.data(), j);
+      const Pack rj = gather1(r_.data(), j);
+      const Pack reach = ri + rj;
+      const Pack d2 = norm2(d);
+      const auto touch = d2 < reach * reach;
+      if (stdx::none_of(touch)) continue;
+      const Pack dist = stdx::sqrt(d2);
+      const Pack kn = 2.0 * ri * rj / reach;  // Eq. 2 with E = 1
+      const Pack fn = kn * (reach - dist);
+      const Pack s = fn / dist;
+      where(touch, f.x) = f.x + s * d.x;
+      where(touch, f.y) = f.y + s * d.y;
+      where(touch, f.z) = f.z + s * d.z;
+      where(touch, virial) = virial + 0.5 * fn * dist;
+      where(touch, contact) = contact + 0.5 * fn;
+      where(touch, contacts) = contacts + 0.5;
+    }
+    for (std::size_t l = 0; l < kPackWidth; ++l) {
+      StepTotals t;
+      t.virial = virial[l];
+      t.contact = contact[l];
+      t.contacts = contacts[l];
+      finish_particle(i0 + l, {f.x[l], f.y[l], f.z[l]}, t);
+    }
+  }
+#pragma GCC diagnostic pop
 
   // The contact forces on stored particle i, added to f and t in the order
   // of its row. (SIMD packs of the row, with the sums taken lane by lane,
@@ -363,28 +465,42 @@ class Compactor {
 
   // How many spheres each sphere touches, in the original order.
   std::vector<int> touching() const {
-    std::vector<int> stored(pos_.size(), 0);
-    for (const auto& [a, b] : find_pairs(pos_, r_, 1.0, 0.0)) {
+    std::vector<int> stored(n_, 0);
+    for (const auto& [a, b] : find_pairs(stored_pos(), stored_radius(), 1.0, 0.0)) {
       ++stored[a];
       ++stored[b];
     }
-    return in_original_order(stored);
+    return in_original_order(std::span<const int>(stored));
   }
 
   // Positions and radii in the original order.
   std::vector<Vec3> pos() const {
-    return in_original_order(pos_);
+    return in_original_order(stored_pos());
   }
   std::vector<double> radius() const {
-    return in_original_order(r_);
+    return in_original_order(stored_radius());
   }
   std::uint64_t steps() const {
     return steps_;
   }
 
  private:
+  // The stored spheres without the rows' padding.
+  std::span<const Vec3> stored_pos() const {
+    return {pos_.data(), n_};
+  }
+  std::span<const double> stored_radius() const {
+    return {r_.data(), n_};
+  }
+  void build_rows() {
+    rows_.build(stored_pos(), stored_radius(), skin_, original_, static_cast<std::uint32_t>(n_));
+  }
+
+  // A place no sphere comes near (the padding's; d2 stays finite).
+  static constexpr Vec3 kFar{1e100, 1e100, 1e100};
+
   template <class T>
-  std::vector<T> in_original_order(const std::vector<T>& stored) const {
+  std::vector<T> in_original_order(std::span<const T> stored) const {
     std::vector<T> out(stored.size());
     for (std::size_t i = 0; i < out.size(); ++i) out[i] = stored[slot_[i]];
     return out;
@@ -392,9 +508,19 @@ class Compactor {
 
   SpecimenShape shape_;
   std::vector<std::uint32_t> original_, slot_;  // stored k holds original_[k]; i is at slot_[i]
+  std::size_t n_;                               // spheres; pos_ and r_ hold one more, the padding
+  std::size_t packs_;                           // the contact loop's packs (the rest row by row)
   std::vector<Vec3> pos_, vel_, force_;
   std::vector<double> r_;
-  std::vector<StepTotals> totals_;  // this step's, per stored particle
+  // This step's sums of each stored particle, one cache line each: the
+  // block sums read them in the original order, a random order across the
+  // threads' shares (three lines a particle, totals, force and velocity, made
+  // 2 threads slower than 1 once the contact loop was vectorised).
+  struct alignas(64) ParticleSums {
+    StepTotals totals;
+    Fire::Sums fire;
+  };
+  std::vector<ParticleSums> sums_;
   std::vector<StepTotals> block_totals_;
   std::vector<Fire::Sums> block_fire_;
   double moved2_ = 0.0;  // the largest squared displacement since the lists were built
@@ -504,7 +630,8 @@ Packing generate_packing(const PackingOptions& o, std::uint64_t* steps_out) {
 
   std::vector<double> r(n);
   for (std::size_t i = 0; i < n; ++i) r[i] = s * u[i];
-  Compactor c(shape, place_without_overlap(shape, u, s, rng), r, s_dense, o.store_along_curve);
+  Compactor c(shape, place_without_overlap(shape, u, s, rng), r, s_dense, o.store_along_curve,
+              o.contact_packs);
   compact_to_pressure(c, o, s_dense, s);
   if (o.floater_contacts > 0) {
     const std::vector<double> radii = c.radius();

@@ -39,6 +39,10 @@ struct PackingOptions {
   // starting places (faster); false keeps them in their random order. The
   // packing is the same bit for bit (a test holds it to that).
   bool store_along_curve = true;
+  // The contact loop runs over SIMD packs of particles, a row per lane
+  // (faster); false runs it one particle's row after another. The packing is
+  // the same bit for bit (a test holds it to that).
+  bool contact_packs = true;
   // Called now and then with what is being done (the phase and how far it
   // is, e.g. "settling at the target pressure: radius growth 0.4 % per 5000
   // steps, done below 0.1 %") and the steps so far.
