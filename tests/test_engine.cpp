@@ -355,20 +355,24 @@ TEST(Engine, TheLeapfrogOnPacksGivesTheOneParticleBits) {
   }
 }
 
+// Also in a slab one or two cells thick along x, where a row of cells
+// along x ends next to the start of the next row in the grid's order.
 TEST(Engine, GridFindsExactlyThePairsBruteForceFinds) {
-  Random rng(3);
-  std::vector<Vec3> pos(3000);
-  std::vector<double> r(3000);
-  for (std::size_t i = 0; i < pos.size(); ++i) {
-    pos[i] = {rng.uniform(0, 0.03), rng.uniform(0, 0.02), rng.uniform(0, 0.05)};
-    r[i] = rng.uniform(5e-4, 1e-3);
-  }
-  for (double gamma : {1.0, 1.5}) {
-    for (double gap : {0.0, 2e-4}) {
-      const PairList grid = find_pairs(pos, r, gamma, gap);
-      const PairList brute = find_pairs_brute_force(pos, r, gamma, gap);
-      EXPECT_GT(brute.size(), 1000u);
-      EXPECT_EQ(grid, brute) << "gamma " << gamma << " gap " << gap;
+  for (double wx : {0.03, 0.004, 0.002}) {
+    Random rng(3);
+    std::vector<Vec3> pos(3000);
+    std::vector<double> r(3000);
+    for (std::size_t i = 0; i < pos.size(); ++i) {
+      pos[i] = {rng.uniform(0, wx), rng.uniform(0, 0.02), rng.uniform(0, 0.05)};
+      r[i] = rng.uniform(5e-4, 1e-3);
+    }
+    for (double gamma : {1.0, 1.5}) {
+      for (double gap : {0.0, 2e-4}) {
+        const PairList grid = find_pairs(pos, r, gamma, gap);
+        const PairList brute = find_pairs_brute_force(pos, r, gamma, gap);
+        EXPECT_GT(brute.size(), 1000u);
+        EXPECT_EQ(grid, brute) << "wx " << wx << " gamma " << gamma << " gap " << gap;
+      }
     }
   }
 }

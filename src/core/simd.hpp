@@ -43,6 +43,13 @@ ROCKDEM_INLINE Pack bytes_to_pack(const std::uint8_t* bytes) {
   return stdx::static_simd_cast<Pack>(Bytes(bytes, stdx::element_aligned));
 }
 
+// Lane l holds values[l] as a double, for kPackWidth consecutive unsigned
+// 32-bit integers (exact: a double holds every one).
+ROCKDEM_INLINE Pack uint32s_to_pack(const std::uint32_t* values) {
+  using Words = stdx::fixed_size_simd<std::uint32_t, kPackWidth>;
+  return stdx::static_simd_cast<Pack>(Words(values, stdx::element_aligned));
+}
+
 // where(mask, x) = v for plain doubles too, so templates read the same for
 // both: x = cond ? v : x.
 struct ScalarWhere {

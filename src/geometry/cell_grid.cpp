@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/simd.hpp"
+
 namespace rockdem {
 
 void CellGrid::build(std::span<const Vec3> pos, double min_cell_size) {
@@ -63,6 +65,14 @@ bool within(const Vec3& a, const Vec3& b, double ra, double rb, double gamma, do
 }
 }  // namespace
 
+// GCC 12 reports a false -Wmaybe-uninitialized inside its own conversion
+// intrinsic (the undefined pass-through of the masked builtin) here.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// The grid's candidates of each particle are tested a SIMD pack at a time
+// from copies of the positions and radii in the grid's member order (a row of
+// three cells is one contiguous run: loads, not gathers), with within()'s
+// arithmetic, so the pairs are within()'s.
 PairList find_pairs(std::span<const Vec3> pos, std::span<const double> radius, double gamma,
                     double gap) {
   const std::size_t n = pos.size();
@@ -70,6 +80,20 @@ PairList find_pairs(std::span<const Vec3> pos, std::span<const double> radius, d
   const double rmax = *std::max_element(radius.begin(), radius.end());
   CellGrid grid;
   grid.build(pos, 2.0 * gamma * rmax + gap);
+  // Padded by a pack: a run's last pack reads past its end (those lanes are
+  // masked off).
+  std::vector<std::uint32_t> mj(grid.members().begin(), grid.members().end());
+  mj.resize(n + kPackWidth, 0);
+  std::vector<double> mx(n + kPackWidth, 0.0), my(n + kPackWidth, 0.0), mz(n + kPackWidth, 0.0),
+      mr(n + kPackWidth, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t j = mj[k];
+    mx[k] = pos[j].x;
+    my[k] = pos[j].y;
+    mz[k] = pos[j].z;
+    mr[k] = radius[j];
+  }
+  const Pack lane([](auto l) { return static_cast<double>(l); });
 
   // One pass: each chunk of particles collects its pairs in its own list,
   // and the lists are joined in chunk order, so the result is laid out in
@@ -81,13 +105,31 @@ PairList find_pairs(std::span<const Vec3> pos, std::span<const double> radius, d
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t c = 0; c < chunks; ++c) {
     PairList& out = found[c];
+    std::vector<std::uint32_t> partners;  // of particle i, j > i
+    const double *px = mx.data(), *py = my.data(), *pz = mz.data(), *pr = mr.data();
+    const std::uint32_t* pj = mj.data();
     for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
-      const std::size_t first = out.size();
-      grid.for_each_near(pos[i], [&](std::uint32_t j) {
-        if (j > i && within(pos[i], pos[j], radius[i], radius[j], gamma, gap))
-          out.emplace_back(static_cast<std::uint32_t>(i), j);
+      partners.clear();
+      const Pack xi(pos[i].x), yi(pos[i].y), zi(pos[i].z), ri(radius[i]),
+          self(static_cast<double>(i));
+      grid.for_each_near_run(pos[i], [&](std::uint32_t begin, std::uint32_t end) {
+        const double last = end;
+        for (std::uint32_t k = begin; k < end; k += kPackWidth) {
+          // within(pos[i], pos[j], radius[i], radius[j], gamma, gap), lane by lane.
+          const Pack dx = Pack(px + k, stdx::element_aligned) - xi,
+                     dy = Pack(py + k, stdx::element_aligned) - yi,
+                     dz = Pack(pz + k, stdx::element_aligned) - zi;
+          const Pack reach = gamma * (ri + Pack(pr + k, stdx::element_aligned)) + gap;
+          const auto near = (dx * dx + dy * dy + dz * dz <= reach * reach) &&
+                            (lane + static_cast<double>(k) < last) &&
+                            (uint32s_to_pack(pj + k) > self);
+          if (stdx::none_of(near)) continue;
+          for (std::size_t l = 0; l < kPackWidth; ++l)
+            if (near[l]) partners.push_back(pj[k + l]);
+        }
       });
-      std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+      std::sort(partners.begin(), partners.end());
+      for (std::uint32_t j : partners) out.emplace_back(static_cast<std::uint32_t>(i), j);
     }
   }
   std::size_t total = 0;
@@ -100,6 +142,7 @@ PairList find_pairs(std::span<const Vec3> pos, std::span<const double> radius, d
   }
   return pairs;
 }
+#pragma GCC diagnostic pop
 
 PairList find_pairs_brute_force(std::span<const Vec3> pos, std::span<const double> radius,
                                 double gamma, double gap) {

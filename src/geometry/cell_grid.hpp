@@ -5,6 +5,7 @@
 // the same on every run.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -40,6 +41,21 @@ class CellGrid {
       }
     }
   }
+
+  // Calls visit(first, last) for the members [first, last) of the 27 cells
+  // around the cell of point x, one call per row of (up to) three cells
+  // along x: they are consecutive in the members' order.
+  template <class Visit>
+  void for_each_near_run(const Vec3& x, Visit&& visit) const {
+    const std::array<int, 3> c = cell_of(x);
+    const int x0 = std::max(c[0] - 1, 0), x1 = std::min(c[0] + 1, dims_[0] - 1);
+    for (int z = std::max(c[2] - 1, 0); z <= std::min(c[2] + 1, dims_[2] - 1); ++z)
+      for (int y = std::max(c[1] - 1, 0); y <= std::min(c[1] + 1, dims_[1] - 1); ++y)
+        visit(start_[linear(x0, y, z)], start_[linear(x1, y, z) + 1]);
+  }
+  // The particle indices grouped by cell (the order for_each_near_run's
+  // ranges refer to).
+  std::span<const std::uint32_t> members() const { return members_; }
 
   double cell_size() const { return h_; }
   std::array<int, 3> dims() const { return dims_; }
