@@ -447,7 +447,7 @@ class Compactor {
     }
   }
 
-  // Scales every radius by factor.
+  // Scales every radius by factor (the padding's 0 stays 0).
   void scale_radii(double factor) {
     double rmax = 0.0;
     for (double& x : r_) {
