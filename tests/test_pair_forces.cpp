@@ -6,6 +6,7 @@
 
 #include <cstring>
 
+#include "core/parallel.hpp"
 #include "core/random.hpp"
 #include "engine/pair_forces.hpp"
 #include "helpers.hpp"
@@ -172,6 +173,47 @@ TEST(PairForces, TheVectorPassGivesTheScalarLawsBitsOnEveryKindOfSlot) {
         EXPECT_GT(made, 10u);
       }
     }
+}
+
+// The stage splits its slots and its sums over the threads by the time
+// each share took before (core/balanced_split.hpp): a split far from even
+// gives the bits of one thread.
+TEST(PairForces, AnUnevenSplitOverTheThreadsGivesTheBitsOfOneThread) {
+  const Material m = test::test_material();
+  const LawConstants law(m);
+  const int saved = thread_count();
+  for (const bool direct : {false, true}) {
+    Scene one = random_scene(4, m), two = random_scene(4, m);
+    std::vector<SlotEvent> events_one, events_two;
+    InteractionStageScratch work_one, work_two;
+    // Share 0 timed as 20 times slower for its slots, share 1 for its sums.
+    work_two.compute_split.resize(2);
+    work_two.sum_split.resize(2);
+    for (int round = 0; round < 40; ++round) {
+      work_two.compute_split.record(0, 1.0);
+      work_two.compute_split.record(1, 0.05);
+      work_two.compute_split.update();
+      work_two.sum_split.record(0, 0.05);
+      work_two.sum_split.record(1, 1.0);
+      work_two.sum_split.update();
+    }
+    ASSERT_LT(work_two.compute_split.fraction(0), 0.3);  // near its floor
+    ASSERT_GT(work_two.sum_split.fraction(0), 0.7);
+    set_thread_count(1);
+    interaction_stage(one.p, one.s, law, 1e-7, events_one, work_one, direct ? 0 : SIZE_MAX,
+                      nullptr);
+    set_thread_count(2);
+    interaction_stage(two.p, two.s, law, 1e-7, events_two, work_two, direct ? 0 : SIZE_MAX,
+                      nullptr);
+    set_thread_count(saved);
+    EXPECT_TRUE(same_bits(one.p.force, two.p.force)) << "direct " << direct;
+    EXPECT_TRUE(same_bits(one.p.torque, two.p.torque)) << "direct " << direct;
+    ASSERT_EQ(events_one.size(), events_two.size());
+    for (std::size_t e = 0; e < events_one.size(); ++e) {
+      EXPECT_EQ(events_one[e].slot, events_two[e].slot);
+      EXPECT_EQ(events_one[e].event, events_two[e].event);
+    }
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "engine/pair_forces.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #if defined(__AVX512VL__)
 #include <immintrin.h>
@@ -13,6 +14,10 @@
 namespace rockdem {
 
 namespace {
+
+double seconds_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 // The force stage runs over blocks of slots. A first, vector pass evaluates
 // the law for a SIMD pack of slots at a time (8 with AVX-512): kinematics,
@@ -332,13 +337,14 @@ void scalar_pass(const ParticleStore& p, InteractionStore& pairs, const LawConst
 }
 
 // Contiguous particle ranges with about the same number of slots each.
-void split_by_slots(const InteractionStore& s, std::size_t n, std::size_t threads,
+void split_by_slots(const InteractionStore& s, std::size_t n, const BalancedSplit& split,
                     std::vector<ThreadShare>& shares) {
+  const std::size_t threads = split.shares();
   shares.assign(threads, {});
   const std::size_t slots = s.size();
   for (std::size_t t = 0; t < threads; ++t) {
     const auto from =
-        std::lower_bound(s.i_begin.begin(), s.i_begin.begin() + n, t * slots / threads);
+        std::lower_bound(s.i_begin.begin(), s.i_begin.begin() + n, split.boundary(t, slots));
     shares[t].first = t == 0 ? 0 : static_cast<std::size_t>(from - s.i_begin.begin());
     if (t > 0) shares[t - 1].end = shares[t].first;
   }
@@ -534,7 +540,10 @@ void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConst
   // The shares are fixed by the thread count asked for; a smaller team
   // (OpenMP may give one) takes several each.
   std::vector<ThreadShare>& shares = work.shares;
-  split_by_slots(pairs, p.size(), static_cast<std::size_t>(thread_count()), shares);
+  const auto threads = static_cast<std::size_t>(thread_count());
+  work.compute_split.resize(threads);
+  work.sum_split.resize(threads);
+  split_by_slots(pairs, p.size(), work.compute_split, shares);
   work.direct = pairs.size() > direct_sums_above;
   work.kept.resize(shares.size());
   work.waiting.resize(shares.size());
@@ -545,8 +554,10 @@ void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConst
     std::vector<SlotEvent> local;
     BlockScratch scratch;
     for (std::size_t w = team_member(); w < shares.size(); w += team_size()) {
+      const double start = seconds_now();
       work.kept[w].clear();
       compute_share(p, pairs, law, dt, work, w, scratch, local, slot_force_norm);
+      work.compute_split.record(w, seconds_now() - start);
       work.waiting[w].clear();
       if (work.direct)  // in cache every particle is summed after the barrier
         for (std::size_t q = shares[w].first; q < shares[w].end; ++q)
@@ -562,9 +573,13 @@ void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConst
           sum_slots(p, pairs, list[e], [&](std::uint32_t k) { return kept_slot(pairs, work, k); });
     } else {
       const SlotOutput* out = work.outputs.data();
-      for (std::size_t w = me; w < shares.size(); w += team)
-        for (std::size_t q = shares[w].first; q < shares[w].end; ++q)
+      for (std::size_t w = me; w < shares.size(); w += team) {
+        const double start = seconds_now();
+        const std::size_t last = work.sum_split.boundary(w + 1, p.size());
+        for (std::size_t q = work.sum_split.boundary(w, p.size()); q < last; ++q)
           sum_stored_slots(p, pairs, q, out);
+        work.sum_split.record(w, seconds_now() - start);
+      }
     }
     if (!local.empty()) {
 #pragma omp critical(rockdem_pair_events)
@@ -573,6 +588,8 @@ void interaction_stage(ParticleStore& p, InteractionStore& pairs, const LawConst
   }
   std::sort(events.begin() + static_cast<std::ptrdiff_t>(first_new), events.end(),
             [](const SlotEvent& x, const SlotEvent& y) { return x.slot < y.slot; });
+  work.compute_split.update();
+  if (!work.direct) work.sum_split.update();
 }
 
 }  // namespace rockdem

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/balanced_split.hpp"
 #include "core/particles.hpp"
 #include "engine/interactions.hpp"
 #include "physics/material.hpp"
@@ -50,6 +51,10 @@ struct alignas(64) SlotOutput {
 struct InteractionStageScratch {
   bool direct = false;
   std::vector<ThreadShare> shares;
+  // How the slots (compute) and, in cache, the particles (sums) are split
+  // over the shares: by the time each share took in the steps before, not
+  // by count (no bit depends on the split).
+  BalancedSplit compute_split, sum_split;
   std::vector<std::vector<KeptSlot>> kept;
   std::vector<std::vector<std::uint32_t>> waiting;
   std::vector<std::uint32_t> kept_at;
