@@ -336,7 +336,8 @@ void scalar_pass(const ParticleStore& p, InteractionStore& pairs, const LawConst
   }
 }
 
-// Contiguous particle ranges with about the same number of slots each.
+// Contiguous particle ranges, each with about its split's fraction of the
+// slots.
 void split_by_slots(const InteractionStore& s, std::size_t n, const BalancedSplit& split,
                     std::vector<ThreadShare>& shares) {
   const std::size_t threads = split.shares();
