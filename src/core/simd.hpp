@@ -62,5 +62,9 @@ struct ScalarWhere {
 inline ScalarWhere where(bool cond, double& target) {
   return {cond, target};
 }
+// any_of(mask) for a plain bool too (a pack's is stdx::any_of).
+inline bool any_of(bool cond) {
+  return cond;
+}
 
 }  // namespace rockdem

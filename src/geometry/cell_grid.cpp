@@ -59,8 +59,13 @@ std::array<int, 3> CellGrid::cell_of(const Vec3& x) const {
 }
 
 namespace {
-bool within(const Vec3& a, const Vec3& b, double ra, double rb, double gamma, double gap) {
-  const double reach = gamma * (ra + rb) + gap;
+// Whether spheres a and b are within the search distance; T is double (a
+// bool) or a SIMD pack of candidates (a mask): one formula for the grid's
+// packed search and the brute-force reference.
+template <class T>
+ROCKDEM_INLINE auto within(const Vec3T<T>& a, const Vec3T<T>& b, const T& ra, const T& rb,
+                           double gamma, double gap) {
+  const T reach = gamma * (ra + rb) + gap;
   return norm2(b - a) <= reach * reach;
 }
 }  // namespace
@@ -71,8 +76,8 @@ bool within(const Vec3& a, const Vec3& b, double ra, double rb, double gamma, do
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 // The grid's candidates of each particle are tested a SIMD pack at a time
 // from copies of the positions and radii in the grid's member order (a row of
-// three cells is one contiguous run: loads, not gathers), with within()'s
-// arithmetic, so the pairs are within()'s.
+// three cells is one contiguous run: loads, not gathers), by within()
+// itself, so the pairs are the brute-force search's.
 PairList find_pairs(std::span<const Vec3> pos, std::span<const double> radius, double gamma,
                     double gap) {
   const std::size_t n = pos.size();
@@ -110,17 +115,16 @@ PairList find_pairs(std::span<const Vec3> pos, std::span<const double> radius, d
     const std::uint32_t* pj = mj.data();
     for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
       partners.clear();
-      const Pack xi(pos[i].x), yi(pos[i].y), zi(pos[i].z), ri(radius[i]),
-          self(static_cast<double>(i));
+      const Vec3T<Pack> xi{Pack(pos[i].x), Pack(pos[i].y), Pack(pos[i].z)};
+      const Pack ri(radius[i]), self(static_cast<double>(i));
       grid.for_each_near_run(pos[i], [&](std::uint32_t begin, std::uint32_t end) {
         const double last = end;
         for (std::uint32_t k = begin; k < end; k += kPackWidth) {
-          // within(pos[i], pos[j], radius[i], radius[j], gamma, gap), lane by lane.
-          const Pack dx = Pack(px + k, stdx::element_aligned) - xi,
-                     dy = Pack(py + k, stdx::element_aligned) - yi,
-                     dz = Pack(pz + k, stdx::element_aligned) - zi;
-          const Pack reach = gamma * (ri + Pack(pr + k, stdx::element_aligned)) + gap;
-          const auto near = (dx * dx + dy * dy + dz * dz <= reach * reach) &&
+          const Vec3T<Pack> xj{Pack(px + k, stdx::element_aligned),
+                               Pack(py + k, stdx::element_aligned),
+                               Pack(pz + k, stdx::element_aligned)};
+          const Pack rj(pr + k, stdx::element_aligned);
+          const auto near = within<Pack>(xi, xj, ri, rj, gamma, gap) &&
                             (lane + static_cast<double>(k) < last) &&
                             (uint32s_to_pack(pj + k) > self);
           if (stdx::none_of(near)) continue;
@@ -149,7 +153,7 @@ PairList find_pairs_brute_force(std::span<const Vec3> pos, std::span<const doubl
   PairList pairs;
   for (std::size_t i = 0; i < pos.size(); ++i)
     for (std::size_t j = i + 1; j < pos.size(); ++j)
-      if (within(pos[i], pos[j], radius[i], radius[j], gamma, gap))
+      if (within<double>(pos[i], pos[j], radius[i], radius[j], gamma, gap))
         pairs.emplace_back(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
   return pairs;
 }

@@ -128,6 +128,30 @@ Vec3 wall_force(const SpecimenShape& shape, const Vec3& x, double r, double& vir
   return f;
 }
 
+// The contact of a sphere with a neighbour (d from the neighbour to it,
+// radii ri and rj, E = 1) added to its force f and its totals when they
+// touch. T is double, or a SIMD pack with a particle per lane: one formula
+// for the loop over rows and the loop over packs, so both give the same bits.
+template <class T>
+ROCKDEM_INLINE void add_contact(const Vec3T<T>& d, const T& ri, const T& rj, Vec3T<T>& f, T& virial,
+                                T& contact, T& contacts) {
+  using std::sqrt;
+  const T reach = ri + rj;
+  const T d2 = norm2(d);
+  const auto touch = d2 < reach * reach;
+  if (!any_of(touch)) return;
+  const T dist = sqrt(d2);
+  const T kn = 2.0 * ri * rj / reach;  // Eq. 2 with E = 1
+  const T fn = kn * (reach - dist);
+  const T s = fn / dist;
+  where(touch, f.x) = f.x + s * d.x;
+  where(touch, f.y) = f.y + s * d.y;
+  where(touch, f.z) = f.z + s * d.z;
+  where(touch, virial) = virial + 0.5 * fn * dist;  // each pair is seen from both sides
+  where(touch, contact) = contact + 0.5 * fn;
+  where(touch, contacts) = contacts + 0.5;
+}
+
 struct StepTotals {
   double virial = 0.0;     // sum of F . D over contacts (pairs counted once) and walls
   double resultant = 0.0;  // sum of |F_net|
@@ -386,8 +410,9 @@ class Compactor {
   }
 
   // The contact forces on the kPackWidth stored particles of pack p, one per
-  // lane, each lane running through its own row in the row's order: every
-  // lane's sums are contact_forces' (below), bit for bit. About twice as
+  // lane, each lane running through its own row in the row's order with
+  // add_contact, so every lane's sums are contact_forces' (below), bit for
+  // bit. About twice as
   // fast as one row after another, whose contact test is a branch taken at
   // random and whose square root and divisions form one chain.
   void contact_forces_pack(std::size_t p) {
@@ -400,22 +425,8 @@ class Compactor {
     Pack virial(0.0), contact(0.0), contacts(0.0);
     for (std::uint32_t e = rows_.pack_offset[p]; e < rows_.pack_offset[p + 1]; e += kPackWidth) {
       const std::uint32_t* j = &rows_.pack_list[e];
-      const Vec3T<Pack> d = xi - gather3(pos_.data(), j);
-      const Pack rj = gather1(r_.data(), j);
-      const Pack reach = ri + rj;
-      const Pack d2 = norm2(d);
-      const auto touch = d2 < reach * reach;
-      if (stdx::none_of(touch)) continue;
-      const Pack dist = stdx::sqrt(d2);
-      const Pack kn = 2.0 * ri * rj / reach;  // Eq. 2 with E = 1
-      const Pack fn = kn * (reach - dist);
-      const Pack s = fn / dist;
-      where(touch, f.x) = f.x + s * d.x;
-      where(touch, f.y) = f.y + s * d.y;
-      where(touch, f.z) = f.z + s * d.z;
-      where(touch, virial) = virial + 0.5 * fn * dist;
-      where(touch, contact) = contact + 0.5 * fn;
-      where(touch, contacts) = contacts + 0.5;
+      add_contact<Pack>(xi - gather3(pos_.data(), j), ri, gather1(r_.data(), j), f, virial, contact,
+                        contacts);
     }
     for (std::size_t l = 0; l < kPackWidth; ++l) {
       StepTotals t;
@@ -433,17 +444,7 @@ class Compactor {
   void contact_forces(std::size_t i, Vec3& f, StepTotals& t) const {
     for (std::uint32_t e = rows_.offset[i]; e < rows_.offset[i + 1]; ++e) {
       const std::uint32_t j = rows_.list[e];
-      const Vec3 d = pos_[i] - pos_[j];
-      const double reach = r_[i] + r_[j];
-      const double d2 = norm2(d);
-      if (d2 >= reach * reach) continue;
-      const double dist = std::sqrt(d2);
-      const double kn = 2.0 * r_[i] * r_[j] / reach;  // Eq. 2 with E = 1
-      const double fn = kn * (reach - dist);
-      f += (fn / dist) * d;
-      t.virial += 0.5 * fn * dist;  // each pair is seen from both sides
-      t.contact += 0.5 * fn;
-      t.contacts += 0.5;
+      add_contact<double>(pos_[i] - pos_[j], r_[i], r_[j], f, t.virial, t.contact, t.contacts);
     }
   }
 
