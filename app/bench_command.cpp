@@ -1,5 +1,5 @@
 // `rockdem bench`: the fixed speed workload (lab/bench_workload.hpp) with 1
-// and 2 threads, medians over repeats, stage fractions and memory.
+// and 2 threads in turn, medians over repeats, stage fractions and memory.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -54,44 +54,62 @@ int bench(const BenchArgs& a) {
       "UCS from the bonded state, {} steps x {} repeats\n",
       packing.size(), tile[0], tile[1], tile[2], base.size(), a.steps, a.repeat);
   const int saved = thread_count();
-  std::vector<double> medians;
-  for (int t : threads) {
-    set_thread_count(t);
+  // The thread counts take turns, repeat by repeat, so that the host's slow
+  // and fast phases fall on all of them alike, and the speed-up is the
+  // median of the ratios of runs made back to back.
+  struct Runs {
     std::vector<double> per_step, ns;
     StepTiming last;
-    for (int r = 0; r < a.repeat; ++r) {
+  };
+  std::vector<Runs> runs(threads.size());
+  for (int r = 0; r < a.repeat; ++r) {
+    for (std::size_t k = 0; k < threads.size(); ++k) {
+      set_thread_count(threads[k]);
       BenchWorkload w = make_bench_workload(packing);
-      last = time_steps(*w.specimen.sim, a.steps);
-      per_step.push_back(last.seconds_per_step);
-      ns.push_back(last.ns_per_interaction);
-      if (r == 0 && t == threads.front()) {
+      Runs& run = runs[k];
+      run.last = time_steps(*w.specimen.sim, a.steps);
+      run.per_step.push_back(run.last.seconds_per_step);
+      run.ns.push_back(run.last.ns_per_interaction);
+      if (r == 0 && k == 0) {
         const auto& pairs = w.specimen.sim->interactions();
         fmt::print(
             "  interactions {} (N = {:.2f}); held by the simulation {:.0f} B per particle "
             "(interaction arrays {:.0f})\n",
-            last.interactions, w.specimen.coordination,
+            run.last.interactions, w.specimen.coordination,
             static_cast<double>(w.specimen.sim->memory_bytes()) / packing.size(),
             static_cast<double>(pairs.bytes()) / packing.size());
       }
     }
-    const double s = median(per_step);
-    medians.push_back(s);
-    const StageTimes& st = last.stages;
+  }
+  for (std::size_t k = 0; k < threads.size(); ++k) {
+    const int t = threads[k];
+    const Runs& run = runs[k];
+    const double s = median(run.per_step);
+    const StageTimes& st = run.last.stages;
     const double tot = st.total();
     fmt::print(
         "  {} thread{}: {:.3f} ms/step, {:.0f} steps/s, {:.2f} ns per interaction per step "
         "(median of {}; min {:.2f}, max {:.2f})\n",
-        t, t > 1 ? "s" : " ", 1e3 * s, 1.0 / s, median(ns), a.repeat,
-        *std::min_element(ns.begin(), ns.end()), *std::max_element(ns.begin(), ns.end()));
+        t, t > 1 ? "s" : " ", 1e3 * s, 1.0 / s, median(run.ns), a.repeat,
+        *std::min_element(run.ns.begin(), run.ns.end()),
+        *std::max_element(run.ns.begin(), run.ns.end()));
     fmt::print(
         "     stages: interactions {:.0f} %, integrate {:.0f} %, walls {:.0f} %, "
         "neighbours {:.0f} %, cracks {:.0f} %\n",
         100 * st.interactions / tot, 100 * st.integrate / tot, 100 * st.walls / tot,
         100 * st.neighbors / tot, 100 * st.events / tot);
   }
-  if (medians.size() >= 2)
-    fmt::print("  speed-up {} -> {} threads: {:.2f}\n", threads.front(), threads.back(),
-               medians.front() / medians.back());
+  if (threads.size() >= 2) {
+    std::vector<double> ratios;
+    for (int r = 0; r < a.repeat; ++r)
+      ratios.push_back(runs.front().per_step[r] / runs.back().per_step[r]);
+    fmt::print(
+        "  speed-up {} -> {} threads: {:.2f} (median of {} runs back to back; min {:.2f}, max "
+        "{:.2f})\n",
+        threads.front(), threads.back(), median(ratios), a.repeat,
+        *std::min_element(ratios.begin(), ratios.end()),
+        *std::max_element(ratios.begin(), ratios.end()));
+  }
   fmt::print("  peak memory {:.0f} B per particle ({:.1f} MB)\n", peak_rss_bytes() / packing.size(),
              peak_rss_bytes() / 1e6);
   set_thread_count(saved);
@@ -107,7 +125,8 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--count", a->count, "Spheres of the base packing")->capture_default_str();
   cmd->add_option("--tile", a->tile, "Copies of the packing along x,y,z")->capture_default_str();
   cmd->add_option("--steps", a->steps, "Steps timed per run")->capture_default_str();
-  cmd->add_option("--repeat", a->repeat, "Runs per thread count (median reported)")
+  cmd->add_option("--repeat", a->repeat,
+                  "Runs per thread count, the counts in turn (median reported)")
       ->capture_default_str();
   cmd->add_option("--threads", a->threads, "Thread counts to time")->capture_default_str();
   cmd->callback([a] { command_exit_code() = bench(*a); });
