@@ -5,9 +5,11 @@
 // farm and kept in the output directory, so that an interrupted search
 // resumes where it stopped.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -64,7 +66,37 @@ struct CalibrateArgs {
   int threads = 0;
   bool without_envelope = false;
   std::size_t check_spheres = 0;
+  std::string check_seeds;  // comma separated; empty: the base config's seed
 };
+
+// The check's values over its specimens: the mean of each, and the
+// standard deviation (NaN for one specimen).
+struct CheckResult {
+  std::size_t spheres = 0;           // 0: no check
+  std::vector<std::uint64_t> seeds;  // of the specimens checked
+  std::vector<Measured> by_seed;
+  Measured mean = Measured::none(), sd = Measured::none();
+};
+
+void summarise(CheckResult& c) {
+  auto fields = [](Measured& m) {
+    return std::array<double*, 6>{&m.young_modulus,      &m.poisson_ratio,
+                                  &m.tensile_strength,   &m.compressive_strength,
+                                  &m.friction_angle_deg, &m.hoek_brown_m};
+  };
+  auto mean = fields(c.mean), sd = fields(c.sd);
+  for (std::size_t f = 0; f < mean.size(); ++f) {
+    std::vector<double> v;
+    for (Measured m : c.by_seed) v.push_back(*fields(m)[f]);
+    double sum = 0.0;
+    for (double x : v) sum += x;
+    *mean[f] = sum / static_cast<double>(v.size());
+    double sq = 0.0;
+    for (double x : v) sq += (x - *mean[f]) * (x - *mean[f]);
+    *sd[f] = v.size() > 1 ? std::sqrt(sq / static_cast<double>(v.size() - 1))
+                          : std::numeric_limits<double>::quiet_NaN();
+  }
+}
 
 std::vector<std::string> overrides(const MicroParams& p) {
   return {fmt::format("specimen.coordination={:.6g}", p.coordination),
@@ -294,8 +326,7 @@ std::string measured(const Measured& m, const CalibrationTargets& t) {
 void write_calibration_json(const std::string& path, const CalibrationTargets& t,
                             const CalibrationResult& r, const std::string& config_name,
                             const std::string& specimen, const std::string& strain,
-                            const std::vector<std::string>& warnings, std::size_t check_spheres,
-                            const Measured& check) {
+                            const std::vector<std::string>& warnings, const CheckResult& check) {
   JsonWriter w;
   w.begin_object().field("rockdem_version", ROCKDEM_VERSION);
   w.field("specimen", specimen);
@@ -313,15 +344,17 @@ void write_calibration_json(const std::string& path, const CalibrationTargets& t
   w.field("best_error_in_tolerances", r.error.scaled);
   w.field("tolerance", t.tolerance).field("poisson_tolerance", t.poisson_tolerance);
   w.field("envelope_tolerance", t.envelope_tolerance).field("config", config_name);
-  auto values = [&](const char* name, const Measured& m, bool envelope) {
-    w.key(name).begin_object();
+  auto object = [&](const Measured& m) {
+    w.begin_object();
     w.field("young_modulus", m.young_modulus).field("poisson_ratio", m.poisson_ratio);
     w.field("tensile_strength", m.tensile_strength);
     w.field("compressive_strength", m.compressive_strength);
-    if (envelope) {
-      w.field("friction_angle_deg", m.friction_angle_deg).field("hoek_brown_m", m.hoek_brown_m);
-    }
+    w.field("friction_angle_deg", m.friction_angle_deg).field("hoek_brown_m", m.hoek_brown_m);
     w.end_object();
+  };
+  auto values = [&](const char* name, const Measured& m) {
+    w.key(name);
+    object(m);
   };
   Measured target = Measured::none();
   target.young_modulus = t.young_modulus;
@@ -330,11 +363,18 @@ void write_calibration_json(const std::string& path, const CalibrationTargets& t
   target.compressive_strength = t.compressive_strength;
   target.friction_angle_deg = t.friction_angle_deg.value_or(target.friction_angle_deg);
   target.hoek_brown_m = t.hoek_brown_m.value_or(target.hoek_brown_m);
-  values("targets", target, true);
-  values("achieved", r.achieved, true);
-  if (check_spheres > 0) {  // the same parameters on another specimen
-    w.field("check_spheres", check_spheres);
-    values("check", check, true);
+  values("targets", target);
+  values("achieved", r.achieved);
+  if (check.spheres > 0) {  // the same parameters on other specimens
+    w.field("check_spheres", check.spheres);
+    w.key("check_seeds").begin_array();
+    for (std::uint64_t seed : check.seeds) w.value(static_cast<unsigned long long>(seed));
+    w.end_array();
+    values("check", check.mean);  // the mean over the seeds
+    if (check.seeds.size() > 1) values("check_sd", check.sd);
+    w.key("check_by_seed").begin_array();
+    for (const Measured& m : check.by_seed) object(m);
+    w.end_array();
   }
   w.key("notes").begin_array();
   for (const auto& n : r.notes) w.value(n);
@@ -402,6 +442,17 @@ int calibrate_command(const CalibrateArgs& a) {
         "UCS and one triaxial test per confinement)",
         cfg.where(sec, "max_simulations"), t.max_simulations, t.tests_per_point()));
 
+  // The check after the search: the result's parameters on specimens of
+  // another size (--check-spheres) or other packings (--check-seeds).
+  CheckResult check;
+  const bool checking = a.check_spheres > 0 || !a.check_seeds.empty();
+  if (!a.check_seeds.empty())
+    check.seeds = comma_separated<std::uint64_t>(a.check_seeds, "check-seeds");
+  for (std::size_t k = 1; k < check.seeds.size(); ++k)
+    if (std::count(check.seeds.begin(), check.seeds.begin() + k, check.seeds[k]))
+      throw Error(
+          fmt::format("--check-seeds '{}': seed {} is given twice", a.check_seeds, check.seeds[k]));
+
   const std::string out =
       a.out.empty() ? (fs::path("runs") / (fs::path(a.targets).stem().string())).string() : a.out;
   fs::create_directories(out);
@@ -428,10 +479,15 @@ int calibrate_command(const CalibrateArgs& a) {
     specimen = job.specimen.packing_file.empty()
                    ? fmt::format("{} spheres in {}", p.count, p.shape.describe())
                    : "the packing of " + job.specimen.packing_file;
-    if (a.check_spheres > 0 && !job.specimen.packing_file.empty())
+    if (checking && !job.specimen.packing_file.empty())
       throw Error(fmt::format(
-          "--check-spheres makes a specimen of {} spheres, but {} reads its packing from {}",
-          a.check_spheres, base.string(), job.specimen.packing_file));
+          "--check-spheres and --check-seeds make specimens of their own, but {} reads its "
+          "packing from {}",
+          base.string(), job.specimen.packing_file));
+    if (checking) {  // --check-seeds alone: specimens of the search's size
+      check.spheres = a.check_spheres > 0 ? a.check_spheres : p.count;
+      if (check.seeds.empty()) check.seeds = {p.seed};
+    }
     if (job.specimen.packing_file.empty() && p.count < kResolvedSpheres)
       warnings.push_back(fmt::format(
           "calibrated on {} spheres: below {} spheres this model's UCS depends strongly on the "
@@ -520,23 +576,34 @@ int calibrate_command(const CalibrateArgs& a) {
                                     a.targets, r.simulations) +
                             final_cfg.resolved_toml());
 
-  // The best point's parameters on the --check-spheres specimen.
-  Measured check = Measured::none();
-  if (a.check_spheres > 0) {
-    fmt::print("checking the result on {} spheres\n", a.check_spheres);
+  // (Counted before the check, whose tests are not the search's.)
+  const int search_runs = sims.runs(), search_reused = sims.reused();
+  // The best point's parameters on the check's specimens, one seed after
+  // the other (each seed's tests side by side). Without --check-seeds the
+  // directory is check-N, as before there were seeds (a rerun reuses it).
+  const bool several = check.seeds.size() > 1 || !a.check_seeds.empty();
+  for (std::uint64_t seed : check.seeds) {
+    fmt::print("checking the result on {} spheres{}\n", check.spheres,
+               several ? fmt::format(", packing seed {}", seed) : std::string());
     std::fflush(stdout);
-    check = sims.measure(r.params, t.has_envelope(),
-                         (fs::path(out) / fmt::format("check-{}", a.check_spheres)).string(),
-                         {fmt::format("specimen.count={}", a.check_spheres)});
+    const std::string dir = several ? fmt::format("check-{}-seed-{}", check.spheres, seed)
+                                    : fmt::format("check-{}", check.spheres);
+    check.by_seed.push_back(sims.measure(
+        r.params, t.has_envelope(), (fs::path(out) / dir).string(),
+        {fmt::format("specimen.count={}", check.spheres), fmt::format("specimen.seed={}", seed)}));
+    if (several) fmt::print("  seed {}: {}\n", seed, measured(check.by_seed.back(), t));
   }
-  auto row = [&](const char* name, double target, double got, double checked, double scale,
-                 const char* unit) {
+  if (check.spheres > 0) summarise(check);
+  auto row = [&](const char* name, double target, double got, double checked, double sd,
+                 double scale, const char* unit) {
     std::string line =
         fmt::format("| {} | {:.4g} {} | {:.4g} {} | {:+.1f} % |", name, target / scale, unit,
                     got / scale, unit, 100 * (got / target - 1));
-    if (a.check_spheres > 0)
-      line += fmt::format(" {:.4g} {} | {:+.1f} % |", checked / scale, unit,
-                          100 * (checked / target - 1));
+    if (check.spheres > 0) {
+      line += fmt::format(" {:.4g}", checked / scale);
+      if (std::isfinite(sd)) line += fmt::format(" ± {:.2g}", sd / scale);
+      line += fmt::format(" {} | {:+.1f} % |", unit, 100 * (checked / target - 1));
+    }
     return line + "\n";
   };
   std::string md = fmt::format(
@@ -545,31 +612,42 @@ int calibrate_command(const CalibrateArgs& a) {
       "point {}, the best of the search (largest error {:.1f} %, on {}). E and nu are read "
       "with {}.\n\n",
       base.filename().string(), r.converged ? "Converged" : "Did not converge", r.history.size(),
-      r.simulations, sims.runs(), sims.reused(), specimen, r.best_point, 100 * r.error.relative,
+      r.simulations, search_runs, search_reused, specimen, r.best_point, 100 * r.error.relative,
       r.error.on,
       gauge ? "the axial strain of the specimen's middle half, as strain gauges on a lab "
               "specimen read it (strain = \"gauge\")"
             : "the platens' approach as the axial strain (strain = \"platens\")");
   for (const auto& x : warnings) md += "**Warning:** " + x + ".\n\n";
   md += "| property | target | achieved | difference |";
-  if (a.check_spheres > 0)
-    md += fmt::format(" same parameters, {} spheres | difference |", a.check_spheres);
-  md += a.check_spheres > 0 ? "\n|---|---|---|---|---|---|\n" : "\n|---|---|---|---|\n";
+  if (check.spheres > 0) {
+    md += fmt::format(" same parameters, {} spheres", check.spheres);
+    if (check.seeds.size() > 1)
+      md += fmt::format(" (mean ± s.d. of packing seeds {})", fmt::join(check.seeds, ", "));
+    else if (several)
+      md += fmt::format(" (packing seed {})", check.seeds.front());
+    md += " | difference |";
+  }
+  md += check.spheres > 0 ? "\n|---|---|---|---|---|---|\n" : "\n|---|---|---|---|\n";
   const Measured& g = r.achieved;
   const char* strain_from = gauge ? "middle half" : "platens";
   const std::string e_name = fmt::format("E (UCS, {}, 10-50 % of sigma_c)", strain_from);
-  md += row(e_name.c_str(), t.young_modulus, g.young_modulus, check.young_modulus, kGPa, "GPa");
+  const Measured &c = check.mean, &sd = check.sd;
+  md += row(e_name.c_str(), t.young_modulus, g.young_modulus, c.young_modulus, sd.young_modulus,
+            kGPa, "GPa");
   const std::string nu_name =
       fmt::format("nu ({}, 10-{:.0f} % of sigma_c)", strain_from, 100 * poisson_fit_to);
-  md += row(nu_name.c_str(), t.poisson_ratio, g.poisson_ratio, check.poisson_ratio, 1.0, "");
-  md += row("sigma_t", t.tensile_strength, g.tensile_strength, check.tensile_strength, kMPa, "MPa");
-  md += row("sigma_c", t.compressive_strength, g.compressive_strength, check.compressive_strength,
-            kMPa, "MPa");
+  md += row(nu_name.c_str(), t.poisson_ratio, g.poisson_ratio, c.poisson_ratio, sd.poisson_ratio,
+            1.0, "");
+  md += row("sigma_t", t.tensile_strength, g.tensile_strength, c.tensile_strength,
+            sd.tensile_strength, kMPa, "MPa");
+  md += row("sigma_c", t.compressive_strength, g.compressive_strength, c.compressive_strength,
+            sd.compressive_strength, kMPa, "MPa");
   if (t.has_envelope() && t.friction_angle_deg)
-    md += row("envelope phi", *t.friction_angle_deg, g.friction_angle_deg, check.friction_angle_deg,
-              1.0, "deg");
+    md += row("envelope phi", *t.friction_angle_deg, g.friction_angle_deg, c.friction_angle_deg,
+              sd.friction_angle_deg, 1.0, "deg");
   if (t.has_envelope() && t.hoek_brown_m)
-    md += row("Hoek-Brown m", *t.hoek_brown_m, g.hoek_brown_m, check.hoek_brown_m, 1.0, "");
+    md += row("Hoek-Brown m", *t.hoek_brown_m, g.hoek_brown_m, c.hoek_brown_m, sd.hoek_brown_m, 1.0,
+              "");
   md += fmt::format("\nParameters: {}.\n\nConfig with these parameters: `{}`.\n",
                     describe(r.params), config_name);
   for (const auto& n : r.notes) md += "\n- " + n;
@@ -577,14 +655,19 @@ int calibrate_command(const CalibrateArgs& a) {
   write_file_atomically((fs::path(out) / "report.md").string(), md);
   write_file_atomically((fs::path(out) / "history.csv").string(), history_csv);
   write_calibration_json((fs::path(out) / "calibration.json").string(), t, r, config_name, specimen,
-                         strain, warnings, a.check_spheres, check);
+                         strain, warnings, check);
   present_results(out, true);
 
   fmt::print("\n{} after {} simulations ({} run, {} reused): the best point, {}\n",
-             r.converged ? "converged" : "NOT converged", r.simulations, sims.runs(), sims.reused(),
+             r.converged ? "converged" : "NOT converged", r.simulations, search_runs, search_reused,
              r.best_point);
   fmt::print("  parameters: {}\n  achieved:   {}\n", describe(r.params), measured(r.achieved, t));
-  if (a.check_spheres > 0) fmt::print("  on {} spheres: {}\n", a.check_spheres, measured(check, t));
+  if (check.spheres > 0)
+    fmt::print("  on {} spheres{}: {}\n", check.spheres,
+               check.seeds.size() > 1
+                   ? fmt::format(", mean of {} packing seeds", check.seeds.size())
+                   : std::string(),
+               measured(check.mean, t));
   for (const auto& n : r.notes) fmt::print("  note: {}\n", n);
   fmt::print("  {}, report.md and report.html in {}\n", config_name, out);
   return r.converged ? 0 : 4;
@@ -608,6 +691,10 @@ void add_calibrate_command(CLI::App& app) {
                   "After the search, rerun the result's tests on a specimen of this many "
                   "spheres (same size) and report the difference")
       ->check(CLI::Range(100, 10000000));
+  cmd->add_option("--check-seeds", a->check_seeds,
+                  "After the search, rerun the result's tests on the packings of these seeds "
+                  "(comma separated; with --check-spheres at that size) and report each and "
+                  "their mean");
   cmd->add_flag("--without-envelope", a->without_envelope,
                 "Calibrate E, nu, sigma_t and sigma_c only (no triaxial tests)");
   cmd->callback([a] { command_exit_code() = calibrate_command(*a); });

@@ -359,6 +359,49 @@ def test_calibration_history_is_machine_readable(results):
     assert "calibrated on 300 spheres" in (d / "report.html").read_text()
 
 
+def test_the_check_on_several_seeds_reports_each_and_their_mean(tmp_path):
+    """--check-seeds: the result's tests again on other packings of the search's size; the
+    check is their mean, and the search's own seed gives the search's own numbers."""
+    (tmp_path / "tiny.toml").write_text(TINY)
+    targets = tmp_path / "targets.toml"
+    targets.write_text('[calibrate]\nbase = "tiny.toml"\nyoung_modulus = 40e9\n'
+                       "poisson_ratio = 0.15\ntensile_strength = 4.5e6\n"
+                       "compressive_strength = 45e6\nmax_simulations = 2\n")
+    out = tmp_path / "calibration"
+    subprocess.run([BINARY, "calibrate", str(targets), "--out", str(out), "--check-seeds", "1,2"],
+                   capture_output=True, text=True)  # one point: not converged, exit 4
+    with open(out / "calibration.json") as f:
+        cal = json.load(f)
+    assert cal["check_spheres"] == 300 and cal["check_seeds"] == [1, 2]
+    peaks, strengths = [], []
+    for seed in (1, 2):
+        ucs, tension = (out / f"check-300-seed-{seed}-{test}" for test in ("ucs", "tension"))
+        assert f"seed = {seed}\n" in (ucs / "config.toml").read_text()
+        with open(ucs / "summary.json") as f:
+            peaks.append(json.load(f)["results"]["peak_stress"])
+        with open(tension / "summary.json") as f:
+            strengths.append(json.load(f)["results"]["peak_stress"])
+    by_seed = cal["check_by_seed"]
+    assert [m["compressive_strength"] for m in by_seed] == pytest.approx(peaks, rel=1e-12)
+    assert [m["tensile_strength"] for m in by_seed] == pytest.approx(strengths, rel=1e-12)
+    # Seed 1 is the search's specimen: the same numbers as the point; seed 2 another packing.
+    assert by_seed[0]["compressive_strength"] == cal["achieved"]["compressive_strength"]
+    assert by_seed[0]["young_modulus"] == cal["achieved"]["young_modulus"]
+    assert by_seed[1]["compressive_strength"] != by_seed[0]["compressive_strength"]
+    assert cal["check"]["compressive_strength"] == pytest.approx(np.mean(peaks), rel=1e-12)
+    assert cal["check_sd"]["compressive_strength"] == pytest.approx(np.std(peaks, ddof=1),
+                                                                    rel=1e-9)
+    assert cal["check"]["tensile_strength"] == pytest.approx(np.mean(strengths), rel=1e-12)
+    report = (out / "report.md").read_text()
+    assert "same parameters, 300 spheres (mean ± s.d. of packing seeds 1, 2)" in report
+    assert "(1 points, 2 simulations: 2 run, 0 reused" in report  # the check's are not the search's
+    # A seed given twice is named, and the finished search is not lost.
+    bad = subprocess.run([BINARY, "calibrate", str(targets), "--out", str(out), "--check-seeds",
+                          "1,2,1"], capture_output=True, text=True)
+    assert bad.returncode != 0 and "seed 1 is given twice" in bad.stderr
+    assert (out / "calibration.json").exists()
+
+
 def test_markdown_tables_become_html_tables():
     import sys
     sys.path.insert(0, os.path.join(ROOT, "scripts"))
