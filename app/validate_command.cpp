@@ -553,7 +553,9 @@ int validate(const ValidateArgs& a) {
       "away or is arrested and the specimen reloads, so that single runs at one rate differ by "
       "up to 15 % when only the time step changes by 2 %, while the rising curve agrees within "
       "0.9 % to 70 % of the peak at every rate (docs/loading_rate.md measures it over four time "
-      "steps and four rates). Commands: `{}` ({:.0f} "
+      "steps and four rates). The triaxial peak at σ3 = 5 MPa scatters by a few per cent too "
+      "(local failures before the peak): docs/loading_rate.md has both rates at three time "
+      "steps. Commands: `{}` ({:.0f} "
       "s), `{}` ({:.0f} s), `{}` ({:.0f} s).",
       run.command("granite-tension-half-rate"), run["granite-tension-half-rate"].get("seconds"),
       run.command("granite-ucs-half-rate"), run["granite-ucs-half-rate"].get("seconds"),
