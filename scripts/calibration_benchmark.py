@@ -80,8 +80,16 @@ half of the UCS specimen, `strain = "gauge"`, the default since that day):
   at 0.29 %); the one pair that peaks at the same strain (the sandstone, interior: 0.363
   and 0.358 %) agrees to 0.7 %. A search on one specimen picks parameters whose
   specimen reached the target, in whichever mode, and a later failure is more often
-  the one that reaches it; a result for other specimens needs σc over several seeds
-  (`rockdem study resolution CONFIG --seeds 1,2,3`), which this benchmark does not do.
+  the one that reaches it; a result for other specimens needs σc over several seeds:
+  `rockdem calibrate ... --check-seeds 1,2,3` (since 2026-12-21; the tables above
+  predate it) reruns the result on the packings of those seeds and gives their mean.
+  The granite's interior search again with it (the same ten simulations, `--threads 1
+  --set specimen.count=4000 --set specimen.coordination_of=interior --check-spheres
+  10000 --check-seeds 1,2,3`, 8 min on the two cores): σc 169.5, 189.2 and 172.0 MPa on the three
+  10 000-sphere packings (peaks at 0.29, 0.33 and 0.28 % strain), mean 176.9 ± 11 MPa
+  (−11.6 %), E 73.0 ± 1.1 GPa (+5.8 %), σt 9.50 ± 0.04 MPa (+2.1 %): the search's
+  point reached 200 MPa in the reload mode (209 MPa at 0.41 %), which the rock its
+  parameters make reaches in one specimen of three.
 - **With the envelope target, on the gauge** (`rockdem calibrate
   examples/calibrate-granite.toml --threads 1 --set specimen.count=4000`: Hoek–Brown m = 28
   over σ3 = 0, 10, 30 MPa, four tests a point, N over all), every target but ν is met at
