@@ -110,15 +110,19 @@ std::vector<std::string> overrides(const MicroParams& p) {
 // Runs (or reuses) one probe of the search.
 class Simulations {
  public:
+  // compression_seeds: the packing seeds of each point's UCS specimens, the
+  // base config's own (seed 0 here means that one) first.
   Simulations(std::string base, std::vector<std::string> set, std::string out,
-              const CalibrationTargets& t, double poisson_fit_to, bool gauge, int threads)
+              const CalibrationTargets& t, double poisson_fit_to, bool gauge, int threads,
+              std::vector<std::uint64_t> compression_seeds)
       : base_(std::move(base)),
         set_(std::move(set)),
         out_(std::move(out)),
         t_(t),
         poisson_fit_to_(poisson_fit_to),
         gauge_(gauge),
-        threads_(threads) {
+        threads_(threads),
+        compression_seeds_(std::move(compression_seeds)) {
     // What the kept results were read with: the targets, and how E and nu
     // are read from them (result.txt keeps the values, not the rule; a
     // search made before weak points read their own sigma_c is not reused).
@@ -170,6 +174,12 @@ class Simulations {
     a.fit_strength = sc;  // a point weaker than the target reads them on its own peak
     jobs.push_back({a, set, dir + "-ucs"});
     jobs.back().set.push_back("test.type=ucs");
+    for (std::size_t k = 1; k < compression_seeds_.size(); ++k) {  // more UCS specimens
+      jobs.push_back({a, set, dir + fmt::format("-ucs-seed-{}", compression_seeds_[k])});
+      jobs.back().set.push_back("test.type=ucs");
+      jobs.back().set.push_back(fmt::format("specimen.seed={}", compression_seeds_[k]));
+    }
+    const std::size_t first_triaxial = jobs.size();
     if (envelope)
       for (double s3 : t_.confining) {
         jobs.push_back({a, set, dir + fmt::format("-triaxial-{:g}MPa", s3 / kMPa)});
@@ -179,19 +189,27 @@ class Simulations {
     const std::vector<RunOutcome> runs = run_all(jobs);
     Measured m = Measured::none();
     m.tensile_strength = runs[0].analysis.peak_stress;
-    const CurveAnalysis& ucs = runs[1].analysis;
-    m.young_modulus = gauge_ ? ucs.gauge_young_modulus : ucs.young_modulus;
-    m.poisson_ratio = gauge_ ? ucs.initial_gauge_poisson_ratio : ucs.initial_poisson_ratio;
-    if (gauge_ && !(std::isfinite(m.young_modulus) && std::isfinite(m.poisson_ratio)))
-      throw Error(fmt::format(
-          "{}-ucs: no gauge reading (E {:.4g}, nu {:.4g}) for calibrate.strain = \"gauge\"; "
-          "strain = \"platens\" reads E and nu from the platens",
-          dir, m.young_modulus, m.poisson_ratio));
-    m.compressive_strength = ucs.peak_stress;
+    // E, nu and sigma_c: the means over the UCS specimens.
+    m.young_modulus = m.poisson_ratio = m.compressive_strength = 0.0;
+    for (std::size_t k = 1; k < first_triaxial; ++k) {
+      const CurveAnalysis& ucs = runs[k].analysis;
+      const double e = gauge_ ? ucs.gauge_young_modulus : ucs.young_modulus;
+      const double nu = gauge_ ? ucs.initial_gauge_poisson_ratio : ucs.initial_poisson_ratio;
+      if (gauge_ && !(std::isfinite(e) && std::isfinite(nu)))
+        throw Error(fmt::format(
+            "{}: no gauge reading (E {:.4g}, nu {:.4g}) for calibrate.strain = \"gauge\"; "
+            "strain = \"platens\" reads E and nu from the platens",
+            jobs[k].dir, e, nu));
+      const auto n = static_cast<double>(first_triaxial - 1);
+      m.young_modulus += e / n;
+      m.poisson_ratio += nu / n;
+      m.compressive_strength += ucs.peak_stress / n;
+    }
     if (envelope) {
-      std::vector<StrengthPoint> pts{{0.0, ucs.peak_stress}};
+      std::vector<StrengthPoint> pts{{0.0, m.compressive_strength}};
       for (std::size_t k = 0; k < t_.confining.size(); ++k)
-        pts.push_back({t_.confining[k], t_.confining[k] + runs[k + 2].analysis.peak_stress});
+        pts.push_back(
+            {t_.confining[k], t_.confining[k] + runs[first_triaxial + k].analysis.peak_stress});
       m.friction_angle_deg = rad_to_deg(fit_mohr_coulomb(pts).friction_angle);
       m.hoek_brown_m = fit_hoek_brown(pts).m;
     }
@@ -291,6 +309,7 @@ class Simulations {
   double poisson_fit_to_;
   bool gauge_;  // E and nu from the gauge's axial strain, not the platens'
   int threads_;
+  std::vector<std::uint64_t> compression_seeds_;
   int count_ = 0, runs_ = 0, reused_ = 0;
   bool stale_ = false;
 };
@@ -333,6 +352,7 @@ void write_calibration_json(const std::string& path, const CalibrationTargets& t
   w.field("strain", strain);  // where E and nu were read: "gauge" or "platens"
   w.field("poisson_limit", t.poisson_limit);
   w.field("max_coordination", t.max_coordination);
+  w.field("compression_specimens", t.compression_specimens);
   w.key("warnings").begin_array();
   for (const auto& x : warnings) w.value(x);
   w.end_array();
@@ -413,6 +433,10 @@ int calibrate_command(const CalibrateArgs& a) {
   t.envelope_tolerance = cfg.number(sec, "envelope_tolerance", 0.10, Range::open(0.0, 0.5));
   t.max_simulations =
       static_cast<int>(cfg.integer(sec, "max_simulations", 25, Range::closed(2, 1000)));
+  // UCS specimens per point: the base config's packing and those of the
+  // next seeds; sigma_c, E and nu are their means.
+  t.compression_specimens =
+      static_cast<int>(cfg.integer(sec, "compression_specimens", 1, Range::closed(1, 20)));
   // nu over 10 % to this fraction of the target sigma_c: 0.25 (default)
   // stays below crack initiation; 0.5 reads it as a lab's tangent at 50 %,
   // first cracks included.
@@ -439,7 +463,7 @@ int calibrate_command(const CalibrateArgs& a) {
   if (t.max_simulations < t.tests_per_point())
     throw Error(fmt::format(
         "{}: max_simulations = {} is below the {} tests of one point of the search (tension, "
-        "UCS and one triaxial test per confinement)",
+        "compression_specimens UCS tests and one triaxial test per confinement)",
         cfg.where(sec, "max_simulations"), t.max_simulations, t.tests_per_point()));
 
   // The check after the search: the result's parameters on specimens of
@@ -456,8 +480,6 @@ int calibrate_command(const CalibrateArgs& a) {
   const std::string out =
       a.out.empty() ? (fs::path("runs") / (fs::path(a.targets).stem().string())).string() : a.out;
   fs::create_directories(out);
-  Simulations sims(base.string(), a.set, out, t, poisson_fit_to, gauge,
-                   a.threads > 0 ? a.threads : -1);
   std::string history =
       "| point | simulations | how chosen | parameters | measured | largest error |\n"
       "|---|---|---|---|---|---|\n";
@@ -468,6 +490,7 @@ int calibrate_command(const CalibrateArgs& a) {
       "friction_angle_deg,hoek_brown_m,error,error_on,error_in_tolerances,best_point\n";
   MicroParams start = initial_guess(t);
   std::vector<std::string> warnings;
+  std::vector<std::uint64_t> compression_seeds;  // of each point's UCS specimens
   std::string specimen;
   double gamma_max = 0.0;
   {  // phi_b: the base config's, which the envelope step (if any) adjusts.
@@ -488,6 +511,14 @@ int calibrate_command(const CalibrateArgs& a) {
       check.spheres = a.check_spheres > 0 ? a.check_spheres : p.count;
       if (check.seeds.empty()) check.seeds = {p.seed};
     }
+    if (t.compression_specimens > 1 && !job.specimen.packing_file.empty())
+      throw Error(fmt::format(
+          "{}: compression_specimens = {} makes packings of other seeds, but {} reads its "
+          "packing from {}",
+          cfg.where(sec, "compression_specimens"), t.compression_specimens, base.string(),
+          job.specimen.packing_file));
+    for (int k = 0; k < t.compression_specimens; ++k)
+      compression_seeds.push_back(p.seed + static_cast<std::uint64_t>(k));
     if (job.specimen.packing_file.empty() && p.count < kResolvedSpheres)
       warnings.push_back(fmt::format(
           "calibrated on {} spheres: below {} spheres this model's UCS depends strongly on the "
@@ -516,6 +547,8 @@ int calibrate_command(const CalibrateArgs& a) {
         std::min(t.max_coordination, std::floor(1e4 * (at_limit - 2.0 / n_counted)) / 1e4);
     start.coordination = std::min(start.coordination, t.max_coordination);
   }
+  Simulations sims(base.string(), a.set, out, t, poisson_fit_to, gauge,
+                   a.threads > 0 ? a.threads : -1, compression_seeds);
   if (t.poisson_out_of_reach())
     warnings.push_back(fmt::format(
         "nu {:.3g} is above what this model's elastic response gives read {} (about {:.2f} "
@@ -617,6 +650,11 @@ int calibrate_command(const CalibrateArgs& a) {
       gauge ? "the axial strain of the specimen's middle half, as strain gauges on a lab "
               "specimen read it (strain = \"gauge\")"
             : "the platens' approach as the axial strain (strain = \"platens\")");
+  if (compression_seeds.size() > 1)
+    md += fmt::format(
+        "Each point's E, nu and sigma_c are the means of its {} UCS specimens (packing seeds "
+        "{}).\n\n",
+        compression_seeds.size(), fmt::join(compression_seeds, ", "));
   for (const auto& x : warnings) md += "**Warning:** " + x + ".\n\n";
   md += "| property | target | achieved | difference |";
   if (check.spheres > 0) {

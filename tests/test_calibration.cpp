@@ -122,6 +122,16 @@ TEST(Calibration, EnvelopeTargetSetsTheFrictionAngle) {
   EXPECT_NEAR(r.params.friction_angle_deg, (50.0 - 20.0) / 0.8, 4.0);
 }
 
+TEST(Calibration, SeveralCompressionSpecimensCountAgainstTheBudget) {
+  CalibrationTargets t;
+  t.compression_specimens = 3;
+  t.max_simulations = 12;
+  EXPECT_EQ(t.tests_per_point(), 4);  // tension and three UCS specimens
+  const CalibrationResult r = calibrate(t, initial_guess(t), stand_in);
+  EXPECT_EQ(r.simulations, 4 * static_cast<int>(r.history.size()));
+  EXPECT_LE(r.simulations, t.max_simulations);
+}
+
 TEST(Calibration, HoekBrownTargetIsReachedByPhiAndN) {
   CalibrationTargets t;
   t.hoek_brown_m = 9.0;  // a marble's: below what phi_b = 25 deg gives at the first guess of N

@@ -402,6 +402,42 @@ def test_the_check_on_several_seeds_reports_each_and_their_mean(tmp_path):
     assert (out / "calibration.json").exists()
 
 
+def test_a_point_on_several_compression_specimens_takes_their_means(tmp_path):
+    """compression_specimens = 2: each point's UCS on the base packing and the next seed's;
+    its sigma_c, E and nu are the two runs' means, and both count against the budget."""
+    (tmp_path / "tiny.toml").write_text(TINY)
+    targets = tmp_path / "targets.toml"
+    targets.write_text('[calibrate]\nbase = "tiny.toml"\nyoung_modulus = 40e9\n'
+                       "poisson_ratio = 0.15\ntensile_strength = 4.5e6\n"
+                       "compressive_strength = 45e6\nmax_simulations = 3\n"
+                       "compression_specimens = 2\n")
+    out = tmp_path / "calibration"
+    subprocess.run([BINARY, "calibrate", str(targets), "--out", str(out)], capture_output=True,
+                   text=True)  # one point of three tests: not converged, exit 4
+    with open(out / "calibration.json") as f:
+        cal = json.load(f)
+    assert cal["simulations"] == 3 and cal["points"] == 1 and cal["compression_specimens"] == 2
+    runs = []
+    for name, seed in (("point-01-ucs", 1), ("point-01-ucs-seed-2", 2)):
+        assert f"seed = {seed}\n" in (out / name / "config.toml").read_text()
+        with open(out / name / "summary.json") as f:
+            runs.append(json.load(f)["results"])
+    assert runs[0]["peak_stress"] != runs[1]["peak_stress"]
+    got = cal["achieved"]
+    assert got["compressive_strength"] == pytest.approx(
+        np.mean([r["peak_stress"] for r in runs]), rel=1e-12)
+    assert got["young_modulus"] == pytest.approx(
+        np.mean([r["gauge_young_modulus"] for r in runs]), rel=1e-12)
+    assert got["poisson_ratio"] == pytest.approx(
+        np.mean([r["initial_gauge_poisson_ratio"] for r in runs]), rel=1e-12)
+    assert "means of its 2 UCS specimens (packing seeds 1, 2)" in (out / "report.md").read_text()
+    # Fewer simulations than one point takes is named, before anything runs.
+    targets.write_text(targets.read_text().replace("max_simulations = 3", "max_simulations = 2"))
+    bad = subprocess.run([BINARY, "calibrate", str(targets), "--out", str(tmp_path / "b")],
+                         capture_output=True, text=True)
+    assert bad.returncode != 0 and "is below the 3 tests of one point" in bad.stderr
+
+
 def test_markdown_tables_become_html_tables():
     import sys
     sys.path.insert(0, os.path.join(ROOT, "scripts"))

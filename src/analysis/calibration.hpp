@@ -35,7 +35,11 @@ struct CalibrationTargets {
   double tolerance = 0.05;           // relative, on E, sigma_t and sigma_c
   double poisson_tolerance = 0.10;   // relative, on nu (a noisier measurement)
   double envelope_tolerance = 0.10;  // relative, on m or the friction angle
-  int max_simulations = 25;          // lab tests in all (a point is 2 + confinements)
+  int max_simulations = 25;          // lab tests in all (a point: tests_per_point())
+  // UCS specimens per point (packings of several seeds): sigma_c, E and nu
+  // of a point are their means. One specimen's sigma_c is one of two
+  // failure modes 10-30 % apart (docs/resolution.md).
+  int compression_specimens = 1;
   // > 0: the highest nu the model can give where nu is read (the elastic
   // response of bonded spheres stays below 0.25). A target whose tolerance
   // band lies wholly above it is a secondary one: aimed at this value with
@@ -60,7 +64,7 @@ struct CalibrationTargets {
 
   bool has_envelope() const { return (friction_angle_deg || hoek_brown_m) && !confining.empty(); }
   int tests_per_point() const {
-    return 2 + (has_envelope() ? static_cast<int>(confining.size()) : 0);
+    return 1 + compression_specimens + (has_envelope() ? static_cast<int>(confining.size()) : 0);
   }
 };
 
