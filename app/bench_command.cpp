@@ -124,9 +124,12 @@ void add_bench_command(CLI::App& app) {
       app.add_subcommand("bench", "Time the fixed workload (10 000 spheres, gamma 1.5)");
   cmd->add_option("--count", a->count, "Spheres of the base packing")->capture_default_str();
   cmd->add_option("--tile", a->tile, "Copies of the packing along x,y,z")->capture_default_str();
-  cmd->add_option("--steps", a->steps, "Steps timed per run")->capture_default_str();
+  cmd->add_option("--steps", a->steps, "Steps timed per run")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40))
+      ->capture_default_str();
   cmd->add_option("--repeat", a->repeat,
                   "Runs per thread count, the counts in turn (median reported)")
+      ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   cmd->add_option("--threads", a->threads, "Thread counts to time")->capture_default_str();
   cmd->callback([a] { command_exit_code() = bench(*a); });

@@ -145,14 +145,15 @@ class Simulations {
   // tests of an envelope target) of these parameters, side by side.
   Measured operator()(const MicroParams& p, bool envelope) {
     ++count_;
-    return measure(p, envelope, (fs::path(out_) / fmt::format("point-{:02d}", count_)).string(),
-                   {});
+    return measure(p, envelope, (fs::path(out_) / fmt::format("point-{:02d}", count_)).string(), {},
+                   compression_seeds_.size());
   }
 
   // The same tests with more --set values (a check on another specimen),
-  // in directories DIR-tension, DIR-ucs, DIR-triaxial-*.
+  // in directories DIR-tension, DIR-ucs (DIR-ucs-seed-S for the next
+  // compression specimens), DIR-triaxial-*.
   Measured measure(const MicroParams& p, bool envelope, const std::string& dir,
-                   const std::vector<std::string>& more) {
+                   const std::vector<std::string>& more, std::size_t compression_specimens) {
     std::vector<std::string> set = set_;
     for (const auto& s : more) set.push_back(s);
     for (const auto& s : overrides(p)) set.push_back(s);
@@ -174,7 +175,7 @@ class Simulations {
     a.fit_strength = sc;  // a point weaker than the target reads them on its own peak
     jobs.push_back({a, set, dir + "-ucs"});
     jobs.back().set.push_back("test.type=ucs");
-    for (std::size_t k = 1; k < compression_seeds_.size(); ++k) {  // more UCS specimens
+    for (std::size_t k = 1; k < compression_specimens; ++k) {  // more UCS specimens
       jobs.push_back({a, set, dir + fmt::format("-ucs-seed-{}", compression_seeds_[k])});
       jobs.back().set.push_back("test.type=ucs");
       jobs.back().set.push_back(fmt::format("specimen.seed={}", compression_seeds_[k]));
@@ -621,9 +622,11 @@ int calibrate_command(const CalibrateArgs& a) {
     std::fflush(stdout);
     const std::string dir = several ? fmt::format("check-{}-seed-{}", check.spheres, seed)
                                     : fmt::format("check-{}", check.spheres);
+    // (One UCS specimen each: the check's seeds are its specimens.)
     check.by_seed.push_back(sims.measure(
         r.params, t.has_envelope(), (fs::path(out) / dir).string(),
-        {fmt::format("specimen.count={}", check.spheres), fmt::format("specimen.seed={}", seed)}));
+        {fmt::format("specimen.count={}", check.spheres), fmt::format("specimen.seed={}", seed)},
+        1));
     if (several) fmt::print("  seed {}: {}\n", seed, measured(check.by_seed.back(), t));
   }
   if (check.spheres > 0) summarise(check);

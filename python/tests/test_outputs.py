@@ -412,8 +412,8 @@ def test_a_point_on_several_compression_specimens_takes_their_means(tmp_path):
                        "compressive_strength = 45e6\nmax_simulations = 3\n"
                        "compression_specimens = 2\n")
     out = tmp_path / "calibration"
-    subprocess.run([BINARY, "calibrate", str(targets), "--out", str(out)], capture_output=True,
-                   text=True)  # one point of three tests: not converged, exit 4
+    subprocess.run([BINARY, "calibrate", str(targets), "--out", str(out), "--check-seeds", "1"],
+                   capture_output=True, text=True)  # one point of three tests: not converged, exit 4
     with open(out / "calibration.json") as f:
         cal = json.load(f)
     assert cal["simulations"] == 3 and cal["points"] == 1 and cal["compression_specimens"] == 2
@@ -431,6 +431,9 @@ def test_a_point_on_several_compression_specimens_takes_their_means(tmp_path):
     assert got["poisson_ratio"] == pytest.approx(
         np.mean([r["initial_gauge_poisson_ratio"] for r in runs]), rel=1e-12)
     assert "means of its 2 UCS specimens (packing seeds 1, 2)" in (out / "report.md").read_text()
+    # The check's seeds are its specimens: seed 1 is one UCS, the point's first one.
+    assert not list(out.glob("check-*-ucs-seed-*"))
+    assert cal["check"]["compressive_strength"] == runs[0]["peak_stress"]
     # Fewer simulations than one point takes is named, before anything runs.
     targets.write_text(targets.read_text().replace("max_simulations = 3", "max_simulations = 2"))
     bad = subprocess.run([BINARY, "calibrate", str(targets), "--out", str(tmp_path / "b")],
