@@ -90,6 +90,18 @@ half of the UCS specimen, `strain = "gauge"`, the default since that day):
   (−11.6 %), E 73.0 ± 1.1 GPa (+5.8 %), σt 9.50 ± 0.04 MPa (+2.1 %): the search's
   point reached 200 MPa in the reload mode (209 MPa at 0.41 %), which the rock its
   parameters make reaches in one specimen of three.
+- **Each point on two UCS specimens** (`compression_specimens = 2` in the targets, the
+  same command otherwise; 14 min): every point's σc, E and ν are the means of the base
+  packing and the next seed's, three tests a point, eight points in 25 simulations. Not
+  converged: the best, point 5, is E −3.5 %, σt +0.1 %, σc 189.9 MPa (−5.1 %; its two
+  specimens 201.6 MPa at 0.48 % and 178.2 at 0.37 %). On the three 10 000-sphere
+  packings: σc 166.7, 187.4, 194.9 MPa, mean 183.0 MPa (−8.5 % against the target,
+  −3.6 % against the point's 189.9; the one-specimen search above: −15.5 %), E +0.8 %,
+  σt +2.3 %. The two-specimen mean predicts the finer rock within 5 %; what stops the
+  search is that it still scatters by more than the 5 % tolerance between nearby
+  parameters (points 5 to 8, c 231–331 MPa at the same N: 166–217 MPa, not in the order
+  of c). A search that meets σc within 5 % on the mean of more specimens needs more
+  than 25 simulations.
 - **With the envelope target, on the gauge** (`rockdem calibrate
   examples/calibrate-granite.toml --threads 1 --set specimen.count=4000`: Hoek–Brown m = 28
   over σ3 = 0, 10, 30 MPa, four tests a point, N over all), every target but ν is met at
