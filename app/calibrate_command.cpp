@@ -623,10 +623,10 @@ int calibrate_command(const CalibrateArgs& a) {
     const std::string dir = several ? fmt::format("check-{}-seed-{}", check.spheres, seed)
                                     : fmt::format("check-{}", check.spheres);
     // (One UCS specimen each: the check's seeds are its specimens.)
-    check.by_seed.push_back(sims.measure(
-        r.params, t.has_envelope(), (fs::path(out) / dir).string(),
-        {fmt::format("specimen.count={}", check.spheres), fmt::format("specimen.seed={}", seed)},
-        1));
+    std::vector<std::string> more{fmt::format("specimen.count={}", check.spheres)};
+    if (several) more.push_back(fmt::format("specimen.seed={}", seed));
+    check.by_seed.push_back(
+        sims.measure(r.params, t.has_envelope(), (fs::path(out) / dir).string(), more, 1));
     if (several) fmt::print("  seed {}: {}\n", seed, measured(check.by_seed.back(), t));
   }
   if (check.spheres > 0) summarise(check);

@@ -349,6 +349,8 @@ def test_calibration_history_is_machine_readable(results):
     with open(d / "check-400-ucs" / "summary.json") as f:
         check_ucs = json.load(f)
     assert check_ucs["specimen"]["particles"] == 400
+    # Without --check-seeds the check's runs are those of older searches (a rerun reuses them).
+    assert "specimen.seed" not in (d / "check-400-ucs" / "overrides.txt").read_text()
     assert cal["check"]["compressive_strength"] == pytest.approx(
         check_ucs["results"]["peak_stress"], rel=1e-12)
     assert cal["check"]["compressive_strength"] != cal["achieved"]["compressive_strength"]
