@@ -5,7 +5,6 @@
 // farm and kept in the output directory, so that an interrupted search
 // resumes where it stopped.
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -79,22 +78,17 @@ struct CheckResult {
 };
 
 void summarise(CheckResult& c) {
-  auto fields = [](Measured& m) {
-    return std::array<double*, 6>{&m.young_modulus,      &m.poisson_ratio,
-                                  &m.tensile_strength,   &m.compressive_strength,
-                                  &m.friction_angle_deg, &m.hoek_brown_m};
-  };
-  auto mean = fields(c.mean), sd = fields(c.sd);
-  for (std::size_t f = 0; f < mean.size(); ++f) {
-    std::vector<double> v;
-    for (Measured m : c.by_seed) v.push_back(*fields(m)[f]);
+  const auto n = static_cast<double>(c.by_seed.size());
+  for (double Measured::*f :
+       {&Measured::young_modulus, &Measured::poisson_ratio, &Measured::tensile_strength,
+        &Measured::compressive_strength, &Measured::friction_angle_deg, &Measured::hoek_brown_m}) {
     double sum = 0.0;
-    for (double x : v) sum += x;
-    *mean[f] = sum / static_cast<double>(v.size());
+    for (const Measured& m : c.by_seed) sum += m.*f;
+    const double mean = sum / n;
     double sq = 0.0;
-    for (double x : v) sq += (x - *mean[f]) * (x - *mean[f]);
-    *sd[f] = v.size() > 1 ? std::sqrt(sq / static_cast<double>(v.size() - 1))
-                          : std::numeric_limits<double>::quiet_NaN();
+    for (const Measured& m : c.by_seed) sq += (m.*f - mean) * (m.*f - mean);
+    c.mean.*f = mean;
+    c.sd.*f = n > 1 ? std::sqrt(sq / (n - 1)) : std::numeric_limits<double>::quiet_NaN();
   }
 }
 
