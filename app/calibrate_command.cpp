@@ -105,7 +105,7 @@ std::vector<std::string> overrides(const MicroParams& p) {
 class Simulations {
  public:
   // compression_seeds: the packing seeds of each point's UCS specimens, the
-  // base config's own (seed 0 here means that one) first.
+  // base config's own first.
   Simulations(std::string base, std::vector<std::string> set, std::string out,
               const CalibrationTargets& t, double poisson_fit_to, bool gauge, int threads,
               std::vector<std::uint64_t> compression_seeds)
@@ -140,14 +140,14 @@ class Simulations {
   Measured operator()(const MicroParams& p, bool envelope) {
     ++count_;
     return measure(p, envelope, (fs::path(out_) / fmt::format("point-{:02d}", count_)).string(), {},
-                   compression_seeds_.size());
+                   true);
   }
 
   // The same tests with more --set values (a check on another specimen),
-  // in directories DIR-tension, DIR-ucs (DIR-ucs-seed-S for the next
-  // compression specimens), DIR-triaxial-*.
+  // in directories DIR-tension, DIR-ucs (with every_specimen, DIR-ucs-seed-S
+  // for the point's other compression specimens), DIR-triaxial-*.
   Measured measure(const MicroParams& p, bool envelope, const std::string& dir,
-                   const std::vector<std::string>& more, std::size_t compression_specimens) {
+                   const std::vector<std::string>& more, bool every_specimen) {
     std::vector<std::string> set = set_;
     for (const auto& s : more) set.push_back(s);
     for (const auto& s : overrides(p)) set.push_back(s);
@@ -169,7 +169,7 @@ class Simulations {
     a.fit_strength = sc;  // a point weaker than the target reads them on its own peak
     jobs.push_back({a, set, dir + "-ucs"});
     jobs.back().set.push_back("test.type=ucs");
-    for (std::size_t k = 1; k < compression_specimens; ++k) {  // more UCS specimens
+    for (std::size_t k = 1; every_specimen && k < compression_seeds_.size(); ++k) {
       jobs.push_back({a, set, dir + fmt::format("-ucs-seed-{}", compression_seeds_[k])});
       jobs.back().set.push_back("test.type=ucs");
       jobs.back().set.push_back(fmt::format("specimen.seed={}", compression_seeds_[k]));
@@ -620,7 +620,7 @@ int calibrate_command(const CalibrateArgs& a) {
     std::vector<std::string> more{fmt::format("specimen.count={}", check.spheres)};
     if (several) more.push_back(fmt::format("specimen.seed={}", seed));
     check.by_seed.push_back(
-        sims.measure(r.params, t.has_envelope(), (fs::path(out) / dir).string(), more, 1));
+        sims.measure(r.params, t.has_envelope(), (fs::path(out) / dir).string(), more, false));
     if (several) fmt::print("  seed {}: {}\n", seed, measured(check.by_seed.back(), t));
   }
   if (check.spheres > 0) summarise(check);
