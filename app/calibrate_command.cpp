@@ -637,12 +637,12 @@ int calibrate_command(const CalibrateArgs& a) {
     return line + "\n";
   };
   std::string md = fmt::format(
-      "# Calibration of {}\n\n{} ({} points, {} simulations: {} run, {} reused "
+      "# Calibration of {}\n\n{} ({} point{}, {} simulations: {} run, {} reused "
       "from an earlier run of the search), on the base config's specimen: {}. The result is "
       "point {}, the best of the search (largest error {:.1f} %, on {}). E and nu are read "
       "with {}.\n\n",
       base.filename().string(), r.converged ? "Converged" : "Did not converge", r.history.size(),
-      r.simulations, search_runs, search_reused, specimen, r.best_point, 100 * r.error.relative,
+      r.history.size() == 1 ? "" : "s", r.simulations, search_runs, search_reused, specimen, r.best_point, 100 * r.error.relative,
       r.error.on,
       gauge ? "the axial strain of the specimen's middle half, as strain gauges on a lab "
               "specimen read it (strain = \"gauge\")"

@@ -396,7 +396,7 @@ def test_the_check_on_several_seeds_reports_each_and_their_mean(tmp_path):
     assert cal["check"]["tensile_strength"] == pytest.approx(np.mean(strengths), rel=1e-12)
     report = (out / "report.md").read_text()
     assert "same parameters, 300 spheres (mean ± s.d. of packing seeds 1, 2)" in report
-    assert "(1 points, 2 simulations: 2 run, 0 reused" in report  # the check's are not the search's
+    assert "(1 point, 2 simulations: 2 run, 0 reused" in report  # the check's are not the search's
     # A seed given twice is named, and the finished search is not lost.
     bad = subprocess.run([BINARY, "calibrate", str(targets), "--out", str(out), "--check-seeds",
                           "1,2,1"], capture_output=True, text=True)
