@@ -101,6 +101,7 @@ int bench(const BenchArgs& a) {
   }
   if (threads.size() >= 2) {
     std::vector<double> ratios;
+    ratios.reserve(static_cast<std::size_t>(a.repeat));
     for (int r = 0; r < a.repeat; ++r)
       ratios.push_back(runs.front().per_step[r] / runs.back().per_step[r]);
     fmt::print(

@@ -275,7 +275,7 @@ class Simulations {
     // (config.toml's comments name the thread count, which changes no result.)
     const std::string config = without_comment_lines(c.resolved_toml());
     for (const auto& entry : fs::directory_iterator(out_)) {
-      const fs::path d = entry.path();
+      const fs::path& d = entry.path();
       if (!entry.is_directory() || read_text_if_any((d / "overrides.txt").string()) != key ||
           without_comment_lines(read_text_if_any((d / "config.toml").string())) != config)
         continue;

@@ -241,6 +241,7 @@ std::vector<double> Config::numbers(std::string_view section, std::string_view k
     }
   }
   std::vector<std::string> items;
+  items.reserve(x.size());
   for (double v : x) items.push_back(fmt::format("{:.12g}", v));
   const std::string list = fmt::format("[{}]", fmt::join(items, ", "));
   remember(section, key, list, list);

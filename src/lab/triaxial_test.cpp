@@ -64,7 +64,8 @@ void TriaxialTest::setup(Simulation& sim) {
 
 double TriaxialTest::extent(const Simulation& sim, int axis) const {
   const auto& w = sim.walls();
-  return w[first_wall_ + 2 * axis + 1].position - w[first_wall_ + 2 * axis].position;
+  const std::size_t low = first_wall_ + 2 * static_cast<std::size_t>(axis);
+  return w[low + 1].position - w[low].position;
 }
 
 double TriaxialTest::area(const Simulation& sim, int axis) const {
