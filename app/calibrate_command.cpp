@@ -642,8 +642,8 @@ int calibrate_command(const CalibrateArgs& a) {
       "point {}, the best of the search (largest error {:.1f} %, on {}). E and nu are read "
       "with {}.\n\n",
       base.filename().string(), r.converged ? "Converged" : "Did not converge", r.history.size(),
-      r.history.size() == 1 ? "" : "s", r.simulations, search_runs, search_reused, specimen, r.best_point, 100 * r.error.relative,
-      r.error.on,
+      r.history.size() == 1 ? "" : "s", r.simulations, search_runs, search_reused, specimen,
+      r.best_point, 100 * r.error.relative, r.error.on,
       gauge ? "the axial strain of the specimen's middle half, as strain gauges on a lab "
               "specimen read it (strain = \"gauge\")"
             : "the platens' approach as the axial strain (strain = \"platens\")");

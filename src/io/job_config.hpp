@@ -28,7 +28,7 @@ struct SpecimenConfig {
 struct OutputConfig {
   std::string dir;          // results directory; empty: from the config name
   double vtk_strain = 0.0;  // axial strain between VTK frames; 0 = no VTK
-  bool plots = true;  // figures in the results directory (report.html is always written)
+  bool plots = true;        // figures in the results directory (report.html is always written)
   double checkpoint_minutes = 10.0;    // wall time between checkpoints; 0 = none on schedule
   std::uint64_t checkpoint_steps = 0;  // steps between checkpoints; 0 = none on schedule
 };
