@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The style checks DESIGN.md asks for, kept out of the test suite because
-# clang-tidy takes about 5 minutes on 2 cores:
+# clang-tidy takes about 3 minutes on 2 cores:
 #   - clang-format (.clang-format) on every tracked C++ file: prints the
 #     files that differ from it (fix with `clang-format -i FILE`);
 #   - clang-tidy (.clang-tidy: bugprone-* and performance-*) on src/ and
