@@ -5,24 +5,13 @@
 #     files that differ from it (fix with `clang-format -i FILE`);
 #   - clang-tidy (.clang-tidy: bugprone-* and performance-*) on src/ and
 #     app/, with the compile commands of the build in ./build.
-# Exit 0 only when both are clean. Installs clang-format and clang-tidy
-# (Debian) when missing, and builds first when there is no build.
+# Exit 0 only when both are clean. scripts/setup.sh installs both (with
+# the rest of what rockdem needs) and makes the build whose compile
+# commands clang-tidy reads.
 #   bash scripts/lint.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
-
-missing=()
-for p in clang-format clang-tidy; do
-  command -v "$p" >/dev/null 2>&1 || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  sudo=""
-  [ "$(id -u)" -eq 0 ] || sudo="sudo"
-  export DEBIAN_FRONTEND=noninteractive
-  $sudo apt-get install -y --no-install-recommends "${missing[@]}" ||
-    { $sudo apt-get update && $sudo apt-get install -y --no-install-recommends "${missing[@]}"; }
-fi
-[ -f build/compile_commands.json ] || bash scripts/setup.sh
+bash scripts/setup.sh
 
 status=0
 unformatted=$(git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run 2>&1 |
