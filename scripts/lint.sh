@@ -3,8 +3,8 @@
 # clang-tidy takes about 3 minutes on 2 cores:
 #   - clang-format (.clang-format) on every tracked C++ file: prints the
 #     files that differ from it (fix with `clang-format -i FILE`);
-#   - clang-tidy (.clang-tidy: bugprone-* and performance-*) on src/ and
-#     app/, with the compile commands of the build in ./build.
+#   - clang-tidy (.clang-tidy: bugprone-* and performance-*) on src/,
+#     app/, mpi/ and python/, with the compile commands of the build in ./build.
 # Exit 0 only when both are clean. scripts/setup.sh installs both (with
 # the rest of what rockdem needs) and makes the build whose compile
 # commands clang-tidy reads.
@@ -24,7 +24,7 @@ fi
 
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
-ls src/*/*.cpp app/*.cpp | xargs -P "$(nproc)" -n 1 clang-tidy -p build --quiet >"$log" 2>/dev/null || true
+ls src/*/*.cpp app/*.cpp mpi/*.cpp python/*.cpp | xargs -P "$(nproc)" -n 1 clang-tidy -p build --quiet >"$log" 2>/dev/null || true
 if grep -q "warning:\|error:" "$log"; then
   echo "lint: clang-tidy:"
   grep -A 3 "warning:\|error:" "$log"
