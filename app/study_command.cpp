@@ -9,11 +9,17 @@
 // against the specimen size, beside the size effect of real rock, Hoek and
 // Brown's sigma_c(d) = sigma_c(50 mm) (50 mm / d)^0.18.
 // Every run is a `rockdem run` into its own directory, kept and reused when
-// the command is run again with the same config (--fresh: all anew).
+// the command is run again with the same config (--fresh: all anew). The
+// table and figure hold every finished run of the study in its directory:
+// a study run again with other counts, widths or seeds adds to them.
+#include <algorithm>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 #include <map>
+#include <regex>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -169,6 +175,20 @@ int series_study(const StudyArgs& a, bool size) {
     std::uint64_t seed;
     RunNumbers r;
     bool reused = false, finished = false;
+    bool earlier = false;  // not in this invocation's grid: a run an earlier one left
+  };
+  auto run_set = [&](const StudySpecimen& sp, std::uint64_t seed, const std::string& test) {
+    std::vector<std::string> set = a.set;
+    set.insert(set.end(), sp.set.begin(), sp.set.end());
+    set.push_back(fmt::format("specimen.seed={}", seed));
+    set.push_back("test.type=" + test);
+    return set;
+  };
+  // Finished in dir with the config c (the one the study would run there)?
+  auto finished_as = [&](const fs::path& dir, const Config& c, RunNumbers& r) {
+    return read_numbers(dir / "result.txt", r) &&
+           without_comment_lines(read_text_if_any((dir / "config.toml").string())) ==
+               without_comment_lines(c.resolved_toml());
   };
   std::vector<Row> rows;
   std::vector<RunJob> todo;
@@ -176,20 +196,20 @@ int series_study(const StudyArgs& a, bool size) {
   for (const StudySpecimen& sp : specimens)
     for (std::uint64_t seed : seeds)
       for (const std::string& test : tests) {
-        Row row{
-            fmt::format("{}-seed{}-{}", sp.name, seed, test), test, &sp, seed, {}, false, false};
+        Row row{fmt::format("{}-seed{}-{}", sp.name, seed, test), test, &sp, seed, {}};
         const fs::path dir = fs::path(out) / row.name;
-        std::vector<std::string> set = a.set;
-        set.insert(set.end(), sp.set.begin(), sp.set.end());
-        set.push_back(fmt::format("specimen.seed={}", seed));
-        set.push_back("test.type=" + test);
+        const std::vector<std::string> set = run_set(sp, seed, test);
         Config c = Config::load(a.config, set);
         const JobConfig jc = read_job_config(c);
         c.reject_unknown();
-        row.reused = row.finished =
-            !a.fresh && read_numbers(dir / "result.txt", row.r) &&
-            without_comment_lines(read_text_if_any((dir / "config.toml").string())) ==
-                without_comment_lines(c.resolved_toml());
+        row.reused = row.finished = !a.fresh && finished_as(dir, c, row.r);
+        RunNumbers other;
+        if (!row.reused && !a.fresh && read_numbers(dir / "result.txt", other))
+          throw Error(fmt::format(
+              "{} holds a finished run of another configuration (its config.toml differs from "
+              "this study's for that run): give the study another --out, or --fresh to replace "
+              "the runs of its grid",
+              dir.string()));
         if (!row.reused) {
           fs::remove(dir / "result.txt");  // an interrupted run leaves nothing that looks finished
           // One at a time, before the runs: the packing cache is shared.
@@ -213,7 +233,40 @@ int series_study(const StudyArgs& a, bool size) {
         }
         rows.push_back(std::move(row));
       }
-  std::size_t done = 0, reused = 0;
+  // The study's runs that earlier invocations left in the directory with
+  // other counts (widths) or seeds, finished with the config this one would
+  // give them: they stay in the table and figure (a study extended by a few
+  // seeds at one resolution keeps the rest). --fresh tabulates its grid only.
+  std::deque<StudySpecimen> earlier_specimens;  // stable addresses for the rows
+  if (!a.fresh) {
+    const std::regex named(size ? R"(w([0-9.]+)mm-seed([0-9]+)-(tension|ucs|triaxial))"
+                                : R"(n([0-9]+)-seed([0-9]+)-(tension|ucs|triaxial))");
+    std::vector<fs::path> dirs;
+    for (const fs::directory_entry& e : fs::directory_iterator(out))
+      if (e.is_directory()) dirs.push_back(e.path());
+    std::sort(dirs.begin(), dirs.end());
+    for (const fs::path& dir : dirs) {
+      const std::string name = dir.filename().string();
+      std::smatch m;
+      if (!std::regex_match(name, m, named)) continue;
+      if (std::any_of(rows.begin(), rows.end(), [&](const Row& r) { return r.name == name; }))
+        continue;
+      std::vector<StudySpecimen> sp =
+          size ? size_specimens(fmt::format("{}", std::stod(m[1]) / 1e3), packing)
+               : resolution_specimens(m[1].str(), packing.shape.wx);
+      if (sp.size() != 1 || sp[0].name + "-" != name.substr(0, sp[0].name.size() + 1)) continue;
+      const std::uint64_t seed = std::stoull(m[2]);
+      Config c = Config::load(a.config, run_set(sp[0], seed, m[3].str()));
+      read_job_config(c);  // resolves the defaults, as for a run of the grid
+      Row row{name, m[3].str(), nullptr, seed, {}};
+      if (!finished_as(dir, c, row.r)) continue;  // another config's run: not this study's
+      earlier_specimens.push_back(std::move(sp[0]));
+      row.specimen = &earlier_specimens.back();
+      row.reused = row.finished = row.earlier = true;
+      rows.push_back(std::move(row));
+    }
+  }
+  std::size_t done = 0, reused = 0, earlier = 0;
   auto show = [&](const Row& row) {
     ++done;
     // Uniform radii in [Rmin, Rmax]: the mean diameter is Rmin + Rmax.
@@ -221,12 +274,15 @@ int series_study(const StudyArgs& a, bool size) {
     fmt::print(
         "  [{}/{}] {}: {} spheres, {:.1f} across, E {:.1f} GPa, nu {:.3f}, peak {:.2f} MPa{}\n",
         done, rows.size(), row.name, r.particles, row.specimen->width / (r.rmin + r.rmax),
-        r.young_modulus / kGPa, r.poisson_ratio, r.peak / kMPa, row.reused ? " (reused)" : "");
+        r.young_modulus / kGPa, r.poisson_ratio, r.peak / kMPa,
+        row.earlier  ? " (an earlier run)"
+        : row.reused ? " (reused)"
+                     : "");
     std::fflush(stdout);
   };
   for (const Row& row : rows)
     if (row.reused) {
-      ++reused;
+      ++(row.earlier ? earlier : reused);
       show(row);
     }
   bool interrupted = false;
@@ -263,6 +319,16 @@ int series_study(const StudyArgs& a, bool size) {
       "spheres,seed,test,particles,width,particles_across,young_modulus,poisson_ratio,"
       "peak_stress,steps,wall_seconds,gamma_int,coordination,interior_coordination,"
       "gauge_young_modulus,dir\n";
+  // In the order of the specimens, then seeds (earlier runs among the new).
+  const auto test_rank = [&](const std::string& t) {
+    return t == "tension" ? 0 : t == "ucs" ? 1 : 2;
+  };
+  std::stable_sort(rows.begin(), rows.end(), [&](const Row& x, const Row& y) {
+    const auto key = [&](const Row& r) {
+      return std::tuple(r.specimen->width, r.specimen->count, r.seed, test_rank(r.test));
+    };
+    return key(x) < key(y);
+  });
   for (const Row& row : rows) {
     if (!row.finished) continue;
     const RunNumbers& r = row.r;
@@ -280,8 +346,9 @@ int series_study(const StudyArgs& a, bool size) {
                   size ? "size, count, seed and test are" : "count, seed and test are") +
           base.resolved_toml());
   present_results(out, true);
-  fmt::print("{0}.csv, {0}.png and report.html in {1} ({2} runs, {3} reused)\n", kind, out, done,
-             reused);
+  fmt::print("{0}.csv, {0}.png and report.html in {1} ({2} runs, {3} reused{4})\n", kind, out,
+             done - earlier, reused,
+             earlier > 0 ? fmt::format(", {} from earlier runs of the study", earlier) : "");
   throw_if_any_failed(failures, rows.size(), "runs", out);
   return 0;
 }

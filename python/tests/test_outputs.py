@@ -231,6 +231,39 @@ def test_the_resolution_study_tabulates_the_seeds_and_reuses_its_runs(results):
     assert (d / "resolution.csv").read_text().count("\n") == 9
 
 
+def test_a_study_run_again_with_other_seeds_keeps_the_runs_it_has(results, tmp_path):
+    d = tmp_path / "study"
+    shutil.copytree(results / "study", d)
+    cfg = str(results / "tiny.toml")
+    before = (d / "resolution.csv").read_text()
+    more = rockdem("study", "resolution", cfg, "--counts", "400", "--seeds", "3", "--out", str(d), "--quiet")
+    assert "2 runs, 0 reused, 8 from earlier runs of the study" in more.stdout
+    with open(d / "resolution.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert [(int(r["spheres"]), int(r["seed"]), r["test"]) for r in rows] == [
+        (n, s, t) for n, seeds in ((300, (1, 2)), (400, (1, 2, 3))) for s in seeds for t in ("tension", "ucs")]
+    for line in before.splitlines()[1:]:  # the earlier runs' rows, unchanged
+        assert line in (d / "resolution.csv").read_text()
+    page = (d / "report.html").read_text()
+    sc400 = np.mean([float(r["peak_stress"]) for r in rows if r["spheres"] == "400" and r["test"] == "ucs"])
+    assert f"{sc400 * 1e-6:.3g} ± " in page  # the finest's mean over its three seeds
+    # A run of another config in the same place is not replaced, and not tabulated.
+    result = (d / "n400-seed1-ucs" / "result.txt").read_text()
+    other = subprocess.run([BINARY, "study", "resolution", cfg, "--counts", "400", "--seeds", "1", "--out", str(d),
+                            "--quiet", "--set", "material.tensile_strength=5e6"], capture_output=True, text=True)
+    assert other.returncode != 0
+    assert "n400-seed1-tension holds a finished run of another configuration" in other.stderr
+    assert (d / "n400-seed1-ucs" / "result.txt").read_text() == result
+    assert len(list(csv.DictReader(open(d / "resolution.csv")))) == 10
+    # --fresh tabulates its own grid only (and reruns it: the same bits).
+    fresh = rockdem("study", "resolution", cfg, "--counts", "400", "--seeds", "3", "--out", str(d), "--quiet",
+                    "--fresh")
+    assert "2 runs, 0 reused)" in fresh.stdout
+    rerun = list(csv.DictReader(open(d / "resolution.csv")))
+    assert [(r["seed"], r["test"], r["peak_stress"]) for r in rerun] == [
+        (r["seed"], r["test"], r["peak_stress"]) for r in rows if r["spheres"] == "400" and r["seed"] == "3"]
+
+
 def test_the_size_study_scales_the_specimen_at_a_fixed_grain_size(results):
     d = results / "size"
     with open(d / "size.csv") as f:
