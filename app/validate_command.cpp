@@ -639,7 +639,8 @@ int validate(const ValidateArgs& a) {
       "Hoek–Brown fit to σ3 ≤ 60 MPa: σc {:.0f} MPa, m {:.1f} (laboratory: 224 MPa, m = 28). "
       "Bilinear fit: slope {:.2f} below σ3 = {:.0f} MPa, {:.2f} above (paper: the slope "
       "changes near the UCS, ≈ 190 MPa). At 300 MPa, at the peak: {:.0f} shear and {:.0f} "
-      "tensile cracks, ratio {:.2f} (paper ≈ 2). Command: `{}` ({:.0f} s).",
+      "tensile cracks, ratio {:.2f} (paper ≈ 2; docs/high_confinement.md runs this test to "
+      "its peak and measures the ratio against c/t). Command: `{}` ({:.0f} s).",
       mpa(ghb.sigma_c), ghb.m, bi.slope_low, mpa(bi.break_sigma3), bi.slope_high,
       h.get("shear_peak"), h.get("tensile_peak"), h.get("shear_peak") / h.get("tensile_peak"),
       run.command("granite-triaxial-300"), h.get("seconds")));
