@@ -177,7 +177,7 @@ class Runner {
 };
 
 // How far the triaxial tests above the UCS run (axial strain).
-constexpr double kHighConfinementStrain = 0.03;
+constexpr double kHighConfinementStrain = 0.06;
 
 std::string pct(double rockdem, double paper) {
   if (!std::isfinite(rockdem) || !std::isfinite(paper) || paper == 0.0) return "—";
@@ -337,7 +337,10 @@ int validate(const ValidateArgs& a) {
     jobs.push_back(j);
   }
   // Above the UCS the model hardens (the paper's Fig. 18): 1.2 % strain did
-  // not reach the peak at 150 or 300 MPa, so these run to 3 %.
+  // not reach the peak at 150 or 300 MPa, nor did 3 % at 300 MPa (it is at
+  // 3.5 %, and the shear fault of Fig. 20 forms after it:
+  // docs/high_confinement.md), so these may run to 6 %; the stop rule ends
+  // them once the stress has fallen after the peak.
   for (int s3 : {150, 300}) {
     Job j{fmt::format("granite-triaxial-{}", s3),
           granite,
@@ -647,8 +650,9 @@ int validate(const ValidateArgs& a) {
   line("");
   line(
       "Fig. 19 and Fig. 20 (right): the crack history at σ3 = 300 MPa, the cracks of the "
-      "central third of the specimen and the section of the deformation at 3 % strain (the "
-      "paper: an inclined shear fault).");
+      "central third of the specimen and the section of the deformation at the end of the "
+      "test, past the peak (the paper: an inclined shear fault; the local shear strain shows "
+      "it).");
   line("");
   crack_figures("granite-triaxial-300");
   write_file_atomically(a.report, with_figures(md, a.report, a.out, true));

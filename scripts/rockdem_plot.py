@@ -9,8 +9,9 @@ A run directory (series.csv, summary.json, cracks.csv) gives
   crack_map.png      cracks in a central slab of stated thickness, side view (Figs. 5, 8, 20)
   deformation.png    with ParaView frames (output.vtk_strain): the section y = depth / 2 of the
                      last frame, the spheres it cuts coloured by their displacement beyond the
-                     specimen's homogeneous deformation and by their broken bonds: where it
-                     localised (Fig. 20)
+                     specimen's homogeneous deformation, by their local shear strain (a band
+                     of it is a shear fault) and by their broken bonds: where it localised
+                     (Fig. 20)
 An envelope directory (envelope.csv, fit.json) gives
   envelope.png       peak sigma1 against sigma3 with the Hoek-Brown and Mohr-Coulomb fits (Fig. 12)
   mohr.png           the peak Mohr circles in the tau-sigma plane with the Mohr-Coulomb line
@@ -223,11 +224,42 @@ def read_vtu(path):
     return out
 
 
+def local_shear_strain(x0, x1, reach):
+    """Each sphere's von Mises shear strain, sqrt(e':e' / 2) of the Green-Lagrange strain e of the
+    deformation gradient F that carries the separations d0 of its neighbours (centres within
+    `reach` of its own in x0) to theirs in x1 best in least squares: F = W V^-1 with
+    V = sum d0 d0^T, W = sum d1 d0^T (Falk and Langer's local strain, 1998; OVITO's "atomic
+    strain"). Zero for any rigid motion; a band of high values is a shear band. NaN for a sphere
+    with fewer than four neighbours. None without scipy (its k-d tree finds the neighbours)."""
+    try:
+        from scipy.spatial import cKDTree
+    except ImportError:
+        return None
+    pairs = cKDTree(x0).query_pairs(reach, output_type="ndarray")
+    i = np.concatenate([pairs[:, 0], pairs[:, 1]])
+    j = np.concatenate([pairs[:, 1], pairs[:, 0]])
+    d0, d1 = x0[j] - x0[i], x1[j] - x1[i]
+    n = len(x0)
+    v = np.zeros((n, 3, 3))
+    w = np.zeros((n, 3, 3))
+    np.add.at(v, i, d0[:, :, None] * d0[:, None, :])
+    np.add.at(w, i, d1[:, :, None] * d0[:, None, :])
+    ok = np.bincount(i, minlength=n) >= 4
+    ok[ok] = np.abs(np.linalg.det(v[ok])) > 0  # neighbours not all in one plane
+    eta = np.full(n, np.nan)
+    f = w[ok] @ np.linalg.inv(v[ok])
+    e = 0.5 * (np.transpose(f, (0, 2, 1)) @ f - np.eye(3))
+    dev = e - np.trace(e, axis1=1, axis2=2)[:, None, None] / 3 * np.eye(3)
+    eta[ok] = np.sqrt(0.5 * np.sum(dev * dev, axis=(1, 2)))
+    return eta
+
+
 def plot_deformation(d, summary, plt):
     """The section y = depth / 2 of the last ParaView frame: each sphere it cuts, at its place,
     coloured by its displacement beyond the homogeneous deformation that fits the whole specimen
-    best (a band of large values is a fault, a vertical seam a splitting plane), and by its share
-    of broken bonds. None without frames."""
+    best (a vertical seam is a splitting plane), by its local shear strain since the start (an
+    inclined band is a shear fault: the blocks on either side of one move as rigid bodies, which
+    the displacement shows less clearly) and by its share of broken bonds. None without frames."""
     import glob
 
     frames = sorted(glob.glob(os.path.join(d, "vtk", "particles_*.vtu")))
@@ -240,6 +272,8 @@ def plot_deformation(d, summary, plt):
     design = np.hstack([x0, np.ones((len(x0), 1))])
     coef, *_ = np.linalg.lstsq(design, u, rcond=None)
     rest = np.linalg.norm(u - design @ coef, axis=1)
+    # Neighbours within three of the largest radii: some 40 spheres, two to three grains around.
+    eta = local_shear_strain(x0, x, 3.0 * v["radius"].max())
     from matplotlib.collections import PatchCollection
     from matplotlib.patches import Circle
 
@@ -252,11 +286,15 @@ def plot_deformation(d, summary, plt):
     cut = np.sqrt(r[sel] ** 2 - dy[sel] ** 2)
     series = read_csv(os.path.join(d, "series.csv"))
     strain = series["axial_strain"][-1] if series else None
-    fig, axes = plt.subplots(1, 2, figsize=(8, 7), sharey=True)
-    top = np.percentile(rest, 99) if len(rest) else 1.0
-    for ax, values, cmap, vmax, label in (
-            (axes[0], 1e6 * rest[sel], "viridis", 1e6 * top, r"displacement beyond homogeneous [$\mu$m]"),
-            (axes[1], v["damage"][sel], "magma_r", 1.0, "broken share of the sphere's bonds")):
+    panels = [(1e6 * rest, "viridis", 1e6 * np.percentile(rest, 99) if len(rest) else 1.0,
+               r"displacement beyond homogeneous [$\mu$m]", "non-homogeneous displacement")]
+    if eta is not None:
+        panels.append((eta, "inferno", np.nanpercentile(eta, 98) if np.isfinite(eta).any() else 1.0,
+                       "von Mises shear strain since the start", "local shear strain"))
+    panels.append((v["damage"], "magma_r", 1.0, "broken share of the sphere's bonds", "damage"))
+    fig, axes = plt.subplots(1, len(panels), figsize=(4 * len(panels), 7), sharey=True)
+    for ax, (values, cmap, vmax, label, title) in zip(axes, panels):
+        values = values[sel]
         discs = PatchCollection([Circle((1e3 * a, 1e3 * b), 1e3 * c)
                                  for a, b, c in zip(x[sel, 0], x[sel, 2], cut)], cmap=cmap)
         discs.set_array(values)
@@ -266,9 +304,8 @@ def plot_deformation(d, summary, plt):
         fig.colorbar(discs, ax=ax, shrink=0.6, label=label)
         ax.set_aspect("equal")
         ax.set_xlabel("x [mm]")
+        ax.set_title(title, fontsize=10)
     axes[0].set_ylabel("z [mm] (loading axis)")
-    axes[0].set_title("non-homogeneous displacement", fontsize=10)
-    axes[1].set_title("damage", fontsize=10)
     when = f" at {100 * strain:.2f} % axial strain" if strain is not None else ""
     fig.suptitle(f"section y = {1e3 * depth / 2:.1f} mm of the last frame{when} "
                  f"({os.path.basename(frames[-1])})", fontsize=10)

@@ -6,6 +6,7 @@ cd "$(dirname "$0")/.."
 
 packages=(cmake make g++ pkg-config libtomlplusplus-dev libcli11-dev libfmt-dev libeigen3-dev
           libgtest-dev libbenchmark-dev python3 python3-matplotlib python3-numpy
+          python3-scipy   # its k-d tree: the local shear strain of deformation.png
           clang libclang-rt-14-dev pybind11-dev python3-dev python3-pytest
           clang-format clang-tidy   # scripts/lint.sh
           chromium python3-vtk9   # the suite opens report.html and reads the VTK files with them

@@ -486,6 +486,37 @@ def test_markdown_tables_become_html_tables():
     assert "<li>one</li><li>two</li>" in html
 
 
+def test_the_local_shear_strain_is_nil_for_a_rigid_motion_exact_for_a_shear_and_finds_a_fault():
+    import sys
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import rockdem_plot
+    rng = np.random.default_rng(1)
+    x0 = rng.uniform(0.0, 1.0, (2000, 3))
+    reach = 0.15  # some 28 neighbours each
+    # A rigid motion: a turn of 0.3 rad about (1, 2, 2) / 3 and a shift.
+    a = np.array([1.0, 2.0, 2.0]) / 3.0
+    k = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    turn = np.eye(3) + np.sin(0.3) * k + (1 - np.cos(0.3)) * k @ k
+    eta = rockdem_plot.local_shear_strain(x0, x0 @ turn.T + [0.1, -0.2, 0.3], reach)
+    assert eta is not None  # scipy: installed by scripts/setup.sh
+    fit = np.isfinite(eta)  # not a sphere with fewer than four neighbours (a corner or two)
+    assert fit.mean() > 0.99 and eta[fit].max() < 1e-12
+    # A simple shear gamma: e_xz = gamma / 2, e_zz = gamma^2 / 2, so eta^2 = gamma^2/4 + gamma^4/12.
+    gamma = 0.02
+    sheared = x0 + np.outer(gamma * x0[:, 2], [1.0, 0.0, 0.0])
+    np.testing.assert_allclose(rockdem_plot.local_shear_strain(x0, sheared, reach)[fit],
+                               np.sqrt(gamma ** 2 / 4 + gamma ** 4 / 12), rtol=1e-9)
+    # A fault: a slip of 0.05 across a band 0.3 thick about z = 0.5, nothing outside it.
+    h, slip = 0.3, 0.05
+    ramp = np.clip((x0[:, 2] - 0.5) / h + 0.5, 0.0, 1.0)
+    eta = rockdem_plot.local_shear_strain(x0, x0 + np.outer(slip * ramp, [1.0, 0.0, 0.0]), reach)
+    off = np.abs(x0[:, 2] - 0.5)
+    assert eta[fit & (off > h / 2 + reach)].max() < 1e-12
+    g = slip / h
+    np.testing.assert_allclose(eta[fit & (off < h / 2 - reach)], np.sqrt(g ** 2 / 4 + g ** 4 / 12),
+                               rtol=1e-9)
+
+
 def test_paraview_files_read_back_with_vtks_own_reader(tmp_path):
     import vtk  # python3-vtk9, installed by scripts/setup.sh
     from vtk.util.numpy_support import vtk_to_numpy
