@@ -251,15 +251,19 @@ int series_study(const StudyArgs& a, bool size) {
       if (!std::regex_match(name, m, named)) continue;
       if (std::any_of(rows.begin(), rows.end(), [&](const Row& r) { return r.name == name; }))
         continue;
-      std::vector<StudySpecimen> sp =
-          size ? size_specimens(fmt::format("{}", std::stod(m[1]) / 1e3), packing)
-               : resolution_specimens(m[1].str(), packing.shape.wx);
-      if (sp.size() != 1 || sp[0].name + "-" != name.substr(0, sp[0].name.size() + 1)) continue;
-      const std::uint64_t seed = std::stoull(m[2]);
-      Config c = Config::load(a.config, run_set(sp[0], seed, m[3].str()));
-      read_job_config(c);  // resolves the defaults, as for a run of the grid
-      Row row{name, m[3].str(), nullptr, seed, {}};
-      if (!finished_as(dir, c, row.r)) continue;  // another config's run: not this study's
+      std::vector<StudySpecimen> sp;
+      Row row{name, m[3].str(), nullptr, 0, {}};
+      try {  // a name no run of this study has (a count of 0, a seed too large) is not one
+        sp = size ? size_specimens(fmt::format("{}", std::stod(m[1]) / 1e3), packing)
+                  : resolution_specimens(m[1].str(), packing.shape.wx);
+        if (sp.size() != 1 || sp[0].name + "-" != name.substr(0, sp[0].name.size() + 1)) continue;
+        row.seed = std::stoull(m[2]);
+        Config c = Config::load(a.config, run_set(sp[0], row.seed, row.test));
+        read_job_config(c);  // resolves the defaults, as for a run of the grid
+        if (!finished_as(dir, c, row.r)) continue;  // another config's run: not this study's
+      } catch (const std::exception&) {
+        continue;
+      }
       earlier_specimens.push_back(std::move(sp[0]));
       row.specimen = &earlier_specimens.back();
       row.reused = row.finished = row.earlier = true;
