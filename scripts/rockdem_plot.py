@@ -272,7 +272,7 @@ def plot_deformation(d, summary, plt):
     design = np.hstack([x0, np.ones((len(x0), 1))])
     coef, *_ = np.linalg.lstsq(design, u, rcond=None)
     rest = np.linalg.norm(u - design @ coef, axis=1)
-    # Neighbours within three of the largest radii: some 40 spheres, two to three grains around.
+    # Neighbours within three of the largest radii: some 30 spheres, two grains around.
     eta = local_shear_strain(x0, x, 3.0 * v["radius"].max())
     from matplotlib.collections import PatchCollection
     from matplotlib.patches import Circle
