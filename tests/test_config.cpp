@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -201,6 +202,38 @@ TEST(Cli, ABadListOfValuesNamesTheOptionAndTheItem) {
     EXPECT_NE(err.find(message), std::string::npos) << args << ": " << err;
   }
   EXPECT_FALSE(fs::exists(out));
+}
+
+// A study run again into its directory with another seed keeps the runs the
+// first call left there (and skips a directory that only looks like one);
+// a finished run of another config there is neither replaced nor tabulated.
+TEST(Cli, AStudyRunAgainAddsToWhatItHasAndReplacesNoOtherConfigsRun) {
+  const std::string cfg = write_config("study.toml", kTinyTension);
+  const fs::path out = temp_dir("study_out");
+  const std::string study = "study resolution " + cfg + " --counts 300 --tests tension --quiet";
+  ASSERT_EQ(run_cli(study + " --seeds 1 --out " + out.string()), 0);
+  fs::create_directories(out / "n0-seed1-tension");  // a count no study has
+  fs::create_directories(out / "n300-seed99999999999999999999999-tension");
+  std::string err;
+  ASSERT_EQ(run_cli(study + " --seeds 2 --out " + out.string(), &err), 0) << err;
+  std::ifstream csv(out / "resolution.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  std::vector<std::string> seeds;
+  while (std::getline(csv, line)) seeds.push_back(line.substr(0, line.find(",tension")));
+  EXPECT_EQ(seeds, (std::vector<std::string>{"300,1", "300,2"}));
+
+  const fs::path result = out / "n300-seed1-tension" / "result.txt";
+  std::ifstream before_in(result);
+  const std::string before{std::istreambuf_iterator<char>(before_in), {}};
+  EXPECT_NE(
+      run_cli(study + " --seeds 1 --set material.tensile_strength=5e6 --out " + out.string(), &err),
+      0);
+  EXPECT_NE(err.find("n300-seed1-tension holds a finished run of another configuration"),
+            std::string::npos)
+      << err;
+  std::ifstream after_in(result);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(after_in), {}), before);
 }
 
 TEST(Config, AnUnknownSectionFromSetNamesTheSetArgument) {
