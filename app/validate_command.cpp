@@ -555,8 +555,9 @@ int validate(const ValidateArgs& a) {
       "A UCS peak of one specimen is chaotic: near 0.28 % strain a local failure either runs "
       "away or is arrested and the specimen reloads, so that single runs at one rate differ by "
       "up to 15 % when only the time step changes by 2 %, while the rising curve agrees within "
-      "0.9 % to 70 % of the peak at every rate (docs/loading_rate.md measures it over four time "
-      "steps and four rates). The triaxial peak at σ3 = 5 MPa scatters by a few per cent too "
+      "0.9 % to 70 % of the peak at every rate (docs/loading_rate.md measures it at four rates "
+      "and, for the default and the half rate, over eight time steps: their means are 1.1 % "
+      "apart with a standard error of 2.8 %). The triaxial peak at σ3 = 5 MPa scatters by a few per cent too "
       "(local failures before the peak): docs/loading_rate.md has both rates at three time "
       "steps. Commands: `{}` ({:.0f} "
       "s), `{}` ({:.0f} s), `{}` ({:.0f} s).",
