@@ -205,8 +205,12 @@ class Simulations {
       for (std::size_t k = 0; k < t_.confining.size(); ++k)
         pts.push_back(
             {t_.confining[k], t_.confining[k] + runs[first_triaxial + k].analysis.peak_stress});
+      // An envelope that is none (the peaks fall with sigma3) measures
+      // nothing: NaN, which the search counts as a target missed.
       m.friction_angle_deg = rad_to_deg(fit_mohr_coulomb(pts).friction_angle);
-      m.hoek_brown_m = fit_hoek_brown(pts).m;
+      const HoekBrown hb = fit_hoek_brown(pts);
+      m.hoek_brown_m =
+          envelope_problem(hb).empty() ? hb.m : std::numeric_limits<double>::quiet_NaN();
     }
     return m;
   }

@@ -327,12 +327,18 @@ int envelope(const EnvelopeArgs& a) {
   if (fitted < 2) {
     fmt::print("no fit: {} point(s) with a peak, at least 2 needed\n", fitted);
   } else {
-    fmt::print("Hoek-Brown: sigma_c {:.1f} MPa, m {:.2f}, s {:.3f} (rms {:.2f} MPa)\n",
-               r.hoek_brown.sigma_c / kMPa, r.hoek_brown.m, r.hoek_brown.s,
-               r.hoek_brown.rms / kMPa);
-    fmt::print("Mohr-Coulomb: c {:.1f} MPa, phi {:.1f} deg (rms {:.2f} MPa)\n",
-               r.mohr_coulomb.cohesion / kMPa, rad_to_deg(r.mohr_coulomb.friction_angle),
-               r.mohr_coulomb.rms / kMPa);
+    if (envelope_problem(r.hoek_brown).empty())
+      fmt::print("Hoek-Brown: sigma_c {:.1f} MPa, m {:.2f}, s {:.3f} (rms {:.2f} MPa)\n",
+                 r.hoek_brown.sigma_c / kMPa, r.hoek_brown.m, r.hoek_brown.s,
+                 r.hoek_brown.rms / kMPa);
+    else
+      fmt::print("Hoek-Brown: {}\n", envelope_problem(r.hoek_brown));
+    if (envelope_problem(r.mohr_coulomb).empty())
+      fmt::print("Mohr-Coulomb: c {:.1f} MPa, phi {:.1f} deg (rms {:.2f} MPa)\n",
+                 r.mohr_coulomb.cohesion / kMPa, rad_to_deg(r.mohr_coulomb.friction_angle),
+                 r.mohr_coulomb.rms / kMPa);
+    else
+      fmt::print("Mohr-Coulomb: {}\n", envelope_problem(r.mohr_coulomb));
   }
   if (r.bilinear.valid)
     fmt::print("bilinear: slope {:.2f} below sigma3 = {:.1f} MPa, {:.2f} above\n",
@@ -359,9 +365,11 @@ void add_envelope_command(CLI::App& app) {
                   "Reference Hoek-Brown sigma_c,m,s [MPa,-,-] for the plot");
   cmd->add_option("--hb-sigma-c", a->hb_sigma_c,
                   "Fit Hoek-Brown m and s for this sigma_c [MPa] (default: s = 1)");
-  cmd->add_option(
-      "--concurrent", a->concurrent,
-      "Tests run at once, at most --threads (default: one per thread); under mpirun one per rank");
+  cmd->add_option("--concurrent", a->concurrent,
+                  "Tests run at once, at most --threads (default or 0: one per thread); under "
+                  "mpirun one per "
+                  "rank")
+      ->check(CLI::Range(0, 1024));
   cmd->add_option("--threads", a->threads, "OpenMP threads in all (default: all cores)")
       ->check(CLI::Range(0, 1024));
   cmd->add_flag("--force", a->force, "Replace the results already in the directory");

@@ -492,11 +492,17 @@ int validate(const ValidateArgs& a) {
     const MohrCoulomb mc = fit_mohr_coulomb(pts);
     const double s_low = (pts[1].sigma1 - pts[0].sigma1) / (pts[1].sigma3 - pts[0].sigma3);
     const double s_high = (pts[3].sigma1 - pts[2].sigma1) / (pts[3].sigma3 - pts[2].sigma3);
-    line(fmt::format(
-        "| {} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f}, {:.1f} | {:.1f}, {:.1f} | {:.2f} / "
-        "{:.2f} |",
-        g, mpa(pts[0].sigma1), mpa(pts[1].sigma1), mpa(pts[2].sigma1), mpa(pts[3].sigma1),
-        mpa(hb.sigma_c), hb.m, mpa(mc.cohesion), rad_to_deg(mc.friction_angle), s_low, s_high));
+    // A fit that is no envelope (coarse --quick specimens) is shown as none.
+    const std::string hb_text = envelope_problem(hb).empty()
+                                    ? fmt::format("{:.0f}, {:.1f}", mpa(hb.sigma_c), hb.m)
+                                    : "none";
+    const std::string mc_text =
+        envelope_problem(mc).empty()
+            ? fmt::format("{:.1f}, {:.1f}", mpa(mc.cohesion), rad_to_deg(mc.friction_angle))
+            : "none";
+    line(fmt::format("| {} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {} | {} | {:.2f} / {:.2f} |", g,
+                     mpa(pts[0].sigma1), mpa(pts[1].sigma1), mpa(pts[2].sigma1), mpa(pts[3].sigma1),
+                     hb_text, mc_text, s_low, s_high));
   }
   line("");
   line(fmt::format("Command of a point: `{}`.", run.command("t2-1.50-triaxial-30")));
@@ -557,7 +563,8 @@ int validate(const ValidateArgs& a) {
       "up to 15 % when only the time step changes by 2 %, while the rising curve agrees within "
       "0.9 % to 70 % of the peak at every rate (docs/loading_rate.md measures it at four rates "
       "and, for the default and the half rate, over eight time steps: their means are 1.1 % "
-      "apart with a standard error of 2.8 %). The triaxial peak at σ3 = 5 MPa scatters by a few per cent too "
+      "apart with a standard error of 2.8 %). The triaxial peak at σ3 = 5 MPa scatters by a few "
+      "per cent too "
       "(local failures before the peak): docs/loading_rate.md has both rates at three time "
       "steps. Commands: `{}` ({:.0f} "
       "s), `{}` ({:.0f} s), `{}` ({:.0f} s).",
@@ -680,9 +687,10 @@ void add_validate_command(CLI::App& app) {
   cmd->add_flag("--fresh", a->fresh, "Run everything again instead of reusing finished runs");
   cmd->add_flag("--report-only", a->report_only,
                 "Start no run: write the report from the finished runs, listing the others");
-  cmd->add_option(
-      "--concurrent", a->concurrent,
-      "Runs at once, at most the threads (default: one per thread); under mpirun one per rank");
+  cmd->add_option("--concurrent", a->concurrent,
+                  "Runs at once, at most the threads (default or 0: one per thread); under mpirun "
+                  "one per rank")
+      ->check(CLI::Range(0, 1024));
   cmd->callback([a] { command_exit_code() = validate(*a); });
 }
 

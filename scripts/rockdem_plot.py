@@ -335,12 +335,15 @@ def plot_envelope(d, plt):
     x = np.linspace(0, max(s3.max(), 1) * 1.1, 200)
     fig, ax = plt.subplots(figsize=(6.5, 5))
     ax.plot(s3, s1, "ko", label="rockdem peaks")
+    # A fit that is no failure envelope (fit.json's "valid": the peaks rise
+    # less than sigma3, or fall) is not drawn; the title says so.
     hb = fit.get("hoek_brown")
-    if hb and hb.get("sigma_c"):
+    mc = fit.get("mohr_coulomb")
+    none = [name for name, f in (("Hoek-Brown", hb), ("Mohr-Coulomb", mc)) if f and f.get("valid") is False]
+    if hb and hb.get("sigma_c") and hb.get("valid", True):
         ax.plot(x, hoek_brown(x, hb["sigma_c"] * MPA, hb["m"], hb["s"]), "b-",
                 label=rf"Hoek-Brown $\sigma_c$={hb['sigma_c'] * MPA:.0f} MPa, m={hb['m']:.1f}, s={hb['s']:.2f}")
-    mc = fit.get("mohr_coulomb")
-    if mc and mc.get("slope"):
+    if mc and mc.get("slope") and mc.get("valid", True):
         ax.plot(x, mc["intercept"] * MPA + mc["slope"] * x, "r--",
                 label=rf"Mohr-Coulomb c={mc['cohesion'] * MPA:.1f} MPa, $\phi$={mc['friction_angle_deg']:.1f}$^\circ$")
     ref = fit.get("reference_hoek_brown")
@@ -350,7 +353,9 @@ def plot_envelope(d, plt):
                       rf"m={ref['m']:.1f}, s={ref['s']:.2f}")
     ax.set_xlabel(r"$\sigma_3$ [MPa]")
     ax.set_ylabel(r"$\sigma_1$ at peak [MPa]")
-    ax.set_title(r"failure envelope, $\sigma_1$-$\sigma_3$")
+    ax.set_title(r"failure envelope, $\sigma_1$-$\sigma_3$" +
+                 (f"\nno {' or '.join(none)} envelope: the peak $\\sigma_1$ rises less than $\\sigma_3$" if none else ""),
+                 fontsize=10 if none else None)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     out = [save(fig, os.path.join(d, "envelope.png"), plt)]
@@ -361,7 +366,7 @@ def plot_envelope(d, plt):
         c, r = (hi + lo) / 2, (hi - lo) / 2
         ax.plot(c + r * np.cos(a), r * np.sin(a), "k-", lw=0.8)
     smax = s1.max() * 1.05
-    if mc and mc.get("slope"):
+    if mc and mc.get("slope") and mc.get("valid", True):
         sig = np.linspace(0, smax, 100)
         ax.plot(sig, mc["cohesion"] * MPA + np.tan(np.radians(mc["friction_angle_deg"])) * sig, "r--",
                 label=rf"Mohr-Coulomb $\tau$ = {mc['cohesion'] * MPA:.1f} MPa + $\sigma$ tan {mc['friction_angle_deg']:.1f}$^\circ$")

@@ -297,11 +297,18 @@ def envelope_numbers(d):
     fit = load_json(os.path.join(d, "fit.json"))
     rows = []
     hb, mc, bl = fit.get("hoek_brown", {}), fit.get("mohr_coulomb", {}), fit.get("bilinear", {})
-    rows.append(("Hoek-Brown", f"&sigma;<sub>c</sub> {num(hb.get('sigma_c'), '{:.1f}', MPA, 'MPa')}, "
-                               f"m {num(hb.get('m'), '{:.2f}')}, s {num(hb.get('s'), '{:.3f}')}"
-                               f"{' (s fixed)' if hb.get('s_fixed') else ''}, rms {num(hb.get('rms'), '{:.2f}', MPA, 'MPa')}"))
-    rows.append(("Mohr-Coulomb", f"c {num(mc.get('cohesion'), '{:.1f}', MPA, 'MPa')}, "
-                                 f"&phi; {num(mc.get('friction_angle_deg'), '{:.1f}')}&deg;, rms {num(mc.get('rms'), '{:.2f}', MPA, 'MPa')}"))
+    # fit.json says when a fit is no failure envelope (the peaks fall with sigma3), and why.
+    if hb.get("valid", True):
+        rows.append(("Hoek-Brown", f"&sigma;<sub>c</sub> {num(hb.get('sigma_c'), '{:.1f}', MPA, 'MPa')}, "
+                                   f"m {num(hb.get('m'), '{:.2f}')}, s {num(hb.get('s'), '{:.3f}')}"
+                                   f"{' (s fixed)' if hb.get('s_fixed') else ''}, rms {num(hb.get('rms'), '{:.2f}', MPA, 'MPa')}"))
+    else:
+        rows.append(("Hoek-Brown", f'<span class="warn">{esc(hb.get("problem", "no failure envelope"))}</span>'))
+    if mc.get("valid", True):
+        rows.append(("Mohr-Coulomb", f"c {num(mc.get('cohesion'), '{:.1f}', MPA, 'MPa')}, "
+                                     f"&phi; {num(mc.get('friction_angle_deg'), '{:.1f}')}&deg;, rms {num(mc.get('rms'), '{:.2f}', MPA, 'MPa')}"))
+    else:
+        rows.append(("Mohr-Coulomb", f'<span class="warn">{esc(mc.get("problem", "no failure envelope"))}</span>'))
     if bl.get("valid"):
         rows.append(("bilinear", f"slope {bl['slope_low']:.2f} below &sigma;<sub>3</sub> = {bl['break_sigma3'] * MPA:.1f} MPa, "
                                  f"{bl['slope_high']:.2f} above"))

@@ -264,6 +264,24 @@ TEST(Cli, ThreadCountsOutsideTheDocumentedRangeAreRefused) {
     }
 }
 
+TEST(Cli, ConcurrentCountsOutsideTheDocumentedRangeAreRefused) {
+  // --concurrent of envelope and validate: [0, 1024], 0 the default (one per
+  // thread). validate --report-only starts no run even if the check is lost.
+  const std::string cfg = write_config("concurrent.toml", kTinyTension);
+  for (const bool envelope : {true, false})
+    for (const char* n : {"-2", "5000"}) {
+      const std::string out = temp_dir(std::string("concurrent_out_") + n);
+      const std::string command =
+          envelope ? "envelope " + cfg + " --confining 0,5 --out " + out
+                   : "validate --report-only --out " + out + " --report " + out + ".md";
+      std::string err;
+      EXPECT_NE(run_cli(command + " --concurrent " + n, &err), 0)
+          << command << " --concurrent " << n;
+      EXPECT_NE(err.find("--concurrent"), std::string::npos) << command << ": " << err;
+      EXPECT_FALSE(fs::exists(out)) << command;
+    }
+}
+
 TEST(Cli, ConfigTomlRecordsTheThreadsUsed) {
   const std::string cfg = write_config("threads_used.toml", kTinyTension);
   for (const char* n : {"1", "2"}) {
@@ -407,6 +425,35 @@ TEST(Cli, EnvelopeWritesItsFitsAndPlotDrawsThem) {
   EXPECT_NE(json.find("\"hoek_brown\""), std::string::npos);
   ASSERT_EQ(run_cli("plot " + out), 0);  // envelope.csv has a text column (dir)
   EXPECT_GT(fs::file_size(fs::path(out) / "envelope.png"), 5000u);
+}
+
+// An envelope whose peaks fall with confinement (too coarse or too few
+// specimens): fit.json says the fits are none and why, instead of phi =
+// 90 deg and c = -3.8e17 MPa, and the plot and report.html show that.
+TEST(Cli, AnEnvelopeThatIsNoneIsReportedAsNone) {
+  const std::vector<StrengthPoint> falling{{0.0, 331.9e6}, {5e6, 255.5e6}};
+  const std::string out = temp_dir("env_none");
+  fs::create_directories(out);
+  {
+    std::ofstream csv(fs::path(out) / "envelope.csv");
+    csv << "confining_stress,peak_axial_stress,dir\n0,331900000,sigma3_0MPa\n"
+           "5000000,255500000,sigma3_5MPa\n";
+  }
+  const EnvelopeFits fits{fit_hoek_brown(falling), true, fit_mohr_coulomb(falling), {}, {}, {}};
+  write_envelope_fit_json((fs::path(out) / "fit.json").string(), fits);
+  std::ifstream fit(fs::path(out) / "fit.json");
+  const std::string json((std::istreambuf_iterator<char>(fit)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"friction_angle_deg\": null"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"cohesion\": null"), std::string::npos) << json;
+  EXPECT_EQ(json.find("\"valid\": true"), std::string::npos) << json;  // neither fit
+  EXPECT_NE(json.find("\"problem\": \"no failure envelope"), std::string::npos) << json;
+  ASSERT_EQ(run_cli("plot " + out), 0);
+  EXPECT_GT(fs::file_size(fs::path(out) / "envelope.png"), 5000u);
+  std::ifstream page(fs::path(out) / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("no failure envelope: the peak sigma1 changes by -15.3 per unit"),
+            std::string::npos);
+  EXPECT_NE(html.find("no failure envelope: m = "), std::string::npos);
 }
 
 // What studies and calibrations compare and read back to reuse a run.

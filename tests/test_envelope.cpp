@@ -23,6 +23,7 @@ TEST(HoekBrownFit, RecoversLacDuBonnetFromExactPoints) {
   EXPECT_NEAR(hb.m, 28.0, 1e-6 * 28.0);
   EXPECT_EQ(hb.s, 1.0);
   EXPECT_LT(hb.rms, 1.0);  // Pa
+  EXPECT_EQ(envelope_problem(hb), "");
 }
 
 TEST(HoekBrownFit, RecoversMAndSForAKnownSigmaC) {
@@ -61,6 +62,38 @@ TEST(MohrCoulombFit, RecoversCohesionAndFrictionAngle) {
   EXPECT_NEAR(mc.friction_angle, phi, 1e-12);
   EXPECT_NEAR(mc.cohesion, c, 1e-6);
   EXPECT_NEAR(mc.slope, slope, 1e-12);
+  EXPECT_EQ(envelope_problem(mc), "");
+}
+
+TEST(MohrCoulombFit, ASlopeOfOneIsAFrictionlessEnvelope) {
+  // sigma1 = sigma3 + 2c: phi = 0, the Tresca limit, still an envelope.
+  const MohrCoulomb mc = fit_mohr_coulomb({{0.0, 50e6}, {10e6, 60e6}, {20e6, 70e6}});
+  EXPECT_EQ(envelope_problem(mc), "");
+  EXPECT_NEAR(mc.friction_angle, 0.0, 1e-12);
+  EXPECT_NEAR(mc.cohesion, 25e6, 1e-3);
+}
+
+// Peaks that fall as the confinement rises (the 300-sphere granite at 0 and
+// 5 MPa: 332 and 256 MPa) fit no failure envelope. Before, Mohr-Coulomb
+// printed phi = 90 deg and c = -3.8e17 MPa, and Hoek-Brown m = -28.5.
+TEST(EnvelopeFits, PeaksThatFallWithConfinementAreNoEnvelope) {
+  const std::vector<StrengthPoint> falling{{0.0, 331.9e6}, {5e6, 255.5e6}};
+  const MohrCoulomb mc = fit_mohr_coulomb(falling);
+  EXPECT_NE(envelope_problem(mc).find("no failure envelope"), std::string::npos);
+  EXPECT_TRUE(std::isnan(mc.friction_angle));
+  EXPECT_TRUE(std::isnan(mc.cohesion));
+  EXPECT_NEAR(mc.slope, (255.5e6 - 331.9e6) / 5e6, 1e-9);  // the line is still given
+  const HoekBrown hb = fit_hoek_brown(falling);
+  EXPECT_LT(hb.m, 0.0);
+  EXPECT_NE(envelope_problem(hb).find("falls"), std::string::npos) << envelope_problem(hb);
+}
+
+TEST(MohrCoulombFit, ASlopeBelowOneIsANegativeFrictionAngleAndNoEnvelope) {
+  // sigma1 rises with sigma3, but by less than sigma3 itself.
+  const MohrCoulomb mc = fit_mohr_coulomb({{0.0, 100e6}, {10e6, 105e6}, {20e6, 110e6}});
+  EXPECT_NEAR(mc.slope, 0.5, 1e-12);
+  EXPECT_NE(envelope_problem(mc).find("less than 1"), std::string::npos);
+  EXPECT_TRUE(std::isnan(mc.friction_angle));
 }
 
 TEST(BilinearFit, FindsTheChangeOfSlope) {

@@ -11,6 +11,8 @@
 #include <Eigen/Dense>
 #pragma GCC diagnostic pop
 
+#include <fmt/format.h>
+
 #include "analysis/curve_analysis.hpp"
 #include "core/error.hpp"
 
@@ -120,11 +122,35 @@ MohrCoulomb fit_mohr_coulomb(const std::vector<StrengthPoint>& pts) {
   MohrCoulomb mc;
   mc.intercept = f.intercept;
   mc.slope = f.slope;
-  const double sin_phi = (f.slope - 1.0) / (f.slope + 1.0);
-  mc.friction_angle = std::asin(std::clamp(sin_phi, -1.0, 1.0));
-  mc.cohesion = f.intercept * (1.0 - sin_phi) / (2.0 * std::cos(mc.friction_angle));
   mc.rms = rms_of(pts, [&](double s3) { return mc.intercept + mc.slope * s3; });
+  if (!(f.slope >= 1.0)) {
+    // A slope below 1 would be a negative friction angle, below 0 not even
+    // an angle (sin phi outside [-1, 1]).
+    mc.friction_angle = mc.cohesion = std::numeric_limits<double>::quiet_NaN();
+    return mc;
+  }
+  const double sin_phi = (f.slope - 1.0) / (f.slope + 1.0);
+  mc.friction_angle = std::asin(sin_phi);
+  mc.cohesion = f.intercept * (1.0 - sin_phi) / (2.0 * std::cos(mc.friction_angle));
   return mc;
+}
+
+std::string envelope_problem(const HoekBrown& hb) {
+  if (hb.m >= 0.0 && hb.s >= 0.0 && hb.sigma_c > 0.0) return {};
+  return fmt::format(
+      "no failure envelope: m = {:.3g}, s = {:.3g} (the peak deviator {} as sigma3 rises); "
+      "the peaks scatter more than the confinement strengthens them: more points or larger "
+      "specimens",
+      hb.m, hb.s, hb.m < 0.0 ? "falls" : "does not rise");
+}
+
+std::string envelope_problem(const MohrCoulomb& mc) {
+  if (mc.slope >= 1.0) return {};
+  return fmt::format(
+      "no failure envelope: the peak sigma1 changes by {:.3g} per unit of sigma3, less than 1 "
+      "(the friction angle would be negative); the peaks scatter more than the confinement "
+      "strengthens them: more points or larger specimens",
+      mc.slope);
 }
 
 BilinearEnvelope fit_bilinear(const std::vector<StrengthPoint>& pts_in) {

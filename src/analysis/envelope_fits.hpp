@@ -3,6 +3,7 @@
 // whose change of slope Section 4.2 looks for.
 #pragma once
 
+#include <string>
 #include <vector>
 
 namespace rockdem {
@@ -27,7 +28,8 @@ struct HoekBrown {
 HoekBrown fit_hoek_brown(const std::vector<StrengthPoint>& points, double known_sigma_c = 0.0);
 
 // sigma1 = intercept + slope sigma3, with slope = (1 + sin phi)/(1 - sin phi)
-// and cohesion c = intercept (1 - sin phi) / (2 cos phi).
+// and cohesion c = intercept (1 - sin phi) / (2 cos phi). A slope below 1
+// has no friction angle >= 0: phi and c are then NaN.
 struct MohrCoulomb {
   double intercept = 0.0, slope = 0.0;
   double friction_angle = 0.0;  // [rad]
@@ -35,6 +37,13 @@ struct MohrCoulomb {
   double rms = 0.0;
 };
 MohrCoulomb fit_mohr_coulomb(const std::vector<StrengthPoint>& points);
+
+// Empty when the fit is a failure envelope; otherwise what is wrong with it,
+// for the user. Points whose peaks fall as the confinement rises (too few
+// or too coarse specimens) give a Hoek-Brown m < 0 and a Mohr-Coulomb slope
+// below 1, which no rock has.
+std::string envelope_problem(const HoekBrown& fit);
+std::string envelope_problem(const MohrCoulomb& fit);
 
 // Two Mohr-Coulomb lines meeting at sigma3 = break_sigma3 (continuous),
 // the break chosen by least squares among the data's sigma3 range.
