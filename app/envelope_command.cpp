@@ -291,9 +291,10 @@ int envelope(const EnvelopeArgs& a) {
                 threads, figures);
     fmt::print(
         "  sigma3 {:7.2f} MPa: peak sigma1 {:8.2f} MPa at {:.3f} %, E {:.1f} GPa, "
-        "nu {:.3f}, {} steps in {}  [{}/{}]\n",
+        "nu {:.3f}{}, {} steps in {}  [{}/{}]\n",
         p.sigma3 / kMPa, (p.sigma3 + p.analysis.peak_stress) / kMPa, 100 * p.analysis.peak_strain,
-        p.analysis.young_modulus / 1e9, p.analysis.poisson_ratio, p.run.result.steps,
+        p.analysis.young_modulus / 1e9, p.analysis.poisson_ratio,
+        p.analysis.poisson_is_elastic ? "" : " (not elastic)", p.run.result.steps,
         ProgressLine::duration(p.run.result.wall_seconds), finished, confining.size());
     std::fflush(stdout);
   });

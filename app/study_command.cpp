@@ -23,6 +23,7 @@
 
 #include <fmt/format.h>
 
+#include "analysis/curve_analysis.hpp"
 #include "app/commands.hpp"
 #include "app/job_farm.hpp"
 #include "app/progress.hpp"
@@ -276,9 +277,10 @@ int series_study(const StudyArgs& a, bool size) {
     // Uniform radii in [Rmin, Rmax]: the mean diameter is Rmin + Rmax.
     const RunNumbers& r = row.r;
     fmt::print(
-        "  [{}/{}] {}: {} spheres, {:.1f} across, E {:.1f} GPa, nu {:.3f}, peak {:.2f} MPa{}\n",
+        "  [{}/{}] {}: {} spheres, {:.1f} across, E {:.1f} GPa, nu {:.3f}{}, peak {:.2f} MPa{}\n",
         done, rows.size(), row.name, r.particles, row.specimen->width / (r.rmin + r.rmax),
-        r.young_modulus / kGPa, r.poisson_ratio, r.peak / kMPa,
+        r.young_modulus / kGPa, r.poisson_ratio,
+        is_elastic_poisson_ratio(r.poisson_ratio) ? "" : " (not elastic)", r.peak / kMPa,
         row.earlier  ? " (an earlier run)"
         : row.reused ? " (reused)"
                      : "");

@@ -325,7 +325,9 @@ def envelope_numbers(d):
             fl = lambda k: float(v[k]) if v.get(k) not in (None, "") else None  # noqa: E731
             pts.append((num(fl("confining_stress"), "{:g}", MPA), num(fl("peak_axial_stress"), "{:.1f}", MPA),
                         num(fl("peak_strain"), "{:.3f}", 100), num(fl("young_modulus"), "{:.1f}", 1e-9),
-                        num(fl("poisson_ratio"), "{:.3f}"), esc(v.get("dir", ""))))
+                        num(fl("poisson_ratio"), "{:.3f}") +
+                        (not_elastic_note("poisson_ratio", [fl("poisson_ratio")]) if fl("poisson_ratio") is not None else ""),
+                        esc(v.get("dir", ""))))
     return ("<h2>Fits</h2>\n" + table(rows) + "\n<h2>Points</h2>\n" +
             table(pts, ["σ3 [MPa]", "peak σ1 [MPa]", "strain at peak [%]", "E [GPa]", "ν", "directory"]))
 
@@ -398,12 +400,21 @@ def study_table(d):
             m = statistics.mean(v)
             spread = f" ± {statistics.stdev(v) * scale:.3g}" if len(v) > 1 else ""
             diff = f" ({100 * (m / statistics.mean(ref) - 1):+.1f} %)" if ref and n != finest else ""
-            cells.append(f"{m * scale:.3g}{spread}{diff}")
+            cells.append(f"{m * scale:.3g}{spread}{diff}{not_elastic_note(col, v)}")
         out.append(cells)
     head = (["spheres", "particles across", "seeds", "γint", "N", "N inside"]
             + [f"{p[0]} [{p[4]}]" if p[4] else p[0] for p in STUDY_PROPERTIES])
     return ("<h2>Resolution</h2>\n<p>Mean ± standard deviation over the seeds; in brackets the difference "
             "of the mean to the finest resolution's.</p>\n" + table(out, head))
+
+def not_elastic_note(col, v):
+    """For a Poisson's ratio column, how many of the values v lie outside (-1, 0.5), where no
+    isotropic elastic material's does (cracking inside the fit window): "" when none."""
+    if "poisson" not in col:
+        return ""
+    bad = sum(1 for x in v if not -1.0 < x < 0.5)
+    return f" ({bad} of {len(v)} not elastic: cracking in the fit window)" if bad else ""
+
 
 # Hoek and Brown (1980): the UCS of a rock core of diameter d [mm] against a
 # 50 mm core's, sigma_c(d) = sigma_c(50) (50 / d)^0.18, from about 10 to 200 mm.
@@ -472,7 +483,7 @@ def size_table(d):
                 cells.append("—")
                 continue
             spread = f" ± {statistics.stdev(v) * scale:.3g}" if len(v) > 1 else ""
-            cells.append(f"{statistics.mean(v) * scale:.3g}{spread}")
+            cells.append(f"{statistics.mean(v) * scale:.3g}{spread}{not_elastic_note(col, v)}")
         for c in strengths:
             v, r0 = c[5].get(w), c[5].get(ref)
             cells.append(f"{statistics.mean(v) / statistics.mean(r0):.3f}" if v and r0 else "—")

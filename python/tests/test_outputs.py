@@ -476,6 +476,26 @@ def test_a_point_on_several_compression_specimens_takes_their_means(tmp_path):
     assert bad.returncode != 0 and "is below the 3 tests of one point" in bad.stderr
 
 
+def test_a_studys_poisson_ratio_outside_the_elastic_range_is_flagged_in_its_tables(tmp_path):
+    # Coarse UCS specimens read nu inside their cracking (docs/resolution.md: 0.67 at 2 500
+    # spheres); the study and size tables say how many of a row's runs are not elastic.
+    import sys
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import rockdem_report
+    head = "spheres,seed,test,width,particles_across,young_modulus,poisson_ratio,peak_stress\n"
+    rows = ["2500,1,ucs,0.05,10,5.8e10,0.67,2.5e8", "2500,2,ucs,0.05,10,5.8e10,0.42,2.6e8",
+            "2500,3,ucs,0.05,10,5.8e10,0.55,2.4e8", "10000,1,ucs,0.05,17,6.6e10,0.34,1.8e8",
+            "10000,2,ucs,0.05,17,6.6e10,0.31,1.7e8"]
+    (tmp_path / "resolution.csv").write_text(head + "\n".join(rows) + "\n")
+    res = rockdem_report.study_table(str(tmp_path))
+    assert "(2 of 3 not elastic: cracking in the fit window)" in res
+    assert res.count("not elastic") == 1  # the 10 000-sphere row's nu are elastic
+    (tmp_path / "size.csv").write_text(head + "\n".join(r.replace(",0.05,", ",0.025,", 1) if r.startswith("2500")
+                                                         else r for r in rows) + "\n")
+    size = rockdem_report.size_table(str(tmp_path))
+    assert "(2 of 3 not elastic: cracking in the fit window)" in size and size.count("not elastic") == 1
+
+
 def test_markdown_tables_become_html_tables():
     import sys
     sys.path.insert(0, os.path.join(ROOT, "scripts"))
