@@ -205,8 +205,8 @@ class Simulations {
       for (std::size_t k = 0; k < t_.confining.size(); ++k)
         pts.push_back(
             {t_.confining[k], t_.confining[k] + runs[first_triaxial + k].analysis.peak_stress});
-      // An envelope that is none (the peaks fall with sigma3) measures
-      // nothing: NaN, which the search counts as a target missed.
+      // An envelope that is none (peaks that rise less than sigma3)
+      // measures nothing: NaN, which the search counts as a target missed.
       m.friction_angle_deg = rad_to_deg(fit_mohr_coulomb(pts).friction_angle);
       const HoekBrown hb = fit_hoek_brown(pts);
       m.hoek_brown_m =

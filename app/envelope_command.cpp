@@ -368,8 +368,7 @@ void add_envelope_command(CLI::App& app) {
                   "Fit Hoek-Brown m and s for this sigma_c [MPa] (default: s = 1)");
   cmd->add_option("--concurrent", a->concurrent,
                   "Tests run at once, at most --threads (default or 0: one per thread); under "
-                  "mpirun one per "
-                  "rank")
+                  "mpirun one per rank")
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--threads", a->threads, "OpenMP threads in all (default: all cores)")
       ->check(CLI::Range(0, 1024));

@@ -564,10 +564,8 @@ int validate(const ValidateArgs& a) {
       "0.9 % to 70 % of the peak at every rate (docs/loading_rate.md measures it at four rates "
       "and, for the default and the half rate, over eight time steps: their means are 1.1 % "
       "apart with a standard error of 2.8 %). The triaxial peak at σ3 = 5 MPa scatters by a few "
-      "per cent too "
-      "(local failures before the peak): docs/loading_rate.md has both rates at three time "
-      "steps. Commands: `{}` ({:.0f} "
-      "s), `{}` ({:.0f} s), `{}` ({:.0f} s).",
+      "per cent too (local failures before the peak): docs/loading_rate.md has both rates at "
+      "three time steps. Commands: `{}` ({:.0f} s), `{}` ({:.0f} s), `{}` ({:.0f} s).",
       run.command("granite-tension-half-rate"), run["granite-tension-half-rate"].get("seconds"),
       run.command("granite-ucs-half-rate"), run["granite-ucs-half-rate"].get("seconds"),
       run.command("granite-triaxial-5-half-rate"),

@@ -453,7 +453,7 @@ TEST(Cli, AnEnvelopeThatIsNoneIsReportedAsNone) {
   const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
   EXPECT_NE(html.find("no failure envelope: the peak sigma1 changes by -15.3 per unit"),
             std::string::npos);
-  EXPECT_NE(html.find("no failure envelope: m = "), std::string::npos);
+  EXPECT_NE(html.find("(the peak deviator falls as sigma3 rises)"), std::string::npos);
 }
 
 // What studies and calibrations compare and read back to reuse a run.

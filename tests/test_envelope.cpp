@@ -88,6 +88,19 @@ TEST(EnvelopeFits, PeaksThatFallWithConfinementAreNoEnvelope) {
   EXPECT_NE(envelope_problem(hb).find("falls"), std::string::npos) << envelope_problem(hb);
 }
 
+TEST(HoekBrownFit, ANegativeSForAGivenSigmaCIsNoEnvelope) {
+  // With sigma_c = 100 MPa given, points of m = 10 and s = -0.5: no strength
+  // below sigma3 = 5 MPa.
+  std::vector<StrengthPoint> pts;
+  for (double s3 : {10e6, 20e6, 40e6})
+    pts.push_back({s3, s3 + 100e6 * std::sqrt(10.0 * s3 / 100e6 - 0.5)});
+  const HoekBrown hb = fit_hoek_brown(pts, 100e6);
+  EXPECT_NEAR(hb.m, 10.0, 1e-4);
+  EXPECT_NEAR(hb.s, -0.5, 1e-4);
+  EXPECT_NE(envelope_problem(hb).find("no strength without confinement"), std::string::npos)
+      << envelope_problem(hb);
+}
+
 TEST(MohrCoulombFit, ASlopeBelowOneIsANegativeFrictionAngleAndNoEnvelope) {
   // sigma1 rises with sigma3, but by less than sigma3 itself.
   const MohrCoulomb mc = fit_mohr_coulomb({{0.0, 100e6}, {10e6, 105e6}, {20e6, 110e6}});

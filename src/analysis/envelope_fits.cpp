@@ -137,11 +137,13 @@ MohrCoulomb fit_mohr_coulomb(const std::vector<StrengthPoint>& pts) {
 
 std::string envelope_problem(const HoekBrown& hb) {
   if (hb.m >= 0.0 && hb.s >= 0.0 && hb.sigma_c > 0.0) return {};
+  const char* what = hb.m < 0.0   ? "the peak deviator falls as sigma3 rises"
+                     : hb.s < 0.0 ? "no strength without confinement"
+                                  : "sigma_c is not positive";
   return fmt::format(
-      "no failure envelope: m = {:.3g}, s = {:.3g} (the peak deviator {} as sigma3 rises); "
-      "the peaks scatter more than the confinement strengthens them: more points or larger "
-      "specimens",
-      hb.m, hb.s, hb.m < 0.0 ? "falls" : "does not rise");
+      "no failure envelope: sigma_c = {:.4g} MPa, m = {:.3g}, s = {:.3g} ({}); the peaks scatter "
+      "more than the confinement strengthens them: more points or larger specimens",
+      hb.sigma_c * 1e-6, hb.m, hb.s, what);
 }
 
 std::string envelope_problem(const MohrCoulomb& mc) {
