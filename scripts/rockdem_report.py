@@ -328,7 +328,11 @@ def envelope_numbers(d):
                         num(fl("poisson_ratio"), "{:.3f}") +
                         (not_elastic_note("poisson_ratio", [fl("poisson_ratio")]) if fl("poisson_ratio") is not None else ""),
                         esc(v.get("dir", ""))))
-    return ("<h2>Fits</h2>\n" + table(rows) + "\n<h2>Points</h2>\n" +
+    # Two loadings, as the paper's (src/analysis/envelope.hpp): a reader of the intercept must know.
+    loading = ('<p class="note">σ3 = 0 is the uniaxial test between the config\'s platens (their friction, '
+               "test.platen_friction); σ3 &gt; 0 the triaxial test between six frictionless servo-controlled "
+               "walls, as in the paper.</p>\n")
+    return ("<h2>Fits</h2>\n" + table(rows) + "\n<h2>Points</h2>\n" + loading +
             table(pts, ["σ3 [MPa]", "peak σ1 [MPa]", "strain at peak [%]", "E [GPa]", "ν", "directory"]))
 
 

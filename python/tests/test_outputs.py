@@ -177,6 +177,9 @@ def test_the_envelope_report_names_the_reference_and_the_points(results):
         rows = list(csv.DictReader(f))
     for r in rows:
         assert f"<td>{float(r['peak_axial_stress']) * 1e-6:.1f}</td>" in page
+    # Which loading gave sigma3 = 0 and which the others: the intercept is the platen test's.
+    assert "σ3 = 0 is the uniaxial test between the config's platens" in page
+    assert "frictionless servo-controlled walls" in page
     # The point's own summary records the test it ran (not the envelope config's).
     s = json.loads((results / "envelope" / "sigma3_4MPa" / "summary.json").read_text())
     assert s["test"] == "triaxial" and s["config"]["test"]["confining_stress"] == 4e6
