@@ -328,18 +328,21 @@ int envelope(const EnvelopeArgs& a) {
   if (fitted < 2) {
     fmt::print("no fit: {} point(s) with a peak, at least 2 needed\n", fitted);
   } else {
-    if (envelope_problem(r.hoek_brown).empty())
-      fmt::print("Hoek-Brown: sigma_c {:.1f} MPa, m {:.2f}, s {:.3f} (rms {:.2f} MPa)\n",
-                 r.hoek_brown.sigma_c / kMPa, r.hoek_brown.m, r.hoek_brown.s,
-                 r.hoek_brown.rms / kMPa);
-    else
-      fmt::print("Hoek-Brown: {}\n", envelope_problem(r.hoek_brown));
-    if (envelope_problem(r.mohr_coulomb).empty())
-      fmt::print("Mohr-Coulomb: c {:.1f} MPa, phi {:.1f} deg (rms {:.2f} MPa)\n",
-                 r.mohr_coulomb.cohesion / kMPa, rad_to_deg(r.mohr_coulomb.friction_angle),
-                 r.mohr_coulomb.rms / kMPa);
-    else
-      fmt::print("Mohr-Coulomb: {}\n", envelope_problem(r.mohr_coulomb));
+    // A fit that is no envelope is named as such instead of its numbers.
+    const std::string hb_problem = envelope_problem(r.hoek_brown);
+    const std::string mc_problem = envelope_problem(r.mohr_coulomb);
+    fmt::print("Hoek-Brown: {}\n",
+               hb_problem.empty()
+                   ? fmt::format("sigma_c {:.1f} MPa, m {:.2f}, s {:.3f} (rms {:.2f} MPa)",
+                                 r.hoek_brown.sigma_c / kMPa, r.hoek_brown.m, r.hoek_brown.s,
+                                 r.hoek_brown.rms / kMPa)
+                   : hb_problem);
+    fmt::print("Mohr-Coulomb: {}\n",
+               mc_problem.empty() ? fmt::format("c {:.1f} MPa, phi {:.1f} deg (rms {:.2f} MPa)",
+                                                r.mohr_coulomb.cohesion / kMPa,
+                                                rad_to_deg(r.mohr_coulomb.friction_angle),
+                                                r.mohr_coulomb.rms / kMPa)
+                                  : mc_problem);
   }
   if (r.bilinear.valid)
     fmt::print("bilinear: slope {:.2f} below sigma3 = {:.1f} MPa, {:.2f} above\n",

@@ -297,18 +297,15 @@ def envelope_numbers(d):
     fit = load_json(os.path.join(d, "fit.json"))
     rows = []
     hb, mc, bl = fit.get("hoek_brown", {}), fit.get("mohr_coulomb", {}), fit.get("bilinear", {})
-    # fit.json says when a fit is no failure envelope (the peaks fall with sigma3), and why.
-    if hb.get("valid", True):
-        rows.append(("Hoek-Brown", f"&sigma;<sub>c</sub> {num(hb.get('sigma_c'), '{:.1f}', MPA, 'MPa')}, "
-                                   f"m {num(hb.get('m'), '{:.2f}')}, s {num(hb.get('s'), '{:.3f}')}"
-                                   f"{' (s fixed)' if hb.get('s_fixed') else ''}, rms {num(hb.get('rms'), '{:.2f}', MPA, 'MPa')}"))
-    else:
-        rows.append(("Hoek-Brown", f'<span class="warn">{esc(hb.get("problem", "no failure envelope"))}</span>'))
-    if mc.get("valid", True):
-        rows.append(("Mohr-Coulomb", f"c {num(mc.get('cohesion'), '{:.1f}', MPA, 'MPa')}, "
-                                     f"&phi; {num(mc.get('friction_angle_deg'), '{:.1f}')}&deg;, rms {num(mc.get('rms'), '{:.2f}', MPA, 'MPa')}"))
-    else:
-        rows.append(("Mohr-Coulomb", f'<span class="warn">{esc(mc.get("problem", "no failure envelope"))}</span>'))
+    # fit.json says when a fit is no failure envelope (peaks that rise less than sigma3), and why.
+    def fit_row(name, f, numbers):
+        ok = f.get("valid", True)
+        rows.append((name, numbers if ok else f'<span class="warn">{esc(f.get("problem", "no failure envelope"))}</span>'))
+    fit_row("Hoek-Brown", hb, f"&sigma;<sub>c</sub> {num(hb.get('sigma_c'), '{:.1f}', MPA, 'MPa')}, "
+                              f"m {num(hb.get('m'), '{:.2f}')}, s {num(hb.get('s'), '{:.3f}')}"
+                              f"{' (s fixed)' if hb.get('s_fixed') else ''}, rms {num(hb.get('rms'), '{:.2f}', MPA, 'MPa')}")
+    fit_row("Mohr-Coulomb", mc, f"c {num(mc.get('cohesion'), '{:.1f}', MPA, 'MPa')}, "
+                                f"&phi; {num(mc.get('friction_angle_deg'), '{:.1f}')}&deg;, rms {num(mc.get('rms'), '{:.2f}', MPA, 'MPa')}")
     if bl.get("valid"):
         rows.append(("bilinear", f"slope {bl['slope_low']:.2f} below &sigma;<sub>3</sub> = {bl['break_sigma3'] * MPA:.1f} MPa, "
                                  f"{bl['slope_high']:.2f} above"))
@@ -323,10 +320,10 @@ def envelope_numbers(d):
         for line in f:
             v = dict(zip(head, line.strip().split(",")))
             fl = lambda k: float(v[k]) if v.get(k) not in (None, "") else None  # noqa: E731
+            nu = fl("poisson_ratio")
             pts.append((num(fl("confining_stress"), "{:g}", MPA), num(fl("peak_axial_stress"), "{:.1f}", MPA),
                         num(fl("peak_strain"), "{:.3f}", 100), num(fl("young_modulus"), "{:.1f}", 1e-9),
-                        num(fl("poisson_ratio"), "{:.3f}") +
-                        (not_elastic_note("poisson_ratio", [fl("poisson_ratio")]) if fl("poisson_ratio") is not None else ""),
+                        num(nu, "{:.3f}") + (not_elastic_note("poisson_ratio", [nu]) if nu is not None else ""),
                         esc(v.get("dir", ""))))
     # Two loadings, as the paper's (src/analysis/envelope.hpp): a reader of the intercept must know.
     loading = ('<p class="note">σ3 = 0 is the uniaxial test between the config\'s platens (their friction, '
@@ -411,13 +408,17 @@ def study_table(d):
     return ("<h2>Resolution</h2>\n<p>Mean ± standard deviation over the seeds; in brackets the difference "
             "of the mean to the finest resolution's.</p>\n" + table(out, head))
 
+
 def not_elastic_note(col, v):
     """For a Poisson's ratio column, how many of the values v lie outside (-1, 0.5), where no
-    isotropic elastic material's does (cracking inside the fit window): "" when none."""
+    isotropic elastic material's does (cracking inside the fit window; the engine's
+    is_elastic_poisson_ratio): "" when none."""
     if "poisson" not in col:
         return ""
     bad = sum(1 for x in v if not -1.0 < x < 0.5)
-    return f" ({bad} of {len(v)} not elastic: cracking in the fit window)" if bad else ""
+    if not bad:
+        return ""
+    return f" ({'' if len(v) == 1 else f'{bad} of {len(v)} '}not elastic: cracking in the fit window)"
 
 
 # Hoek and Brown (1980): the UCS of a rock core of diameter d [mm] against a

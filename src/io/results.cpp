@@ -274,17 +274,15 @@ void write_envelope_fit_json(const std::string& path, const EnvelopeFits& f) {
   w.key("hoek_brown").begin_object();
   w.field("sigma_c", f.hoek_brown.sigma_c).field("m", f.hoek_brown.m).field("s", f.hoek_brown.s);
   w.field("s_fixed", f.s_fixed).field("rms", f.hoek_brown.rms);
-  w.field("valid", envelope_problem(f.hoek_brown).empty())
-      .field("problem", envelope_problem(f.hoek_brown));
-  w.end_object();
+  const std::string hb_problem = envelope_problem(f.hoek_brown);
+  w.field("valid", hb_problem.empty()).field("problem", hb_problem).end_object();
   w.key("mohr_coulomb").begin_object();
   w.field("cohesion", f.mohr_coulomb.cohesion)
       .field("friction_angle_deg", rad_to_deg(f.mohr_coulomb.friction_angle));
   w.field("intercept", f.mohr_coulomb.intercept).field("slope", f.mohr_coulomb.slope);
   w.field("rms", f.mohr_coulomb.rms);
-  w.field("valid", envelope_problem(f.mohr_coulomb).empty())
-      .field("problem", envelope_problem(f.mohr_coulomb));
-  w.end_object();
+  const std::string mc_problem = envelope_problem(f.mohr_coulomb);
+  w.field("valid", mc_problem.empty()).field("problem", mc_problem).end_object();
   w.key("bilinear").begin_object();
   w.field("valid", f.bilinear.valid).field("break_sigma3", f.bilinear.break_sigma3);
   w.field("slope_low", f.bilinear.slope_low).field("slope_high", f.bilinear.slope_high);
