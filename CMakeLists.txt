@@ -91,9 +91,20 @@ if(ROCKDEM_PYTHON)
     target_link_libraries(_rockdem PRIVATE rockdem_app)
     set_target_properties(_rockdem PROPERTIES LIBRARY_OUTPUT_DIRECTORY
                                               ${PROJECT_BINARY_DIR}/python/rockdem)
-    add_custom_command(TARGET _rockdem POST_BUILD
-      COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/python/rockdem
-              ${PROJECT_BINARY_DIR}/python/rockdem)
+    # The package's Python files beside the module, copied again whenever
+    # one changes (a copy made only when the module relinks left an edited
+    # __init__.py out of the build).
+    file(GLOB rockdem_python_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/rockdem/*.py)
+    set(rockdem_python_copies "")
+    foreach(source ${rockdem_python_files})
+      get_filename_component(name ${source} NAME)
+      set(copy ${PROJECT_BINARY_DIR}/python/rockdem/${name})
+      add_custom_command(OUTPUT ${copy} DEPENDS ${source}
+        COMMAND ${CMAKE_COMMAND} -E copy ${source} ${copy})
+      list(APPEND rockdem_python_copies ${copy})
+    endforeach()
+    add_custom_target(rockdem_python_package ALL DEPENDS ${rockdem_python_copies})
+    add_dependencies(_rockdem rockdem_python_package)
     message(STATUS "rockdem: Python module for ${Python_EXECUTABLE}")
   else()
     message(STATUS "rockdem: no Python module (install pybind11-dev and python3-dev)")

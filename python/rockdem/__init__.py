@@ -12,6 +12,7 @@ Units are SI throughout (Pa, m, s), as in the config files.
 """
 
 import json
+import numbers
 import os
 import tempfile
 
@@ -93,9 +94,47 @@ def _call(args, out):
         raise Error(f"rockdem {' '.join(args)} failed with exit code {code} (its message is above)")
 
 
+def _strings(value, name, example):
+    """A list of strings from a list or tuple of them; anything else (a single
+    string, which would be taken letter by letter, a dict, a number) is
+    refused by name before anything runs."""
+    if value is None:
+        return []
+    if isinstance(value, (list, tuple)) and all(isinstance(v, str) for v in value):
+        return list(value)
+    raise TypeError(f"{name}= takes a list of strings, e.g. {example}; got {value!r}")
+
+
+def _overrides(set):
+    """The config overrides of set=, as the command line's --set takes them."""
+    hint = ('["material.tensile_strength=9e6"] or '
+            'rockdem.settings(material={"tensile_strength": 9e6})')
+    if isinstance(set, dict):  # a natural guess: {"section.key": value}
+        raise TypeError(f"set= takes a list of 'section.key=value' strings, e.g. {hint}; "
+                        f"got the dict {set!r}")
+    return _strings(set, "set", hint)
+
+
+def _stresses(confining):
+    """The confining stresses of envelope(), in MPa: one number or a sequence
+    of them (a list, a tuple, a NumPy array), as floats written in full."""
+    if isinstance(confining, numbers.Real) and not isinstance(confining, bool):
+        return [float(confining)]
+    if not isinstance(confining, (str, bytes, dict)):
+        try:
+            values = list(confining)
+        except TypeError:
+            values = None
+        if values is not None and all(
+                isinstance(c, numbers.Real) and not isinstance(c, bool) for c in values):
+            return [float(c) for c in values]
+    raise TypeError(f"confining= takes confining stresses in MPa, e.g. [0, 5, 10]; "
+                    f"got {confining!r}")
+
+
 def _common(set, threads, force, quiet):
     args = []
-    for s in set or []:
+    for s in _overrides(set):
         args += ["--set", s]
     if threads is not None:
         args += ["--threads", str(threads)]
@@ -116,13 +155,13 @@ def run(config=None, out=None, set=None, test=None, threads=None, force=False, q
         return read_results(resume)
     if config is None:
         raise Error("give a config file to run (or resume=DIR)")
-    if out is None:
-        out = tempfile.mkdtemp(prefix="rockdem-")
-        force = True  # the directory was just made, empty
-    set = list(set or [])
+    set = _overrides(set)
     if test is not None:
         set.append(f'test.type="{test}"')
-    _call(["run", config, "--out", out] + _common(set, threads, force, quiet), out)
+    common = _common(set, threads, force or out is None, quiet)  # the new directory is empty
+    if out is None:
+        out = tempfile.mkdtemp(prefix="rockdem-")
+    _call(["run", config, "--out", out] + common, out)
     return read_results(out)
 
 
@@ -131,11 +170,12 @@ def envelope(config, confining, out=None, set=None, threads=None, force=False, q
     """A failure envelope, as ``rockdem envelope CONFIG --confining ...``:
     triaxial tests at the confining stresses (in MPa, as the command line takes
     them); returns the envelope's points (envelope.csv) and fits (fit.json)."""
+    confining = _stresses(confining)
+    common = _common(set, threads, force or out is None, quiet)
     if out is None:
         out = tempfile.mkdtemp(prefix="rockdem-envelope-")
-        force = True
-    args = ["envelope", config, "--confining", ",".join(f"{c:g}" for c in confining), "--out",
-            out] + _common(set, threads, force, quiet)
+    args = ["envelope", config, "--confining", ",".join(repr(c) for c in confining), "--out",
+            out] + common
     if concurrent is not None:
         args += ["--concurrent", str(concurrent)]
     _call(args, out)
@@ -150,10 +190,11 @@ def envelope(config, confining, out=None, set=None, threads=None, force=False, q
 def calibrate(config, out=None, set=None, threads=None, extra=None):
     """A calibration, as ``rockdem calibrate CONFIG``; ``extra`` is a list of
     further command-line arguments. Returns the results directory's files."""
+    common = _common(set, threads, False, False) + _strings(extra, "extra",
+                                                            '["--check-spheres", "10000"]')
     if out is None:
         out = tempfile.mkdtemp(prefix="rockdem-calibrate-")
-    args = ["calibrate", config, "--out", out] + _common(set, threads, False, False) + list(
-        extra or [])
+    args = ["calibrate", config, "--out", out] + common
     code = cli(args)
     if code not in (0, 4):  # 4: did not converge; the best so far is still written
         raise Error(f"rockdem calibrate failed with exit code {code} (its message is above)")

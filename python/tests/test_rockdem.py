@@ -182,3 +182,32 @@ def test_bad_arguments_are_refused_by_name(config):
         sim.axial_stress
     with pytest.raises(rockdem.Error, match="unknown test 'shear'"):
         sim.start_test("shear")
+
+
+def test_overrides_and_stresses_of_the_wrong_kind_are_refused_before_anything_runs(config,
+                                                                                    tmp_path):
+    """set= is a list of 'section.key=value' strings. A single string would
+    have been passed letter by letter and a dict by its keys alone (--set
+    specimen.count, without its value); both are refused by name, as are
+    confining stresses that are not numbers, and no directory is made."""
+    out = tmp_path / "never"
+    with pytest.raises(TypeError, match="got the dict"):
+        rockdem.run(config, out=str(out), set={"specimen.count": 300})
+    with pytest.raises(TypeError, match="list of strings"):
+        rockdem.run(config, out=str(out), set="specimen.count=300")
+    with pytest.raises(TypeError, match="list of strings"):
+        rockdem.run(config, out=str(out), set=[("specimen.count", 300)])
+    with pytest.raises(TypeError, match="confining= takes"):
+        rockdem.envelope(config, "0,5", out=str(out))
+    with pytest.raises(TypeError, match="confining= takes"):
+        rockdem.envelope(config, [0, True], out=str(out))
+    with pytest.raises(TypeError, match="extra= takes"):
+        rockdem.calibrate(config, out=str(out), extra="--check-spheres 10000")
+    assert not out.exists()
+    # What is accepted: a tuple of strings, settings(), and one number or a
+    # NumPy array of them as the confining stresses, written in full.
+    assert rockdem._overrides(("a.b=1",)) == ["a.b=1"]
+    assert rockdem._overrides(rockdem.settings(test={"type": "ucs"})) == ['test.type="ucs"']
+    assert rockdem._stresses(5) == [5.0]
+    assert rockdem._stresses(np.array([0, 2.5])) == [0.0, 2.5]
+    assert repr(rockdem._stresses([12.3456789])[0]) == "12.3456789"
