@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <csignal>
 #include <memory>
 #include <string>
@@ -86,7 +87,28 @@ py::array_t<double> vec3_copy(const std::vector<Vec3>& v) {
 
 Vec3 to_vec3(const std::vector<double>& v) {
   if (v.size() != 3) throw Error("a vector needs 3 components (x, y, z)");
+  for (const double c : v)
+    if (!std::isfinite(c))
+      throw Error(fmt::format("a vector needs finite components, not ({}, {}, {})", v[0], v[1], v[2]));
   return {v[0], v[1], v[2]};
+}
+
+// What Python sets on a wall or the engine, checked where it comes in: a NaN
+// would otherwise surface steps later as "the simulation blew up".
+double finite(double x, const char* what) {
+  if (!std::isfinite(x)) throw Error(fmt::format("{} must be finite, not {}", what, x));
+  return x;
+}
+
+// The thread count the process started with (OMP_NUM_THREADS, or all cores):
+// what set_threads(0) goes back to, as the command line's --threads 0.
+const int kInitialThreads = thread_count();
+
+void set_threads(int n) {
+  if (n < 0 || n > 1024)
+    throw Error(fmt::format("threads must be in [0, 1024] (0: the default, {}), not {}",
+                            kInitialThreads, n));
+  set_thread_count(n > 0 ? n : kInitialThreads);
 }
 
 // A specimen's spheres: a packing.
@@ -125,6 +147,8 @@ class PySimulation {
   // n steps with the GIL released; between chunks Python may run the
   // callback and Ctrl-C raises KeyboardInterrupt (the model stays intact).
   void step(std::uint64_t n, std::uint64_t every, const std::function<void()>& callback) {
+    if (callback && every == 0)
+      throw Error("a callback needs every > 0: every how many steps to call it");
     const std::uint64_t chunk = every > 0 ? every : 200;
     for (std::uint64_t done = 0; done < n;) {
       const std::uint64_t k = std::min(chunk, n - done);
@@ -196,7 +220,8 @@ PYBIND11_MODULE(_rockdem, m) {
   m.def("cli", &command_line, py::arg("args"),
         "Runs `rockdem ARGS...` in this process (the same code as the command line); returns "
         "its exit code (0 done, 2 error, 3 interrupted with a checkpoint, 4 not converged).");
-  m.def("set_threads", &set_thread_count, py::arg("n"), "OpenMP threads for what follows.");
+  m.def("set_threads", &set_threads, py::arg("n"),
+        "OpenMP threads for what follows (0: the count the process started with).");
   m.def("threads", &thread_count);
 
   py::class_<PySpecimen>(m, "Specimen", "The spheres of a specimen (a packing).")
@@ -235,15 +260,21 @@ PYBIND11_MODULE(_rockdem, m) {
       .def_property(
           "position", [](const PyWall& w) { return w.w().position; },
           [](const PyWall& w, double x) {
-            w.w().position = x;
+            w.w().position = finite(x, "a wall's position");
             w.owner->sim().invalidate_neighbors();
           })
       .def_property(
           "velocity", [](const PyWall& w) { return w.w().velocity; },
-          [](const PyWall& w, double v) { w.w().velocity = v; }, "along +axis [m/s]")
+          [](const PyWall& w, double v) { w.w().velocity = finite(v, "a wall's velocity"); },
+          "along +axis [m/s]")
       .def_property(
           "friction", [](const PyWall& w) { return w.w().friction; },
-          [](const PyWall& w, double mu) { w.w().friction = mu; })
+          [](const PyWall& w, double mu) {
+            if (!(finite(mu, "a wall's friction") >= 0.0))
+              throw Error(fmt::format("a wall's friction must be 0 or more, not {}", mu));
+            w.w().friction = mu;
+          },
+          "Coulomb friction coefficient of the particles on the wall")
       .def_property_readonly(
           "normal_force", [](const PyWall& w) { return w.w().normal_force; },
           "push of the particles on the wall [N]")

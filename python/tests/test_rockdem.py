@@ -184,6 +184,49 @@ def test_bad_arguments_are_refused_by_name(config):
         sim.start_test("shear")
 
 
+def test_values_that_would_blow_the_model_up_are_refused_where_they_come_in(config):
+    """A NaN velocity or wall position was taken and surfaced steps later as
+    "the simulation blew up ... a smaller engine.time_step may help"; now each
+    is refused when set, and the model steps on unharmed."""
+    sim = rockdem.Simulation(rockdem.Specimen.from_config(config), config)
+    sim.start_test()
+    sim.step(10)
+    before = sim.positions.copy()
+    wall = sim.walls[0]
+    with pytest.raises(rockdem.Error, match="finite components"):
+        sim.set_velocity([1, 2], [float("nan"), 0.0, 0.0])
+    with pytest.raises(rockdem.Error, match="position must be finite"):
+        wall.position = float("nan")
+    with pytest.raises(rockdem.Error, match="velocity must be finite"):
+        wall.velocity = float("inf")
+    with pytest.raises(rockdem.Error, match="friction must be 0 or more"):
+        wall.friction = -0.5
+    with pytest.raises(rockdem.Error, match="callback needs every > 0"):
+        sim.step(10, callback=lambda: None)
+    assert np.array_equal(sim.positions, before)  # nothing was stepped or moved
+    sim.step(10)
+    assert np.isfinite(sim.positions).all() and sim.axial_stress > 0
+    wall.friction = 0.0  # a frictionless wall is fine
+    assert wall.friction == 0.0
+
+
+def test_the_thread_count_is_checked_and_zero_restores_the_default():
+    """set_threads(0) is the command line's --threads 0: OMP_NUM_THREADS, or
+    the cores this process may run on. (-3 was taken and did nothing.)"""
+    omp = os.environ.get("OMP_NUM_THREADS", "").split(",")[0]
+    default = int(omp) if omp.isdigit() else len(os.sched_getaffinity(0))
+    start = rockdem.threads()
+    for bad in (-3, 1025):
+        with pytest.raises(rockdem.Error, match=r"threads must be in \[0, 1024\]"):
+            rockdem.set_threads(bad)
+    assert rockdem.threads() == start
+    rockdem.set_threads(1)
+    assert rockdem.threads() == 1
+    rockdem.set_threads(0)
+    assert rockdem.threads() == default
+    rockdem.set_threads(start)
+
+
 def test_overrides_and_stresses_of_the_wrong_kind_are_refused_before_anything_runs(config,
                                                                                     tmp_path):
     """set= is a list of 'section.key=value' strings. A single string would
