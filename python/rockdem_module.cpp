@@ -89,7 +89,8 @@ Vec3 to_vec3(const std::vector<double>& v) {
   if (v.size() != 3) throw Error("a vector needs 3 components (x, y, z)");
   for (const double c : v)
     if (!std::isfinite(c))
-      throw Error(fmt::format("a vector needs finite components, not ({}, {}, {})", v[0], v[1], v[2]));
+      throw Error(
+          fmt::format("a vector needs finite components, not ({}, {}, {})", v[0], v[1], v[2]));
   return {v[0], v[1], v[2]};
 }
 
