@@ -179,7 +179,7 @@ class Simulations {
       for (double s3 : t_.confining) {
         jobs.push_back({a, set, dir + fmt::format("-triaxial-{:g}MPa", s3 / kMPa)});
         jobs.back().set.push_back("test.type=triaxial");
-        jobs.back().set.push_back(fmt::format("test.confining_stress={:.6g}", s3));
+        jobs.back().set.push_back(fmt::format("test.confining_stress={}", s3));
       }
     const std::vector<RunOutcome> runs = run_all(jobs);
     Measured m = Measured::none();
@@ -459,6 +459,12 @@ int calibrate_command(const CalibrateArgs& a) {
         fmt::format("{}: an envelope target needs [calibrate] confining = [..] (Pa)", a.targets));
   if (t.friction_angle_deg && t.hoek_brown_m)
     throw Error(fmt::format("{}: give friction_angle_deg or hoek_brown_m, not both", a.targets));
+  for (const double s3 : t.confining)
+    if (s3 >= t.young_modulus)  // MPa written where Pa are asked for, or a typo
+      throw Error(
+          fmt::format("{}: confining stress {:g} Pa is not below the target young_modulus "
+                      "({:g} Pa), so it would crush the specimen (stresses are in Pa)",
+                      cfg.where(sec, "confining"), s3, t.young_modulus));
   if (t.max_simulations < t.tests_per_point())
     throw Error(fmt::format(
         "{}: max_simulations = {} is below the {} tests of one point of the search (tension, "

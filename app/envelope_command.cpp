@@ -207,6 +207,12 @@ int envelope(const EnvelopeArgs& a) {
   std::vector<double> confining = comma_separated<double>(a.confining, "confining");
   for (double& s : confining) {
     if (s < 0) throw Error(fmt::format("--confining: {} MPa is below zero", s));
+    if (s * kMPa >= job.job.material.young_eq)  // Pa given where MPa are asked for
+      throw Error(
+          fmt::format("--confining: {:g} MPa is not below the material's young_eq "
+                      "({:g} MPa), so it would crush the specimen; --confining is in "
+                      "MPa (5 MPa is 5, not 5e6)",
+                      s, job.job.material.young_eq / kMPa));
     s *= kMPa;
   }
   for (std::size_t i = 0; i < confining.size(); ++i)

@@ -282,6 +282,31 @@ TEST(Cli, ConcurrentCountsOutsideTheDocumentedRangeAreRefused) {
     }
 }
 
+TEST(Cli, AConfiningStressThatWouldCrushTheSpecimenIsRefusedAsAUnitsSlip) {
+  // 5e6 given to --confining (which is in MPa) is 5 TPa: far above E_eq, it
+  // used to start an envelope that no specimen survives. The config key (in
+  // Pa) and calibrate's targets are held to the same bound.
+  const std::string cfg = write_config("crush.toml", kTinyTension);
+  const std::string targets = write_config(
+      "crush_targets.toml", "[calibrate]\nbase = \"" + fs::path(cfg).filename().string() +
+                                "\"\nhoek_brown_m = 20\nconfining = [10e6, 5e12]\n");
+  const struct {
+    std::string command, says;
+  } cases[] = {
+      {"run " + cfg + " --set test.type=triaxial --set test.confining_stress=5e12",
+       "is not below material.young_eq"},
+      {"envelope " + cfg + " --confining 0,5e6", "--confining is in MPa"},
+      {"calibrate " + targets, "not below the target young_modulus"},
+  };
+  for (const auto& c : cases) {
+    const std::string out = temp_dir("crush_out");
+    std::string err;
+    EXPECT_NE(run_cli(c.command + " --out " + out, &err), 0) << c.command;
+    EXPECT_NE(err.find(c.says), std::string::npos) << c.command << ": " << err;
+    EXPECT_FALSE(fs::exists(out)) << c.command;
+  }
+}
+
 TEST(Cli, ConfigTomlRecordsTheThreadsUsed) {
   const std::string cfg = write_config("threads_used.toml", kTinyTension);
   for (const char* n : {"1", "2"}) {

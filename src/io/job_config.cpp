@@ -122,6 +122,13 @@ JobConfig read_job_config(Config& c) {
   job.tension.zone_fraction = c.number(t, "zone_fraction", 0.1, Range::open(0.0, 0.4));
   job.ucs.platen_friction = c.number(t, "platen_friction", 0.5, Range::closed(0.0, 10.0));
   job.triaxial.confining_stress = c.number(t, "confining_stress", 5.0e6, Range::non_negative());
+  // A stress of the order of E_eq would squeeze the specimen to nothing: a
+  // value in MPa where Pa is meant (or the other way round on the command line).
+  if (job.triaxial.confining_stress >= job.material.young_eq)
+    throw Error(fmt::format(
+        "{}: confining_stress = {:g} Pa is not below material.young_eq = {:g} "
+        "Pa, so it would crush the specimen (config stresses are in Pa)",
+        c.where(t, "confining_stress"), job.triaxial.confining_stress, job.material.young_eq));
   job.triaxial.servo_gain = c.number(t, "servo_gain", 0.5, Range::open_closed(0.0, 1.0));
   job.lab.stop_fraction = c.number(t, "stop_fraction", 0.5, Range::open(0.0, 1.0));
   job.lab.max_strain = c.number(t, "max_strain", 0.02, Range::open_closed(0.0, 0.5));
