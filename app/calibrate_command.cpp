@@ -459,6 +459,12 @@ int calibrate_command(const CalibrateArgs& a) {
         fmt::format("{}: an envelope target needs [calibrate] confining = [..] (Pa)", a.targets));
   if (t.friction_angle_deg && t.hoek_brown_m)
     throw Error(fmt::format("{}: give friction_angle_deg or hoek_brown_m, not both", a.targets));
+  for (std::size_t k = 0; k < t.confining.size(); ++k)
+    if (std::count(t.confining.begin(), t.confining.begin() + k, t.confining[k]))
+      throw Error(
+          fmt::format("{}: confining stress {:g} Pa is given twice (each point would run "
+                      "the same triaxial test twice)",
+                      cfg.where(sec, "confining"), t.confining[k]));
   for (const double s3 : t.confining)
     if (s3 >= t.young_modulus)  // MPa written where Pa are asked for, or a typo
       throw Error(
@@ -477,10 +483,7 @@ int calibrate_command(const CalibrateArgs& a) {
   const bool checking = a.check_spheres > 0 || !a.check_seeds.empty();
   if (!a.check_seeds.empty())
     check.seeds = comma_separated<std::uint64_t>(a.check_seeds, "check-seeds");
-  for (std::size_t k = 1; k < check.seeds.size(); ++k)
-    if (std::count(check.seeds.begin(), check.seeds.begin() + k, check.seeds[k]))
-      throw Error(
-          fmt::format("--check-seeds '{}': seed {} is given twice", a.check_seeds, check.seeds[k]));
+  require_distinct(check.seeds, a.check_seeds, "check-seeds", seed_name);
 
   const std::string out =
       a.out.empty() ? (fs::path("runs") / (fs::path(a.targets).stem().string())).string() : a.out;

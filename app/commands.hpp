@@ -27,11 +27,46 @@ std::vector<T> comma_separated(const std::string& s, const char* what) {
     T x{};
     const bool sign_ok = std::is_signed_v<T> || item.find('-') == std::string::npos;
     if (!sign_ok || !(v >> x) || !v.eof())
-      throw Error(fmt::format("--{} '{}': '{}' is not a number", what, s, item));
+      throw Error(fmt::format("--{} '{}': '{}' is not a {}", what, s, item,
+                              std::is_integral_v<T> ? "whole number" : "number"));
     out.push_back(x);
   }
   if (out.empty()) throw Error(fmt::format("--{}: give at least one value", what));
   return out;
+}
+
+// Each item of an option once: a repeated one would run the same thing
+// twice, the second run removing the first's directory. `key` is what makes
+// two items the same (a value, or the run name it gives).
+template <class T, class Key>
+void require_distinct(const std::vector<T>& items, const std::string& s, const char* what,
+                      Key key) {
+  for (std::size_t i = 0; i < items.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (key(items[i]) == key(items[j]))
+        throw Error(fmt::format("--{} '{}': {} is given twice", what, s, key(items[i])));
+}
+template <class T>
+void require_distinct(const std::vector<T>& items, const std::string& s, const char* what) {
+  require_distinct(items, s, what, [](const T& x) { return x; });
+}
+inline std::string seed_name(std::uint64_t seed) {
+  return fmt::format("seed {}", seed);
+}
+
+// The lab tests of a --tests list ("tension,ucs"): each a known test, once,
+// at least one, all checked before the first runs.
+inline std::vector<std::string> test_list(const std::string& s) {
+  std::vector<std::string> tests;
+  std::stringstream in(s);
+  for (std::string t; std::getline(in, t, ',');) {
+    if (t != "tension" && t != "ucs" && t != "triaxial")
+      throw Error(fmt::format("--tests: '{}' is not tension, ucs or triaxial", t));
+    tests.push_back(t);
+  }
+  if (tests.empty()) throw Error("--tests: give at least one of tension, ucs, triaxial");
+  require_distinct(tests, s, "tests");
+  return tests;
 }
 
 // The same, every value > 0.

@@ -445,15 +445,16 @@ int run(const RunArgs& a) {
     throw Error("give a config file to run, or --resume DIR to continue a run (not both)");
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  if (a.tests.empty() || !a.resume.empty())
-    return run_one(a, a.set, a.out).interrupted ? kInterruptedExit : 0;
+  if (!a.resume.empty() && !a.tests.empty())
+    throw Error("--resume continues one test's directory: give it without --tests");
+  if (a.tests.empty()) return run_one(a, a.set, a.out).interrupted ? kInterruptedExit : 0;
   // Several tests on the same specimen: one subdirectory each, then what a
   // lab report gives.
+  const std::vector<std::string> tests = test_list(a.tests);
   std::vector<RunOutcome> outcomes;
-  std::stringstream list(a.tests);
   const std::string base =
       a.out.empty() ? (fs::path("runs") / fs::path(a.config).stem()).string() : a.out;
-  for (std::string test; std::getline(list, test, ',');) {
+  for (const std::string& test : tests) {
     std::vector<std::string> set = a.set;
     set.push_back("test.type=" + test);
     outcomes.push_back(run_one(a, set, (fs::path(base) / test).string()));

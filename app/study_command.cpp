@@ -105,6 +105,7 @@ std::vector<StudySpecimen> resolution_specimens(const std::string& counts, doubl
   std::vector<StudySpecimen> out;
   for (std::size_t n : positive_comma_separated<std::size_t>(counts, "counts"))
     out.push_back({fmt::format("n{}", n), n, width, {fmt::format("specimen.count={}", n)}});
+  require_distinct(out, counts, "counts", [](const StudySpecimen& s) { return s.count; });
   return out;
 }
 
@@ -129,21 +130,16 @@ std::vector<StudySpecimen> size_specimens(const std::string& widths, const Packi
     if (!sh.is_cylinder()) s.set.push_back(fmt::format("specimen.depth={:.9g}", sh.wy * f));
     out.push_back(std::move(s));
   }
+  // By the run's name: two widths that round to one name would share its runs.
+  require_distinct(out, widths, "widths", [](const StudySpecimen& s) { return s.name; });
   return out;
 }
 
 int series_study(const StudyArgs& a, bool size) {
   if (a.threads > 0) set_thread_count(a.threads);
   const auto seeds = positive_comma_separated<std::uint64_t>(a.seeds, "seeds");
-  std::vector<std::string> tests;
-  {
-    std::stringstream in(a.tests);
-    for (std::string t; std::getline(in, t, ',');) {
-      if (t != "tension" && t != "ucs" && t != "triaxial")
-        throw Error(fmt::format("--tests: '{}' is not tension, ucs or triaxial", t));
-      tests.push_back(t);
-    }
-  }
+  require_distinct(seeds, a.seeds, "seeds", seed_name);
+  const std::vector<std::string> tests = test_list(a.tests);
   Config base = Config::load(a.config, a.set);
   const JobConfig job = read_job_config(base);
   base.reject_unknown();

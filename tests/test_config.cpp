@@ -307,6 +307,38 @@ TEST(Cli, AConfiningStressThatWouldCrushTheSpecimenIsRefusedAsAUnitsSlip) {
   }
 }
 
+TEST(Cli, ListsWithARepeatedOrUnknownItemAreRefusedBeforeAnythingRuns) {
+  // A repeated count, seed, width or test ran the same run twice, the second
+  // removing the first's directory ("--force: removed 6 files ... of the
+  // earlier run"); an unknown test in run --tests failed only once the tests
+  // before it had run; an empty study --tests made a study of no runs.
+  const std::string cfg = write_config("lists.toml", kTinyTension);
+  const std::string targets = write_config(
+      "lists_targets.toml", "[calibrate]\nbase = \"" + fs::path(cfg).filename().string() +
+                                "\"\nhoek_brown_m = 20\nconfining = [10e6, 10e6]\n");
+  const std::string study = "study resolution " + cfg + " --counts ";
+  const struct {
+    std::string command, says;
+  } cases[] = {
+      {study + "300,300 --seeds 1", "--counts '300,300': 300 is given twice"},
+      {study + "300 --seeds 2,1,2", "--seeds '2,1,2': seed 2 is given twice"},
+      {study + "300 --seeds 1 --tests ucs,tension,ucs", "ucs is given twice"},
+      {study + "300 --seeds 1 --tests ''", "give at least one of tension"},
+      {study + "2.5 --seeds 1", "'2.5' is not a whole number"},
+      {"study size " + cfg + " --widths 0.0155,0.0155000001 --seeds 1", "w15.5mm is given twice"},
+      {"run " + cfg + " --tests tension,ucss", "'ucss' is not tension, ucs or triaxial"},
+      {"run " + cfg + " --tests tension,tension", "tension is given twice"},
+      {"calibrate " + targets, "1e+07 Pa is given twice"},
+  };
+  for (const auto& c : cases) {
+    const std::string out = temp_dir("lists_out");
+    std::string err;
+    EXPECT_NE(run_cli(c.command + " --out " + out, &err), 0) << c.command;
+    EXPECT_NE(err.find(c.says), std::string::npos) << c.command << ": " << err;
+    EXPECT_FALSE(fs::exists(out)) << c.command;
+  }
+}
+
 TEST(Cli, ConfigTomlRecordsTheThreadsUsed) {
   const std::string cfg = write_config("threads_used.toml", kTinyTension);
   for (const char* n : {"1", "2"}) {
