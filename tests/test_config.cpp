@@ -282,6 +282,15 @@ TEST(Cli, ConcurrentCountsOutsideTheDocumentedRangeAreRefused) {
     }
 }
 
+// `command --out DIR` fails, says `says` and leaves no DIR behind.
+void expect_refused(const std::string& command, const std::string& says, const char* dir) {
+  const std::string out = temp_dir(dir);
+  std::string err;
+  EXPECT_NE(run_cli(command + " --out " + out, &err), 0) << command;
+  EXPECT_NE(err.find(says), std::string::npos) << command << ": " << err;
+  EXPECT_FALSE(fs::exists(out)) << command;
+}
+
 TEST(Cli, AConfiningStressThatWouldCrushTheSpecimenIsRefusedAsAUnitsSlip) {
   // 5e6 given to --confining (which is in MPa) is 5 TPa: far above E_eq, it
   // used to start an envelope that no specimen survives. The config key (in
@@ -298,13 +307,7 @@ TEST(Cli, AConfiningStressThatWouldCrushTheSpecimenIsRefusedAsAUnitsSlip) {
       {"envelope " + cfg + " --confining 0,5e6", "--confining is in MPa"},
       {"calibrate " + targets, "not below the target young_modulus"},
   };
-  for (const auto& c : cases) {
-    const std::string out = temp_dir("crush_out");
-    std::string err;
-    EXPECT_NE(run_cli(c.command + " --out " + out, &err), 0) << c.command;
-    EXPECT_NE(err.find(c.says), std::string::npos) << c.command << ": " << err;
-    EXPECT_FALSE(fs::exists(out)) << c.command;
-  }
+  for (const auto& c : cases) expect_refused(c.command, c.says, "crush_out");
 }
 
 TEST(Cli, ListsWithARepeatedOrUnknownItemAreRefusedBeforeAnythingRuns) {
@@ -330,13 +333,7 @@ TEST(Cli, ListsWithARepeatedOrUnknownItemAreRefusedBeforeAnythingRuns) {
       {"run " + cfg + " --tests tension,tension", "tension is given twice"},
       {"calibrate " + targets, "1e+07 Pa is given twice"},
   };
-  for (const auto& c : cases) {
-    const std::string out = temp_dir("lists_out");
-    std::string err;
-    EXPECT_NE(run_cli(c.command + " --out " + out, &err), 0) << c.command;
-    EXPECT_NE(err.find(c.says), std::string::npos) << c.command << ": " << err;
-    EXPECT_FALSE(fs::exists(out)) << c.command;
-  }
+  for (const auto& c : cases) expect_refused(c.command, c.says, "lists_out");
 }
 
 TEST(Cli, ConfigTomlRecordsTheThreadsUsed) {
