@@ -107,6 +107,27 @@ TEST(Packing, RadiiAreUniformBetweenRminAndTwiceRmin) {
     ASSERT_GT(p.shape.clearance(p.pos[i]), p.radius[i] * (1.0 - 0.02));
 }
 
+TEST(Packing, AFewSpheresThatCannotBePlacedAtTheStartingDensityArePlacedAtALowerOne) {
+  // 100 spheres in the paper's 50 x 50 x 100 mm prism: at the starting solid
+  // fraction (0.25) the walls keep the large ones' centres in a box a third
+  // the size, and random placement used to give up ("could not place the
+  // spheres at the starting density") where 80 or 150 spheres succeed.
+  PackingOptions o;
+  o.count = 100;
+  o.seed = 1;
+  o.shape = SpecimenShape::prism(0.05, 0.05, 0.1);
+  const Packing p = generate_packing(o);
+  const PackingReport r = describe_packing(p);
+  ASSERT_EQ(r.count, 100u);
+  EXPECT_LE(r.max_overlap, 0.01);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    ASSERT_GT(p.shape.clearance(p.pos[i]), p.radius[i] * (1.0 - 0.02)) << i;
+  // Still a function of the seed alone.
+  const Packing again = generate_packing(o);
+  EXPECT_EQ(again.pos.size(), p.pos.size());
+  for (std::size_t i = 0; i < p.size(); ++i) ASSERT_EQ(again.pos[i], p.pos[i]) << i;
+}
+
 // The paper's specimen: 10 000 spheres, Rmax/Rmin = 2, prism 1:1:2.
 const Packing& paper_specimen() {
   return test::small_packing(10000);

@@ -168,7 +168,9 @@ struct StepTotals {
 
 // Random sequential addition: each sphere at a random spot where it
 // overlaps neither the boundary nor an earlier sphere. At the low starting
-// density (solid fraction 0.25) a free spot is found in a few tries.
+// density (solid fraction 0.25) a free spot is found in a few tries. Empty
+// when a sphere finds none in 100 000 tries (a few hundred spheres or fewer:
+// the boundary keeps the large ones' centres in a much smaller box).
 std::vector<Vec3> place_without_overlap(const SpecimenShape& shape, const std::vector<double>& u,
                                         double s, Random& rng) {
   const std::size_t n = u.size();
@@ -188,8 +190,7 @@ std::vector<Vec3> place_without_overlap(const SpecimenShape& shape, const std::v
     const double r = s * u[i];
     Vec3 x{};
     for (int attempt = 0;; ++attempt) {
-      if (attempt > 100000)
-        throw Error("packing: could not place the spheres at the starting density");
+      if (attempt > 100000) return {};
       x = {rng.uniform(r, shape.wx - r), rng.uniform(r, shape.wy - r),
            rng.uniform(r, shape.height - r)};
       if (shape.lateral_clearance(x) < r) continue;
@@ -623,16 +624,30 @@ Packing generate_packing(const PackingOptions& o, std::uint64_t* steps_out) {
     sum_u3 += x * x * x;
   }
   const double s_dense = std::cbrt(kDenseFraction * shape.volume() / (4.0 / 3.0 * kPi * sum_u3));
-  const double s = s_dense * std::cbrt(kStartFraction / kDenseFraction);
   if (2.0 * o.radius_ratio * s_dense > std::min({shape.wx, shape.wy, shape.height}))
     throw Error(
         fmt::format("packing: {} spheres do not fit across the {} (largest diameter {:g} m)", n,
                     shape.describe(), 2.0 * o.radius_ratio * s_dense));
 
+  // Placed at the starting density, or, where that fails, at a lower one
+  // (a fifth lower each time): the compaction grows the radii from wherever
+  // they start. Only few-sphere specimens ever need it, and a packing placed
+  // at the first try is the one it always was.
+  double s = s_dense * std::cbrt(kStartFraction / kDenseFraction);
+  std::vector<Vec3> placed = place_without_overlap(shape, u, s, rng);
+  for (int retry = 0; placed.empty(); ++retry) {
+    if (retry == 10)
+      throw Error(fmt::format(
+          "packing: {} spheres with Rmax/Rmin {} could not be placed apart in the {}, even at a "
+          "solid fraction of {:.3f}: too few spheres for the specimen (use more, or a smaller "
+          "radius_ratio)",
+          n, o.radius_ratio, shape.describe(), kDenseFraction * std::pow(s / s_dense, 3.0)));
+    s *= std::cbrt(0.8);
+    placed = place_without_overlap(shape, u, s, rng);
+  }
   std::vector<double> r(n);
   for (std::size_t i = 0; i < n; ++i) r[i] = s * u[i];
-  Compactor c(shape, place_without_overlap(shape, u, s, rng), r, s_dense, o.store_along_curve,
-              o.contact_packs);
+  Compactor c(shape, std::move(placed), r, s_dense, o.store_along_curve, o.contact_packs);
   compact_to_pressure(c, o, s_dense, s);
   if (o.floater_contacts > 0) {
     const std::vector<double> radii = c.radius();
