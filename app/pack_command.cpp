@@ -1,6 +1,7 @@
 // `rockdem pack [CONFIG.toml] [--set ...] --out FILE`: a dense packing
 // written in the x y z r format, with the figures that say how good it is.
 #include <chrono>
+#include <filesystem>
 
 #include <fmt/format.h>
 
@@ -22,9 +23,18 @@ struct PackArgs {
   std::string out = "packing.txt";
   int threads = 0;
   bool quiet = false;
+  bool force = false;
 };
 
 int pack(const PackArgs& a) {
+  // Before any work: a packing already there is not replaced unasked.
+  if (std::filesystem::is_directory(a.out))
+    throw Error(fmt::format("--out '{}' is a directory: give a file name", a.out));
+  if (std::filesystem::exists(a.out) && !a.force)
+    throw Error(fmt::format("'{}' exists: it is not overwritten without --force", a.out));
+  if (const auto dir = std::filesystem::path(a.out).parent_path();
+      !dir.empty() && !std::filesystem::is_directory(dir))
+    throw Error(fmt::format("--out '{}': no directory '{}' to write it in", a.out, dir.string()));
   if (a.threads > 0) set_thread_count(a.threads);
   Config cfg =
       a.config.empty() ? Config::parse("", "(defaults)", a.set) : Config::load(a.config, a.set);
@@ -70,6 +80,7 @@ void add_pack_command(CLI::App& app) {
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: all)")
       ->check(CLI::Range(0, 1024));
   cmd->add_flag("--quiet", a->quiet, "No progress line");
+  cmd->add_flag("--force", a->force, "Replace the --out file if it exists");
   cmd->callback([a] { command_exit_code() = pack(*a); });
 }
 

@@ -22,6 +22,7 @@
 #include "core/error.hpp"
 #include "io/config.hpp"
 #include "io/job_config.hpp"
+#include "io/packing_file.hpp"
 #include "io/results.hpp"
 
 namespace rockdem {
@@ -334,6 +335,32 @@ TEST(Cli, ListsWithARepeatedOrUnknownItemAreRefusedBeforeAnythingRuns) {
       {"calibrate " + targets, "1e+07 Pa is given twice"},
   };
   for (const auto& c : cases) expect_refused(c.command, c.says, "lists_out");
+}
+
+TEST(Cli, PackNeverReplacesAFileUnasked) {
+  // `rockdem pack --out FILE` overwrote whatever FILE was, a packing a
+  // user's runs were made on included.
+  const std::string cfg = write_config("pack_small.toml", kTinyTension);
+  const fs::path file = fs::path(temp_dir("pack_out")) / "mine.txt";
+  fs::create_directories(file.parent_path());
+  {
+    std::ofstream f(file);
+    f << "0 0 0 0.001\n";
+  }
+  std::string err;
+  EXPECT_NE(run_cli("pack " + cfg + " --quiet --out " + file.string(), &err), 0);
+  EXPECT_NE(err.find("not overwritten without --force"), std::string::npos) << err;
+  EXPECT_EQ(read_text_if_any(file.string()), "0 0 0 0.001\n");
+  ASSERT_EQ(run_cli("pack " + cfg + " --quiet --force --out " + file.string(), &err), 0) << err;
+  EXPECT_EQ(read_packing(file.string()).size(), 300u);
+  EXPECT_FALSE(fs::exists(file.string() + ".tmp"));
+  // A directory, or a directory that is not there, is said before any work.
+  EXPECT_NE(run_cli("pack " + cfg + " --quiet --out " + file.parent_path().string(), &err), 0);
+  EXPECT_NE(err.find("is a directory"), std::string::npos) << err;
+  EXPECT_NE(
+      run_cli("pack " + cfg + " --quiet --out " + (file.parent_path() / "no/p.txt").string(), &err),
+      0);
+  EXPECT_NE(err.find("no directory"), std::string::npos) << err;
 }
 
 TEST(Cli, ConfigTomlRecordsTheThreadsUsed) {

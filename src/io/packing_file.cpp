@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -15,8 +16,16 @@
 namespace rockdem {
 
 void write_packing(const std::string& path, const Packing& p, const std::string& comment) {
-  std::ofstream out(path);
-  if (!out) throw Error(fmt::format("cannot write packing file '{}'", path));
+  // Written beside it and renamed at the end, so that a full disk or a crash
+  // never leaves half a packing where a whole one was.
+  const std::string tmp = path + ".tmp";
+  const auto fail = [&](const char* what) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw Error(fmt::format("{} packing file '{}'", what, path));
+  };
+  std::ofstream out(tmp);
+  if (!out) fail("cannot write");
   out << "# rockdem packing: x y z r [m]\n";
   if (!comment.empty()) {
     std::istringstream lines(comment);
@@ -30,7 +39,11 @@ void write_packing(const std::string& path, const Packing& p, const std::string&
   for (std::size_t i = 0; i < p.size(); ++i)
     out << fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", p.pos[i].x, p.pos[i].y, p.pos[i].z,
                        p.radius[i]);
-  if (!out) throw Error(fmt::format("error while writing packing file '{}'", path));
+  out.close();
+  if (!out) fail("error while writing");
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) fail("cannot write");
 }
 
 namespace {
