@@ -43,6 +43,7 @@ int bench(const BenchArgs& a) {
   const std::vector<int> tile = positive_comma_separated<int>(a.tile, "tile");
   if (tile.size() != 3) throw Error("--tile needs three integers, e.g. 2,2,2");
   const std::vector<int> threads = positive_comma_separated<int>(a.threads, "threads");
+  require_distinct(threads, a.threads, "threads");  // each count is timed against the first
   SpecimenConfig sc;
   sc.packing.count = a.count;
   const double f = std::cbrt(static_cast<double>(a.count) / 10000.0);

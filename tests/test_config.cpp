@@ -335,6 +335,9 @@ TEST(Cli, ListsWithARepeatedOrUnknownItemAreRefusedBeforeAnythingRuns) {
       {"calibrate " + targets, "1e+07 Pa is given twice"},
   };
   for (const auto& c : cases) expect_refused(c.command, c.says, "lists_out");
+  std::string err;  // bench writes no directory
+  EXPECT_NE(run_cli("bench --steps 1 --repeat 1 --threads 1,2,1", &err), 0);
+  EXPECT_NE(err.find("--threads '1,2,1': 1 is given twice"), std::string::npos) << err;
 }
 
 TEST(Cli, PackNeverReplacesAFileUnasked) {
