@@ -115,6 +115,29 @@ std::string results_not_written(const std::string& out, const std::string& why, 
   return msg;
 }
 
+// A resumed run continues the run it was, bit for bit: its config.toml
+// edited since (or a --set given with --resume) would make its results those
+// of no config. Only what changes no result may differ: the output and the
+// thread count.
+struct ConfigChanged : Error {
+  using Error::Error;
+};
+
+void check_same_config(const std::string& out, const std::vector<std::string>& ran,
+                       const std::vector<std::string>& now) {
+  const std::vector<std::string> changed =
+      changed_entries(ran, now, {"output.", "engine.threads", "engine.adapt_threads"});
+  if (changed.empty()) return;
+  std::string list;
+  for (const std::string& c : changed) list += "\n  " + c;
+  throw ConfigChanged(fmt::format(
+      "{}: the configuration is not the one the checkpoint ran ({} changed):{}\na resumed run "
+      "continues that run, bit for bit: put {} back as it was (or leave out the --set), or "
+      "start a new run from it",
+      out, changed.size() == 1 ? "one value" : fmt::format("{} values", changed.size()), list,
+      in(out, "config.toml")));
+}
+
 }  // namespace
 
 RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::string out) {
@@ -199,6 +222,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     w.put(next_frame);
     w.put(static_cast<bool>(vtk));
     if (vtk) vtk->save(w);
+    w.put(cfg.resolved_entries());  // what resuming checks the config against
     write_checkpoint(in(out, kCheckpointName), job.job.test, w.bytes(),
                      in(out, kPreviousCheckpointName));
   };
@@ -248,6 +272,11 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
       vtk = std::make_unique<VtkSeries>(in(out, "vtk"), run.sim());
       vtk->load(r);
     }
+    if (!r.done()) {  // checkpoints since 2026-12-21 carry the config they ran
+      std::vector<std::string> ran;
+      r.get(ran);
+      check_same_config(out, ran, cfg.resolved_entries());
+    }
     last_checkpoint_step = run.sim().step_count();
     line.done();
     was_finished = run.finished();
@@ -275,6 +304,9 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   try {
     r = run_lab_job(
         packing, job.job, [&](const Progress& p) { line.lab(p); }, on_record, before, after);
+  } catch (const ConfigChanged&) {
+    line.done();  // the checkpoint is fine; its config is what to restore
+    throw;
   } catch (const Error& e) {
     line.done();
     // Named only when it verifies.

@@ -274,9 +274,39 @@ TEST(Cli, InterruptedRunResumesToByteIdenticalResults) {
     bytes[bytes.size() - 20] ^= 0x10;
     std::ofstream(fs::path(damaged) / kCheckpointName, std::ios::binary) << bytes;
   }
-  ASSERT_EQ(std::system(
-                (std::string(ROCKDEM_BINARY) + " run --resume " + part + " --quiet >/dev/null 2>&1")
-                    .c_str()),
+  // A copy whose config.toml was edited, and one resumed with a --set of
+  // the material: refused by name, the checkpoint and the results so far
+  // untouched (they used to resume with the new value: results of no config).
+  const std::string edited = temp_dir("edited"), edited_log = temp_dir("edited.log");
+  fs::copy(part, edited);
+  {
+    std::string text = slurp(fs::path(edited) / "config.toml");
+    const std::size_t at = text.find("damping = 0.4");
+    ASSERT_NE(at, std::string::npos) << text;
+    text.replace(at, 13, "damping = 0.2");
+    std::ofstream(fs::path(edited) / "config.toml") << text;
+  }
+  const std::string checkpoint = slurp(fs::path(edited) / kCheckpointName);
+  const std::string so_far = slurp(fs::path(edited) / "series.csv");
+  for (const std::string& extra :
+       {std::string(), std::string(" --set material.tensile_strength=7e6")}) {
+    EXPECT_EQ(std::system((std::string(ROCKDEM_BINARY) + " run --resume " + edited + extra +
+                           " --quiet >/dev/null 2>" + edited_log)
+                              .c_str()),
+              2 << 8);
+    const std::string said = slurp(edited_log);
+    EXPECT_NE(said.find("engine.damping: 0.4 -> 0.2"), std::string::npos) << said;
+    if (!extra.empty()) {
+      EXPECT_NE(said.find("material.tensile_strength: 6000000 -> 7000000"), std::string::npos)
+          << said;
+    }
+    EXPECT_EQ(slurp(fs::path(edited) / kCheckpointName), checkpoint);
+    EXPECT_EQ(slurp(fs::path(edited) / "series.csv"), so_far);
+  }
+  // What changes no result may differ: the output settings and the threads.
+  ASSERT_EQ(std::system((std::string(ROCKDEM_BINARY) + " run --resume " + part +
+                         " --threads 1 --set output.checkpoint_steps=700 --quiet >/dev/null 2>&1")
+                            .c_str()),
             0);
   EXPECT_EQ(slurp(fs::path(part) / "series.csv"), slurp(fs::path(whole) / "series.csv"));
   EXPECT_EQ(slurp(fs::path(part) / "cracks.csv"), slurp(fs::path(whole) / "cracks.csv"));

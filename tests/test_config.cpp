@@ -366,6 +366,29 @@ TEST(Cli, PackNeverReplacesAFileUnasked) {
   EXPECT_NE(err.find("no directory"), std::string::npos) << err;
 }
 
+TEST(Config, ChangedEntriesNameWhatDiffersButWhatIsIgnored) {
+  const Config a = [] {
+    Config c = Config::parse("[material]\ndensity = 2000.0\n[output]\nplots = true\n", "a");
+    c.number("material", "density", 0, Range::any());
+    c.number("material", "young_eq", 68e9, Range::any());
+    c.flag("output", "plots", true);
+    return c;
+  }();
+  EXPECT_EQ(a.resolved_entries(),
+            (std::vector<std::string>{"material.density = 2000", "material.young_eq = 68000000000",
+                                      "output.plots = true"}));
+  const std::vector<std::string> same = a.resolved_entries();
+  EXPECT_TRUE(changed_entries(same, same, {}).empty());
+  const std::vector<std::string> other{"material.density = 2500", "output.plots = false",
+                                       "engine.threads = 2"};
+  EXPECT_EQ(
+      changed_entries(same, other, {"output."}),
+      (std::vector<std::string>{"engine.threads: (not set) -> 2", "material.density: 2000 -> 2500",
+                                "material.young_eq: 68000000000 -> (not set)"}));
+  EXPECT_EQ(changed_entries(same, other, {"output.", "engine.threads", "material."}),
+            std::vector<std::string>{});
+}
+
 TEST(Cli, ConfigTomlRecordsTheThreadsUsed) {
   const std::string cfg = write_config("threads_used.toml", kTinyTension);
   for (const char* n : {"1", "2"}) {

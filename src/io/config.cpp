@@ -309,6 +309,41 @@ std::string Config::resolved_json() const {
   return w.str();
 }
 
+std::vector<std::string> Config::resolved_entries() const {
+  std::vector<std::string> out;
+  for (const std::string& s : section_order_)
+    for (const auto& r : resolved_.at(s)) out.push_back(fmt::format("{}.{} = {}", s, r[0], r[1]));
+  return out;
+}
+
+std::vector<std::string> changed_entries(const std::vector<std::string>& before,
+                                         const std::vector<std::string>& after,
+                                         const std::vector<std::string>& ignore) {
+  const auto split = [&](const std::vector<std::string>& entries) {
+    std::map<std::string, std::string> values;
+    for (const std::string& e : entries) {
+      const std::size_t eq = e.find(" = ");
+      const std::string key = e.substr(0, eq);
+      if (std::none_of(ignore.begin(), ignore.end(),
+                       [&](const std::string& p) { return key.rfind(p, 0) == 0; }))
+        values[key] = eq == std::string::npos ? "" : e.substr(eq + 3);
+    }
+    return values;
+  };
+  const std::map<std::string, std::string> a = split(before), b = split(after);
+  std::vector<std::string> out;
+  for (const auto& [key, value] : b) {
+    const auto old = a.find(key);
+    if (old == a.end())
+      out.push_back(fmt::format("{}: (not set) -> {}", key, value));
+    else if (old->second != value)
+      out.push_back(fmt::format("{}: {} -> {}", key, old->second, value));
+  }
+  for (const auto& [key, value] : a)
+    if (b.find(key) == b.end()) out.push_back(fmt::format("{}: {} -> (not set)", key, value));
+  return out;
+}
+
 std::string without_comment_lines(const std::string& toml) {
   std::string out;
   std::istringstream in(toml);

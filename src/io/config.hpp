@@ -60,6 +60,8 @@ class Config {
   std::string resolved_toml() const;
   // ... and as a JSON object.
   std::string resolved_json() const;
+  // ... and as "section.key = value" entries, in the same order.
+  std::vector<std::string> resolved_entries() const;
 
   const std::string& source() const { return source_; }
   // An Error message prefix that says where (section, key) came from.
@@ -85,5 +87,13 @@ class Config {
 // to know they ran the same config (a run's config.toml names in a comment
 // the thread count, which does not change its results).
 std::string without_comment_lines(const std::string& toml);
+
+// The entries of `after` whose value is not that of `before` (or that only
+// one of them has), as "section.key: old -> new", for resolved_entries()
+// lists; keys starting with a prefix of `ignore` ("output.", or a whole key)
+// are not compared.
+std::vector<std::string> changed_entries(const std::vector<std::string>& before,
+                                         const std::vector<std::string>& after,
+                                         const std::vector<std::string>& ignore);
 
 }  // namespace rockdem
