@@ -28,7 +28,9 @@ std::vector<T> comma_separated(const std::string& s, const char* what) {
     const bool sign_ok = std::is_signed_v<T> || item.find('-') == std::string::npos;
     if (!sign_ok || !(v >> x) || !v.eof())
       throw Error(fmt::format("--{} '{}': '{}' is not a {}", what, s, item,
-                              std::is_integral_v<T> ? "whole number" : "number"));
+                              !std::is_integral_v<T>  ? "number"
+                              : std::is_unsigned_v<T> ? "whole number >= 0"
+                                                      : "whole number"));
     out.push_back(x);
   }
   if (out.empty()) throw Error(fmt::format("--{}: give at least one value", what));
