@@ -125,10 +125,10 @@ void save_point(const std::string& dir, const EnvelopePoint& p) {
       fmt::format("valid {:d}\npeak_stress {:.17g}\npeak_strain {:.17g}\nyoung_modulus {:.17g}\n"
                   "poisson_ratio {:.17g}\nresidual_stress {:.17g}\nci_stress {:.17g}\n"
                   "cd_stress {:.17g}\ntensile_at_peak {}\nshear_at_peak {}\nsteps {}\n"
-                  "wall_seconds {:.17g}\n",
+                  "wall_seconds {:.17g}\npeak_passed {:d}\n",
                   c.valid, c.peak_stress, c.peak_strain, c.young_modulus, c.poisson_ratio,
                   c.residual_stress, c.ci_stress, c.cd_stress, c.tensile_at_peak, c.shear_at_peak,
-                  p.run.result.steps, p.run.result.wall_seconds));
+                  p.run.result.steps, p.run.result.wall_seconds, c.peak_passed));
 }
 
 bool load_point(const std::string& dir, EnvelopePoint& p) {
@@ -137,7 +137,9 @@ bool load_point(const std::string& dir, EnvelopePoint& p) {
   std::string k;
   double x = 0;
   while (in >> k >> x) v[k] = x;
-  if (v.size() != 12) return false;
+  // 13 entries; 12 from before peak_passed (2026-12-21), judged then by the
+  // last record alone.
+  if (v.size() != 13 && !(v.size() == 12 && v.count("peak_passed") == 0)) return false;
   CurveAnalysis& c = p.analysis;
   c.valid = v["valid"] != 0;
   c.peak_stress = v["peak_stress"];
@@ -151,6 +153,9 @@ bool load_point(const std::string& dir, EnvelopePoint& p) {
   c.shear_at_peak = static_cast<std::size_t>(v["shear_at_peak"]);
   p.run.result.steps = static_cast<std::uint64_t>(v["steps"]);
   p.run.result.wall_seconds = v["wall_seconds"];
+  c.peak_passed = v.count("peak_passed") != 0
+                      ? v["peak_passed"] != 0
+                      : c.residual_stress < (1.0 - kPeakPassedDrop) * c.peak_stress;
   return true;
 }
 
@@ -296,9 +301,10 @@ int envelope(const EnvelopeArgs& a) {
     write_point((fs::path(out) / point_dir(p.sigma3)).string(), configs[to_run[i]], p, packing,
                 threads, figures);
     fmt::print(
-        "  sigma3 {:7.2f} MPa: peak sigma1 {:8.2f} MPa at {:.3f} %, E {:.1f} GPa, "
+        "  sigma3 {:7.2f} MPa: peak sigma1 {:8.2f} MPa at {:.3f} %{}, E {:.1f} GPa, "
         "nu {:.3f}{}, {} steps in {}  [{}/{}]\n",
         p.sigma3 / kMPa, (p.sigma3 + p.analysis.peak_stress) / kMPa, 100 * p.analysis.peak_strain,
+        p.analysis.peak_passed ? "" : " (not a peak: still rising, a lower bound)",
         p.analysis.young_modulus / 1e9, p.analysis.poisson_ratio,
         p.analysis.poisson_is_elastic ? "" : " (not elastic)", p.run.result.steps,
         ProgressLine::duration(p.run.result.wall_seconds), finished, confining.size());
@@ -310,16 +316,17 @@ int envelope(const EnvelopeArgs& a) {
   std::string csv =
       "confining_stress,peak_axial_stress,peak_deviator,peak_strain,young_modulus,poisson_ratio,"
       "residual_deviator,crack_initiation_stress,crack_damage_stress,tensile_cracks_at_peak,"
-      "shear_cracks_at_peak,steps,wall_seconds,dir\n";
+      "shear_cracks_at_peak,steps,wall_seconds,dir,peak_passed\n";
   for (std::size_t k = 0; k < r.points.size(); ++k) {
     if (failed[k]) continue;
     const EnvelopePoint& p = r.points[k];
     const CurveAnalysis& c = p.analysis;
     csv += fmt::format(
-        "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g},{:.9g},{:.9g},{},{},{},{:.3f},{}\n",
+        "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g},{:.9g},{:.9g},{},{},{},{:.3f},{},{}\n",
         p.sigma3, p.sigma3 + c.peak_stress, c.peak_stress, c.peak_strain, c.young_modulus,
         c.poisson_ratio, c.residual_stress, c.ci_stress, c.cd_stress, c.tensile_at_peak,
-        c.shear_at_peak, p.run.result.steps, p.run.result.wall_seconds, point_dir(p.sigma3));
+        c.shear_at_peak, p.run.result.steps, p.run.result.wall_seconds, point_dir(p.sigma3),
+        c.peak_passed ? 1 : 0);
   }
   write_file_atomically((fs::path(out) / "envelope.csv").string(), csv);
   EnvelopeFits fits{r.hoek_brown, a.hb_sigma_c <= 0, r.mohr_coulomb, r.bilinear, {}, {}};
@@ -331,6 +338,14 @@ int envelope(const EnvelopeArgs& a) {
 
   const auto fitted = std::count_if(r.points.begin(), r.points.end(),
                                     [](const EnvelopePoint& p) { return p.analysis.valid; });
+  const auto rising = std::count_if(r.points.begin(), r.points.end(), [](const EnvelopePoint& p) {
+    return p.analysis.valid && !p.analysis.peak_passed;
+  });
+  if (rising > 0)
+    fmt::print(
+        "{} of the points stopped before their stress fell (test.max_strain, test.max_steps): "
+        "their sigma1 is a lower bound of the strength, and the fits below take it as a peak\n",
+        rising);
   if (fitted < 2) {
     fmt::print("no fit: {} point(s) with a peak, at least 2 needed\n", fitted);
   } else {

@@ -373,6 +373,11 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
              ProgressLine::duration(r.result.wall_seconds));
   fmt::print("  {} {:.2f} MPa at {:.4f} % strain\n", tension ? "tensile strength" : "peak deviator",
              an.peak_stress / 1e6, 100 * an.peak_strain);
+  if (!an.peak_passed)
+    fmt::print(
+        "  not a peak: the stress had not fallen from it when the test stopped ({}); a lower "
+        "bound of the strength (raise test.max_strain or test.max_steps)\n",
+        r.result.stop_reason);
   const std::string range =
       ao.fit_stress_to > 0.0
           ? fmt::format("{:.0f}-{:.0f} MPa", an.fit_stress_from / 1e6, an.fit_stress_to / 1e6)

@@ -114,12 +114,17 @@ def run_numbers(summary):
             return num(v, "{:.1f}", MPA, "MPa")
         return f"{v * MPA:.1f} MPa ({v / peak:.2f} of the peak)"
 
+    # A test that stopped while its stress still rose has no peak, only a
+    # lower bound of its strength (summary.json's peak_passed; absent before
+    # 2026-12-21).
+    not_passed = (' <span class="warn">not a peak: the stress had not fallen when the test '
+                  'stopped, a lower bound</span>' if r.get("peak_passed") is False else "")
     if test == "tension":
-        results = [("tensile strength &sigma;<sub>t</sub>", num(peak, "{:.2f}", MPA, "MPa")),
+        results = [("tensile strength &sigma;<sub>t</sub>", num(peak, "{:.2f}", MPA, "MPa") + not_passed),
                    ("strain at the peak", num(r.get("peak_strain"), "{:.4f}", 100, "%"))]
     else:
         results = [("peak &sigma;<sub>1</sub>&minus;&sigma;<sub>3</sub>" + (" = &sigma;<sub>c</sub>" if test == "ucs" else ""),
-                    num(peak, "{:.1f}", MPA, "MPa")),
+                    num(peak, "{:.1f}", MPA, "MPa") + not_passed),
                    ("&sigma;<sub>1</sub> at the peak", num(r.get("peak_axial_stress"), "{:.1f}", MPA, "MPa")),
                    ("axial strain at the peak", num(r.get("peak_strain"), "{:.4f}", 100, "%")),
                    ("residual &sigma;<sub>1</sub>&minus;&sigma;<sub>3</sub>", num(r.get("residual_stress"), "{:.1f}", MPA, "MPa"))]
@@ -203,6 +208,9 @@ def warnings_of(d, kind):
     sources = [load_json(os.path.join(d, "summary.json"))] if kind == "run" else [s for _, s in subruns(d)]
     for s in sources:
         ws += s.get("specimen", {}).get("warnings", []) + s.get("warnings", [])
+        if s.get("results", {}).get("peak_passed") is False:
+            ws.append(f"the {s.get('test', '')} test stopped ({s.get('run', {}).get('stop_reason', '')}) "
+                      "before its stress fell: its peak is a lower bound of the strength, not a peak")
     for name in ("lab_report.json", "calibration.json"):
         if os.path.isfile(os.path.join(d, name)):
             ws += load_json(os.path.join(d, name)).get("warnings", [])
@@ -321,7 +329,10 @@ def envelope_numbers(d):
             v = dict(zip(head, line.strip().split(",")))
             fl = lambda k: float(v[k]) if v.get(k) not in (None, "") else None  # noqa: E731
             nu = fl("poisson_ratio")
-            pts.append((num(fl("confining_stress"), "{:g}", MPA), num(fl("peak_axial_stress"), "{:.1f}", MPA),
+            rising = ' <span class="warn">not a peak: still rising, a lower bound</span>' if v.get(
+                "peak_passed") == "0" else ""
+            pts.append((num(fl("confining_stress"), "{:g}", MPA),
+                        num(fl("peak_axial_stress"), "{:.1f}", MPA) + rising,
                         num(fl("peak_strain"), "{:.3f}", 100), num(fl("young_modulus"), "{:.1f}", 1e-9),
                         num(nu, "{:.3f}") + (not_elastic_note("poisson_ratio", [nu]) if nu is not None else ""),
                         esc(v.get("dir", ""))))

@@ -152,16 +152,20 @@ std::string temp_dir(const std::string& name) {
   return p.string();
 }
 
-int run_cli(const std::string& args, std::string* err = nullptr) {
-  const std::string log = temp_dir("stderr.txt");
-  const std::string cmd = std::string(ROCKDEM_BINARY) + " " + args + " >/dev/null 2>" + log;
+// `rockdem ARGS`: its exit status, and what it wrote to stderr (and stdout).
+int run_cli(const std::string& args, std::string* err = nullptr, std::string* out = nullptr) {
+  const std::string log = temp_dir("stderr.txt"), printed = temp_dir("stdout.txt");
+  const std::string cmd = std::string(ROCKDEM_BINARY) + " " + args + " >" +
+                          (out ? printed : std::string("/dev/null")) + " 2>" + log;
   const int rc = std::system(cmd.c_str());
-  if (err) {
-    std::ifstream in(log);
+  const auto read = [](const std::string& path) {
+    std::ifstream in(path);
     std::stringstream s;
     s << in.rdbuf();
-    *err = s.str();
-  }
+    return s.str();
+  };
+  if (err) *err = read(log);
+  if (out) *out = read(printed);
   return rc;
 }
 
@@ -191,7 +195,8 @@ TEST(Cli, ABadListOfValuesNamesTheOptionAndTheItem) {
   const std::string cfg = write_config("lists.toml", kTinyTension);
   const std::string out = temp_dir("lists_out");
   const std::pair<std::string, std::string> cases[] = {
-      {"study resolution " + cfg + " --counts 300,-5", "--counts '300,-5': '-5' is not a number"},
+      {"study resolution " + cfg + " --counts 300,-5",
+       "--counts '300,-5': '-5' is not a whole number >= 0"},
       {"study resolution " + cfg + " --counts 0", "--counts '0': 0 is not a positive number"},
       {"study size " + cfg + " --widths 0.02,2cm", "--widths '0.02,2cm': '2cm' is not a number"},
       {"envelope " + cfg + " --confining 1,,2", "--confining '1,,2': '' is not a number"},
@@ -387,6 +392,32 @@ TEST(Config, ChangedEntriesNameWhatDiffersButWhatIsIgnored) {
                                 "material.young_eq: 68000000000 -> (not set)"}));
   EXPECT_EQ(changed_entries(same, other, {"output.", "engine.threads", "material."}),
             std::vector<std::string>{});
+}
+
+TEST(Cli, ATestStoppedBeforeItsStressFellSaysItsPeakIsALowerBound) {
+  // A UCS cut at 0.02 % strain, long before its peak: its largest stress
+  // used to be printed and written as the peak like any other.
+  const std::string cfg = write_config("rising.toml", kTinyTension);
+  const std::string out = temp_dir("rising_out");
+  std::string said;
+  ASSERT_EQ(run_cli("run " + cfg + " --quiet --set test.type=ucs --set test.max_strain=0.0002 " +
+                        "--out " + out,
+                    nullptr, &said),
+            0);
+  EXPECT_NE(said.find("not a peak: the stress had not fallen"), std::string::npos) << said;
+  EXPECT_NE(said.find("maximum axial strain reached"), std::string::npos) << said;
+  const std::string summary = read_text_if_any((fs::path(out) / "summary.json").string());
+  EXPECT_NE(summary.find("\"peak_passed\": false"), std::string::npos) << summary;
+  EXPECT_NE(read_text_if_any((fs::path(out) / "report.html").string()).find("not a peak"),
+            std::string::npos);
+  // The same test to its stop rule passes its peak.
+  const std::string whole = temp_dir("rising_whole");
+  ASSERT_EQ(run_cli("run " + cfg + " --quiet --set test.type=ucs --out " + whole, nullptr, &said),
+            0);
+  EXPECT_EQ(said.find("not a peak"), std::string::npos) << said;
+  EXPECT_NE(
+      read_text_if_any((fs::path(whole) / "summary.json").string()).find("\"peak_passed\": true"),
+      std::string::npos);
 }
 
 TEST(Cli, ConfigTomlRecordsTheThreadsUsed) {

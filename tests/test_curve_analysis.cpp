@@ -191,5 +191,25 @@ TEST(CurveAnalysis, NoCrackBeforeThePeakIsSaidSo) {
   EXPECT_TRUE(std::isnan(a.first_crack_stress));
 }
 
+TEST(CurveAnalysis, APeakIsPassedOnlyOnceTheStressHasFallenFromIt) {
+  // The synthetic record falls 40 % after its peak: a strength.
+  std::vector<Measurement> s = record(Synthetic{});
+  EXPECT_TRUE(analyse_curve(s).peak_passed);
+  // Stopped at the top of its rise (a test's strain or step limit): the
+  // largest stress is the last one, a lower bound of the strength.
+  s.resize(1000);
+  const CurveAnalysis rising = analyse_curve(s);
+  EXPECT_NEAR(rising.peak_stress, kPeak, 1e-6 * kPeak);
+  EXPECT_FALSE(rising.peak_passed);
+  // A dip of 0.5 % is noise on a plateau; 1.5 % below the peak is a fall.
+  std::vector<Measurement> dip = s, fall = s;
+  dip.push_back(s.back());
+  dip.back().axial_stress = 0.995 * kPeak;
+  fall.push_back(s.back());
+  fall.back().axial_stress = 0.985 * kPeak;
+  EXPECT_FALSE(analyse_curve(dip).peak_passed);
+  EXPECT_TRUE(analyse_curve(fall).peak_passed);
+}
+
 }  // namespace
 }  // namespace rockdem

@@ -49,6 +49,8 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
   a.peak_strain = pk.axial_strain;
   a.peak_axial_stress = pk.axial_stress;
   a.residual_stress = q(s.size() - 1);
+  for (std::size_t i = a.peak_index + 1; i < s.size() && !a.peak_passed; ++i)
+    a.peak_passed = q(i) < (1.0 - kPeakPassedDrop) * a.peak_stress;
   a.cracks_at_peak = pk.tensile_cracks + pk.shear_cracks;
   a.tensile_at_peak = pk.tensile_cracks;
   a.shear_at_peak = pk.shear_cracks;

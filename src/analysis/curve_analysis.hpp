@@ -50,7 +50,12 @@ struct CurveAnalysis {
   double peak_strain = 0.0;
   std::size_t peak_index = 0;
   double residual_stress = 0.0;  // deviator at the last record [Pa]
-  double young_modulus = 0.0;    // [Pa]
+  // Whether the deviator fell by more than kPeakPassedDrop of the peak after
+  // it: then the peak is a strength. A test that stopped on its strain or
+  // step limit while the stress still rose (or held) gives only a lower
+  // bound of it.
+  bool peak_passed = false;
+  double young_modulus = 0.0;  // [Pa]
   double poisson_ratio = 0.0;
   double initial_poisson_ratio = 0.0;  // over fit_from..ci_fit_to, before any dilatancy
   // E and nu over the same window with the axial strain of the middle half
@@ -77,6 +82,8 @@ struct CurveAnalysis {
   std::size_t tensile_at_peak = 0, shear_at_peak = 0;
   double max_unbalanced_before_peak = 0.0;
 };
+
+inline constexpr double kPeakPassedDrop = 0.01;
 
 // Whether nu can be an isotropic elastic material's: -1 < nu < 0.5.
 bool is_elastic_poisson_ratio(double nu);

@@ -202,6 +202,7 @@ void write_summary_json(const std::string& path, const std::string& test, const 
   w.field("peak_axial_stress", a.peak_axial_stress);
   w.field("peak_strain", a.peak_strain);
   w.field("residual_stress", a.residual_stress);
+  w.field("peak_passed", a.peak_passed);  // false: a lower bound (the stress still rose)
   w.field("young_modulus", a.young_modulus);
   w.field("poisson_ratio", a.poisson_ratio);
   w.field("poisson_ratio_is_elastic", a.poisson_is_elastic);
