@@ -647,7 +647,7 @@ Packing generate_packing(const PackingOptions& o, std::uint64_t* steps_out) {
   }
   std::vector<double> r(n);
   for (std::size_t i = 0; i < n; ++i) r[i] = s * u[i];
-  Compactor c(shape, std::move(placed), r, s_dense, o.store_along_curve, o.contact_packs);
+  Compactor c(shape, placed, r, s_dense, o.store_along_curve, o.contact_packs);
   compact_to_pressure(c, o, s_dense, s);
   if (o.floater_contacts > 0) {
     const std::vector<double> radii = c.radius();
