@@ -79,6 +79,12 @@ def table(rows, head=None):
     return "\n".join(out)
 
 
+# Beside the peak of a test that stopped (on its strain or step limit) while
+# its stress still rose: no peak, only a lower bound of the strength.
+NOT_A_PEAK = (' <span class="warn">not a peak: the stress had not fallen when the test stopped, '
+              'a lower bound</span>')
+
+
 def run_numbers(summary):
     """The run's numbers as (section, rows of (quantity, value)) pairs; values are HTML."""
     test, sp, r, run = summary["test"], summary.get("specimen", {}), summary.get("results", {}), summary.get("run", {})
@@ -114,11 +120,8 @@ def run_numbers(summary):
             return num(v, "{:.1f}", MPA, "MPa")
         return f"{v * MPA:.1f} MPa ({v / peak:.2f} of the peak)"
 
-    # A test that stopped while its stress still rose has no peak, only a
-    # lower bound of its strength (summary.json's peak_passed; absent before
-    # 2026-12-21).
-    not_passed = (' <span class="warn">not a peak: the stress had not fallen when the test '
-                  'stopped, a lower bound</span>' if r.get("peak_passed") is False else "")
+    # summary.json's peak_passed: absent before 2026-12-21.
+    not_passed = NOT_A_PEAK if r.get("peak_passed") is False else ""
     if test == "tension":
         results = [("tensile strength &sigma;<sub>t</sub>", num(peak, "{:.2f}", MPA, "MPa") + not_passed),
                    ("strain at the peak", num(r.get("peak_strain"), "{:.4f}", 100, "%"))]
@@ -329,8 +332,7 @@ def envelope_numbers(d):
             v = dict(zip(head, line.strip().split(",")))
             fl = lambda k: float(v[k]) if v.get(k) not in (None, "") else None  # noqa: E731
             nu = fl("poisson_ratio")
-            rising = ' <span class="warn">not a peak: still rising, a lower bound</span>' if v.get(
-                "peak_passed") == "0" else ""
+            rising = NOT_A_PEAK if v.get("peak_passed") == "0" else ""  # envelope.csv's 0 or 1
             pts.append((num(fl("confining_stress"), "{:g}", MPA),
                         num(fl("peak_axial_stress"), "{:.1f}", MPA) + rising,
                         num(fl("peak_strain"), "{:.3f}", 100), num(fl("young_modulus"), "{:.1f}", 1e-9),

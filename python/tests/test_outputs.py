@@ -499,6 +499,27 @@ def test_a_studys_poisson_ratio_outside_the_elastic_range_is_flagged_in_its_tabl
     assert "(2 of 3 not elastic: cracking in the fit window)" in size and size.count("not elastic") == 1
 
 
+def test_an_envelope_point_that_stopped_before_its_peak_is_called_a_lower_bound(tmp_path):
+    # envelope.csv's peak_passed 0: a point that stopped on its strain or step limit while
+    # its stress still rose (say at 300 MPa); its sigma1 is no peak. An envelope.csv made
+    # before the column existed says nothing.
+    import sys
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import rockdem_report
+    (tmp_path / "fit.json").write_text(json.dumps({"hoek_brown": {}, "mohr_coulomb": {}}))
+    head = "confining_stress,peak_axial_stress,peak_strain,young_modulus,poisson_ratio,dir"
+    rows = ["0,1.6e8,0.003,6.6e10,0.2,sigma3_0MPa", "5e6,3.0e8,0.004,6.7e10,0.2,sigma3_5MPa",
+            "3e8,1.65e9,0.02,7.0e10,0.2,sigma3_300MPa"]
+    (tmp_path / "envelope.csv").write_text(head + "\n" + "\n".join(rows) + "\n")
+    assert "not a peak" not in rockdem_report.envelope_numbers(str(tmp_path))
+    flags = ["1", "1", "0"]
+    (tmp_path / "envelope.csv").write_text(
+        head + ",peak_passed\n" + "\n".join(r + "," + f for r, f in zip(rows, flags)) + "\n")
+    page = rockdem_report.envelope_numbers(str(tmp_path))
+    assert page.count("not a peak") == 1
+    assert re.search(r"1650\.0 <span class=\"warn\">not a peak", page), page
+
+
 def test_markdown_tables_become_html_tables():
     import sys
     sys.path.insert(0, os.path.join(ROOT, "scripts"))
