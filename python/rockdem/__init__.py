@@ -151,7 +151,12 @@ def run(config=None, out=None, set=None, test=None, threads=None, force=False, q
     directory and returns read_results() of it. ``test`` overrides test.type;
     ``out`` defaults to a new temporary directory."""
     if resume is not None:
-        _call(["run", "--resume", resume] + (["--quiet"] if quiet else []), resume)
+        if config is not None or test is not None:
+            raise Error("resume=DIR continues the run in DIR on its own config: give no config "
+                        "or test beside it")
+        # set= and threads= as the command line takes them beside --resume (a
+        # changed value of the run's config is refused there, by name).
+        _call(["run", "--resume", resume] + _common(set, threads, False, quiet), resume)
         return read_results(resume)
     if config is None:
         raise Error("give a config file to run (or resume=DIR)")

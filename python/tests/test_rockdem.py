@@ -246,6 +246,12 @@ def test_overrides_and_stresses_of_the_wrong_kind_are_refused_before_anything_ru
         rockdem.envelope(config, [0, True], out=str(out))
     with pytest.raises(TypeError, match="extra= takes"):
         rockdem.calibrate(config, out=str(out), extra="--check-spheres 10000")
+    # resume= continues a run on its own config: a config beside it is refused, and set=
+    # is checked there too (it used to be dropped without a word).
+    with pytest.raises(rockdem.Error, match="give no config"):
+        rockdem.run(config, resume=str(out))
+    with pytest.raises(TypeError, match="got the dict"):
+        rockdem.run(resume=str(out), set={"material.tensile_strength": 7e6})
     assert not out.exists()
     # What is accepted: a tuple of strings, settings(), and one number or a
     # NumPy array of them as the confining stresses, written in full.
