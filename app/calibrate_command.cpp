@@ -179,7 +179,12 @@ class Simulations {
       for (double s3 : t_.confining) {
         jobs.push_back({a, set, dir + fmt::format("-triaxial-{:g}MPa", s3 / kMPa)});
         jobs.back().set.push_back("test.type=triaxial");
-        jobs.back().set.push_back(fmt::format("test.confining_stress={}", s3));
+        // Six digits where they are exact (the key of the runs a rerun reuses
+        // has always been written so), all of them where not.
+        const std::string short_s3 = fmt::format("{:.6g}", s3);
+        jobs.back().set.push_back("test.confining_stress=" + (std::stod(short_s3) == s3
+                                                                  ? short_s3
+                                                                  : fmt::format("{:.17g}", s3)));
       }
     const std::vector<RunOutcome> runs = run_all(jobs);
     Measured m = Measured::none();
