@@ -127,6 +127,17 @@ TEST(Config, BadOverridesAreNamedAsSuch) {
   expect_error("", {"--set 'nodot=1'", "section.key=value"}, {"nodot=1"});
 }
 
+TEST(Config, FramesCloserThanTheRecordsAreRefused) {
+  // 1e-7 for 1e-3 would have written a frame at every record (thousands of
+  // 10 000-sphere files); at the record spacing or above it is taken.
+  expect_error("[output]\nvtk_strain = 1e-7\n",
+               {"test.toml", "vtk_strain = 1e-07 is below test.record_strain = 2e-06"});
+  expect_error("[output]\nvtk_strain = 1e-5\n[test]\nrecord_strain = 2e-5\n",
+               {"below test.record_strain = 2e-05"});
+  EXPECT_DOUBLE_EQ(parse("[output]\nvtk_strain = 2e-6\n").output.vtk_strain, 2e-6);
+  EXPECT_DOUBLE_EQ(parse("[output]\nvtk_strain = 0\n").output.vtk_strain, 0.0);
+}
+
 TEST(Config, SyntaxErrorGivesLineAndColumn) {
   expect_error("[material]\nyoung_eq = = 5\n", {"test.toml:2:"});
 }

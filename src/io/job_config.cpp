@@ -139,6 +139,15 @@ JobConfig read_job_config(Config& c) {
   const char* o = "output";
   j.output.dir = c.text(o, "dir", "");
   j.output.vtk_strain = c.number(o, "vtk_strain", 0.0, Range::non_negative());
+  // Frames come at most one a record: a smaller spacing (1e-6 for 1e-3, say)
+  // would write a 10 000-sphere frame at every record, thousands of them.
+  if (j.output.vtk_strain > 0.0 && j.output.vtk_strain < job.lab.record_strain)
+    throw Error(
+        fmt::format("{}: vtk_strain = {:g} is below test.record_strain = {:g}, and a "
+                    "ParaView frame comes at most once a record: give 0 (no frames) or "
+                    "at least {:g} (e.g. 5e-4 for a frame every 0.05 % of strain)",
+                    c.where(o, "vtk_strain"), j.output.vtk_strain, job.lab.record_strain,
+                    job.lab.record_strain));
   j.output.plots = c.flag(o, "plots", true);
   j.output.checkpoint_minutes = c.number(o, "checkpoint_minutes", 10.0, Range::non_negative());
   j.output.checkpoint_steps =
