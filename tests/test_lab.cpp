@@ -8,6 +8,7 @@
 #include "core/units.hpp"
 #include "helpers.hpp"
 #include "lab/lab_job.hpp"
+#include "lab/servo.hpp"
 #include "lab/specimen.hpp"
 #include "lab/strain_gauge.hpp"
 
@@ -219,6 +220,51 @@ TEST(Triaxial, HoldsTheConfiningStressWithinOnePercentThroughThePeak) {
   // E (78.5 and 78.8 GPa measured), where the walls' E is not the platens'.
   const double ucs_gauge = analyse_curve(ucs.r.result.series, elastic).gauge_young_modulus;
   EXPECT_NEAR(a.gauge_young_modulus, ucs_gauge, 0.03 * ucs_gauge);
+}
+
+TEST(Servo, AWallThatLostContactIsNotDrivenByThePushesItFelt) {
+  // At sigma3 = 0 every error is a push outward: its integral grew while the
+  // wall touched and, kept after contact was lost, drove the wall on and on
+  // (the lateral walls of a triaxial test at sigma3 = 0 ran away).
+  ServoSettings s;
+  s.max_speed = 1.0;
+  s.fallback_stiffness = 1e7;
+  WallServo servo(s);
+  Wall w;
+  w.axis = 0;
+  w.side = +1;
+  w.stiffness = 1e7;
+  w.touching = 3;
+  w.normal_force = 100.0;
+  for (int k = 0; k < 50; ++k) servo.control(w, 1e-3, 0.0, 1e-6);
+  EXPECT_LT(w.velocity, 0.0);  // pushed: it backs off
+  w.touching = 0;
+  w.normal_force = 0.0;
+  servo.control(w, 1e-3, 0.0, 1e-6);
+  EXPECT_EQ(w.velocity, 0.0);  // nothing to hold: it stays
+  // With a confining target it moves back in by the force error alone.
+  servo.control(w, 1e-3, 1e4, 1e-6);
+  EXPECT_NEAR(w.velocity, s.gain * 1e4 * 1e-3 / (1e7 * 1e-6), 1e-12);
+}
+
+TEST(Triaxial, WithoutConfinementTheLateralWallsStayWithTheSpecimen) {
+  // sigma3 = 0: the lateral walls follow the specimen at zero stress. Before
+  // the servo's fix they ran away: here lateral strain -19 % at the peak and
+  // sigma1 61.5 MPa (on 10 000 spheres -19 % and 84.6 against the
+  // frictionless platens' 121.8 MPa, mean of three seeds). Now -2.1 % and
+  // 79.5 MPa against 101.2: what is left is that the walls follow the
+  // outermost grains (the run warns and points to the uniaxial test).
+  LabJob job = small_job("triaxial");
+  job.triaxial.confining_stress = 0.0;
+  const LabRun t = run(job);
+  job = small_job("ucs");
+  job.ucs.platen_friction = 0.0;
+  const LabRun ucs = run(job);
+  ASSERT_TRUE(t.a.valid && ucs.a.valid);
+  const Measurement& at_peak = t.r.result.series[t.a.peak_index];
+  EXPECT_GT(at_peak.lateral_strain, -0.05) << "the walls left the specimen";
+  EXPECT_GT(t.a.peak_stress, 0.7 * ucs.a.peak_stress);
+  EXPECT_LT(t.a.peak_stress, ucs.a.peak_stress);
 }
 
 }  // namespace

@@ -35,6 +35,12 @@ class WallServo {
       w.velocity = 0.0;
       return;
     }
+    // The integral corrects a lag while the wall presses on the specimen; a
+    // wall that lost contact starts it afresh. (Kept, it drove the wall on by
+    // the pushes it had felt: at sigma3 = 0 every error is a push outward, so
+    // the lateral walls ran away, -19 % lateral strain at the peak and sigma1
+    // taken on a 42 % larger area.)
+    if (w.touching == 0) integral_ = 0.0;
     const double wanted = s_.gain * (error + integral_) / (k * dt);
     const double inward = std::clamp(wanted, -s_.max_speed, s_.max_speed);
     if (inward == wanted && w.touching > 0) integral_ += s_.integral_gain * error;  // no wind-up
