@@ -739,7 +739,7 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--out", a->out,
                   "Directory of the search (default runs/NAME); rerunning resumes it");
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")
-      ->check(CLI::Range(0, 1024));
+      ->check(CLI::Range(0, kMaxThreads));
   cmd->add_option("--check-spheres", a->check_spheres,
                   "After the search, rerun the result's tests on a specimen of this many "
                   "spheres (same size) and report the difference")

@@ -393,9 +393,9 @@ void add_envelope_command(CLI::App& app) {
   cmd->add_option("--concurrent", a->concurrent,
                   "Tests run at once, at most --threads (default or 0: one per thread); under "
                   "mpirun one per rank")
-      ->check(CLI::Range(0, 1024));
+      ->check(CLI::Range(0, kMaxThreads));
   cmd->add_option("--threads", a->threads, "OpenMP threads in all (default: all cores)")
-      ->check(CLI::Range(0, 1024));
+      ->check(CLI::Range(0, kMaxThreads));
   cmd->add_flag("--force", a->force, "Replace the results already in the directory");
   cmd->add_flag("--plot", a->plot, "Draw the figures even with output.plots = false");
   cmd->add_flag("--quiet", a->quiet, "No progress line");

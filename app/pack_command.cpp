@@ -78,7 +78,7 @@ void add_pack_command(CLI::App& app) {
   cmd->add_option("--set", a->set, "Override: specimen.key=value (repeatable)");
   cmd->add_option("--out", a->out, "Packing file to write (x y z r)")->capture_default_str();
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: all)")
-      ->check(CLI::Range(0, 1024));
+      ->check(CLI::Range(0, kMaxThreads));
   cmd->add_flag("--quiet", a->quiet, "No progress line");
   cmd->add_flag("--force", a->force, "Replace the --out file if it exists");
   cmd->callback([a] { command_exit_code() = pack(*a); });

@@ -524,7 +524,7 @@ void add_run_command(CLI::App& app) {
                   "and a combined report");
   cmd->add_flag("--force", a->force, "Replace the results already in the directory");
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: engine.threads, or all)")
-      ->check(CLI::Range(0, 1024));
+      ->check(CLI::Range(0, kMaxThreads));
   cmd->add_flag("--quiet", a->quiet, "No progress line");
   cmd->add_flag("--plot", a->plot, "Draw the PNG figures at the end (as rockdem plot)");
   cmd->callback([a] { command_exit_code() = run(*a); });

@@ -688,7 +688,7 @@ void add_validate_command(CLI::App& app) {
   cmd->add_option("--concurrent", a->concurrent,
                   "Runs at once, at most the threads (default or 0: one per thread); under mpirun "
                   "one per rank")
-      ->check(CLI::Range(0, 1024));
+      ->check(CLI::Range(0, kMaxThreads));
   cmd->callback([a] { command_exit_code() = validate(*a); });
 }
 

@@ -106,8 +106,8 @@ double finite(double x, const char* what) {
 const int kInitialThreads = thread_count();
 
 void set_threads(int n) {
-  if (n < 0 || n > 1024)
-    throw Error(fmt::format("threads must be in [0, 1024] (0: the default, {}), not {}",
+  if (n < 0 || n > kMaxThreads)
+    throw Error(fmt::format("threads must be in [0, {}] (0: the default, {}), not {}", kMaxThreads,
                             kInitialThreads, n));
   set_thread_count(n > 0 ? n : kInitialThreads);
 }

@@ -18,6 +18,10 @@
 
 namespace rockdem {
 
+// The most OpenMP threads (and concurrent jobs) a command or config may ask
+// for: --threads, --concurrent, engine.threads, rockdem.set_threads().
+inline constexpr int kMaxThreads = 1024;
+
 inline int thread_count() {
 #ifdef _OPENMP
   return omp_get_max_threads();

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "core/units.hpp"
 
 namespace rockdem {
@@ -91,7 +92,7 @@ JobConfig read_job_config(Config& c) {
   job.engine.time_step_safety =
       c.number(eng, "time_step_safety", 0.5, Range::open_closed(0.0, 1.0));
   job.engine.skin_factor = c.number(eng, "skin", 0.2, Range::open_closed(0.0, 2.0));
-  j.threads = static_cast<int>(c.integer(eng, "threads", 0, Range::closed(0, 1024)));
+  j.threads = static_cast<int>(c.integer(eng, "threads", 0, Range::closed(0, kMaxThreads)));
   j.job.lab.adapt_threads = c.flag(eng, "adapt_threads", true);
 
   const char* t = "test";
