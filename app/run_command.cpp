@@ -319,12 +319,6 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     throw;
   }
   line.done();
-  if (job.job.test == "triaxial" && job.job.triaxial.confining_stress <= 0.0)
-    r.warnings.push_back(
-        "a triaxial test at confining_stress = 0: its lateral walls follow the outermost grains "
-        "and sigma1 is taken on the area between them, larger than the specimen's (79 against "
-        "101 MPa for frictionless platens on 1 000 spheres); the uniaxial test is test.type = "
-        "\"ucs\" (test.platen_friction = 0 for frictionless ends)");
   for (const std::string& w : r.warnings)
     if (first_of_its_kind(w)) fmt::print(stderr, "rockdem: warning: {}\n", w);
 

@@ -265,6 +265,10 @@ TEST(Triaxial, WithoutConfinementTheLateralWallsStayWithTheSpecimen) {
   EXPECT_GT(at_peak.lateral_strain, -0.05) << "the walls left the specimen";
   EXPECT_GT(t.a.peak_stress, 0.7 * ucs.a.peak_stress);
   EXPECT_LT(t.a.peak_stress, ucs.a.peak_stress);
+  // And it says so (summary.json, report.html and the run's output carry it).
+  ASSERT_EQ(t.r.warnings.size(), 1u);
+  EXPECT_NE(t.r.warnings[0].find("the uniaxial test is test.type = \"ucs\""), std::string::npos);
+  EXPECT_TRUE(ucs.r.warnings.empty());
 }
 
 }  // namespace

@@ -28,6 +28,12 @@ LabJobResult run_lab_job(const Packing& packing, const LabJob& job,
   out.rmin = s.rmin;
   out.rmax = s.rmax;
   out.warnings = s.warnings;
+  if (job.test == "triaxial" && job.triaxial.confining_stress <= 0.0)
+    out.warnings.push_back(
+        "a triaxial test at confining_stress = 0: its lateral walls follow the outermost grains "
+        "and sigma1 is taken on the area between them, larger than the specimen's (79 against "
+        "101 MPa for frictionless platens on 1 000 spheres); the uniaxial test is test.type = "
+        "\"ucs\" (test.platen_friction = 0 for frictionless ends)");
   LabRun run(*test, *s.sim, job.lab);
   if (before) before(run);
   out.result = run.run(progress, on_record);
