@@ -336,6 +336,10 @@ def test_an_envelope_calibration_run_again_reuses_every_test(results):
     assert first.returncode == 4, first.stdout + first.stderr  # one point: not converged
     assert "(3 run, 0 reused)" in first.stdout
     assert len((out / "point-01-triaxial-4MPa" / "result.txt").read_text().split()) == 6
+    # The overrides are the key a rerun finds a finished test by; written as earlier builds
+    # wrote them, so that their searches are reused too, not silently run again.
+    overrides = (out / "point-01-triaxial-4MPa" / "overrides.txt").read_text().splitlines()
+    assert "test.confining_stress=4e+06" in overrides, overrides
     achieved = json.loads((out / "calibration.json").read_text())["achieved"]
     again = subprocess.run(cmd, capture_output=True, text=True)
     assert again.returncode == 4, again.stdout + again.stderr
