@@ -112,7 +112,7 @@ def plot_stress_strain(d, summary, s, plt):
         head = rf"direct tension: $\sigma_t$ = {res['peak_stress'] * MPA:.2f} MPa"
     nu = res.get("poisson_ratio")
     nu_text = rf"$\nu$ {nu:.2f}" if nu is not None else r"$\nu$ ?"
-    if nu is not None and not -1.0 < nu < 0.5:
+    if nu is not None and not rockdem_report.is_elastic_nu(nu):
         nu_text += " (not elastic)"
     e = res.get("young_modulus")
     fig.suptitle(head + (f", E {e / 1e9:.1f} GPa, " if e else ", ") + nu_text, fontsize=11)

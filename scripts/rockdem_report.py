@@ -79,6 +79,12 @@ def table(rows, head=None):
     return "\n".join(out)
 
 
+def is_elastic_nu(nu):
+    """Whether nu can be an isotropic elastic material's, -1 < nu < 0.5 (the engine's
+    is_elastic_poisson_ratio; outside, cracking inside the fit window)."""
+    return -1.0 < nu < 0.5
+
+
 # Beside the peak of a test that stopped (on its strain or step limit) while
 # its stress still rose: no peak, only a lower bound of the strength.
 NOT_A_PEAK = (' <span class="warn">not a peak: the stress had not fallen when the test stopped, '
@@ -103,7 +109,7 @@ def run_numbers(summary):
     nu = r.get("poisson_ratio")
     def nu_with_flag(v):
         text = num(v, "{:.3f}")
-        if v is not None and not -1.0 < v < 0.5:
+        if v is not None and not is_elastic_nu(v):
             text += ' <span class="warn">not an elastic value: cracking inside the fit window</span>'
         return text
 
@@ -423,12 +429,11 @@ def study_table(d):
 
 
 def not_elastic_note(col, v):
-    """For a Poisson's ratio column, how many of the values v lie outside (-1, 0.5), where no
-    isotropic elastic material's does (cracking inside the fit window; the engine's
-    is_elastic_poisson_ratio): "" when none."""
+    """For a Poisson's ratio column, how many of the values v are not elastic
+    (is_elastic_nu): "" when none."""
     if "poisson" not in col:
         return ""
-    bad = sum(1 for x in v if not -1.0 < x < 0.5)
+    bad = sum(1 for x in v if not is_elastic_nu(x))
     if not bad:
         return ""
     return f" ({'' if len(v) == 1 else f'{bad} of {len(v)} '}not elastic: cracking in the fit window)"
