@@ -114,6 +114,7 @@ struct RunOutcome {
   std::size_t particles = 0;
   double confining_stress = 0.0;  // sigma3 of a triaxial test [Pa]
   double rmin = 0.0, rmax = 0.0;  // the specimen's radii [m]
+  std::string fit_window;         // where E and nu were read, e.g. "10-50 % of the peak"
 };
 
 // One test from a config (with overrides) into results directory out.

@@ -329,6 +329,10 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   ao.initial_stress_to = a.initial_stress_to;
   ao.fit_strength = a.fit_strength;
   const CurveAnalysis an = analyse_curve(r.result.series, ao);
+  const std::string range =
+      ao.fit_stress_to > 0.0
+          ? fmt::format("{:.0f}-{:.0f} MPa", an.fit_stress_from / 1e6, an.fit_stress_to / 1e6)
+          : fmt::format("{:.0f}-{:.0f} % of the peak", 100 * ao.fit_from, 100 * ao.fit_to);
   auto outcome = [&](bool interrupted) {
     return RunOutcome{job.job.test,
                       an,
@@ -342,7 +346,8 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
                       r.particles,
                       job.job.triaxial.confining_stress,
                       r.rmin,
-                      r.rmax};
+                      r.rmax,
+                      range};
   };
   try {
     write_series_csv(in(out, "series.csv"), r.result.series);
@@ -378,10 +383,6 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
         "  not a peak: the stress had not fallen from it when the test stopped ({}); a lower "
         "bound of the strength (raise test.max_strain or test.max_steps)\n",
         r.result.stop_reason);
-  const std::string range =
-      ao.fit_stress_to > 0.0
-          ? fmt::format("{:.0f}-{:.0f} MPa", an.fit_stress_from / 1e6, an.fit_stress_to / 1e6)
-          : fmt::format("{:.0f}-{:.0f} % of the peak", 100 * ao.fit_from, 100 * ao.fit_to);
   fmt::print(
       "  E {:.2f} GPa, nu {:.3f}{} (fit {}; {} cracks inside it{})\n", an.young_modulus / 1e9,
       an.poisson_ratio, an.poisson_is_elastic ? "" : " NOT ELASTIC: cracking in the fit window",
@@ -450,7 +451,22 @@ void write_lab_report(const std::string& base, const std::string& config,
   w.key("properties").begin_object();
   w.field("young_modulus", ucs ? ucs->analysis.young_modulus : nan);
   w.field("poisson_ratio", ucs ? ucs->analysis.poisson_ratio : nan);
+  // The same judgement as the test's own summary.json: a nu outside
+  // (-1, 0.5) is cracking in the fit window, and a peak the stress had not
+  // fallen from is a lower bound of the strength.
+  // (Named as in summary.json.)
+  w.field("poisson_ratio_is_elastic", ucs != nullptr && ucs->analysis.poisson_is_elastic);
+  w.field("gauge_young_modulus", ucs ? ucs->analysis.gauge_young_modulus : nan);
+  w.field("gauge_poisson_ratio", ucs ? ucs->analysis.gauge_poisson_ratio : nan);
+  w.key("gauge_poisson_ratio_is_elastic");  // null when there is no gauge
+  if (ucs && std::isfinite(ucs->analysis.gauge_poisson_ratio))
+    w.value(ucs->analysis.gauge_poisson_is_elastic);
+  else
+    w.raw("null");
+  w.field("fit_window", ucs ? ucs->fit_window : std::string());
   w.field("compressive_strength", sc).field("tensile_strength", st);
+  w.field("compressive_peak_passed", ucs != nullptr && ucs->analysis.peak_passed);
+  w.field("tensile_peak_passed", tension != nullptr && tension->analysis.peak_passed);
   w.field("strength_ratio", st > 0 ? sc / st : nan);
   w.end_object();
   w.key("triaxial").begin_array();
@@ -465,16 +481,34 @@ void write_lab_report(const std::string& base, const std::string& config,
   write_file_atomically((fs::path(base) / "lab_report.json").string(), w.str() + "\n");
 
   fmt::print("\n{}: ", config);
-  if (ucs)
-    fmt::print("E {:.1f} GPa, nu {:.3f} (UCS, {:.0f}-{:.0f} % of the peak), sigma_c {:.1f} MPa",
-               ucs->analysis.young_modulus / 1e9, ucs->analysis.poisson_ratio, 10.0, 50.0,
-               ucs->analysis.peak_stress / 1e6);
+  const auto not_elastic = [](bool elastic) { return elastic ? "" : " NOT ELASTIC"; };
+  const auto not_a_peak = [](const RunOutcome* o) {
+    return o->analysis.peak_passed ? "" : " (not a peak: a lower bound)";
+  };
+  if (ucs) {
+    const CurveAnalysis& u = ucs->analysis;
+    fmt::print("E {:.1f} GPa, nu {:.3f}{} (UCS, {}", u.young_modulus / 1e9, u.poisson_ratio,
+               not_elastic(u.poisson_is_elastic), ucs->fit_window);
+    if (std::isfinite(u.gauge_young_modulus))
+      fmt::print("; gauge E {:.1f} GPa, nu {:.3f}{}", u.gauge_young_modulus / 1e9,
+                 u.gauge_poisson_ratio, not_elastic(u.gauge_poisson_is_elastic));
+    fmt::print("), sigma_c {:.1f} MPa{}", u.peak_stress / 1e6, not_a_peak(ucs));
+  }
   if (tension)
-    fmt::print("{}sigma_t {:.2f} MPa", ucs ? ", " : "", tension->analysis.peak_stress / 1e6);
+    fmt::print("{}sigma_t {:.2f} MPa{}", ucs ? ", " : "", tension->analysis.peak_stress / 1e6,
+               not_a_peak(tension));
   if (ucs && tension && tension->analysis.peak_stress > 0)
-    fmt::print(", sigma_c/sigma_t {:.1f}",
-               ucs->analysis.peak_stress / tension->analysis.peak_stress);
+    fmt::print(", sigma_c/sigma_t {:.1f}{}",
+               ucs->analysis.peak_stress / tension->analysis.peak_stress,
+               ucs->analysis.peak_passed && tension->analysis.peak_passed ? ""
+                                                                          : " (of a lower bound)");
   fmt::print("\n");
+  if (ucs && !(ucs->analysis.poisson_is_elastic &&
+               (ucs->analysis.gauge_poisson_is_elastic ||
+                !std::isfinite(ucs->analysis.gauge_young_modulus))))
+    fmt::print(
+        "  NOT ELASTIC: cracks formed inside the UCS test's fit window, so its nu is not the "
+        "rock's elastic one (the ucs lines above say where the first crack fell)\n");
 }
 
 int run(const RunArgs& a) {

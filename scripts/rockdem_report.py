@@ -355,11 +355,27 @@ def envelope_numbers(d):
 def tests_numbers(d):
     lab = load_json(os.path.join(d, "lab_report.json"))
     p = lab.get("properties", {})
-    rows = [("Young's modulus E (UCS)", num(p.get("young_modulus"), "{:.2f}", 1e-9, "GPa")),
-            ("Poisson's ratio &nu; (UCS)", num(p.get("poisson_ratio"), "{:.3f}")),
-            ("uniaxial compressive strength &sigma;<sub>c</sub>", num(p.get("compressive_strength"), "{:.1f}", MPA, "MPa")),
-            ("tensile strength &sigma;<sub>t</sub>", num(p.get("tensile_strength"), "{:.2f}", MPA, "MPa")),
-            ("&sigma;<sub>c</sub>/&sigma;<sub>t</sub>", num(p.get("strength_ratio"), "{:.1f}"))]
+    window = f", {esc(p['fit_window'])}" if p.get("fit_window") else ""
+
+    def nu(key):
+        v = p.get(key)
+        return num(v, "{:.3f}") + (not_elastic_note(key, [v]) if isinstance(v, (int, float)) else "")
+
+    def strength(key, digits, passed):
+        # Earlier builds wrote no peak_passed: nothing said then.
+        return num(p.get(key), digits, MPA, "MPa") + (NOT_A_PEAK if p.get(passed) is False else "")
+
+    rows = [(f"Young's modulus E (UCS, platens{window})", num(p.get("young_modulus"), "{:.2f}", 1e-9, "GPa")),
+            (f"Poisson's ratio &nu; (UCS, platens{window})", nu("poisson_ratio"))]
+    if isinstance(p.get("gauge_young_modulus"), (int, float)):
+        rows += [("E by a gauge on the middle half", num(p.get("gauge_young_modulus"), "{:.2f}", 1e-9, "GPa")),
+                 ("&nu; by a gauge on the middle half", nu("gauge_poisson_ratio"))]
+    lower = p.get("compressive_peak_passed") is False or p.get("tensile_peak_passed") is False
+    rows += [("uniaxial compressive strength &sigma;<sub>c</sub>",
+              strength("compressive_strength", "{:.1f}", "compressive_peak_passed")),
+             ("tensile strength &sigma;<sub>t</sub>", strength("tensile_strength", "{:.2f}", "tensile_peak_passed")),
+             ("&sigma;<sub>c</sub>/&sigma;<sub>t</sub>", num(p.get("strength_ratio"), "{:.1f}")
+              + (' <span class="warn">of a lower bound</span>' if lower else ""))]
     for t in lab.get("triaxial", []):
         rows.append((f"peak &sigma;<sub>1</sub> at &sigma;<sub>3</sub> = {t['confining_stress'] * MPA:g} MPa",
                      num(t.get("peak_axial_stress"), "{:.1f}", MPA, "MPa")))

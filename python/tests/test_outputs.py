@@ -150,6 +150,30 @@ def test_the_run_report_gives_the_numbers_warnings_and_config(results):
     assert f"{both['strength_ratio']:.1f}" in lab
 
 
+def test_the_lab_report_judges_nu_and_the_peaks_as_the_tests_own_summaries(results, tmp_path):
+    lab = json.loads((results / "tests" / "lab_report.json").read_text())["properties"]
+    ucs = json.loads((results / "tests" / "ucs" / "summary.json").read_text())["results"]
+    tension = json.loads((results / "tests" / "tension" / "summary.json").read_text())["results"]
+    for key in ("poisson_ratio", "poisson_ratio_is_elastic", "gauge_young_modulus", "gauge_poisson_ratio",
+                "gauge_poisson_ratio_is_elastic"):
+        assert lab[key] == ucs[key], key
+    assert lab["compressive_peak_passed"] == ucs["peak_passed"]
+    assert lab["tensile_peak_passed"] == tension["peak_passed"]
+    assert lab["fit_window"] == "10-50 % of the peak"
+    # A nu of cracking and a strength that is a lower bound are said on the lab report's page.
+    d = tmp_path / "tests"
+    shutil.copytree(results / "tests", d)
+    edited = json.loads((d / "lab_report.json").read_text())
+    edited["properties"].update(gauge_poisson_ratio=0.722, gauge_poisson_ratio_is_elastic=False,
+                                compressive_peak_passed=False)
+    (d / "lab_report.json").write_text(json.dumps(edited))
+    subprocess.run(["/usr/bin/python3", REPORT, "--report-only", str(d)], check=True, capture_output=True)
+    page = (d / "report.html").read_text()
+    assert "0.722 (not elastic: cracking in the fit window)" in page
+    assert f"{lab['compressive_strength'] * 1e-6:.1f} MPa <span class=\"warn\">not a peak" in page
+    assert "of a lower bound" in page
+
+
 def test_a_poisson_ratio_outside_the_elastic_range_is_flagged_not_reported(results, tmp_path):
     d = tmp_path / "ucs"
     shutil.copytree(results / "tests" / "ucs", d)
