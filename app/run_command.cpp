@@ -498,14 +498,13 @@ void write_lab_report(const std::string& base, const std::string& config,
     fmt::print("{}sigma_t {:.2f} MPa{}", ucs ? ", " : "", tension->analysis.peak_stress / 1e6,
                not_a_peak(tension));
   if (ucs && tension && tension->analysis.peak_stress > 0)
-    fmt::print(", sigma_c/sigma_t {:.1f}{}",
-               ucs->analysis.peak_stress / tension->analysis.peak_stress,
-               ucs->analysis.peak_passed && tension->analysis.peak_passed ? ""
-                                                                          : " (of a lower bound)");
+    fmt::print(
+        ", sigma_c/sigma_t {:.1f}{}", ucs->analysis.peak_stress / tension->analysis.peak_stress,
+        ucs->analysis.peak_passed && tension->analysis.peak_passed ? "" : " (of a lower bound)");
   fmt::print("\n");
-  if (ucs && !(ucs->analysis.poisson_is_elastic &&
-               (ucs->analysis.gauge_poisson_is_elastic ||
-                !std::isfinite(ucs->analysis.gauge_young_modulus))))
+  if (ucs &&
+      !(ucs->analysis.poisson_is_elastic && (ucs->analysis.gauge_poisson_is_elastic ||
+                                             !std::isfinite(ucs->analysis.gauge_young_modulus))))
     fmt::print(
         "  NOT ELASTIC: cracks formed inside the UCS test's fit window, so its nu is not the "
         "rock's elastic one (the ucs lines above say where the first crack fell)\n");
