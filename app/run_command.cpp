@@ -455,7 +455,11 @@ void write_lab_report(const std::string& base, const std::string& config,
   // (-1, 0.5) is cracking in the fit window, and a peak the stress had not
   // fallen from is a lower bound of the strength.
   // (Named as in summary.json.)
-  w.field("poisson_ratio_is_elastic", ucs != nullptr && ucs->analysis.poisson_is_elastic);
+  w.key("poisson_ratio_is_elastic");
+  if (ucs)
+    w.value(ucs->analysis.poisson_is_elastic);
+  else
+    w.raw("null");
   w.field("gauge_young_modulus", ucs ? ucs->analysis.gauge_young_modulus : nan);
   w.field("gauge_poisson_ratio", ucs ? ucs->analysis.gauge_poisson_ratio : nan);
   w.key("gauge_poisson_ratio_is_elastic");  // null when there is no gauge
@@ -465,8 +469,16 @@ void write_lab_report(const std::string& base, const std::string& config,
     w.raw("null");
   w.field("fit_window", ucs ? ucs->fit_window : std::string());
   w.field("compressive_strength", sc).field("tensile_strength", st);
-  w.field("compressive_peak_passed", ucs != nullptr && ucs->analysis.peak_passed);
-  w.field("tensile_peak_passed", tension != nullptr && tension->analysis.peak_passed);
+  // null for a test not run
+  const auto passed = [&](const char* key, const RunOutcome* o) {
+    w.key(key);
+    if (o)
+      w.value(o->analysis.peak_passed);
+    else
+      w.raw("null");
+  };
+  passed("compressive_peak_passed", ucs);
+  passed("tensile_peak_passed", tension);
   w.field("strength_ratio", st > 0 ? sc / st : nan);
   w.end_object();
   w.key("triaxial").begin_array();
@@ -476,6 +488,7 @@ void write_lab_report(const std::string& base, const std::string& config,
           .field("dir", fs::path(o.dir).filename().string())
           .field("confining_stress", o.confining_stress)
           .field("peak_axial_stress", o.confining_stress + o.analysis.peak_stress)
+          .field("peak_passed", o.analysis.peak_passed)
           .end_object();
   w.end_array().end_object();
   write_file_atomically((fs::path(base) / "lab_report.json").string(), w.str() + "\n");
@@ -501,6 +514,11 @@ void write_lab_report(const std::string& base, const std::string& config,
     fmt::print(
         ", sigma_c/sigma_t {:.1f}{}", ucs->analysis.peak_stress / tension->analysis.peak_stress,
         ucs->analysis.peak_passed && tension->analysis.peak_passed ? "" : " (of a lower bound)");
+  for (const RunOutcome& o : outcomes)
+    if (o.test == "triaxial")
+      fmt::print("{}peak sigma1 {:.1f} MPa at sigma3 {:g} MPa{}", ucs || tension ? ", " : "",
+                 (o.confining_stress + o.analysis.peak_stress) / 1e6, o.confining_stress / 1e6,
+                 not_a_peak(&o));
   fmt::print("\n");
   if (ucs &&
       !(ucs->analysis.poisson_is_elastic && (ucs->analysis.gauge_poisson_is_elastic ||

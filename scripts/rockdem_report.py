@@ -378,7 +378,8 @@ def tests_numbers(d):
               + (' <span class="warn">of a lower bound</span>' if lower else ""))]
     for t in lab.get("triaxial", []):
         rows.append((f"peak &sigma;<sub>1</sub> at &sigma;<sub>3</sub> = {t['confining_stress'] * MPA:g} MPa",
-                     num(t.get("peak_axial_stress"), "{:.1f}", MPA, "MPa")))
+                     num(t.get("peak_axial_stress"), "{:.1f}", MPA, "MPa")
+                     + (NOT_A_PEAK if t.get("peak_passed") is False else "")))
     return "<h2>Properties</h2>\n" + table(rows)
 
 

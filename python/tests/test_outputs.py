@@ -166,12 +166,15 @@ def test_the_lab_report_judges_nu_and_the_peaks_as_the_tests_own_summaries(resul
     edited = json.loads((d / "lab_report.json").read_text())
     edited["properties"].update(gauge_poisson_ratio=0.722, gauge_poisson_ratio_is_elastic=False,
                                 compressive_peak_passed=False)
+    edited["triaxial"] = [{"dir": "triaxial", "confining_stress": 5e6, "peak_axial_stress": 61.5e6,
+                           "peak_passed": False}]
     (d / "lab_report.json").write_text(json.dumps(edited))
     subprocess.run(["/usr/bin/python3", REPORT, "--report-only", str(d)], check=True, capture_output=True)
     page = (d / "report.html").read_text()
     assert "0.722 (not elastic: cracking in the fit window)" in page
     assert f"{lab['compressive_strength'] * 1e-6:.1f} MPa <span class=\"warn\">not a peak" in page
     assert "of a lower bound" in page
+    assert "61.5 MPa <span class=\"warn\">not a peak" in page
 
 
 def test_a_poisson_ratio_outside_the_elastic_range_is_flagged_not_reported(results, tmp_path):
