@@ -1,5 +1,6 @@
 // Bad input is refused with a message that says what and where: never a
 // crash, never a silent nonsense run.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -79,6 +80,22 @@ TEST(BadInput, GammaBeyondTheRadiusRatioLimitWarns) {
   b.gamma = 1.3;
   EXPECT_TRUE(
       make_specimen(test::small_packing(300), Material{}, EngineOptions{}, b).warnings.empty());
+}
+
+TEST(BadInput, ASpecimenInMillimetresWarns) {
+  // A packing file written in mm runs as a specimen 1000 times as large
+  // and gives the same stresses: only this warning shows the slip.
+  BondingChoice b;
+  b.gamma = 1.3;
+  Packing mm = test::small_packing(300);
+  for (Vec3& x : mm.pos) x *= 1000.0;
+  for (double& r : mm.radius) r *= 1000.0;
+  mm.shape = SpecimenShape::prism(1000 * mm.shape.wx, 1000 * mm.shape.wy, 1000 * mm.shape.height);
+  const Specimen s = make_specimen(mm, Material{}, EngineOptions{}, b);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("lengths are in m"), std::string::npos) << s.warnings[0];
+  EXPECT_NE(s.warnings[0].find(fmt::format("{:.4g} m", mm.shape.height)), std::string::npos)
+      << s.warnings[0];
 }
 
 TEST(BadInput, UnstableTimeStepIsRefusedBeforeAnyStep) {

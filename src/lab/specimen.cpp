@@ -12,6 +12,9 @@ namespace rockdem {
 
 namespace {
 constexpr double kMaxRadiusRatio = 50.0;
+// The largest side of a laboratory specimen, with room to spare [m]:
+// past it the run warns that its lengths may not be in m.
+constexpr double kLargestLabSpecimen = 5.0;
 }  // namespace
 
 Specimen make_specimen(const Packing& packing, const Material& material,
@@ -28,6 +31,18 @@ Specimen make_specimen(const Packing& packing, const Material& material,
         "the spheres' radii range from {:.4g} to {:.4g} m (Rmax/Rmin = {:.3g}, at most {:g} "
         "here; rock models use 1.5-6): is a radius in other units?",
         s.rmin, s.rmax, s.rmax / s.rmin, kMaxRadiusRatio));
+  // Lengths are in m. This model has no length scale of its own (no
+  // gravity; rates per wave transit), so a specimen whose lengths were
+  // given in mm (a packing file written so, or width = 50) gives the same
+  // stresses and strains, and nothing would show the slip but its times.
+  const double extent = std::max({s.shape.wx, s.shape.wy, s.shape.height});
+  if (extent > kLargestLabSpecimen)
+    s.warnings.push_back(fmt::format(
+        "the specimen is {:.4g} x {:.4g} x {:.4g} m: lengths are in m (a packing file or a "
+        "specimen size in mm makes it 1000 times as large: its stresses and strains come out "
+        "the same, its times and rates in 1/s do not, and a test.strain_rate loads it 1000 "
+        "times faster per wave transit)",
+        s.shape.wx, s.shape.wy, s.shape.height));
   s.sim = std::make_unique<Simulation>(to_particles(packing, material.density), material, engine);
   for (const auto& [a, b] : find_pairs(packing.pos, packing.radius, 1.0, 0.0)) {
     const double ra = packing.radius[a], rb = packing.radius[b];
