@@ -126,6 +126,8 @@ class PySimulation {
     if (job_.threads > 0) set_thread_count(job_.threads);
     packing_ = s.packing;
     specimen_ = make_specimen(packing_, job_.job.material, job_.job.engine, job_.job.bonding);
+    // What `rockdem run` of this config warns of too (a value in another unit, ...).
+    for (std::string& w : job_warnings(job_.job)) specimen_.warnings.push_back(std::move(w));
   }
 
   Simulation& sim() { return *specimen_.sim; }

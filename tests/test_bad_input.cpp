@@ -98,6 +98,26 @@ TEST(BadInput, ASpecimenInMillimetresWarns) {
       << s.warnings[0];
 }
 
+TEST(BadInput, MaterialValuesInAnotherUnitWarn) {
+  // In range, but a bond strength in MPa or a density in g/cm3: the run
+  // would give a rock a million times too weak, or the same stresses at
+  // other times, without a word.
+  LabJob job;
+  EXPECT_TRUE(job_warnings(job).empty());  // the defaults: the paper's granite
+  job.material.tensile_strength = 8.0;
+  job.material.density = 2.64;
+  const std::vector<std::string> w = job_warnings(job);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_NE(w[0].find("material.tensile_strength = 8 Pa"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("(8 MPa is 8e+06)"), std::string::npos) << w[0];
+  EXPECT_NE(w[1].find("material.density = 2.64 kg/m3"), std::string::npos) << w[1];
+  job.material.tensile_strength = 0.0;  // cohesionless bonds are no slip
+  job.material.density = 2640.0;
+  job.material.cohesion = 160.0;
+  ASSERT_EQ(job_warnings(job).size(), 1u);
+  EXPECT_NE(job_warnings(job)[0].find("material.cohesion = 160 Pa"), std::string::npos);
+}
+
 TEST(BadInput, UnstableTimeStepIsRefusedBeforeAnyStep) {
   EngineOptions e;
   e.time_step = 1e-5;  // a hundred times the stable step

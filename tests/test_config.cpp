@@ -94,6 +94,10 @@ TEST(Config, WrongTypeNamesKeyAndValue) {
 
 TEST(Config, OutOfRangeNamesKeyValueAndRange) {
   expect_error("[material]\nyoung_eq = -5e9\n", {"[material] young_eq", "-5", "must be > 0"});
+  // A modulus in GPa where Pa is meant is named by its own key (it was
+  // refused as a confining stress above E_eq, for a UCS test too).
+  expect_error("[material]\nyoung_eq = 68\n",
+               {"[material] young_eq", "68 Pa", "are in Pa (68 GPa is 6.8e+10)"});
   expect_error("[engine]\ndamping = 1.5\n", {"[engine] damping", "1.5", "in [0, 0.99]"});
   expect_error("[specimen]\ngamma_int = 0.8\n", {"[specimen] gamma_int", "0.8"});
   expect_error("[test]\ntype = \"shear\"\n",

@@ -71,6 +71,14 @@ def test_errors_are_python_exceptions_with_the_command_lines_message(tmp_path, c
     assert "young_eq" in capfd.readouterr().err  # the command line's message, on stderr
 
 
+def test_a_simulation_warns_as_the_command_line_of_a_value_in_another_unit(config):
+    spec = rockdem.Specimen.from_config(config)
+    assert not any("Pa is below" in w for w in rockdem.Simulation(spec, config).warnings)
+    slip = rockdem.Simulation(spec, config, ["material.tensile_strength=6"])  # MPa, meant
+    assert any(w.startswith("material.tensile_strength = 6 Pa is below") for w in slip.warnings), \
+        slip.warnings
+
+
 def _tiny_packing(tmp_path):
     path = tmp_path / "grid.txt"
     lines = []

@@ -1,16 +1,51 @@
 #include "lab/lab_job.hpp"
 
+#include <utility>
+
 #include <fmt/format.h>
 
 #include "core/error.hpp"
 
 namespace rockdem {
 
+namespace {
+// Below these, a value is most likely in another unit (job_warnings).
+constexpr double kWeakestBondStrength = 1.0e4;  // Pa
+constexpr double kLightestRockDensity = 100.0;  // kg/m3
+}  // namespace
+
 std::unique_ptr<LabTest> make_lab_test(const LabJob& job, const SpecimenShape& shape) {
   if (job.test == "tension") return std::make_unique<TensionTest>(shape, job.tension);
   if (job.test == "ucs") return std::make_unique<UcsTest>(shape, job.ucs);
   if (job.test == "triaxial") return std::make_unique<TriaxialTest>(shape, job.triaxial);
   throw Error(fmt::format("unknown test '{}' (tension, ucs or triaxial)", job.test));
+}
+
+std::vector<std::string> job_warnings(const LabJob& job) {
+  std::vector<std::string> w;
+  if (job.test == "triaxial" && job.triaxial.confining_stress <= 0.0)
+    w.emplace_back(
+        "a triaxial test at confining_stress = 0: its lateral walls follow the outermost grains "
+        "and sigma1 is taken on the area between them, larger than the specimen's (79 against "
+        "101 MPa for frictionless platens on 1 000 spheres); the uniaxial test is test.type = "
+        "\"ucs\" (test.platen_friction = 0 for frictionless ends)");
+  // A bond strength in MPa where Pa is meant gives a rock a million times
+  // too weak; a density in g/cm3 changes no quasi-static stress and so
+  // would show only in the times. (The weakest rocks' bonds hold 0.1 MPa.)
+  const Material& m = job.material;
+  for (const auto& [name, value] :
+       {std::pair{"tensile_strength", m.tensile_strength}, std::pair{"cohesion", m.cohesion}})
+    if (value > 0.0 && value < kWeakestBondStrength)
+      w.push_back(fmt::format(
+          "material.{} = {:g} Pa is below {:g} Pa, weaker than any rock's bond: config stresses "
+          "are in Pa ({:g} MPa is {:g})",
+          name, value, kWeakestBondStrength, value, value * 1e6));
+  if (m.density < kLightestRockDensity)
+    w.push_back(fmt::format(
+        "material.density = {:g} kg/m3 is below {:g} kg/m3, lighter than any rock: it is in "
+        "kg/m3 ({:g} g/cm3 is {:g})",
+        m.density, kLightestRockDensity, m.density, m.density * 1e3));
+  return w;
 }
 
 LabJobResult run_lab_job(const Packing& packing, const LabJob& job,
@@ -28,12 +63,7 @@ LabJobResult run_lab_job(const Packing& packing, const LabJob& job,
   out.rmin = s.rmin;
   out.rmax = s.rmax;
   out.warnings = s.warnings;
-  if (job.test == "triaxial" && job.triaxial.confining_stress <= 0.0)
-    out.warnings.push_back(
-        "a triaxial test at confining_stress = 0: its lateral walls follow the outermost grains "
-        "and sigma1 is taken on the area between them, larger than the specimen's (79 against "
-        "101 MPa for frictionless platens on 1 000 spheres); the uniaxial test is test.type = "
-        "\"ucs\" (test.platen_friction = 0 for frictionless ends)");
+  for (std::string& w : job_warnings(job)) out.warnings.push_back(std::move(w));
   LabRun run(*test, *s.sim, job.lab);
   if (before) before(run);
   out.result = run.run(progress, on_record);

@@ -37,6 +37,11 @@ struct LabJobResult {
 // Makes the test object for job.test; throws Error for an unknown name.
 std::unique_ptr<LabTest> make_lab_test(const LabJob& job, const SpecimenShape& shape);
 
+// What a run of this job warns of before it starts, beside its specimen's
+// warnings: a triaxial test at sigma3 = 0, and material values in range
+// but most likely in another unit (config values are SI: Pa, kg/m3).
+std::vector<std::string> job_warnings(const LabJob& job);
+
 // `before` sees the run before it starts (to load a checkpoint into it),
 // `after` when it has stopped (to checkpoint an interrupted run).
 LabJobResult run_lab_job(const Packing& packing, const LabJob& job,
