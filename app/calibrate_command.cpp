@@ -476,6 +476,19 @@ int calibrate_command(const CalibrateArgs& a) {
           fmt::format("{}: confining stress {:g} Pa is not below the target young_modulus "
                       "({:g} Pa), so it would crush the specimen (stresses are in Pa)",
                       cfg.where(sec, "confining"), s3, t.young_modulus));
+  // A lab value in GPa or MPa where Pa is asked for starts a search for a
+  // rock that is none (its first point's strengths warn of the same).
+  const auto require_si = [&](const char* key, double value, double least, const char* unit,
+                              double scale) {
+    if (value < least)
+      throw Error(fmt::format(
+          "{}: {} = {:g} Pa is below {:g} Pa, beyond any rock: targets are in Pa ({:g} {} is "
+          "{:g})",
+          cfg.where(sec, key), key, value, least, value, unit, value * scale));
+  };
+  require_si("young_modulus", t.young_modulus, kSoftestRockModulus, "GPa", kGPa);
+  require_si("tensile_strength", t.tensile_strength, kWeakestRockStrength, "MPa", kMPa);
+  require_si("compressive_strength", t.compressive_strength, kWeakestRockStrength, "MPa", kMPa);
   if (t.max_simulations < t.tests_per_point())
     throw Error(fmt::format(
         "{}: max_simulations = {} is below the {} tests of one point of the search (tension, "

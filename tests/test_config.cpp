@@ -331,6 +331,24 @@ TEST(Cli, AConfiningStressThatWouldCrushTheSpecimenIsRefusedAsAUnitsSlip) {
   for (const auto& c : cases) expect_refused(c.command, c.says, "crush_out");
 }
 
+TEST(Cli, CalibrationTargetsInGPaOrMPaAreRefusedByName) {
+  // young_modulus = 40 (GPa meant) ran a search for a rock of E = 40 Pa
+  // (its first guess E_eq 0.0 GPa); tensile_strength = 4.5 one whose bonds
+  // hold 3.6 Pa.
+  const std::string cfg = write_config("si.toml", kTinyTension);
+  const std::string base = "[calibrate]\nbase = \"" + fs::path(cfg).filename().string() + "\"\n";
+  const struct {
+    std::string key, says;
+  } cases[] = {
+      {"young_modulus = 40", "young_modulus = 40 Pa is below 1e+06 Pa"},
+      {"tensile_strength = 4.5", "(4.5 MPa is 4.5e+06)"},
+      {"compressive_strength = 45", "[calibrate] compressive_strength"},
+  };
+  for (const auto& c : cases)
+    expect_refused("calibrate " + write_config("si_targets.toml", base + c.key + "\n"), c.says,
+                   "si_out");
+}
+
 TEST(Cli, ListsWithARepeatedOrUnknownItemAreRefusedBeforeAnythingRuns) {
   // A repeated count, seed, width or test ran the same run twice, the second
   // removing the first's directory ("--force: removed 6 files ... of the

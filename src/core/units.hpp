@@ -10,6 +10,14 @@ inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kMPa = 1.0e6;
 inline constexpr double kGPa = 1.0e9;
 
+// Below these a value is, most likely, in another unit (a modulus in GPa,
+// a strength in MPa, a density in g/cm3 written where SI is asked for):
+// no rock is so soft (its E is some 1e8 Pa at the least), its bonds so weak
+// (the weakest rocks' strengths are some 1e5 Pa) or its grains so light.
+inline constexpr double kSoftestRockModulus = 1.0e6;   // Pa
+inline constexpr double kWeakestRockStrength = 1.0e4;  // Pa
+inline constexpr double kLightestRockDensity = 100.0;  // kg/m3
+
 constexpr double deg_to_rad(double deg) {
   return deg * kPi / 180.0;
 }

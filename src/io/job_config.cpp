@@ -62,12 +62,11 @@ Material read_material_config(Config& c) {
   m.young_eq = c.number(sec, "young_eq", 68.0e9, Range::positive());
   // A modulus in GPa where Pa is meant (68 for 68e9): refused here, by its
   // name, before anything else reads it (it bounds the confining stress).
-  constexpr double kSoftest = 1.0e6;  // Pa; the softest rocks' E is some 1e8
-  if (m.young_eq < kSoftest)
+  if (m.young_eq < kSoftestRockModulus)
     throw Error(fmt::format(
         "{}: young_eq = {:g} Pa is below {:g} Pa, softer than any rock: config moduli and "
         "stresses are in Pa ({:g} GPa is {:g})",
-        c.where(sec, "young_eq"), m.young_eq, kSoftest, m.young_eq, m.young_eq * 1e9));
+        c.where(sec, "young_eq"), m.young_eq, kSoftestRockModulus, m.young_eq, m.young_eq * 1e9));
   m.kn_over_ks = c.number(sec, "kn_over_ks", 2.5, Range::positive());
   m.tensile_strength = c.number(sec, "tensile_strength", 8.0e6, Range::non_negative());
   const auto cohesion = c.optional_number(sec, "cohesion", Range::non_negative());

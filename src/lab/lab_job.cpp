@@ -5,14 +5,9 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/units.hpp"
 
 namespace rockdem {
-
-namespace {
-// Below these, a value is most likely in another unit (job_warnings).
-constexpr double kWeakestBondStrength = 1.0e4;  // Pa
-constexpr double kLightestRockDensity = 100.0;  // kg/m3
-}  // namespace
 
 std::unique_ptr<LabTest> make_lab_test(const LabJob& job, const SpecimenShape& shape) {
   if (job.test == "tension") return std::make_unique<TensionTest>(shape, job.tension);
@@ -35,11 +30,11 @@ std::vector<std::string> job_warnings(const LabJob& job) {
   const Material& m = job.material;
   for (const auto& [name, value] :
        {std::pair{"tensile_strength", m.tensile_strength}, std::pair{"cohesion", m.cohesion}})
-    if (value > 0.0 && value < kWeakestBondStrength)
+    if (value > 0.0 && value < kWeakestRockStrength)
       w.push_back(fmt::format(
           "material.{} = {:g} Pa is below {:g} Pa, weaker than any rock's bond: config stresses "
           "are in Pa ({:g} MPa is {:g})",
-          name, value, kWeakestBondStrength, value, value * 1e6));
+          name, value, kWeakestRockStrength, value, value * 1e6));
   if (m.density < kLightestRockDensity)
     w.push_back(fmt::format(
         "material.density = {:g} kg/m3 is below {:g} kg/m3, lighter than any rock: it is in "
