@@ -468,6 +468,10 @@ void write_lab_report(const std::string& base, const std::string& config,
   else
     w.raw("null");
   w.field("fit_window", ucs ? ucs->fit_window : std::string());
+  if (ucs)
+    w.field("cracks_in_fit_window", ucs->analysis.cracks_in_fit_window);
+  else
+    w.key("cracks_in_fit_window").raw("null");
   w.field("compressive_strength", sc).field("tensile_strength", st);
   // null for a test not run
   const auto passed = [&](const char* key, const RunOutcome* o) {
@@ -500,8 +504,11 @@ void write_lab_report(const std::string& base, const std::string& config,
   };
   if (ucs) {
     const CurveAnalysis& u = ucs->analysis;
-    fmt::print("E {:.1f} GPa, nu {:.3f}{} (UCS, {}", u.young_modulus / 1e9, u.poisson_ratio,
-               not_elastic(u.poisson_is_elastic), ucs->fit_window);
+    // The crack count says how elastic the window was (the ucs lines above
+    // say where the first crack fell).
+    fmt::print("E {:.1f} GPa, nu {:.3f}{} (UCS, {}, {} cracks inside it", u.young_modulus / 1e9,
+               u.poisson_ratio, not_elastic(u.poisson_is_elastic), ucs->fit_window,
+               u.cracks_in_fit_window);
     if (std::isfinite(u.gauge_young_modulus))
       fmt::print("; gauge E {:.1f} GPa, nu {:.3f}{}", u.gauge_young_modulus / 1e9,
                  u.gauge_poisson_ratio, not_elastic(u.gauge_poisson_is_elastic));

@@ -356,6 +356,8 @@ def tests_numbers(d):
     lab = load_json(os.path.join(d, "lab_report.json"))
     p = lab.get("properties", {})
     window = f", {esc(p['fit_window'])}" if p.get("fit_window") else ""
+    if isinstance(p.get("cracks_in_fit_window"), int):
+        window += f", {p['cracks_in_fit_window']:,} cracks inside it"
 
     def nu(key):
         v = p.get(key)

@@ -160,6 +160,9 @@ def test_the_lab_report_judges_nu_and_the_peaks_as_the_tests_own_summaries(resul
     assert lab["compressive_peak_passed"] == ucs["peak_passed"]
     assert lab["tensile_peak_passed"] == tension["peak_passed"]
     assert lab["fit_window"] == "10-50 % of the peak"
+    assert lab["cracks_in_fit_window"] == ucs["cracks_in_fit_window"]
+    assert f"10-50 % of the peak, {ucs['cracks_in_fit_window']:,} cracks inside it" in \
+        (results / "tests" / "report.html").read_text()
     # A nu of cracking and a strength that is a lower bound are said on the lab report's page.
     d = tmp_path / "tests"
     shutil.copytree(results / "tests", d)
