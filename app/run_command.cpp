@@ -138,11 +138,51 @@ void check_same_config(const std::string& out, const std::vector<std::string>& r
       in(out, "config.toml")));
 }
 
+// A directory --resume cannot continue, said as what it holds (it used to
+// be "cannot open checkpoint ..." or "cannot open config file ...").
+void require_resumable(const std::string& dir) {
+  const auto has = [&](const char* name) { return fs::exists(in(dir, name)); };
+  if (has(kCheckpointName) || has(kPreviousCheckpointName)) return;
+  if (!fs::is_directory(dir)) throw Error(fmt::format("--resume {}: no such directory", dir));
+  if (has("lab_report.json")) {
+    std::string interrupted;
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.is_directory() && fs::exists(e.path() / kCheckpointName))
+        interrupted += " rockdem run --resume " + e.path().string() + ";";
+    throw Error(fmt::format(
+        "--resume {}: this directory holds several tests (run --tests), each in its own "
+        "directory, {}",
+        dir,
+        interrupted.empty()
+            ? std::string("and none of them has a checkpoint: they have finished")
+            : "resume the interrupted one:" + interrupted.substr(0, interrupted.size() - 1)));
+  }
+  if (has("summary.json"))
+    throw Error(fmt::format(
+        "--resume {}: the run there has finished (summary.json; a finished run keeps no "
+        "checkpoint): nothing to resume; its results are in place (rockdem plot {} draws its "
+        "figures again)",
+        dir, dir));
+  if (!has("config.toml"))
+    throw Error(
+        fmt::format("--resume {}: not the results directory of a run (no {}, no "
+                    "config.toml)",
+                    dir, kCheckpointName));
+  throw Error(fmt::format(
+      "--resume {}: no checkpoint there ({}): a run checkpoints every "
+      "output.checkpoint_minutes and when it is interrupted; one stopped before its first "
+      "checkpoint starts again: rockdem run {} --out {} --force",
+      dir, kCheckpointName, in(dir, "config.toml"), dir));
+}
+
 }  // namespace
 
 RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::string out) {
   const bool resuming = !a.resume.empty();
-  if (resuming) out = a.resume;
+  if (resuming) {
+    require_resumable(a.resume);
+    out = a.resume;
+  }
   // A resumed run reads the resolved config and the specimen it was started with.
   Config cfg = resuming ? Config::load(in(out, "config.toml"), set) : Config::load(a.config, set);
   JobConfig job = read_job_config(cfg);

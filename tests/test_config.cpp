@@ -196,6 +196,39 @@ const char* kTinyTension =
     "[specimen]\ncount = 300\nwidth = 0.0155\nheight = 0.031\ngamma_int = 1.3\n"
     "[test]\ntype = \"tension\"\n[output]\nplots = false\n";
 
+TEST(Cli, ResumeSaysWhatADirectoryWithoutACheckpointHolds) {
+  // It said "cannot open checkpoint ..." for a finished run and "cannot
+  // open config file ..." for the directory of run --tests.
+  const std::string cfg = write_config("resume.toml", kTinyTension);
+  const std::string base = temp_dir("resume_out");
+  ASSERT_EQ(run_cli("run " + cfg + " --tests tension --out " + base), 0);
+  const std::string finished = (fs::path(base) / "tension").string();
+  const std::string interrupted = (fs::path(base) / "ucs").string();
+  const std::string nothing = temp_dir("resume_nothing");
+  fs::create_directories(nothing);
+  const struct {
+    std::string dir, says;
+  } cases[] = {
+      {finished, "the run there has finished"},
+      {base, "none of them has a checkpoint: they have finished"},
+      {nothing, "not the results directory of a run"},
+      {temp_dir("resume_none"), "no such directory"},
+  };
+  for (const auto& c : cases) {
+    std::string err;
+    EXPECT_NE(run_cli("run --resume " + c.dir, &err), 0) << c.dir;
+    EXPECT_NE(err.find(c.says), std::string::npos) << c.dir << ": " << err;
+  }
+  fs::create_directories(interrupted);
+  std::ofstream(fs::path(interrupted) / "checkpoint.bin") << "x";
+  std::string err;
+  EXPECT_NE(run_cli("run --resume " + base, &err), 0);
+  EXPECT_NE(err.find("resume the interrupted one: rockdem run --resume " + interrupted),
+            std::string::npos)
+      << err;
+  EXPECT_TRUE(fs::exists(fs::path(finished) / "summary.json"));  // nothing was touched
+}
+
 TEST(Cli, BadConfigIsRefusedAndNothingRuns) {
   const std::string cfg = write_config("bad.toml", "[material]\nyoung_eq = -1\n");
   const std::string out = temp_dir("bad_out");
