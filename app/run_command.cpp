@@ -369,6 +369,14 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   ao.initial_stress_to = a.initial_stress_to;
   ao.fit_strength = a.fit_strength;
   const CurveAnalysis an = analyse_curve(r.result.series, ao);
+  if (an.peak_stress > 0.0 && an.peak_index < kFewestRecordsToPeak) {
+    r.warnings.push_back(fmt::format(
+        "the peak came at record {} of the test ({:.4f} % strain): test.record_strain = {:g} is "
+        "too coarse for this test, whose stress between two records is not seen, so its "
+        "strength, E and nu are not measured; give a smaller one (the default is 2e-6)",
+        an.peak_index + 1, 100 * an.peak_strain, job.job.lab.record_strain));
+    fmt::print(stderr, "rockdem: warning: {}\n", r.warnings.back());
+  }
   const std::string range =
       ao.fit_stress_to > 0.0
           ? fmt::format("{:.0f}-{:.0f} MPa", an.fit_stress_from / 1e6, an.fit_stress_to / 1e6)
@@ -423,13 +431,17 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
         "  not a peak: the stress had not fallen from it when the test stopped ({}); a lower "
         "bound of the strength (raise test.max_strain or test.max_steps)\n",
         r.result.stop_reason);
-  fmt::print(
-      "  E {:.2f} GPa, nu {:.3f}{} (fit {}; {} cracks inside it{})\n", an.young_modulus / 1e9,
-      an.poisson_ratio, an.poisson_is_elastic ? "" : " NOT ELASTIC: cracking in the fit window",
-      range, an.cracks_in_fit_window,
-      std::isfinite(an.first_crack_stress)
-          ? fmt::format(", the first at {:.2f} of the peak", an.first_crack_stress / an.peak_stress)
-          : std::string());
+  if (!an.valid)
+    fmt::print("  E and nu not measured: {} record(s) in the fit window {}\n", an.fit_points,
+               range);
+  else
+    fmt::print(
+        "  E {:.2f} GPa, nu {:.3f}{} (fit {}; {} cracks inside it{})\n", an.young_modulus / 1e9,
+        an.poisson_ratio, an.poisson_is_elastic ? "" : " NOT ELASTIC: cracking in the fit window",
+        range, an.cracks_in_fit_window,
+        std::isfinite(an.first_crack_stress) ? fmt::format(", the first at {:.2f} of the peak",
+                                                           an.first_crack_stress / an.peak_stress)
+                                             : std::string());
   if (std::isfinite(an.gauge_young_modulus))
     fmt::print(
         "  E {:.2f} GPa, nu {:.3f}{} by a gauge on the middle half (no platen or wall contacts in "

@@ -229,6 +229,31 @@ TEST(Cli, ResumeSaysWhatADirectoryWithoutACheckpointHolds) {
   EXPECT_TRUE(fs::exists(fs::path(finished) / "summary.json"));  // nothing was touched
 }
 
+TEST(Cli, ACurveSampledTooCoarselyForItsPeakIsSaidNotMeasured) {
+  // record_strain 5e-4 against a tension peak near 1.2e-4: it printed the
+  // stress of the first record, after the failure, as the strength (2.49
+  // against 10 MPa on 1 000 spheres) and "E 0.00 GPa, nu -0.000".
+  const std::string cfg = write_config("coarse.toml", kTinyTension);
+  const std::string out = temp_dir("coarse_out");
+  std::string said, printed;
+  ASSERT_EQ(run_cli("run " + cfg +
+                        " --set test.record_strain=5e-4 --set test.max_strain=2e-3 "
+                        "--out " +
+                        out,
+                    &said, &printed),
+            0)
+      << said;
+  EXPECT_NE(said.find("test.record_strain = 0.0005 is too coarse"), std::string::npos) << said;
+  EXPECT_NE(printed.find("E and nu not measured"), std::string::npos) << printed;
+  EXPECT_EQ(printed.find("E 0.00 GPa"), std::string::npos) << printed;
+  std::ifstream summary(fs::path(out) / "summary.json");
+  const std::string json((std::istreambuf_iterator<char>(summary)), {});
+  EXPECT_NE(json.find("is too coarse for this test"), std::string::npos);
+  // The default sampling gives no such word.
+  ASSERT_EQ(run_cli("run " + cfg + " --force --out " + out, &said), 0) << said;
+  EXPECT_EQ(said.find("too coarse"), std::string::npos) << said;
+}
+
 TEST(Cli, BadConfigIsRefusedAndNothingRuns) {
   const std::string cfg = write_config("bad.toml", "[material]\nyoung_eq = -1\n");
   const std::string out = temp_dir("bad_out");

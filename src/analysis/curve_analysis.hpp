@@ -85,6 +85,12 @@ struct CurveAnalysis {
 
 inline constexpr double kPeakPassedDrop = 0.01;
 
+// A curve with fewer records than this up to its peak was sampled too
+// coarsely for its peak and for the E, nu fit before it (the stress
+// between two records is not seen): test.record_strain is too large for
+// that test (the default gives some 60 records to a tension peak).
+inline constexpr std::size_t kFewestRecordsToPeak = 10;
+
 // Whether nu can be an isotropic elastic material's: -1 < nu < 0.5.
 bool is_elastic_poisson_ratio(double nu);
 
