@@ -126,7 +126,10 @@ struct ConfigChanged : Error {
 void check_same_config(const std::string& out, const std::vector<std::string>& ran,
                        const std::vector<std::string>& now) {
   const std::vector<std::string> changed =
-      changed_entries(ran, now, {"output.", "engine.threads", "engine.adapt_threads"});
+      changed_entries(ran, now,
+                      {"output.", "engine.threads", "engine.adapt_threads",
+                       // read from the results directory's packing.txt, not from it
+                       "specimen.packing"});
   if (changed.empty()) return;
   std::string list;
   for (const std::string& c : changed) list += "\n  " + c;

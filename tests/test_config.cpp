@@ -159,6 +159,33 @@ TEST(Config, ResolvedConfigHoldsEveryValueUsed) {
   EXPECT_DOUBLE_EQ(j.job.material.young_eq, 50e9);
 }
 
+TEST(Config, APackingPathIsTakenFromTheConfigFilesFolder) {
+  // A config and its packing kept together ran only from their folder
+  // ("cannot open packing file 'p.txt'" anywhere else).
+  const fs::path folder = fs::temp_directory_path() / "rockdem_paths";
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  std::ofstream(folder / "p.txt") << "0 0 0 1e-3\n";
+  const std::string source = (folder / "c.toml").string();
+  const auto packing = [&](const std::string& text, const std::vector<std::string>& set = {}) {
+    Config c = Config::parse(text, source, set);
+    const std::string used = read_job_config(c).specimen.packing_file;
+    EXPECT_NE(c.resolved_toml().find("packing = \"" + used + "\""), std::string::npos) << used;
+    return used;
+  };
+  EXPECT_EQ(packing("[specimen]\npacking = \"p.txt\"\n"), (folder / "p.txt").string());
+  EXPECT_EQ(packing("[specimen]\npacking = \"/abs/p.txt\"\n"), "/abs/p.txt");
+  EXPECT_EQ(packing("", {"specimen.packing=p.txt"}), "p.txt");  // --set: the working directory's
+  EXPECT_EQ(packing(""), "");                                   // generated
+  // Found only from the working directory: read from there, as before.
+  const std::string here = "rockdem_paths_only_here.txt";
+  std::ofstream(here) << "0 0 0 1e-3\n";
+  EXPECT_EQ(packing("[specimen]\npacking = \"" + here + "\"\n"), here);
+  fs::remove(here);
+  // Neither: the folder's path, which the error will name.
+  EXPECT_EQ(packing("[specimen]\npacking = \"q.txt\"\n"), (folder / "q.txt").string());
+}
+
 // --- the command line ---
 
 std::string temp_dir(const std::string& name) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -11,6 +12,8 @@
 #include "io/json.hpp"
 
 namespace rockdem {
+
+namespace fs = std::filesystem;
 
 bool Range::contains(double x) const {
   if (!std::isfinite(x)) return false;
@@ -204,6 +207,19 @@ std::string Config::text(std::string_view section, std::string_view key, std::st
   }
   remember(section, key, JsonWriter::quote(x), JsonWriter::quote(x));
   return x;
+}
+
+std::string Config::path(std::string_view section, std::string_view key) {
+  const std::string given = text(section, key, "");
+  const fs::path folder = fs::path(source_).parent_path();
+  if (given.empty() || fs::path(given).is_absolute() || folder.empty() ||
+      overridden_.count({std::string(section), std::string(key)}))
+    return given;
+  const fs::path beside = folder / given;
+  if (!fs::exists(beside) && fs::exists(given)) return given;
+  const std::string used = fs::absolute(beside).lexically_normal().string();
+  remember(section, key, JsonWriter::quote(used), JsonWriter::quote(used));
+  return used;
 }
 
 bool Config::flag(std::string_view section, std::string_view key, bool fallback) {

@@ -49,6 +49,12 @@ class Config {
   std::string text(std::string_view section, std::string_view key, std::string_view fallback,
                    const std::vector<std::string>& allowed = {});
   bool flag(std::string_view section, std::string_view key, bool fallback);
+  // A file's path (default ""): a relative one given in the config file is
+  // taken from that file's folder (as calibrate's base from its targets
+  // file), unless it is found only from the working directory (as earlier
+  // builds read it); one given by --set from the working directory. The
+  // resolved config records the path used.
+  std::string path(std::string_view section, std::string_view key);
   std::vector<double> numbers(std::string_view section, std::string_view key,
                               const std::vector<double>& fallback, const Range& r);
   bool has(std::string_view section, std::string_view key) const;

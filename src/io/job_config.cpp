@@ -11,7 +11,7 @@ namespace rockdem {
 SpecimenConfig read_specimen_config(Config& c) {
   SpecimenConfig s;
   const char* sec = "specimen";
-  s.packing_file = c.text(sec, "packing", "");
+  s.packing_file = c.path(sec, "packing");
   PackingOptions& p = s.packing;
   p.count = static_cast<std::size_t>(c.integer(sec, "count", 10000, Range::closed(1, 1e8)));
   p.radius_ratio = c.number(sec, "radius_ratio", 2.0, Range::closed(1.0, 10.0));
