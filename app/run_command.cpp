@@ -506,38 +506,32 @@ void write_lab_report(const std::string& base, const std::string& config,
   w.key("properties").begin_object();
   w.field("young_modulus", ucs ? ucs->analysis.young_modulus : nan);
   w.field("poisson_ratio", ucs ? ucs->analysis.poisson_ratio : nan);
-  // The same judgement as the test's own summary.json: a nu outside
-  // (-1, 0.5) is cracking in the fit window, and a peak the stress had not
-  // fallen from is a lower bound of the strength.
-  // (Named as in summary.json.)
-  w.key("poisson_ratio_is_elastic");
-  if (ucs)
-    w.value(ucs->analysis.poisson_is_elastic);
-  else
-    w.raw("null");
-  w.field("gauge_young_modulus", ucs ? ucs->analysis.gauge_young_modulus : nan);
-  w.field("gauge_poisson_ratio", ucs ? ucs->analysis.gauge_poisson_ratio : nan);
-  w.key("gauge_poisson_ratio_is_elastic");  // null when there is no gauge
-  if (ucs && std::isfinite(ucs->analysis.gauge_poisson_ratio))
-    w.value(ucs->analysis.gauge_poisson_is_elastic);
-  else
-    w.raw("null");
-  w.field("fit_window", ucs ? ucs->fit_window : std::string());
-  if (ucs)
-    w.field("cracks_in_fit_window", ucs->analysis.cracks_in_fit_window);
-  else
-    w.key("cracks_in_fit_window").raw("null");
-  w.field("compressive_strength", sc).field("tensile_strength", st);
-  // null for a test not run
-  const auto passed = [&](const char* key, const RunOutcome* o) {
+  // The same judgement as the test's own summary.json (and its names): a
+  // nu outside (-1, 0.5) is cracking in the fit window, and a peak the
+  // stress had not fallen from is a lower bound of the strength. A value of
+  // a test not run, or of a gauge it has not, is null.
+  const auto field_of = [&](const char* key, const RunOutcome* o, auto value) {
     w.key(key);
     if (o)
-      w.value(o->analysis.peak_passed);
+      w.value(value(o->analysis));
     else
       w.raw("null");
   };
-  passed("compressive_peak_passed", ucs);
-  passed("tensile_peak_passed", tension);
+  const RunOutcome* gauged =
+      ucs && std::isfinite(ucs->analysis.gauge_poisson_ratio) ? ucs : nullptr;
+  field_of("poisson_ratio_is_elastic", ucs,
+           [](const CurveAnalysis& c) { return c.poisson_is_elastic; });
+  w.field("gauge_young_modulus", ucs ? ucs->analysis.gauge_young_modulus : nan);
+  w.field("gauge_poisson_ratio", ucs ? ucs->analysis.gauge_poisson_ratio : nan);
+  field_of("gauge_poisson_ratio_is_elastic", gauged,
+           [](const CurveAnalysis& c) { return c.gauge_poisson_is_elastic; });
+  w.field("fit_window", ucs ? ucs->fit_window : std::string());
+  field_of("cracks_in_fit_window", ucs,
+           [](const CurveAnalysis& c) { return c.cracks_in_fit_window; });
+  w.field("compressive_strength", sc).field("tensile_strength", st);
+  const auto peak_passed = [](const CurveAnalysis& c) { return c.peak_passed; };
+  field_of("compressive_peak_passed", ucs, peak_passed);
+  field_of("tensile_peak_passed", tension, peak_passed);
   w.field("strength_ratio", st > 0 ? sc / st : nan);
   w.end_object();
   w.key("triaxial").begin_array();
@@ -582,9 +576,8 @@ void write_lab_report(const std::string& base, const std::string& config,
                  (o.confining_stress + o.analysis.peak_stress) / 1e6, o.confining_stress / 1e6,
                  not_a_peak(&o));
   fmt::print("\n");
-  if (ucs &&
-      !(ucs->analysis.poisson_is_elastic && (ucs->analysis.gauge_poisson_is_elastic ||
-                                             !std::isfinite(ucs->analysis.gauge_young_modulus))))
+  if (ucs && !(ucs->analysis.poisson_is_elastic &&
+               (gauged == nullptr || ucs->analysis.gauge_poisson_is_elastic)))
     fmt::print(
         "  NOT ELASTIC: cracks formed inside the UCS test's fit window, so its nu is not the "
         "rock's elastic one (the ucs lines above say where the first crack fell)\n");

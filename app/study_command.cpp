@@ -115,7 +115,7 @@ std::vector<StudySpecimen> size_specimens(const std::string& widths, const Packi
   const SpecimenShape& sh = base.shape;
   std::vector<StudySpecimen> out;
   for (double w : positive_comma_separated<double>(widths, "widths")) {
-    if (w > 2.0)
+    if (w > kLargestLabSpecimen)
       throw Error(
           fmt::format("--widths: {} m is not a laboratory specimen (widths are in metres, "
                       "e.g. 0.025,0.05)",

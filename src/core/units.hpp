@@ -17,6 +17,8 @@ inline constexpr double kGPa = 1.0e9;
 inline constexpr double kSoftestRockModulus = 1.0e6;   // Pa
 inline constexpr double kWeakestRockStrength = 1.0e4;  // Pa
 inline constexpr double kLightestRockDensity = 100.0;  // kg/m3
+// ... and above this, a specimen's side in mm written where m is asked for.
+inline constexpr double kLargestLabSpecimen = 5.0;  // m
 
 constexpr double deg_to_rad(double deg) {
   return deg * kPi / 180.0;

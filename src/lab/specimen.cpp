@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/units.hpp"
 #include "engine/bonding.hpp"
 #include "geometry/cell_grid.hpp"
 
@@ -12,9 +13,6 @@ namespace rockdem {
 
 namespace {
 constexpr double kMaxRadiusRatio = 50.0;
-// The largest side of a laboratory specimen, with room to spare [m]:
-// past it the run warns that its lengths may not be in m.
-constexpr double kLargestLabSpecimen = 5.0;
 }  // namespace
 
 Specimen make_specimen(const Packing& packing, const Material& material,
