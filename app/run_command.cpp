@@ -372,7 +372,9 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   ao.initial_stress_to = a.initial_stress_to;
   ao.fit_strength = a.fit_strength;
   const CurveAnalysis an = analyse_curve(r.result.series, ao);
-  if (an.peak_stress > 0.0 && an.peak_index < kFewestRecordsToPeak) {
+  // (A test stopped on its step or strain limit before then says "not a
+  // peak" instead: its records may be fine.)
+  if (an.peak_passed && an.peak_index < kFewestRecordsToPeak) {
     r.warnings.push_back(fmt::format(
         "the peak came at record {} of the test ({:.4f} % strain): test.record_strain = {:g} is "
         "too coarse for this test, whose stress between two records is not seen, so its "
@@ -445,7 +447,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
         std::isfinite(an.first_crack_stress) ? fmt::format(", the first at {:.2f} of the peak",
                                                            an.first_crack_stress / an.peak_stress)
                                              : std::string());
-  if (std::isfinite(an.gauge_young_modulus))
+  if (an.valid && std::isfinite(an.gauge_young_modulus))
     fmt::print(
         "  E {:.2f} GPa, nu {:.3f}{} by a gauge on the middle half (no platen or wall contacts in "
         "it)\n",

@@ -279,6 +279,14 @@ TEST(Cli, ACurveSampledTooCoarselyForItsPeakIsSaidNotMeasured) {
   // The default sampling gives no such word.
   ASSERT_EQ(run_cli("run " + cfg + " --force --out " + out, &said), 0) << said;
   EXPECT_EQ(said.find("too coarse"), std::string::npos) << said;
+  // Nor a test stopped (by its step limit) before its peak: that is "not a
+  // peak", and neither E nor the gauge's is printed as 0.
+  ASSERT_EQ(
+      run_cli("run " + cfg + " --set test.max_steps=30 --force --out " + out, &said, &printed), 0)
+      << said;
+  EXPECT_EQ(said.find("too coarse"), std::string::npos) << said;
+  EXPECT_NE(printed.find("not a peak"), std::string::npos) << printed;
+  EXPECT_EQ(printed.find("E 0.00 GPa"), std::string::npos) << printed;
 }
 
 TEST(Cli, BadConfigIsRefusedAndNothingRuns) {
