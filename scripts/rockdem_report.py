@@ -137,8 +137,15 @@ def run_numbers(summary):
                    ("&sigma;<sub>1</sub> at the peak", num(r.get("peak_axial_stress"), "{:.1f}", MPA, "MPa")),
                    ("axial strain at the peak", num(r.get("peak_strain"), "{:.4f}", 100, "%")),
                    ("residual &sigma;<sub>1</sub>&minus;&sigma;<sub>3</sub>", num(r.get("residual_stress"), "{:.1f}", MPA, "MPa"))]
-    results += [("Young's modulus E", num(r.get("young_modulus"), "{:.2f}", 1e-9, "GPa") + esc(fit_text)),
-                ("Poisson's ratio &nu;", nu_text)]
+    # Fewer than two records in the fit window: no E, no nu (not 0.00 GPa).
+    points = r.get("modulus_fit_points")
+    measured = not isinstance(points, int) or points >= 2
+    if measured:
+        results += [("Young's modulus E", num(r.get("young_modulus"), "{:.2f}", 1e-9, "GPa") + esc(fit_text)),
+                    ("Poisson's ratio &nu;", nu_text)]
+    else:
+        results += [("Young's modulus E, Poisson's ratio &nu;",
+                     f'<span class="warn">not measured: {points} record(s) in the fit window</span>{esc(fit_text)}')]
     if r.get("cracks_in_fit_window") is not None:
         first = r.get("first_crack_stress")
         results.append(("cracks inside the E, &nu; fit window",
@@ -147,7 +154,7 @@ def run_numbers(summary):
                          else "; no crack before the peak")))
     if r.get("initial_poisson_ratio") is not None:
         results.append(("initial &nu; (low stress)", num(r.get("initial_poisson_ratio"), "{:.3f}")))
-    if r.get("gauge_young_modulus") is not None:  # the middle half, without the platen contacts
+    if measured and r.get("gauge_young_modulus") is not None:  # the middle half, without the platen contacts
         results += [("E, &nu; by a gauge on the middle half",
                      num(r.get("gauge_young_modulus"), "{:.2f}", 1e-9, "GPa") + ", &nu; "
                      + nu_with_flag(r.get("gauge_poisson_ratio")))]

@@ -180,6 +180,19 @@ def test_the_lab_report_judges_nu_and_the_peaks_as_the_tests_own_summaries(resul
     assert "61.5 MPa <span class=\"warn\">not a peak" in page
 
 
+def test_e_and_nu_without_a_fit_are_said_not_measured(results, tmp_path):
+    d = tmp_path / "ucs"
+    shutil.copytree(results / "tests" / "ucs", d)
+    s = json.loads((d / "summary.json").read_text())
+    assert s["results"]["modulus_fit_points"] >= 2
+    s["results"].update(modulus_fit_points=0, young_modulus=0.0, poisson_ratio=0.0)
+    (d / "summary.json").write_text(json.dumps(s))
+    subprocess.run(["/usr/bin/python3", REPORT, "--report-only", str(d)], check=True, capture_output=True)
+    page = (d / "report.html").read_text()
+    assert "not measured: 0 record(s) in the fit window" in page
+    assert "0.00 GPa" not in page
+
+
 def test_a_poisson_ratio_outside_the_elastic_range_is_flagged_not_reported(results, tmp_path):
     d = tmp_path / "ucs"
     shutil.copytree(results / "tests" / "ucs", d)
