@@ -210,14 +210,14 @@ std::string Config::text(std::string_view section, std::string_view key, std::st
 }
 
 std::string Config::path(std::string_view section, std::string_view key) {
-  const std::string given = text(section, key, "");
+  std::string given = text(section, key, "");
   const fs::path folder = fs::path(source_).parent_path();
   if (given.empty() || fs::path(given).is_absolute() || folder.empty() ||
       overridden_.count({std::string(section), std::string(key)}))
     return given;
   const fs::path beside = folder / given;
   if (!fs::exists(beside) && fs::exists(given)) return given;
-  const std::string used = fs::absolute(beside).lexically_normal().string();
+  std::string used = fs::absolute(beside).lexically_normal().string();
   remember(section, key, JsonWriter::quote(used), JsonWriter::quote(used));
   return used;
 }
