@@ -300,14 +300,17 @@ int envelope(const EnvelopeArgs& a) {
     ++finished;
     write_point((fs::path(out) / point_dir(p.sigma3)).string(), configs[to_run[i]], p, packing,
                 threads, figures);
+    const CurveAnalysis& c = p.analysis;
     fmt::print(
-        "  sigma3 {:7.2f} MPa: peak sigma1 {:8.2f} MPa at {:.3f} %{}, E {:.1f} GPa, "
-        "nu {:.3f}{}, {} steps in {}  [{}/{}]\n",
-        p.sigma3 / kMPa, (p.sigma3 + p.analysis.peak_stress) / kMPa, 100 * p.analysis.peak_strain,
-        p.analysis.peak_passed ? "" : " (not a peak: still rising, a lower bound)",
-        p.analysis.young_modulus / 1e9, p.analysis.poisson_ratio,
-        p.analysis.poisson_is_elastic ? "" : " (not elastic)", p.run.result.steps,
-        ProgressLine::duration(p.run.result.wall_seconds), finished, confining.size());
+        "  sigma3 {:7.2f} MPa: peak sigma1 {:8.2f} MPa at {:.3f} %{}, {}, {} steps in {}  "
+        "[{}/{}]\n",
+        p.sigma3 / kMPa, (p.sigma3 + c.peak_stress) / kMPa, 100 * c.peak_strain,
+        c.peak_passed ? "" : " (not a peak: still rising, a lower bound)",
+        c.valid ? fmt::format("E {:.1f} GPa, nu {:.3f}{}", c.young_modulus / 1e9, c.poisson_ratio,
+                              c.poisson_is_elastic ? "" : " (not elastic)")
+                : std::string("E and nu not measured"),
+        p.run.result.steps, ProgressLine::duration(p.run.result.wall_seconds), finished,
+        confining.size());
     std::fflush(stdout);
   });
   fit_envelope(r, a.hb_sigma_c * kMPa);

@@ -289,6 +289,23 @@ TEST(Cli, ACurveSampledTooCoarselyForItsPeakIsSaidNotMeasured) {
   EXPECT_EQ(printed.find("E 0.00 GPa"), std::string::npos) << printed;
 }
 
+TEST(Cli, AnEnvelopePointWithoutAFitSaysSo) {
+  // It printed "E 0.0 GPa, nu 0.000" for a point stopped before its curve
+  // had a fit window.
+  const std::string cfg = write_config("nofit.toml", kTinyTension);
+  const std::string out = temp_dir("nofit_out");
+  std::string said, printed;
+  ASSERT_EQ(
+      run_cli("envelope " + cfg + " --set test.max_steps=20 --confining 0,5 --quiet --out " + out,
+              &said, &printed),
+      0)
+      << said;
+  EXPECT_NE(printed.find("(not a peak: still rising, a lower bound), E and nu not measured"),
+            std::string::npos)
+      << printed;
+  EXPECT_EQ(printed.find("E 0.0 GPa"), std::string::npos) << printed;
+}
+
 TEST(Cli, BadConfigIsRefusedAndNothingRuns) {
   const std::string cfg = write_config("bad.toml", "[material]\nyoung_eq = -1\n");
   const std::string out = temp_dir("bad_out");
