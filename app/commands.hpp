@@ -117,6 +117,16 @@ struct RunOutcome {
   std::string fit_window;         // where E and nu were read, e.g. "10-50 % of the peak"
 };
 
+// Beside a value on a command's line, what the curve analysis judged of it:
+// a peak the stress had not fallen from (a lower bound of the strength), a
+// nu outside (-1, 0.5) (cracking in the fit window).
+inline const char* not_a_peak_note(bool peak_passed) {
+  return peak_passed ? "" : " (not a peak: still rising, a lower bound)";
+}
+inline const char* not_elastic_note(bool elastic) {
+  return elastic ? "" : " (not elastic)";
+}
+
 // One test from a config (with overrides) into results directory out.
 RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::string out);
 

@@ -305,9 +305,9 @@ int envelope(const EnvelopeArgs& a) {
         "  sigma3 {:7.2f} MPa: peak sigma1 {:8.2f} MPa at {:.3f} %{}, {}, {} steps in {}  "
         "[{}/{}]\n",
         p.sigma3 / kMPa, (p.sigma3 + c.peak_stress) / kMPa, 100 * c.peak_strain,
-        c.peak_passed ? "" : " (not a peak: still rising, a lower bound)",
+        not_a_peak_note(c.peak_passed),
         c.valid ? fmt::format("E {:.1f} GPa, nu {:.3f}{}", c.young_modulus / 1e9, c.poisson_ratio,
-                              c.poisson_is_elastic ? "" : " (not elastic)")
+                              not_elastic_note(c.poisson_is_elastic))
                 : std::string("E and nu not measured"),
         p.run.result.steps, ProgressLine::duration(p.run.result.wall_seconds), finished,
         confining.size());

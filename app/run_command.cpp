@@ -148,17 +148,17 @@ void require_resumable(const std::string& dir) {
   if (has(kCheckpointName) || has(kPreviousCheckpointName)) return;
   if (!fs::is_directory(dir)) throw Error(fmt::format("--resume {}: no such directory", dir));
   if (has("lab_report.json")) {
-    std::string interrupted;
+    std::vector<std::string> interrupted;
     for (const auto& e : fs::directory_iterator(dir))
       if (e.is_directory() && fs::exists(e.path() / kCheckpointName))
-        interrupted += " rockdem run --resume " + e.path().string() + ";";
+        interrupted.push_back("rockdem run --resume " + e.path().string());
     throw Error(fmt::format(
         "--resume {}: this directory holds several tests (run --tests), each in its own "
         "directory, {}",
         dir,
         interrupted.empty()
             ? std::string("and none of them has a checkpoint: they have finished")
-            : "resume the interrupted one:" + interrupted.substr(0, interrupted.size() - 1)));
+            : fmt::format("resume the interrupted one: {}", fmt::join(interrupted, "; "))));
   }
   if (has("summary.json"))
     throw Error(fmt::format(
@@ -380,7 +380,8 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
         "too coarse for this test, whose stress between two records is not seen, so its "
         "strength, E and nu are not measured; give a smaller one (the default is 2e-6)",
         an.peak_index + 1, 100 * an.peak_strain, job.job.lab.record_strain));
-    fmt::print(stderr, "rockdem: warning: {}\n", r.warnings.back());
+    if (first_of_its_kind(r.warnings.back()))
+      fmt::print(stderr, "rockdem: warning: {}\n", r.warnings.back());
   }
   const std::string range =
       ao.fit_stress_to > 0.0
@@ -436,14 +437,16 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
         "  not a peak: the stress had not fallen from it when the test stopped ({}); a lower "
         "bound of the strength (raise test.max_strain or test.max_steps)\n",
         r.result.stop_reason);
+  const auto cracking = [](bool elastic) {
+    return elastic ? "" : " NOT ELASTIC: cracking in the fit window";
+  };
   if (!an.valid)
     fmt::print("  E and nu not measured: {} record(s) in the fit window {}\n", an.fit_points,
                range);
   else
     fmt::print(
         "  E {:.2f} GPa, nu {:.3f}{} (fit {}; {} cracks inside it{})\n", an.young_modulus / 1e9,
-        an.poisson_ratio, an.poisson_is_elastic ? "" : " NOT ELASTIC: cracking in the fit window",
-        range, an.cracks_in_fit_window,
+        an.poisson_ratio, cracking(an.poisson_is_elastic), range, an.cracks_in_fit_window,
         std::isfinite(an.first_crack_stress) ? fmt::format(", the first at {:.2f} of the peak",
                                                            an.first_crack_stress / an.peak_stress)
                                              : std::string());
@@ -452,7 +455,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
         "  E {:.2f} GPa, nu {:.3f}{} by a gauge on the middle half (no platen or wall contacts in "
         "it)\n",
         an.gauge_young_modulus / 1e9, an.gauge_poisson_ratio,
-        an.gauge_poisson_is_elastic ? "" : " NOT ELASTIC: cracking in the fit window");
+        cracking(an.gauge_poisson_is_elastic));
   auto threshold = [&](double stress) {
     return std::isfinite(stress)
                ? fmt::format("{:.1f} MPa ({:.2f} of peak)", stress / 1e6, stress / an.peak_stress)
@@ -549,25 +552,22 @@ void write_lab_report(const std::string& base, const std::string& config,
   write_file_atomically((fs::path(base) / "lab_report.json").string(), w.str() + "\n");
 
   fmt::print("\n{}: ", config);
-  const auto not_elastic = [](bool elastic) { return elastic ? "" : " NOT ELASTIC"; };
-  const auto not_a_peak = [](const RunOutcome* o) {
-    return o->analysis.peak_passed ? "" : " (not a peak: a lower bound)";
-  };
   if (ucs) {
     const CurveAnalysis& u = ucs->analysis;
     // The crack count says how elastic the window was (the ucs lines above
     // say where the first crack fell).
     fmt::print("E {:.1f} GPa, nu {:.3f}{} (UCS, {}, {} cracks inside it", u.young_modulus / 1e9,
-               u.poisson_ratio, not_elastic(u.poisson_is_elastic), ucs->fit_window,
+               u.poisson_ratio, not_elastic_note(u.poisson_is_elastic), ucs->fit_window,
                u.cracks_in_fit_window);
-    if (std::isfinite(u.gauge_young_modulus))
+    if (gauged)
       fmt::print("; gauge E {:.1f} GPa, nu {:.3f}{}", u.gauge_young_modulus / 1e9,
-                 u.gauge_poisson_ratio, not_elastic(u.gauge_poisson_is_elastic));
-    fmt::print("), sigma_c {:.1f} MPa{}", u.peak_stress / 1e6, not_a_peak(ucs));
+                 u.gauge_poisson_ratio, not_elastic_note(u.gauge_poisson_is_elastic));
+    fmt::print("), sigma_c {:.1f} MPa{}", u.peak_stress / 1e6,
+               not_a_peak_note(ucs->analysis.peak_passed));
   }
   if (tension)
     fmt::print("{}sigma_t {:.2f} MPa{}", ucs ? ", " : "", tension->analysis.peak_stress / 1e6,
-               not_a_peak(tension));
+               not_a_peak_note(tension->analysis.peak_passed));
   if (ucs && tension && tension->analysis.peak_stress > 0)
     fmt::print(
         ", sigma_c/sigma_t {:.1f}{}", ucs->analysis.peak_stress / tension->analysis.peak_stress,
@@ -576,7 +576,7 @@ void write_lab_report(const std::string& base, const std::string& config,
     if (o.test == "triaxial")
       fmt::print("{}peak sigma1 {:.1f} MPa at sigma3 {:g} MPa{}", ucs || tension ? ", " : "",
                  (o.confining_stress + o.analysis.peak_stress) / 1e6, o.confining_stress / 1e6,
-                 not_a_peak(&o));
+                 not_a_peak_note(o.analysis.peak_passed));
   fmt::print("\n");
   if (ucs && !(ucs->analysis.poisson_is_elastic &&
                (gauged == nullptr || ucs->analysis.gauge_poisson_is_elastic)))

@@ -276,7 +276,7 @@ int series_study(const StudyArgs& a, bool size) {
         "  [{}/{}] {}: {} spheres, {:.1f} across, E {:.1f} GPa, nu {:.3f}{}, peak {:.2f} MPa{}\n",
         done, rows.size(), row.name, r.particles, row.specimen->width / (r.rmin + r.rmax),
         r.young_modulus / kGPa, r.poisson_ratio,
-        is_elastic_poisson_ratio(r.poisson_ratio) ? "" : " (not elastic)", r.peak / kMPa,
+        not_elastic_note(is_elastic_poisson_ratio(r.poisson_ratio)), r.peak / kMPa,
         row.earlier  ? " (an earlier run)"
         : row.reused ? " (reused)"
                      : "");

@@ -91,6 +91,12 @@ NOT_A_PEAK = (' <span class="warn">not a peak: the stress had not fallen when th
               'a lower bound</span>')
 
 
+def not_a_peak(passed):
+    """NOT_A_PEAK for a peak_passed of false; nothing for true or for a file of a build
+    before peak_passed (None)."""
+    return NOT_A_PEAK if passed is False else ""
+
+
 def run_numbers(summary):
     """The run's numbers as (section, rows of (quantity, value)) pairs; values are HTML."""
     test, sp, r, run = summary["test"], summary.get("specimen", {}), summary.get("results", {}), summary.get("run", {})
@@ -127,7 +133,7 @@ def run_numbers(summary):
         return f"{v * MPA:.1f} MPa ({v / peak:.2f} of the peak)"
 
     # summary.json's peak_passed: absent before 2026-12-21.
-    not_passed = NOT_A_PEAK if r.get("peak_passed") is False else ""
+    not_passed = not_a_peak(r.get("peak_passed"))
     if test == "tension":
         results = [("tensile strength &sigma;<sub>t</sub>", num(peak, "{:.2f}", MPA, "MPa") + not_passed),
                    ("strain at the peak", num(r.get("peak_strain"), "{:.4f}", 100, "%"))]
@@ -372,7 +378,7 @@ def tests_numbers(d):
 
     def strength(key, digits, passed):
         # Earlier builds wrote no peak_passed: nothing said then.
-        return num(p.get(key), digits, MPA, "MPa") + (NOT_A_PEAK if p.get(passed) is False else "")
+        return num(p.get(key), digits, MPA, "MPa") + not_a_peak(p.get(passed))
 
     rows = [(f"Young's modulus E (UCS, platens{window})", num(p.get("young_modulus"), "{:.2f}", 1e-9, "GPa")),
             (f"Poisson's ratio &nu; (UCS, platens{window})", nu("poisson_ratio"))]
@@ -388,7 +394,7 @@ def tests_numbers(d):
     for t in lab.get("triaxial", []):
         rows.append((f"peak &sigma;<sub>1</sub> at &sigma;<sub>3</sub> = {t['confining_stress'] * MPA:g} MPa",
                      num(t.get("peak_axial_stress"), "{:.1f}", MPA, "MPa")
-                     + (NOT_A_PEAK if t.get("peak_passed") is False else "")))
+                     + not_a_peak(t.get("peak_passed"))))
     return "<h2>Properties</h2>\n" + table(rows)
 
 

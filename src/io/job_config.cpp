@@ -66,7 +66,7 @@ Material read_material_config(Config& c) {
     throw Error(fmt::format(
         "{}: young_eq = {:g} Pa is below {:g} Pa, softer than any rock: config moduli and "
         "stresses are in Pa ({:g} GPa is {:g})",
-        c.where(sec, "young_eq"), m.young_eq, kSoftestRockModulus, m.young_eq, m.young_eq * 1e9));
+        c.where(sec, "young_eq"), m.young_eq, kSoftestRockModulus, m.young_eq, m.young_eq * kGPa));
   m.kn_over_ks = c.number(sec, "kn_over_ks", 2.5, Range::positive());
   m.tensile_strength = c.number(sec, "tensile_strength", 8.0e6, Range::non_negative());
   const auto cohesion = c.optional_number(sec, "cohesion", Range::non_negative());

@@ -34,7 +34,7 @@ std::vector<std::string> job_warnings(const LabJob& job) {
       w.push_back(fmt::format(
           "material.{} = {:g} Pa is below {:g} Pa, weaker than any rock's bond: config stresses "
           "are in Pa ({:g} MPa is {:g})",
-          name, value, kWeakestRockStrength, value, value * 1e6));
+          name, value, kWeakestRockStrength, value, value * kMPa));
   if (m.density < kLightestRockDensity)
     w.push_back(fmt::format(
         "material.density = {:g} kg/m3 is below {:g} kg/m3, lighter than any rock: it is in "
