@@ -162,7 +162,8 @@ bool load_point(const std::string& dir, EnvelopePoint& p) {
 // A point's directory is a run directory as `rockdem run` writes it, with
 // the config of that test (the envelope's, at this sigma3).
 void write_point(const std::string& dir, const PointConfig& config, const EnvelopePoint& p,
-                 const Packing& packing, int threads, bool figures) {
+                 const CurveAnalysisOptions& analysis, const Packing& packing, int threads,
+                 bool figures) {
   prepare_results_dir(dir, true);
   write_file_atomically((fs::path(dir) / "config.toml").string(), config.toml);
   write_series_csv((fs::path(dir) / "series.csv").string(), p.run.result.series);
@@ -177,7 +178,7 @@ void write_point(const std::string& dir, const PointConfig& config, const Envelo
   sp.shape = packing.shape.describe();
   sp.warnings = p.run.warnings;
   write_summary_json((fs::path(dir) / "summary.json").string(), p.sigma3 > 0 ? "triaxial" : "ucs",
-                     sp, p.run.result, p.analysis, CurveAnalysisOptions{}, config.json, threads);
+                     sp, p.run.result, p.analysis, analysis, config.json, threads);
   save_point(dir, p);
   present_results(dir, figures);
 }
@@ -296,10 +297,10 @@ int envelope(const EnvelopeArgs& a) {
     }
     int threads = 0;
     p.run = decode_point_run(res.output, threads);
-    p.analysis = analyse_curve(p.run.result.series);
+    p.analysis = analyse_curve(p.run.result.series, job.analysis);
     ++finished;
-    write_point((fs::path(out) / point_dir(p.sigma3)).string(), configs[to_run[i]], p, packing,
-                threads, figures);
+    write_point((fs::path(out) / point_dir(p.sigma3)).string(), configs[to_run[i]], p, job.analysis,
+                packing, threads, figures);
     const CurveAnalysis& c = p.analysis;
     fmt::print(
         "  sigma3 {:7.2f} MPa: peak sigma1 {:8.2f} MPa at {:.3f} %{}, {}, {} steps in {}  "

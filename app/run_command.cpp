@@ -117,8 +117,8 @@ std::string results_not_written(const std::string& out, const std::string& why, 
 
 // A resumed run continues the run it was, bit for bit: its config.toml
 // edited since (or a --set given with --resume) would make its results those
-// of no config. Only what changes no result may differ: the output and the
-// thread count.
+// of no config. Only what changes no simulated result may differ: the
+// output, the thread count and the analysis of the curve.
 struct ConfigChanged : Error {
   using Error::Error;
 };
@@ -129,7 +129,9 @@ void check_same_config(const std::string& out, const std::vector<std::string>& r
       changed_entries(ran, now,
                       {"output.", "engine.threads", "engine.adapt_threads",
                        // read from the results directory's packing.txt, not from it
-                       "specimen.packing"});
+                       "specimen.packing",
+                       // what is read off the curve at the end, not the curve
+                       "analysis."});
   if (changed.empty()) return;
   std::string list;
   for (const std::string& c : changed) list += "\n  " + c;
@@ -365,7 +367,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   for (const std::string& w : r.warnings)
     if (first_of_its_kind(w)) fmt::print(stderr, "rockdem: warning: {}\n", w);
 
-  CurveAnalysisOptions ao;
+  CurveAnalysisOptions ao = job.analysis;
   ao.compression = job.job.test != "tension";
   ao.fit_stress_from = a.fit_stress_from;
   ao.fit_stress_to = a.fit_stress_to;

@@ -303,11 +303,17 @@ TEST(Cli, InterruptedRunResumesToByteIdenticalResults) {
     EXPECT_EQ(slurp(fs::path(edited) / kCheckpointName), checkpoint);
     EXPECT_EQ(slurp(fs::path(edited) / "series.csv"), so_far);
   }
-  // What changes no result may differ: the output settings and the threads.
+  // What changes no simulated result may differ: the output settings, the
+  // threads and where the curve is read (E and nu over 10-30 % here).
   ASSERT_EQ(std::system((std::string(ROCKDEM_BINARY) + " run --resume " + part +
-                         " --threads 1 --set output.checkpoint_steps=700 --quiet >/dev/null 2>&1")
+                         " --threads 1 --set output.checkpoint_steps=700"
+                         " --set analysis.modulus_fit_to=0.3 --quiet >/dev/null 2>&1")
                             .c_str()),
             0);
+  EXPECT_NE(slurp(fs::path(part) / "summary.json")
+                .find("\"modulus_fit_range\": [\n      0.1,\n      0.3\n    ]"),
+            std::string::npos)
+      << slurp(fs::path(part) / "summary.json");
   EXPECT_EQ(slurp(fs::path(part) / "series.csv"), slurp(fs::path(whole) / "series.csv"));
   EXPECT_EQ(slurp(fs::path(part) / "cracks.csv"), slurp(fs::path(whole) / "cracks.csv"));
   EXPECT_FALSE(fs::exists(fs::path(part) / kCheckpointName));  // finished

@@ -106,6 +106,21 @@ TEST(Config, OutOfRangeNamesKeyValueAndRange) {
   expect_error("[test]\nconfining_stress = -1e6\n", {"[test] confining_stress", "must be >= 0"});
 }
 
+TEST(Config, TheModulusWindowIsTwoFractionsOfThePeakInOrder) {
+  const JobConfig isrm = parse("");
+  EXPECT_EQ(isrm.analysis.fit_from, 0.1);
+  EXPECT_EQ(isrm.analysis.fit_to, 0.5);
+  const JobConfig j = parse("[analysis]\nmodulus_fit_from = 0.4\nmodulus_fit_to = 0.6\n");
+  EXPECT_EQ(j.analysis.fit_from, 0.4);
+  EXPECT_EQ(j.analysis.fit_to, 0.6);
+  EXPECT_EQ(j.analysis.ci_fit_from, isrm.analysis.ci_fit_from);  // sigma_ci's trend stays
+  expect_error("[analysis]\nmodulus_fit_from = 0.5\nmodulus_fit_to = 0.3\n",
+               {"[analysis] modulus_fit_to", "0.3 is not above modulus_fit_from = 0.5"});
+  expect_error("[analysis]\nmodulus_fit_to = 10\n", {"[analysis] modulus_fit_to", "(0, 1]"});
+  expect_error("[analysis]\nmodulus_fit_from = 0\n", {"[analysis] modulus_fit_from", "(0, 1)"});
+  expect_error("[analysis]\nmodulus_from = 0.2\n", {"modulus_from"});  // a misspelt key
+}
+
 TEST(Config, ContradictoryKeysAreRefused) {
   expect_error("[specimen]\ngamma_int = 1.2\ncoordination = 10\n", {"gamma_int or coordination"});
   expect_error("[material]\ncohesion = 1e6\ncohesion_over_tensile = 10\n",

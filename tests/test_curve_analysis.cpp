@@ -73,6 +73,33 @@ TEST(CurveAnalysis, ReadsKnownModulusThresholdsAndCracksOffASyntheticRecord) {
   EXPECT_NEAR(a.first_crack_stress / a.peak_stress, 0.30, 0.002);
 }
 
+// [analysis] modulus_fit_from/to: another E, nu window moves E and nu only.
+TEST(CurveAnalysis, AnotherModulusWindowMovesOnlyENuAndTheirCracks) {
+  const Synthetic c;  // dilatant from 40 MPa, cracks from 30 MPa
+  const std::vector<Measurement> s = record(c);
+  const CurveAnalysis isrm = analyse_curve(s);
+  CurveAnalysisOptions below;  // 10-28 %: before the first crack and the dilatancy
+  below.fit_from = 0.1;
+  below.fit_to = 0.28;
+  const CurveAnalysis a = analyse_curve(s, below);
+  EXPECT_NEAR(a.poisson_ratio, kNu, 1e-9);  // the elastic nu, where 10-50 % gives more
+  EXPECT_GT(isrm.poisson_ratio, kNu + 0.01);
+  EXPECT_EQ(a.cracks_in_fit_window, 0u);
+  EXPECT_NEAR(a.young_modulus, kE, 1e-6 * kE);
+  EXPECT_EQ(a.fit_points, 181u);  // records 100..280 of 1000
+  CurveAnalysisOptions high;      // 40-60 %: starts above the 10-25 % trend window
+  high.fit_from = 0.4;
+  high.fit_to = 0.6;
+  const CurveAnalysis h = analyse_curve(s, high);
+  EXPECT_GT(h.poisson_ratio, isrm.poisson_ratio);  // all of it dilatant
+  EXPECT_NEAR(static_cast<double>(h.cracks_in_fit_window), 200.0, 2.0);
+  for (const CurveAnalysis* x : {&a, &h}) {  // sigma_ci, sigma_cd, initial nu: as before
+    EXPECT_EQ(x->ci_stress, isrm.ci_stress);
+    EXPECT_EQ(x->cd_stress, isrm.cd_stress);
+    EXPECT_EQ(x->initial_poisson_ratio, isrm.initial_poisson_ratio);
+  }
+}
+
 TEST(CurveAnalysis, NoReversalBeforeThePeakIsNoCrackDamageStress) {
   Synthetic c;
   c.after = 0.8;  // still compacting at the peak

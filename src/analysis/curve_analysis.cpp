@@ -117,7 +117,7 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
   std::vector<double> qs, ev, e1_initial, e3_initial, e1_gauge_initial;
   for (std::size_t i = 0; i <= a.peak_index; ++i) {
     const double r = q(i) / a.peak_stress;
-    if (r < o.fit_from || r > o.ci_fit_to) continue;
+    if (r < o.ci_fit_from || r > o.ci_fit_to) continue;
     qs.push_back(q(i));
     ev.push_back(s[i].volumetric_strain);
     e1_initial.push_back(s[i].axial_strain);

@@ -25,14 +25,15 @@ namespace rockdem {
 struct CurveAnalysisOptions {
   double fit_from = 0.1;       // E and nu over this fraction of the peak ...
   double fit_to = 0.5;         // ... up to this one (pre-peak part)
-  double ci_fit_to = 0.25;     // the elastic volumetric trend is fitted from fit_from to this
+  double ci_fit_from = 0.1;    // the elastic volumetric trend (and the initial nu) ...
+  double ci_fit_to = 0.25;     // ... over this range, whatever the E, nu window
   double ci_threshold = 0.03;  // departure from the trend, as a fraction of the trend's value
   bool compression = true;     // false for the tension test: no ci/cd
   // When > 0: E and nu over this stress range [Pa] instead of the fractions
   // of the peak (an elastic test stopped before the peak, calibration).
   double fit_stress_from = 0.0, fit_stress_to = 0.0;
   // When > 0: initial_poisson_ratio over [fit_stress_from, this] [Pa]
-  // instead of fit_from..ci_fit_to of the peak (calibration: below crack
+  // instead of ci_fit_from..ci_fit_to of the peak (calibration: below crack
   // initiation, whether or not the test reached its peak).
   double initial_stress_to = 0.0;
   // When > 0: the strength the stress windows above were set from (a
@@ -57,7 +58,7 @@ struct CurveAnalysis {
   bool peak_passed = false;
   double young_modulus = 0.0;  // [Pa]
   double poisson_ratio = 0.0;
-  double initial_poisson_ratio = 0.0;  // over fit_from..ci_fit_to, before any dilatancy
+  double initial_poisson_ratio = 0.0;  // over ci_fit_from..ci_fit_to, before any dilatancy
   // E and nu over the same window with the axial strain of the middle half
   // read on its particles (Measurement::gauge_axial_strain), as an
   // extensometer on the specimen reads it; NaN when the test has no gauge.

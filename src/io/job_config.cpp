@@ -144,6 +144,18 @@ JobConfig read_job_config(Config& c) {
   job.lab.max_steps =
       static_cast<std::uint64_t>(c.integer(t, "max_steps", 50000000, Range::closed(1, 1e12)));
 
+  // E and nu over a range of the rising curve (ISRM's average modulus); a
+  // range that ends at 0.5 with 0.4 before it is close to its tangent at 50 %.
+  const char* an = "analysis";
+  CurveAnalysisOptions& ao = j.analysis;
+  ao.fit_from = c.number(an, "modulus_fit_from", ao.fit_from, Range::open(0.0, 1.0));
+  ao.fit_to = c.number(an, "modulus_fit_to", ao.fit_to, Range::open_closed(0.0, 1.0));
+  if (ao.fit_to <= ao.fit_from)
+    throw Error(
+        fmt::format("{}: modulus_fit_to = {:g} is not above modulus_fit_from = {:g}: E "
+                    "and nu are read between the two fractions of the peak",
+                    c.where(an, "modulus_fit_to"), ao.fit_to, ao.fit_from));
+
   const char* o = "output";
   j.output.dir = c.text(o, "dir", "");
   j.output.vtk_strain = c.number(o, "vtk_strain", 0.0, Range::non_negative());

@@ -5,12 +5,14 @@
 //   [material]  the micro-parameters of the bond law (physics::Material)
 //   [engine]    damping, time step, threads (engine::EngineOptions)
 //   [test]      which lab test and its loading (lab::*Options)
+//   [analysis]  where the curve analysis reads E and nu (CurveAnalysisOptions)
 //   [output]    what is written and how often
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "analysis/curve_analysis.hpp"
 #include "engine/simulation.hpp"
 #include "geometry/packing.hpp"
 #include "io/config.hpp"
@@ -37,6 +39,9 @@ struct JobConfig {
   SpecimenConfig specimen;
   LabJob job;       // material, engine, bonding, test and its options
   int threads = 0;  // 0 = all cores
+  // The E, nu window (fractions of the peak); changes no simulation, only
+  // what is read off its curve. `compression` is set by the test run.
+  CurveAnalysisOptions analysis;
   OutputConfig output;
 };
 
