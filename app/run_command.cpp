@@ -454,10 +454,17 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
                                              : std::string());
   if (an.valid && std::isfinite(an.gauge_young_modulus))
     fmt::print(
-        "  E {:.2f} GPa, nu {:.3f}{} by a gauge on the middle half (no platen or wall contacts in "
-        "it)\n",
+        "  E {:.2f} GPa, nu {:.3f} by a gauge on the middle half (no platen or wall contacts in "
+        "it){}\n",
         an.gauge_young_modulus / 1e9, an.gauge_poisson_ratio,
         cracking(an.gauge_poisson_is_elastic));
+  // Cracks inside the window: say how to read E and nu before the first.
+  if (const PeakFractions before = window_before_first_crack(an, ao); before.to > 0.0)
+    fmt::print("  E and nu before the first crack: {}--set analysis.modulus_fit_to={:.2f}\n",
+               before.from != ao.fit_from
+                   ? fmt::format("--set analysis.modulus_fit_from={:.2f} ", before.from)
+                   : std::string(),
+               before.to);
   auto threshold = [&](double stress) {
     return std::isfinite(stress)
                ? fmt::format("{:.1f} MPa ({:.2f} of peak)", stress / 1e6, stress / an.peak_stress)

@@ -154,10 +154,14 @@ def run_numbers(summary):
                      f'<span class="warn">not measured: {points} record(s) in the fit window</span>{esc(fit_text)}')]
     if r.get("cracks_in_fit_window") is not None:
         first = r.get("first_crack_stress")
+        # A window before the first crack when one fell inside (absent before 2026-12-21).
+        before = r.get("window_before_first_crack")
         results.append(("cracks inside the E, &nu; fit window",
                         num(r.get("cracks_in_fit_window"), "{:,}") +
                         (f"; the first crack at {first / peak:.2f} of the peak" if first is not None and peak
-                         else "; no crack before the peak")))
+                         else "; no crack before the peak") +
+                        (f"; E, &nu; before it: [analysis] modulus_fit_from = {before[0]:.2f}, "
+                         f"modulus_fit_to = {before[1]:.2f}" if before else "")))
     if r.get("initial_poisson_ratio") is not None:
         results.append(("initial &nu; (low stress)", num(r.get("initial_poisson_ratio"), "{:.3f}")))
     if measured and r.get("gauge_young_modulus") is not None:  # the middle half, without the platen contacts

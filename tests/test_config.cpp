@@ -321,6 +321,31 @@ TEST(Cli, AnEnvelopePointWithoutAFitSaysSo) {
   EXPECT_EQ(printed.find("E 0.0 GPa"), std::string::npos) << printed;
 }
 
+TEST(Cli, ARunWithCracksInsideItsFitWindowSaysHowToReadEAndNuBeforeThem) {
+  const std::string cfg = write_config("window.toml", kTinyTension);
+  const std::string out = temp_dir("window_out");
+  std::string said, printed;
+  ASSERT_EQ(run_cli("run " + cfg + " --set test.type=ucs --out " + out, &said, &printed), 0)
+      << said;
+  const std::string hint = "E and nu before the first crack: --set analysis.modulus_fit_to=";
+  const std::size_t at = printed.find(hint);
+  ASSERT_NE(at, std::string::npos) << printed;  // the first crack comes inside 10-50 %
+  const double to = std::stod(printed.substr(at + hint.size()));
+  EXPECT_GT(to, 0.15);
+  EXPECT_LT(to, 0.5);
+  // The window it gives holds no crack, and the run says nothing more.
+  ASSERT_EQ(run_cli(fmt::format("run {} --set test.type=ucs --set analysis.modulus_fit_to={} "
+                                "--force --out {}",
+                                cfg, to, out),
+                    &said, &printed),
+            0)
+      << said;
+  EXPECT_NE(printed.find(fmt::format("fit 10-{:.0f} % of the peak; 0 cracks inside it", 100 * to)),
+            std::string::npos)
+      << printed;
+  EXPECT_EQ(printed.find(hint), std::string::npos) << printed;
+}
+
 TEST(Cli, BadConfigIsRefusedAndNothingRuns) {
   const std::string cfg = write_config("bad.toml", "[material]\nyoung_eq = -1\n");
   const std::string out = temp_dir("bad_out");

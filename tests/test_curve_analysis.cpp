@@ -100,6 +100,35 @@ TEST(CurveAnalysis, AnotherModulusWindowMovesOnlyENuAndTheirCracks) {
   }
 }
 
+TEST(CurveAnalysis, AWindowBeforeTheFirstCrackIsFoundWhenOneFallsInside) {
+  // The first crack at 30.1 MPa (one per 0.1 MPa from 30): 0.301 of the peak.
+  const std::vector<Measurement> s = record(Synthetic{});
+  const CurveAnalysisOptions isrm;
+  const PeakFractions w = window_before_first_crack(analyse_curve(s, isrm), isrm);
+  EXPECT_EQ(w.from, 0.1);
+  EXPECT_NEAR(w.to, 0.30, 1e-12);
+  CurveAnalysisOptions before = isrm;
+  before.fit_to = w.to;
+  EXPECT_EQ(analyse_curve(s, before).cracks_in_fit_window, 0u);  // as it says
+  EXPECT_EQ(window_before_first_crack(analyse_curve(s, before), before).to, 0.0);
+  // A first crack on a hundredth, at 0.30 itself: the window ends at 0.29.
+  Synthetic on;
+  on.first_crack = 29.9e6;
+  const std::vector<Measurement> s30 = record(on);
+  before.fit_to = window_before_first_crack(analyse_curve(s30, isrm), isrm).to;
+  EXPECT_NEAR(before.fit_to, 0.29, 1e-12);
+  EXPECT_EQ(analyse_curve(s30, before).cracks_in_fit_window, 0u);
+  CurveAnalysisOptions late = isrm;  // a start that leaves less than 2 % before the crack
+  late.fit_from = 0.29;
+  const PeakFractions l = window_before_first_crack(analyse_curve(s, late), late);
+  EXPECT_EQ(l.from, 0.02);
+  EXPECT_NEAR(l.to, 0.30, 1e-12);
+  CurveAnalysisOptions stresses = isrm;  // calibration's windows: none
+  stresses.fit_stress_from = 10e6;
+  stresses.fit_stress_to = 50e6;
+  EXPECT_EQ(window_before_first_crack(analyse_curve(s, stresses), stresses).to, 0.0);
+}
+
 TEST(CurveAnalysis, NoReversalBeforeThePeakIsNoCrackDamageStress) {
   Synthetic c;
   c.after = 0.8;  // still compacting at the peak

@@ -148,6 +148,14 @@ def test_the_run_report_gives_the_numbers_warnings_and_config(results):
     lab = (results / "tests" / "report.html").read_text()
     both = json.loads((results / "tests" / "lab_report.json").read_text())["properties"]
     assert f"{both['strength_ratio']:.1f}" in lab
+    # Cracks inside the E, nu window: the page gives a window before the first.
+    r = s["results"]
+    before = r["window_before_first_crack"]
+    if r["cracks_in_fit_window"] == 0:
+        assert before is None
+    else:
+        assert before[1] < r["first_crack_stress"] / r["peak_stress"] < r["modulus_fit_range"][1]
+        assert f"modulus_fit_to = {before[1]:.2f}" in page
 
 
 def test_the_lab_report_judges_nu_and_the_peaks_as_the_tests_own_summaries(results, tmp_path):

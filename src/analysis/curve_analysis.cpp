@@ -35,6 +35,18 @@ bool is_elastic_poisson_ratio(double nu) {
   return nu > -1.0 && nu < 0.5;
 }
 
+PeakFractions window_before_first_crack(const CurveAnalysis& a, const CurveAnalysisOptions& o) {
+  if (!a.valid || o.fit_stress_to > 0.0 || a.cracks_in_fit_window == 0 ||
+      !std::isfinite(a.first_crack_stress))
+    return {};
+  double to = std::floor(100 * a.first_crack_stress / a.peak_stress) / 100;
+  if (to * a.peak_stress >= a.first_crack_stress) to -= 0.01;  // the crack's record outside
+  if (to >= o.fit_to) return {};
+  if (to >= o.fit_from + 0.02) return {o.fit_from, to};
+  if (to >= 0.04) return {0.02, to};
+  return {};
+}
+
 CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalysisOptions& o) {
   CurveAnalysis a;
   if (s.size() < 3) return a;

@@ -98,6 +98,16 @@ bool is_elastic_poisson_ratio(double nu);
 CurveAnalysis analyse_curve(const std::vector<Measurement>& series,
                             const CurveAnalysisOptions& options = {});
 
+// When the first crack falls inside the E, nu window of fractions of the
+// peak: a window [from, to] that ends before it, from the same start (from
+// 2 % of the peak if that start leaves less than 2 % before the crack).
+// {0, 0} when there is none, the window is in stresses (calibration's) or
+// no crack falls inside it.
+struct PeakFractions {
+  double from = 0.0, to = 0.0;
+};
+PeakFractions window_before_first_crack(const CurveAnalysis& a, const CurveAnalysisOptions& o);
+
 // Least-squares slope and intercept of y against x.
 struct LineFit {
   double slope = 0.0, intercept = 0.0, r2 = 0.0;

@@ -229,6 +229,11 @@ void write_summary_json(const std::string& path, const std::string& test, const 
   }
   w.field("modulus_fit_points", a.fit_points);
   w.field("cracks_in_fit_window", a.cracks_in_fit_window);
+  // The fractions of a window before the first crack when one fell inside.
+  if (const PeakFractions before = window_before_first_crack(a, ao); before.to > 0.0)
+    range("window_before_first_crack", before.from, before.to);
+  else
+    w.key("window_before_first_crack").raw("null");
   w.field("first_crack_stress", a.first_crack_stress)
       .field("first_crack_strain", a.first_crack_strain);
   if (!tension) {
