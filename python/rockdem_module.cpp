@@ -7,8 +7,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <map>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -23,6 +25,7 @@
 #include "io/job_config.hpp"
 #include "io/packing_cache.hpp"
 #include "io/packing_file.hpp"
+#include "io/results.hpp"
 #include "lab/lab_job.hpp"
 #include "lab/specimen.hpp"
 
@@ -110,6 +113,82 @@ void set_threads(int n) {
     throw Error(fmt::format("threads must be in [0, {}] (0: the default, {}), not {}", kMaxThreads,
                             kInitialThreads, n));
   set_thread_count(n > 0 ? n : kInitialThreads);
+}
+
+// The curve analysis of `rockdem run` on a record given as columns named as
+// series.csv names them: axial_strain, lateral_strain and axial_stress
+// (required) and the rest (a column left out: lateral_stress and the crack
+// counts 0, volumetric_strain eps1 + 2 eps3, no gauge). The test and the E,
+// nu window come from the config and set as for a run; `test` overrides
+// test.type. Returns summary.json's "results" (curve_analysis_json).
+std::string analyse_columns(
+    const std::map<std::string, py::array_t<double, py::array::forcecast>>& columns,
+    const std::string& config, const std::vector<std::string>& set, const std::string& test) {
+  static const std::vector<std::string> kRequired = {"axial_strain", "lateral_strain",
+                                                     "axial_stress"};
+  static const std::vector<std::string> kKnown = {"step",
+                                                  "time",
+                                                  "axial_strain",
+                                                  "lateral_strain",
+                                                  "volumetric_strain",
+                                                  "axial_stress",
+                                                  "lateral_stress",
+                                                  "tensile_cracks",
+                                                  "shear_cracks",
+                                                  "kinetic_energy",
+                                                  "unbalanced_force_ratio",
+                                                  "rate_factor",
+                                                  "gauge_axial_strain"};
+  std::string known;
+  for (const std::string& k : kKnown) known += (known.empty() ? "" : ", ") + k;
+  for (const auto& [name, values] : columns)
+    if (std::find(kKnown.begin(), kKnown.end(), name) == kKnown.end())
+      throw Error(
+          fmt::format("analyse: no column '{}' in a record (series.csv's are: {})", name, known));
+  for (const std::string& k : kRequired)
+    if (columns.count(k) == 0)
+      throw Error(
+          fmt::format("analyse: the record has no '{}' column (it needs axial_strain, "
+                      "lateral_strain and axial_stress, as series.csv names them)",
+                      k));
+  const py::ssize_t n = columns.at("axial_stress").size();
+  for (const auto& [name, values] : columns) {
+    if (values.ndim() != 1 || values.size() != n)
+      throw Error(fmt::format("analyse: column '{}' has {} values where axial_stress has {}", name,
+                              values.size(), n));
+  }
+  auto column = [&](const char* name) -> const double* {
+    const auto it = columns.find(name);
+    return it == columns.end() ? nullptr : it->second.data();
+  };
+  auto count = [&](const char* name, py::ssize_t i) -> std::size_t {
+    const double* c = column(name);
+    if (c == nullptr) return 0;
+    if (!(c[i] >= 0.0) || c[i] != std::floor(c[i]))
+      throw Error(fmt::format("analyse: {}[{}] = {} is not a count of cracks", name, i, c[i]));
+    return static_cast<std::size_t>(c[i]);
+  };
+  std::vector<Measurement> series(static_cast<std::size_t>(n));
+  for (py::ssize_t i = 0; i < n; ++i) {
+    Measurement& m = series[static_cast<std::size_t>(i)];
+    m.axial_strain = column("axial_strain")[i];
+    m.lateral_strain = column("lateral_strain")[i];
+    m.axial_stress = column("axial_stress")[i];
+    if (const double* c = column("lateral_stress")) m.lateral_stress = c[i];
+    const double* ev = column("volumetric_strain");
+    m.volumetric_strain = ev != nullptr ? ev[i] : m.axial_strain + 2 * m.lateral_strain;
+    if (const double* c = column("gauge_axial_strain")) m.gauge_axial_strain = c[i];
+    if (const double* c = column("unbalanced_force_ratio")) m.unbalanced = c[i];
+    m.tensile_cracks = count("tensile_cracks", i);
+    m.shear_cracks = count("shear_cracks", i);
+  }
+  JobConfig job = job_of(config, set);
+  CurveAnalysisOptions options = job.analysis;
+  const std::string kind = test.empty() ? job.job.test : test;
+  if (kind != "tension" && kind != "ucs" && kind != "triaxial")
+    throw Error(fmt::format("analyse: test '{}' is none of tension, ucs, triaxial", kind));
+  options.compression = kind != "tension";
+  return curve_analysis_json(analyse_curve(series, options), options);
 }
 
 // A specimen's spheres: a packing.
@@ -226,6 +305,8 @@ PYBIND11_MODULE(_rockdem, m) {
   m.def("set_threads", &set_threads, py::arg("n"),
         "OpenMP threads for what follows (0: the count the process started with).");
   m.def("threads", &thread_count);
+  m.def("_analyse_curve", &analyse_columns, py::arg("columns"), py::arg("config"), py::arg("set"),
+        py::arg("test"), "rockdem.analyse() (python/rockdem/__init__.py) without its checks.");
 
   py::class_<PySpecimen>(m, "Specimen", "The spheres of a specimen (a packing).")
       .def_static(

@@ -24,6 +24,7 @@ from ._rockdem import (  # noqa: F401  (the public API)
     Specimen,
     Wall,
     __version__,
+    _analyse_curve,
     cli,
     set_threads,
     threads,
@@ -31,7 +32,7 @@ from ._rockdem import (  # noqa: F401  (the public API)
 
 __all__ = [
     "Error", "Simulation", "Specimen", "Wall", "__version__", "cli", "set_threads", "threads",
-    "run", "envelope", "calibrate", "read_results", "settings",
+    "run", "envelope", "calibrate", "read_results", "settings", "analyse",
 ]
 
 # Exit codes of the command line.
@@ -82,6 +83,52 @@ def read_results(directory):
         path = os.path.join(directory, name + ".csv")
         out[name] = _read_csv(path) if os.path.exists(path) else {}
     return out
+
+
+def analyse(record, test=None, modulus_fit=None, config=None, set=None):
+    """E, nu, the peak, sigma_ci and sigma_cd of a stress-strain record, read
+    as ``rockdem run`` reads them: summary.json's "results" as a dict (None
+    where a value is not found). No simulation: another E, nu window on a
+    finished run, or the analysis of a test stepped by hand.
+
+    record: read_results(dir) (its series, on its config.toml: the run's
+    test and window) or a dict of columns named as series.csv names them:
+    axial_strain, lateral_strain, axial_stress, and optionally
+    lateral_stress, volumetric_strain (else eps1 + 2 eps3), tensile_cracks,
+    shear_cracks, gauge_axial_strain, unbalanced_force_ratio. SI units,
+    compression positive in compression tests.
+    test: "tension" (no sigma_ci, sigma_cd), "ucs" or "triaxial"; default:
+    the run's, or the config's test.type.
+    modulus_fit: (from, to), the E, nu window as fractions of the peak;
+    default: the config's [analysis] (0.1, 0.5).
+    config, set: a config file and overrides to take them from instead."""
+    set = _overrides(set)
+    if isinstance(record, dict) and "series" in record and "dir" in record:
+        if config is None:
+            ran = os.path.join(record["dir"], "config.toml")
+            config = ran if os.path.exists(ran) else None
+        if test is None:
+            test = record.get("summary", {}).get("test")
+        record = record["series"]
+    if not isinstance(record, dict) or not record:
+        raise TypeError("analyse() takes read_results(dir) or a dict of columns (axial_strain, "
+                        f"lateral_strain, axial_stress, ...); got {record!r:.80}")
+    if modulus_fit is not None:
+        hint = f"modulus_fit= takes (from, to) fractions of the peak, e.g. (0.1, 0.18); got {modulus_fit!r}"
+        try:
+            start, end = (float(f) for f in modulus_fit)
+        except (TypeError, ValueError):
+            raise TypeError(hint) from None
+        if not 0 < start < end <= 1:
+            raise Error(hint + ": 0 < from < to <= 1")
+        set += [f"analysis.modulus_fit_from={start!r}", f"analysis.modulus_fit_to={end!r}"]
+    columns = {}
+    for name, values in record.items():
+        column = np.asarray(values)
+        if column.dtype.kind not in "biuf":
+            raise TypeError(f"analyse(): column {name!r} holds {column.dtype} values, not numbers")
+        columns[name] = column.astype(np.float64)
+    return json.loads(_analyse_curve(columns, config or "", set, test or ""))
 
 
 def _call(args, out):

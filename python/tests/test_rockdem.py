@@ -60,6 +60,65 @@ def test_run_is_bit_identical_to_the_command_line(config, tmp_path):
     assert set(result["cracks"]["type"]) <= {"tensile", "shear"}
 
 
+def test_analyse_reads_a_finished_run_as_the_run_did_and_in_another_window(config, tmp_path):
+    result = rockdem.run(config, out=str(tmp_path / "ucs"))
+    ran = result["summary"]["results"]
+    again = rockdem.analyse(result)  # its series.csv (9 digits), its config.toml and test
+    assert set(ran) - set(again) == {"tensile_cracks", "shear_cracks"}  # the run's totals
+    for key, value in again.items():
+        if isinstance(value, float) and ran[key] is not None:
+            digits = 1e-5 if key.startswith("max_unbalanced") else 1e-6  # 6 digits in series.csv
+            assert value == pytest.approx(ran[key], rel=digits, abs=1e-12), key
+        else:
+            assert value == ran[key], key
+    # The window before the first crack: no crack inside it, E and nu only move.
+    before = ran["window_before_first_crack"]
+    assert ran["cracks_in_fit_window"] > 0 and before is not None
+    elastic = rockdem.analyse(result, modulus_fit=before)
+    assert elastic["cracks_in_fit_window"] == 0
+    assert elastic["modulus_fit_range"] == pytest.approx(before)
+    assert elastic["poisson_ratio"] < ran["poisson_ratio"]
+    for same in ("peak_stress", "crack_initiation_stress", "crack_damage_stress",
+                 "initial_poisson_ratio"):
+        assert elastic[same] == again[same], same
+    # A tension reading has no sigma_ci, sigma_cd.
+    assert "crack_initiation_stress" not in rockdem.analyse(result["series"], test="tension")
+
+
+def test_analyse_reads_a_record_made_by_hand_exactly_and_names_what_is_wrong():
+    e1 = np.linspace(0.0, 2e-3, 201)
+    q = np.minimum(50e9 * e1, 80e6)  # E 50 GPa, then a plateau: the peak at 80 MPa
+    q[-20:] = 0.5 * 80e6             # and a drop: a peak passed
+    record = {"axial_strain": e1, "lateral_strain": -0.2 * e1, "axial_stress": q}
+    a = rockdem.analyse(record)
+    assert a["young_modulus"] == pytest.approx(50e9, rel=1e-9)
+    assert a["poisson_ratio"] == pytest.approx(0.2, rel=1e-9)
+    assert a["peak_stress"] == pytest.approx(80e6) and a["peak_passed"]
+    assert a["crack_initiation_stress"] is None  # an elastic record has none
+    assert a["first_crack_stress"] is None and a["window_before_first_crack"] is None
+    # Too few records in the window: E and nu are not measured (None, not 0).
+    few = rockdem.analyse({"axial_strain": [0, 1e-3, 2e-3, 3e-3], "lateral_strain": [0, 0, 0, 0],
+                           "axial_stress": [0, 5e7, 1e8, 9e7]})
+    assert few["modulus_fit_points"] == 1 and few["young_modulus"] is None
+    assert few["poisson_ratio_is_elastic"] is None and few["crack_initiation_stress"] is None
+    for bad, words in [
+        ({"axial_strain": e1, "lateral_strain": e1}, "no 'axial_stress' column"),
+        (dict(record, axial_stress=q[:-1]), "has 201 values where axial_stress has 200"),
+        (dict(record, axial_stres=q), "no column 'axial_stres'"),
+        (dict(record, tensile_cracks=np.full(201, 0.5)), "is not a count of cracks"),
+    ]:
+        with pytest.raises(rockdem.Error, match=words):
+            rockdem.analyse(bad)
+    with pytest.raises(rockdem.Error, match=r"0 < from < to <= 1"):
+        rockdem.analyse(record, modulus_fit=(0.5, 0.2))
+    with pytest.raises(TypeError, match="modulus_fit= takes"):
+        rockdem.analyse(record, modulus_fit=0.3)
+    with pytest.raises(rockdem.Error, match="none of tension, ucs, triaxial"):
+        rockdem.analyse(record, test="shear")
+    with pytest.raises(TypeError, match="a dict of columns"):
+        rockdem.analyse([1, 2, 3])
+
+
 def test_errors_are_python_exceptions_with_the_command_lines_message(tmp_path, capfd):
     bad = tmp_path / "bad.toml"
     bad.write_text("[material]\nyoung_eq = -1\n")

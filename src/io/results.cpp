@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -179,42 +180,32 @@ void write_cracks_csv(const std::string& path, const std::vector<CrackRecord>& c
   write_file_atomically(path, out);
 }
 
-void write_summary_json(const std::string& path, const std::string& test, const SpecimenSummary& sp,
-                        const LabResult& r, const CurveAnalysis& a, const CurveAnalysisOptions& ao,
-                        const std::string& resolved_config_json, int threads) {
-  JsonWriter w;
-  w.begin_object();
-  w.field("rockdem_version", ROCKDEM_VERSION);
-  w.field("test", test);
-  w.key("specimen").begin_object();
-  w.field("shape", sp.shape).field("particles", sp.particles).field("bonds", sp.bonds);
-  w.field("gamma_int", sp.gamma).field("coordination_number", sp.coordination);
-  w.field("interior_coordination_number", sp.interior_coordination);
-  w.field("porosity", sp.porosity).field("rmin", sp.rmin).field("rmax", sp.rmax);
-  w.key("warnings").begin_array();
-  for (const auto& s : sp.warnings) w.value(s);
-  w.end_array();
-  w.end_object();
-
-  w.key("results").begin_object();
-  const bool tension = test == "tension";
+void write_curve_analysis(JsonWriter& w, const CurveAnalysis& a, const CurveAnalysisOptions& ao) {
   w.field("peak_stress", a.peak_stress);
   w.field("peak_axial_stress", a.peak_axial_stress);
   w.field("peak_strain", a.peak_strain);
   w.field("residual_stress", a.residual_stress);
   w.field("peak_passed", a.peak_passed);  // false: a lower bound (the stress still rose)
-  w.field("young_modulus", a.young_modulus);
-  w.field("poisson_ratio", a.poisson_ratio);
-  w.field("poisson_ratio_is_elastic", a.poisson_is_elastic);
-  w.field("initial_poisson_ratio", a.initial_poisson_ratio);
-  w.field("gauge_young_modulus", a.gauge_young_modulus);
-  w.field("gauge_poisson_ratio", a.gauge_poisson_ratio);
-  w.key("gauge_poisson_ratio_is_elastic");  // null when the test has no gauge
-  if (std::isfinite(a.gauge_poisson_ratio))
-    w.value(a.gauge_poisson_is_elastic);
-  else
-    w.raw("null");
-  w.field("initial_gauge_poisson_ratio", a.initial_gauge_poisson_ratio);
+  // A fit of fewer than two records (a.valid false) measured nothing: null,
+  // not the 0 the analysis leaves.
+  const auto measured = [&](double v) {
+    return a.valid ? v : std::numeric_limits<double>::quiet_NaN();
+  };
+  const auto flag = [&](const char* key, bool value, double of) {
+    w.key(key);  // null when there is no such nu
+    if (std::isfinite(measured(of)))
+      w.value(value);
+    else
+      w.raw("null");
+  };
+  w.field("young_modulus", measured(a.young_modulus));
+  w.field("poisson_ratio", measured(a.poisson_ratio));
+  flag("poisson_ratio_is_elastic", a.poisson_is_elastic, a.poisson_ratio);
+  w.field("initial_poisson_ratio", measured(a.initial_poisson_ratio));
+  w.field("gauge_young_modulus", measured(a.gauge_young_modulus));
+  w.field("gauge_poisson_ratio", measured(a.gauge_poisson_ratio));
+  flag("gauge_poisson_ratio_is_elastic", a.gauge_poisson_is_elastic, a.gauge_poisson_ratio);
+  w.field("initial_gauge_poisson_ratio", measured(a.initial_gauge_poisson_ratio));
   // Fractions of the peak, or the stresses [Pa] used when a stress range
   // was given (scaled to a peak below fit_strength), with the initial nu's.
   auto range = [&](const char* key, double from, double to) {
@@ -236,19 +227,50 @@ void write_summary_json(const std::string& path, const std::string& test, const 
     w.key("window_before_first_crack").raw("null");
   w.field("first_crack_stress", a.first_crack_stress)
       .field("first_crack_strain", a.first_crack_strain);
-  if (!tension) {
-    w.field("crack_initiation_stress", a.ci_stress).field("crack_initiation_strain", a.ci_strain);
-    w.field("crack_damage_stress", a.cd_stress).field("crack_damage_strain", a.cd_strain);
+  if (ao.compression) {
+    w.field("crack_initiation_stress", measured(a.ci_stress))
+        .field("crack_initiation_strain", measured(a.ci_strain));
+    w.field("crack_damage_stress", measured(a.cd_stress))
+        .field("crack_damage_strain", measured(a.cd_strain));
     w.field("cracks_at_crack_initiation", a.cracks_at_ci);
     w.field("cracks_at_crack_damage", a.cracks_at_cd);
   }
   w.field("cracks_at_peak", a.cracks_at_peak);
   w.field("tensile_cracks_at_peak", a.tensile_at_peak)
       .field("shear_cracks_at_peak", a.shear_at_peak);
+  w.field("max_unbalanced_force_ratio_before_peak", a.max_unbalanced_before_peak);
+}
+
+std::string curve_analysis_json(const CurveAnalysis& a, const CurveAnalysisOptions& ao) {
+  JsonWriter w;
+  w.begin_object();
+  write_curve_analysis(w, a, ao);
+  w.end_object();
+  return w.str();
+}
+
+void write_summary_json(const std::string& path, const std::string& test, const SpecimenSummary& sp,
+                        const LabResult& r, const CurveAnalysis& a, const CurveAnalysisOptions& ao,
+                        const std::string& resolved_config_json, int threads) {
+  JsonWriter w;
+  w.begin_object();
+  w.field("rockdem_version", ROCKDEM_VERSION);
+  w.field("test", test);
+  w.key("specimen").begin_object();
+  w.field("shape", sp.shape).field("particles", sp.particles).field("bonds", sp.bonds);
+  w.field("gamma_int", sp.gamma).field("coordination_number", sp.coordination);
+  w.field("interior_coordination_number", sp.interior_coordination);
+  w.field("porosity", sp.porosity).field("rmin", sp.rmin).field("rmax", sp.rmax);
+  w.key("warnings").begin_array();
+  for (const auto& s : sp.warnings) w.value(s);
+  w.end_array();
+  w.end_object();
+
+  w.key("results").begin_object();
+  write_curve_analysis(w, a, ao);
   std::size_t tensile = 0, shear = 0;
   for (const auto& c : r.cracks) (c.event.type == CrackType::kTensile ? tensile : shear)++;
   w.field("tensile_cracks", tensile).field("shear_cracks", shear);
-  w.field("max_unbalanced_force_ratio_before_peak", a.max_unbalanced_before_peak);
   w.end_object();
 
   w.key("run").begin_object();

@@ -7,6 +7,7 @@
 
 #include "analysis/curve_analysis.hpp"
 #include "analysis/envelope_fits.hpp"
+#include "io/json.hpp"
 #include "lab/lab_run.hpp"
 
 namespace rockdem {
@@ -47,6 +48,14 @@ struct SpecimenSummary {
   std::string shape;
   std::vector<std::string> warnings;
 };
+
+// What the curve analysis read, as the fields of summary.json's "results"
+// (all but the run's crack totals) into the object w has open; NaN ("not
+// found") is null. curve_analysis_json: the same fields as one object (the
+// Python module's analyse() of any record).
+void write_curve_analysis(JsonWriter& w, const CurveAnalysis& analysis,
+                          const CurveAnalysisOptions& options);
+std::string curve_analysis_json(const CurveAnalysis& analysis, const CurveAnalysisOptions& options);
 
 void write_summary_json(const std::string& path, const std::string& test,
                         const SpecimenSummary& specimen, const LabResult& result,
