@@ -459,12 +459,14 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
         an.gauge_young_modulus / 1e9, an.gauge_poisson_ratio,
         cracking(an.gauge_poisson_is_elastic));
   // Cracks inside the window: say how to read E and nu before the first.
-  if (const PeakFractions before = window_before_first_crack(an, ao); before.to > 0.0)
-    fmt::print("  E and nu before the first crack: {}--set analysis.modulus_fit_to={:.2f}\n",
-               before.from != ao.fit_from
-                   ? fmt::format("--set analysis.modulus_fit_from={:.2f} ", before.from)
-                   : std::string(),
-               before.to);
+  if (const ElasticFit& e = an.before_first_crack; e.points > 0)
+    fmt::print(
+        "  E {:.2f} GPa, nu {:.3f} before the first crack (fit {:.0f}-{:.0f} % of the peak{})\n",
+        e.young_modulus / 1e9, e.poisson_ratio, 100 * e.from, 100 * e.to,
+        std::isfinite(e.gauge_young_modulus)
+            ? fmt::format("; the gauge's E {:.2f} GPa, nu {:.3f}", e.gauge_young_modulus / 1e9,
+                          e.gauge_poisson_ratio)
+            : std::string());
   auto threshold = [&](double stress) {
     return std::isfinite(stress)
                ? fmt::format("{:.1f} MPa ({:.2f} of peak)", stress / 1e6, stress / an.peak_stress)
@@ -542,6 +544,8 @@ void write_lab_report(const std::string& base, const std::string& config,
   w.field("fit_window", ucs ? ucs->fit_window : std::string());
   field_of("cracks_in_fit_window", ucs,
            [](const CurveAnalysis& c) { return c.cracks_in_fit_window; });
+  w.key("before_first_crack");  // the UCS's E and nu before it, when it fell inside the window
+  write_elastic_fit(w, ucs ? ucs->analysis.before_first_crack : ElasticFit{});
   w.field("compressive_strength", sc).field("tensile_strength", st);
   const auto peak_passed = [](const CurveAnalysis& c) { return c.peak_passed; };
   field_of("compressive_peak_passed", ucs, peak_passed);
@@ -587,6 +591,14 @@ void write_lab_report(const std::string& base, const std::string& config,
                  (o.confining_stress + o.analysis.peak_stress) / 1e6, o.confining_stress / 1e6,
                  not_a_peak_note(o.analysis.peak_passed));
   fmt::print("\n");
+  if (const ElasticFit* e = ucs ? &ucs->analysis.before_first_crack : nullptr; e && e->points > 0)
+    fmt::print(
+        "  before the first crack (UCS, {:.0f}-{:.0f} % of the peak): E {:.1f} GPa, nu {:.3f}{}\n",
+        100 * e->from, 100 * e->to, e->young_modulus / 1e9, e->poisson_ratio,
+        std::isfinite(e->gauge_young_modulus)
+            ? fmt::format("; gauge E {:.1f} GPa, nu {:.3f}", e->gauge_young_modulus / 1e9,
+                          e->gauge_poisson_ratio)
+            : std::string());
   if (ucs && !(ucs->analysis.poisson_is_elastic &&
                (gauged == nullptr || ucs->analysis.gauge_poisson_is_elastic)))
     fmt::print(

@@ -91,6 +91,20 @@ NOT_A_PEAK = (' <span class="warn">not a peak: the stress had not fallen when th
               'a lower bound</span>')
 
 
+def before_first_crack(before):
+    """E and nu again over the window before the first crack (before_first_crack
+    of summary.json and lab_report.json, since 2026-12-21), when it fell inside
+    the E, nu window: no crack inside it."""
+    window = before["modulus_fit_range"]
+    text = (num(before.get("young_modulus"), "{:.2f}", 1e-9, "GPa") + ", &nu; " +
+            num(before.get("poisson_ratio"), "{:.3f}") +
+            f" (fit {100 * window[0]:.0f}–{100 * window[1]:.0f} % of the peak")
+    if before.get("gauge_young_modulus") is not None:
+        text += ("; the gauge's " + num(before["gauge_young_modulus"], "{:.2f}", 1e-9, "GPa") +
+                 ", &nu; " + num(before.get("gauge_poisson_ratio"), "{:.3f}"))
+    return text + ")"
+
+
 def not_a_peak(passed):
     """NOT_A_PEAK for a peak_passed of false; nothing for true or for a file of a build
     before peak_passed (None)."""
@@ -154,14 +168,12 @@ def run_numbers(summary):
                      f'<span class="warn">not measured: {points} record(s) in the fit window</span>{esc(fit_text)}')]
     if r.get("cracks_in_fit_window") is not None:
         first = r.get("first_crack_stress")
-        # A window before the first crack when one fell inside (absent before 2026-12-21).
-        before = r.get("window_before_first_crack")
         results.append(("cracks inside the E, &nu; fit window",
                         num(r.get("cracks_in_fit_window"), "{:,}") +
                         (f"; the first crack at {first / peak:.2f} of the peak" if first is not None and peak
-                         else "; no crack before the peak") +
-                        (f"; E, &nu; before it: [analysis] modulus_fit_from = {before[0]:.2f}, "
-                         f"modulus_fit_to = {before[1]:.2f}" if before else "")))
+                         else "; no crack before the peak")))
+    if measured and r.get("before_first_crack"):
+        results.append(("E, &nu; before the first crack", before_first_crack(r["before_first_crack"])))
     if r.get("initial_poisson_ratio") is not None:
         results.append(("initial &nu; (low stress)", num(r.get("initial_poisson_ratio"), "{:.3f}")))
     if measured and r.get("gauge_young_modulus") is not None:  # the middle half, without the platen contacts
@@ -389,6 +401,8 @@ def tests_numbers(d):
     if isinstance(p.get("gauge_young_modulus"), (int, float)):
         rows += [("E by a gauge on the middle half", num(p.get("gauge_young_modulus"), "{:.2f}", 1e-9, "GPa")),
                  ("&nu; by a gauge on the middle half", nu("gauge_poisson_ratio"))]
+    if p.get("before_first_crack"):
+        rows.append(("E, &nu; before the first crack (UCS)", before_first_crack(p["before_first_crack"])))
     lower = p.get("compressive_peak_passed") is False or p.get("tensile_peak_passed") is False
     rows += [("uniaxial compressive strength &sigma;<sub>c</sub>",
               strength("compressive_strength", "{:.1f}", "compressive_peak_passed")),

@@ -321,29 +321,33 @@ TEST(Cli, AnEnvelopePointWithoutAFitSaysSo) {
   EXPECT_EQ(printed.find("E 0.0 GPa"), std::string::npos) << printed;
 }
 
-TEST(Cli, ARunWithCracksInsideItsFitWindowSaysHowToReadEAndNuBeforeThem) {
+TEST(Cli, ARunWithCracksInsideItsFitWindowGivesEAndNuBeforeTheFirst) {
   const std::string cfg = write_config("window.toml", kTinyTension);
   const std::string out = temp_dir("window_out");
   std::string said, printed;
   ASSERT_EQ(run_cli("run " + cfg + " --set test.type=ucs --out " + out, &said, &printed), 0)
       << said;
-  const std::string hint = "E and nu before the first crack: --set analysis.modulus_fit_to=";
-  const std::size_t at = printed.find(hint);
+  // "  E 38.15 GPa, nu 0.148 before the first crack (fit 10-23 % of the peak; ..."
+  const std::size_t at = printed.find(" before the first crack (fit 10-");
   ASSERT_NE(at, std::string::npos) << printed;  // the first crack comes inside 10-50 %
-  const double to = std::stod(printed.substr(at + hint.size()));
-  EXPECT_GT(to, 0.15);
-  EXPECT_LT(to, 0.5);
-  // The window it gives holds no crack, and the run says nothing more.
+  const std::size_t line = printed.rfind('\n', at) + 1;
+  const std::string values = printed.substr(line, at - line);  // "  E 38.15 GPa, nu 0.148"
+  const int to = std::stoi(printed.substr(at + 32));
+  EXPECT_GT(to, 15);
+  EXPECT_LT(to, 50);
+  // That window given: no crack inside it, the same E and nu, and no such line.
   ASSERT_EQ(run_cli(fmt::format("run {} --set test.type=ucs --set analysis.modulus_fit_to={} "
                                 "--force --out {}",
-                                cfg, to, out),
+                                cfg, to / 100.0, out),
                     &said, &printed),
             0)
       << said;
-  EXPECT_NE(printed.find(fmt::format("fit 10-{:.0f} % of the peak; 0 cracks inside it", 100 * to)),
-            std::string::npos)
+  EXPECT_NE(
+      printed.find(fmt::format("{} (fit 10-{} % of the peak; 0 cracks inside it", values, to)),
+      std::string::npos)
+      << values << "\n"
       << printed;
-  EXPECT_EQ(printed.find(hint), std::string::npos) << printed;
+  EXPECT_EQ(printed.find("before the first crack"), std::string::npos) << printed;
 }
 
 TEST(Cli, BadConfigIsRefusedAndNothingRuns) {

@@ -109,8 +109,20 @@ TEST(CurveAnalysis, AWindowBeforeTheFirstCrackIsFoundWhenOneFallsInside) {
   EXPECT_NEAR(w.to, 0.30, 1e-12);
   CurveAnalysisOptions before = isrm;
   before.fit_to = w.to;
-  EXPECT_EQ(analyse_curve(s, before).cracks_in_fit_window, 0u);  // as it says
-  EXPECT_EQ(window_before_first_crack(analyse_curve(s, before), before).to, 0.0);
+  const CurveAnalysis there = analyse_curve(s, before);
+  EXPECT_EQ(there.cracks_in_fit_window, 0u);  // as it says
+  EXPECT_EQ(window_before_first_crack(there, before).to, 0.0);
+  EXPECT_EQ(there.before_first_crack.points, 0u);
+  // The analysis gives E and nu over it beside its own window: those of
+  // that window given, the elastic values (the dilatancy comes at 40 MPa).
+  const ElasticFit& e = analyse_curve(s, isrm).before_first_crack;
+  EXPECT_EQ(e.from, w.from);
+  EXPECT_EQ(e.to, w.to);
+  EXPECT_EQ(e.points, there.fit_points);
+  EXPECT_EQ(e.young_modulus, there.young_modulus);
+  EXPECT_EQ(e.poisson_ratio, there.poisson_ratio);
+  EXPECT_NEAR(e.poisson_ratio, kNu, 1e-9);
+  EXPECT_TRUE(std::isnan(e.gauge_young_modulus));  // this record has no gauge
   // A first crack on a hundredth, at 0.30 itself: the window ends at 0.29.
   Synthetic on;
   on.first_crack = 29.9e6;

@@ -1,4 +1,4 @@
-"""The granite UCS of examples/granite.toml from Python, in ~25 lines.
+"""The granite UCS of examples/granite.toml from Python, in ~30 lines.
 
     PYTHONPATH=build/python python3 examples/python/granite_ucs.py [--count 2000]
 """
@@ -20,10 +20,13 @@ print(f"UCS {r['peak_stress'] / 1e6:.1f} MPa at {100 * r['peak_strain']:.3f} % s
 print(f"crack initiation {r['crack_initiation_stress'] / 1e6:.1f} MPa, "
       f"crack damage {r['crack_damage_stress'] / 1e6:.1f} MPa, "
       f"{r['tensile_cracks']} tensile and {r['shear_cracks']} shear cracks")
-# E and nu again, from the same curve, before its first crack (no simulation).
-before = r["window_before_first_crack"]
-if before:
-    e = rockdem.analyse(result, modulus_fit=before)
-    print(f"before the first crack ({100 * before[0]:.0f}-{100 * before[1]:.0f} % of the peak): "
-          f"E {e['young_modulus'] / 1e9:.1f} GPa, nu {e['poisson_ratio']:.3f}")
+# The same curve read again near the tangent at 50 % (no simulation), and
+# E and nu before its first crack (when that came inside 10-50 %).
+t = rockdem.analyse(result, modulus_fit=(0.4, 0.6))
+print(f"E {t['young_modulus'] / 1e9:.1f} GPa over 40-60 % of the peak", end="")
+if r["before_first_crack"]:
+    b = r["before_first_crack"]
+    print(f"; before the first crack E {b['young_modulus'] / 1e9:.1f} GPa, nu {b['poisson_ratio']:.3f}",
+          end="")
+print()
 print("series:", ", ".join(result["series"]), "in", result["dir"])

@@ -148,14 +148,16 @@ def test_the_run_report_gives_the_numbers_warnings_and_config(results):
     lab = (results / "tests" / "report.html").read_text()
     both = json.loads((results / "tests" / "lab_report.json").read_text())["properties"]
     assert f"{both['strength_ratio']:.1f}" in lab
-    # Cracks inside the E, nu window: the page gives a window before the first.
+    # Cracks inside the E, nu window: the page gives E and nu before the first.
     r = s["results"]
-    before = r["window_before_first_crack"]
+    before = r["before_first_crack"]
     if r["cracks_in_fit_window"] == 0:
         assert before is None
     else:
-        assert before[1] < r["first_crack_stress"] / r["peak_stress"] < r["modulus_fit_range"][1]
-        assert f"modulus_fit_to = {before[1]:.2f}" in page
+        window = before["modulus_fit_range"]
+        assert window[1] < r["first_crack_stress"] / r["peak_stress"] < r["modulus_fit_range"][1]
+        assert "E, &nu; before the first crack" in page
+        assert f"{before['young_modulus'] * 1e-9:.2f} GPa, &nu; {before['poisson_ratio']:.3f}" in page
 
 
 def test_the_lab_report_judges_nu_and_the_peaks_as_the_tests_own_summaries(results, tmp_path):
@@ -163,8 +165,11 @@ def test_the_lab_report_judges_nu_and_the_peaks_as_the_tests_own_summaries(resul
     ucs = json.loads((results / "tests" / "ucs" / "summary.json").read_text())["results"]
     tension = json.loads((results / "tests" / "tension" / "summary.json").read_text())["results"]
     for key in ("poisson_ratio", "poisson_ratio_is_elastic", "gauge_young_modulus", "gauge_poisson_ratio",
-                "gauge_poisson_ratio_is_elastic"):
+                "gauge_poisson_ratio_is_elastic", "before_first_crack"):
         assert lab[key] == ucs[key], key
+    if lab["before_first_crack"]:
+        page = (results / "tests" / "report.html").read_text()
+        assert "E, &nu; before the first crack (UCS)" in page
     assert lab["compressive_peak_passed"] == ucs["peak_passed"]
     assert lab["tensile_peak_passed"] == tension["peak_passed"]
     assert lab["fit_window"] == "10-50 % of the peak"

@@ -65,18 +65,28 @@ def test_analyse_reads_a_finished_run_as_the_run_did_and_in_another_window(confi
     ran = result["summary"]["results"]
     again = rockdem.analyse(result)  # its series.csv (9 digits), its config.toml and test
     assert set(ran) - set(again) == {"tensile_cracks", "shear_cracks"}  # the run's totals
-    for key, value in again.items():
-        if isinstance(value, float) and ran[key] is not None:
+    def same(value, expected, key):
+        if isinstance(value, dict):
+            assert set(value) == set(expected), key
+            for k in value:
+                same(value[k], expected[k], key + "." + k)
+        elif isinstance(value, float) and expected is not None:
             digits = 1e-5 if key.startswith("max_unbalanced") else 1e-6  # 6 digits in series.csv
-            assert value == pytest.approx(ran[key], rel=digits, abs=1e-12), key
+            assert value == pytest.approx(expected, rel=digits, abs=1e-12), key
         else:
-            assert value == ran[key], key
-    # The window before the first crack: no crack inside it, E and nu only move.
-    before = ran["window_before_first_crack"]
+            assert value == expected, key
+
+    for key, value in again.items():
+        same(value, ran[key], key)
+    # The window before the first crack: no crack inside it, E and nu those
+    # the run gave for it, and only they move.
+    before = ran["before_first_crack"]
     assert ran["cracks_in_fit_window"] > 0 and before is not None
-    elastic = rockdem.analyse(result, modulus_fit=before)
-    assert elastic["cracks_in_fit_window"] == 0
-    assert elastic["modulus_fit_range"] == pytest.approx(before)
+    elastic = rockdem.analyse(result, modulus_fit=before["modulus_fit_range"])
+    assert elastic["cracks_in_fit_window"] == 0 and elastic["before_first_crack"] is None
+    assert elastic["modulus_fit_range"] == pytest.approx(before["modulus_fit_range"])
+    for key in ("young_modulus", "poisson_ratio", "gauge_young_modulus", "gauge_poisson_ratio"):
+        assert elastic[key] == pytest.approx(before[key], rel=1e-6), key
     assert elastic["poisson_ratio"] < ran["poisson_ratio"]
     for same in ("peak_stress", "crack_initiation_stress", "crack_damage_stress",
                  "initial_poisson_ratio"):
@@ -95,7 +105,7 @@ def test_analyse_reads_a_record_made_by_hand_exactly_and_names_what_is_wrong():
     assert a["poisson_ratio"] == pytest.approx(0.2, rel=1e-9)
     assert a["peak_stress"] == pytest.approx(80e6) and a["peak_passed"]
     assert a["crack_initiation_stress"] is None  # an elastic record has none
-    assert a["first_crack_stress"] is None and a["window_before_first_crack"] is None
+    assert a["first_crack_stress"] is None and a["before_first_crack"] is None
     # Too few records in the window: E and nu are not measured (None, not 0).
     few = rockdem.analyse({"axial_strain": [0, 1e-3, 2e-3, 3e-3], "lateral_strain": [0, 0, 0, 0],
                            "axial_stress": [0, 5e7, 1e8, 9e7]})

@@ -35,6 +35,46 @@ bool is_elastic_poisson_ratio(double nu) {
   return nu > -1.0 && nu < 0.5;
 }
 
+namespace {
+
+// E and nu (the platens' and the gauge's) over the records up to the peak
+// that in_window(i) takes, with the first and last of them.
+struct WindowFit {
+  ElasticFit elastic;
+  std::size_t first = 0, last = 0;  // first > last: none
+};
+
+template <class InWindow>
+WindowFit fit_window(const std::vector<Measurement>& s, std::size_t peak_index,
+                     InWindow in_window) {
+  std::vector<double> e1, sq, e3, e1_gauge;
+  WindowFit f;
+  f.first = s.size();
+  for (std::size_t i = 0; i <= peak_index; ++i) {
+    if (!in_window(i)) continue;
+    e1.push_back(s[i].axial_strain);
+    sq.push_back(s[i].axial_stress - s[i].lateral_stress);
+    e3.push_back(s[i].lateral_strain);
+    e1_gauge.push_back(s[i].gauge_axial_strain);
+    f.first = std::min(f.first, i);
+    f.last = i;
+  }
+  ElasticFit& e = f.elastic;
+  const LineFit stiffness = fit_line(e1, sq);
+  e.young_modulus = stiffness.slope;
+  e.poisson_ratio = -fit_line(e1, e3).slope;
+  e.points = stiffness.n;
+  const bool gauged = !e1_gauge.empty() && std::none_of(e1_gauge.begin(), e1_gauge.end(),
+                                                        [](double x) { return std::isnan(x); });
+  const LineFit gauge_stiffness = gauged ? fit_line(e1_gauge, sq) : LineFit{};
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  e.gauge_young_modulus = gauge_stiffness.n >= 2 ? gauge_stiffness.slope : nan;
+  e.gauge_poisson_ratio = gauge_stiffness.n >= 2 ? -fit_line(e1_gauge, e3).slope : nan;
+  return f;
+}
+
+}  // namespace
+
 PeakFractions window_before_first_crack(const CurveAnalysis& a, const CurveAnalysisOptions& o) {
   if (!a.valid || o.fit_stress_to > 0.0 || a.cracks_in_fit_window == 0 ||
       !std::isfinite(a.first_crack_stress))
@@ -74,9 +114,6 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
   a.fit_stress_to = window_scale * o.fit_stress_to;
   a.initial_stress_to = window_scale * o.initial_stress_to;
 
-  // E and nu over the fit range of the rising part.
-  std::vector<double> e1, sq, e3, e1_gauge;
-  std::size_t window_first = s.size(), window_last = 0;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   a.first_crack_stress = a.first_crack_strain = nan;
   for (std::size_t i = 0; i <= a.peak_index; ++i)
@@ -85,37 +122,40 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
       a.first_crack_strain = s[i].axial_strain;
       break;
     }
-  for (std::size_t i = 0; i <= a.peak_index; ++i) {
+  for (std::size_t i = 0; i <= a.peak_index; ++i)
     a.max_unbalanced_before_peak = std::max(a.max_unbalanced_before_peak, s[i].unbalanced);
-    if (o.fit_stress_to > 0.0) {
-      if (q(i) < a.fit_stress_from || q(i) > a.fit_stress_to) continue;
-    } else {
+
+  // E and nu over the fit range of the rising part.
+  auto of_peak = [&](double from, double to) {
+    return [&, from, to](std::size_t i) {
       const double r = q(i) / a.peak_stress;
-      if (r < o.fit_from || r > o.fit_to) continue;
-    }
-    e1.push_back(s[i].axial_strain);
-    sq.push_back(q(i));
-    e3.push_back(s[i].lateral_strain);
-    e1_gauge.push_back(s[i].gauge_axial_strain);
-    window_first = std::min(window_first, i);
-    window_last = i;
-  }
-  if (window_first <= window_last) {
+      return r >= from && r <= to;
+    };
+  };
+  const WindowFit fit =
+      o.fit_stress_to > 0.0
+          ? fit_window(
+                s, a.peak_index,
+                [&](std::size_t i) { return q(i) >= a.fit_stress_from && q(i) <= a.fit_stress_to; })
+          : fit_window(s, a.peak_index, of_peak(o.fit_from, o.fit_to));
+  if (fit.first <= fit.last) {
     auto cracks = [&](std::size_t i) { return s[i].tensile_cracks + s[i].shear_cracks; };
-    a.cracks_in_fit_window = cracks(window_last) - cracks(window_first);
+    a.cracks_in_fit_window = cracks(fit.last) - cracks(fit.first);
   }
-  const LineFit stiffness = fit_line(e1, sq);
-  a.young_modulus = stiffness.slope;
-  a.poisson_ratio = -fit_line(e1, e3).slope;
+  a.young_modulus = fit.elastic.young_modulus;
+  a.poisson_ratio = fit.elastic.poisson_ratio;
   a.poisson_is_elastic = is_elastic_poisson_ratio(a.poisson_ratio);
-  const bool gauged = !e1_gauge.empty() && std::none_of(e1_gauge.begin(), e1_gauge.end(),
-                                                        [](double e) { return std::isnan(e); });
-  const LineFit gauge_stiffness = gauged ? fit_line(e1_gauge, sq) : LineFit{};
-  a.gauge_young_modulus = gauge_stiffness.n >= 2 ? gauge_stiffness.slope : nan;
-  a.gauge_poisson_ratio = gauge_stiffness.n >= 2 ? -fit_line(e1_gauge, e3).slope : nan;
+  a.gauge_young_modulus = fit.elastic.gauge_young_modulus;
+  a.gauge_poisson_ratio = fit.elastic.gauge_poisson_ratio;
   a.gauge_poisson_is_elastic = is_elastic_poisson_ratio(a.gauge_poisson_ratio);
-  a.fit_points = stiffness.n;
-  a.valid = stiffness.n >= 2 && a.young_modulus > 0;
+  a.fit_points = fit.elastic.points;
+  a.valid = fit.elastic.points >= 2 && a.young_modulus > 0;
+  // The same again before the first crack, when it fell inside the window.
+  if (const PeakFractions before = window_before_first_crack(a, o); before.to > 0.0) {
+    a.before_first_crack = fit_window(s, a.peak_index, of_peak(before.from, before.to)).elastic;
+    a.before_first_crack.from = before.from;
+    a.before_first_crack.to = before.to;
+  }
   if (!o.compression || !a.valid) return a;
 
   // Crack damage: the largest volumetric strain before the peak.
@@ -148,6 +188,7 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
     }
   }
   a.initial_poisson_ratio = -fit_line(e1_initial, e3_initial).slope;
+  const bool gauged = std::isfinite(a.gauge_young_modulus);  // a valid fit had the gauge's strains
   a.initial_gauge_poisson_ratio =
       gauged && e1_initial.size() >= 2 ? -fit_line(e1_gauge_initial, e3_initial).slope : nan;
   const LineFit trend = fit_line(qs, ev);

@@ -16,6 +16,7 @@
 // located against it.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "lab/lab_run.hpp"
@@ -42,6 +43,17 @@ struct CurveAnalysisOptions {
   // stay as far below its own cracking as the target's are below the
   // target's.
   double fit_strength = 0.0;
+};
+
+// E and nu over one window of the rising curve: the platens' and the
+// gauge's (NaN when the test has no gauge).
+struct ElasticFit {
+  double from = 0.0, to = 0.0;  // the window, fractions of the peak (when it was given so)
+  double young_modulus = std::numeric_limits<double>::quiet_NaN();
+  double poisson_ratio = std::numeric_limits<double>::quiet_NaN();
+  double gauge_young_modulus = std::numeric_limits<double>::quiet_NaN();
+  double gauge_poisson_ratio = std::numeric_limits<double>::quiet_NaN();
+  std::size_t points = 0;  // records in it; 0: no such window
 };
 
 struct CurveAnalysis {
@@ -79,6 +91,10 @@ struct CurveAnalysis {
   // and axial strain; NaN when none).
   std::size_t cracks_in_fit_window = 0;
   double first_crack_stress = 0.0, first_crack_strain = 0.0;
+  // When the first crack fell inside a window of fractions of the peak: E
+  // and nu again over the one before it (window_before_first_crack, below),
+  // the elastic values; points 0 otherwise.
+  ElasticFit before_first_crack;
   std::size_t cracks_at_ci = 0, cracks_at_cd = 0, cracks_at_peak = 0;
   std::size_t tensile_at_peak = 0, shear_at_peak = 0;
   double max_unbalanced_before_peak = 0.0;

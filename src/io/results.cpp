@@ -180,6 +180,20 @@ void write_cracks_csv(const std::string& path, const std::vector<CrackRecord>& c
   write_file_atomically(path, out);
 }
 
+void write_elastic_fit(JsonWriter& w, const ElasticFit& e) {
+  if (e.points == 0) {
+    w.raw("null");
+    return;
+  }
+  w.begin_object();
+  w.key("modulus_fit_range").begin_array().value(e.from).value(e.to).end_array();
+  w.field("modulus_fit_points", e.points);
+  w.field("young_modulus", e.young_modulus).field("poisson_ratio", e.poisson_ratio);
+  w.field("gauge_young_modulus", e.gauge_young_modulus)
+      .field("gauge_poisson_ratio", e.gauge_poisson_ratio);
+  w.end_object();
+}
+
 void write_curve_analysis(JsonWriter& w, const CurveAnalysis& a, const CurveAnalysisOptions& ao) {
   w.field("peak_stress", a.peak_stress);
   w.field("peak_axial_stress", a.peak_axial_stress);
@@ -220,11 +234,9 @@ void write_curve_analysis(JsonWriter& w, const CurveAnalysis& a, const CurveAnal
   }
   w.field("modulus_fit_points", a.fit_points);
   w.field("cracks_in_fit_window", a.cracks_in_fit_window);
-  // The fractions of a window before the first crack when one fell inside.
-  if (const PeakFractions before = window_before_first_crack(a, ao); before.to > 0.0)
-    range("window_before_first_crack", before.from, before.to);
-  else
-    w.key("window_before_first_crack").raw("null");
+  // E and nu again before the first crack when it fell inside the window.
+  w.key("before_first_crack");
+  write_elastic_fit(w, a.before_first_crack);
   w.field("first_crack_stress", a.first_crack_stress)
       .field("first_crack_strain", a.first_crack_strain);
   if (ao.compression) {

@@ -53,6 +53,7 @@ struct SpecimenSummary {
 // (all but the run's crack totals) into the object w has open; NaN ("not
 // found") is null. curve_analysis_json: the same fields as one object (the
 // Python module's analyse() of any record).
+void write_elastic_fit(JsonWriter& w, const ElasticFit& fit);  // null when fit.points == 0
 void write_curve_analysis(JsonWriter& w, const CurveAnalysis& analysis,
                           const CurveAnalysisOptions& options);
 std::string curve_analysis_json(const CurveAnalysis& analysis, const CurveAnalysisOptions& options);
