@@ -60,6 +60,9 @@ struct RunNumbers {
   std::uint64_t particles = 0, steps = 0;
   double gamma = NAN, coordination = NAN, interior_coordination = NAN;
   double gauge_young_modulus = NAN;  // the middle half's, without the platen contacts
+  // 1: the stress fell from the peak (a strength); 0: it had not when the
+  // run stopped (a lower bound); NaN: not written (before 2026-12-21).
+  double peak_passed = NAN;
 };
 
 bool read_numbers(const fs::path& file, RunNumbers& n) {
@@ -80,6 +83,7 @@ bool read_numbers(const fs::path& file, RunNumbers& n) {
   n.coordination = bonding ? v[9] : NAN;
   n.interior_coordination = bonding ? v[10] : NAN;
   n.gauge_young_modulus = bonding ? v[11] : NAN;
+  n.peak_passed = v.size() >= 13 ? v[12] : NAN;
   return true;
 }
 
@@ -87,9 +91,10 @@ void write_numbers(const fs::path& file, const RunNumbers& n) {
   write_file_atomically(
       file.string(),
       fmt::format(
-          "{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.6g} {} {} {:.17g} {:.17g} {:.17g} {:.17g}\n",
+          "{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.6g} {} {} {:.17g} {:.17g} {:.17g} {:.17g} "
+          "{:g}\n",
           n.young_modulus, n.poisson_ratio, n.peak, n.rmin, n.rmax, n.seconds, n.particles, n.steps,
-          n.gamma, n.coordination, n.interior_coordination, n.gauge_young_modulus));
+          n.gamma, n.coordination, n.interior_coordination, n.gauge_young_modulus, n.peak_passed));
 }
 
 // The specimens of a study: a sphere count with the overrides that make it.
@@ -273,10 +278,11 @@ int series_study(const StudyArgs& a, bool size) {
     // Uniform radii in [Rmin, Rmax]: the mean diameter is Rmin + Rmax.
     const RunNumbers& r = row.r;
     fmt::print(
-        "  [{}/{}] {}: {} spheres, {:.1f} across, E {:.1f} GPa, nu {:.3f}{}, peak {:.2f} MPa{}\n",
+        "  [{}/{}] {}: {} spheres, {:.1f} across, E {:.1f} GPa, nu {:.3f}{}, peak {:.2f} MPa{}{}\n",
         done, rows.size(), row.name, r.particles, row.specimen->width / (r.rmin + r.rmax),
         r.young_modulus / kGPa, r.poisson_ratio,
         not_elastic_note(is_elastic_poisson_ratio(r.poisson_ratio)), r.peak / kMPa,
+        not_a_peak_note(r.peak_passed != 0.0),  // NaN (not written): no word
         row.earlier  ? " (an earlier run)"
         : row.reused ? " (reused)"
                      : "");
@@ -309,7 +315,8 @@ int series_study(const StudyArgs& a, bool size) {
              o.gamma,
              o.coordination,
              o.interior_coordination,
-             o.analysis.gauge_young_modulus};
+             o.analysis.gauge_young_modulus,
+             o.analysis.peak_passed ? 1.0 : 0.0};
     write_numbers(fs::path(todo[k].dir) / "result.txt", row.r);
     row.finished = true;
     show(row);
@@ -320,7 +327,7 @@ int series_study(const StudyArgs& a, bool size) {
   std::string csv =
       "spheres,seed,test,particles,width,particles_across,young_modulus,poisson_ratio,"
       "peak_stress,steps,wall_seconds,gamma_int,coordination,interior_coordination,"
-      "gauge_young_modulus,dir\n";
+      "gauge_young_modulus,dir,peak_passed\n";
   // In the order of the specimens, then seeds (earlier runs among the new).
   const auto test_rank = [&](const std::string& t) {
     return t == "tension" ? 0 : t == "ucs" ? 1 : 2;
@@ -335,11 +342,12 @@ int series_study(const StudyArgs& a, bool size) {
     if (!row.finished) continue;
     const RunNumbers& r = row.r;
     csv += fmt::format(
-        "{},{},{},{},{:.9g},{:.6g},{:.9g},{:.6g},{:.9g},{},{:.3f},{:.9g},{:.6g},{:.6g},{:.9g},{}\n",
+        "{},{},{},{},{:.9g},{:.6g},{:.9g},{:.6g},{:.9g},{},{:.3f},{:.9g},{:.6g},{:.6g},{:.9g},{},{}"
+        "\n",
         row.specimen->count, row.seed, row.test, r.particles, row.specimen->width,
         row.specimen->width / (r.rmin + r.rmax), r.young_modulus, r.poisson_ratio, r.peak, r.steps,
         r.seconds, r.gamma, r.coordination, r.interior_coordination, r.gauge_young_modulus,
-        row.name);
+        row.name, std::isnan(r.peak_passed) ? std::string() : fmt::format("{:g}", r.peak_passed));
   }
   write_file_atomically((fs::path(out) / (kind + ".csv")).string(), csv);
   write_file_atomically(

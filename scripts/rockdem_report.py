@@ -470,7 +470,8 @@ def study_table(d):
             m = statistics.mean(v)
             spread = f" ± {statistics.stdev(v) * scale:.3g}" if len(v) > 1 else ""
             diff = f" ({100 * (m / statistics.mean(ref) - 1):+.1f} %)" if ref and n != finest else ""
-            cells.append(f"{m * scale:.3g}{spread}{diff}{not_elastic_note(col, v)}")
+            of_n = [r for r in rows if int(r["spheres"]) == n and r["test"] == test]
+            cells.append(f"{m * scale:.3g}{spread}{diff}{not_elastic_note(col, v)}{lower_bound_note(col, of_n)}")
         out.append(cells)
     head = (["spheres", "particles across", "seeds", "γint", "N", "N inside"]
             + [f"{p[0]} [{p[4]}]" if p[4] else p[0] for p in STUDY_PROPERTIES])
@@ -487,6 +488,19 @@ def not_elastic_note(col, v):
     if not bad:
         return ""
     return f" ({'' if len(v) == 1 else f'{bad} of {len(v)} '}not elastic: cracking in the fit window)"
+
+
+def lower_bound_note(col, rows):
+    """For a peak column, how many of the study's rows (its CSV's) stopped
+    before the stress fell from their peak (peak_passed 0: a lower bound of
+    the strength; the column is empty in studies before 2026-12-21): "" when
+    none."""
+    if col != "peak_stress":
+        return ""
+    bad = sum(1 for r in rows if r.get("peak_passed") == "0")
+    if not bad:
+        return ""
+    return f" ({'' if len(rows) == 1 else f'{bad} of {len(rows)} '}not a peak: a lower bound)"
 
 
 # Hoek and Brown (1980): the UCS of a rock core of diameter d [mm] against a
@@ -556,7 +570,9 @@ def size_table(d):
                 cells.append("—")
                 continue
             spread = f" ± {statistics.stdev(v) * scale:.3g}" if len(v) > 1 else ""
-            cells.append(f"{statistics.mean(v) * scale:.3g}{spread}{not_elastic_note(col, v)}")
+            of_w = [r for r in mine if r["test"] == test]
+            cells.append(f"{statistics.mean(v) * scale:.3g}{spread}{not_elastic_note(col, v)}"
+                         f"{lower_bound_note(col, of_w)}")
         for c in strengths:
             v, r0 = c[5].get(w), c[5].get(ref)
             cells.append(f"{statistics.mean(v) / statistics.mean(r0):.3f}" if v and r0 else "—")

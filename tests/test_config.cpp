@@ -411,6 +411,28 @@ TEST(Cli, AStudyRunAgainAddsToWhatItHasAndReplacesNoOtherConfigsRun) {
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(after_in), {}), before);
 }
 
+TEST(Cli, AStudysRunStoppedBeforeItsPeakIsCalledALowerBoundAndStaysOneWhenReused) {
+  const std::string cfg = write_config("study_peak.toml", kTinyTension);
+  const fs::path out = temp_dir("study_peak_out");
+  const std::string study = "study resolution " + cfg +
+                            " --counts 300 --seeds 1 --tests tension --quiet --out " + out.string();
+  for (const char* steps : {"30", "30", ""}) {  // stopped, reused, a new run to its peak
+    std::string err, printed;
+    const std::string limit =
+        *steps ? std::string(" --set test.max_steps=") + steps : " --fresh";  // another config
+    ASSERT_EQ(run_cli(study + limit, &err, &printed), 0) << err;
+    std::ifstream csv(out / "resolution.csv");
+    std::string header, row;
+    std::getline(csv, header);
+    std::getline(csv, row);
+    EXPECT_EQ(header.substr(header.rfind(',')), ",peak_passed");
+    EXPECT_EQ(row.substr(row.rfind(',')), *steps ? ",0" : ",1") << row;
+    EXPECT_EQ(printed.find("(not a peak: still rising, a lower bound)") != std::string::npos,
+              *steps != '\0')
+        << printed;
+  }
+}
+
 TEST(Config, AnUnknownSectionFromSetNamesTheSetArgument) {
   Config c = Config::parse("[material]\ndensity = 2000.0\n", "rock.toml", {"foo.bar=1"});
   read_material_config(c);

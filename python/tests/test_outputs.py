@@ -288,6 +288,14 @@ def test_the_resolution_study_tabulates_the_seeds_and_reuses_its_runs(results):
                     "1,2", "--out", str(d), "--quiet")
     assert "8 runs, 8 reused" in again.stdout
     assert (d / "resolution.csv").read_text().count("\n") == 9
+    # Every peak passed; one that had not would be counted as a lower bound.
+    assert {r["peak_passed"] for r in rows} == {"1"} and "not a peak" not in page
+    import sys
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import rockdem_report
+    rows[0]["peak_passed"] = "0"
+    assert rockdem_report.lower_bound_note("peak_stress", rows[:2]) == " (1 of 2 not a peak: a lower bound)"
+    assert rockdem_report.lower_bound_note("young_modulus", rows[:2]) == ""
 
 
 def test_a_study_run_again_with_other_seeds_keeps_the_runs_it_has(results, tmp_path):
