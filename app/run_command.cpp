@@ -458,7 +458,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
         "it){}\n",
         an.gauge_young_modulus / 1e9, an.gauge_poisson_ratio,
         cracking(an.gauge_poisson_is_elastic));
-  // Cracks inside the window: say how to read E and nu before the first.
+  // Cracks inside the window: E and nu again before the first.
   if (const ElasticFit& e = an.before_first_crack; e.points > 0)
     fmt::print(
         "  E {:.2f} GPa, nu {:.3f} before the first crack (fit {:.0f}-{:.0f} % of the peak{})\n",

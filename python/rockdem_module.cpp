@@ -122,7 +122,8 @@ void set_threads(int n) {
 // nu window come from the config and set as for a run; `test` overrides
 // test.type. Returns summary.json's "results" (curve_analysis_json).
 std::string analyse_columns(
-    const std::map<std::string, py::array_t<double, py::array::forcecast>>& columns,
+    const std::map<std::string, py::array_t<double, py::array::c_style | py::array::forcecast>>&
+        columns,
     const std::string& config, const std::vector<std::string>& set, const std::string& test) {
   static const std::vector<std::string> kRequired = {"axial_strain", "lateral_strain",
                                                      "axial_stress"};

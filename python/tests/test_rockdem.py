@@ -106,6 +106,10 @@ def test_analyse_reads_a_record_made_by_hand_exactly_and_names_what_is_wrong():
     assert a["peak_stress"] == pytest.approx(80e6) and a["peak_passed"]
     assert a["crack_initiation_stress"] is None  # an elastic record has none
     assert a["first_crack_stress"] is None and a["before_first_crack"] is None
+    # Columns that are strided views of one array, and lists, read the same.
+    grid = np.column_stack([e1, -0.2 * e1, q])
+    assert rockdem.analyse({"axial_strain": grid[:, 0], "lateral_strain": grid[:, 1],
+                            "axial_stress": list(grid[:, 2])}) == a
     # Too few records in the window: E and nu are not measured (None, not 0).
     few = rockdem.analyse({"axial_strain": [0, 1e-3, 2e-3, 3e-3], "lateral_strain": [0, 0, 0, 0],
                            "axial_stress": [0, 5e7, 1e8, 9e7]})

@@ -51,7 +51,8 @@ struct SpecimenSummary {
 
 // What the curve analysis read, as the fields of summary.json's "results"
 // (all but the run's crack totals) into the object w has open; NaN ("not
-// found") is null. curve_analysis_json: the same fields as one object (the
+// found") is null; no sigma_ci, sigma_cd when !options.compression (the
+// tension test's). curve_analysis_json: the same fields as one object (the
 // Python module's analyse() of any record).
 void write_elastic_fit(JsonWriter& w, const ElasticFit& fit);  // null when fit.points == 0
 void write_curve_analysis(JsonWriter& w, const CurveAnalysis& analysis,
