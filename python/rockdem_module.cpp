@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
@@ -127,25 +128,10 @@ std::string analyse_columns(
     const std::string& config, const std::vector<std::string>& set, const std::string& test) {
   static const std::vector<std::string> kRequired = {"axial_strain", "lateral_strain",
                                                      "axial_stress"};
-  static const std::vector<std::string> kKnown = {"step",
-                                                  "time",
-                                                  "axial_strain",
-                                                  "lateral_strain",
-                                                  "volumetric_strain",
-                                                  "axial_stress",
-                                                  "lateral_stress",
-                                                  "tensile_cracks",
-                                                  "shear_cracks",
-                                                  "kinetic_energy",
-                                                  "unbalanced_force_ratio",
-                                                  "rate_factor",
-                                                  "gauge_axial_strain"};
-  std::string known;
-  for (const std::string& k : kKnown) known += (known.empty() ? "" : ", ") + k;
   for (const auto& [name, values] : columns)
-    if (std::find(kKnown.begin(), kKnown.end(), name) == kKnown.end())
-      throw Error(
-          fmt::format("analyse: no column '{}' in a record (series.csv's are: {})", name, known));
+    if (std::find(kSeriesColumns.begin(), kSeriesColumns.end(), name) == kSeriesColumns.end())
+      throw Error(fmt::format("analyse: no column '{}' in a record (series.csv's are: {})", name,
+                              fmt::join(kSeriesColumns, ", ")));
   for (const std::string& k : kRequired)
     if (columns.count(k) == 0)
       throw Error(

@@ -484,10 +484,8 @@ def not_elastic_note(col, v):
     (is_elastic_nu): "" when none."""
     if "poisson" not in col:
         return ""
-    bad = sum(1 for x in v if not is_elastic_nu(x))
-    if not bad:
-        return ""
-    return f" ({'' if len(v) == 1 else f'{bad} of {len(v)} '}not elastic: cracking in the fit window)"
+    return count_note(sum(1 for x in v if not is_elastic_nu(x)), len(v),
+                      "not elastic: cracking in the fit window")
 
 
 def lower_bound_note(col, rows):
@@ -497,10 +495,16 @@ def lower_bound_note(col, rows):
     none."""
     if col != "peak_stress":
         return ""
-    bad = sum(1 for r in rows if r.get("peak_passed") == "0")
+    return count_note(sum(1 for r in rows if r.get("peak_passed") == "0"), len(rows),
+                      "not a peak: a lower bound")
+
+
+def count_note(bad, n, what):
+    """" (bad of n what)" for a table cell over n values, " (what)" for one,
+    "" when none is bad."""
     if not bad:
         return ""
-    return f" ({'' if len(rows) == 1 else f'{bad} of {len(rows)} '}not a peak: a lower bound)"
+    return f" ({'' if n == 1 else f'{bad} of {n} '}{what})"
 
 
 # Hoek and Brown (1980): the UCS of a rock core of diameter d [mm] against a

@@ -328,11 +328,12 @@ TEST(Cli, ARunWithCracksInsideItsFitWindowGivesEAndNuBeforeTheFirst) {
   ASSERT_EQ(run_cli("run " + cfg + " --set test.type=ucs --out " + out, &said, &printed), 0)
       << said;
   // "  E 38.15 GPa, nu 0.148 before the first crack (fit 10-23 % of the peak; ..."
-  const std::size_t at = printed.find(" before the first crack (fit 10-");
+  const std::string words = " before the first crack (fit 10-";
+  const std::size_t at = printed.find(words);
   ASSERT_NE(at, std::string::npos) << printed;  // the first crack comes inside 10-50 %
   const std::size_t line = printed.rfind('\n', at) + 1;
   const std::string values = printed.substr(line, at - line);  // "  E 38.15 GPa, nu 0.148"
-  const int to = std::stoi(printed.substr(at + 32));
+  const int to = std::stoi(printed.substr(at + words.size()));
   EXPECT_GT(to, 15);
   EXPECT_LT(to, 50);
   // That window given: no crack inside it, the same E and nu, and no such line.

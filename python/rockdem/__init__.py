@@ -109,6 +109,8 @@ def analyse(record, test=None, modulus_fit=None, config=None, set=None):
             config = ran if os.path.exists(ran) else None
         if test is None:
             test = record.get("summary", {}).get("test")
+        if not record["series"]:
+            raise Error(f"{record['dir']} has no series.csv to analyse")
         record = record["series"]
     if not isinstance(record, dict) or not record:
         raise TypeError("analyse() takes read_results(dir) or a dict of columns (axial_strain, "

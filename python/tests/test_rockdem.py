@@ -93,6 +93,9 @@ def test_analyse_reads_a_finished_run_as_the_run_did_and_in_another_window(confi
         assert elastic[same] == again[same], same
     # A tension reading has no sigma_ci, sigma_cd.
     assert "crack_initiation_stress" not in rockdem.analyse(result["series"], test="tension")
+    os.remove(os.path.join(result["dir"], "series.csv"))
+    with pytest.raises(rockdem.Error, match="has no series.csv to analyse"):
+        rockdem.analyse(rockdem.read_results(result["dir"]))
 
 
 def test_analyse_reads_a_record_made_by_hand_exactly_and_names_what_is_wrong():

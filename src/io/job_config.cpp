@@ -144,8 +144,8 @@ JobConfig read_job_config(Config& c) {
   job.lab.max_steps =
       static_cast<std::uint64_t>(c.integer(t, "max_steps", 50000000, Range::closed(1, 1e12)));
 
-  // E and nu over a range of the rising curve (ISRM's average modulus); a
-  // range that ends at 0.5 with 0.4 before it is close to its tangent at 50 %.
+  // E and nu over a range of the rising curve (ISRM's average modulus);
+  // 0.4-0.6 comes close to its tangent modulus at 50 %.
   const char* an = "analysis";
   CurveAnalysisOptions& ao = j.analysis;
   ao.fit_from = c.number(an, "modulus_fit_from", ao.fit_from, Range::open(0.0, 1.0));

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -156,10 +157,7 @@ void write_file_atomically(const std::string& path, const std::string& text) {
 }
 
 void write_series_csv(const std::string& path, const std::vector<Measurement>& series) {
-  std::string out =
-      "step,time,axial_strain,lateral_strain,volumetric_strain,axial_stress,lateral_stress,"
-      "tensile_cracks,shear_cracks,kinetic_energy,unbalanced_force_ratio,rate_factor,"
-      "gauge_axial_strain\n";
+  std::string out = fmt::format("{}\n", fmt::join(kSeriesColumns, ","));
   for (const Measurement& m : series)
     out += fmt::format(
         "{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.6g},{:.6g},{:.6g},{:.9g}\n", m.step,

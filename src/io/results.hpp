@@ -2,6 +2,7 @@
 // resolved config). A run never overwrites earlier results silently.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,22 @@ class ResultsLock {
   int fd_ = -1;
   std::string path_;
 };
+
+// series.csv's columns, in order (Measurement's fields; unbalanced is
+// unbalanced_force_ratio): what a record handed to the analysis may name.
+inline constexpr std::array kSeriesColumns = {"step",
+                                              "time",
+                                              "axial_strain",
+                                              "lateral_strain",
+                                              "volumetric_strain",
+                                              "axial_stress",
+                                              "lateral_stress",
+                                              "tensile_cracks",
+                                              "shear_cracks",
+                                              "kinetic_energy",
+                                              "unbalanced_force_ratio",
+                                              "rate_factor",
+                                              "gauge_axial_strain"};
 
 void write_series_csv(const std::string& path, const std::vector<Measurement>& series);
 void write_cracks_csv(const std::string& path, const std::vector<CrackRecord>& cracks);
