@@ -282,11 +282,11 @@ class Simulations {
     read_job_config(c);
     c.reject_unknown();
     // (config.toml's comments name the thread count, which changes no result.)
-    const std::string config = without_comment_lines(c.resolved_toml());
+    const std::string config = c.resolved_toml();
     for (const auto& entry : fs::directory_iterator(out_)) {
       const fs::path& d = entry.path();
       if (!entry.is_directory() || read_text_if_any((d / "overrides.txt").string()) != key ||
-          without_comment_lines(read_text_if_any((d / "config.toml").string())) != config)
+          !ran_same_config(read_text_if_any((d / "config.toml").string()), config))
         continue;
       // (A result of an older build, without the initial nu, is run again;
       // without the gauge's E and nu, again when the gauge is read.)

@@ -241,7 +241,8 @@ int envelope(const EnvelopeArgs& a) {
   // The same envelope again (an earlier run stopped, or a point failed):
   // the points already finished are kept and only the rest run.
   const bool resuming =
-      !a.force && read_text_if_any((fs::path(out) / "config.toml").string()) == config_text;
+      !a.force &&
+      ran_same_config(read_text_if_any((fs::path(out) / "config.toml").string()), config_text);
   const ResultsLock lock(out);
   if (!resuming) {
     if (const std::size_t removed = prepare_results_dir(out, a.force); removed > 0)
@@ -271,7 +272,9 @@ int envelope(const EnvelopeArgs& a) {
     p.sigma3 = confining[k];
     configs[k] = point_config(a.config, a.set, p.sigma3);
     const std::string dir = (fs::path(out) / point_dir(p.sigma3)).string();
-    if (resuming && read_text_if_any((fs::path(dir) / "config.toml").string()) == configs[k].toml &&
+    if (resuming &&
+        ran_same_config(read_text_if_any((fs::path(dir) / "config.toml").string()),
+                        configs[k].toml) &&
         load_point(dir, p))
       continue;
     to_run.push_back(k);

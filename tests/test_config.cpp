@@ -121,6 +121,27 @@ TEST(Config, TheModulusWindowIsTwoFractionsOfThePeakInOrder) {
   expect_error("[analysis]\nmodulus_from = 0.2\n", {"modulus_from"});  // a misspelt key
 }
 
+TEST(Config, ARunOfAnEarlierBuildWithoutALaterKeyRanTheSameConfig) {
+  Config now = Config::parse("[material]\ntensile_strength = 9e6\n", "rock.toml");
+  read_job_config(now);
+  const std::string resolved = now.resolved_toml();
+  EXPECT_TRUE(ran_same_config("# a comment\n" + resolved, resolved));
+  // The file of a build before [analysis]: the same once resolved here.
+  const std::size_t at = resolved.find("[analysis]");
+  ASSERT_NE(at, std::string::npos) << resolved;
+  const std::size_t end = resolved.find("\n[", at + 1);
+  std::string earlier = resolved;
+  earlier.erase(at, end == std::string::npos ? std::string::npos : end + 1 - at);
+  ASSERT_EQ(earlier.find("modulus_fit"), std::string::npos) << earlier;
+  EXPECT_TRUE(ran_same_config(earlier, resolved));
+  // Another value, a key this build does not know, nothing: another config.
+  std::string other = earlier;
+  other.replace(other.find("tensile_strength = 9000000"), 26, "tensile_strength = 8000000");
+  EXPECT_FALSE(ran_same_config(other, resolved));
+  EXPECT_FALSE(ran_same_config(earlier + "[retired]\nkey = 1\n", resolved));
+  EXPECT_FALSE(ran_same_config("", resolved));
+}
+
 TEST(Config, ContradictoryKeysAreRefused) {
   expect_error("[specimen]\ngamma_int = 1.2\ncoordination = 10\n", {"gamma_int or coordination"});
   expect_error("[material]\ncohesion = 1e6\ncohesion_over_tensile = 10\n",
@@ -410,6 +431,30 @@ TEST(Cli, AStudyRunAgainAddsToWhatItHasAndReplacesNoOtherConfigsRun) {
       << err;
   std::ifstream after_in(result);
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(after_in), {}), before);
+}
+
+TEST(Cli, AStudyReusesTheRunsOfAnEarlierBuildWhoseConfigLacksALaterKey) {
+  const std::string cfg = write_config("study_upgrade.toml", kTinyTension);
+  const fs::path out = temp_dir("study_upgrade_out");
+  const std::string study = "study resolution " + cfg +
+                            " --counts 300 --seeds 1 --tests tension --quiet --out " + out.string();
+  ASSERT_EQ(run_cli(study), 0);
+  // config.toml as a build before [analysis] wrote it.
+  const fs::path ran = out / "n300-seed1-tension" / "config.toml";
+  std::ifstream in(ran);
+  std::string text{std::istreambuf_iterator<char>(in), {}}, kept;
+  in.close();
+  std::istringstream lines(text);
+  bool analysis = false;
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.empty() && line[0] == '[') analysis = line == "[analysis]";
+    if (!analysis) kept += line + "\n";
+  }
+  ASSERT_NE(kept, text);
+  std::ofstream(ran) << kept;
+  std::string err, printed;
+  ASSERT_EQ(run_cli(study, &err, &printed), 0) << err;  // it said "another configuration"
+  EXPECT_NE(printed.find("(1 runs, 1 reused"), std::string::npos) << printed;
 }
 
 TEST(Cli, AStudysRunStoppedBeforeItsPeakIsCalledALowerBoundAndStaysOneWhenReused) {

@@ -175,4 +175,18 @@ JobConfig read_job_config(Config& c) {
   return j;
 }
 
+bool ran_same_config(const std::string& ran, const std::string& resolved) {
+  if (ran.empty()) return false;
+  const std::string want = without_comment_lines(resolved);
+  if (without_comment_lines(ran) == want) return true;
+  try {
+    Config earlier = Config::parse(ran, "config.toml", {});
+    read_job_config(earlier);
+    earlier.reject_unknown();
+    return without_comment_lines(earlier.resolved_toml()) == want;
+  } catch (const Error&) {
+    return false;
+  }
+}
+
 }  // namespace rockdem

@@ -49,6 +49,13 @@ struct JobConfig {
 // reject_unknown() so that commands can read extra sections first.
 JobConfig read_job_config(Config& c);
 
+// Whether a run whose resolved config is `ran` (its config.toml's text) ran
+// the config `resolved` (a resolved_toml() of this build): the same text,
+// comments aside, or the same once `ran` is resolved by this build, so that
+// a run of an earlier build, whose file lacks a key added since with its
+// default, still counts (a key this build does not know: another config).
+bool ran_same_config(const std::string& ran, const std::string& resolved);
+
 // The specimen and material sections alone (used by `rockdem pack`).
 SpecimenConfig read_specimen_config(Config& c);
 Material read_material_config(Config& c);
