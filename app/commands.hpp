@@ -1,6 +1,7 @@
 // The subcommands of the rockdem command line, one file each.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <sstream>
 #include <string>
@@ -125,6 +126,18 @@ inline const char* not_a_peak_note(bool peak_passed) {
 }
 inline const char* not_elastic_note(bool elastic) {
   return elastic ? "" : " (not elastic)";
+}
+
+// The line of E and nu over the window before the first crack
+// (CurveAnalysis::before_first_crack), for a run's lines and its lab report.
+inline std::string before_first_crack_line(const ElasticFit& e) {
+  return fmt::format(
+      "E {:.2f} GPa, nu {:.3f} before the first crack (fit {:.0f}-{:.0f} % of the peak{})",
+      e.young_modulus / 1e9, e.poisson_ratio, 100 * e.from, 100 * e.to,
+      std::isfinite(e.gauge_young_modulus)
+          ? fmt::format("; the gauge's E {:.2f} GPa, nu {:.3f}", e.gauge_young_modulus / 1e9,
+                        e.gauge_poisson_ratio)
+          : std::string());
 }
 
 // One test from a config (with overrides) into results directory out.

@@ -459,14 +459,8 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
         an.gauge_young_modulus / 1e9, an.gauge_poisson_ratio,
         cracking(an.gauge_poisson_is_elastic));
   // Cracks inside the window: E and nu again before the first.
-  if (const ElasticFit& e = an.before_first_crack; e.points > 0)
-    fmt::print(
-        "  E {:.2f} GPa, nu {:.3f} before the first crack (fit {:.0f}-{:.0f} % of the peak{})\n",
-        e.young_modulus / 1e9, e.poisson_ratio, 100 * e.from, 100 * e.to,
-        std::isfinite(e.gauge_young_modulus)
-            ? fmt::format("; the gauge's E {:.2f} GPa, nu {:.3f}", e.gauge_young_modulus / 1e9,
-                          e.gauge_poisson_ratio)
-            : std::string());
+  if (an.before_first_crack.points > 0)
+    fmt::print("  {}\n", before_first_crack_line(an.before_first_crack));
   auto threshold = [&](double stress) {
     return std::isfinite(stress)
                ? fmt::format("{:.1f} MPa ({:.2f} of peak)", stress / 1e6, stress / an.peak_stress)
@@ -591,14 +585,8 @@ void write_lab_report(const std::string& base, const std::string& config,
                  (o.confining_stress + o.analysis.peak_stress) / 1e6, o.confining_stress / 1e6,
                  not_a_peak_note(o.analysis.peak_passed));
   fmt::print("\n");
-  if (const ElasticFit* e = ucs ? &ucs->analysis.before_first_crack : nullptr; e && e->points > 0)
-    fmt::print(
-        "  before the first crack (UCS, {:.0f}-{:.0f} % of the peak): E {:.1f} GPa, nu {:.3f}{}\n",
-        100 * e->from, 100 * e->to, e->young_modulus / 1e9, e->poisson_ratio,
-        std::isfinite(e->gauge_young_modulus)
-            ? fmt::format("; gauge E {:.1f} GPa, nu {:.3f}", e->gauge_young_modulus / 1e9,
-                          e->gauge_poisson_ratio)
-            : std::string());
+  if (ucs && ucs->analysis.before_first_crack.points > 0)
+    fmt::print("  UCS: {}\n", before_first_crack_line(ucs->analysis.before_first_crack));
   if (ucs && !(ucs->analysis.poisson_is_elastic &&
                (gauged == nullptr || ucs->analysis.gauge_poisson_is_elastic)))
     fmt::print(

@@ -178,13 +178,22 @@ void write_cracks_csv(const std::string& path, const std::vector<CrackRecord>& c
   write_file_atomically(path, out);
 }
 
+namespace {
+
+// A [from, to] pair under key: a fit window, a range of factors.
+void write_range(JsonWriter& w, const char* key, double from, double to) {
+  w.key(key).begin_array().value(from).value(to).end_array();
+}
+
+}  // namespace
+
 void write_elastic_fit(JsonWriter& w, const ElasticFit& e) {
   if (e.points == 0) {
     w.raw("null");
     return;
   }
   w.begin_object();
-  w.key("modulus_fit_range").begin_array().value(e.from).value(e.to).end_array();
+  write_range(w, "modulus_fit_range", e.from, e.to);
   w.field("modulus_fit_points", e.points);
   w.field("young_modulus", e.young_modulus).field("poisson_ratio", e.poisson_ratio);
   w.field("gauge_young_modulus", e.gauge_young_modulus)
@@ -220,15 +229,12 @@ void write_curve_analysis(JsonWriter& w, const CurveAnalysis& a, const CurveAnal
   w.field("initial_gauge_poisson_ratio", measured(a.initial_gauge_poisson_ratio));
   // Fractions of the peak, or the stresses [Pa] used when a stress range
   // was given (scaled to a peak below fit_strength), with the initial nu's.
-  auto range = [&](const char* key, double from, double to) {
-    w.key(key).begin_array().value(from).value(to).end_array();
-  };
   if (ao.fit_stress_to > 0.0) {
-    range("modulus_fit_range", a.fit_stress_from, a.fit_stress_to);
+    write_range(w, "modulus_fit_range", a.fit_stress_from, a.fit_stress_to);
     if (ao.initial_stress_to > 0.0)
-      range("initial_poisson_fit_range", a.fit_stress_from, a.initial_stress_to);
+      write_range(w, "initial_poisson_fit_range", a.fit_stress_from, a.initial_stress_to);
   } else {
-    range("modulus_fit_range", ao.fit_from, ao.fit_to);
+    write_range(w, "modulus_fit_range", ao.fit_from, ao.fit_to);
   }
   w.field("modulus_fit_points", a.fit_points);
   w.field("cracks_in_fit_window", a.cracks_in_fit_window);
@@ -288,8 +294,7 @@ void write_summary_json(const std::string& path, const std::string& test, const 
   // The loading rate: the base strain_rate times each record's rate_factor.
   w.field("loading", r.adaptive_rate ? "adaptive" : "constant");
   const RateFactorRange factors = rate_factor_range(r.series);
-  w.key("rate_factor_range").begin_array().value(factors.slowest).value(factors.fastest);
-  w.end_array();
+  write_range(w, "rate_factor_range", factors.slowest, factors.fastest);
   w.field("wall_seconds", r.wall_seconds).field("threads", threads);
   w.field("stop_reason", r.stop_reason);
   w.field("neighbor_rebuilds", r.neighbor_rebuilds);
