@@ -57,6 +57,12 @@ constexpr double kElasticPoissonLimit = 0.17;
 // about 0.19-0.20 (the limestone's search aimed at 0.25, N 13.21: nu 0.198
 // at kn/ks 5.0 with sigma_c/sigma_t 9.3, 0.188-0.191 with 10.5-11.6).
 constexpr double kGaugePoissonLimit = 0.20;
+// A poisson_fit_to up to this reads nu as an elastic property: each UCS
+// specimen's window ends before its first crack when that falls inside it
+// (the first cracks come at 0.14-0.19 of the peak; on 4 000 spheres nu
+// over 10-25 % of the target was about 5 % above the crack-free one).
+// Above it, nu is read as a lab's tangent, first cracks included.
+constexpr double kElasticPoissonFitTo = 0.3;
 
 struct CalibrateArgs {
   std::string targets;
@@ -120,10 +126,11 @@ class Simulations {
     // What the kept results were read with: the targets, and how E and nu
     // are read from them (result.txt keeps the values, not the rule; a
     // search made before weak points read their own sigma_c is not reused).
-    const std::string targets =
-        fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} nu-to {:.17g} windows-on-the-weaker-peak{}\n",
-                    t.young_modulus, t.poisson_ratio, t.tensile_strength, t.compressive_strength,
-                    poisson_fit_to, gauge ? " strain-of-the-gauge" : "");
+    const std::string targets = fmt::format(
+        "{:.17g} {:.17g} {:.17g} {:.17g} nu-to {:.17g} windows-on-the-weaker-peak{}{}\n",
+        t.young_modulus, t.poisson_ratio, t.tensile_strength, t.compressive_strength,
+        poisson_fit_to, gauge ? " strain-of-the-gauge" : "",
+        elastic_nu() ? " nu-before-the-first-crack" : "");
     const std::string file = (fs::path(out_) / "targets.txt").string();
     const std::string before = read_text_if_any(file);
     stale_ = !before.empty() && before != targets;
@@ -164,8 +171,10 @@ class Simulations {
     a.fit_stress_from = 0.1 * sc;  // E over the ISRM range of the target strength
     a.fit_stress_to = 0.5 * sc;
     // nu below crack initiation (about a third of the peak, the paper's
-    // Section 4.1) by default, so that kn/ks is calibrated on elasticity.
+    // Section 4.1) and before the first crack by default, so that kn/ks is
+    // calibrated on elasticity.
     a.initial_stress_to = poisson_fit_to_ * sc;
+    a.initial_before_first_crack = elastic_nu();
     a.fit_strength = sc;  // a point weaker than the target reads them on its own peak
     jobs.push_back({a, set, dir + "-ucs"});
     jobs.back().set.push_back("test.type=ucs");
@@ -204,6 +213,12 @@ class Simulations {
       m.young_modulus += e / n;
       m.poisson_ratio += nu / n;
       m.compressive_strength += ucs.peak_stress / n;
+      if (ucs.initial_stress_to > 0.0 && !(ucs.initial_stress_to / sc >= m.poisson_to)) {
+        m.poisson_from = ucs.initial_stress_from / sc;
+        m.poisson_to = ucs.initial_stress_to / sc;
+        m.poisson_before_first_crack = ucs.initial_stress_to == ucs.first_crack_stress;
+        m.poisson_window_cracks = ucs.cracks_in_initial_window;
+      }
     }
     if (envelope) {
       std::vector<StrengthPoint> pts{{0.0, m.compressive_strength}};
@@ -262,10 +277,13 @@ class Simulations {
                             overrides_key(todo[i].set));
       write_file_atomically(
           (fs::path(todo[i].dir) / "result.txt").string(),
-          fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", o.analysis.peak_stress,
-                      o.analysis.young_modulus, o.analysis.poisson_ratio,
-                      o.analysis.initial_poisson_ratio, o.analysis.gauge_young_modulus,
-                      o.analysis.initial_gauge_poisson_ratio));
+          fmt::format(
+              "{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {}\n",
+              o.analysis.peak_stress, o.analysis.young_modulus, o.analysis.poisson_ratio,
+              o.analysis.initial_poisson_ratio, o.analysis.gauge_young_modulus,
+              o.analysis.initial_gauge_poisson_ratio, o.analysis.initial_stress_from,
+              o.analysis.initial_stress_to, o.analysis.first_crack_stress,
+              o.analysis.cracks_in_initial_window));
     });
     if (!failed.empty()) throw Error(failed);
     return out;
@@ -301,6 +319,12 @@ class Simulations {
         r.gauge_young_modulus = v[4];
         r.initial_gauge_poisson_ratio = v[5];
       }
+      if (v.size() >= 10) {  // where nu was read (for the report)
+        r.initial_stress_from = v[6];
+        r.initial_stress_to = v[7];
+        r.first_crack_stress = v[8];
+        r.cracks_in_initial_window = static_cast<std::size_t>(v[9]);
+      }
       return true;
     }
     return false;
@@ -311,6 +335,8 @@ class Simulations {
   std::string out_;
   const CalibrationTargets& t_;
   double poisson_fit_to_;
+  // nu is read as an elastic property (before the first crack)
+  bool elastic_nu() const { return poisson_fit_to_ <= kElasticPoissonFitTo; }
   bool gauge_;  // E and nu from the gauge's axial strain, not the platens'
   int threads_;
   std::vector<std::uint64_t> compression_seeds_;
@@ -335,6 +361,12 @@ std::string measured(const Measured& m, const CalibrationTargets& t) {
   };
   add("E", m.young_modulus, t.young_modulus, kGPa, " GPa");
   add("nu", m.poisson_ratio, t.poisson_ratio, 1.0, "");
+  if (std::isfinite(m.poisson_ratio) && std::isfinite(m.poisson_to))
+    s += fmt::format(" [{:.0f}-{:.0f} % of sigma_c{}]", 100 * m.poisson_from, 100 * m.poisson_to,
+                     m.poisson_before_first_crack ? ", before the first crack"
+                     : m.poisson_window_cracks > 0
+                         ? fmt::format(", {} cracks in it", m.poisson_window_cracks)
+                         : "");
   add("sigma_t", m.tensile_strength, t.tensile_strength, kMPa, " MPa");
   add("sigma_c", m.compressive_strength, t.compressive_strength, kMPa, " MPa");
   if (t.has_envelope()) {
@@ -453,7 +485,8 @@ int calibrate_command(const CalibrateArgs& a) {
     throw Error(fmt::format("{}: strain = \"{}\": use \"gauge\" or \"platens\"",
                             cfg.where(sec, "strain"), strain));
   const bool gauge = strain == "gauge";
-  if (poisson_fit_to <= 0.3) t.poisson_limit = gauge ? kGaugePoissonLimit : kElasticPoissonLimit;
+  if (poisson_fit_to <= kElasticPoissonFitTo)
+    t.poisson_limit = gauge ? kGaugePoissonLimit : kElasticPoissonLimit;
   cfg.reject_unknown();
   if (a.without_envelope) {
     t.friction_angle_deg.reset();

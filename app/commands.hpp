@@ -98,6 +98,9 @@ struct RunArgs {
   double fit_stress_from = 0.0, fit_stress_to = 0.0;
   // And the initial (crack-free) nu up to this stress [Pa] from fit_stress_from.
   double initial_stress_to = 0.0;
+  // Then read it before the first crack when that falls inside
+  // (CurveAnalysisOptions::initial_before_first_crack).
+  bool initial_before_first_crack = false;
   // The strength those stresses were set from: a weaker test scales them
   // to its own peak (CurveAnalysisOptions::fit_strength).
   double fit_strength = 0.0;

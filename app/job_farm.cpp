@@ -58,6 +58,7 @@ void args_fields(Archive& ar, Args& a) {
   ar.field(a.fit_stress_from);
   ar.field(a.fit_stress_to);
   ar.field(a.initial_stress_to);
+  ar.field(a.initial_before_first_crack);
   ar.field(a.fit_strength);
 }
 

@@ -372,6 +372,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   ao.fit_stress_from = a.fit_stress_from;
   ao.fit_stress_to = a.fit_stress_to;
   ao.initial_stress_to = a.initial_stress_to;
+  ao.initial_before_first_crack = a.initial_before_first_crack;
   ao.fit_strength = a.fit_strength;
   const CurveAnalysis an = analyse_curve(r.result.series, ao);
   // (A test stopped on its step or strain limit before then says "not a

@@ -321,7 +321,8 @@ CurveAnalysis simulate_test(const MicroParams& p, const std::string& test, doubl
   if (o.compression) {  // ISRM range of the target strength
     o.fit_stress_from = 0.1 * sigma_c_target;
     o.fit_stress_to = 0.5 * sigma_c_target;
-    o.initial_stress_to = 0.25 * sigma_c_target;  // nu below crack initiation
+    o.initial_stress_to = 0.25 * sigma_c_target;  // nu below crack initiation ...
+    o.initial_before_first_crack = true;          // ... and the first crack, as calibrate reads it
   }
   return analyse_curve(r.result.series, o);
 }

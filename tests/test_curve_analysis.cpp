@@ -199,6 +199,61 @@ TEST(CurveAnalysis, TheGaugesNuIsJudgedOnItsOwn) {
 // of a 200 MPa target is 20-50 MPa, inside the cracking of a point that
 // only reaches 100 MPa (dilatant from 40 MPa). Read on the point's own peak
 // (fit_strength), the windows are 10-25 and 10-50 MPa: elastic again.
+TEST(CurveAnalysis, CalibrationsInitialNuIsReadBeforeTheFirstCrack) {
+  // Dilatancy from the first crack on (20.1 MPa), inside calibration's nu
+  // window of 10-25 % of a 100 MPa target.
+  Synthetic c;
+  c.first_crack = c.ci = 20e6;
+  CurveAnalysisOptions o;
+  o.fit_stress_from = 0.1 * kPeak;
+  o.fit_stress_to = 0.5 * kPeak;
+  o.initial_stress_to = 0.25 * kPeak;
+  o.fit_strength = kPeak;
+  const CurveAnalysis whole = analyse_curve(record(c), o);
+  EXPECT_GT(whole.initial_poisson_ratio, kNu + 0.01);  // the cracks' dilatancy in it
+  EXPECT_EQ(whole.initial_stress_from, 0.1 * kPeak);
+  EXPECT_EQ(whole.initial_stress_to, 0.25 * kPeak);
+  EXPECT_GT(whole.cracks_in_initial_window, 40u);
+  o.initial_before_first_crack = true;
+  const CurveAnalysis before = analyse_curve(record(c), o);
+  EXPECT_NEAR(before.initial_poisson_ratio, kNu, 1e-9);
+  EXPECT_EQ(before.initial_stress_from, 0.1 * kPeak);
+  EXPECT_EQ(before.initial_stress_to, before.first_crack_stress);
+  EXPECT_NEAR(before.first_crack_stress, 20.1e6, 1e-3);
+  EXPECT_EQ(before.cracks_in_initial_window, 0u);
+  EXPECT_EQ(before.young_modulus, whole.young_modulus);  // E keeps its window
+  // A crack less than 2 % of the strength above the start: from 2 %.
+  c.first_crack = c.ci = 11e6;
+  const CurveAnalysis early = analyse_curve(record(c), o);
+  EXPECT_EQ(early.initial_stress_from, 0.02 * kPeak);
+  EXPECT_NEAR(early.initial_stress_to, 11.1e6, 1e-3);
+  EXPECT_NEAR(early.initial_poisson_ratio, kNu, 1e-9);
+  // Less than 4 % before it: the whole window, its cracks counted.
+  c.first_crack = c.ci = 3e6;
+  const CurveAnalysis none = analyse_curve(record(c), o);
+  EXPECT_EQ(none.initial_stress_from, 0.1 * kPeak);
+  EXPECT_EQ(none.initial_stress_to, 0.25 * kPeak);
+  EXPECT_GT(none.cracks_in_initial_window, 100u);
+  EXPECT_GT(none.initial_poisson_ratio, kNu + 0.01);
+  // A crack above the window changes nothing.
+  c.first_crack = c.ci = 30e6;
+  const CurveAnalysis above = analyse_curve(record(c), o);
+  EXPECT_EQ(above.initial_stress_to, 0.25 * kPeak);
+  EXPECT_EQ(above.cracks_in_initial_window, 0u);
+  // A point weaker than the target: its scaled window, and the 2 % of its
+  // own peak (the target's strength scaled as the windows are).
+  c.first_crack = c.ci = 6e6;
+  CurveAnalysisOptions strong = o;
+  strong.fit_stress_from = 0.1 * 2 * kPeak;
+  strong.fit_stress_to = 0.5 * 2 * kPeak;
+  strong.initial_stress_to = 0.25 * 2 * kPeak;
+  strong.fit_strength = 2 * kPeak;
+  const CurveAnalysis weak = analyse_curve(record(c), strong);
+  EXPECT_NEAR(weak.initial_stress_from, 0.02 * kPeak, 1e-6 * kPeak);
+  EXPECT_NEAR(weak.initial_stress_to, 6.1e6, 1e-3);
+  EXPECT_NEAR(weak.initial_poisson_ratio, kNu, 1e-9);
+}
+
 TEST(CurveAnalysis, StressWindowsOfAStrongerTargetAreScaledToAWeakerPeak) {
   const Synthetic c;
   const double target = 2 * kPeak;

@@ -399,7 +399,9 @@ def test_an_envelope_calibration_run_again_reuses_every_test(results):
     first = subprocess.run(cmd, capture_output=True, text=True)
     assert first.returncode == 4, first.stdout + first.stderr  # one point: not converged
     assert "(3 run, 0 reused)" in first.stdout
-    assert len((out / "point-01-triaxial-4MPa" / "result.txt").read_text().split()) == 6
+    # peak, E, nu, initial nu, the gauge's E and initial nu, the initial nu's window, the first
+    # crack and the cracks in that window
+    assert len((out / "point-01-triaxial-4MPa" / "result.txt").read_text().split()) == 10
     # The overrides are the key a rerun finds a finished test by; written as earlier builds
     # wrote them, so that their searches are reused too, not silently run again.
     overrides = (out / "point-01-triaxial-4MPa" / "overrides.txt").read_text().splitlines()
@@ -437,7 +439,18 @@ def test_calibration_history_is_machine_readable(results):
             res = json.load(f)["results"]
         scale = 45e6 * min(1.0, res["peak_stress"] / 45e6)
         assert res["modulus_fit_range"] == pytest.approx([0.1 * scale, 0.5 * scale], rel=1e-9)
-        assert res["initial_poisson_fit_range"] == pytest.approx([0.1 * scale, 0.25 * scale], rel=1e-9)
+        # nu before the point's first crack when that falls inside its window: from the same
+        # start while 2 % of the strength is left before it, else from 2 % while 4 % is.
+        crack = res["first_crack_stress"]
+        window = [0.1 * scale, 0.25 * scale]
+        if crack is not None and crack <= window[1]:
+            if crack >= window[0] + 0.02 * scale:
+                window = [window[0], crack]
+            elif crack >= 0.04 * scale:
+                window = [0.02 * scale, crack]
+        assert res["initial_poisson_fit_range"] == pytest.approx(window, rel=1e-9)
+        if window[1] == crack:
+            assert res["cracks_in_initial_poisson_window"] == 0
     # E and nu are the gauge's (the middle half's axial strain, the default strain = "gauge"),
     # as the best point's summary.json gives them, not the platens'.
     assert cal["strain"] == "gauge"
@@ -448,6 +461,8 @@ def test_calibration_history_is_machine_readable(results):
                                                              rel=1e-12)
     assert best["gauge_young_modulus"] != pytest.approx(best["young_modulus"], rel=1e-3)
     assert "middle half" in (d / "report.md").read_text()
+    # Each point says where its nu was read.
+    assert "% of sigma_c" in (d / "report.md").read_text().split("## Search")[1]
     # --check-spheres: the best point's tests again on 400 spheres, beside it in the report.
     assert cal["check_spheres"] == 400
     with open(d / "check-400-ucs" / "summary.json") as f:

@@ -15,7 +15,9 @@
 // search itself is plain, testable code.
 #pragma once
 
+#include <cstddef>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -85,6 +87,13 @@ struct MicroParams {
 struct Measured {
   double young_modulus, poisson_ratio, tensile_strength, compressive_strength;
   double friction_angle_deg, hoek_brown_m;
+  // Where nu was read, for the report: fractions of the target sigma_c
+  // (NaN: not said), whether that window ends at the first crack, and the
+  // cracks inside it (on several specimens: the narrowest window's).
+  double poisson_from = std::numeric_limits<double>::quiet_NaN();
+  double poisson_to = std::numeric_limits<double>::quiet_NaN();
+  bool poisson_before_first_crack = false;
+  std::size_t poisson_window_cracks = 0;
   static Measured none();
 };
 

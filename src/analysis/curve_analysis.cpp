@@ -115,11 +115,14 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
   a.initial_stress_to = window_scale * o.initial_stress_to;
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto cracks = [&](std::size_t i) { return s[i].tensile_cracks + s[i].shear_cracks; };
   a.first_crack_stress = a.first_crack_strain = nan;
+  std::size_t first_crack = a.peak_index + 1;  // its record; past the peak: none before it
   for (std::size_t i = 0; i <= a.peak_index; ++i)
-    if (s[i].tensile_cracks + s[i].shear_cracks > 0) {
+    if (cracks(i) > 0) {
       a.first_crack_stress = q(i);
       a.first_crack_strain = s[i].axial_strain;
+      first_crack = i;
       break;
     }
   for (std::size_t i = 0; i <= a.peak_index; ++i)
@@ -139,7 +142,6 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
                 [&](std::size_t i) { return q(i) >= a.fit_stress_from && q(i) <= a.fit_stress_to; })
           : fit_window(s, a.peak_index, of_peak(o.fit_from, o.fit_to));
   if (fit.first <= fit.last) {
-    auto cracks = [&](std::size_t i) { return s[i].tensile_cracks + s[i].shear_cracks; };
     a.cracks_in_fit_window = cracks(fit.last) - cracks(fit.first);
   }
   a.young_modulus = fit.elastic.young_modulus;
@@ -177,15 +179,37 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
     e1_gauge_initial.push_back(s[i].gauge_axial_strain);
   }
   if (o.initial_stress_to > 0.0) {
+    // Before the first crack when it falls inside the window, by the rule
+    // of window_before_first_crack in stresses (S: the strength the window
+    // was set from): from the same start while that leaves 2 % of S, else
+    // from 2 % of S while 4 % is left, else the whole window, cracks and all.
+    a.initial_stress_from = a.fit_stress_from;
+    std::size_t end = a.peak_index + 1;  // the records [0, end) it may use
+    const double strength = o.fit_strength > 0.0 ? window_scale * o.fit_strength : a.peak_stress;
+    const double crack = a.first_crack_stress;
+    if (o.initial_before_first_crack && first_crack < end && crack <= a.initial_stress_to) {
+      if (crack >= a.fit_stress_from + 0.02 * strength) {
+        end = first_crack;
+        a.initial_stress_to = crack;
+      } else if (crack >= 0.04 * strength) {
+        end = first_crack;
+        a.initial_stress_from = 0.02 * strength;
+        a.initial_stress_to = crack;
+      }
+    }
     e1_initial.clear();
     e3_initial.clear();
     e1_gauge_initial.clear();
-    for (std::size_t i = 0; i <= a.peak_index; ++i) {
-      if (q(i) < a.fit_stress_from || q(i) > a.initial_stress_to) continue;
+    std::size_t first = SIZE_MAX, last = 0;
+    for (std::size_t i = 0; i < end; ++i) {
+      if (q(i) < a.initial_stress_from || q(i) > a.initial_stress_to) continue;
+      first = std::min(first, i);
+      last = i;
       e1_initial.push_back(s[i].axial_strain);
       e3_initial.push_back(s[i].lateral_strain);
       e1_gauge_initial.push_back(s[i].gauge_axial_strain);
     }
+    a.cracks_in_initial_window = first <= last ? cracks(last) - cracks(first) : 0;
   }
   a.initial_poisson_ratio = -fit_line(e1_initial, e3_initial).slope;
   const bool gauged = std::isfinite(a.gauge_young_modulus);  // a valid fit had the gauge's strains

@@ -37,6 +37,10 @@ struct CurveAnalysisOptions {
   // instead of ci_fit_from..ci_fit_to of the peak (calibration: below crack
   // initiation, whether or not the test reached its peak).
   double initial_stress_to = 0.0;
+  // With initial_stress_to: when the test's first crack falls inside that
+  // window, read the initial nu before it (window_before_first_crack's
+  // rule, in stresses), so that it is elastic (calibration's kn/ks).
+  bool initial_before_first_crack = false;
   // When > 0: the strength the stress windows above were set from (a
   // calibration's target sigma_c). A test whose own peak is lower reads
   // them scaled by peak / fit_strength, so that a weak point's windows
@@ -80,6 +84,11 @@ struct CurveAnalysis {
   // The stress windows used [Pa] when they were given as stresses (after
   // the scaling of fit_strength); 0 otherwise.
   double fit_stress_from = 0.0, fit_stress_to = 0.0, initial_stress_to = 0.0;
+  // The initial nu's window in stresses [Pa] when initial_stress_to was
+  // given: [fit_stress_from, initial_stress_to], or the part of it before
+  // the first crack (initial_before_first_crack); the cracks inside it.
+  double initial_stress_from = 0.0;
+  std::size_t cracks_in_initial_window = 0;
   double ci_stress = 0.0, ci_strain = 0.0;  // deviator and axial strain at crack initiation
   double cd_stress = 0.0, cd_strain = 0.0;  // at crack damage (volumetric reversal)
   // An isotropic elastic nu lies in (-1, 0.5); outside, cracking inside the

@@ -231,8 +231,10 @@ void write_curve_analysis(JsonWriter& w, const CurveAnalysis& a, const CurveAnal
   // was given (scaled to a peak below fit_strength), with the initial nu's.
   if (ao.fit_stress_to > 0.0) {
     write_range(w, "modulus_fit_range", a.fit_stress_from, a.fit_stress_to);
-    if (ao.initial_stress_to > 0.0)
-      write_range(w, "initial_poisson_fit_range", a.fit_stress_from, a.initial_stress_to);
+    if (ao.initial_stress_to > 0.0) {
+      write_range(w, "initial_poisson_fit_range", a.initial_stress_from, a.initial_stress_to);
+      w.field("cracks_in_initial_poisson_window", a.cracks_in_initial_window);
+    }
   } else {
     write_range(w, "modulus_fit_range", ao.fit_from, ao.fit_to);
   }
