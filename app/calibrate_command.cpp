@@ -53,10 +53,15 @@ constexpr double kElasticPoissonLimit = 0.17;
 // at N 13 on 4 000 spheres (10-25 % of 40 MPa, no crack inside) 0.150 at
 // kn/ks 2.5, 0.177 at 3.5, 0.198 at 5, 0.212 at 7, 0.224 at 10, 0.233 at
 // 15 (the platens': 0.122 ... 0.198); but sigma_c/sigma_t falls with kn/ks
-// and N is held below its ceiling, so a rock of sigma_c/sigma_t >= 10 gets
-// about 0.19-0.20 (the limestone's search aimed at 0.25, N 13.21: nu 0.198
-// at kn/ks 5.0 with sigma_c/sigma_t 9.3, 0.188-0.191 with 10.5-11.6).
-constexpr double kGaugePoissonLimit = 0.20;
+// and N is held below its ceiling, so the higher a rock's sigma_c/sigma_t
+// the lower its nu: read before the first crack, the best points of the
+// calibration benchmark (docs/calibration_benchmark.md, 2026-12-21) have
+// 0.180-0.182 at sigma_c/sigma_t 10, 0.162-0.181 at 12, 0.174-0.178 at
+// 14.3, 0.150-0.158 at 18.7, 0.158-0.159 at 21.5 (the limestone's search of
+// 2026-12-17 had 0.198 at kn/ks 5.0 with sigma_c/sigma_t 9.3). Aimed at
+// with twice its tolerance (0.144-0.216), 0.18 holds them all; 0.20 did
+// not (0.16-0.24), and the granite and basalt searches ran their budgets.
+constexpr double kGaugePoissonLimit = 0.18;
 // A poisson_fit_to up to this reads nu as an elastic property: each UCS
 // specimen's window ends before its first crack when that falls inside it
 // (the first cracks come at 0.14-0.19 of the peak; on 4 000 spheres nu

@@ -28,69 +28,85 @@ def source(rock):
     return " ".join(words)
 
 
-NOTES = """What the benchmark shows (2026-12-17, this machine; E and ν read on the middle
-half of the UCS specimen, `strain = "gauge"`, the default since that day):
+NOTES = """What the benchmark shows (2026-12-21, this machine; E and ν read on the middle
+half of the UCS specimen, `strain = "gauge"`, the default since 2026-12-17; ν before
+each specimen's first crack, since 2026-12-21):
 
-- **E, σt and σc are met within 5 % for every rock** (at most 4.9 %), in 6 to 18
-  simulations (3 to 9 points) and 2 to 6 minutes of test time, from the paper's first
-  guess (N from σc/σt), and N never above the specimen's N at γint = 1.5 (Section 2.2:
-  1 + Rmin/Rmax; 13.21 on these 4 000-sphere specimens, printed as "N at most").
-- **The sandstone converges on all four targets** (8 simulations: E +4.9 %, ν 0.194
-  −3.0 %, σt +4.2 %, σc −0.8 %, with kn/ks 4.63) — the first rock to, on elasticity.
+- **E, σt and σc are met within 5 % for every rock** (at most 4.9 %) in both tables, in 2
+  to 20 simulations (1 to 10 points) and 0 to 4 minutes of test time, from the paper's
+  first guess (N from σc/σt), and N never above the specimen's N at γint = 1.5 (Section
+  2.2: 1 + Rmin/Rmax; 13.21 on these 4 000-sphere specimens, printed as "N at most").
+- **The sandstone converges on all four targets** (8 simulations: E −0.4 %, ν 0.182
+  −9.2 %, σt +1.0 %, σc −1.2 %; over the interior 10 simulations, ν −9.9 %).
+- **ν is read before the first crack.** The first bonds of the 81 UCS specimens here
+  break at 0.08–0.33 of their peak, mostly inside the 10–25 % window; every point's window
+  ended before its specimen's first crack where that fell inside (at 12–25 % of σc; no
+  point needed the 2 % fallback) and lay below it elsewhere, so no ν here was read on a
+  cracked specimen, and each point's line in report.md says where
+  (`[10-16 % of sigma_c, before the first crack]`). That ν is
+  a property of the bonded rock: on 10 000 spheres the same parameters give it within
+  +0.2 to +1.5 % of the 4 000-sphere value in all ten searches (read over 10–25 % with the
+  first cracks, the tables of 2026-12-17 had −4.9 to +1.1 %). On each best point's own
+  specimen it is 0 to 5 % below what the whole 10–25 % read with its cracks: the granite
+  −4.6 and −5.0 % (435 and 457 bonds broken in that window), the basalt −1.7 and −0.7 %,
+  the others (1 to 44 cracks there) within 0.2 %.
 - **Why the gauge.** The platens' approach includes the compliance of the platen
   contacts: on 4 000 spheres at N 13 it reads E and ν both 14–19 % below the middle half
   (kn/ks 2.5–15; docs/resolution.md measures the same at every resolution, and the
   gauge's E is the tension test's). A lab's E and ν (the rocks below) come from strain
   gauges or extensometers on the specimen's middle, so that is what is calibrated;
   `strain = "platens"` reads them from the platens instead (the benchmark's table before
-  that day: ν best 0.13–0.16 against 0.16–0.19 now, and E on 10 000 spheres +3 to +14 %
-  against −3 to +10 % now).
-- **ν above about 0.20 is not reached**: the gauge's elastic ν rises with kn/ks, 0.150 at
+  that day: ν best 0.13–0.16 against 0.16–0.19 on the gauge that day, and E on 10 000
+  spheres +3 to +14 % against −3 to +10 %).
+- **ν above about 0.18 is not reached**: the gauge's elastic ν rises with kn/ks, 0.150 at
   2.5, 0.198 at 5, 0.224 at 10, 0.233 at 15 (N 13, below any crack), but σc/σt falls
-  with kn/ks while N is held below its ceiling, so a rock of σc/σt ≥ 10 gets about
-  0.19–0.20 at most (the limestone aimed at 0.25: ν 0.198 at kn/ks 5.0 with σc/σt 9.3,
-  0.188–0.191 with σc/σt 10.5–11.6). A target whose tolerance band lies wholly above
-  0.20 (the four ν of 0.25–0.27 here) is aimed at 0.20 as a secondary target (twice its
-  tolerance), said so up front, and the search stops once the other three are met; the
-  best points reach ν 0.164–0.173. That is the model's limit (spheres joined by normal
-  and shear springs only, with σc/σt set by N and kn/ks), not the search's.
-  `poisson_fit_to = 0.5` reads ν as a lab's tangent at 50 % of σc (first cracks
-  included) instead.
+  with kn/ks while N is held below its ceiling, so the higher a rock's σc/σt the lower
+  the ν it can have: the best points here reach 0.180–0.182 at σc/σt 10, 0.162–0.179 at
+  12, 0.174–0.178 at 14.3, 0.150–0.154 at 18.7 and 0.158–0.159 at 21.5. A target whose
+  tolerance band lies wholly above 0.18 (the four ν of 0.25–0.27 here) is aimed at 0.18
+  as a secondary target (twice its tolerance, 0.144–0.216), said so up front, and the
+  search stops once the other three are met. The limit was 0.20 before (from the scan
+  above, for σc/σt ≈ 10); with ν read before the first crack the granite and the
+  basalt then never entered its band (0.157–0.159 against its lower edge 0.16) and ran
+  the whole budget (24 simulations each, measured 2026-12-21) for nothing the model
+  can give. That is the model's limit (spheres joined by normal and shear springs
+  only, with σc/σt set by N and kn/ks), not the search's. `poisson_fit_to = 0.5` reads ν
+  as a lab's tangent at 50 % of σc (first cracks included) instead.
 - **A weak point's ν is elastic too.** The windows are fractions of the target σc; a
   point far below it reads them on its own σc (scaled by its σc / the target's), so
   that its ν too comes from below its own cracking (2026-12-16's granite point 2, kn/ks
   4.0, σc 105 MPa against 200, read 0.27 inside its cracking on the target's windows).
-- **On 10 000 spheres, N over all particles**, the same parameters keep E (−3.5 to
-  +6.8 % against the targets), ν (within 1.3 % of the 4 000-sphere value, −4.3 % for the
-  granite) and σt (−1.5 to +2.2 %), but σc falls by 10 to 28 % for four rocks (the
-  limestone +2.5 %): the same N over all particles is a different rock at another
-  resolution — a coarser specimen has more of its particles near the surface, where
-  they have fewer bonds, so its interior has more (docs/resolution.md).
+- **On 10 000 spheres, N over all particles**, the same parameters keep E (−3.2 to
+  +9.2 % against the targets), ν (+0.2 to +0.9 % of the 4 000-sphere value) and σt (−5.7
+  to +2.4 %), but σc falls by 6 to 34 %: the same N over all particles is a different
+  rock at another resolution — a coarser specimen has more of its particles near the
+  surface, where they have fewer bonds, so its interior has more (docs/resolution.md).
 - **Counted over the interior** (the second tables) the sandstone converges again (10
-  simulations) and holds on 10 000 spheres on all four targets (E +2.0 %, ν −1.3 %, σt
-  +2.2 %, σc −1.2 %); σt moves +0.9 to +2.8 % from 4 000 to 10 000 spheres (−0.5 to
-  −2.5 % over all), σc +0.7 to −19 % (mean of the magnitudes 8.1 % against 14.1 % over
-  all), E +2 to +9 %; the limestone's ν reaches 0.188.
+  simulations) and holds on 10 000 spheres on E, ν and σc (E +3.3 %, ν −9.7 %, σc +0.4 %;
+  σt +5.1 %, just outside its 5 %); σt moves +1.4 to +5.4 % from 4 000 to 10 000 spheres (−0.8 to
+  −1.6 % over all), σc +3.1 to −21 % (mean of the magnitudes 12.5 % against 18.3 % over
+  all), E +3 to +18 %.
 - **What is left of σc's change is mostly the failure mode of one specimen.** A UCS of
   this model fails either at its first macroscopic failure or that failure is arrested
   and it reloads to a second one, 10–30 % stronger and at a larger strain
   (docs/resolution.md, docs/loading_rate.md). In nine of the ten pairs here the
-  10 000-sphere check peaks at 15–33 % less strain than the 4 000-sphere best point, and
-  eight of those nine are 5–28 % weaker (granite, interior: 209 MPa at 0.41 % against 170
-  at 0.29 %); the one pair that peaks at the same strain (the sandstone, interior: 0.363
-  and 0.358 %) agrees to 0.7 %. A search on one specimen picks parameters whose
+  10 000-sphere check peaks at 8–41 % less strain than the 4 000-sphere best point, and
+  all nine are 2.5–31 % weaker (granite, over all: 191.3 MPa at 0.37 % against 132.1 at
+  0.28 %); the one pair that peaks at the same strain (the sandstone, interior: 0.323
+  and 0.330 %) agrees to 3.1 % (2026-12-17's tables: nine of ten at 15–33 % less strain,
+  the tenth to 0.7 %). A search on one specimen picks parameters whose
   specimen reached the target, in whichever mode, and a later failure is more often
   the one that reaches it; a result for other specimens needs σc over several seeds:
-  `rockdem calibrate ... --check-seeds 1,2,3` (since 2026-12-21; the tables above
-  predate it) reruns the result on the packings of those seeds and gives their mean.
-  The granite's interior search again with it (the same ten simulations, `--threads 1
+  `rockdem calibrate ... --check-seeds 1,2,3` (since 2026-12-21) reruns the result on
+  the packings of those seeds and gives their mean. Measured with ν over 10–25 % (before
+  2026-12-21's evening, as the bullets below), the granite's interior search again with it (the same ten simulations, `--threads 1
   --set specimen.count=4000 --set specimen.coordination_of=interior --check-spheres
   10000 --check-seeds 1,2,3`, 8 min on the two cores): σc 169.5, 189.2 and 172.0 MPa on the three
   10 000-sphere packings (peaks at 0.29, 0.33 and 0.28 % strain), mean 176.9 ± 11 MPa
   (−11.6 %), E 73.0 ± 1.1 GPa (+5.8 %), σt 9.50 ± 0.04 MPa (+2.1 %): the search's
   point reached 200 MPa in the reload mode (209 MPa at 0.41 %), which the rock its
   parameters make reaches in one specimen of three.
-- **Each point on two UCS specimens** (`compression_specimens = 2` in the targets, the
+- **Each point on two UCS specimens** (ν over 10–25 %; `compression_specimens = 2` in the targets, the
   same command otherwise; 14 min): every point's σc, E and ν are the means of the base
   packing and the next seed's, three tests a point, eight points in 25 simulations. Not
   converged: the best, point 5, is E −3.5 %, σt +0.1 %, σc 189.9 MPa (−5.1 %; its two
@@ -102,7 +118,7 @@ half of the UCS specimen, `strain = "gauge"`, the default since that day):
   parameters (points 5 to 8, c 231–331 MPa at the same N: 166–217 MPa, not in the order
   of c). A search that meets σc within 5 % on the mean of more specimens needs more
   than 25 simulations.
-- **With the envelope target, on the gauge** (`rockdem calibrate
+- **With the envelope target, on the gauge** (ν over 10–25 %, ν aimed at 0.20; `rockdem calibrate
   examples/calibrate-granite.toml --threads 1 --set specimen.count=4000`: Hoek–Brown m = 28
   over σ3 = 0, 10, 30 MPa, four tests a point, N over all), every target but ν is met at
   point 10, simulation 40 (20 min of tests): E −2.0 %, σt −0.7 %, σc +3.5 %, m 26.3
@@ -199,8 +215,8 @@ def main():
           "```", "",
           "Tolerances: 5 % on E, σt and σc, 10 % on ν. E and ν are read on the middle half of",
           "the UCS specimen (`strain = \"gauge\"`), E over 10–50 % and ν over 10–25 % of the",
-          "target σc (or of a weaker test's own σc), below crack initiation. Differences are to",
-          "the targets.", ""] + tables(out, rocks, "##")
+          "target σc (or of a weaker test's own σc), below crack initiation, ν before the",
+          "specimen's first crack when that falls inside. Differences are to the targets.", ""] + tables(out, rocks, "##")
     interior = out.rstrip("/") + "-interior"
     if all(os.path.exists(os.path.join(interior, r, "calibration.json")) for r in rocks):
         md += ["## N counted over the interior", "",
