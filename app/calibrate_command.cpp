@@ -64,8 +64,9 @@ constexpr double kElasticPoissonLimit = 0.17;
 constexpr double kGaugePoissonLimit = 0.18;
 // A poisson_fit_to up to this reads nu as an elastic property: each UCS
 // specimen's window ends before its first crack when that falls inside it
-// (the first cracks come at 0.14-0.19 of the peak; on 4 000 spheres nu
-// over 10-25 % of the target was about 5 % above the crack-free one).
+// (the first cracks of the calibration benchmark's 81 specimens came at
+// 0.08-0.33 of their peak; over the whole 10-25 % the granite's best
+// point read nu 5 % above the crack-free value, with 435 cracks in it).
 // Above it, nu is read as a lab's tangent, first cracks included.
 constexpr double kElasticPoissonFitTo = 0.3;
 

@@ -195,10 +195,6 @@ TEST(CurveAnalysis, TheGaugesNuIsJudgedOnItsOwn) {
   EXPECT_TRUE(analyse_curve(s).gauge_poisson_is_elastic);
 }
 
-// A calibration sets its windows from the target strength: nu over 10-25 %
-// of a 200 MPa target is 20-50 MPa, inside the cracking of a point that
-// only reaches 100 MPa (dilatant from 40 MPa). Read on the point's own peak
-// (fit_strength), the windows are 10-25 and 10-50 MPa: elastic again.
 TEST(CurveAnalysis, CalibrationsInitialNuIsReadBeforeTheFirstCrack) {
   // Dilatancy from the first crack on (20.1 MPa), inside calibration's nu
   // window of 10-25 % of a 100 MPa target.
@@ -254,6 +250,10 @@ TEST(CurveAnalysis, CalibrationsInitialNuIsReadBeforeTheFirstCrack) {
   EXPECT_NEAR(weak.initial_poisson_ratio, kNu, 1e-9);
 }
 
+// A calibration sets its windows from the target strength: nu over 10-25 %
+// of a 200 MPa target is 20-50 MPa, inside the cracking of a point that
+// only reaches 100 MPa (dilatant from 40 MPa). Read on the point's own peak
+// (fit_strength), the windows are 10-25 and 10-50 MPa: elastic again.
 TEST(CurveAnalysis, StressWindowsOfAStrongerTargetAreScaledToAWeakerPeak) {
   const Synthetic c;
   const double target = 2 * kPeak;
