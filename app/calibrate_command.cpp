@@ -46,8 +46,12 @@ constexpr std::size_t kResolvedSpheres = 10000;
 // 0.15 at 3.5 and reached 0.16-0.17 from 4.4 to 6.4 in two searches (N
 // 10-16), below the bonded-sphere estimate (1 - ks/kn)/(4 + ks/kn), while
 // sigma_c keeps falling as (kn/ks)^-0.8 (a crack-free scan at N 13: 0.166
-// at kn/ks 5, 0.190 at 10).
-constexpr double kElasticPoissonLimit = 0.17;
+// at kn/ks 5, 0.190 at 10). Read before the first crack (2026-12-21,
+// 4 000 spheres, the benchmark's rocks with strain = "platens") the best
+// points have 0.155-0.160 for the sandstone (sigma_c/sigma_t 10), 0.127 for
+// the granite (21.5), which with 0.17 (aimed at 0.136-0.204) never entered
+// the band and ran its 25 simulations; 0.15 (0.12-0.18) holds both.
+constexpr double kElasticPoissonLimit = 0.15;
 // The same with the axial strain of the gauge on the middle half
 // (calibrate.strain = "gauge"), which the platen contacts do not soften:
 // at N 13 on 4 000 spheres (10-25 % of 40 MPa, no crack inside) 0.150 at

@@ -57,7 +57,11 @@ each specimen's first crack, since 2026-12-21):
   gauges or extensometers on the specimen's middle, so that is what is calibrated;
   `strain = "platens"` reads them from the platens instead (the benchmark's table before
   that day: ν best 0.13–0.16 against 0.16–0.19 on the gauge that day, and E on 10 000
-  spheres +3 to +14 % against −3 to +10 %).
+  spheres +3 to +14 % against −3 to +10 %). Read on the platens before the first crack
+  (2026-12-21, the granite and the sandstone alone), ν is 0.127 and 0.155–0.160, so an
+  out-of-reach ν is aimed there at 0.15: the granite then meets E, σt and σc at point 4
+  (8 simulations: −2.7, +0.2, +1.0 %); aimed at 0.17 it never entered that band and ran
+  its 25.
 - **ν above about 0.18 is not reached**: the gauge's elastic ν rises with kn/ks, 0.150 at
   2.5, 0.198 at 5, 0.224 at 10, 0.233 at 15 (N 13, below any crack), but σc/σt falls
   with kn/ks while N is held below its ceiling, so the higher a rock's σc/σt the lower
