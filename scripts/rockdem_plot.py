@@ -414,11 +414,21 @@ def plot_calibration(d, plt):
     return [save(fig, os.path.join(d, "calibration.png"), plt)]
 
 
+LOWER_BOUND = "a lower bound (stopped before its peak)"
+
+
+def not_peaks(values):
+    """The runs whose peak_passed is 0 (a strength that is a lower bound); False for a 1 and
+    for a study of a build before peak_passed (no column or empty cells)."""
+    return np.array([v in (0.0, "0") for v in values], dtype=bool)
+
+
 def plot_resolution(d, plt):
     r = read_csv(os.path.join(d, "resolution.csv"))
     if not r:
         return []
     tests = np.array(r["test"])
+    lower = not_peaks(r.get("peak_passed", [None] * len(tests)))
     panels = [p for p in rockdem_report.STUDY_PROPERTIES if p[2] in r]
     columns = (len(panels) + 1) // 2
     fig, axes = plt.subplots(2, columns, figsize=(5 * columns, 7.5), squeeze=False)
@@ -431,6 +441,8 @@ def plot_resolution(d, plt):
             continue
         x, y, n = r["particles_across"][m], r[col][m] * scale, r["spheres"][m]
         ax.plot(x, y, "o", color="0.4", ms=4, label="one seed")
+        if col == "peak_stress" and lower[m].any():  # a strength that is only a bound
+            ax.plot(x[lower[m]], y[lower[m]], "^", mfc="none", color="C3", ms=9, label=LOWER_BOUND)
         counts = np.unique(n)
         means = np.array([y[n == c].mean() for c in counts])
         across = np.array([x[n == c].mean() for c in counts])
@@ -466,6 +478,10 @@ def plot_size(d, plt):
                     label="one seed" if x == w[0] else None)
         m = np.array([np.mean(v) for v in means.values()]) * scale
         ax.plot(w, m, "k-", lw=1.5, label="mean over seeds")
+        bound = [(1e3 * float(r["width"]), float(r[col]) * scale) for r in rows
+                 if col == "peak_stress" and r["test"] == test and r.get("peak_passed") == "0"]
+        if bound:  # a strength that is only a bound
+            ax.plot(*zip(*bound), "^", mfc="none", color="C3", ms=9, label=LOWER_BOUND)
         if name in ("σc", "σt"):
             ref = rockdem_report.size_reference_width(means)
             x = np.geomspace(w.min() * 0.9, w.max() * 1.1, 50)

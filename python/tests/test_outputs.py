@@ -298,6 +298,40 @@ def test_the_resolution_study_tabulates_the_seeds_and_reuses_its_runs(results):
     assert rockdem_report.lower_bound_note("young_modulus", rows[:2]) == ""
 
 
+def test_the_study_figures_mark_a_strength_that_is_a_lower_bound(results, tmp_path, monkeypatch):
+    import sys
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import rockdem_plot
+    figures = []
+    monkeypatch.setattr(rockdem_plot, "save", lambda fig, path, plt: figures.append(fig) or path)
+    plt = rockdem_plot.pyplot()
+
+    def marked(fig):  # per panel title: the values drawn as lower bounds
+        out = {}
+        for ax in fig.axes:
+            for line in ax.get_lines():
+                if line.get_label() == rockdem_plot.LOWER_BOUND:
+                    out[ax.get_title()] = sorted(line.get_ydata())
+        return out
+
+    for name, csv_name, plot in (("study", "resolution.csv", rockdem_plot.plot_resolution),
+                                 ("size", "size.csv", rockdem_plot.plot_size)):
+        d = tmp_path / name
+        shutil.copytree(results / name, d)
+        plot(str(d), plt)
+        assert marked(figures.pop()) == {}  # every peak passed
+        with open(d / csv_name, newline="") as f:
+            rows = list(csv.DictReader(f))
+        ucs = next(k for k, r in enumerate(rows) if r["test"] == "ucs")
+        rows[ucs]["peak_passed"] = "0"
+        with open(d / csv_name, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+        plot(str(d), plt)
+        assert marked(figures.pop()) == {"σc (ucs)": [pytest.approx(float(rows[ucs]["peak_stress"]) * 1e-6)]}
+
+
 def test_a_study_run_again_with_other_seeds_keeps_the_runs_it_has(results, tmp_path):
     d = tmp_path / "study"
     shutil.copytree(results / "study", d)
