@@ -556,7 +556,8 @@ int calibrate_command(const CalibrateArgs& a) {
   std::string history_csv =
       "point,simulations,coordination,young_eq,kn_over_ks,tensile_strength_t,cohesion,"
       "friction_angle_deg_b,young_modulus,poisson_ratio,tensile_strength,compressive_strength,"
-      "friction_angle_deg,hoek_brown_m,error,error_on,error_in_tolerances,best_point\n";
+      "friction_angle_deg,hoek_brown_m,error,error_on,error_in_tolerances,best_point,"
+      "poisson_from,poisson_to,poisson_before_first_crack\n";
   MicroParams start = initial_guess(t);
   std::vector<std::string> warnings;
   std::vector<std::uint64_t> compression_seeds;  // of each point's UCS specimens
@@ -655,11 +656,12 @@ int calibrate_command(const CalibrateArgs& a) {
     const Measured& m = s.measured;
     history_csv += fmt::format(
         "{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},"
-        "{:.6g},{:.6g},{},{:.6g},{}\n",
+        "{:.6g},{:.6g},{},{:.6g},{},{:.6g},{:.6g},{:d}\n",
         s.point, s.simulations, s.params.coordination, s.params.young_eq, s.params.kn_over_ks,
         s.params.tensile_strength, s.params.cohesion, s.params.friction_angle_deg, m.young_modulus,
         m.poisson_ratio, m.tensile_strength, m.compressive_strength, m.friction_angle_deg,
-        m.hoek_brown_m, s.error.relative, s.error.on, s.error.scaled, s.best_point);
+        m.hoek_brown_m, s.error.relative, s.error.on, s.error.scaled, s.best_point, m.poisson_from,
+        m.poisson_to, m.poisson_before_first_crack ? 1 : 0);
   });
 
   // The calibrated config: the base with the parameters found (under

@@ -495,8 +495,16 @@ def test_calibration_history_is_machine_readable(results):
                                                              rel=1e-12)
     assert best["gauge_young_modulus"] != pytest.approx(best["young_modulus"], rel=1e-3)
     assert "middle half" in (d / "report.md").read_text()
-    # Each point says where its nu was read.
+    # Each point says where its nu was read, in report.md and in history.csv (fractions of the
+    # target sigma_c), as its UCS's summary.json gives the window.
     assert "% of sigma_c" in (d / "report.md").read_text().split("## Search")[1]
+    for r in rows:
+        with open(d / f"point-{int(r['point']):02d}-ucs" / "summary.json") as f:
+            res = json.load(f)["results"]
+        assert [float(r["poisson_from"]), float(r["poisson_to"])] == pytest.approx(
+            [x / 45e6 for x in res["initial_poisson_fit_range"]], rel=1e-5)
+        assert r["poisson_before_first_crack"] == ("1" if res["initial_poisson_fit_range"][1] ==
+                                                   res["first_crack_stress"] else "0")
     # --check-spheres: the best point's tests again on 400 spheres, beside it in the report.
     assert cal["check_spheres"] == 400
     with open(d / "check-400-ucs" / "summary.json") as f:
