@@ -622,7 +622,8 @@ int calibrate_command(const CalibrateArgs& a) {
   if (t.poisson_out_of_reach())
     warnings.push_back(fmt::format(
         "nu {:.3g} is above what this model's elastic response gives read {} (about {:.2f} "
-        "at the highest kn/ks, where sigma_c has fallen most; bonded spheres stay below 0.25): "
+        "before the first crack, less for a higher sigma_c/sigma_t, which a higher kn/ks "
+        "lowers; bonded spheres stay below 0.25): "
         "nu is aimed at {:.2f} as a secondary target and E, sigma_t, sigma_c decide; "
         "poisson_fit_to = 0.5 reads nu as a lab's tangent at 50 % of sigma_c instead, first "
         "cracks included",
