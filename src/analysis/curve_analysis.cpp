@@ -73,6 +73,16 @@ WindowFit fit_window(const std::vector<Measurement>& s, std::size_t peak_index,
   return f;
 }
 
+// A window that starts at `from` and ends at `to`, before the first crack:
+// from the same start while that leaves 2 % of the strength before the
+// crack, else from 2 % of it while 4 % is left, else none ({0, 0}). In the
+// window's units: fractions of the peak (strength 1) or stresses.
+PeakFractions start_before_crack(double from, double to, double strength) {
+  if (to >= from + 0.02 * strength) return {from, to};
+  if (to >= 0.04 * strength) return {0.02 * strength, to};
+  return {};
+}
+
 }  // namespace
 
 PeakFractions window_before_first_crack(const CurveAnalysis& a, const CurveAnalysisOptions& o) {
@@ -82,9 +92,7 @@ PeakFractions window_before_first_crack(const CurveAnalysis& a, const CurveAnaly
   double to = std::floor(100 * a.first_crack_stress / a.peak_stress) / 100;
   if (to * a.peak_stress >= a.first_crack_stress) to -= 0.01;  // the crack's record outside
   if (to >= o.fit_to) return {};
-  if (to >= o.fit_from + 0.02) return {o.fit_from, to};
-  if (to >= 0.04) return {0.02, to};
-  return {};
+  return start_before_crack(o.fit_from, to, 1.0);
 }
 
 CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalysisOptions& o) {
@@ -180,23 +188,20 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
   }
   if (o.initial_stress_to > 0.0) {
     // Before the first crack when it falls inside the window, by the rule
-    // of window_before_first_crack in stresses (S: the strength the window
-    // was set from): from the same start while that leaves 2 % of S, else
-    // from 2 % of S while 4 % is left, else the whole window, cracks and all.
+    // of window_before_first_crack in stresses (the strength: the one the
+    // window was set from); the whole window, cracks and all, when none.
     a.initial_stress_from = a.fit_stress_from;
     std::size_t end = a.peak_index + 1;  // the records [0, end) it may use
     const double strength = o.fit_strength > 0.0 ? window_scale * o.fit_strength : a.peak_stress;
-    const double crack = a.first_crack_stress;
-    if (o.initial_before_first_crack && first_crack < end && crack <= a.initial_stress_to) {
-      if (crack >= a.fit_stress_from + 0.02 * strength) {
+    if (o.initial_before_first_crack && first_crack < end &&
+        a.first_crack_stress <= a.initial_stress_to)
+      if (const PeakFractions w =
+              start_before_crack(a.fit_stress_from, a.first_crack_stress, strength);
+          w.to > 0.0) {
         end = first_crack;
-        a.initial_stress_to = crack;
-      } else if (crack >= 0.04 * strength) {
-        end = first_crack;
-        a.initial_stress_from = 0.02 * strength;
-        a.initial_stress_to = crack;
+        a.initial_stress_from = w.from;
+        a.initial_stress_to = w.to;
       }
-    }
     e1_initial.clear();
     e3_initial.clear();
     e1_gauge_initial.clear();
