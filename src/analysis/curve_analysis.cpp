@@ -149,9 +149,10 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
                 s, a.peak_index,
                 [&](std::size_t i) { return q(i) >= a.fit_stress_from && q(i) <= a.fit_stress_to; })
           : fit_window(s, a.peak_index, of_peak(o.fit_from, o.fit_to));
-  if (fit.first <= fit.last) {
-    a.cracks_in_fit_window = cracks(fit.last) - cracks(fit.first);
-  }
+  auto cracks_inside = [&](const WindowFit& w) {
+    return w.first <= w.last ? cracks(w.last) - cracks(w.first) : 0;
+  };
+  a.cracks_in_fit_window = cracks_inside(fit);
   a.young_modulus = fit.elastic.young_modulus;
   a.poisson_ratio = fit.elastic.poisson_ratio;
   a.poisson_is_elastic = is_elastic_poisson_ratio(a.poisson_ratio);
@@ -176,16 +177,15 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
   // Crack initiation: the volumetric strain leaves its linear elastic trend
   // (eps_v against q over the start of the loading) by more than the
   // threshold and does not come back before the peak.
-  std::vector<double> qs, ev, e1_initial, e3_initial, e1_gauge_initial;
+  std::vector<double> qs, ev;
   for (std::size_t i = 0; i <= a.peak_index; ++i) {
     const double r = q(i) / a.peak_stress;
     if (r < o.ci_fit_from || r > o.ci_fit_to) continue;
     qs.push_back(q(i));
     ev.push_back(s[i].volumetric_strain);
-    e1_initial.push_back(s[i].axial_strain);
-    e3_initial.push_back(s[i].lateral_strain);
-    e1_gauge_initial.push_back(s[i].gauge_axial_strain);
   }
+  // The initial nu over the same range, or calibration's stress window.
+  WindowFit initial = fit_window(s, a.peak_index, of_peak(o.ci_fit_from, o.ci_fit_to));
   if (o.initial_stress_to > 0.0) {
     // Before the first crack when it falls inside the window, by the rule
     // of window_before_first_crack in stresses (the strength: the one the
@@ -202,24 +202,13 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
         a.initial_stress_from = w.from;
         a.initial_stress_to = w.to;
       }
-    e1_initial.clear();
-    e3_initial.clear();
-    e1_gauge_initial.clear();
-    std::size_t first = SIZE_MAX, last = 0;
-    for (std::size_t i = 0; i < end; ++i) {
-      if (q(i) < a.initial_stress_from || q(i) > a.initial_stress_to) continue;
-      first = std::min(first, i);
-      last = i;
-      e1_initial.push_back(s[i].axial_strain);
-      e3_initial.push_back(s[i].lateral_strain);
-      e1_gauge_initial.push_back(s[i].gauge_axial_strain);
-    }
-    a.cracks_in_initial_window = first <= last ? cracks(last) - cracks(first) : 0;
+    initial = fit_window(s, a.peak_index, [&](std::size_t i) {
+      return i < end && q(i) >= a.initial_stress_from && q(i) <= a.initial_stress_to;
+    });
+    a.cracks_in_initial_window = cracks_inside(initial);
   }
-  a.initial_poisson_ratio = -fit_line(e1_initial, e3_initial).slope;
-  const bool gauged = std::isfinite(a.gauge_young_modulus);  // a valid fit had the gauge's strains
-  a.initial_gauge_poisson_ratio =
-      gauged && e1_initial.size() >= 2 ? -fit_line(e1_gauge_initial, e3_initial).slope : nan;
+  a.initial_poisson_ratio = initial.elastic.poisson_ratio;
+  a.initial_gauge_poisson_ratio = initial.elastic.gauge_poisson_ratio;
   const LineFit trend = fit_line(qs, ev);
   std::size_t ci = a.peak_index;
   if (trend.n >= 2) {
