@@ -66,12 +66,18 @@ constexpr double kElasticPoissonLimit = 0.15;
 // with twice its tolerance (0.144-0.216), 0.18 holds them all; 0.20 did
 // not (0.16-0.24), and the granite and basalt searches ran their budgets.
 constexpr double kGaugePoissonLimit = 0.18;
-// A poisson_fit_to up to this reads nu as an elastic property: each UCS
-// specimen's window ends before its first crack when that falls inside it
-// (the first cracks of the calibration benchmark's 81 specimens came at
-// 0.08-0.33 of their peak; over the whole 10-25 % the granite's best
-// point read nu 5 % above the crack-free value, with 435 cracks in it).
-// Above it, nu is read as a lab's tangent, first cracks included.
+// A poisson_fit_to up to this reads E and nu as elastic properties, both
+// over nu's window, which on each UCS specimen ends before its first crack
+// when that falls inside it (the first cracks of the calibration
+// benchmark's 81 specimens came at 0.08-0.33 of their peak; over the whole
+// 10-25 % the granite's best point read nu 5 % above the crack-free value,
+// with 435 cracks in it). E over 10-50 % of sigma_c held a quarter of the
+// bonds broken (the marble's best point, 2026-12-22: 6 892 cracks, E 49.4
+// GPa against 58.6 before the first crack and 58.9 in tension), and how
+// many broke there depended on the resolution, so that the same
+// parameters read E 12-18 % higher on 10 000 spheres; before the first
+// crack, 2.5 % (docs/calibration_benchmark.md). Above it, E is read over
+// 10-50 % and nu as a lab's tangent, first cracks included.
 constexpr double kElasticPoissonFitTo = 0.3;
 
 struct CalibrateArgs {
@@ -140,7 +146,7 @@ class Simulations {
         "{:.17g} {:.17g} {:.17g} {:.17g} nu-to {:.17g} windows-on-the-weaker-peak{}{}\n",
         t.young_modulus, t.poisson_ratio, t.tensile_strength, t.compressive_strength,
         poisson_fit_to, gauge ? " strain-of-the-gauge" : "",
-        elastic_nu() ? " nu-before-the-first-crack" : "");
+        elastic() ? " E-and-nu-before-the-first-crack" : "");
     const std::string file = (fs::path(out_) / "targets.txt").string();
     const std::string before = read_text_if_any(file);
     stale_ = !before.empty() && before != targets;
@@ -178,13 +184,14 @@ class Simulations {
     std::vector<RunJob> jobs;
     jobs.push_back({a, set, dir + "-tension"});
     jobs.back().set.push_back("test.type=tension");
-    a.fit_stress_from = 0.1 * sc;  // E over the ISRM range of the target strength
+    a.fit_stress_from = 0.1 * sc;  // E over the ISRM range of the target strength ...
     a.fit_stress_to = 0.5 * sc;
-    // nu below crack initiation (about a third of the peak, the paper's
-    // Section 4.1) and before the first crack by default, so that kn/ks is
-    // calibrated on elasticity.
+    // ... unless E and nu are both read below crack initiation (about a
+    // third of the peak, the paper's Section 4.1) and before the first
+    // crack (the default), so that E_eq and kn/ks are calibrated on
+    // elasticity.
     a.initial_stress_to = poisson_fit_to_ * sc;
-    a.initial_before_first_crack = elastic_nu();
+    a.initial_before_first_crack = elastic();
     a.fit_strength = sc;  // a point weaker than the target reads them on its own peak
     jobs.push_back({a, set, dir + "-ucs"});
     jobs.back().set.push_back("test.type=ucs");
@@ -207,12 +214,15 @@ class Simulations {
       }
     const std::vector<RunOutcome> runs = run_all(jobs);
     Measured m = Measured::none();
+    m.young_over_poisson_window = elastic();
     m.tensile_strength = runs[0].analysis.peak_stress;
     // E, nu and sigma_c: the means over the UCS specimens.
     m.young_modulus = m.poisson_ratio = m.compressive_strength = 0.0;
     for (std::size_t k = 1; k < first_triaxial; ++k) {
       const CurveAnalysis& ucs = runs[k].analysis;
-      const double e = gauge_ ? ucs.gauge_young_modulus : ucs.young_modulus;
+      const double e = elastic()
+                           ? (gauge_ ? ucs.initial_gauge_young_modulus : ucs.initial_young_modulus)
+                           : (gauge_ ? ucs.gauge_young_modulus : ucs.young_modulus);
       const double nu = gauge_ ? ucs.initial_gauge_poisson_ratio : ucs.initial_poisson_ratio;
       if (gauge_ && !(std::isfinite(e) && std::isfinite(nu)))
         throw Error(fmt::format(
@@ -287,13 +297,14 @@ class Simulations {
                             overrides_key(todo[i].set));
       write_file_atomically(
           (fs::path(todo[i].dir) / "result.txt").string(),
-          fmt::format(
-              "{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {}\n",
-              o.analysis.peak_stress, o.analysis.young_modulus, o.analysis.poisson_ratio,
-              o.analysis.initial_poisson_ratio, o.analysis.gauge_young_modulus,
-              o.analysis.initial_gauge_poisson_ratio, o.analysis.initial_stress_from,
-              o.analysis.initial_stress_to, o.analysis.first_crack_stress,
-              o.analysis.cracks_in_initial_window));
+          fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {} "
+                      "{:.17g} {:.17g}\n",
+                      o.analysis.peak_stress, o.analysis.young_modulus, o.analysis.poisson_ratio,
+                      o.analysis.initial_poisson_ratio, o.analysis.gauge_young_modulus,
+                      o.analysis.initial_gauge_poisson_ratio, o.analysis.initial_stress_from,
+                      o.analysis.initial_stress_to, o.analysis.first_crack_stress,
+                      o.analysis.cracks_in_initial_window, o.analysis.initial_young_modulus,
+                      o.analysis.initial_gauge_young_modulus));
     });
     if (!failed.empty()) throw Error(failed);
     return out;
@@ -317,9 +328,10 @@ class Simulations {
           !ran_same_config(read_text_if_any((d / "config.toml").string()), config))
         continue;
       // (A result of an older build, without the initial nu, is run again;
-      // without the gauge's E and nu, again when the gauge is read.)
+      // without the gauge's E and nu, again when the gauge is read; without
+      // the E before the first crack, again when that is read.)
       const std::vector<double> v = numbers_in(read_text_if_any((d / "result.txt").string()));
-      if (v.size() < 4 || (gauge_ && v.size() < 6)) continue;
+      if (v.size() < 4 || (gauge_ && v.size() < 6) || (elastic() && v.size() < 12)) continue;
       CurveAnalysis& r = o.analysis;
       r.peak_stress = v[0];
       r.young_modulus = v[1];
@@ -335,6 +347,10 @@ class Simulations {
         r.first_crack_stress = v[8];
         r.cracks_in_initial_window = static_cast<std::size_t>(v[9]);
       }
+      if (v.size() >= 12) {
+        r.initial_young_modulus = v[10];
+        r.initial_gauge_young_modulus = v[11];
+      }
       return true;
     }
     return false;
@@ -345,8 +361,9 @@ class Simulations {
   std::string out_;
   const CalibrationTargets& t_;
   double poisson_fit_to_;
-  // nu is read as an elastic property (before the first crack)
-  bool elastic_nu() const { return poisson_fit_to_ <= kElasticPoissonFitTo; }
+  // E and nu are read as elastic properties (over nu's window, before the
+  // first crack)
+  bool elastic() const { return poisson_fit_to_ <= kElasticPoissonFitTo; }
   bool gauge_;  // E and nu from the gauge's axial strain, not the platens'
   int threads_;
   std::vector<std::uint64_t> compression_seeds_;
@@ -372,11 +389,12 @@ std::string measured(const Measured& m, const CalibrationTargets& t) {
   add("E", m.young_modulus, t.young_modulus, kGPa, " GPa");
   add("nu", m.poisson_ratio, t.poisson_ratio, 1.0, "");
   if (std::isfinite(m.poisson_ratio) && std::isfinite(m.poisson_to))
-    s += fmt::format(" [{:.0f}-{:.0f} % of sigma_c{}]", 100 * m.poisson_from, 100 * m.poisson_to,
-                     m.poisson_before_first_crack ? ", before the first crack"
-                     : m.poisson_window_cracks > 0
-                         ? fmt::format(", {} cracks in it", m.poisson_window_cracks)
-                         : "");
+    s += fmt::format(
+        " [{} over {:.0f}-{:.0f} % of sigma_c{}]", m.young_over_poisson_window ? "E and nu" : "nu",
+        100 * m.poisson_from, 100 * m.poisson_to,
+        m.poisson_before_first_crack  ? ", before the first crack"
+        : m.poisson_window_cracks > 0 ? fmt::format(", {} cracks in it", m.poisson_window_cracks)
+                                      : "");
   add("sigma_t", m.tensile_strength, t.tensile_strength, kMPa, " MPa");
   add("sigma_c", m.compressive_strength, t.compressive_strength, kMPa, " MPa");
   if (t.has_envelope()) {
@@ -483,9 +501,10 @@ int calibrate_command(const CalibrateArgs& a) {
   // next seeds; sigma_c, E and nu are their means.
   t.compression_specimens =
       static_cast<int>(cfg.integer(sec, "compression_specimens", 1, Range::closed(1, 20)));
-  // nu over 10 % to this fraction of the target sigma_c: 0.25 (default)
-  // stays below crack initiation; 0.5 reads it as a lab's tangent at 50 %,
-  // first cracks included.
+  // E and nu over 10 % to this fraction of the target sigma_c: 0.25
+  // (default) stays below crack initiation, and before the first crack;
+  // 0.5 reads nu as a lab's tangent at 50 %, first cracks included (E then
+  // over 10-50 %).
   const double poisson_fit_to = cfg.number(sec, "poisson_fit_to", 0.25, Range::open(0.1, 1.0));
   // E and nu from the axial strain of the middle half (a lab's strain
   // gauges on the specimen) or from the platens' approach (summary.json's
@@ -625,8 +644,8 @@ int calibrate_command(const CalibrateArgs& a) {
         "before the first crack, less for a higher sigma_c/sigma_t, which a higher kn/ks "
         "lowers; bonded spheres stay below 0.25): "
         "nu is aimed at {:.2f} as a secondary target and E, sigma_t, sigma_c decide; "
-        "poisson_fit_to = 0.5 reads nu as a lab's tangent at 50 % of sigma_c instead, first "
-        "cracks included",
+        "poisson_fit_to = 0.5 reads nu as a lab's tangent at 50 % of sigma_c instead (and E "
+        "over 10-50 %), first cracks included",
         t.poisson_ratio, gauge ? "on the middle half" : "from the platens", t.poisson_limit,
         t.poisson_limit));
   for (const auto& w : warnings) fmt::print("warning: {}\n", w);
@@ -742,12 +761,17 @@ int calibrate_command(const CalibrateArgs& a) {
   md += check.spheres > 0 ? "\n|---|---|---|---|---|---|\n" : "\n|---|---|---|---|\n";
   const Measured& g = r.achieved;
   const char* strain_from = gauge ? "middle half" : "platens";
-  const std::string e_name = fmt::format("E (UCS, {}, 10-50 % of sigma_c)", strain_from);
+  // Both over nu's window, before the first crack, unless nu is read as a
+  // lab's tangent (E then over 10-50 %).
+  const bool elastic = poisson_fit_to <= kElasticPoissonFitTo;
+  const char* before = elastic ? ", before the first crack" : "";
+  const std::string e_name = fmt::format("E (UCS, {}, 10-{:.0f} % of sigma_c{})", strain_from,
+                                         100 * (elastic ? poisson_fit_to : 0.5), before);
   const Measured &c = check.mean, &sd = check.sd;
   md += row(e_name.c_str(), t.young_modulus, g.young_modulus, c.young_modulus, sd.young_modulus,
             kGPa, "GPa");
   const std::string nu_name =
-      fmt::format("nu ({}, 10-{:.0f} % of sigma_c)", strain_from, 100 * poisson_fit_to);
+      fmt::format("nu ({}, 10-{:.0f} % of sigma_c{})", strain_from, 100 * poisson_fit_to, before);
   md += row(nu_name.c_str(), t.poisson_ratio, g.poisson_ratio, c.poisson_ratio, sd.poisson_ratio,
             1.0, "");
   md += row("sigma_t", t.tensile_strength, g.tensile_strength, c.tensile_strength,

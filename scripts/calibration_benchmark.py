@@ -218,9 +218,9 @@ def main():
           "", "```sh", "bash scripts/calibration_benchmark.sh   # two rocks at a time, one thread each",
           "```", "",
           "Tolerances: 5 % on E, σt and σc, 10 % on ν. E and ν are read on the middle half of",
-          "the UCS specimen (`strain = \"gauge\"`), E over 10–50 % and ν over 10–25 % of the",
-          "target σc (or of a weaker test's own σc), below crack initiation, ν before the",
-          "specimen's first crack when that falls inside. Differences are to the targets.", ""] + tables(out, rocks, "##")
+          "the UCS specimen (`strain = \"gauge\"`), both over 10–25 % of the target σc (or of",
+          "a weaker test's own σc), below crack initiation and before the specimen's first",
+          "crack when that falls inside. Differences are to the targets.", ""] + tables(out, rocks, "##")
     interior = out.rstrip("/") + "-interior"
     if all(os.path.exists(os.path.join(interior, r, "calibration.json")) for r in rocks):
         md += ["## N counted over the interior", "",

@@ -330,7 +330,7 @@ CurveAnalysis simulate_test(const MicroParams& p, const std::string& test, doubl
 Measured simulate(const MicroParams& p, double sigma_c_target) {
   const CurveAnalysis ucs = simulate_test(p, "ucs", sigma_c_target);
   Measured m = Measured::none();
-  m.young_modulus = ucs.young_modulus;
+  m.young_modulus = ucs.initial_young_modulus;  // both over the window before the first crack
   m.poisson_ratio = ucs.initial_poisson_ratio;
   m.compressive_strength = ucs.peak_stress;
   m.tensile_strength = simulate_test(p, "tension", sigma_c_target).peak_stress;

@@ -22,6 +22,9 @@ struct Synthetic {
   double between = 0.5, after = 3.0;
   double first_crack = 30e6;  // cracks from this deviator on, 1 per 0.1 MPa
   bool dilatant = true;
+  // The cracks' axial strain per Pa of deviator above the first crack, as a
+  // multiple of 1 / E (0: the axial stiffness stays E).
+  double softening = 0.0;
 };
 
 // Compression positive; eps_v = eps1 + 2 eps3 (a prism); 1000 records to the
@@ -39,7 +42,8 @@ std::vector<Measurement> record(const Synthetic& c) {
     const double up = i <= 1000 ? q : kPeak;  // after the peak the strains go on growing
     Measurement m;
     m.step = static_cast<std::uint64_t>(i);
-    m.axial_strain = up / kE + (i > 1000 ? 1e-6 * (i - 1000) : 0.0);
+    m.axial_strain = up / kE + c.softening * std::max(0.0, up - c.first_crack) / kE +
+                     (i > 1000 ? 1e-6 * (i - 1000) : 0.0);
     m.lateral_strain = -kNu * m.axial_strain + extra(up);
     m.volumetric_strain = m.axial_strain + 2 * m.lateral_strain;
     m.axial_stress = q;
@@ -248,6 +252,33 @@ TEST(CurveAnalysis, CalibrationsInitialNuIsReadBeforeTheFirstCrack) {
   EXPECT_NEAR(weak.initial_stress_from, 0.02 * kPeak, 1e-6 * kPeak);
   EXPECT_NEAR(weak.initial_stress_to, 6.1e6, 1e-3);
   EXPECT_NEAR(weak.initial_poisson_ratio, kNu, 1e-9);
+}
+
+TEST(CurveAnalysis, CalibrationsInitialEIsTheModulusBeforeTheFirstCrack) {
+  // A specimen whose cracks soften it from the first one on (20.1 MPa),
+  // inside calibration's nu window of 10-25 % of a 100 MPa target; a gauge
+  // 1.25 times stiffer than the platens.
+  Synthetic c;
+  c.first_crack = c.ci = 20e6;
+  c.softening = 0.5;
+  std::vector<Measurement> s = record(c);
+  for (Measurement& m : s) m.gauge_axial_strain = m.axial_strain / 1.25;
+  CurveAnalysisOptions o;
+  o.fit_stress_from = 0.1 * kPeak;
+  o.fit_stress_to = 0.5 * kPeak;
+  o.initial_stress_to = 0.25 * kPeak;
+  o.fit_strength = kPeak;
+  const CurveAnalysis whole = analyse_curve(s, o);
+  // Over the whole 10-25 %, and over 10-50 %, the cracks' softening.
+  EXPECT_LT(whole.initial_young_modulus, 0.95 * kE);
+  EXPECT_LT(whole.young_modulus, whole.initial_young_modulus);
+  o.initial_before_first_crack = true;
+  const CurveAnalysis before = analyse_curve(s, o);
+  EXPECT_EQ(before.initial_stress_to, before.first_crack_stress);
+  EXPECT_NEAR(before.initial_young_modulus, kE, 1e-6 * kE);
+  EXPECT_NEAR(before.initial_gauge_young_modulus, 1.25 * kE, 1e-6 * kE);
+  EXPECT_NEAR(before.initial_poisson_ratio, kNu, 1e-9);
+  EXPECT_EQ(before.young_modulus, whole.young_modulus);  // the 10-50 % E keeps its window
 }
 
 // A calibration sets its windows from the target strength: nu over 10-25 %

@@ -434,8 +434,8 @@ def test_an_envelope_calibration_run_again_reuses_every_test(results):
     assert first.returncode == 4, first.stdout + first.stderr  # one point: not converged
     assert "(3 run, 0 reused)" in first.stdout
     # peak, E, nu, initial nu, the gauge's E and initial nu, the initial nu's window, the first
-    # crack and the cracks in that window
-    assert len((out / "point-01-triaxial-4MPa" / "result.txt").read_text().split()) == 10
+    # crack, the cracks in that window, and E over it (the platens' and the gauge's)
+    assert len((out / "point-01-triaxial-4MPa" / "result.txt").read_text().split()) == 12
     # The overrides are the key a rerun finds a finished test by; written as earlier builds
     # wrote them, so that their searches are reused too, not silently run again.
     overrides = (out / "point-01-triaxial-4MPa" / "overrides.txt").read_text().splitlines()
@@ -466,8 +466,9 @@ def test_calibration_history_is_machine_readable(results):
     # N never above the specimen's N at the paper's largest interaction range (gamma_int 1.5).
     assert 6.5 < cal["max_coordination"] <= 16
     assert all(float(r["coordination"]) <= cal["max_coordination"] * (1 + 1e-5) for r in rows)
-    # E over 10-50 % and nu over 10-25 % of the target sigma_c (45 MPa), or of a point's own
-    # sigma_c when that is lower: a weak point reads its windows below its own cracking.
+    # The run's E over 10-50 % and nu over 10-25 % of the target sigma_c (45 MPa), or of a
+    # point's own sigma_c when that is lower: a weak point reads its windows below its own
+    # cracking.
     for k in (1, 2):
         with open(d / f"point-{k:02d}-ucs" / "summary.json") as f:
             res = json.load(f)["results"]
@@ -486,21 +487,27 @@ def test_calibration_history_is_machine_readable(results):
         if window[1] == crack:
             assert res["cracks_in_initial_poisson_window"] == 0
     # E and nu are the gauge's (the middle half's axial strain, the default strain = "gauge"),
-    # as the best point's summary.json gives them, not the platens'.
+    # both over nu's window (before the first crack), as the best point's summary.json gives
+    # them, not the platens' nor E over 10-50 %.
     assert cal["strain"] == "gauge"
     with open(d / f"point-{cal['best_point']:02d}-ucs" / "summary.json") as f:
         best = json.load(f)["results"]
-    assert cal["achieved"]["young_modulus"] == pytest.approx(best["gauge_young_modulus"], rel=1e-12)
+    assert cal["achieved"]["young_modulus"] == pytest.approx(best["initial_gauge_young_modulus"],
+                                                             rel=1e-12)
     assert cal["achieved"]["poisson_ratio"] == pytest.approx(best["initial_gauge_poisson_ratio"],
                                                              rel=1e-12)
-    assert best["gauge_young_modulus"] != pytest.approx(best["young_modulus"], rel=1e-3)
-    assert "middle half" in (d / "report.md").read_text()
-    # Each point says where its nu was read, in report.md and in history.csv (fractions of the
-    # target sigma_c), as its UCS's summary.json gives the window.
-    assert "% of sigma_c" in (d / "report.md").read_text().split("## Search")[1]
+    assert best["initial_gauge_young_modulus"] != pytest.approx(best["initial_young_modulus"],
+                                                                rel=1e-3)
+    assert "middle half, 10-25 % of sigma_c, before the first crack" in (d / "report.md").read_text()
+    # Each point says where its E and nu were read, in report.md and in history.csv (fractions
+    # of the target sigma_c), as its UCS's summary.json gives the window, and its E is that
+    # window's.
+    assert "[E and nu over 10-" in (d / "report.md").read_text().split("## Search")[1]
     for r in rows:
         with open(d / f"point-{int(r['point']):02d}-ucs" / "summary.json") as f:
             res = json.load(f)["results"]
+        assert float(r["young_modulus"]) == pytest.approx(res["initial_gauge_young_modulus"],
+                                                          rel=1e-5)
         assert [float(r["poisson_from"]), float(r["poisson_to"])] == pytest.approx(
             [x / 45e6 for x in res["initial_poisson_fit_range"]], rel=1e-5)
         assert r["poisson_before_first_crack"] == ("1" if res["initial_poisson_fit_range"][1] ==
@@ -590,7 +597,7 @@ def test_a_point_on_several_compression_specimens_takes_their_means(tmp_path):
     assert got["compressive_strength"] == pytest.approx(
         np.mean([r["peak_stress"] for r in runs]), rel=1e-12)
     assert got["young_modulus"] == pytest.approx(
-        np.mean([r["gauge_young_modulus"] for r in runs]), rel=1e-12)
+        np.mean([r["initial_gauge_young_modulus"] for r in runs]), rel=1e-12)
     assert got["poisson_ratio"] == pytest.approx(
         np.mean([r["initial_gauge_poisson_ratio"] for r in runs]), rel=1e-12)
     assert "means of its 2 UCS specimens (packing seeds 1, 2)" in (out / "report.md").read_text()

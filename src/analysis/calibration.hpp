@@ -94,6 +94,7 @@ struct Measured {
   double poisson_to = std::numeric_limits<double>::quiet_NaN();
   bool poisson_before_first_crack = false;
   std::size_t poisson_window_cracks = 0;
+  bool young_over_poisson_window = false;  // E read over the same window (else 10-50 %)
   static Measured none();
 };
 

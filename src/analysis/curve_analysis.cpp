@@ -208,6 +208,8 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
     a.cracks_in_initial_window = cracks_inside(initial);
   }
   a.initial_poisson_ratio = initial.elastic.poisson_ratio;
+  a.initial_young_modulus = initial.elastic.young_modulus;
+  a.initial_gauge_young_modulus = initial.elastic.gauge_young_modulus;
   a.initial_gauge_poisson_ratio = initial.elastic.gauge_poisson_ratio;
   const LineFit trend = fit_line(qs, ev);
   std::size_t ci = a.peak_index;

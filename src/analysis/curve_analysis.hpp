@@ -75,6 +75,9 @@ struct CurveAnalysis {
   double young_modulus = 0.0;  // [Pa]
   double poisson_ratio = 0.0;
   double initial_poisson_ratio = 0.0;  // over ci_fit_from..ci_fit_to, before any dilatancy
+  // E over the same window as initial_poisson_ratio (the platens' and the
+  // gauge's): with initial_before_first_crack, calibration's crack-free E.
+  double initial_young_modulus = 0.0, initial_gauge_young_modulus = 0.0;
   // E and nu over the same window with the axial strain of the middle half
   // read on its particles (Measurement::gauge_axial_strain), as an
   // extensometer on the specimen reads it; NaN when the test has no gauge.

@@ -222,10 +222,12 @@ void write_curve_analysis(JsonWriter& w, const CurveAnalysis& a, const CurveAnal
   w.field("young_modulus", measured(a.young_modulus));
   w.field("poisson_ratio", measured(a.poisson_ratio));
   flag("poisson_ratio_is_elastic", a.poisson_is_elastic, a.poisson_ratio);
+  w.field("initial_young_modulus", measured(a.initial_young_modulus));
   w.field("initial_poisson_ratio", measured(a.initial_poisson_ratio));
   w.field("gauge_young_modulus", measured(a.gauge_young_modulus));
   w.field("gauge_poisson_ratio", measured(a.gauge_poisson_ratio));
   flag("gauge_poisson_ratio_is_elastic", a.gauge_poisson_is_elastic, a.gauge_poisson_ratio);
+  w.field("initial_gauge_young_modulus", measured(a.initial_gauge_young_modulus));
   w.field("initial_gauge_poisson_ratio", measured(a.initial_gauge_poisson_ratio));
   // Fractions of the peak, or the stresses [Pa] used when a stress range
   // was given (scaled to a peak below fit_strength), with the initial nu's.
