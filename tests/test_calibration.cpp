@@ -228,6 +228,15 @@ TEST(Calibration, ANuWhoseToleranceReachesTheLimitIsATargetLikeTheOthers) {
   EXPECT_EQ(t.aimed_poisson_ratio(), 0.20);
   t.poisson_ratio = 0.212;  // 0.1908 at its lower edge: out of reach
   EXPECT_TRUE(t.poisson_out_of_reach());
+  // A band whose edge is the limit reaches it, whatever the rounding of
+  // the edge (the sandstone of the calibration benchmark: 0.20 and 0.18).
+  t.poisson_limit = 0.18;
+  t.poisson_ratio = 0.20;
+  EXPECT_GT(t.poisson_ratio * (1.0 - t.poisson_tolerance), 0.18);  // in doubles
+  EXPECT_FALSE(t.poisson_out_of_reach());
+  t.poisson_ratio = 0.2001;
+  EXPECT_TRUE(t.poisson_out_of_reach());
+  t.poisson_limit = 0.19;
   t.poisson_ratio = 0.20;
   const CalibrationResult r = calibrate(t, initial_guess(t), bounded_nu);
   EXPECT_TRUE(r.converged) << describe(r, t);

@@ -54,8 +54,11 @@ struct CalibrationTargets {
   // pairs). `rockdem calibrate` measures it on the run's packing.
   double max_coordination = 16.0;
 
+  // (A band whose edge is the limit reaches it: 0.20 (1 - 0.1) is
+  // 0.18000000000000002 in doubles, not above 0.18.)
   bool poisson_out_of_reach() const {
-    return poisson_limit > 0 && poisson_ratio * (1.0 - poisson_tolerance) > poisson_limit;
+    return poisson_limit > 0 &&
+           poisson_ratio * (1.0 - poisson_tolerance) > poisson_limit * (1.0 + 1e-12);
   }
   double aimed_poisson_ratio() const {
     return poisson_out_of_reach() ? poisson_limit : poisson_ratio;
