@@ -65,6 +65,7 @@ constexpr double kElasticPoissonLimit = 0.15;
 // 2026-12-17 had 0.198 at kn/ks 5.0 with sigma_c/sigma_t 9.3). Aimed at
 // with twice its tolerance (0.144-0.216), 0.18 holds them all; 0.20 did
 // not (0.16-0.24), and the granite and basalt searches ran their budgets.
+// (With E read before the first crack too, 2026-12-22: 0.153-0.191.)
 constexpr double kGaugePoissonLimit = 0.18;
 // A poisson_fit_to up to this reads E and nu as elastic properties, both
 // over nu's window, which on each UCS specimen ends before its first crack
@@ -74,10 +75,11 @@ constexpr double kGaugePoissonLimit = 0.18;
 // with 435 cracks in it). E over 10-50 % of sigma_c held a quarter of the
 // bonds broken (the marble's best point, 2026-12-22: 6 892 cracks, E 49.4
 // GPa against 58.6 before the first crack and 58.9 in tension), and how
-// many broke there depended on the resolution, so that the same
-// parameters read E 12-18 % higher on 10 000 spheres; before the first
-// crack, 2.5 % (docs/calibration_benchmark.md). Above it, E is read over
-// 10-50 % and nu as a lab's tangent, first cracks included.
+// many broke there depends on the resolution: with the same parameters E
+// over 10-50 % moves by -1.6 to +20 % from 4 000 to 10 000 spheres, before
+// the first crack by -3.3 to +2.2 % (docs/calibration_benchmark.md,
+// 2026-12-22). Above it, E is read over 10-50 % and nu as a lab's tangent,
+// first cracks included.
 constexpr double kElasticPoissonFitTo = 0.3;
 
 struct CalibrateArgs {

@@ -28,28 +28,46 @@ def source(rock):
     return " ".join(words)
 
 
-NOTES = """What the benchmark shows (2026-12-21, this machine; E and ν read on the middle
-half of the UCS specimen, `strain = "gauge"`, the default since 2026-12-17; ν before
-each specimen's first crack, since 2026-12-21):
+NOTES = """What the benchmark shows (2026-12-22, this machine; E and ν read on the middle
+half of the UCS specimen, `strain = "gauge"`, the default since 2026-12-17; both before
+each specimen's first crack, since 2026-12-22 for E and 2026-12-21 for ν):
 
-- **E, σt and σc are met within 5 % for every rock** (at most 4.9 %) in both tables, in 2
-  to 20 simulations (1 to 10 points) and 0 to 4 minutes of test time, from the paper's
+- **E, σt and σc are met within 5 % for every rock** (at most 4.8 %) in both tables, in 6
+  to 20 simulations (3 to 10 points) and 2 to 7 minutes of test time (11 for the
+  interior basalt, which shared the machine with a lint run), from the paper's
   first guess (N from σc/σt), and N never above the specimen's N at γint = 1.5 (Section
   2.2: 1 + Rmin/Rmax; 13.21 on these 4 000-sphere specimens, printed as "N at most").
-- **The sandstone converges on all four targets** (8 simulations: E −0.4 %, ν 0.182
-  −9.2 %, σt +1.0 %, σc −1.2 %; over the interior 10 simulations, ν −9.9 %).
-- **ν is read before the first crack.** The first bonds of the 81 UCS specimens here
-  break at 0.08–0.33 of their peak, mostly inside the 10–25 % window; every point's window
-  ended before its specimen's first crack where that fell inside (at 12–25 % of σc; no
-  point needed the 2 % fallback) and lay below it elsewhere, so no ν here was read on a
-  cracked specimen, and each point's line in report.md says where
-  (`[10-16 % of sigma_c, before the first crack]`). That ν is
-  a property of the bonded rock: on 10 000 spheres the same parameters give it within
-  +0.2 to +1.5 % of the 4 000-sphere value in all ten searches (read over 10–25 % with the
-  first cracks, the tables of 2026-12-17 had −4.9 to +1.1 %). On each best point's own
-  specimen it is 0 to 5 % below what the whole 10–25 % read with its cracks: the granite
-  −4.6 and −5.0 % (435 and 457 bonds broken in that window), the basalt −1.7 and −0.7 %,
-  the others (1 to 44 cracks there) within 0.2 %.
+- **The sandstone converges on all four targets** (16 simulations: E −0.1 %, ν 0.186
+  −6.9 %, σt +1.9 %, σc −3.2 %; over the interior 12 simulations, ν 0.191 −4.7 %), and
+  over the interior **it holds on 10 000 spheres on all four** (E +1.5 %, ν −3.8 %, σt
+  +0.3 %, σc +2.6 % against the targets), as the limestone does on E, σt and σc (+2.2,
+  +2.2, +1.8 %). Its ν of 0.20 ± 10 % reaches down to the model's 0.18 exactly; until
+  2026-12-22 the rounding of 0.20 × 0.9 in doubles (0.18000000000000002) made it "out of
+  reach", aimed at 0.18 ± 20 %, and the search stopped at ν 0.179 (−10.6 %) once the
+  other three were met; the tables of 2026-12-21 had it converge by the luck of 0.182.
+- **E is read before the first crack too.** Over the lab's 10–50 % of σc the best points'
+  specimens had 1 175–10 554 bonds broken (5 to 40 % of their 23 400–26 400), and E there is 1.4 %
+  (limestone) to 25 % (granite, interior) below the crack-free E of the same specimen
+  (over all: sandstone 19.7 against 20.0 GPa, limestone 29.0 / 29.4, marble 47.3 / 51.9,
+  granite 56.2 / 69.2, basalt 63.1 / 75.0; that crack-free E is the tension test's: the
+  marble's point of 2026-12-22, 58.6 before the first crack, 58.9 in tension). How many
+  bonds break there depends on the resolution, so that E read over 10–50 % moves by −1.6
+  to +20 % from 4 000 to 10 000 spheres with the same parameters (the basalt over the
+  interior: 58.6 → 70.4 GPa; the tables of 2026-12-21: −1.7 to +17.6 %); before the first
+  crack it moves by −3.3 to +2.2 % (the "E vs 4 000" columns: the same N over all
+  particles makes the coarser specimen's interior more bonded, so E falls 1.9–3.3 % on
+  10 000 spheres; over the interior it rises 2.1–2.2 %, as the elastic scan of
+  docs/resolution.md has it). Every E on 10 000 spheres is within −3.9 to +5.4 % of its
+  target (the tables of 2026-12-21: −3.2 to +11.8 %).
+- **ν is read before the first crack.** The first bonds of the 60 UCS specimens of the
+  searches break at 12–25 % of the target σc (0.08–0.33 of their own peak), inside the
+  10–25 % window in 54 of them; every point's window ended before
+  its specimen's first crack where that fell inside (each point's line in report.md says
+  where: `[E and nu over 10-16 % of sigma_c, before the first crack]`), so no E or ν
+  here was read on a cracked specimen. That ν is a property of the bonded rock: on
+  10 000 spheres the same parameters give it within +0.2 to +1.5 % of the 4 000-sphere
+  value in all ten searches (read over 10–25 % with the first cracks, the tables of
+  2026-12-17 had −4.9 to +1.1 %).
 - **Why the gauge.** The platens' approach includes the compliance of the platen
   contacts: on 4 000 spheres at N 13 it reads E and ν both 14–19 % below the middle half
   (kn/ks 2.5–15; docs/resolution.md measures the same at every resolution, and the
@@ -65,8 +83,8 @@ each specimen's first crack, since 2026-12-21):
 - **ν above about 0.18 is not reached**: the gauge's elastic ν rises with kn/ks, 0.150 at
   2.5, 0.198 at 5, 0.224 at 10, 0.233 at 15 (N 13, below any crack), but σc/σt falls
   with kn/ks while N is held below its ceiling, so the higher a rock's σc/σt the lower
-  the ν it can have: the best points here reach 0.180–0.182 at σc/σt 10, 0.162–0.179 at
-  12, 0.174–0.178 at 14.3, 0.150–0.154 at 18.7 and 0.158–0.159 at 21.5. A target whose
+  the ν it can have: the best points here reach 0.186–0.191 at σc/σt 10, 0.164–0.177 at
+  12, 0.166–0.177 at 14.3, 0.159–0.165 at 18.7 and 0.153–0.163 at 21.5. A target whose
   tolerance band lies wholly above 0.18 (the four ν of 0.25–0.27 here) is aimed at 0.18
   as a secondary target (twice its tolerance, 0.144–0.216), said so up front, and the
   search stops once the other three are met. The limit was 0.20 before (from the scan
@@ -80,29 +98,27 @@ each specimen's first crack, since 2026-12-21):
   point far below it reads them on its own σc (scaled by its σc / the target's), so
   that its ν too comes from below its own cracking (2026-12-16's granite point 2, kn/ks
   4.0, σc 105 MPa against 200, read 0.27 inside its cracking on the target's windows).
-- **On 10 000 spheres, N over all particles**, the same parameters keep E (−3.2 to
-  +9.2 % against the targets), ν (+0.2 to +0.9 % of the 4 000-sphere value) and σt (−5.7
-  to +2.4 %), but σc falls by 6 to 34 %: the same N over all particles is a different
+- **On 10 000 spheres, N over all particles**, the same parameters keep E (−3.9 to −0.6 %
+  against the targets), ν (+0.2 to +1.0 % of the 4 000-sphere value) and σt (−2.5 to
+  +2.1 %), but σc falls by 6 to 19 %: the same N over all particles is a different
   rock at another resolution — a coarser specimen has more of its particles near the
   surface, where they have fewer bonds, so its interior has more (docs/resolution.md).
-- **Counted over the interior** (the second tables) the sandstone converges again (10
-  simulations) and holds on 10 000 spheres on E, ν and σc (E +3.3 %, ν −9.7 %, σc +0.4 %;
-  σt +5.1 %, just outside its 5 %); σt moves +1.4 to +5.4 % from 4 000 to 10 000 spheres (−0.8 to
-  −1.6 % over all), σc +3.1 to −21 % (mean of the magnitudes 12.5 % against 18.3 % over
-  all), E +3 to +18 %.
+- **Counted over the interior** (the second tables) the sandstone and the limestone
+  hold on 10 000 spheres (above); σt moves +1.6 to +2.3 % from 4 000 to 10 000 spheres
+  (−1.4 to −0.1 % over all), E +2.1 to +2.2 %, ν +1.0 to +1.5 %, σc +4.3 to −28 %.
 - **What is left of σc's change is mostly the failure mode of one specimen.** A UCS of
   this model fails either at its first macroscopic failure or that failure is arrested
   and it reloads to a second one, 10–30 % stronger and at a larger strain
-  (docs/resolution.md, docs/loading_rate.md). In nine of the ten pairs here the
-  10 000-sphere check peaks at 8–41 % less strain than the 4 000-sphere best point, and
-  all nine are 2.5–31 % weaker (granite, over all: 191.3 MPa at 0.37 % against 132.1 at
-  0.28 %); the one pair that peaks at the same strain (the sandstone, interior: 0.323
-  and 0.330 %) agrees to 3.1 % (2026-12-17's tables: nine of ten at 15–33 % less strain,
-  the tenth to 0.7 %). A search on one specimen picks parameters whose
+  (docs/resolution.md, docs/loading_rate.md). In eight of the ten pairs here the
+  10 000-sphere check peaks at 13–42 % less strain than the 4 000-sphere best point, and
+  all eight are 8–28 % weaker (the basalt, interior: 263.1 MPa at 0.62 % against 189.5
+  at 0.36 %); the two pairs that peak at the same strain (the sandstone and the
+  limestone, interior: 2.3 and 2.4 % apart) agree to 0.0 and 4.3 % (2026-12-21's
+  tables: nine of ten at 8–41 % less strain, the tenth to 3.1 %). A search on one specimen picks parameters whose
   specimen reached the target, in whichever mode, and a later failure is more often
   the one that reaches it; a result for other specimens needs σc over several seeds:
   `rockdem calibrate ... --check-seeds 1,2,3` (since 2026-12-21) reruns the result on
-  the packings of those seeds and gives their mean. Measured with ν over 10–25 % (before
+  the packings of those seeds and gives their mean. Measured with E over 10–50 % and ν over 10–25 % (before
   2026-12-21's evening, as the bullets below), the granite's interior search again with it (the same ten simulations, `--threads 1
   --set specimen.count=4000 --set specimen.coordination_of=interior --check-spheres
   10000 --check-seeds 1,2,3`, 8 min on the two cores): σc 169.5, 189.2 and 172.0 MPa on the three
@@ -110,7 +126,7 @@ each specimen's first crack, since 2026-12-21):
   (−11.6 %), E 73.0 ± 1.1 GPa (+5.8 %), σt 9.50 ± 0.04 MPa (+2.1 %): the search's
   point reached 200 MPa in the reload mode (209 MPa at 0.41 %), which the rock its
   parameters make reaches in one specimen of three.
-- **Each point on two UCS specimens** (ν over 10–25 %; `compression_specimens = 2` in the targets, the
+- **Each point on two UCS specimens** (E over 10–50 %, ν over 10–25 %; `compression_specimens = 2` in the targets, the
   same command otherwise; 14 min): every point's σc, E and ν are the means of the base
   packing and the next seed's, three tests a point, eight points in 25 simulations. Not
   converged: the best, point 5, is E −3.5 %, σt +0.1 %, σc 189.9 MPa (−5.1 %; its two
@@ -122,7 +138,7 @@ each specimen's first crack, since 2026-12-21):
   parameters (points 5 to 8, c 231–331 MPa at the same N: 166–217 MPa, not in the order
   of c). A search that meets σc within 5 % on the mean of more specimens needs more
   than 25 simulations.
-- **With the envelope target, on the gauge** (ν over 10–25 %, ν aimed at 0.20; `rockdem calibrate
+- **With the envelope target, on the gauge** (E over 10–50 %, ν over 10–25 %, ν aimed at 0.20; `rockdem calibrate
   examples/calibrate-granite.toml --threads 1 --set specimen.count=4000`: Hoek–Brown m = 28
   over σ3 = 0, 10, 30 MPa, four tests a point, N over all), every target but ν is met at
   point 10, simulation 40 (20 min of tests): E −2.0 %, σt −0.7 %, σc +3.5 %, m 26.3
