@@ -81,6 +81,10 @@ constexpr double kGaugePoissonLimit = 0.18;
 // 2026-12-22). Above it, E is read over 10-50 % and nu as a lab's tangent,
 // first cracks included.
 constexpr double kElasticPoissonFitTo = 0.3;
+// Whether E and nu are so read (before the first crack) for this poisson_fit_to.
+bool reads_elastic(double poisson_fit_to) {
+  return poisson_fit_to <= kElasticPoissonFitTo;
+}
 
 struct CalibrateArgs {
   std::string targets;
@@ -365,7 +369,7 @@ class Simulations {
   double poisson_fit_to_;
   // E and nu are read as elastic properties (over nu's window, before the
   // first crack)
-  bool elastic() const { return poisson_fit_to_ <= kElasticPoissonFitTo; }
+  bool elastic() const { return reads_elastic(poisson_fit_to_); }
   bool gauge_;  // E and nu from the gauge's axial strain, not the platens'
   int threads_;
   std::vector<std::uint64_t> compression_seeds_;
@@ -516,7 +520,7 @@ int calibrate_command(const CalibrateArgs& a) {
     throw Error(fmt::format("{}: strain = \"{}\": use \"gauge\" or \"platens\"",
                             cfg.where(sec, "strain"), strain));
   const bool gauge = strain == "gauge";
-  if (poisson_fit_to <= kElasticPoissonFitTo)
+  if (reads_elastic(poisson_fit_to))
     t.poisson_limit = gauge ? kGaugePoissonLimit : kElasticPoissonLimit;
   cfg.reject_unknown();
   if (a.without_envelope) {
@@ -765,7 +769,7 @@ int calibrate_command(const CalibrateArgs& a) {
   const char* strain_from = gauge ? "middle half" : "platens";
   // Both over nu's window, before the first crack, unless nu is read as a
   // lab's tangent (E then over 10-50 %).
-  const bool elastic = poisson_fit_to <= kElasticPoissonFitTo;
+  const bool elastic = reads_elastic(poisson_fit_to);
   const char* before = elastic ? ", before the first crack" : "";
   const std::string e_name = fmt::format("E (UCS, {}, 10-{:.0f} % of sigma_c{})", strain_from,
                                          100 * (elastic ? poisson_fit_to : 0.5), before);

@@ -38,8 +38,8 @@ struct CurveAnalysisOptions {
   // initiation, whether or not the test reached its peak).
   double initial_stress_to = 0.0;
   // With initial_stress_to: when the test's first crack falls inside that
-  // window, read the initial nu before it (window_before_first_crack's
-  // rule, in stresses), so that it is elastic (calibration's kn/ks).
+  // window, read the initial E and nu before it (window_before_first_crack's
+  // rule, in stresses), so that they are elastic (calibration's E_eq, kn/ks).
   bool initial_before_first_crack = false;
   // When > 0: the strength the stress windows above were set from (a
   // calibration's target sigma_c). A test whose own peak is lower reads
