@@ -118,7 +118,13 @@ each specimen's first crack, since 2026-12-22 for E and 2026-12-21 for ν):
   specimen reached the target, in whichever mode, and a later failure is more often
   the one that reaches it; a result for other specimens needs σc over several seeds:
   `rockdem calibrate ... --check-seeds 1,2,3` (since 2026-12-21) reruns the result on
-  the packings of those seeds and gives their mean. Measured with E over 10–50 % and ν over 10–25 % (before
+  the packings of those seeds and gives their mean: the granite's interior search with
+  it (2026-12-22, the same ten simulations reused, `--check-seeds 1,2,3`, 6 min) gives σc
+  150.9, 164.4 and 152.2 MPa on the three 10 000-sphere packings (peaks at 0.34–0.47 %
+  strain against the search point's 0.54 %), mean 155.8 ± 7.5 MPa (−22.1 %), with E
+  70.5 ± 0.5 GPa (+2.1 %) and σt 9.41 ± 0.03 MPa (+1.1 %): E and σt hold on every
+  packing, σc of the rock these parameters make is about 156 MPa at 10 000 spheres, and
+  the search's specimen reached 200 MPa in its reload mode. Measured with E over 10–50 % and ν over 10–25 % (before
   2026-12-21's evening, as the bullets below), the granite's interior search again with it (the same ten simulations, `--threads 1
   --set specimen.count=4000 --set specimen.coordination_of=interior --check-spheres
   10000 --check-seeds 1,2,3`, 8 min on the two cores): σc 169.5, 189.2 and 172.0 MPa on the three
