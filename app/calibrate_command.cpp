@@ -81,6 +81,8 @@ constexpr double kGaugePoissonLimit = 0.18;
 // 2026-12-22). Above it, E is read over 10-50 % and nu as a lab's tangent,
 // first cracks included.
 constexpr double kElasticPoissonFitTo = 0.3;
+// Otherwise E over the ISRM range, 10 % to this fraction of the target sigma_c.
+constexpr double kModulusFitTo = 0.5;
 // Whether E and nu are so read (before the first crack) for this poisson_fit_to.
 bool reads_elastic(double poisson_fit_to) {
   return poisson_fit_to <= kElasticPoissonFitTo;
@@ -191,7 +193,7 @@ class Simulations {
     jobs.push_back({a, set, dir + "-tension"});
     jobs.back().set.push_back("test.type=tension");
     a.fit_stress_from = 0.1 * sc;  // E over the ISRM range of the target strength ...
-    a.fit_stress_to = 0.5 * sc;
+    a.fit_stress_to = kModulusFitTo * sc;
     // ... unless E and nu are both read below crack initiation (about a
     // third of the peak, the paper's Section 4.1) and before the first
     // crack (the default), so that E_eq and kn/ks are calibrated on
@@ -772,7 +774,7 @@ int calibrate_command(const CalibrateArgs& a) {
   const bool elastic = reads_elastic(poisson_fit_to);
   const char* before = elastic ? ", before the first crack" : "";
   const std::string e_name = fmt::format("E (UCS, {}, 10-{:.0f} % of sigma_c{})", strain_from,
-                                         100 * (elastic ? poisson_fit_to : 0.5), before);
+                                         100 * (elastic ? poisson_fit_to : kModulusFitTo), before);
   const Measured &c = check.mean, &sd = check.sd;
   md += row(e_name.c_str(), t.young_modulus, g.young_modulus, c.young_modulus, sd.young_modulus,
             kGPa, "GPa");

@@ -184,9 +184,11 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
     qs.push_back(q(i));
     ev.push_back(s[i].volumetric_strain);
   }
-  // The initial nu over the same range, or calibration's stress window.
-  WindowFit initial = fit_window(s, a.peak_index, of_peak(o.ci_fit_from, o.ci_fit_to));
-  if (o.initial_stress_to > 0.0) {
+  // The initial E and nu over the same range, or calibration's stress window.
+  WindowFit initial;
+  if (o.initial_stress_to <= 0.0) {
+    initial = fit_window(s, a.peak_index, of_peak(o.ci_fit_from, o.ci_fit_to));
+  } else {
     // Before the first crack when it falls inside the window, by the rule
     // of window_before_first_crack in stresses (the strength: the one the
     // window was set from); the whole window, cracks and all, when none.
