@@ -55,9 +55,13 @@ static_assert(kBlock % kPackWidth == 0);
 // and the two arms (torques -arm_i m on i, -arm_j m on j; both arms lie
 // along n because the contact point is on the line of centres).
 struct BlockScratch {
+  // The separations (physics/pair_kinematics.hpp) of the packs' slots.
+  alignas(64) double dx[kBlock], dy[kBlock], dz[kBlock];
+  alignas(64) double dvx[kBlock], dvy[kBlock], dvz[kBlock];
+  alignas(64) double inv_d[kBlock], inv_prev[kBlock];
+  // The kinematics and trial shear force of every slot.
   alignas(64) double dist[kBlock];
   alignas(64) double nx[kBlock], ny[kBlock], nz[kBlock];
-  alignas(64) double cx[kBlock], cy[kBlock], cz[kBlock];
   alignas(64) double fx[kBlock], fy[kBlock], fz[kBlock];  // trial shear force on j
   alignas(64) double kn[kBlock];
   alignas(64) double ra[kBlock], rb[kBlock];  // radii of i and j (the packs' slots only)
@@ -120,17 +124,16 @@ ROCKDEM_INLINE void prefetch_slot_state(const InteractionStore& s, std::size_t k
 // the kinematics are inlined here.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-// The vector pass over a block runs in two loops over its packs: first the
-// kinematics and trial shear force (Eq. 5) of every pack into the scratch,
-// then the law's common cases from it. One loop's body (some 850
-// instructions a pack) left the core little room to overlap one pack's
-// chain of square roots and divisions with the next pack's work; the two
-// loops take about 2 % less of the bench step (bench/RESULTS.md), the
-// chain inside the kinematics is what remains.
+// The vector pass over a block runs in three loops over its packs: the
+// separations (the square roots and divisions), then the rest of the
+// kinematics and the trial shear force (Eq. 5), then the law's common
+// cases. Each loop's body is short enough for the core to overlap the
+// long-latency chain of several packs; in one loop (some 850 instructions
+// a pack) each pack's chain of square roots and divisions held up the rest
+// (bench/RESULTS.md).
 template <bool kPrefetch>
-ROCKDEM_INLINE void kinematics_packs(const ParticleStore& p, const InteractionStore& s,
-                                     const LawConstants& law, double dt, std::size_t begin,
-                                     std::size_t end, BlockScratch& out) {
+ROCKDEM_INLINE void separation_packs(const ParticleStore& p, const InteractionStore& s, double dt,
+                                     std::size_t begin, std::size_t end, BlockScratch& out) {
   const std::uint32_t* ii = s.i.data();
   const std::uint32_t* jj = s.j.data();
   const double* rad = p.radius.data();
@@ -152,25 +155,52 @@ ROCKDEM_INLINE void kinematics_packs(const ParticleStore& p, const InteractionSt
       }
       if (k + kStreamAhead < s.size()) prefetch_slot_state(s, k + kStreamAhead);
     }
+    const PairSeparationT<Pack> sep =
+        pair_separation<Pack>(gather3(p.pos.data(), a), gather3(p.pos.data(), b),
+                              gather3(p.vel.data(), a), gather3(p.vel.data(), b), dt);
+    sep.d.x.copy_to(out.dx + q, aligned);
+    sep.d.y.copy_to(out.dy + q, aligned);
+    sep.d.z.copy_to(out.dz + q, aligned);
+    sep.dv.x.copy_to(out.dvx + q, aligned);
+    sep.dv.y.copy_to(out.dvy + q, aligned);
+    sep.dv.z.copy_to(out.dvz + q, aligned);
+    sep.distance.copy_to(out.dist + q, aligned);
+    sep.inv_d.copy_to(out.inv_d + q, aligned);
+    sep.inv_prev.copy_to(out.inv_prev + q, aligned);
+  }
+}
+
+ROCKDEM_INLINE void kinematics_packs(const ParticleStore& p, const InteractionStore& s,
+                                     const LawConstants& law, double dt, std::size_t begin,
+                                     std::size_t end, BlockScratch& out) {
+  const std::uint32_t* ii = s.i.data();
+  const std::uint32_t* jj = s.j.data();
+  const double* rad = p.radius.data();
+  constexpr auto aligned = stdx::element_aligned;
+  for (std::size_t k = begin; k < end; k += kPackWidth) {
+    const std::size_t q = k - begin;
+    const std::uint32_t* a = ii + k;
+    const std::uint32_t* b = jj + k;
+    const PairSeparationT<Pack> sep{
+        {Pack(out.dx + q, aligned), Pack(out.dy + q, aligned), Pack(out.dz + q, aligned)},
+        {Pack(out.dvx + q, aligned), Pack(out.dvy + q, aligned), Pack(out.dvz + q, aligned)},
+        Pack(out.dist + q, aligned),
+        Pack(out.inv_d + q, aligned),
+        Pack(out.inv_prev + q, aligned)};
     const Pack ra = gather1(rad, a);
     const Pack rb = gather1(rad, b);
     const Vec3T<Pack> fs_old{Pack(&s.shear_x[k], aligned), Pack(&s.shear_y[k], aligned),
                              Pack(&s.shear_z[k], aligned)};
-    const PairKinematicsT<Pack> kin = pair_kinematics<Pack>(
-        gather3(p.pos.data(), a), gather3(p.pos.data(), b), ra, rb, gather3(p.vel.data(), a),
-        gather3(p.vel.data(), b), gather3(p.angvel.data(), a), gather3(p.angvel.data(), b), dt,
-        law.contact_point_arms);
+    const PairKinematicsT<Pack> kin =
+        pair_kinematics<Pack>(sep, ra, rb, gather3(p.angvel.data(), a), gather3(p.angvel.data(), b),
+                              dt, law.contact_point_arms);
     const Pack kn = law.normal_stiffness(ra, rb);
     const Vec3T<Pack> fs = trial_shear<Pack>(law, kin, kn, fs_old);
     ra.copy_to(out.ra + q, aligned);
     rb.copy_to(out.rb + q, aligned);
-    kin.distance.copy_to(out.dist + q, aligned);
     kin.normal.x.copy_to(out.nx + q, aligned);
     kin.normal.y.copy_to(out.ny + q, aligned);
     kin.normal.z.copy_to(out.nz + q, aligned);
-    kin.contact_point.x.copy_to(out.cx + q, aligned);
-    kin.contact_point.y.copy_to(out.cy + q, aligned);
-    kin.contact_point.z.copy_to(out.cz + q, aligned);
     fs.x.copy_to(out.fx + q, aligned);
     fs.y.copy_to(out.fy + q, aligned);
     fs.z.copy_to(out.fz + q, aligned);
@@ -261,7 +291,8 @@ void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants
                  std::size_t begin, std::size_t end, BlockScratch& out) {
   out.todo_count = 0;
   const std::size_t packs_end = begin + (end - begin) / kPackWidth * kPackWidth;
-  kinematics_packs<kPrefetch>(p, s, law, dt, begin, packs_end, out);
+  separation_packs<kPrefetch>(p, s, dt, begin, packs_end, out);
+  kinematics_packs(p, s, law, dt, begin, packs_end, out);
   common_case_packs(s, law, begin, packs_end, out);
   const std::uint32_t* ii = s.i.data();
   const std::uint32_t* jj = s.j.data();
@@ -279,9 +310,6 @@ void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants
     out.nx[q] = kin.normal.x;
     out.ny[q] = kin.normal.y;
     out.nz[q] = kin.normal.z;
-    out.cx[q] = kin.contact_point.x;
-    out.cy[q] = kin.contact_point.y;
-    out.cz[q] = kin.contact_point.z;
     out.fx[q] = fs.x;
     out.fy[q] = fs.y;
     out.fz[q] = fs.z;
@@ -301,7 +329,6 @@ void scalar_pass(const ParticleStore& p, InteractionStore& pairs, const LawConst
     const std::uint32_t a = pairs.i[k], b = pairs.j[k];
     PairState s = pairs.state(k);
     const double ra = p.radius[a], rb = p.radius[b];
-    const Vec3 c{in.cx[q], in.cy[q], in.cz[q]};
     if (s.kind == InteractionKind::kNone) {
       // A neighbour within the skin: does it touch yet? (gamma_int = 1
       // after the first step, Section 2.2.) A new contact, also one where a
@@ -332,7 +359,9 @@ void scalar_pass(const ParticleStore& p, InteractionStore& pairs, const LawConst
     const Vec3 m = cross(n, f);
     const double la = 0.5 * (in.dist[q] + ra - rb);  // arm of a; b's is D - la
     in.set_output(q, f, m, la, in.dist[q] - la);
-    if (ev != PairEvent::kNone) events.push_back({static_cast<std::uint32_t>(k), ev, n, c});
+    if (ev != PairEvent::kNone)
+      events.push_back({static_cast<std::uint32_t>(k), ev, n,
+                        contact_point<double>(p.pos[a], n, in.dist[q], ra, rb)});
   }
 }
 

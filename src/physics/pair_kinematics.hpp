@@ -14,16 +14,47 @@ struct PairKinematicsT {
   Vec3T<T> normal;           // unit vector from a to b
   Vec3T<T> previous_normal;  // the same one step earlier
   T distance;                // centre distance D [m]
-  Vec3T<T> contact_point;    // middle of the gap (or overlap) on the line of centres [m]
   Vec3T<T> shear_increment;  // tangential displacement of b relative to a at the contact point over
                              // the step [m]
   T twist;                   // rotation of the pair about the normal over the step [rad]
 };
 using PairKinematics = PairKinematicsT<double>;
 
+// The line of centres now and one step earlier: the part of the kinematics
+// with the square roots and divisions. The engine computes it for a block
+// of pairs before the rest (pair_kinematics below), so that the latencies of
+// many pairs' square roots overlap instead of holding up each pair's chain.
+//
 // dt is the step over which the velocities (half-step velocities of the
 // leapfrog) act: x(n) - x(n-1) = v(n-1/2) dt, so the increment is exact for
 // the displacement the positions went through.
+template <class T>
+struct PairSeparationT {
+  Vec3T<T> d;   // xb - xa [m]
+  Vec3T<T> dv;  // vb - va [m/s]
+  T distance;   // |d|, the centre distance D [m]
+  T inv_d;      // 1 / |d|
+  T inv_prev;   // 1 / |d - dt dv|, the same one step earlier
+};
+
+template <class T>
+ROCKDEM_INLINE PairSeparationT<T> pair_separation(Vec3T<T> xa, Vec3T<T> xb, Vec3T<T> va,
+                                                  Vec3T<T> vb, double dt) {
+  using std::sqrt;
+  PairSeparationT<T> s;
+  s.d = xb - xa;
+  s.dv = vb - va;
+  // The positions one step earlier are x - v dt exactly (leapfrog drift), so
+  // the previous normal needs no storage.
+  const Vec3T<T> d_prev = s.d - dt * s.dv;
+  const T len_prev = sqrt(norm2(d_prev));
+  s.distance = sqrt(norm2(s.d));
+  s.inv_d = 1.0 / s.distance;  // independent of the next: short dependency chain
+  s.inv_prev = 1.0 / len_prev;
+  return s;
+}
+
+// The rest of the kinematics, from the separation and the spins.
 //
 // contact_point_arms chooses the kinematics of the shear increment:
 //  - false (default, the paper's code): YADE's, below;
@@ -33,25 +64,19 @@ using PairKinematics = PairKinematicsT<double>;
 //    YADE's arms a gapped bond creates or destroys energy (docs/PARITY.md
 //    measures it). Both agree for touching spheres.
 template <class T>
-ROCKDEM_INLINE PairKinematicsT<T> pair_kinematics(Vec3T<T> xa, Vec3T<T> xb, T ra, T rb, Vec3T<T> va,
-                                                  Vec3T<T> vb, Vec3T<T> wa, Vec3T<T> wb, double dt,
+ROCKDEM_INLINE PairKinematicsT<T> pair_kinematics(const PairSeparationT<T>& sep, T ra, T rb,
+                                                  Vec3T<T> wa, Vec3T<T> wb, double dt,
                                                   bool contact_point_arms = false) {
-  using std::sqrt;
   using V = Vec3T<T>;
   PairKinematicsT<T> k;
-  const V d = xb - xa;
-  const V dv = vb - va;
-  // The positions one step earlier are x - v dt exactly (leapfrog drift), so
-  // the previous normal needs no storage.
-  const V d_prev = d - dt * dv;
-  const T len = sqrt(norm2(d)), len_prev = sqrt(norm2(d_prev));
-  const T inv_d = 1.0 / len, inv_prev = 1.0 / len_prev;  // independent: short dependency chain
+  const V& d = sep.d;
+  const V& dv = sep.dv;
+  const T len = sep.distance;
   k.distance = len;
-  k.normal = inv_d * d;
-  k.previous_normal = inv_prev * d_prev;
+  k.normal = sep.inv_d * d;
+  k.previous_normal = sep.inv_prev * (d - dt * dv);
   // Contact point halfway through the gap: a distance (D + Ra - Rb)/2 from a.
   const T la = 0.5 * (len + ra - rb);
-  k.contact_point = xa + la * k.normal;
   // Relative displacement at the contact over the step, as YADE's
   // ScGeom::getIncidentVel computes it for Ig2_Sphere_Sphere_ScGeom
   // (avoidGranularRatcheting): the translation scaled by (Ra + Rb)/D and the
@@ -63,14 +88,31 @@ ROCKDEM_INLINE PairKinematicsT<T> pair_kinematics(Vec3T<T> xa, Vec3T<T> xb, T ra
   // order in the step's rotation angle instead of second (docs/PARITY.md:
   // the difference stays below 1e-9 of the force in the parity cases).
   const V d_mid = d - (0.5 * dt) * dv;
-  const V n_mid = (0.5 * (inv_d + inv_prev)) * d_mid;
-  const T scale = contact_point_arms ? T(1.0) : (ra + rb) * inv_d;
+  const V n_mid = (0.5 * (sep.inv_d + sep.inv_prev)) * d_mid;
+  const T scale = contact_point_arms ? T(1.0) : (ra + rb) * sep.inv_d;
   const T arm_a = contact_point_arms ? la : ra;
   const T arm_b = contact_point_arms ? len - la : rb;
   const V du = dt * (scale * dv - cross(arm_a * wa + arm_b * wb, n_mid));
   k.shear_increment = du - dot(du, k.normal) * k.normal;
   k.twist = 0.5 * dt * dot(wa + wb, n_mid);
   return k;
+}
+
+// Both stages for one pair (or pack of pairs).
+template <class T>
+ROCKDEM_INLINE PairKinematicsT<T> pair_kinematics(Vec3T<T> xa, Vec3T<T> xb, T ra, T rb, Vec3T<T> va,
+                                                  Vec3T<T> vb, Vec3T<T> wa, Vec3T<T> wb, double dt,
+                                                  bool contact_point_arms = false) {
+  return pair_kinematics<T>(pair_separation<T>(xa, xb, va, vb, dt), ra, rb, wa, wb, dt,
+                            contact_point_arms);
+}
+
+// The contact point, halfway through the gap (or overlap) on the line of
+// centres: a distance (D + Ra - Rb)/2 from a, the arm of a's torque. Where a
+// crack is recorded.
+template <class T>
+ROCKDEM_INLINE Vec3T<T> contact_point(Vec3T<T> xa, const Vec3T<T>& normal, T distance, T ra, T rb) {
+  return xa + (0.5 * (distance + ra - rb)) * normal;
 }
 
 // Carries the shear force of the previous step into the current tangent
