@@ -188,6 +188,7 @@ class Simulations {
     a.force = true;
     a.quiet = true;
     a.figures = false;  // each simulation gets its report.html; figures: rockdem plot DIR
+    a.brief = true;     // the point's line says what calibrate read
     a.threads = threads_;
     std::vector<RunJob> jobs;
     jobs.push_back({a, set, dir + "-tension"});
@@ -434,6 +435,10 @@ void write_calibration_json(const std::string& path, const CalibrationTargets& t
   w.field("best_point", r.best_point);
   w.field("best_error", r.error.relative).field("best_error_on", r.error.on);
   w.field("best_error_in_tolerances", r.error.scaled);
+  // The norm the best point was chosen on (nu aimed at its limit when out of reach).
+  w.field("best_aimed_error", r.aimed_error.relative)
+      .field("best_aimed_error_on", r.aimed_error.on);
+  w.field("best_aimed_error_in_tolerances", r.aimed_error.scaled);
   w.field("tolerance", t.tolerance).field("poisson_tolerance", t.poisson_tolerance);
   w.field("envelope_tolerance", t.envelope_tolerance).field("config", config_name);
   auto object = [&](const Measured& m) {
@@ -474,10 +479,19 @@ void write_calibration_json(const std::string& path, const CalibrationTargets& t
   write_file_atomically(path, w.str() + "\n");
 }
 
-// The best point so far (analysis/calibration.hpp says by what norm).
-std::string describe_best(int point, const TargetError& e) {
-  return fmt::format("best so far: point {} (largest error {:.1f} %, on {})", point,
-                     100 * e.relative, e.on);
+// The best point (analysis/calibration.hpp says by what norm). With the
+// nu target out of reach the best is chosen with nu aimed at the model's
+// limit, so the largest error against the targets themselves (on nu) may be
+// larger than an earlier point's: say both.
+std::string describe_best(const CalibrationTargets& t, int point, const TargetError& e,
+                          const TargetError& aimed) {
+  if (!t.poisson_out_of_reach())
+    return fmt::format("point {} (largest error {:.1f} %, on {})", point, 100 * e.relative, e.on);
+  return fmt::format(
+      "point {} (chosen with nu aimed at {:.2f} +- {:.0f} %: largest error {:.1f} %, on {}, {:.2f} "
+      "of its tolerance; against the targets {:.1f} %, on {})",
+      point, t.aimed_poisson_ratio(), 100 * t.aimed_poisson_tolerance(), 100 * aimed.relative,
+      aimed.on, aimed.scaled, 100 * e.relative, e.on);
 }
 
 int calibrate_command(const CalibrateArgs& a) {
@@ -674,9 +688,14 @@ int calibrate_command(const CalibrateArgs& a) {
     fmt::print("  point {:2d}, simulation {} of at most {} ({}): {}\n    -> {}\n", s.point,
                s.simulations, t.max_simulations, s.why, describe(s.params),
                measured(s.measured, t));
-    fmt::print("    {}; {} so far, at most {} more\n", describe_best(s.best_point, s.best_error),
-               ProgressLine::duration(elapsed),
-               ProgressLine::duration(elapsed / s.simulations * left));
+    // The time left from the simulations run here (reused ones took none).
+    const std::string time_left =
+        sims.runs() > 0
+            ? fmt::format("at most {} more", ProgressLine::duration(elapsed / sims.runs() * left))
+            : std::string("all reused so far");
+    fmt::print("    best so far: {}; {} so far, {}\n",
+               describe_best(t, s.best_point, s.best_error, s.best_aimed_error),
+               ProgressLine::duration(elapsed), time_left);
     std::fflush(stdout);
     history += fmt::format("| {} | {} | {} | {} | {} | {:.1f} % on {} |\n", s.point, s.simulations,
                            s.why, describe(s.params), measured(s.measured, t),
@@ -743,11 +762,10 @@ int calibrate_command(const CalibrateArgs& a) {
   std::string md = fmt::format(
       "# Calibration of {}\n\n{} ({} point{}, {} simulations: {} run, {} reused "
       "from an earlier run of the search), on the base config's specimen: {}. The result is "
-      "point {}, the best of the search (largest error {:.1f} %, on {}). E and nu are read "
-      "with {}.\n\n",
+      "{}, the best of the search. E and nu are read with {}.\n\n",
       base.filename().string(), r.converged ? "Converged" : "Did not converge", r.history.size(),
       r.history.size() == 1 ? "" : "s", r.simulations, search_runs, search_reused, specimen,
-      r.best_point, 100 * r.error.relative, r.error.on,
+      describe_best(t, r.best_point, r.error, r.aimed_error),
       gauge ? "the axial strain of the specimen's middle half, as strain gauges on a lab "
               "specimen read it (strain = \"gauge\")"
             : "the platens' approach as the axial strain (strain = \"platens\")");

@@ -92,6 +92,10 @@ struct RunArgs {
   bool quiet = false;
   bool plot = false;    // figures even with output.plots = false
   bool figures = true;  // false: report.html only (a calibration's simulations)
+  // One line for the finished test instead of its lab report (a
+  // calibration's simulations: calibrate prints E and nu as it reads them,
+  // over its own window, not the run's).
+  bool brief = false;
   int threads = -1;
   // When set, E and nu are fitted over this stress range [Pa] instead of
   // the ISRM fractions of the peak (calibration's elastic tests).

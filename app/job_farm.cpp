@@ -54,6 +54,7 @@ void args_fields(Archive& ar, Args& a) {
   ar.field(a.quiet);
   ar.field(a.plot);
   ar.field(a.figures);
+  ar.field(a.brief);
   ar.field(a.threads);
   ar.field(a.fit_stress_from);
   ar.field(a.fit_stress_to);

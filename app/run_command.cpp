@@ -427,6 +427,20 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   fs::remove(in(out, kPreviousCheckpointName), ec);
 
   const bool tension = job.job.test == "tension";
+  std::size_t shear = 0;
+  for (const CrackRecord& c : r.result.cracks) shear += c.event.type == CrackType::kShear;
+  if (a.brief) {
+    fmt::print(
+        "  ran {}: {} {:.2f} MPa at {:.4f} % strain{}, {} tensile and {} shear cracks, {} "
+        "steps in {}\n",
+        fs::path(out).filename().string(), tension ? "tensile strength" : "peak deviator",
+        an.peak_stress / 1e6, 100 * an.peak_strain,
+        an.peak_passed ? "" : " (not a peak: a lower bound)", r.result.cracks.size() - shear, shear,
+        r.result.steps, ProgressLine::duration(r.result.wall_seconds));
+    std::fflush(stdout);
+    present_results(out, a.figures && (job.output.plots || a.plot));
+    return outcome(false);
+  }
   const std::string inside = r.interior_coordination > 0.0
                                  ? fmt::format(", {:.2f} inside", r.interior_coordination)
                                  : std::string();
@@ -470,8 +484,6 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   if (!tension)
     fmt::print("  crack initiation {}, crack damage {}\n", threshold(an.ci_stress),
                threshold(an.cd_stress));
-  std::size_t shear = 0;
-  for (const CrackRecord& c : r.result.cracks) shear += c.event.type == CrackType::kShear;
   fmt::print("  cracks: {} tensile, {} shear; stop: {}\n", r.result.cracks.size() - shear, shear,
              r.result.stop_reason);
   fmt::print("  results in {}\n", out);

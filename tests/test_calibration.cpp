@@ -217,6 +217,40 @@ TEST(Calibration, ANuAboveTheModelsElasticLimitIsAimedAtTheLimitAndSaidSo) {
   EXPECT_LT(r.simulations, t.max_simulations) << "stops once nothing else is left to gain";
 }
 
+TEST(Calibration, WithNuOutOfReachTheBestPointCarriesTheErrorItWasChosenBy) {
+  // nu aimed at 0.19: the best point is the one nearest the aimed targets,
+  // which need not be nearest the targets themselves (its error on nu
+  // against 0.26 is large). The result and every step carry that aimed
+  // error, so that the progress line and the report can name the norm.
+  CalibrationTargets t;  // nu 0.26
+  t.poisson_limit = 0.19;
+  ASSERT_TRUE(t.poisson_out_of_reach());
+  const CalibrationResult r = calibrate(t, initial_guess(t), bounded_nu);
+  ASSERT_GE(r.history.size(), 2u) << describe(r, t);
+  double best = 1e300;
+  int expected = 0;
+  for (const CalibrationStep& c : r.history) {
+    const TargetError aimed = target_error(t, c.measured, true);
+    if (aimed.scaled < best) best = aimed.scaled, expected = c.point;
+    EXPECT_EQ(c.best_point, expected) << describe(r, t);
+    EXPECT_DOUBLE_EQ(c.best_aimed_error.scaled, best);
+    EXPECT_DOUBLE_EQ(
+        c.best_error.scaled,
+        target_error(t, r.history[static_cast<std::size_t>(expected - 1)].measured).scaled);
+  }
+  EXPECT_EQ(r.best_point, expected);
+  EXPECT_DOUBLE_EQ(r.aimed_error.scaled, best);
+  EXPECT_LE(r.aimed_error.scaled, 1.0) << "every target but nu met";
+  EXPECT_GT(r.error.scaled, r.aimed_error.scaled) << "nu against 0.26 is further off";
+  EXPECT_EQ(r.error.on, "nu");
+  // With nu in reach both norms are one.
+  CalibrationTargets reachable;
+  ASSERT_FALSE(reachable.poisson_out_of_reach());
+  const CalibrationResult plain = calibrate(reachable, initial_guess(reachable), stand_in);
+  EXPECT_DOUBLE_EQ(plain.aimed_error.scaled, plain.error.scaled);
+  EXPECT_EQ(plain.aimed_error.on, plain.error.on);
+}
+
 TEST(Calibration, ANuWhoseToleranceReachesTheLimitIsATargetLikeTheOthers) {
   // The same model; nu 0.20 +- 10 % reaches down to 0.18, under the limit
   // 0.19: pursued as it is, and met (0.9 (1 - x)/(4 + x) passes 0.18 at

@@ -433,6 +433,12 @@ def test_an_envelope_calibration_run_again_reuses_every_test(results):
     first = subprocess.run(cmd, capture_output=True, text=True)
     assert first.returncode == 4, first.stdout + first.stderr  # one point: not converged
     assert "(3 run, 0 reused)" in first.stdout
+    # Each simulation says one line (what calibrate reads of it is the point's line), not
+    # the run's lab report with its own E and nu over the run's window.
+    ran = [l for l in first.stdout.splitlines() if l.startswith("  ran point-01-")]
+    assert len(ran) == 3 and any("point-01-ucs: peak deviator" in l for l in ran), first.stdout
+    assert "by a gauge on the middle half" not in first.stdout
+    assert "at most" in first.stdout.split("best so far:")[1].splitlines()[0]
     # peak, E, nu, initial nu, the gauge's E and initial nu, the initial nu's window, the first
     # crack, the cracks in that window, and E over it (the platens' and the gauge's)
     assert len((out / "point-01-triaxial-4MPa" / "result.txt").read_text().split()) == 12
@@ -444,6 +450,8 @@ def test_an_envelope_calibration_run_again_reuses_every_test(results):
     again = subprocess.run(cmd, capture_output=True, text=True)
     assert again.returncode == 4, again.stdout + again.stderr
     assert "(0 run, 3 reused)" in again.stdout
+    # No time left can be told from reused simulations (they took none).
+    assert "all reused so far" in again.stdout and "at most 0s more" not in again.stdout
     assert json.loads((out / "calibration.json").read_text())["achieved"] == achieved
 
 

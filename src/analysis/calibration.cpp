@@ -316,14 +316,13 @@ CalibrationResult calibrate(const CalibrationTargets& T, const MicroParams& star
     why += fmt::format(" (N held at {:.3g}, the specimen's at the largest gamma_int)",
                        T.max_coordination);
   }
-  double radius = 1.0;      // the trust region, as a fraction of kMaxStep
-  double best_aimed = 0.0;  // the best point's error against the aimed targets
+  double radius = 1.0;  // the trust region, as a fraction of kMaxStep
   while (r.simulations + per_point <= T.max_simulations) {
     const Measured m = evaluate(p, envelope);
     r.simulations += per_point;
     const TargetError e = target_error(T, m);
     const TargetError aimed = target_error(T, m, true);
-    const bool better = r.best_point == 0 || aimed.scaled < best_aimed;
+    const bool better = r.best_point == 0 || aimed.scaled < r.aimed_error.scaled;
     Point pt{to_levers(p), {}};
     const double env = T.hoek_brown_m ? m.hoek_brown_m : m.friction_angle_deg;
     const double values[kProperties] = {m.young_modulus, m.poisson_ratio, m.tensile_strength,
@@ -334,14 +333,14 @@ CalibrationResult calibrate(const CalibrationTargets& T, const MicroParams& star
                     : std::numeric_limits<double>::quiet_NaN();
     points.push_back(pt);
     if (better) {
-      best_aimed = aimed.scaled;
       r.best_point = static_cast<int>(points.size());
       r.error = e;
+      r.aimed_error = aimed;
       r.params = p;
       r.achieved = m;
     }
-    r.history.push_back(
-        {static_cast<int>(points.size()), r.simulations, p, m, e, r.best_point, r.error, why});
+    r.history.push_back({static_cast<int>(points.size()), r.simulations, p, m, e, r.best_point,
+                         r.error, r.aimed_error, why});
     if (progress) progress(r.history.back());
     if (e.scaled <= 1.0) break;
     // Nothing left to gain but what the model cannot give (nu above its

@@ -123,7 +123,8 @@ struct CalibrationStep {
   TargetError error;
   int best_point;  // the best so far, after this one
   TargetError best_error;
-  std::string why;  // how these parameters were chosen
+  TargetError best_aimed_error;  // the best's error by the norm it is chosen on (nu aimed)
+  std::string why;               // how these parameters were chosen
 };
 
 struct CalibrationResult {
@@ -133,6 +134,9 @@ struct CalibrationResult {
   Measured achieved;
   int best_point = 0;  // 0: no point could be run
   TargetError error;
+  // The best point's error by the norm it was chosen on: against the nu aimed
+  // at (the same as `error` unless the nu target is out of reach).
+  TargetError aimed_error;
   std::vector<CalibrationStep> history;
   bool converged = false;
   int simulations = 0;
