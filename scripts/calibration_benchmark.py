@@ -124,7 +124,17 @@ each specimen's first crack, since 2026-12-22 for E and 2026-12-21 for ν):
   strain against the search point's 0.54 %), mean 155.8 ± 7.5 MPa (−22.1 %), with E
   70.5 ± 0.5 GPa (+2.1 %) and σt 9.41 ± 0.03 MPa (+1.1 %): E and σt hold on every
   packing, σc of the rock these parameters make is about 156 MPa at 10 000 spheres, and
-  the search's specimen reached 200 MPa in its reload mode. Measured with E over 10–50 % and ν over 10–25 % (before
+  the search's specimen reached 200 MPa in its reload mode. The same parameters on two more 4 000-sphere packings (2026-12-22, `rockdem run
+  <the result's config> --set test.type=ucs --set specimen.seed=2`, and `=3`; 30 s each on
+  one thread): 170.4 MPa at 0.46 % and 149.4 MPa at 0.34 % strain, against the search's
+  200.4 at 0.54 % (seed 1). Over the three 4 000-sphere packings σc is 173.4 ± 25.6 MPa
+  (s.d. 15 %), over the three 10 000-sphere ones 155.8 ± 7.5 (4.8 %): the means are 10 %
+  apart with a standard error of the difference of 9 %. So the search's one specimen was
+  the strongest of three, and what the 10 000-sphere check misses is mostly how one
+  4 000-sphere specimen's σc scatters between packings (±15 %, three times the
+  tolerance), not the resolution: for a result that holds within 5 % on other packings a
+  4 000-sphere search would need the mean of some 36 specimens a point (a standard error of
+  2.5 %), a 10 000-sphere one about 4. Measured with E over 10–50 % and ν over 10–25 % (before
   2026-12-21's evening, as the bullets below), the granite's interior search again with it (the same ten simulations, `--threads 1
   --set specimen.count=4000 --set specimen.coordination_of=interior --check-spheres
   10000 --check-seeds 1,2,3`, 8 min on the two cores): σc 169.5, 189.2 and 172.0 MPa on the three
