@@ -255,7 +255,7 @@ ROCKDEM_INLINE void common_case_packs(InteractionStore& s, const LawConstants& l
     // the scalar pass's formulas, so either pass gives the same bits.
     Vec3T<Pack> f = fn * normal + fs;
     Vec3T<Pack> m = cross(normal, f);
-    Pack la = 0.5 * (distance + ra - rb);  // arm of a; b's is D - la
+    Pack la = contact_arm_a(distance, ra, rb);  // b's is D - la
     Pack lb = distance - la;
     where(apart, f.x) = 0.0;
     where(apart, f.y) = 0.0;
@@ -357,7 +357,7 @@ void scalar_pass(const ParticleStore& p, InteractionStore& pairs, const LawConst
     pairs.set_state(k, s);
     const Vec3 f = fn * n + s.shear_force;
     const Vec3 m = cross(n, f);
-    const double la = 0.5 * (in.dist[q] + ra - rb);  // arm of a; b's is D - la
+    const double la = contact_arm_a(in.dist[q], ra, rb);  // b's is D - la
     in.set_output(q, f, m, la, in.dist[q] - la);
     if (ev != PairEvent::kNone)
       events.push_back({static_cast<std::uint32_t>(k), ev, n,

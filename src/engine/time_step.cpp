@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "physics/pair_kinematics.hpp"
 #include "physics/wall_law.hpp"
 
 namespace rockdem {
@@ -28,7 +29,7 @@ double stability_time_step(const ParticleStore& p, const InteractionStore& pairs
     k_trans[b] += k;
     // Arms from each centre to the contact point (middle of the gap).
     const double d = norm(p.pos[b] - p.pos[a]);
-    const double la = 0.5 * (d + ra - rb), lb = d - la;
+    const double la = contact_arm_a(d, ra, rb), lb = d - la;
     k_rot[a] += pl.ks * la * la;
     k_rot[b] += pl.ks * lb * lb;
   }

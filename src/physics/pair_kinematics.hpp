@@ -54,6 +54,14 @@ ROCKDEM_INLINE PairSeparationT<T> pair_separation(Vec3T<T> xa, Vec3T<T> xb, Vec3
   return s;
 }
 
+// The contact point lies halfway through the gap (or overlap) on the line
+// of centres, a distance (D + Ra - Rb)/2 from a: the arm of a's torque (b's
+// is D minus it).
+template <class T>
+ROCKDEM_INLINE T contact_arm_a(T distance, T ra, T rb) {
+  return 0.5 * (distance + ra - rb);
+}
+
 // The rest of the kinematics, from the separation and the spins.
 //
 // contact_point_arms chooses the kinematics of the shear increment:
@@ -75,8 +83,7 @@ ROCKDEM_INLINE PairKinematicsT<T> pair_kinematics(const PairSeparationT<T>& sep,
   k.distance = len;
   k.normal = sep.inv_d * d;
   k.previous_normal = sep.inv_prev * (d - dt * dv);
-  // Contact point halfway through the gap: a distance (D + Ra - Rb)/2 from a.
-  const T la = 0.5 * (len + ra - rb);
+  const T la = contact_arm_a(len, ra, rb);
   // Relative displacement at the contact over the step, as YADE's
   // ScGeom::getIncidentVel computes it for Ig2_Sphere_Sphere_ScGeom
   // (avoidGranularRatcheting): the translation scaled by (Ra + Rb)/D and the
@@ -107,12 +114,10 @@ ROCKDEM_INLINE PairKinematicsT<T> pair_kinematics(Vec3T<T> xa, Vec3T<T> xb, T ra
                             contact_point_arms);
 }
 
-// The contact point, halfway through the gap (or overlap) on the line of
-// centres: a distance (D + Ra - Rb)/2 from a, the arm of a's torque. Where a
-// crack is recorded.
+// The contact point (where a crack is recorded).
 template <class T>
 ROCKDEM_INLINE Vec3T<T> contact_point(Vec3T<T> xa, const Vec3T<T>& normal, T distance, T ra, T rb) {
-  return xa + (0.5 * (distance + ra - rb)) * normal;
+  return xa + contact_arm_a(distance, ra, rb) * normal;
 }
 
 // Carries the shear force of the previous step into the current tangent
