@@ -425,6 +425,14 @@ def calibration_numbers(d):
             ("its largest error", f"{100 * cal['best_error']:.1f} % on {esc(cal.get('best_error_on', ''))}"
              if isinstance(cal.get("best_error"), (int, float)) else "&ndash;"),
             ("config written", esc(cal.get("config", "")))]
+    # With nu out of reach the best point is chosen with nu aimed at the model's limit: its
+    # error by that norm, which is what made it the best (older searches did not write it).
+    aimed, plain = cal.get("best_aimed_error_in_tolerances"), cal.get("best_error_in_tolerances")
+    if isinstance(aimed, (int, float)) and isinstance(plain, (int, float)) and (
+            abs(aimed - plain) > 1e-12 or cal.get("best_aimed_error_on") != cal.get("best_error_on")):
+        rows.insert(-1, (f"chosen on: &nu; aimed at {num(cal.get('poisson_limit'), '{:.2f}')}",
+                         f"{100 * cal['best_aimed_error']:.1f} % on {esc(cal.get('best_aimed_error_on', ''))}"
+                         f", {aimed:.2f} of its tolerance"))
     return "<h2>Calibration</h2>\n" + table(rows)
 
 

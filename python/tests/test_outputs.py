@@ -754,3 +754,22 @@ def test_paraview_files_read_back_with_vtks_own_reader(tmp_path):
     assert all(g.GetCell(k).GetNumberOfPoints() == 12 for k in range(min(50, g.GetNumberOfCells())))
     types = vtk_to_numpy(g.GetCellData().GetArray("type"))
     assert (types == 0).sum() == tensile and (types == 1).sum() == shear
+
+
+def test_the_calibration_page_names_the_norm_its_best_point_was_chosen_on(tmp_path):
+    # nu out of reach: the best point is chosen with nu aimed at the model's limit, so its
+    # largest error against the targets (on nu) is not what made it the best; the page says both.
+    import sys
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import rockdem_report
+    cal = {"converged": False, "simulations": 12, "points": 6, "best_point": 4, "config": "x.toml",
+           "poisson_limit": 0.18, "best_error": 0.423, "best_error_on": "nu",
+           "best_error_in_tolerances": 4.23, "best_aimed_error": 0.102,
+           "best_aimed_error_on": "sigma_c", "best_aimed_error_in_tolerances": 2.04}
+    (tmp_path / "calibration.json").write_text(json.dumps(cal))
+    page = rockdem_report.calibration_numbers(str(tmp_path))
+    assert "42.3 % on nu" in page and "aimed at 0.18" in page and "10.2 % on sigma_c, 2.04" in page
+    # nu in reach: one norm, one row.
+    cal.update(best_aimed_error=0.423, best_aimed_error_on="nu", best_aimed_error_in_tolerances=4.23)
+    (tmp_path / "calibration.json").write_text(json.dumps(cal))
+    assert "aimed at" not in rockdem_report.calibration_numbers(str(tmp_path))
