@@ -4,15 +4,47 @@
 // bits the scalar law gives, for every kind of slot.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
+#include <vector>
 
 #include "core/parallel.hpp"
 #include "core/random.hpp"
+#include "core/simd.hpp"
 #include "engine/pair_forces.hpp"
 #include "helpers.hpp"
 
 namespace rockdem {
 namespace {
+
+TEST(Simd, TheSortedGatherGivesEachLaneItsElement) {
+  // Ascending indices, close together (the two loads and permutes) and far
+  // apart or at the array's end (the lane-by-lane gather): every lane must
+  // hold exactly its element.
+  constexpr std::size_t n = 40;
+  std::vector<Vec3> array(n);
+  for (std::size_t k = 0; k < n; ++k)
+    array[k] = {1.0 + static_cast<double>(k), -0.5 * static_cast<double>(k), 1e-3 * (k * k)};
+  Random rng(7);
+  int windowed = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::uint32_t index[kPackWidth];
+    const auto span = static_cast<std::uint32_t>(rng.uniform(0.0, 9.0));
+    const auto first = static_cast<std::uint32_t>(rng.uniform(0.0, n - span - 0.001));
+    for (std::size_t l = 0; l < kPackWidth; ++l)
+      index[l] = first + static_cast<std::uint32_t>(rng.uniform(0.0, span + 0.999));
+    std::sort(index, index + kPackWidth);
+    windowed += index[kPackWidth - 1] - index[0] <= 4 && index[0] + 6 <= n;
+    const Vec3T<Pack> got = gather3_sorted(array.data(), n, index);
+    for (std::size_t l = 0; l < kPackWidth; ++l) {
+      ASSERT_EQ(got.x[l], array[index[l]].x) << "trial " << trial << " lane " << l;
+      ASSERT_EQ(got.y[l], array[index[l]].y) << "trial " << trial << " lane " << l;
+      ASSERT_EQ(got.z[l], array[index[l]].z) << "trial " << trial << " lane " << l;
+    }
+  }
+  EXPECT_GT(windowed, 500) << "the close-together case is exercised";
+  EXPECT_LT(windowed, 1800) << "and the fallback";
+}
 
 // Spheres on a jittered cubic lattice with random velocities and spins;
 // every pair closer than 1.3 (Ra + Rb) a slot, of a random kind and state:

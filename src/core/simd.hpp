@@ -8,6 +8,9 @@
 
 #include <cstdint>
 #include <experimental/simd>
+#if defined(__AVX512VL__)
+#include <immintrin.h>
+#endif
 
 #include "core/vec3.hpp"
 
@@ -30,6 +33,39 @@ ROCKDEM_INLINE Vec3T<Pack> gather3(const Vec3* array, const std::uint32_t* index
           gather([&](std::size_t l) { return array[index[l]].y; }),
           gather([&](std::size_t l) { return array[index[l]].z; })};
 }
+
+// gather3 for indices in ascending order, as a pack of slots' particles i
+// (InteractionStore is sorted by i): the pack's particles then usually lie
+// within five consecutive ones, whose 15 doubles two loads bring in, and
+// each component is one permute instead of eight loads and inserts. The same
+// values (so the same bits) for any sorted index; gather3 when they are
+// further apart or the loads would run past the array's n elements.
+// (GCC 12 reports a false -Wmaybe-uninitialized inside its own
+// _mm512_cvtepu32_epi64: the undefined pass-through of the masked builtin.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+ROCKDEM_INLINE Vec3T<Pack> gather3_sorted(const Vec3* array, std::size_t n,
+                                          const std::uint32_t* index) {
+#if defined(__AVX512VL__)
+  static_assert(sizeof(Vec3) == 3 * sizeof(double) && kPackWidth == 8);
+  const std::uint32_t first = index[0];
+  if (index[kPackWidth - 1] - first > 4 || first + 6 > n) return gather3(array, index);
+  const double* base = &array[first].x;
+  const __m512d lo = _mm512_loadu_pd(base), hi = _mm512_loadu_pd(base + 8);
+  const __m256i rel = _mm256_sub_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(index)),
+                                       _mm256_set1_epi32(static_cast<int>(first)));
+  const __m512i r = _mm512_cvtepu32_epi64(rel);
+  const __m512i ox = _mm512_add_epi64(r, _mm512_add_epi64(r, r));  // 3 (index - first)
+  const __m512i one = _mm512_set1_epi64(1);
+  const __m512i oy = _mm512_add_epi64(ox, one), oz = _mm512_add_epi64(oy, one);
+  return {Pack(_mm512_permutex2var_pd(lo, ox, hi)), Pack(_mm512_permutex2var_pd(lo, oy, hi)),
+          Pack(_mm512_permutex2var_pd(lo, oz, hi))};
+#else
+  (void)n;
+  return gather3(array, index);
+#endif
+}
+#pragma GCC diagnostic pop
 
 // Lane l holds array[index[l]] for a double array.
 ROCKDEM_INLINE Pack gather1(const double* array, const std::uint32_t* index) {

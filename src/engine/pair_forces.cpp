@@ -155,9 +155,9 @@ ROCKDEM_INLINE void separation_packs(const ParticleStore& p, const InteractionSt
       }
       if (k + kStreamAhead < s.size()) prefetch_slot_state(s, k + kStreamAhead);
     }
-    const PairSeparationT<Pack> sep =
-        pair_separation<Pack>(gather3(p.pos.data(), a), gather3(p.pos.data(), b),
-                              gather3(p.vel.data(), a), gather3(p.vel.data(), b), dt);
+    const PairSeparationT<Pack> sep = pair_separation<Pack>(
+        gather3_sorted(p.pos.data(), p.size(), a), gather3(p.pos.data(), b),
+        gather3_sorted(p.vel.data(), p.size(), a), gather3(p.vel.data(), b), dt);
     sep.d.x.copy_to(out.dx + q, aligned);
     sep.d.y.copy_to(out.dy + q, aligned);
     sep.d.z.copy_to(out.dz + q, aligned);
