@@ -17,14 +17,31 @@
 namespace rockdem {
 namespace {
 
+// n Vec3s, no two components alike.
+std::vector<Vec3> distinct_vec3s(std::size_t n) {
+  std::vector<Vec3> array(n);
+  for (std::size_t k = 0; k < n; ++k)
+    array[k] = {1.0 + static_cast<double>(k), -0.5 * static_cast<double>(k), 1e-3 * (k * k)};
+  return array;
+}
+
+// Whether lane l of a gathered pack holds array[index[l]], exactly.
+::testing::AssertionResult lanes_hold(const Vec3T<Pack>& got, const std::vector<Vec3>& array,
+                                      const std::uint32_t* index) {
+  for (std::size_t l = 0; l < kPackWidth; ++l) {
+    const Vec3& want = array[index[l]];
+    if (got.x[l] != want.x || got.y[l] != want.y || got.z[l] != want.z)
+      return ::testing::AssertionFailure() << "lane " << l << " (element " << index[l] << ")";
+  }
+  return ::testing::AssertionSuccess();
+}
+
 TEST(Simd, TheSortedGatherGivesEachLaneItsElement) {
   // Ascending indices, close together (the two loads and permutes) and far
   // apart or at the array's end (the lane-by-lane gather): every lane must
   // hold exactly its element.
   constexpr std::size_t n = 40;
-  std::vector<Vec3> array(n);
-  for (std::size_t k = 0; k < n; ++k)
-    array[k] = {1.0 + static_cast<double>(k), -0.5 * static_cast<double>(k), 1e-3 * (k * k)};
+  const std::vector<Vec3> array = distinct_vec3s(n);
   Random rng(7);
   int windowed = 0;
   for (int trial = 0; trial < 2000; ++trial) {
@@ -36,14 +53,31 @@ TEST(Simd, TheSortedGatherGivesEachLaneItsElement) {
     std::sort(index, index + kPackWidth);
     windowed += index[kPackWidth - 1] - index[0] <= 4 && index[0] + 6 <= n;
     const Vec3T<Pack> got = gather3_sorted(array.data(), n, index);
-    for (std::size_t l = 0; l < kPackWidth; ++l) {
-      ASSERT_EQ(got.x[l], array[index[l]].x) << "trial " << trial << " lane " << l;
-      ASSERT_EQ(got.y[l], array[index[l]].y) << "trial " << trial << " lane " << l;
-      ASSERT_EQ(got.z[l], array[index[l]].z) << "trial " << trial << " lane " << l;
-    }
+    ASSERT_TRUE(lanes_hold(got, array, index)) << "trial " << trial;
   }
   EXPECT_GT(windowed, 500) << "the close-together case is exercised";
   EXPECT_LT(windowed, 1800) << "and the fallback";
+}
+
+TEST(Simd, TheGatherByRowsGivesEachLaneItsElement) {
+  // Any indices, repeated or not, the array's first and last element among
+  // them: every lane must hold exactly its element. The array is exactly n
+  // long, as the particle arrays may be: the last element's row is loaded
+  // with its fourth double masked off, which reads nothing past the end.
+  constexpr std::size_t n = 23;
+  const std::vector<Vec3> array = distinct_vec3s(n);
+  Random rng(11);
+  bool saw_last = false;
+  for (int trial = 0; trial < 500; ++trial) {
+    std::uint32_t index[kPackWidth];
+    for (std::size_t l = 0; l < kPackWidth; ++l)
+      index[l] = static_cast<std::uint32_t>(rng.uniform(0.0, n - 0.001));
+    if (trial == 0) index[0] = 0, index[kPackWidth - 1] = n - 1;
+    const Vec3T<Pack> got = gather3_rows(array.data(), index);
+    saw_last |= std::find(index, index + kPackWidth, n - 1) != index + kPackWidth;
+    ASSERT_TRUE(lanes_hold(got, array, index)) << "trial " << trial;
+  }
+  EXPECT_TRUE(saw_last);
 }
 
 // Spheres on a jittered cubic lattice with random velocities and spins;

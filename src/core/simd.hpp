@@ -67,6 +67,39 @@ ROCKDEM_INLINE Vec3T<Pack> gather3_sorted(const Vec3* array, std::size_t n,
 }
 #pragma GCC diagnostic pop
 
+// gather3 by rows: each particle's x, y, z come in by one masked load (the
+// fourth double masked off, so the last particle's load stays inside the
+// array), two particles to a register, and two rounds of shuffles turn the
+// eight rows into the three component packs: 15 instructions where the
+// lane-by-lane gather takes some 40 and holds a register per address. The
+// same values for any index. (GCC 12's false -Wmaybe-uninitialized as
+// above.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+ROCKDEM_INLINE Vec3T<Pack> gather3_rows(const Vec3* array, const std::uint32_t* index) {
+#if defined(__AVX512VL__)
+  static_assert(sizeof(Vec3) == 3 * sizeof(double) && kPackWidth == 8);
+  // Lanes 0-2: particle index[l]; lanes 4-6: particle index[l + 4].
+  const auto two_rows = [&](std::size_t l) {
+    const __m256d lo = _mm256_maskz_loadu_pd(0x7, &array[index[l]].x);
+    const __m256d hi = _mm256_maskz_loadu_pd(0x7, &array[index[l + 4]].x);
+    return _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
+  };
+  const __m512d r0 = two_rows(0), r1 = two_rows(1), r2 = two_rows(2), r3 = two_rows(3);
+  // Within each 128-bit quarter: (x0 x1 | z0 z1 | x4 x5 | z4 z5) and (y0 y1 | 0 0 | y4 y5 | 0 0).
+  const __m512d xz01 = _mm512_unpacklo_pd(r0, r1), y01 = _mm512_unpackhi_pd(r0, r1);
+  const __m512d xz23 = _mm512_unpacklo_pd(r2, r3), y23 = _mm512_unpackhi_pd(r2, r3);
+  const __m512i first = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i second = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  return {Pack(_mm512_permutex2var_pd(xz01, first, xz23)),
+          Pack(_mm512_permutex2var_pd(y01, first, y23)),
+          Pack(_mm512_permutex2var_pd(xz01, second, xz23))};
+#else
+  return gather3(array, index);
+#endif
+}
+#pragma GCC diagnostic pop
+
 // Lane l holds array[index[l]] for a double array.
 ROCKDEM_INLINE Pack gather1(const double* array, const std::uint32_t* index) {
   return gather([&](std::size_t l) { return array[index[l]]; });

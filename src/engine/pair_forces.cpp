@@ -156,8 +156,8 @@ ROCKDEM_INLINE void separation_packs(const ParticleStore& p, const InteractionSt
       if (k + kStreamAhead < s.size()) prefetch_slot_state(s, k + kStreamAhead);
     }
     const PairSeparationT<Pack> sep = pair_separation<Pack>(
-        gather3_sorted(p.pos.data(), p.size(), a), gather3(p.pos.data(), b),
-        gather3_sorted(p.vel.data(), p.size(), a), gather3(p.vel.data(), b), dt);
+        gather3_sorted(p.pos.data(), p.size(), a), gather3_rows(p.pos.data(), b),
+        gather3_sorted(p.vel.data(), p.size(), a), gather3_rows(p.vel.data(), b), dt);
     sep.d.x.copy_to(out.dx + q, aligned);
     sep.d.y.copy_to(out.dy + q, aligned);
     sep.d.z.copy_to(out.dz + q, aligned);
@@ -192,8 +192,8 @@ ROCKDEM_INLINE void kinematics_packs(const ParticleStore& p, const InteractionSt
     const Vec3T<Pack> fs_old{Pack(&s.shear_x[k], aligned), Pack(&s.shear_y[k], aligned),
                              Pack(&s.shear_z[k], aligned)};
     const PairKinematicsT<Pack> kin =
-        pair_kinematics<Pack>(sep, ra, rb, gather3(p.angvel.data(), a), gather3(p.angvel.data(), b),
-                              dt, law.contact_point_arms);
+        pair_kinematics<Pack>(sep, ra, rb, gather3_rows(p.angvel.data(), a),
+                              gather3_rows(p.angvel.data(), b), dt, law.contact_point_arms);
     const Pack kn = law.normal_stiffness(ra, rb);
     const Vec3T<Pack> fs = trial_shear<Pack>(law, kin, kn, fs_old);
     ra.copy_to(out.ra + q, aligned);
