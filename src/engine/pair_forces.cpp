@@ -58,6 +58,7 @@ struct BlockScratch {
   // The separations (physics/pair_kinematics.hpp) of the packs' slots.
   alignas(64) double dx[kBlock], dy[kBlock], dz[kBlock];
   alignas(64) double dvx[kBlock], dvy[kBlock], dvz[kBlock];
+  alignas(64) double dpx[kBlock], dpy[kBlock], dpz[kBlock];  // d_prev: kept, not computed twice
   alignas(64) double inv_d[kBlock], inv_prev[kBlock];
   // The kinematics and trial shear force of every slot.
   alignas(64) double dist[kBlock];
@@ -164,6 +165,9 @@ ROCKDEM_INLINE void separation_packs(const ParticleStore& p, const InteractionSt
     sep.dv.x.copy_to(out.dvx + q, aligned);
     sep.dv.y.copy_to(out.dvy + q, aligned);
     sep.dv.z.copy_to(out.dvz + q, aligned);
+    sep.d_prev.x.copy_to(out.dpx + q, aligned);
+    sep.d_prev.y.copy_to(out.dpy + q, aligned);
+    sep.d_prev.z.copy_to(out.dpz + q, aligned);
     sep.distance.copy_to(out.dist + q, aligned);
     sep.inv_d.copy_to(out.inv_d + q, aligned);
     sep.inv_prev.copy_to(out.inv_prev + q, aligned);
@@ -184,6 +188,7 @@ ROCKDEM_INLINE void kinematics_packs(const ParticleStore& p, const InteractionSt
     const PairSeparationT<Pack> sep{
         {Pack(out.dx + q, aligned), Pack(out.dy + q, aligned), Pack(out.dz + q, aligned)},
         {Pack(out.dvx + q, aligned), Pack(out.dvy + q, aligned), Pack(out.dvz + q, aligned)},
+        {Pack(out.dpx + q, aligned), Pack(out.dpy + q, aligned), Pack(out.dpz + q, aligned)},
         Pack(out.dist + q, aligned),
         Pack(out.inv_d + q, aligned),
         Pack(out.inv_prev + q, aligned)};

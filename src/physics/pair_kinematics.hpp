@@ -30,11 +30,12 @@ using PairKinematics = PairKinematicsT<double>;
 // the displacement the positions went through.
 template <class T>
 struct PairSeparationT {
-  Vec3T<T> d;   // xb - xa [m]
-  Vec3T<T> dv;  // vb - va [m/s]
-  T distance;   // |d|, the centre distance D [m]
-  T inv_d;      // 1 / |d|
-  T inv_prev;   // 1 / |d - dt dv|, the same one step earlier
+  Vec3T<T> d;       // xb - xa [m]
+  Vec3T<T> dv;      // vb - va [m/s]
+  Vec3T<T> d_prev;  // d - dt dv, the separation one step earlier [m]
+  T distance;       // |d|, the centre distance D [m]
+  T inv_d;          // 1 / |d|
+  T inv_prev;       // 1 / |d_prev|
 };
 
 template <class T>
@@ -46,8 +47,8 @@ ROCKDEM_INLINE PairSeparationT<T> pair_separation(Vec3T<T> xa, Vec3T<T> xb, Vec3
   s.dv = vb - va;
   // The positions one step earlier are x - v dt exactly (leapfrog drift), so
   // the previous normal needs no storage.
-  const Vec3T<T> d_prev = s.d - dt * s.dv;
-  const T len_prev = sqrt(norm2(d_prev));
+  s.d_prev = s.d - dt * s.dv;
+  const T len_prev = sqrt(norm2(s.d_prev));
   s.distance = sqrt(norm2(s.d));
   s.inv_d = 1.0 / s.distance;  // independent of the next: short dependency chain
   s.inv_prev = 1.0 / len_prev;
@@ -82,7 +83,7 @@ ROCKDEM_INLINE PairKinematicsT<T> pair_kinematics(const PairSeparationT<T>& sep,
   const T len = sep.distance;
   k.distance = len;
   k.normal = sep.inv_d * d;
-  k.previous_normal = sep.inv_prev * (d - dt * dv);
+  k.previous_normal = sep.inv_prev * sep.d_prev;
   const T la = contact_arm_a(len, ra, rb);
   // Relative displacement at the contact over the step, as YADE's
   // ScGeom::getIncidentVel computes it for Ig2_Sphere_Sphere_ScGeom
