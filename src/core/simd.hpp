@@ -72,8 +72,9 @@ ROCKDEM_INLINE Vec3T<Pack> gather3_sorted(const Vec3* array, std::size_t n,
 // array), two particles to a register, and two rounds of shuffles turn the
 // eight rows into the three component packs: 15 instructions where the
 // lane-by-lane gather takes some 40 and holds a register per address. The
-// same values for any index. (GCC 12's false -Wmaybe-uninitialized as
-// above.)
+// same values for any index. (GCC 12 reports a false
+// -Wmaybe-uninitialized inside its own _mm512_insertf64x4: the upper half
+// of the cast, undefined until the insert fills it.)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 ROCKDEM_INLINE Vec3T<Pack> gather3_rows(const Vec3* array, const std::uint32_t* index) {
