@@ -128,6 +128,32 @@ TEST(Packing, AFewSpheresThatCannotBePlacedAtTheStartingDensityArePlacedAtALower
   for (std::size_t i = 0; i < p.size(); ++i) ASSERT_EQ(again.pos[i], p.pos[i]) << i;
 }
 
+TEST(Packing, APackingThatDidNotSettleIsRefusedByName) {
+  // Two spheres overlapping by 6 % of the smaller radius are refused, by 4 %
+  // they pass.
+  Packing p;
+  p.shape = SpecimenShape::prism(0.01, 0.01, 0.02);
+  p.radius = {0.001, 0.002};
+  p.pos = {{0.005, 0.005, 0.005}, {0.005, 0.005, 0.005 + 0.003 - 0.00006}};
+  try {
+    require_settled(p);
+    FAIL() << "a 6 % overlap passed";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("2 spheres did not settle"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("6.0 % of Rmin"), std::string::npos) << e.what();
+  }
+  p.pos[1].z = 0.005 + 0.003 - 0.00004;
+  EXPECT_NO_THROW(require_settled(p));
+  // The case that found it: `rockdem bench --count 10` packs 10 spheres in a
+  // 5 x 5 x 10 mm prism, where floater growth leaves 18 % overlaps; the
+  // generator now says so instead of a specimen calling it "not a packing".
+  PackingOptions o;
+  o.count = 10;
+  o.shape = SpecimenShape::prism(0.005, 0.005, 0.01);
+  EXPECT_THROW(generate_packing(o), Error);
+}
+
 // The paper's specimen: 10 000 spheres, Rmax/Rmin = 2, prism 1:1:2.
 const Packing& paper_specimen() {
   return test::small_packing(10000);

@@ -662,6 +662,7 @@ Packing generate_packing(const PackingOptions& o, std::uint64_t* steps_out) {
   out.pos = c.pos();
   out.radius = c.radius();
   sort_along_space_filling_curve(out);
+  require_settled(out);
   return out;
 }
 
@@ -737,6 +738,16 @@ OverlapStats overlap_stats(const Packing& p) {
   st.touching = touching.size();
   st.mean = touching.empty() ? 0.0 : sum / static_cast<double>(touching.size());
   return st;
+}
+
+void require_settled(const Packing& p) {
+  const double max = overlap_stats(p).max;
+  if (max > kMaxSettledOverlap)
+    throw Error(fmt::format(
+        "packing: {} spheres did not settle in the {}: they overlap by up to {:.1f} % of Rmin "
+        "(a settled packing stays below 1 %, a specimen refuses more than {:g} %): too few "
+        "spheres for a packing (use more)",
+        p.size(), p.shape.describe(), 100.0 * max, 100.0 * kMaxSettledOverlap));
 }
 
 PackingReport describe_packing(const Packing& p, std::uint64_t steps) {

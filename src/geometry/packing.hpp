@@ -86,6 +86,18 @@ struct OverlapStats {
 };
 OverlapStats overlap_stats(const Packing& p);
 
+// The largest overlap a packing generate_packing returns may have, in Rmin:
+// that of specimen.max_overlap's default, which a specimen refuses above.
+// A settled packing's overlaps are about 3 p/E on average and below 1 % of
+// Rmin at the default pressure (0.75 % at most on the 10 000-sphere
+// specimen); a few spheres grown against the walls by the floater
+// elimination do not settle (10 in a 5 x 5 x 10 mm prism: 18 %).
+inline constexpr double kMaxSettledOverlap = 0.05;
+
+// Throws an Error naming the count and the prism when the packing's
+// largest overlap exceeds kMaxSettledOverlap Rmin.
+void require_settled(const Packing& p);
+
 PackingReport describe_packing(const Packing& p, std::uint64_t steps = 0);
 
 // Particles at rest with the packing's positions and radii and density rho.

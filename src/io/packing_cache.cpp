@@ -91,10 +91,15 @@ Packing obtain_packing(const SpecimenConfig& s, const PackingProgress& progress)
   if (!dir.empty() && fs::exists(cached, ec)) {
     // A cache entry is used only when its spheres are the ones written
     // (a given seed gives the same packing); a damaged one is made again.
+    Packing p;
     try {
-      Packing p = read_packing(cached.string());
-      if (p.size() == s.packing.count && recorded_checksum(cached) == spheres_checksum(p)) return p;
+      p = read_packing(cached.string());
     } catch (const Error&) {
+      p = {};
+    }
+    if (p.size() == s.packing.count && recorded_checksum(cached) == spheres_checksum(p)) {
+      require_settled(p);  // an entry made before the generator checked: its error
+      return p;
     }
     std::fprintf(stderr, "rockdem: warning: the cached packing %s is damaged; making it again\n",
                  cached.string().c_str());
