@@ -86,8 +86,9 @@ struct OverlapStats {
 };
 OverlapStats overlap_stats(const Packing& p);
 
-// The largest overlap a packing generate_packing returns may have, in Rmin:
-// that of specimen.max_overlap's default, which a specimen refuses above.
+// The largest overlap a packing generate_packing returns may have, in Rmin;
+// also the default of specimen.max_overlap, so a specimen takes every
+// generated packing.
 // A settled packing's overlaps are about 3 p/E on average and below 1 % of
 // Rmin at the default pressure (0.75 % at most on the 10 000-sphere
 // specimen); a few spheres grown against the walls by the floater

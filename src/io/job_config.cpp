@@ -27,7 +27,8 @@ SpecimenConfig read_specimen_config(Config& c) {
   p.seed = static_cast<std::uint64_t>(c.integer(sec, "seed", 1, Range::at_least(0)));
   p.pressure = c.number(sec, "packing_pressure", 1.0e-4, Range::open(0.0, 1e-2));
   p.floater_contacts = static_cast<int>(c.integer(sec, "floater_contacts", 3, Range::closed(0, 6)));
-  s.bonding.max_overlap = c.number(sec, "max_overlap", 0.05, Range::non_negative());
+  s.bonding.max_overlap =
+      c.number(sec, "max_overlap", BondingChoice{}.max_overlap, Range::non_negative());
   // Bonding by gamma_int, or by the coordination number it should give; the
   // default is the granite of Table 3, N = 13.
   const auto gamma = c.optional_number(sec, "gamma_int", Range::closed(1.0, 3.0));

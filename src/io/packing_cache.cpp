@@ -94,8 +94,7 @@ Packing obtain_packing(const SpecimenConfig& s, const PackingProgress& progress)
     Packing p;
     try {
       p = read_packing(cached.string());
-    } catch (const Error&) {
-      p = {};
+    } catch (const Error&) {  // unreadable: made again below
     }
     if (p.size() == s.packing.count && recorded_checksum(cached) == spheres_checksum(p)) {
       require_settled(p);  // an entry made before the generator checked: its error

@@ -25,8 +25,9 @@ struct BondingChoice {
   double coordination = 0.0;  // when > 0, gamma is chosen to give this N instead
   CoordinationOf coordination_of = CoordinationOf::kAllParticles;
   // Largest overlap of two spheres the specimen may have, as a fraction of
-  // the smaller radius: more means the packing is not a packing.
-  double max_overlap = 0.05;
+  // the smaller radius: more means the packing is not a packing. By
+  // default the limit a generated packing is held to (geometry/packing.hpp).
+  double max_overlap = kMaxSettledOverlap;
 };
 
 struct Specimen {

@@ -46,7 +46,7 @@ ROCKDEM_INLINE PairSeparationT<T> pair_separation(Vec3T<T> xa, Vec3T<T> xb, Vec3
   s.d = xb - xa;
   s.dv = vb - va;
   // The positions one step earlier are x - v dt exactly (leapfrog drift), so
-  // the previous normal needs no storage.
+  // the previous normal needs no slot state.
   s.d_prev = s.d - dt * s.dv;
   const T len_prev = sqrt(norm2(s.d_prev));
   s.distance = sqrt(norm2(s.d));
