@@ -80,6 +80,22 @@ TEST(Simd, TheGatherByRowsGivesEachLaneItsElement) {
   EXPECT_TRUE(saw_last);
 }
 
+TEST(Simd, TheTransposeStoresEachLaneInItsRow) {
+  // Eight packs of distinct values: row l must hold lane l of packs 0..7,
+  // in that order, and nothing else of the rows may be written.
+  Pack column[8];
+  for (int k = 0; k < 8; ++k)
+    column[k] = Pack([&](auto lane) { return 100.0 * k + static_cast<double>(lane) + 0.25; });
+  alignas(64) double rows[8 * 8 + 8];
+  std::fill(std::begin(rows), std::end(rows), -1.0);
+  store_transposed(column, rows);
+  for (std::size_t l = 0; l < kPackWidth; ++l)
+    for (int k = 0; k < 8; ++k)
+      ASSERT_EQ(rows[8 * l + k], 100.0 * k + static_cast<double>(l) + 0.25)
+          << "row " << l << ", column " << k;
+  for (int e = 64; e < 72; ++e) EXPECT_EQ(rows[e], -1.0) << "past the last row";
+}
+
 // Spheres on a jittered cubic lattice with random velocities and spins;
 // every pair closer than 1.3 (Ra + Rb) a slot, of a random kind and state:
 // bonds stretched or sheared past their limits or not, contacts closed,

@@ -69,8 +69,9 @@ struct BlockScratch {
   alignas(64) bool small[kBlock];             // the series of carry_shear_force_small hold
   std::uint32_t todo[kBlock];                 // slots (block offsets) left to the scalar law
   std::size_t todo_count = 0;
-  // The outputs, column by column (out of cache they are added to the
-  // particles at once; in cache copied to the step's stored outputs).
+  // The outputs, column by column: out of cache every slot's, added to the
+  // particles at once; in cache only the scalar law's (the vector pass
+  // stores its slots' rows itself), copied to the step's stored outputs.
   alignas(64) double force_x[kBlock], force_y[kBlock], force_z[kBlock];
   alignas(64) double moment_x[kBlock], moment_y[kBlock], moment_z[kBlock];
   alignas(64) double arm_i[kBlock], arm_j[kBlock];
@@ -216,9 +217,12 @@ ROCKDEM_INLINE void kinematics_packs(const ParticleStore& p, const InteractionSt
 
 // The common cases of the law for the packs of [begin, end), from the
 // kinematics in the scratch: forces out and state kept where the slot is
-// finished, the rest listed in out.todo for the scalar law.
+// finished, the rest listed in out.todo for the scalar law. The outputs go
+// to the scratch's columns, or (in cache, rows not null) straight to the
+// step's stored outputs, a row a slot, with |F| when force_norm is asked.
 ROCKDEM_INLINE void common_case_packs(InteractionStore& s, const LawConstants& law,
-                                      std::size_t begin, std::size_t end, BlockScratch& out) {
+                                      std::size_t begin, std::size_t end, BlockScratch& out,
+                                      SlotOutput* rows, double* force_norm) {
   constexpr auto aligned = stdx::element_aligned;
   // The common case can be finished here only for the brittle law: the
   // softening law keeps a history the scalar pass updates.
@@ -277,14 +281,19 @@ ROCKDEM_INLINE void common_case_packs(InteractionStore& s, const LawConstants& l
     sx.copy_to(&s.shear_x[k], aligned);
     sy.copy_to(&s.shear_y[k], aligned);
     sz.copy_to(&s.shear_z[k], aligned);
-    f.x.copy_to(out.force_x + q, aligned);
-    f.y.copy_to(out.force_y + q, aligned);
-    f.z.copy_to(out.force_z + q, aligned);
-    m.x.copy_to(out.moment_x + q, aligned);
-    m.y.copy_to(out.moment_y + q, aligned);
-    m.z.copy_to(out.moment_z + q, aligned);
-    la.copy_to(out.arm_i + q, aligned);
-    lb.copy_to(out.arm_j + q, aligned);
+    if (rows != nullptr) {
+      store_transposed({f.x, f.y, f.z, m.x, m.y, m.z, la, lb}, &rows[k].force_x);
+      if (force_norm != nullptr) norm(f).copy_to(force_norm + k, stdx::element_aligned);
+    } else {
+      f.x.copy_to(out.force_x + q, aligned);
+      f.y.copy_to(out.force_y + q, aligned);
+      f.z.copy_to(out.force_z + q, aligned);
+      m.x.copy_to(out.moment_x + q, aligned);
+      m.y.copy_to(out.moment_y + q, aligned);
+      m.z.copy_to(out.moment_z + q, aligned);
+      la.copy_to(out.arm_i + q, aligned);
+      lb.copy_to(out.arm_j + q, aligned);
+    }
     if (all_of(done)) continue;
     for (std::size_t l = 0; l < kPackWidth; ++l)
       if (!done[l]) out.todo[out.todo_count++] = static_cast<std::uint32_t>(q + l);
@@ -293,12 +302,13 @@ ROCKDEM_INLINE void common_case_packs(InteractionStore& s, const LawConstants& l
 
 template <bool kPrefetch>
 void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants& law, double dt,
-                 std::size_t begin, std::size_t end, BlockScratch& out) {
+                 std::size_t begin, std::size_t end, BlockScratch& out, SlotOutput* rows = nullptr,
+                 double* force_norm = nullptr) {
   out.todo_count = 0;
   const std::size_t packs_end = begin + (end - begin) / kPackWidth * kPackWidth;
   separation_packs<kPrefetch>(p, s, dt, begin, packs_end, out);
   kinematics_packs(p, s, law, dt, begin, packs_end, out);
-  common_case_packs(s, law, begin, packs_end, out);
+  common_case_packs(s, law, begin, packs_end, out, rows, force_norm);
   const std::uint32_t* ii = s.i.data();
   const std::uint32_t* jj = s.j.data();
   const double* rad = p.radius.data();
@@ -442,16 +452,16 @@ void add_block(ParticleStore& p, const InteractionStore& s, const ThreadShare& t
   }
 }
 
-// In cache: the block's outputs to the step's stored outputs, one line a
-// slot, and |F| of each.
-void store_block(std::size_t begin, std::size_t end, const BlockScratch& in, SlotOutput* out,
-                 double* force_norm) {
-  for (std::size_t q = 0; q < end - begin; ++q)
+// In cache: the outputs of the slots the scalar law finished (the vector
+// pass stored the others), to the step's stored outputs, and |F| of each.
+void store_todo(std::size_t begin, const BlockScratch& in, SlotOutput* out, double* force_norm) {
+  for (std::size_t t = 0; t < in.todo_count; ++t) {
+    const std::size_t q = in.todo[t];
     out[begin + q] = {in.force_x[q],  in.force_y[q],  in.force_z[q], in.moment_x[q],
                       in.moment_y[q], in.moment_z[q], in.arm_i[q],   in.arm_j[q]};
-  if (force_norm == nullptr) return;
-  for (std::size_t q = 0; q < end - begin; ++q)
-    force_norm[begin + q] = norm(Vec3{in.force_x[q], in.force_y[q], in.force_z[q]});
+    if (force_norm != nullptr)
+      force_norm[begin + q] = norm(Vec3{in.force_x[q], in.force_y[q], in.force_z[q]});
+  }
 }
 
 // force[q] and torque[q]: the sum over q's slots in the order add_block
@@ -513,7 +523,9 @@ ROCKDEM_INLINE void sum_stored_slots(ParticleStore& p, const InteractionStore& s
 // slot index). Out of cache each block is computed and at once added to
 // its particles while its outputs are in the L1 cache, so the slot forces
 // never go to memory; in cache the outputs are written to the step's
-// stored outputs for the sums after the barrier.
+// stored outputs (by the vector pass, a pack's eight rows transposed in
+// registers, and by store_todo for the scalar law's slots) for the sums
+// after the barrier.
 void compute_share(ParticleStore& p, InteractionStore& pairs, const LawConstants& law, double dt,
                    InteractionStageScratch& work, std::size_t w, BlockScratch& scratch,
                    std::vector<SlotEvent>& events, double* force_norm) {
@@ -537,9 +549,9 @@ void compute_share(ParticleStore& p, InteractionStore& pairs, const LawConstants
       scalar_pass(p, pairs, law, dt, b, scratch, events);
       add_block(p, pairs, t, b, stop, scratch, run, work.kept[w], work.kept_at.data(), force_norm);
     } else {
-      vector_pass<false>(p, pairs, law, dt, b, stop, scratch);
+      vector_pass<false>(p, pairs, law, dt, b, stop, scratch, work.outputs.data(), force_norm);
       scalar_pass(p, pairs, law, dt, b, scratch, events);
-      store_block(b, stop, scratch, work.outputs.data(), force_norm);
+      store_todo(b, scratch, work.outputs.data(), force_norm);
     }
     b = stop;
   }
