@@ -377,6 +377,50 @@ TEST(Engine, GridFindsExactlyThePairsBruteForceFinds) {
   }
 }
 
+// The neighbour check reads eight particles at a time (and the rest one by
+// one): one particle moved to within round-off of half the skin, in every
+// lane and in the tail, must be found exactly when |x - x_ref|^2, summed
+// x, y, z as norm2 does, is above (skin/2)^2.
+TEST(Engine, TheNeighbourCheckDecidesAsTheOneParticleFormula) {
+  constexpr std::size_t n = 21;  // two packs of 8 and a tail of 5
+  const double skin = 2e-4;
+  const double limit2 = (0.5 * skin) * (0.5 * skin);
+  ParticleStore p;
+  // Starting places that floats hold exactly, so that the check's single
+  // precision reference is the start itself.
+  for (std::size_t k = 0; k < n; ++k)
+    p.add({0.0078125 * static_cast<double>(k), 0.00390625 * static_cast<double>(k % 3), 0.0}, 1e-3,
+          2640.0);
+  InteractionStore pairs;
+  std::vector<Wall> walls;
+  NeighborUpdate nu(skin);
+  nu.rebuild(p, pairs, walls);
+  const std::vector<Vec3> start = p.pos;
+  ASSERT_FALSE(nu.due(p, walls));
+  Random rng(5);
+  int above = 0, below = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const std::size_t k = trial % n;
+    p.pos = start;
+    // A direction and a length within a few ulps of half the skin.
+    Vec3 dir{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+    dir = (1.0 / norm(dir)) * dir;
+    const double len = 0.5 * skin * (1.0 + rng.uniform(-4e-16, 4e-16));
+    p.pos[k] = start[k] + len * dir;
+    const bool want = norm2(p.pos[k] - start[k]) > limit2;
+    ASSERT_EQ(nu.due(p, walls), want) << "particle " << k << ", trial " << trial;
+    (want ? above : below) += 1;
+  }
+  EXPECT_GT(above, 500) << "both sides of the limit are exercised";
+  EXPECT_GT(below, 500);
+  // A particle gone to NaN, in a pack and in the tail, stops the run.
+  for (std::size_t k : {3u, 19u}) {
+    p.pos = start;
+    p.pos[k].y = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_THROW(nu.due(p, walls), NonFiniteState) << k;
+  }
+}
+
 TEST(Engine, TimeStepRespectsPWaveAndStabilityBounds) {
   const Material m = test_material();
   Simulation sim(to_particles(test::small_packing(300), m.density), m, EngineOptions{});
