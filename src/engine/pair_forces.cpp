@@ -274,13 +274,9 @@ ROCKDEM_INLINE void common_case_packs(InteractionStore& s, const LawConstants& l
     where(apart, m.z) = 0.0;
     where(apart, la) = 0.0;
     where(apart, lb) = 0.0;
-    Pack sx(&s.shear_x[k], aligned), sy(&s.shear_y[k], aligned), sz(&s.shear_z[k], aligned);
-    where(holds, sx) = fs.x;
-    where(holds, sy) = fs.y;
-    where(holds, sz) = fs.z;
-    sx.copy_to(&s.shear_x[k], aligned);
-    sy.copy_to(&s.shear_y[k], aligned);
-    sz.copy_to(&s.shear_z[k], aligned);
+    stdx::where(holds, fs.x).copy_to(&s.shear_x[k], aligned);  // the others keep theirs
+    stdx::where(holds, fs.y).copy_to(&s.shear_y[k], aligned);
+    stdx::where(holds, fs.z).copy_to(&s.shear_z[k], aligned);
     if (rows != nullptr) {
       store_transposed({f.x, f.y, f.z, m.x, m.y, m.z, la, lb}, &rows[k].force_x);
       if (force_norm != nullptr) norm(f).copy_to(force_norm + k, stdx::element_aligned);
