@@ -108,12 +108,12 @@ bool NeighborUpdate::due(const ParticleStore& p, const std::vector<Wall>& walls)
 #if defined(__AVX512F__)
   const std::size_t packs = p.size() / 8;
   double moved2 = parallel_max(packs, [&](std::size_t b) { return moved2_pack(p, reference_, b); });
-#else
-  const std::size_t packs = 0;
-  double moved2 = 0.0;
-#endif
   for (std::size_t k = 8 * packs; k < p.size(); ++k)
     moved2 = std::max(moved2, moved2_of(p, reference_, k));
+#else
+  const double moved2 =
+      parallel_max(p.size(), [&](std::size_t k) { return moved2_of(p, reference_, k); });
+#endif
   if (std::isinf(moved2)) throw_non_finite(p);
   return moved2 > limit * limit;
 }
