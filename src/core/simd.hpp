@@ -119,17 +119,17 @@ ROCKDEM_INLINE void store_transposed(const Pack (&column)[8], double* rows) {
 #if defined(__AVX512VL__)
   static_assert(kPackWidth == 8);
   __m512d c[8];
-  for (int k = 0; k < 8; ++k) c[k] = static_cast<__m512d>(column[k]);
+  for (std::size_t k = 0; k < 8; ++k) c[k] = static_cast<__m512d>(column[k]);
   // Pairs of columns interleaved: t[2m] holds lanes 0, 2, 4, 6 of columns
   // 2m and 2m + 1 (one 128-bit quarter a lane), t[2m + 1] lanes 1, 3, 5, 7.
   __m512d t[8];
-  for (int m = 0; m < 4; ++m) {
+  for (std::size_t m = 0; m < 4; ++m) {
     t[2 * m] = _mm512_unpacklo_pd(c[2 * m], c[2 * m + 1]);
     t[2 * m + 1] = _mm512_unpackhi_pd(c[2 * m], c[2 * m + 1]);
   }
   // Then the quarters gathered: row r takes quarter (r / 2) of t[r % 2],
   // t[r % 2 + 2], t[r % 2 + 4] and t[r % 2 + 6].
-  for (int odd = 0; odd < 2; ++odd) {
+  for (std::size_t odd = 0; odd < 2; ++odd) {
     const __m512d a02 = _mm512_shuffle_f64x2(t[odd], t[odd + 2], _MM_SHUFFLE(2, 0, 2, 0));
     const __m512d a13 = _mm512_shuffle_f64x2(t[odd], t[odd + 2], _MM_SHUFFLE(3, 1, 3, 1));
     const __m512d b02 = _mm512_shuffle_f64x2(t[odd + 4], t[odd + 6], _MM_SHUFFLE(2, 0, 2, 0));
@@ -141,7 +141,7 @@ ROCKDEM_INLINE void store_transposed(const Pack (&column)[8], double* rows) {
   }
 #else
   for (std::size_t l = 0; l < kPackWidth; ++l)
-    for (int k = 0; k < 8; ++k) rows[8 * l + k] = column[k][l];
+    for (std::size_t k = 0; k < 8; ++k) rows[8 * l + k] = column[k][l];
 #endif
 }
 #pragma GCC diagnostic pop

@@ -73,7 +73,7 @@ double moved2_pack(const ParticleStore& p, const std::vector<float>& reference, 
   const double* x = &p.pos[8 * b].x;
   const float* r = reference.data() + 24 * b;
   __m512d sq[3];
-  for (int h = 0; h < 3; ++h) {
+  for (std::size_t h = 0; h < 3; ++h) {
     const __m512d d =
         _mm512_sub_pd(_mm512_loadu_pd(x + 8 * h), _mm512_cvtps_pd(_mm256_loadu_ps(r + 8 * h)));
     sq[h] = _mm512_mul_pd(d, d);
