@@ -107,9 +107,10 @@ ROCKDEM_INLINE Pack gather1(const double* array, const std::uint32_t* index) {
 }
 
 // The transpose of eight packs: row l of rows (8 doubles, 64-byte aligned,
-// rows 8 doubles apart) gets lane l of column[0..7]. Four rounds of
-// shuffles and one aligned store a row, where lane-by-lane copies take 64
-// scalar loads; the same values either way. (GCC 12 reports a false
+// rows 8 doubles apart) gets lane l of column[0..7]. Three rounds of
+// shuffles (8 unpacks, then twice 8 quarter shuffles) and one aligned store
+// a row, where lane-by-lane copies take 64 scalar loads; the same values
+// either way. (GCC 12 reports a false
 // -Wuninitialized inside its own unpack and shuffle intrinsics when the
 // packs are constants: the undefined pass-through of the masked builtins.)
 #pragma GCC diagnostic push

@@ -66,10 +66,10 @@ double moved2_of(const ParticleStore& p, const std::vector<float>& reference, st
 // (GCC 12 reports a false -Wmaybe-uninitialized inside its own conversion
 // and reduction intrinsics: the undefined pass-through of the masked
 // builtins.)
-static_assert(sizeof(Vec3) == 3 * sizeof(double));
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 double moved2_pack(const ParticleStore& p, const std::vector<float>& reference, std::size_t b) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double), "positions read as a flat array");
   const double* x = &p.pos[8 * b].x;
   const float* r = reference.data() + 24 * b;
   __m512d sq[3];

@@ -51,7 +51,8 @@ constexpr std::size_t kStreamAhead = 256;
 static_assert(kBlock % kPackWidth == 0);
 
 // What the vector pass leaves for the scalar one, and what both leave for
-// the sums: per slot of the block, the force F on j (i gets -F), m = n x F
+// the sums (out of cache; in cache the vector pass writes its slots' rows
+// itself): per slot of the block, the force F on j (i gets -F), m = n x F
 // and the two arms (torques -arm_i m on i, -arm_j m on j; both arms lie
 // along n because the contact point is on the line of centres).
 struct BlockScratch {
@@ -298,8 +299,8 @@ ROCKDEM_INLINE void common_case_packs(InteractionStore& s, const LawConstants& l
 
 template <bool kPrefetch>
 void vector_pass(const ParticleStore& p, InteractionStore& s, const LawConstants& law, double dt,
-                 std::size_t begin, std::size_t end, BlockScratch& out, SlotOutput* rows = nullptr,
-                 double* force_norm = nullptr) {
+                 std::size_t begin, std::size_t end, BlockScratch& out, SlotOutput* rows,
+                 double* force_norm) {
   out.todo_count = 0;
   const std::size_t packs_end = begin + (end - begin) / kPackWidth * kPackWidth;
   separation_packs<kPrefetch>(p, s, dt, begin, packs_end, out);
@@ -541,7 +542,7 @@ void compute_share(ParticleStore& p, InteractionStore& pairs, const LawConstants
     if (direct) {
       const std::uint32_t reach = *std::max_element(pairs.j.begin() + b, pairs.j.begin() + stop);
       start_sums_to(std::min<std::size_t>(t.end, reach + 1));  // every particle the block adds to
-      vector_pass<true>(p, pairs, law, dt, b, stop, scratch);
+      vector_pass<true>(p, pairs, law, dt, b, stop, scratch, nullptr, nullptr);  // into the scratch
       scalar_pass(p, pairs, law, dt, b, scratch, events);
       add_block(p, pairs, t, b, stop, scratch, run, work.kept[w], work.kept_at.data(), force_norm);
     } else {
