@@ -220,7 +220,9 @@ ROCKDEM_INLINE void kinematics_packs(const ParticleStore& p, const InteractionSt
 // kinematics in the scratch: forces out and state kept where the slot is
 // finished, the rest listed in out.todo for the scalar law. The outputs go
 // to the scratch's columns, or (in cache, rows not null) straight to the
-// step's stored outputs, a row a slot, with |F| when force_norm is asked.
+// step's stored outputs, a row a slot, with |F| when force_norm is asked;
+// the rows of the slots left to the scalar law are provisional there, and
+// store_todo writes them again.
 ROCKDEM_INLINE void common_case_packs(InteractionStore& s, const LawConstants& law,
                                       std::size_t begin, std::size_t end, BlockScratch& out,
                                       SlotOutput* rows, double* force_norm) {
@@ -449,8 +451,8 @@ void add_block(ParticleStore& p, const InteractionStore& s, const ThreadShare& t
   }
 }
 
-// In cache: the outputs of the slots the scalar law finished (the vector
-// pass stored the others), to the step's stored outputs, and |F| of each.
+// In cache: the outputs of the slots the scalar law finished, to the step's
+// stored outputs over the vector pass's provisional rows, and |F| of each.
 void store_todo(std::size_t begin, const BlockScratch& in, SlotOutput* out, double* force_norm) {
   for (std::size_t t = 0; t < in.todo_count; ++t) {
     const std::size_t q = in.todo[t];
