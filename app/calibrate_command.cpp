@@ -387,6 +387,21 @@ std::string describe(const MicroParams& p) {
       p.friction_angle_deg);
 }
 
+// The elastic nu of the specimen's bonds under a uniform strain at the base
+// kn/ks, and the kn/ks the target's nu needs by the isotropic formula
+// (engine/affine_elasticity.hpp), or that no kn/ks gives it.
+std::string affine_poisson_line(const AffineElasticity& e, double kn_over_ks, double target_nu) {
+  const double needed = kn_over_ks_for_affine_poisson_ratio(target_nu, e.beta);
+  const std::string need =
+      std::isfinite(needed)
+          ? fmt::format("nu {:.3g} needs kn/ks {:.3g}", target_nu, needed)
+          : fmt::format("nu {:.3g} needs ks = 0 (nu tends to 0.25 as kn/ks grows)", target_nu);
+  return fmt::format(
+      "nu of the bonds under a uniform strain, at N's ceiling (docs/elasticity.md): {:.3f} at "
+      "kn/ks {:g}; {}",
+      e.poisson_ratio, kn_over_ks, need);
+}
+
 // What a point measured, each with its difference to the target.
 std::string measured(const Measured& m, const CalibrationTargets& t) {
   std::string s;
@@ -604,6 +619,7 @@ int calibrate_command(const CalibrateArgs& a) {
   std::vector<std::uint64_t> compression_seeds;  // of each point's UCS specimens
   std::string specimen;
   double gamma_max = 0.0;
+  std::string affine_line;
   {  // phi_b: the base config's, which the envelope step (if any) adjusts.
     Config b = Config::load(base.string(), a.set);
     const JobConfig job = read_job_config(b);
@@ -657,6 +673,16 @@ int calibrate_command(const CalibrateArgs& a) {
     t.max_coordination =
         std::min(t.max_coordination, std::floor(1e4 * (at_limit - 2.0 / n_counted)) / 1e4);
     start.coordination = std::min(start.coordination, t.max_coordination);
+    // The nu kn/ks allows on this specimen (docs/elasticity.md): the gauge's
+    // elastic nu is that of its bonds under a uniform strain, at N's ceiling.
+    if (gauge) {
+      BondingChoice at_ceiling = job.job.bonding;
+      at_ceiling.gamma = gamma_max;
+      at_ceiling.coordination = 0.0;
+      const Specimen sp = make_specimen(packing, job.job.material, job.job.engine, at_ceiling);
+      if (const auto e = interior_affine_elasticity(sp, job.job.material))
+        affine_line = affine_poisson_line(*e, job.job.material.kn_over_ks, t.poisson_ratio);
+    }
   }
   Simulations sims(base.string(), a.set, out, t, poisson_fit_to, gauge,
                    a.threads > 0 ? a.threads : -1, compression_seeds);
@@ -664,7 +690,8 @@ int calibrate_command(const CalibrateArgs& a) {
     warnings.push_back(fmt::format(
         "nu {:.3g} is above what this model's elastic response gives read {} (about {:.2f} "
         "before the first crack, less for a higher sigma_c/sigma_t, which a higher kn/ks "
-        "lowers; bonded spheres stay below 0.25): "
+        "lowers: at N's ceiling sigma_c/sigma_t is about 10 at nu 0.20 and 7 at 0.225, and nu "
+        "tends to 0.25 as kn/ks grows, docs/elasticity.md): "
         "nu is aimed at {:.2f} as a secondary target and E, sigma_t, sigma_c decide; "
         "poisson_fit_to = 0.5 reads nu as a lab's tangent at 50 % of sigma_c instead (and E "
         "over 10-50 %), first cracks included",
@@ -678,6 +705,7 @@ int calibrate_command(const CalibrateArgs& a) {
       "N at most {:.2f} (gamma_int {:.3f}, the largest for this specimen's radii, paper "
       "Section 2.2)\n",
       t.max_coordination, gamma_max);
+  if (!affine_line.empty()) fmt::print("{}\n", affine_line);
   fmt::print("first guess (Section 4, step 1): {}\n", describe(start));
   std::fflush(stdout);
   const auto started = std::chrono::steady_clock::now();

@@ -62,6 +62,8 @@ void write_summary(const std::string& out, const JobConfig& job, const Config& c
   sp.gamma = r.gamma;
   sp.coordination = r.coordination;
   sp.interior_coordination = r.interior_coordination;
+  sp.affine_young_modulus = r.affine_young_modulus;
+  sp.affine_poisson_ratio = r.affine_poisson_ratio;
   sp.porosity = describe_packing(packing).porosity;
   sp.rmin = r.rmin;
   sp.rmax = r.rmax;
@@ -476,6 +478,12 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   // Cracks inside the window: E and nu again before the first.
   if (an.before_first_crack.points > 0)
     fmt::print("  {}\n", before_first_crack_line(an.before_first_crack));
+  // What kn/ks allows: the elastic nu of this model is this (docs/elasticity.md).
+  if (std::isfinite(r.affine_poisson_ratio))
+    fmt::print(
+        "  nu {:.3f} of the bonds under a uniform strain (kn/ks {:g}; towards 0.25 as kn/ks "
+        "grows)\n",
+        r.affine_poisson_ratio, job.job.material.kn_over_ks);
   auto threshold = [&](double stress) {
     return std::isfinite(stress)
                ? fmt::format("{:.1f} MPa ({:.2f} of peak)", stress / 1e6, stress / an.peak_stress)

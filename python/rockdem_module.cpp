@@ -198,6 +198,7 @@ class PySimulation {
 
   Simulation& sim() { return *specimen_.sim; }
   const Specimen& specimen() const { return specimen_; }
+  const Material& material() const { return job_.job.material; }
 
   // The config's test (or `kind`): walls and zones set up, controlled at
   // every step from now on.
@@ -469,6 +470,21 @@ PYBIND11_MODULE(_rockdem, m) {
           [](PySimulation& s) { return s.specimen().interior_coordination; },
           "N of the particles deeper than 2 (Rmax + Rmin) below the surface (0: none)")
       .def_property_readonly("warnings", [](PySimulation& s) { return s.specimen().warnings; })
+      .def(
+          "affine_elasticity",
+          [](PySimulation& s) -> py::object {
+            const auto e = interior_affine_elasticity(s.specimen(), s.material());
+            if (!e) return py::none();
+            py::dict d;
+            d["young_modulus"] = e->young_modulus;
+            d["poisson_ratio"] = e->poisson_ratio;
+            d["beta"] = e->beta;
+            d["bonds"] = e->bonds;
+            return d;
+          },
+          "E and nu of the interior's intact bonds under a uniform strain, at the current "
+          "positions (docs/elasticity.md): a dict of young_modulus, poisson_ratio, beta, bonds, "
+          "or None when fewer than 100 bonds lie deeper than 2 (Rmax + Rmin)")
       .def_property_readonly("tensile_cracks",
                              [](PySimulation& s) { return s.sim().tensile_cracks(); })
       .def_property_readonly("shear_cracks", [](PySimulation& s) { return s.sim().shear_cracks(); })

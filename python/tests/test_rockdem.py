@@ -344,3 +344,37 @@ def test_overrides_and_stresses_of_the_wrong_kind_are_refused_before_anything_ru
     assert rockdem._stresses(5) == [5.0]
     assert rockdem._stresses(np.array([0, 2.5])) == [0.0, 2.5]
     assert repr(rockdem._stresses([12.3456789])[0]) == "12.3456789"
+
+
+def test_the_affine_elasticity_of_a_simulation_is_the_one_a_run_reports(tmp_path):
+    # docs/elasticity.md: nu of the interior's bonds under a uniform strain,
+    # the same from Python as in the run's summary.json, and near the
+    # isotropic formula of its beta; a specimen without an interior has none.
+    cfg = tmp_path / "elastic.toml"
+    cfg.write_text("""
+[specimen]
+count = 2000
+width = 0.0292
+height = 0.0585
+gamma_int = 1.45
+[material]
+kn_over_ks = 5.0
+tensile_strength = 1e12
+cohesion = 1e13
+[test]
+type = "ucs"
+max_strain = 2e-5
+""")
+    sim = rockdem.Simulation(rockdem.Specimen.from_config(str(cfg)), str(cfg))
+    e = sim.affine_elasticity()
+    assert e is not None and e["bonds"] > 1000
+    run = rockdem.run(str(cfg), out=str(tmp_path / "run"))
+    assert e["poisson_ratio"] == run["summary"]["specimen"]["affine_poisson_ratio"]
+    assert e["young_modulus"] == run["summary"]["specimen"]["affine_young_modulus"]
+    x = e["beta"] / 5.0
+    assert abs(e["poisson_ratio"] - (1 - x) / (4 + x)) < 0.003
+    assert 0.18 < e["poisson_ratio"] < 0.22  # 0.198 at kn/ks 5 (docs/elasticity.md)
+    small = tmp_path / "small.toml"
+    small.write_text(SMALL)
+    tiny = rockdem.Simulation(rockdem.Specimen.from_config(str(small)), str(small))
+    assert tiny.affine_elasticity() is None

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/linear_solve.hpp"
 
 namespace rockdem {
 
@@ -47,9 +48,9 @@ using Properties = std::array<double, kProperties>;
 // d log(property) / d log(lever) before any point is run: the signs and
 // rough sizes of the paper's Section 3 and a regression on 12 points of
 // two searches at 4 000 spheres (E with E_eq exactly, and less with a
-// softer shear spring; nu with kn/ks, nu = (1 - ks/kn) / (4 + ks/kn) for
-// bonded spheres; both strengths with t exactly; sigma_c/sigma_t with N;
-// sigma_c hardly with c/t once the bonds fail in tension, Fig. 11). The
+// softer shear spring; nu with kn/ks, nu = (1 - beta ks/kn) / (4 + beta ks/kn)
+// for the bonds under a uniform strain (docs/elasticity.md); both strengths with t exactly;
+// sigma_c/sigma_t with N; sigma_c hardly with c/t once the bonds fail in tension, Fig. 11). The
 // points run replace it where they say more; it only has to point the first
 // steps the right way.
 constexpr double kPrior[kProperties][kLevers] = {
@@ -113,33 +114,6 @@ MicroParams to_params(const Levers& u, const Levers& high) {
   return p;
 }
 
-// Solves A x = b (n x n, row-major) by Gaussian elimination with partial
-// pivoting; the systems here are at most 7 x 7 and symmetric positive
-// definite (normal equations with a ridge).
-std::vector<double> solve(std::vector<double> A, std::vector<double> b) {
-  const std::size_t n = b.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    std::size_t piv = k;
-    for (std::size_t i = k + 1; i < n; ++i)
-      if (std::abs(A[i * n + k]) > std::abs(A[piv * n + k])) piv = i;
-    if (A[piv * n + k] == 0.0) throw Error("calibration: singular system (a bug)");
-    for (std::size_t j = 0; j < n; ++j) std::swap(A[k * n + j], A[piv * n + j]);
-    std::swap(b[k], b[piv]);
-    for (std::size_t i = k + 1; i < n; ++i) {
-      const double f = A[i * n + k] / A[k * n + k];
-      for (std::size_t j = k; j < n; ++j) A[i * n + j] -= f * A[k * n + j];
-      b[i] -= f * b[k];
-    }
-  }
-  std::vector<double> x(n);
-  for (std::size_t k = n; k-- > 0;) {
-    double s = b[k];
-    for (std::size_t j = k + 1; j < n; ++j) s -= A[k * n + j] * x[j];
-    x[k] = s / A[k * n + k];
-  }
-  return x;
-}
-
 struct Point {
   Levers u;
   Properties y;  // log of each measured property, NaN when not measured
@@ -182,7 +156,8 @@ Model fit_model(const std::vector<Point>& points, std::size_t centre, int levers
         for (std::size_t q = 0; q < n; ++q) A[r * n + q] += w * x[r] * x[q];
       }
     }
-    const std::vector<double> s = solve(A, b);
+    const std::vector<double> s =
+        solve_linear(A, b, "calibration");  // SPD: normal equations with a ridge
     for (std::size_t j = 0; j < n; ++j) m.J[i][j] = s[j];
   }
   return m;
@@ -216,7 +191,8 @@ Levers model_step(const Model& m, const Levers& centre, const Properties& target
       }
     }
     for (int j = 0; j < levers; ++j) A[j * n + j] += fixed[j] ? 1.0 : 1e-3 * kStepCost[j];
-    const std::vector<double> s = solve(A, b);
+    const std::vector<double> s =
+        solve_linear(A, b, "calibration");  // SPD: normal equations with a ridge
     // The lever furthest outside its box (the trust region and the
     // lever's bounds) is held at the box's edge and the others solved for
     // again; none outside: done.
@@ -348,7 +324,8 @@ CalibrationResult calibrate(const CalibrationTargets& T, const MicroParams& star
     if (aimed.scaled <= 1.0 && better) {
       r.notes.push_back(fmt::format(
           "every target but nu met at point {}; nu {:.3f} is above what this model's elastic "
-          "response gives (about {:.2f}; bonded spheres stay below 0.25)",
+          "response gives (about {:.2f} beside such a sigma_c/sigma_t; at most 0.25, "
+          "docs/elasticity.md)",
           r.best_point, T.poisson_ratio, T.poisson_limit));
       break;
     }

@@ -24,6 +24,11 @@ struct SpecimenShape {
   bool is_cylinder() const { return kind == Kind::kCylinder; }
   double diameter() const { return wx; }
   double volume() const { return is_cylinder() ? 0.25 * kPi * wx * wx * height : wx * wy * height; }
+  // Volume of the points deeper than `depth` below the surface (0 when none).
+  double volume_deeper_than(double depth) const {
+    const double w = std::max(0.0, wx - 2 * depth), h = std::max(0.0, height - 2 * depth);
+    return is_cylinder() ? 0.25 * kPi * w * w * h : w * std::max(0.0, wy - 2 * depth) * h;
+  }
   // Area of a cross-section normal to z.
   double cross_section() const { return is_cylinder() ? 0.25 * kPi * wx * wx : wx * wy; }
   Vec3 centre() const { return {0.5 * wx, 0.5 * wy, 0.5 * height}; }

@@ -280,6 +280,8 @@ void write_summary_json(const std::string& path, const std::string& test, const 
   w.field("shape", sp.shape).field("particles", sp.particles).field("bonds", sp.bonds);
   w.field("gamma_int", sp.gamma).field("coordination_number", sp.coordination);
   w.field("interior_coordination_number", sp.interior_coordination);
+  w.field("affine_young_modulus", sp.affine_young_modulus);
+  w.field("affine_poisson_ratio", sp.affine_poisson_ratio);
   w.field("porosity", sp.porosity).field("rmin", sp.rmin).field("rmax", sp.rmax);
   w.key("warnings").begin_array();
   for (const auto& s : sp.warnings) w.value(s);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,9 @@ struct SpecimenSummary {
   std::size_t particles = 0, bonds = 0;
   double gamma = 1.0, coordination = 0.0, porosity = 0.0, rmin = 0.0, rmax = 0.0;
   double interior_coordination = 0.0;  // N deeper than 2 (Rmax + Rmin) in; 0: no such particle
+  // The interior's bonds under a uniform strain (lab/specimen.hpp); NaN: too few.
+  double affine_young_modulus = std::numeric_limits<double>::quiet_NaN();
+  double affine_poisson_ratio = std::numeric_limits<double>::quiet_NaN();
   std::string shape;
   std::vector<std::string> warnings;
 };

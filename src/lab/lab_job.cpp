@@ -55,6 +55,10 @@ LabJobResult run_lab_job(const Packing& packing, const LabJob& job,
   out.gamma = s.gamma;
   out.coordination = s.coordination;
   out.interior_coordination = s.interior_coordination;
+  if (const auto affine = interior_affine_elasticity(s, job.material)) {
+    out.affine_young_modulus = affine->young_modulus;
+    out.affine_poisson_ratio = affine->poisson_ratio;
+  }
   out.rmin = s.rmin;
   out.rmax = s.rmax;
   out.warnings = s.warnings;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -31,6 +32,10 @@ struct LabJobResult {
   std::size_t particles = 0, bonds = 0;
   double gamma = 1.0, coordination = 0.0, rmin = 0.0, rmax = 0.0;
   double interior_coordination = 0.0;  // N of the interior particles (lab/specimen.hpp)
+  // E and nu of the interior's bonds under a uniform strain
+  // (interior_affine_elasticity); NaN when the interior has too few bonds.
+  double affine_young_modulus = std::numeric_limits<double>::quiet_NaN();
+  double affine_poisson_ratio = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::string> warnings;
 };
 

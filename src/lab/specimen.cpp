@@ -13,6 +13,9 @@ namespace rockdem {
 
 namespace {
 constexpr double kMaxRadiusRatio = 50.0;
+// Fewest interior bonds that make a bulk for the affine elasticity: a
+// handful of directions is no isotropic rock (and can be singular).
+constexpr std::size_t kMinAffineBonds = 100;
 }  // namespace
 
 Specimen make_specimen(const Packing& packing, const Material& material,
@@ -83,6 +86,22 @@ void require_interior(std::size_t interior, std::size_t spheres, double rmin, do
         "2 (Rmax + Rmin) = {:.3g} m below the surface (at least {} are needed); use more spheres "
         "or count N over all of them (\"all\")",
         interior, spheres, 2 * (rmax + rmin), kMinInteriorParticles));
+}
+
+std::optional<AffineElasticity> interior_affine_elasticity(const Specimen& s,
+                                                           const Material& material) {
+  const double depth = 2.0 * (s.rmax + s.rmin);
+  const double volume = s.shape.volume_deeper_than(depth);
+  if (volume <= 0.0) return std::nullopt;
+  const ParticleStore& p = s.sim->particles();
+  const auto deep = [&](const Vec3& x) { return s.shape.clearance(x) > depth; };
+  const InteractionStore& pairs = s.sim->interactions();
+  std::size_t bonds = 0;
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    bonds += pairs.kind[k] == InteractionKind::kBond &&
+             deep(0.5 * (p.pos[pairs.i[k]] + p.pos[pairs.j[k]]));
+  if (bonds < kMinAffineBonds) return std::nullopt;
+  return affine_elasticity(p, pairs, material, volume, deep);
 }
 
 std::vector<char> interior_particles(const SpecimenShape& shape, const std::vector<Vec3>& pos,

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "engine/affine_elasticity.hpp"
 #include "engine/simulation.hpp"
 #include "geometry/packing.hpp"
 
@@ -54,6 +56,14 @@ std::vector<char> interior_particles(const SpecimenShape& shape, const std::vect
 // throws Error, naming the counts, when a specimen has fewer.
 inline constexpr std::size_t kMinInteriorParticles = 10;
 void require_interior(std::size_t interior, std::size_t spheres, double rmin, double rmax);
+
+// The elasticity of the specimen's bonds under a uniform strain
+// (engine/affine_elasticity.hpp) in its interior: the bonds whose midpoint
+// lies deeper than 2 (Rmax + Rmin) below the surface, over the volume that
+// deep, as the bulk of the rock; nullopt when fewer than 100 bonds lie
+// that deep.
+std::optional<AffineElasticity> interior_affine_elasticity(const Specimen& s,
+                                                           const Material& material);
 
 Specimen make_specimen(const Packing& packing, const Material& material,
                        const EngineOptions& engine, const BondingChoice& bonding);
