@@ -81,9 +81,12 @@ each specimen's first crack, since 2026-12-22 for E and 2026-12-21 for ν):
   (8 simulations: −2.7, +0.2, +1.0 %); aimed at 0.17 it never entered that band and ran
   its 25.
 - **ν above about 0.18 is not reached**: the gauge's elastic ν rises with kn/ks, 0.150 at
-  2.5, 0.198 at 5, 0.224 at 10, 0.233 at 15 (N 13, below any crack), but σc/σt falls
-  with kn/ks while N is held below its ceiling, so the higher a rock's σc/σt the lower
-  the ν it can have: the best points here reach 0.186–0.191 at σc/σt 10, 0.164–0.177 at
+  2.5, 0.198 at 5, 0.224 at 10, 0.233 at 15 (N 13, below any crack): it is the ν of the
+  bonds under a uniform strain, which tends to 0.25 as kn/ks grows (docs/elasticity.md:
+  within 0.005 of the gauge from kn/ks 1 to 1 000). But σc/σt falls with kn/ks while N
+  is held below its ceiling (docs/elasticity.md, at γint 1.5 on these 4 000-sphere
+  specimens: about 24 at kn/ks 2.5, 9.7 at 5, 6.8 at 10, 5.2 at 20), so the higher a
+  rock's σc/σt the lower the ν it can have: the best points here reach 0.186–0.191 at σc/σt 10, 0.164–0.177 at
   12, 0.166–0.177 at 14.3, 0.159–0.165 at 18.7 and 0.153–0.163 at 21.5. A target whose
   tolerance band lies wholly above 0.18 (the four ν of 0.25–0.27 here) is aimed at 0.18
   as a secondary target (twice its tolerance, 0.144–0.216), said so up front, and the
