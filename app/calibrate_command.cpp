@@ -397,8 +397,8 @@ std::string affine_poisson_line(const AffineElasticity& e, double kn_over_ks, do
           ? fmt::format("nu {:.3g} needs kn/ks {:.3g}", target_nu, needed)
           : fmt::format("nu {:.3g} needs ks = 0 (nu tends to 0.25 as kn/ks grows)", target_nu);
   return fmt::format(
-      "nu of the bonds under a uniform strain, at N's ceiling (docs/elasticity.md): {:.3f} at "
-      "kn/ks {:g}; {}",
+      "nu of the bonds under a uniform strain at N's ceiling, the gauge's elastic nu on a dense "
+      "packing (docs/elasticity.md): {:.3f} at kn/ks {:g}; {}",
       e.poisson_ratio, kn_over_ks, need);
 }
 

@@ -8,6 +8,8 @@
 #   bash scripts/yade_parity.sh --scatter  # and the UCS at +-5 % time step in both codes
 #   bash scripts/yade_parity.sh --dense    # and the start of the granite UCS on rockdem's own
 #                                          # dense packing, to 0.13 % strain (YADE: ~25 min)
+#   bash scripts/yade_parity.sh --elastic  # and the elastic E and nu at kn/ks 2.5 and 10, bonds that
+#                                          # cannot break, on both packings (YADE: ~20 min)
 #
 # 1. Few-sphere cases (tests/parity/cases.toml): YADE's forces and torques
 #    step by step into tests/parity/<case>.csv, then rockdem's test of them.
@@ -23,12 +25,14 @@ root=$PWD
 ucs=0
 scatter=0
 dense=0
+elastic=0
 for a in "$@"; do
   case "$a" in
     --ucs) ucs=1 ;;
     --scatter) ucs=1; scatter=1 ;;
     --dense) dense=1 ;;
-    *) echo "usage: $0 [--ucs] [--scatter] [--dense]" >&2; exit 2 ;;
+    --elastic) elastic=1 ;;
+    *) echo "usage: $0 [--ucs] [--scatter] [--dense] [--elastic]" >&2; exit 2 ;;
   esac
 done
 
@@ -100,6 +104,30 @@ if [ "$dense" = 1 ]; then
   yade_run scripts/parity/yade_lab.py "$root/$out/rockdem-dense-ucs" "$root/$out/yade-dense-ucs" 0.0013
   "$py" scripts/parity/crack_burst.py "$out/rockdem-dense-ucs" "$out/yade-dense-ucs" \
     | tee "$out/dense-ucs.md"
+fi
+
+if [ "$elastic" = 1 ]; then
+  echo "== 3d. elastic: E and nu on the gauge of the middle half (docs/elasticity.md)"
+  # The same spheres and bonds, bonds that cannot break, a constant rate, to
+  # 0.03 % strain; YADE records rockdem's gauge. On YADE's packing (recorded
+  # in tests/parity/10k/ for the CI suite) and on rockdem's own granite.
+  : >"$out/elastic.md"
+  for k in 2.5 10; do
+    for on in yade own; do
+      where=()
+      [ "$on" = yade ] && where=(--set specimen.packing="$packing")
+      build/rockdem run examples/granite.toml --set test.type=ucs --set test.loading=constant \
+        --set test.strain_per_transit=8e-6 --set material.tensile_strength=1e12 \
+        --set material.cohesion=1e13 --set material.kn_over_ks=$k --set test.max_strain=3e-4 \
+        "${where[@]}" --out "$out/rockdem-elastic-$on-k$k" --force --quiet
+      yade_run scripts/parity/yade_lab.py "$root/$out/rockdem-elastic-$on-k$k" \
+        "$root/$out/yade-elastic-$on-k$k" 3e-4 gauge
+      echo "$on packing: $("$py" scripts/parity/elastic_nu.py "$out/rockdem-elastic-$on-k$k" \
+        "$out/yade-elastic-$on-k$k")" | tee -a "$out/elastic.md"
+    done
+    cp "$out/yade-elastic-yade-k$k.csv" "tests/parity/10k/yade-elastic-k$k.csv"
+    cp "$out/yade-elastic-yade-k$k.json" "tests/parity/10k/yade-elastic-k$k.json"
+  done
 fi
 
 echo "== 4. report"

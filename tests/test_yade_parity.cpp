@@ -322,5 +322,83 @@ TEST(YadeParity10kUcs, GraniteMatchesYadesRecordedCurve) {
   std::filesystem::remove_all(out);
 }
 
+// The elastic E and nu on the middle half's gauge (docs/elasticity.md):
+// YADE's recorded run (scripts/parity/yade_lab.py with `gauge`, on YADE's
+// packing, bonds that cannot break, to 0.03 % strain) read as rockdem's curve
+// analysis reads its gauge, the least-squares slopes over 10-50 % of the
+// last stress. Measured: nu 0.2073 / 0.2077 at kn/ks 2.5, E 73.9 / 74.1 GPa.
+class YadeParityElastic : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(YadeParityElastic, GaugeNuAndEAreYades) {
+  const std::string k = GetParam();
+  const std::string record = kDir + "10k/yade-elastic-k" + k;
+  const std::string yade_json = slurp(record + ".json");
+  const std::string out =
+      (std::filesystem::temp_directory_path() / ("rockdem_parity_elastic_" + k)).string();
+  std::filesystem::remove_all(out);
+  const std::string cmd =
+      std::string(ROCKDEM_BINARY) + " run " + ROCKDEM_SOURCE_DIR +
+      "/examples/granite.toml --set test.type=ucs --set specimen.packing=" + kDir +
+      "yade-packing.txt --set test.strain_per_transit=8e-6 --set material.tensile_strength=1e12 "
+      "--set material.cohesion=1e13 --set test.max_strain=3e-4 --set material.kn_over_ks=" +
+      k + kConstantRate + yade_time_step(yade_json) + " --out " + out + " --quiet >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const std::string summary = slurp(out + "/summary.json");
+  EXPECT_EQ(json_number(summary, "bonds"), json_number(yade_json, "bonds"));
+  // YADE's gauge: the slopes of -(exx + eyy)/2 and of the stress against -ezz.
+  std::ifstream in(record + ".csv");
+  std::string line;
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    if (line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (names.empty()) {
+      names = cells;
+      continue;
+    }
+    std::vector<double> v;
+    for (const std::string& c : cells) v.push_back(std::stod(c));
+    rows.push_back(v);
+  }
+  auto col = [&](const std::string& n) {
+    const auto at = std::find(names.begin(), names.end(), n);
+    EXPECT_NE(at, names.end()) << n;
+    return static_cast<std::size_t>(at - names.begin());
+  };
+  const std::size_t s = col("axial_stress"), xx = col("gauge_exx"), yy = col("gauge_eyy"),
+                    zz = col("gauge_ezz");
+  double top = 0.0;
+  for (const auto& r : rows) top = std::max(top, r[s]);
+  std::vector<double> axial, lateral, stress;
+  for (const auto& r : rows)
+    if (r[s] >= 0.1 * top && r[s] <= 0.5 * top) {
+      axial.push_back(-r[zz]);
+      lateral.push_back(0.5 * (r[xx] + r[yy]));
+      stress.push_back(r[s]);
+    }
+  ASSERT_GE(axial.size(), 5u);
+  auto slope = [&](const std::vector<double>& y) {
+    const double n = static_cast<double>(axial.size());
+    double mx = 0, my = 0, sxy = 0, sxx = 0;
+    for (std::size_t i = 0; i < axial.size(); ++i) mx += axial[i] / n, my += y[i] / n;
+    for (std::size_t i = 0; i < axial.size(); ++i)
+      sxy += (axial[i] - mx) * (y[i] - my), sxx += (axial[i] - mx) * (axial[i] - mx);
+    return sxy / sxx;
+  };
+  const double yade_nu = slope(lateral), yade_e = slope(stress);
+  const double nu = json_number(summary, "gauge_poisson_ratio");
+  const double e = json_number(summary, "gauge_young_modulus");
+  EXPECT_NEAR(nu, yade_nu, 0.002) << "kn/ks " << k;
+  EXPECT_NEAR(e / yade_e, 1.0, 0.01) << "kn/ks " << k;
+  std::printf("  kn/ks %s: nu %.4f (YADE %.4f), E %.2f GPa (YADE %.2f)\n", k.c_str(), nu, yade_nu,
+              e / 1e9, yade_e / 1e9);
+  std::filesystem::remove_all(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(KnOverKs, YadeParityElastic, ::testing::Values("2.5", "10"));
+
 }  // namespace
 }  // namespace rockdem

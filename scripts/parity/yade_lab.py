@@ -3,9 +3,13 @@
 # packing file, with the parameters, time step and strain rate of a rockdem
 # run (its summary.json and config.toml). Writes OUT.csv (strain, stress,
 # cracks per record) and OUT.json (bonds, peak, steps, seconds per step).
-#   yade -j1 -n -x scripts/parity/yade_lab.py RUNDIR OUT [MAX_STRAIN]
+#   yade -j1 -n -x scripts/parity/yade_lab.py RUNDIR OUT [MAX_STRAIN [gauge]]
 # RUNDIR: a rockdem results directory (packing.txt, summary.json, config.toml).
 # MAX_STRAIN: stop at this axial strain (YADE is slow: the start of a curve).
+# gauge (UCS): also record the strains of rockdem's gauge on the middle half
+# (src/lab/strain_gauge.cpp: the least-squares slope of each displacement
+# component against the reference position, over the particles whose centre
+# lay in the middle half of the height at the start).
 import json
 import math
 import os
@@ -18,6 +22,7 @@ from yade import utils
 t_start = time.time()
 run_dir, out = sys.argv[1], sys.argv[2]
 max_strain = float(sys.argv[3]) if len(sys.argv) > 3 else math.inf
+record_gauge = len(sys.argv) > 4 and sys.argv[4] == "gauge"
 summary = json.load(open(os.path.join(run_dir, "summary.json")))
 cfg = tomllib.load(open(os.path.join(run_dir, "config.toml"), "rb"))
 mat, test = cfg["material"], cfg["test"]
@@ -125,6 +130,24 @@ def axial_stress():
     return 0.5 * (O.forces.f(platens[1])[2] - O.forces.f(platens[0])[2]) / area
 
 
+gauge = []  # (id, reference position) of the middle half's particles
+if record_gauge:
+    mid = lo[2] + 0.5 * height
+    gauge = [(i, Vector3(O.bodies[i].state.pos)) for i in ids
+             if abs(O.bodies[i].state.pos[2] - mid) <= 0.25 * height]
+
+
+def gauge_strains():
+    n = len(gauge)
+    mean = [sum(x0[a] for _, x0 in gauge) / n for a in range(3)]
+    e = []
+    for a in range(3):
+        num = sum((x0[a] - mean[a]) * (O.bodies[i].state.pos[a] - x0[a]) for i, x0 in gauge)
+        den = sum((x0[a] - mean[a]) ** 2 for _, x0 in gauge)
+        e.append(num / den)
+    return e
+
+
 t_setup = time.time()
 O.step()
 print("setup %.1f s, first step %.1f s" % (t_setup - t_start, time.time() - t_setup), flush=True)
@@ -140,7 +163,8 @@ t0 = time.time()
 while O.iter < max_steps:
     O.run(record_every, True)
     s = axial_stress()
-    rows.append((O.iter, axial_strain(), s, law.nbTensCracks, law.nbShearCracks))
+    rows.append((O.iter, axial_strain(), s, law.nbTensCracks, law.nbShearCracks)
+                + (tuple(gauge_strains()) if gauge else ()))
     peak = max(peak, s)
     if peak > 0 and s < stop_fraction * peak and len(rows) > 10:
         break
@@ -150,9 +174,10 @@ seconds = time.time() - t0
 with open(out + ".csv", "w") as f:
     f.write("# YADE JCFpm %s on %s (gamma_int %.6g, dt %.6g s, strain rate %.6g /s)\n"
             % (kind, os.path.basename(run_dir), gamma, dt, rate))
-    f.write("step,axial_strain,axial_stress,tensile_cracks,shear_cracks\n")
+    f.write("step,axial_strain,axial_stress,tensile_cracks,shear_cracks"
+            + (",gauge_exx,gauge_eyy,gauge_ezz" if gauge else "") + "\n")
     for r in rows:
-        f.write("%d,%.9g,%.9g,%d,%d\n" % r)
+        f.write("%d,%.9g,%.9g,%d,%d" % r[:5] + "".join(",%.9g" % v for v in r[5:]) + "\n")
 peak_row = max(rows, key=lambda r: r[2])
 json.dump({"test": kind, "particles": len(ids), "bonds": bonds,
            "coordination_number": 2.0 * bonds / len(ids), "gamma_int": gamma,

@@ -18,7 +18,9 @@
 // 10 000-sphere specimens (docs/elasticity.md) the gauge's nu of a
 // crack-free UCS is the full estimate below to within 0.005 for kn/ks from
 // 1 to 1000, while E is 12-18 % below it (the particles relax away from
-// the uniform strain).
+// the uniform strain), and YADE's JCFpm reads the same nu on the same
+// spheres. A loose packing relaxes more: on YADE's (porosity 0.425 against
+// 0.354) the gauge reads 0.05 above this estimate.
 #pragma once
 
 #include <array>
