@@ -19,8 +19,9 @@
 // crack-free UCS is the full estimate below to within 0.005 for kn/ks from
 // 1 to 1000, while E is 12-18 % below it (the particles relax away from
 // the uniform strain), and YADE's JCFpm reads the same nu on the same
-// spheres. A loose packing relaxes more: on YADE's (porosity 0.425 against
-// 0.354) the gauge reads 0.05 above this estimate.
+// spheres. (On YADE's looser packing, porosity 0.425 against 0.354, direct
+// tension reads it within 0.01; a UCS there, loaded through few platen
+// contacts, reads 0.05 more.)
 #pragma once
 
 #include <array>
