@@ -24,7 +24,7 @@ def slope(x, y):
 
 run_dir, prefix = sys.argv[1], sys.argv[2]
 summary = json.load(open(os.path.join(run_dir, "summary.json")))
-cfg = json.load(open(os.path.join(run_dir, "summary.json")))["config"]
+cfg = summary["config"]
 rows = [r for r in csv.DictReader(l for l in open(prefix + ".csv") if not l.startswith("#"))]
 top = max(float(r["axial_stress"]) for r in rows)
 window = [r for r in rows if 0.1 * top <= float(r["axial_stress"]) <= 0.5 * top]

@@ -48,11 +48,11 @@ using Properties = std::array<double, kProperties>;
 // d log(property) / d log(lever) before any point is run: the signs and
 // rough sizes of the paper's Section 3 and a regression on 12 points of
 // two searches at 4 000 spheres (E with E_eq exactly, and less with a
-// softer shear spring; nu with kn/ks, nu = (1 - beta ks/kn) / (4 + beta ks/kn)
-// for the bonds under a uniform strain (docs/elasticity.md); both strengths with t exactly;
-// sigma_c/sigma_t with N; sigma_c hardly with c/t once the bonds fail in tension, Fig. 11). The
-// points run replace it where they say more; it only has to point the first
-// steps the right way.
+// softer shear spring; nu with kn/ks, nu = (1 - beta ks/kn) / (4 + beta
+// ks/kn) for the bonds under a uniform strain, docs/elasticity.md; both
+// strengths with t exactly; sigma_c/sigma_t with N; sigma_c hardly with c/t
+// once the bonds fail in tension, Fig. 11). The points run replace it where
+// they say more; it only has to point the first steps the right way.
 constexpr double kPrior[kProperties][kLevers] = {
     //  N     E_eq  kn/ks   t    c/t   phi_b
     {1.2, 1.0, -0.7, 0.0, 0.0, 0.0},   // E
@@ -156,8 +156,8 @@ Model fit_model(const std::vector<Point>& points, std::size_t centre, int levers
         for (std::size_t q = 0; q < n; ++q) A[r * n + q] += w * x[r] * x[q];
       }
     }
-    const std::vector<double> s =
-        solve_linear(A, b, "calibration");  // SPD: normal equations with a ridge
+    // Symmetric positive definite (normal equations with a ridge).
+    const std::vector<double> s = solve_linear(A, b, "calibration");
     for (std::size_t j = 0; j < n; ++j) m.J[i][j] = s[j];
   }
   return m;
@@ -191,8 +191,7 @@ Levers model_step(const Model& m, const Levers& centre, const Properties& target
       }
     }
     for (int j = 0; j < levers; ++j) A[j * n + j] += fixed[j] ? 1.0 : 1e-3 * kStepCost[j];
-    const std::vector<double> s =
-        solve_linear(A, b, "calibration");  // SPD: normal equations with a ridge
+    const std::vector<double> s = solve_linear(A, b, "calibration");  // as in fit_model
     // The lever furthest outside its box (the trust region and the
     // lever's bounds) is held at the box's edge and the others solved for
     // again; none outside: done.

@@ -12,16 +12,15 @@
 // directions this is
 //   nu = (1 - beta ks/kn) / (4 + beta ks/kn),
 //   beta = sum(kn s D) / sum(kn D^2),
-// which rises with kn/ks towards 1/4 and, for isotropic directions, never
-// reaches it. (The usual bonded-sphere estimate, (1 - ks/kn) / (4 +
-// ks/kn), is beta = 1: touching spheres.) Measured on rockdem's 2 000- to
-// 10 000-sphere specimens (docs/elasticity.md) the gauge's nu of a
-// crack-free UCS is the full estimate below to within 0.005 for kn/ks from
-// 1 to 1000, while E is 12-18 % below it (the particles relax away from
-// the uniform strain), and YADE's JCFpm reads the same nu on the same
-// spheres. (On YADE's looser packing, porosity 0.425 against 0.354, direct
-// tension reads it within 0.01; a UCS there, loaded through few platen
-// contacts, reads 0.05 more.)
+// which rises with kn/ks towards 1/4 and never reaches it. (The usual
+// bonded-sphere estimate, (1 - ks/kn) / (4 + ks/kn), is beta = 1:
+// touching spheres.) Measured on rockdem's specimens of 2 000 to 10 000
+// spheres (docs/elasticity.md), the gauge's nu of a crack-free UCS is the
+// full estimate below to within 0.005 for kn/ks from 1 to 1000, while E is
+// 12-18 % below it (the particles relax away from the uniform strain), and
+// YADE's JCFpm reads the same nu on the same spheres. (On YADE's looser
+// packing, porosity 0.425 against 0.354, direct tension reads it within
+// 0.01; a UCS there, loaded through few platen contacts, reads 0.05 more.)
 #pragma once
 
 #include <array>
@@ -52,7 +51,8 @@ AffineElasticity affine_elasticity(const ParticleStore& p, const InteractionStor
                                    const std::function<bool(const Vec3&)>& in_region);
 
 // The isotropic formula above, and its inverse: the kn/ks that gives nu
-// (0 < nu < 1/4; a nu of 1/4 or more needs ks = 0: infinity).
+// (-1 < nu < 1/4; a nu of 1/4 or more needs ks = 0: infinity; Error at
+// nu <= -1).
 double isotropic_affine_poisson_ratio(double kn_over_ks, double beta);
 double kn_over_ks_for_affine_poisson_ratio(double nu, double beta);
 
