@@ -42,11 +42,12 @@ struct CalibrationTargets {
   // of a point are their means. One specimen's sigma_c is one of two
   // failure modes 10-30 % apart (docs/resolution.md).
   int compression_specimens = 1;
-  // > 0: the highest nu the model can give where nu is read (the elastic
-  // response of bonded spheres stays below 0.25). A target whose tolerance
-  // band lies wholly above it is a secondary one: aimed at this value with
-  // twice its tolerance, so that E and the strengths decide the step and
-  // the best point; convergence still asks for the target itself.
+  // > 0: the highest nu the model can give where nu is read beside a
+  // rock's sigma_c/sigma_t (the bonds' elastic nu tends to 0.25 as kn/ks
+  // grows, while sigma_c/sigma_t falls: docs/elasticity.md). A target
+  // whose tolerance band lies wholly above it is a secondary one: aimed at
+  // this value with twice its tolerance, so that E and the strengths decide
+  // the step and the best point; convergence still asks for the target.
   double poisson_limit = 0.0;
   // The highest N the search may set: the N of the paper's largest
   // interaction range on the specimen (Section 2.2: gamma_int <= 1 +
