@@ -195,24 +195,41 @@ struct Curve {
   }
 };
 
-Curve read_curve(const std::string& path) {
-  std::ifstream in(path);
-  std::string line, header;
-  while (std::getline(in, header) && header[0] == '#') {
-  }
+// A CSV file's columns by name and its rows of numbers ('#' lines skipped).
+struct Table {
   std::vector<std::string> names;
-  std::stringstream hs(header);
-  for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
-  auto column = [&](const std::string& n) {
+  std::vector<std::vector<double>> rows;
+  // The index of column n; names.size() when there is none.
+  std::size_t column(const std::string& n) const {
     return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin());
-  };
-  const std::size_t e = column("axial_strain"), s = column("axial_stress"),
-                    l = column("lateral_stress");
-  Curve c;
-  while (std::getline(in, line)) {
-    std::vector<double> v;
+  }
+};
+
+Table read_table(const std::string& path) {
+  std::ifstream in(path);
+  Table t;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
     std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) v.push_back(std::stod(cell));
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    if (t.names.empty()) {
+      t.names = cells;
+      continue;
+    }
+    std::vector<double> v;
+    for (const std::string& cell : cells) v.push_back(std::stod(cell));
+    t.rows.push_back(v);
+  }
+  return t;
+}
+
+Curve read_curve(const std::string& path) {
+  const Table t = read_table(path);
+  const std::size_t e = t.column("axial_strain"), s = t.column("axial_stress"),
+                    l = t.column("lateral_stress");
+  Curve c;
+  for (const std::vector<double>& v : t.rows) {
     c.strain.push_back(v[e]);
     c.stress.push_back(v[s] - (l < v.size() ? v[l] : 0.0));
   }
@@ -346,30 +363,11 @@ TEST_P(YadeParityElastic, GaugeNuAndEAreYades) {
   const std::string summary = slurp(out + "/summary.json");
   EXPECT_EQ(json_number(summary, "bonds"), json_number(yade_json, "bonds"));
   // YADE's gauge: the slopes of -(exx + eyy)/2 and of the stress against -ezz.
-  std::ifstream in(record + ".csv");
-  std::string line;
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    if (line[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    if (names.empty()) {
-      names = cells;
-      continue;
-    }
-    std::vector<double> v;
-    for (const std::string& c : cells) v.push_back(std::stod(c));
-    rows.push_back(v);
-  }
-  auto col = [&](const std::string& n) {
-    const auto at = std::find(names.begin(), names.end(), n);
-    EXPECT_NE(at, names.end()) << n;
-    return static_cast<std::size_t>(at - names.begin());
-  };
-  const std::size_t s = col("axial_stress"), xx = col("gauge_exx"), yy = col("gauge_eyy"),
-                    zz = col("gauge_ezz");
+  const Table yade = read_table(record + ".csv");
+  const std::size_t s = yade.column("axial_stress"), xx = yade.column("gauge_exx"),
+                    yy = yade.column("gauge_eyy"), zz = yade.column("gauge_ezz");
+  ASSERT_LT(std::max({s, xx, yy, zz}), yade.names.size()) << "a column is missing in " << record;
+  const auto& rows = yade.rows;
   double top = 0.0;
   for (const auto& r : rows) top = std::max(top, r[s]);
   std::vector<double> axial, lateral, stress;

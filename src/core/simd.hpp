@@ -110,9 +110,9 @@ ROCKDEM_INLINE Pack gather1(const double* array, const std::uint32_t* index) {
 // rows 8 doubles apart) gets lane l of column[0..7]. Three rounds of
 // shuffles (8 unpacks, then twice 8 quarter shuffles) and one aligned store
 // a row, where lane-by-lane copies take 64 scalar loads; the same values
-// either way. (GCC 12 reports a false
-// -Wuninitialized inside its own unpack and shuffle intrinsics when the
-// packs are constants: the undefined pass-through of the masked builtins.)
+// either way. (GCC 12 reports a false -Wuninitialized inside its own unpack
+// and shuffle intrinsics when the packs are constants: the undefined
+// pass-through of the masked builtins.)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"

@@ -13,14 +13,6 @@ namespace rockdem {
 
 namespace {
 
-// A bond's geometry and stiffnesses, as a uniform strain loads it.
-struct AffineBond {
-  Vec3 n;         // unit vector from i to j
-  double d;       // centre distance D [m]
-  double arm;     // s: the arm of the relative translation in the shear increment [m]
-  double kn, ks;  // [N/m]
-};
-
 // The tensor indices of the Voigt components xx, yy, zz, yz, xz, xy.
 constexpr int kRow[6] = {0, 1, 2, 1, 0, 0}, kCol[6] = {0, 1, 2, 2, 2, 1};
 
@@ -34,13 +26,11 @@ void unit_strain(int c, double e[3][3]) {
 
 }  // namespace
 
-AffineElasticity affine_elasticity(const ParticleStore& p, const InteractionStore& pairs,
-                                   const Material& m, double volume,
-                                   const std::function<bool(const Vec3&)>& in_region) {
-  if (!(volume > 0.0)) throw Error(fmt::format("affine elasticity: volume {} must be > 0", volume));
+std::vector<AffineBond> affine_bonds(const ParticleStore& p, const InteractionStore& pairs,
+                                     const Material& m,
+                                     const std::function<bool(const Vec3&)>& in_region) {
   const LawConstants law(m);
   std::vector<AffineBond> bonds;
-  double sum_arm = 0.0, sum_d = 0.0;  // sum(kn s D), sum(kn D^2)
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     if (pairs.kind[k] != InteractionKind::kBond) continue;
     const std::uint32_t a = pairs.i[k], b = pairs.j[k];
@@ -53,10 +43,18 @@ AffineElasticity affine_elasticity(const ParticleStore& p, const InteractionStor
     // (Ra + Rb)/D on the relative displacement D (eps n).
     const double arm = m.contact_point_arms ? d : ra + rb;
     bonds.push_back({(1.0 / d) * dx, d, arm, pl.kn, pl.ks});
-    sum_arm += pl.kn * arm * d;
-    sum_d += pl.kn * d * d;
   }
+  return bonds;
+}
+
+AffineElasticity affine_elasticity(const std::vector<AffineBond>& bonds, double volume) {
+  if (!(volume > 0.0)) throw Error(fmt::format("affine elasticity: volume {} must be > 0", volume));
   if (bonds.empty()) throw Error("affine elasticity: no bond in the region");
+  double sum_arm = 0.0, sum_d = 0.0;  // sum(kn s D), sum(kn D^2)
+  for (const AffineBond& bd : bonds) {
+    sum_arm += bd.kn * bd.arm * bd.d;
+    sum_d += bd.kn * bd.d * bd.d;
+  }
   AffineElasticity out;
   out.bonds = bonds.size();
   out.beta = sum_arm / sum_d;

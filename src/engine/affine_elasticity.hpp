@@ -26,6 +26,7 @@
 #include <array>
 #include <cstddef>
 #include <functional>
+#include <vector>
 
 #include "core/particles.hpp"
 #include "engine/interactions.hpp"
@@ -43,12 +44,30 @@ struct AffineElasticity {
   std::size_t bonds = 0;       // the bonds counted
 };
 
-// Over the bonds (kind kBond) whose midpoint `in_region` accepts, in a
-// region of volume `volume` [m^3]. Throws Error when there is no bond in it
-// or the stiffness is singular (a network that is not rigid).
-AffineElasticity affine_elasticity(const ParticleStore& p, const InteractionStore& pairs,
-                                   const Material& m, double volume,
-                                   const std::function<bool(const Vec3&)>& in_region);
+// A bond's geometry and stiffnesses, as a uniform strain loads it.
+struct AffineBond {
+  Vec3 n;         // unit vector from i to j
+  double d;       // centre distance D [m]
+  double arm;     // s: the arm of the relative translation in the shear increment [m]
+  double kn, ks;  // [N/m]
+};
+
+// The bonds (kind kBond) whose midpoint `in_region` accepts.
+std::vector<AffineBond> affine_bonds(const ParticleStore& p, const InteractionStore& pairs,
+                                     const Material& m,
+                                     const std::function<bool(const Vec3&)>& in_region);
+
+// Their elasticity in a region of volume `volume` [m^3]. Throws Error when
+// there is no bond or the stiffness is singular (a network that is not
+// rigid).
+AffineElasticity affine_elasticity(const std::vector<AffineBond>& bonds, double volume);
+
+// Both at once.
+inline AffineElasticity affine_elasticity(const ParticleStore& p, const InteractionStore& pairs,
+                                          const Material& m, double volume,
+                                          const std::function<bool(const Vec3&)>& in_region) {
+  return affine_elasticity(affine_bonds(p, pairs, m, in_region), volume);
+}
 
 // The isotropic formula above, and its inverse: the kn/ks that gives nu
 // (-1 < nu < 1/4; a nu of 1/4 or more needs ks = 0: infinity; Error at

@@ -85,28 +85,24 @@ void require_interior(std::size_t interior, std::size_t spheres, double rmin, do
         "specimen.coordination_of = \"interior\": only {} of the {} spheres lie deeper than "
         "2 (Rmax + Rmin) = {:.3g} m below the surface (at least {} are needed); use more spheres "
         "or count N over all of them (\"all\")",
-        interior, spheres, 2 * (rmax + rmin), kMinInteriorParticles));
+        interior, spheres, interior_depth(rmin, rmax), kMinInteriorParticles));
 }
 
 std::optional<AffineElasticity> interior_affine_elasticity(const Specimen& s,
                                                            const Material& material) {
-  const double depth = 2.0 * (s.rmax + s.rmin);
+  const double depth = interior_depth(s.rmin, s.rmax);
   const double volume = s.shape.volume_deeper_than(depth);
   if (volume <= 0.0) return std::nullopt;
   const ParticleStore& p = s.sim->particles();
   const auto deep = [&](const Vec3& x) { return s.shape.clearance(x) > depth; };
-  const InteractionStore& pairs = s.sim->interactions();
-  std::size_t bonds = 0;
-  for (std::size_t k = 0; k < pairs.size(); ++k)
-    bonds += pairs.kind[k] == InteractionKind::kBond &&
-             deep(0.5 * (p.pos[pairs.i[k]] + p.pos[pairs.j[k]]));
-  if (bonds < kMinAffineBonds) return std::nullopt;
-  return affine_elasticity(p, pairs, material, volume, deep);
+  const std::vector<AffineBond> bonds = affine_bonds(p, s.sim->interactions(), material, deep);
+  if (bonds.size() < kMinAffineBonds) return std::nullopt;
+  return affine_elasticity(bonds, volume);
 }
 
 std::vector<char> interior_particles(const SpecimenShape& shape, const std::vector<Vec3>& pos,
                                      double rmin, double rmax) {
-  const double depth = 2.0 * (rmax + rmin);
+  const double depth = interior_depth(rmin, rmax);
   std::vector<char> inside(pos.size());
   for (std::size_t i = 0; i < pos.size(); ++i) inside[i] = shape.clearance(pos[i]) > depth ? 1 : 0;
   return inside;

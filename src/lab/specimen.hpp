@@ -45,10 +45,16 @@ struct Specimen {
   std::vector<std::string> warnings;
 };
 
-// Flags the particles whose centre lies deeper below the specimen's surface
-// than 2 (Rmax + Rmin), the reach of a bond between two of the largest
-// spheres at the paper's largest gamma_int (1 + Rmin/Rmax): none of their
-// possible bond partners is cut away by the surface.
+// The depth of the interior, 2 (Rmax + Rmin): the reach of a bond between
+// two of the largest spheres at the paper's largest gamma_int (1 +
+// Rmin/Rmax). Below it none of a particle's possible bond partners is cut
+// away by the surface.
+inline double interior_depth(double rmin, double rmax) {
+  return 2.0 * (rmax + rmin);
+}
+
+// Flags the particles whose centre lies deeper than interior_depth() below
+// the specimen's surface.
 std::vector<char> interior_particles(const SpecimenShape& shape, const std::vector<Vec3>& pos,
                                      double rmin, double rmax);
 
