@@ -244,12 +244,7 @@ int envelope(const EnvelopeArgs& a) {
       !a.force &&
       ran_same_config(read_text_if_any((fs::path(out) / "config.toml").string()), config_text);
   const ResultsLock lock(out);
-  if (!resuming) {
-    if (const std::size_t removed = prepare_results_dir(out, a.force); removed > 0)
-      fmt::print(stderr,
-                 "rockdem: --force: removed {} files and folders of the earlier run in {}\n",
-                 removed, out);
-  }
+  if (!resuming) check_results_dir(out, a.force);
   ProgressLine line("rockdem envelope", a.quiet);
   const Packing packing =
       obtain_packing(job.specimen, [&](const std::string& what, std::uint64_t steps) {
@@ -257,6 +252,14 @@ int envelope(const EnvelopeArgs& a) {
                               steps));
       });
   line.done();
+  // With --force the earlier envelope goes only once the packing is good
+  // (a bad packing file leaves it as it was).
+  if (!resuming) {
+    if (const std::size_t removed = remove_earlier_results(out); removed > 0)
+      fmt::print(stderr,
+                 "rockdem: --force: removed {} files and folders of the earlier run in {}\n",
+                 removed, out);
+  }
   write_packing((fs::path(out) / "packing.txt").string(), packing, "specimen of the envelope");
   write_file_atomically((fs::path(out) / "config.toml").string(), config_text);
 

@@ -205,19 +205,19 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   const bool dir_existed = fs::exists(out);
   const ResultsLock lock(out);
   // A run refused before its first step (a bad packing, an impossible
-  // specimen) leaves nothing behind: the files it wrote go, and so does the
-  // directory if this run made it. Dismissed once the test starts.
+  // specimen) leaves nothing behind: it writes nothing before its test
+  // starts, and the directory goes if this run made it. Dismissed once the
+  // test starts.
   struct UndoUnstarted {
     std::string dir;
     bool made_dir, armed;
     ~UndoUnstarted() {
-      if (!armed) return;
+      if (!armed || !made_dir) return;
       std::error_code ec;
-      for (const char* f : {"config.toml", "packing.txt"}) fs::remove(fs::path(dir) / f, ec);
       bool empty = true;
       for (const auto& e : fs::directory_iterator(dir, ec))
         if (e.path().filename() != kResultsLockName) empty = false;
-      if (made_dir && empty) fs::remove_all(dir, ec);
+      if (empty) fs::remove_all(dir, ec);
     }
   } undo{out, !dir_existed, !resuming};
   std::string state, state_test;
@@ -235,9 +235,8 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     if (state_test != job.job.test)
       throw Error(fmt::format("{}: the checkpoint is of a {} test, the config of a {} test", out,
                               state_test, job.job.test));
-  } else if (const std::size_t removed = prepare_results_dir(out, a.force); removed > 0) {
-    fmt::print(stderr, "rockdem: --force: removed {} files and folders of the earlier run in {}\n",
-               removed, out);
+  } else {
+    check_results_dir(out, a.force);  // the earlier results go when the test starts
   }
 
   ProgressLine line("rockdem " + job.job.test, a.quiet);
@@ -248,8 +247,17 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
                                          job.specimen.packing.count, what, steps));
                  });
   line.done();
-  if (!resuming) {
-    // Written first, so that an interrupted run can be continued from them.
+  // The test starts: with --force the earlier run's results go only now,
+  // once the packing and the specimen are known to be good; then the
+  // packing and the config are written first, so that an interrupted run
+  // can be continued from them.
+  const auto start_results = [&] {
+    if (const std::size_t removed = remove_earlier_results(out); removed > 0) {
+      line.done();
+      fmt::print(stderr,
+                 "rockdem: --force: removed {} files and folders of the earlier run in {}\n",
+                 removed, out);
+    }
     write_packing(in(out, "packing.txt"), packing, fmt::format("specimen of {}", a.config));
     write_file_atomically(in(out, "config.toml"),
                           fmt::format("# resolved configuration of this run\n"
@@ -257,7 +265,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
                                       "the count)\n",
                                       thread_count()) +
                               cfg.resolved_toml());
-  }
+  };
 
   // ParaView frames every output.vtk_strain of axial strain (and the last);
   // checkpoints on the schedule of output.checkpoint_*.
@@ -308,6 +316,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   const auto before = [&](LabRun& run) {
     undo.armed = false;  // the test has started: from here on its results are kept
     if (!resuming) {
+      start_results();
       // Displacements count from the specimen as the test starts.
       if (job.output.vtk_strain > 0.0) vtk = std::make_unique<VtkSeries>(in(out, "vtk"), run.sim());
       return;

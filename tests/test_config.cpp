@@ -767,6 +767,65 @@ TEST(Cli, ARunRefusedBeforeItStartsLeavesNoResultsDirectory) {
   EXPECT_EQ(run_cli("run " + cfg + " --out " + out + " --quiet"), 0);
 }
 
+// --force replaces the earlier results only once the new test starts: a
+// run refused before (here a packing of overlapping spheres, and one that
+// is no packing) left the directory emptied of the results the user had.
+TEST(Cli, ForceKeepsTheEarlierResultsOfARunRefusedBeforeItStarts) {
+  const std::string overlapping = temp_dir("force_overlapping.txt");
+  std::ofstream(overlapping) << "0 0 0 0.001\n0.0005 0 0 0.001\n0.003 0 0 0.001\n";
+  const std::string garbage = temp_dir("force_garbage.txt");
+  std::ofstream(garbage) << "not a packing\n";
+  const auto text_of = [](const fs::path& f) {
+    std::ifstream in(f);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::vector<std::string> kept{"series.csv", "cracks.csv", "summary.json", "config.toml",
+                                      "packing.txt"};
+  const auto snapshot = [&](const std::string& dir, const std::vector<std::string>& names) {
+    std::vector<std::string> texts;
+    for (const std::string& f : names) texts.push_back(text_of(fs::path(dir) / f));
+    return texts;
+  };
+  // Which of the files differ (their texts would fill the screen).
+  const auto changed = [](const std::vector<std::string>& names,
+                          const std::vector<std::string>& was, const std::vector<std::string>& is) {
+    std::string list;
+    for (std::size_t k = 0; k < names.size(); ++k)
+      if (was[k] != is[k]) list += names[k] + " ";
+    return list;
+  };
+
+  const std::string cfg = write_config("force_kept.toml", kTinyTension);
+  const std::string out = temp_dir("force_kept_out");
+  ASSERT_EQ(run_cli("run " + cfg + " --out " + out + " --quiet"), 0);
+  const std::vector<std::string> before = snapshot(out, kept);
+  for (const std::string& bad : {overlapping, garbage}) {
+    std::string err;
+    EXPECT_NE(run_cli("run " + cfg + " --set specimen.packing=" + bad + " --out " + out +
+                          " --quiet --force",
+                      &err),
+              0);
+    EXPECT_EQ(err.find("removed"), std::string::npos) << err;
+    EXPECT_EQ(changed(kept, before, snapshot(out, kept)), "") << "refused with " << bad;
+  }
+
+  const std::vector<std::string> envelope_files{"envelope.csv", "fit.json", "config.toml",
+                                                "packing.txt"};
+  const std::string env = temp_dir("force_kept_env");
+  ASSERT_EQ(
+      run_cli("envelope " + cfg + " --set test.max_steps=20 --confining 0,5 --quiet --out " + env),
+      0);
+  const std::vector<std::string> envelope_before = snapshot(env, envelope_files);
+  std::string err;
+  EXPECT_NE(run_cli("envelope " + cfg + " --set specimen.packing=" + garbage +
+                        " --confining 0,5 --quiet --force --out " + env,
+                    &err),
+            0);
+  EXPECT_EQ(err.find("removed"), std::string::npos) << err;
+  EXPECT_EQ(changed(envelope_files, envelope_before, snapshot(env, envelope_files)), "");
+  EXPECT_TRUE(fs::exists(fs::path(env) / "sigma3_0MPa"));
+}
+
 TEST(Cli, RunWritesResultsAndNeverOverwritesThemSilently) {
   const std::string cfg = write_config("tiny.toml", kTinyTension);
   const std::string out = temp_dir("tiny_out");

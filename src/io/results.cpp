@@ -41,9 +41,8 @@ bool written_by_rockdem(const fs::path& p) {
 }
 }  // namespace
 
-std::size_t prepare_results_dir(const std::string& dir, bool force) {
+void check_results_dir(const std::string& dir, bool force) {
   std::error_code ec;
-  std::size_t removed = 0;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec))
       throw Error(fmt::format("results path '{}' exists and is not a directory", dir));
@@ -55,17 +54,6 @@ std::size_t prepare_results_dir(const std::string& dir, bool force) {
           "results directory '{}' already holds results; choose another --out or pass --force "
           "to replace them",
           dir));
-    if (holds) {
-      std::vector<fs::path> old;
-      for (const auto& e : fs::directory_iterator(dir, ec))
-        if (written_by_rockdem(e.path())) old.push_back(e.path());
-      for (const fs::path& p : old) {
-        fs::remove_all(p, ec);
-        if (ec)
-          throw Error(fmt::format("--force: cannot remove '{}': {}", p.string(), ec.message()));
-        ++removed;
-      }
-    }
   }
   fs::create_directories(dir, ec);
   if (ec) throw Error(fmt::format("cannot create results directory '{}': {}", dir, ec.message()));
@@ -76,7 +64,23 @@ std::size_t prepare_results_dir(const std::string& dir, bool force) {
     if (!f) throw Error(fmt::format("results directory '{}' is not writable", dir));
   }
   fs::remove(probe, ec);
-  return removed;
+}
+
+std::size_t remove_earlier_results(const std::string& dir) {
+  std::error_code ec;
+  std::vector<fs::path> old;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (written_by_rockdem(e.path())) old.push_back(e.path());
+  for (const fs::path& p : old) {
+    fs::remove_all(p, ec);
+    if (ec) throw Error(fmt::format("--force: cannot remove '{}': {}", p.string(), ec.message()));
+  }
+  return old.size();
+}
+
+std::size_t prepare_results_dir(const std::string& dir, bool force) {
+  check_results_dir(dir, force);
+  return force ? remove_earlier_results(dir) : 0;
 }
 
 ResultsLock::ResultsLock(const std::string& dir)

@@ -14,10 +14,19 @@
 
 namespace rockdem {
 
-// Creates dir; if it already holds files, refuses unless force is set (then
-// the files an earlier run wrote there are removed, so that none of them is
-// taken for the new run's, and nothing else is touched). Returns how many
-// files and folders of an earlier run were removed.
+// Creates dir; refuses it when it is no directory, is not writable, or
+// already holds files and force is not set. Removes nothing: a run checks
+// its directory before it starts and removes the earlier results only once
+// its test starts (remove_earlier_results), so that a run refused before
+// (a bad packing, an impossible specimen) leaves them as they were.
+void check_results_dir(const std::string& dir, bool force);
+
+// Removes the files and folders an earlier run wrote in dir, so that none
+// of them is taken for the new run's; nothing else is touched. Returns how
+// many were removed.
+std::size_t remove_earlier_results(const std::string& dir);
+
+// check_results_dir, then remove_earlier_results (when force is set).
 std::size_t prepare_results_dir(const std::string& dir, bool force);
 
 // The lock file of a results directory (not a result).
