@@ -515,13 +515,18 @@ namespace {
 constexpr int kInterruptedExit = 3;
 
 // The first SIGINT/SIGTERM asks the run to stop at the next step with a
-// checkpoint; a second one stops at once, saying how to resume.
+// checkpoint, and says so at once: a packing being made is finished first
+// (and cached), which for a large one takes minutes that would otherwise
+// look like an ignored Ctrl-C. A second one stops at once, saying how to
+// resume.
 extern "C" void on_signal(int sig) {
-  if (interrupt_flag().exchange(true)) {
-    const ssize_t ignored = ::write(2, g_stop_hint, std::strlen(g_stop_hint));
-    (void)ignored;
-    ::_exit(128 + sig);
-  }
+  static const char kStopping[] =
+      "\nrockdem: stopping at the next step with a checkpoint (a specimen being made is "
+      "finished first); interrupt again to stop at once\n";
+  const char* say = interrupt_flag().exchange(true) ? g_stop_hint : kStopping;
+  const ssize_t ignored = ::write(2, say, std::strlen(say));
+  (void)ignored;
+  if (say == g_stop_hint) ::_exit(128 + sig);
 }
 
 // The lab report of several tests on one specimen: E and nu of the UCS

@@ -368,6 +368,9 @@ TEST(Cli, SigtermDuringTheSetUpCheckpointsAtTheFirstStepAndResumes) {
   ASSERT_TRUE(WIFEXITED(status)) << slurp(log);
   if (!in_set_up) GTEST_SKIP() << "the packing was made before the signal came";
   ASSERT_EQ(WEXITSTATUS(status), 3) << slurp(log);
+  // Said at once, so that a long packing does not look like an ignored signal.
+  EXPECT_NE(slurp(log).find("a specimen being made is finished first"), std::string::npos)
+      << slurp(log);
   ASSERT_TRUE(fs::exists(fs::path(part) / kCheckpointName));
   ASSERT_EQ(std::system(
                 (std::string(ROCKDEM_BINARY) + " run --resume " + part + " --quiet >/dev/null 2>&1")
