@@ -511,7 +511,14 @@ std::string describe_best(const CalibrationTargets& t, int point, const TargetEr
 
 int calibrate_command(const CalibrateArgs& a) {
   if (a.threads > 0) set_thread_count(a.threads);
-  Config cfg = Config::load(a.targets);
+  // --set calibrate.KEY=VALUE changes a target (the targets file's
+  // [calibrate] section); any other --set, the base config the simulations
+  // run (it was all given to the base config, where a target's was
+  // silently ignored).
+  std::vector<std::string> target_set, base_set;
+  for (const std::string& s : a.set)
+    (s.rfind("calibrate.", 0) == 0 ? target_set : base_set).push_back(s);
+  Config cfg = Config::load(a.targets, target_set);
   const char* sec = "calibrate";
   const std::string base_rel = cfg.text(sec, "base", "");
   if (base_rel.empty())
@@ -604,7 +611,6 @@ int calibrate_command(const CalibrateArgs& a) {
 
   const std::string out =
       a.out.empty() ? (fs::path("runs") / (fs::path(a.targets).stem().string())).string() : a.out;
-  fs::create_directories(out);
   std::string history =
       "| point | simulations | how chosen | parameters | measured | largest error |\n"
       "|---|---|---|---|---|---|\n";
@@ -621,7 +627,7 @@ int calibrate_command(const CalibrateArgs& a) {
   double gamma_max = 0.0;
   std::string affine_line;
   {  // phi_b: the base config's, which the envelope step (if any) adjusts.
-    Config b = Config::load(base.string(), a.set);
+    Config b = Config::load(base.string(), base_set);
     const JobConfig job = read_job_config(b);
     start.friction_angle_deg = rad_to_deg(job.job.material.friction_angle);
     // The search runs on the base config's specimen: the size the result is for.
@@ -684,7 +690,8 @@ int calibrate_command(const CalibrateArgs& a) {
         affine_line = affine_poisson_line(*e, job.job.material.kn_over_ks, t.poisson_ratio);
     }
   }
-  Simulations sims(base.string(), a.set, out, t, poisson_fit_to, gauge,
+  fs::create_directories(out);  // once the base config and its specimen are known to be good
+  Simulations sims(base.string(), base_set, out, t, poisson_fit_to, gauge,
                    a.threads > 0 ? a.threads : -1, compression_seeds);
   if (t.poisson_out_of_reach())
     warnings.push_back(fmt::format(
@@ -743,7 +750,7 @@ int calibrate_command(const CalibrateArgs& a) {
   // another name if a target was missed, so it is never taken for one).
   const std::string config_name = r.converged ? "calibrated.toml" : "not-calibrated.toml";
   Config final_cfg = Config::load(base.string(), [&] {
-    std::vector<std::string> set = a.set;
+    std::vector<std::string> set = base_set;
     for (const auto& s : overrides(r.params)) set.push_back(s);
     return set;
   }());
@@ -872,7 +879,9 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("targets", a->targets, "TOML file with a [calibrate] section")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--set", a->set, "Override a value of the base config (repeatable)");
+  cmd->add_option("--set", a->set,
+                  "Override a value of the base config, or with calibrate.KEY=VALUE a target "
+                  "(repeatable)");
   cmd->add_option("--out", a->out,
                   "Directory of the search (default runs/NAME); rerunning resumes it");
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")

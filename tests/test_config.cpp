@@ -571,6 +571,24 @@ TEST(Cli, CalibrationTargetsInGPaOrMPaAreRefusedByName) {
                    "si_out");
 }
 
+TEST(Cli, SetChangesACalibrationTargetAndNamesABadOne) {
+  // --set calibrate.poisson_ratio=0.7 went to the base config, where it was
+  // silently ignored: the search ran for the file's targets.
+  const std::string cfg = write_config("set_targets_base.toml", kTinyTension);
+  const std::string targets = write_config(
+      "set_targets.toml", "[calibrate]\nbase = \"" + fs::path(cfg).filename().string() + "\"\n");
+  const struct {
+    std::string set, says;
+  } cases[] = {
+      {"calibrate.poisson_ratio=0.7", "--set calibrate.poisson_ratio = 0.7: must be in (0, 0.5)"},
+      {"calibrate.young_modulus=40", "young_modulus = 40 Pa is below 1e+06 Pa"},
+      {"calibrate.poisson=0.2", "--set calibrate.poisson: unknown key"},
+      {"specimen.count=-5", "--set specimen.count = -5"},  // the base config's, as before
+  };
+  for (const auto& c : cases)
+    expect_refused("calibrate " + targets + " --set " + c.set, c.says, "set_targets_out");
+}
+
 TEST(Cli, ListsWithARepeatedOrUnknownItemAreRefusedBeforeAnythingRuns) {
   // A repeated count, seed, width or test ran the same run twice, the second
   // removing the first's directory ("--force: removed 6 files ... of the

@@ -36,6 +36,9 @@ namespace {
 std::string node_text(const toml::node& n) {
   std::ostringstream s;
   if (auto v = n.as_string()) return JsonWriter::quote(v->get());
+  // The shortest text that reads back as the value: 0.7, not toml++'s
+  // 0.69999999999999996.
+  if (auto f = n.as_floating_point()) return fmt::format("{}", f->get());
   n.visit([&](auto&& x) { s << x; });
   return s.str();
 }
