@@ -629,6 +629,7 @@ int calibrate_command(const CalibrateArgs& a) {
   {  // phi_b: the base config's, which the envelope step (if any) adjusts.
     Config b = Config::load(base.string(), base_set);
     const JobConfig job = read_job_config(b);
+    b.reject_unknown();  // a misspelt --set, before any packing is made
     start.friction_angle_deg = rad_to_deg(job.job.material.friction_angle);
     // The search runs on the base config's specimen: the size the result is for.
     const PackingOptions& p = job.specimen.packing;

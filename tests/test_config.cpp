@@ -584,6 +584,8 @@ TEST(Cli, SetChangesACalibrationTargetAndNamesABadOne) {
       {"calibrate.young_modulus=40", "young_modulus = 40 Pa is below 1e+06 Pa"},
       {"calibrate.poisson=0.2", "--set calibrate.poisson: unknown key"},
       {"specimen.count=-5", "--set specimen.count = -5"},  // the base config's, as before
+      // Found before the specimen is made, not by the first simulation.
+      {"specimen.cuont=300", "--set specimen.cuont: unknown key"},
   };
   for (const auto& c : cases)
     expect_refused("calibrate " + targets + " --set " + c.set, c.says, "set_targets_out");
