@@ -108,6 +108,10 @@ struct RunArgs {
   // The strength those stresses were set from: a weaker test scales them
   // to its own peak (CurveAnalysisOptions::fit_strength).
   double fit_strength = 0.0;
+  // One test of run --tests: its checkpoint is kept when it finishes (the
+  // same command again reuses it) until the lab report is written, and an
+  // interruption says to give the same command again.
+  bool one_of_tests = false;
 };
 
 struct RunOutcome {

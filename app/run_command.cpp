@@ -125,15 +125,18 @@ struct ConfigChanged : Error {
   using Error::Error;
 };
 
+// The config values a resumed run may change: they are not part of the
+// simulation.
+const std::vector<std::string> kNotOfTheSimulation = {
+    "output.", "engine.threads", "engine.adapt_threads",
+    // read from the results directory's packing.txt, not from it
+    "specimen.packing",
+    // what is read off the curve at the end, not the curve
+    "analysis."};
+
 void check_same_config(const std::string& out, const std::vector<std::string>& ran,
                        const std::vector<std::string>& now) {
-  const std::vector<std::string> changed =
-      changed_entries(ran, now,
-                      {"output.", "engine.threads", "engine.adapt_threads",
-                       // read from the results directory's packing.txt, not from it
-                       "specimen.packing",
-                       // what is read off the curve at the end, not the curve
-                       "analysis."});
+  const std::vector<std::string> changed = changed_entries(ran, now, kNotOfTheSimulation);
   if (changed.empty()) return;
   std::string list;
   for (const std::string& c : changed) list += "\n  " + c;
@@ -143,6 +146,12 @@ void check_same_config(const std::string& out, const std::vector<std::string>& r
       "start a new run from it",
       out, changed.size() == 1 ? "one value" : fmt::format("{} values", changed.size()), list,
       in(out, "config.toml")));
+}
+
+void remove_checkpoints(const std::string& dir) {
+  std::error_code ec;
+  fs::remove(in(dir, kCheckpointName), ec);
+  fs::remove(in(dir, kPreviousCheckpointName), ec);
 }
 
 // A directory --resume cannot continue, said as what it holds (it used to
@@ -428,14 +437,15 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   if (r.result.interrupted) {
     fmt::print(stderr,
                "rockdem: interrupted at step {} (axial strain {:.4f} %): results so far and a "
-               "checkpoint are in {}; continue with: rockdem run --resume {}\n",
+               "checkpoint are in {}; continue with: {}\n",
                r.result.steps,
-               r.result.series.empty() ? 0.0 : 100 * r.result.series.back().axial_strain, out, out);
+               r.result.series.empty() ? 0.0 : 100 * r.result.series.back().axial_strain, out,
+               a.one_of_tests ? "the same rockdem run --tests command (the finished tests are "
+                                "kept, this one resumes)"
+                              : "rockdem run --resume " + out);
     return outcome(true);
   }
-  std::error_code ec;
-  fs::remove(in(out, kCheckpointName), ec);  // finished: nothing to resume
-  fs::remove(in(out, kPreviousCheckpointName), ec);
+  if (!a.one_of_tests) remove_checkpoints(out);  // finished: nothing to resume
 
   const bool tension = job.job.test == "tension";
   std::size_t shear = 0;
@@ -629,6 +639,28 @@ void write_lab_report(const std::string& base, const std::string& config,
         "rock's elastic one (the ucs lines above say where the first crack fell)\n");
 }
 
+bool has_checkpoint(const std::string& dir) {
+  return fs::exists(in(dir, kCheckpointName)) || fs::exists(in(dir, kPreviousCheckpointName));
+}
+
+// The test in dir ran the config `config` with `set` (what it may change
+// apart, as for --resume).
+void require_config_of(const std::string& dir, const std::string& config,
+                       const std::vector<std::string>& set) {
+  Config now = Config::load(config, set);
+  read_job_config(now);
+  now.reject_unknown();
+  Config was = Config::load(in(dir, "config.toml"));
+  read_job_config(was);
+  const std::vector<std::string> changed =
+      changed_entries(was.resolved_entries(), now.resolved_entries(), kNotOfTheSimulation);
+  if (!changed.empty())
+    throw Error(fmt::format(
+        "{} holds a test of another configuration ({} changed, e.g. {}): give the config it "
+        "ran ({}) back, another --out, or --force to run the tests anew",
+        dir, changed.size(), changed.front(), in(dir, "config.toml")));
+}
+
 int run(const RunArgs& a) {
   if (a.config.empty() == a.resume.empty())
     throw Error("give a config file to run, or --resume DIR to continue a run (not both)");
@@ -646,10 +678,23 @@ int run(const RunArgs& a) {
   for (const std::string& test : tests) {
     std::vector<std::string> set = a.set;
     set.push_back("test.type=" + test);
-    outcomes.push_back(run_one(a, set, (fs::path(base) / test).string()));
+    const std::string dir = (fs::path(base) / test).string();
+    RunArgs one = a;
+    one.one_of_tests = true;
+    // The same command after an interruption: a test with a checkpoint
+    // (finished, or interrupted) continues from it, on the same config.
+    if (!a.force && has_checkpoint(dir)) {
+      require_config_of(dir, a.config, set);
+      one.resume = dir;
+      one.config.clear();
+      outcomes.push_back(run_one(one, {}, dir));
+    } else {
+      outcomes.push_back(run_one(one, set, dir));
+    }
     if (outcomes.back().interrupted) return kInterruptedExit;
   }
   write_lab_report(base, a.config, outcomes);
+  for (const RunOutcome& o : outcomes) remove_checkpoints(o.dir);  // all finished and reported
   present_results(base, false);  // the page shows each test's figures
   fmt::print("  lab report: {}\n", (fs::path(base) / "report.html").string());
   return 0;

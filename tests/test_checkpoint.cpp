@@ -348,6 +348,55 @@ TEST(Cli, ASecondInterruptStopsAtOnceAndSaysHowToResume) {
   EXPECT_NE(slurp(log).find("rockdem run --resume " + part), std::string::npos) << slurp(log);
 }
 
+TEST(Cli, AnInterruptedRunOfTestsContinuesWithTheSameCommand) {
+  // run --tests used to say "rockdem run --resume DIR/ucs", which wrote no
+  // lab report, while the same command again was refused (the tension's
+  // results were there) and with --force discarded the checkpoint.
+  const std::string cfg = temp_dir("tests.toml");
+  std::ofstream(cfg) << kConfig;
+  const std::string whole = temp_dir("tests_whole"), part = temp_dir("tests_part");
+  const std::string log = temp_dir("tests_part.log");
+  const auto command = [&](const std::string& out, const std::string& extra) {
+    return std::string(ROCKDEM_BINARY) + " run " + cfg + " --tests tension,ucs --out " + out +
+           extra + " --quiet >/dev/null 2>" + log;
+  };
+  ASSERT_EQ(std::system(command(whole, "").c_str()), 0) << slurp(log);
+  const pid_t pid = spawn({"run", cfg, "--tests", "tension,ucs", "--out", part, "--quiet"}, log);
+  const fs::path ucs_checkpoint = fs::path(part) / "ucs" / kCheckpointName;
+  for (int k = 0; k < 3000 && !fs::exists(ucs_checkpoint); ++k)  // the UCS under way
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  if (WEXITSTATUS(status) == 0) GTEST_SKIP() << "the tests finished before the signal came";
+  ASSERT_EQ(WEXITSTATUS(status), 3) << slurp(log);
+  EXPECT_NE(slurp(log).find("continue with: the same rockdem run --tests command"),
+            std::string::npos)
+      << slurp(log);
+  const fs::path tension_checkpoint = fs::path(part) / "tension" / kCheckpointName;
+  ASSERT_TRUE(fs::exists(tension_checkpoint));  // finished, kept for the lab report
+  const std::string kept = slurp(tension_checkpoint.string());
+
+  // Another config: refused by name, the checkpoints untouched.
+  EXPECT_EQ(std::system(command(part, " --set material.tensile_strength=7e6").c_str()), 2 << 8);
+  EXPECT_NE(slurp(log).find("holds a test of another configuration"), std::string::npos)
+      << slurp(log);
+  EXPECT_NE(slurp(log).find("material.tensile_strength"), std::string::npos) << slurp(log);
+  EXPECT_EQ(slurp(tension_checkpoint.string()), kept);
+  ASSERT_TRUE(fs::exists(ucs_checkpoint));
+
+  // The same command: the tension reused, the UCS resumed, the lab report
+  // written; the results those of the run never interrupted.
+  ASSERT_EQ(std::system(command(part, "").c_str()), 0) << slurp(log);
+  for (const char* f : {"tension/series.csv", "tension/cracks.csv", "ucs/series.csv",
+                        "ucs/cracks.csv", "lab_report.json"})
+    EXPECT_EQ(slurp((fs::path(part) / f).string()), slurp((fs::path(whole) / f).string())) << f;
+  for (const char* t : {"tension", "ucs"})
+    for (const char* c : {kCheckpointName, kPreviousCheckpointName})
+      EXPECT_FALSE(fs::exists(fs::path(part) / t / c)) << t << "/" << c;  // reported: done
+}
+
 TEST(Cli, SigtermDuringTheSetUpCheckpointsAtTheFirstStepAndResumes) {
   // The promise of every phase: a SIGTERM while the packing is made (an
   // empty cache) stops the run at its first step with a checkpoint.
