@@ -687,7 +687,7 @@ int run(const RunArgs& a) {
       require_config_of(dir, a.config, set);
       one.resume = dir;
       one.config.clear();
-      outcomes.push_back(run_one(one, {}, dir));
+      outcomes.push_back(run_one(one, set, dir));  // its --set as --resume takes them
     } else {
       outcomes.push_back(run_one(one, set, dir));
     }
