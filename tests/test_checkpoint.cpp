@@ -264,6 +264,20 @@ TEST(Cli, InterruptedRunResumesToByteIdenticalResults) {
   EXPECT_NE(slurp(log).find("--resume"), std::string::npos) << slurp(log);
   ASSERT_TRUE(fs::exists(fs::path(part) / kCheckpointName));
   EXPECT_TRUE(fs::exists(fs::path(part) / "series.csv"));  // results so far are kept
+  {  // The same command again (not --resume): refused, saying how to continue.
+    const std::string again_log = temp_dir("again.log");
+    const std::string checkpoint = slurp(fs::path(part) / kCheckpointName);
+    EXPECT_NE(std::system((std::string(ROCKDEM_BINARY) + " run " + cfg + " --out " + part +
+                           " --quiet >/dev/null 2>" + again_log)
+                              .c_str()),
+              0);
+    EXPECT_NE(slurp(again_log).find("holds an interrupted run and its checkpoint: continue it "
+                                    "with rockdem run --resume " +
+                                    part),
+              std::string::npos)
+        << slurp(again_log);
+    EXPECT_EQ(slurp(fs::path(part) / kCheckpointName), checkpoint);
+  }
   // A copy whose newest checkpoint has one bit flipped near its end: the
   // checksum refuses it and the run resumes from the previous one.
   ASSERT_TRUE(fs::exists(fs::path(part) / kPreviousCheckpointName));
