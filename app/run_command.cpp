@@ -45,11 +45,13 @@ std::string in(const std::string& dir, const char* name) {
 // kept ready in a plain buffer, since a signal handler may only write(2).
 char g_stop_hint[4096] = "rockdem: stopped at once\n";
 
-void set_stop_hint(const std::string& out) {
+void set_stop_hint(const std::string& out, bool one_of_tests) {
   const std::string hint = fmt::format(
       "rockdem: stopped at once, without a new checkpoint; if {} holds one (checkpoint.bin or "
-      "checkpoint.prev.bin), continue with: rockdem run --resume {}\n",
-      out, out);
+      "checkpoint.prev.bin), continue with: {}\n",
+      out,
+      one_of_tests ? "the same rockdem run --tests command (the finished tests are kept)"
+                   : "rockdem run --resume " + out);
   std::snprintf(g_stop_hint, sizeof g_stop_hint, "%s", hint.c_str());
 }
 
@@ -208,7 +210,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   if (out.empty()) out = job.output.dir;
   if (out.empty())
     out = (fs::path("runs") / (fs::path(a.config).stem().string() + "-" + job.job.test)).string();
-  set_stop_hint(out);
+  set_stop_hint(out, a.one_of_tests);
 
   // One run at a time in a results directory.
   const bool dir_existed = fs::exists(out);

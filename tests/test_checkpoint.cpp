@@ -409,6 +409,22 @@ TEST(Cli, AnInterruptedRunOfTestsContinuesWithTheSameCommand) {
   for (const char* t : {"tension", "ucs"})
     for (const char* c : {kCheckpointName, kPreviousCheckpointName})
       EXPECT_FALSE(fs::exists(fs::path(part) / t / c)) << t << "/" << c;  // reported: done
+
+  // Two interrupts during the UCS: stopped at once, pointing to the same
+  // command too.
+  const std::string twice = temp_dir("tests_twice");
+  const pid_t again = spawn({"run", cfg, "--tests", "tension,ucs", "--out", twice, "--quiet"}, log);
+  for (int k = 0; k < 3000 && !fs::exists(fs::path(twice) / "ucs" / "config.toml"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  kill(again, SIGINT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  kill(again, SIGINT);
+  waitpid(again, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  if (WEXITSTATUS(status) != 128 + SIGINT) GTEST_SKIP() << "the first interrupt stopped the run";
+  EXPECT_NE(slurp(log).find("continue with: the same rockdem run --tests command"),
+            std::string::npos)
+      << slurp(log);
 }
 
 TEST(Cli, SigtermDuringTheSetUpCheckpointsAtTheFirstStepAndResumes) {
