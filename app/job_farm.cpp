@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <exception>
+#include <filesystem>
 #include <mutex>
 #include <type_traits>
 
@@ -114,6 +115,15 @@ FarmResult run_farm_job(const std::string& kind, const std::string& input, int t
     r.error = "an unknown error";
   }
   return r;
+}
+
+bool continue_from_checkpoint(RunJob& job) {
+  namespace fs = std::filesystem;
+  if (!has_checkpoint(job.dir) || !fs::exists(fs::path(job.dir) / "config.toml")) return false;
+  if (!config_changes(job.dir, job.args.config, job.set).empty()) return false;  // another run
+  job.args.resume = job.dir;
+  job.args.config.clear();
+  return true;
 }
 
 std::string encode_run_job(const RunJob& job) {

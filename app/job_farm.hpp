@@ -64,6 +64,12 @@ struct RunJob {
   std::vector<std::string> set;
   std::string dir;
 };
+// A job whose directory holds the checkpoint of a run of its own config (a
+// study or validation killed part-way; runs checkpoint every
+// output.checkpoint_minutes) is set to resume from it instead of starting
+// anew; returns whether it was.
+bool continue_from_checkpoint(RunJob& job);
+
 std::string encode_run_job(const RunJob& job);
 RunJob decode_run_job(const std::string& bytes);
 std::string encode_run_outcome(const RunOutcome& o);

@@ -195,6 +195,20 @@ void require_resumable(const std::string& dir) {
 
 }  // namespace
 
+bool has_checkpoint(const std::string& dir) {
+  return fs::exists(in(dir, kCheckpointName)) || fs::exists(in(dir, kPreviousCheckpointName));
+}
+
+std::vector<std::string> config_changes(const std::string& dir, const std::string& config,
+                                        const std::vector<std::string>& set) {
+  Config now = Config::load(config, set);
+  read_job_config(now);
+  now.reject_unknown();
+  Config was = Config::load(in(dir, "config.toml"));
+  read_job_config(was);
+  return changed_entries(was.resolved_entries(), now.resolved_entries(), kNotOfTheSimulation);
+}
+
 RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::string out) {
   const bool resuming = !a.resume.empty();
   if (resuming) {
@@ -641,21 +655,11 @@ void write_lab_report(const std::string& base, const std::string& config,
         "rock's elastic one (the ucs lines above say where the first crack fell)\n");
 }
 
-bool has_checkpoint(const std::string& dir) {
-  return fs::exists(in(dir, kCheckpointName)) || fs::exists(in(dir, kPreviousCheckpointName));
-}
-
 // The test in dir ran the config `config` with `set` (what it may change
 // apart, as for --resume).
 void require_config_of(const std::string& dir, const std::string& config,
                        const std::vector<std::string>& set) {
-  Config now = Config::load(config, set);
-  read_job_config(now);
-  now.reject_unknown();
-  Config was = Config::load(in(dir, "config.toml"));
-  read_job_config(was);
-  const std::vector<std::string> changed =
-      changed_entries(was.resolved_entries(), now.resolved_entries(), kNotOfTheSimulation);
+  const std::vector<std::string> changed = config_changes(dir, config, set);
   if (!changed.empty())
     throw Error(fmt::format(
         "{} holds a test of another configuration ({} changed, e.g. {}): give the config it "

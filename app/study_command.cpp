@@ -229,6 +229,8 @@ int series_study(const StudyArgs& a, bool size) {
               false;  // each run gets its report.html; the study draws its own figure
           job.set = set;
           job.dir = dir.string();
+          if (!a.fresh && continue_from_checkpoint(job))
+            fmt::print("  {}: continued from its checkpoint\n", row.name);
           todo.push_back(std::move(job));
           todo_rows.push_back(rows.size());
         }

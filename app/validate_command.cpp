@@ -111,6 +111,8 @@ class Runner {
       rj.args.quiet = true;
       rj.set = set;
       rj.dir = dir;
+      if (!a_.fresh && continue_from_checkpoint(rj))
+        fmt::print("validate: {} continues from its checkpoint\n", j.id);
       todo.push_back(std::move(rj));
       todo_jobs.push_back(&j);
     }

@@ -8,7 +8,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -425,6 +427,59 @@ TEST(Cli, AnInterruptedRunOfTestsContinuesWithTheSameCommand) {
   EXPECT_NE(slurp(log).find("continue with: the same rockdem run --tests command"),
             std::string::npos)
       << slurp(log);
+}
+
+TEST(Cli, AStudyKilledPartWayContinuesItsRunFromItsCheckpoint) {
+  // A study (or validation) stopped by a signal left its running test's
+  // periodic checkpoint, and the same command again started that test anew.
+  const std::string cfg = temp_dir("study.toml");
+  std::ofstream(cfg) << kConfig;
+  const std::string whole = temp_dir("study_whole"), part = temp_dir("study_part");
+  const std::string log = temp_dir("study.log"), said = temp_dir("study.out");
+  const auto study = [&](const std::string& out) {
+    return std::string(ROCKDEM_BINARY) + " study resolution " + cfg +
+           " --counts 800 --seeds 1 --tests ucs --quiet --out " + out + " >" + said + " 2>" + log;
+  };
+  ASSERT_EQ(std::system(study(whole).c_str()), 0) << slurp(log);
+  const pid_t pid = spawn({"study", "resolution", cfg, "--counts", "800", "--seeds", "1", "--tests",
+                           "ucs", "--quiet", "--out", part},
+                          log);
+  const fs::path run = fs::path(part) / "n800-seed1-ucs";
+  for (int k = 0; k < 3000 && !fs::exists(run / kCheckpointName); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  kill(pid, SIGINT);  // the study has no handler: it stops where it is
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) GTEST_SKIP() << "the study finished first";
+  ASSERT_TRUE(fs::exists(run / kCheckpointName));
+  ASSERT_EQ(std::system(study(part).c_str()), 0) << slurp(log);
+  EXPECT_NE(slurp(said).find("n800-seed1-ucs: continued from its checkpoint"), std::string::npos)
+      << slurp(said);
+  EXPECT_NE(slurp(log).find("resuming " + run.string() + " at step"), std::string::npos)
+      << slurp(log);
+  for (const char* f : {"series.csv", "cracks.csv"})
+    EXPECT_EQ(slurp((run / f).string()), slurp((fs::path(whole) / "n800-seed1-ucs" / f).string()))
+        << f;
+  // The study's table too, but for the wall time.
+  const auto without_wall_time = [](const std::string& csv) {
+    std::stringstream in(csv), out;
+    std::string line;
+    std::size_t column = SIZE_MAX;
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::stringstream row(line);
+      for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+      if (column == SIZE_MAX)
+        column = static_cast<std::size_t>(std::find(cells.begin(), cells.end(), "wall_seconds") -
+                                          cells.begin());
+      if (column < cells.size()) cells.erase(cells.begin() + static_cast<std::ptrdiff_t>(column));
+      for (const std::string& c : cells) out << c << ',';
+      out << '\n';
+    }
+    return out.str();
+  };
+  EXPECT_EQ(without_wall_time(slurp((fs::path(part) / "resolution.csv").string())),
+            without_wall_time(slurp((fs::path(whole) / "resolution.csv").string())));
 }
 
 TEST(Cli, SigtermDuringTheSetUpCheckpointsAtTheFirstStepAndResumes) {
