@@ -62,6 +62,7 @@ void args_fields(Archive& ar, Args& a) {
   ar.field(a.initial_stress_to);
   ar.field(a.initial_before_first_crack);
   ar.field(a.fit_strength);
+  ar.field(a.one_of_tests);
 }
 
 template <class Archive, class Outcome>
