@@ -290,6 +290,7 @@ class Simulations {
       fs::remove(fs::path(jobs[k].dir) / "overrides.txt");
       fs::remove(fs::path(jobs[k].dir) / "result.txt");
       todo.push_back(jobs[k]);
+      continue_from_checkpoint(todo.back());  // one stopped part-way, from its checkpoint
       which.push_back(k);
     }
     std::string failed;
