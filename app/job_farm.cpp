@@ -121,7 +121,11 @@ FarmResult run_farm_job(const std::string& kind, const std::string& input, int t
 bool continue_from_checkpoint(RunJob& job) {
   namespace fs = std::filesystem;
   if (!has_checkpoint(job.dir) || !fs::exists(fs::path(job.dir) / "config.toml")) return false;
-  if (!config_changes(job.dir, job.args.config, job.set).empty()) return false;  // another run
+  try {
+    if (!config_changes(job.dir, job.args.config, job.set).empty()) return false;  // another run
+  } catch (const Error&) {
+    return false;  // a config.toml that no longer reads: the run starts anew
+  }
   job.args.resume = job.dir;
   job.args.config.clear();
   return true;

@@ -230,7 +230,7 @@ int series_study(const StudyArgs& a, bool size) {
           job.set = set;
           job.dir = dir.string();
           if (!a.fresh && continue_from_checkpoint(job))
-            fmt::print("  {}: continued from its checkpoint\n", row.name);
+            fmt::print("  {}: continues from its checkpoint\n", row.name);
           todo.push_back(std::move(job));
           todo_rows.push_back(rows.size());
         }

@@ -453,7 +453,7 @@ TEST(Cli, AStudyKilledPartWayContinuesItsRunFromItsCheckpoint) {
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0) GTEST_SKIP() << "the study finished first";
   ASSERT_TRUE(fs::exists(run / kCheckpointName));
   ASSERT_EQ(std::system(study(part).c_str()), 0) << slurp(log);
-  EXPECT_NE(slurp(said).find("n800-seed1-ucs: continued from its checkpoint"), std::string::npos)
+  EXPECT_NE(slurp(said).find("n800-seed1-ucs: continues from its checkpoint"), std::string::npos)
       << slurp(said);
   EXPECT_NE(slurp(log).find("resuming " + run.string() + " at step"), std::string::npos)
       << slurp(log);
