@@ -154,10 +154,6 @@ inline std::string before_first_crack_line(const ElasticFit& e) {
 // One test from a config (with overrides) into results directory out.
 RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::string out);
 
-// Whether dir holds a run's checkpoint (an interrupted run, or a finished
-// test of run --tests not reported yet).
-bool has_checkpoint(const std::string& dir);
-
 // The values of the run in dir (its config.toml) that differ from `config`
 // with `set`, as "section.key: was -> now", leaving out what a resumed run
 // may change (output, analysis, threads); empty: the same simulation.

@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/serialize.hpp"
+#include "io/checkpoint_file.hpp"
 
 namespace rockdem::app {
 

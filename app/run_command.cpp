@@ -160,7 +160,7 @@ void remove_checkpoints(const std::string& dir) {
 // be "cannot open checkpoint ..." or "cannot open config file ...").
 void require_resumable(const std::string& dir) {
   const auto has = [&](const char* name) { return fs::exists(in(dir, name)); };
-  if (has(kCheckpointName) || has(kPreviousCheckpointName)) return;
+  if (has_checkpoint(dir)) return;
   if (!fs::is_directory(dir)) throw Error(fmt::format("--resume {}: no such directory", dir));
   if (has("lab_report.json")) {
     std::vector<std::string> interrupted;
@@ -194,10 +194,6 @@ void require_resumable(const std::string& dir) {
 }
 
 }  // namespace
-
-bool has_checkpoint(const std::string& dir) {
-  return fs::exists(in(dir, kCheckpointName)) || fs::exists(in(dir, kPreviousCheckpointName));
-}
 
 std::vector<std::string> config_changes(const std::string& dir, const std::string& config,
                                         const std::vector<std::string>& set) {

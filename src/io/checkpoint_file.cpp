@@ -89,4 +89,11 @@ bool checkpoint_verifies(const std::string& path) {
   }
 }
 
+bool has_checkpoint(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  return fs::exists(fs::path(dir) / kCheckpointName, ec) ||
+         fs::exists(fs::path(dir) / kPreviousCheckpointName, ec);
+}
+
 }  // namespace rockdem

@@ -24,4 +24,8 @@ std::string read_checkpoint(const std::string& path, std::string& test);
 // True when path is a complete checkpoint of this version whose checksum holds.
 bool checkpoint_verifies(const std::string& path);
 
+// Whether results directory dir holds a run's checkpoint (either file): an
+// interrupted run, or a finished test of run --tests not reported yet.
+bool has_checkpoint(const std::string& dir);
+
 }  // namespace rockdem

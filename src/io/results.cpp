@@ -49,9 +49,7 @@ void check_results_dir(const std::string& dir, bool force) {
     bool holds = false;
     for (const auto& e : fs::directory_iterator(dir, ec))
       if (e.path().filename() != kResultsLockName) holds = true;
-    const bool interrupted = fs::exists(fs::path(dir) / kCheckpointName, ec) ||
-                             fs::exists(fs::path(dir) / kPreviousCheckpointName, ec);
-    if (holds && !force && interrupted)
+    if (holds && !force && has_checkpoint(dir))
       throw Error(fmt::format(
           "results directory '{}' holds an interrupted run and its checkpoint: continue it "
           "with rockdem run --resume {}, or pass --force to start anew (the checkpoint goes "
