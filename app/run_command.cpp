@@ -45,13 +45,18 @@ std::string in(const std::string& dir, const char* name) {
 // kept ready in a plain buffer, since a signal handler may only write(2).
 char g_stop_hint[4096] = "rockdem: stopped at once\n";
 
+// What continues a run stopped in out: --resume, or for one test of run
+// --tests the same command (which also writes the lab report).
+std::string how_to_continue(const std::string& out, bool one_of_tests) {
+  return one_of_tests ? "the same rockdem run --tests command (the finished tests are kept)"
+                      : "rockdem run --resume " + out;
+}
+
 void set_stop_hint(const std::string& out, bool one_of_tests) {
   const std::string hint = fmt::format(
       "rockdem: stopped at once, without a new checkpoint; if {} holds one (checkpoint.bin or "
       "checkpoint.prev.bin), continue with: {}\n",
-      out,
-      one_of_tests ? "the same rockdem run --tests command (the finished tests are kept)"
-                   : "rockdem run --resume " + out);
+      out, how_to_continue(out, one_of_tests));
   std::snprintf(g_stop_hint, sizeof g_stop_hint, "%s", hint.c_str());
 }
 
@@ -452,9 +457,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
                "checkpoint are in {}; continue with: {}\n",
                r.result.steps,
                r.result.series.empty() ? 0.0 : 100 * r.result.series.back().axial_strain, out,
-               a.one_of_tests ? "the same rockdem run --tests command (the finished tests are "
-                                "kept, this one resumes)"
-                              : "rockdem run --resume " + out);
+               how_to_continue(out, a.one_of_tests));
     return outcome(true);
   }
   if (!a.one_of_tests) remove_checkpoints(out);  // finished: nothing to resume
@@ -687,12 +690,10 @@ int run(const RunArgs& a) {
     // (finished, or interrupted) continues from it, on the same config.
     if (!a.force && has_checkpoint(dir)) {
       require_config_of(dir, a.config, set);
-      one.resume = dir;
+      one.resume = dir;  // with its --set, as --resume takes them
       one.config.clear();
-      outcomes.push_back(run_one(one, set, dir));  // its --set as --resume takes them
-    } else {
-      outcomes.push_back(run_one(one, set, dir));
     }
+    outcomes.push_back(run_one(one, set, dir));
     if (outcomes.back().interrupted) return kInterruptedExit;
   }
   write_lab_report(base, a.config, outcomes);

@@ -233,6 +233,12 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log,
   return pid;
 }
 
+// Waits (up to `seconds`) until a child's run has written `file`.
+void wait_for(const fs::path& file, int seconds = 30) {
+  for (int k = 0; k < 100 * seconds && !fs::exists(file); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+}
+
 pid_t start_run(const std::string& cfg, const std::string& out, const std::string& log,
                 const std::string& cache = "") {
   return spawn({"run", cfg, "--out", out, "--quiet"}, log, cache);
@@ -254,8 +260,7 @@ TEST(Cli, InterruptedRunResumesToByteIdenticalResults) {
   // The same run, sent SIGINT part-way.
   const pid_t pid = start_run(cfg, part, log);
   // Wait until the run is under way (its config is written first).
-  for (int k = 0; k < 600 && !fs::exists(fs::path(part) / "config.toml"); ++k)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  wait_for(fs::path(part) / "config.toml", 6);
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   kill(pid, SIGINT);
   int status = 0;
@@ -379,8 +384,7 @@ TEST(Cli, AnInterruptedRunOfTestsContinuesWithTheSameCommand) {
   ASSERT_EQ(std::system(command(whole, "").c_str()), 0) << slurp(log);
   const pid_t pid = spawn({"run", cfg, "--tests", "tension,ucs", "--out", part, "--quiet"}, log);
   const fs::path ucs_checkpoint = fs::path(part) / "ucs" / kCheckpointName;
-  for (int k = 0; k < 3000 && !fs::exists(ucs_checkpoint); ++k)  // the UCS under way
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  wait_for(ucs_checkpoint);  // the UCS under way
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -416,8 +420,7 @@ TEST(Cli, AnInterruptedRunOfTestsContinuesWithTheSameCommand) {
   // command too.
   const std::string twice = temp_dir("tests_twice");
   const pid_t again = spawn({"run", cfg, "--tests", "tension,ucs", "--out", twice, "--quiet"}, log);
-  for (int k = 0; k < 3000 && !fs::exists(fs::path(twice) / "ucs" / "config.toml"); ++k)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  wait_for(fs::path(twice) / "ucs" / "config.toml");
   kill(again, SIGINT);
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   kill(again, SIGINT);
@@ -445,8 +448,7 @@ TEST(Cli, AStudyKilledPartWayContinuesItsRunFromItsCheckpoint) {
                            "ucs", "--quiet", "--out", part},
                           log);
   const fs::path run = fs::path(part) / "n800-seed1-ucs";
-  for (int k = 0; k < 3000 && !fs::exists(run / kCheckpointName); ++k)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  wait_for(run / kCheckpointName);
   kill(pid, SIGINT);  // the study has no handler: it stops where it is
   int status = 0;
   waitpid(pid, &status, 0);

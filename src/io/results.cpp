@@ -49,17 +49,15 @@ void check_results_dir(const std::string& dir, bool force) {
     bool holds = false;
     for (const auto& e : fs::directory_iterator(dir, ec))
       if (e.path().filename() != kResultsLockName) holds = true;
-    if (holds && !force && has_checkpoint(dir))
-      throw Error(fmt::format(
-          "results directory '{}' holds an interrupted run and its checkpoint: continue it "
-          "with rockdem run --resume {}, or pass --force to start anew (the checkpoint goes "
-          "with its results)",
-          dir, dir));
     if (holds && !force)
-      throw Error(fmt::format(
-          "results directory '{}' already holds results; choose another --out or pass --force "
-          "to replace them",
-          dir));
+      throw Error(has_checkpoint(dir)
+                      ? fmt::format("results directory '{}' holds an interrupted run and its "
+                                    "checkpoint: continue it with rockdem run --resume {}, or pass "
+                                    "--force to start anew (the checkpoint goes with its results)",
+                                    dir, dir)
+                      : fmt::format("results directory '{}' already holds results; choose another "
+                                    "--out or pass --force to replace them",
+                                    dir));
   }
   fs::create_directories(dir, ec);
   if (ec) throw Error(fmt::format("cannot create results directory '{}': {}", dir, ec.message()));
