@@ -217,6 +217,10 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log,
   const pid_t pid = fork();
   if (pid == 0) {
     if (!cache.empty()) setenv("ROCKDEM_CACHE", cache.c_str(), 1);
+    // As a terminal's Ctrl-C finds it: a suite started in the background by
+    // a non-interactive shell ignores SIGINT, and a command without its own
+    // handler (study) would inherit that and never stop.
+    signal(SIGINT, SIG_DFL);
     if (file_limit > 0) {
       signal(SIGXFSZ, SIG_IGN);
       const rlimit lim{file_limit, file_limit};
