@@ -1,6 +1,7 @@
 // `rockdem run CONFIG.toml [--set section.key=value ...] [--out DIR]`: one lab
 // test from a config, results written to DIR.
 #include <unistd.h>
+#include <algorithm>
 #include <chrono>
 
 #include <cmath>
@@ -167,18 +168,28 @@ void require_resumable(const std::string& dir) {
   const auto has = [&](const char* name) { return fs::exists(in(dir, name)); };
   if (has_checkpoint(dir)) return;
   if (!fs::is_directory(dir)) throw Error(fmt::format("--resume {}: no such directory", dir));
-  if (has("lab_report.json")) {
-    std::vector<std::string> interrupted;
-    for (const auto& e : fs::directory_iterator(dir))
-      if (e.is_directory() && fs::exists(e.path() / kCheckpointName))
-        interrupted.push_back("rockdem run --resume " + e.path().string());
+  // The directory of run --tests: one subdirectory per test.
+  std::vector<std::string> tests, with_checkpoint;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string test = e.path().string();
+    if (!e.is_directory() || !(has_checkpoint(test) || fs::exists(in(test, "config.toml"))))
+      continue;
+    tests.push_back(test);
+    if (has_checkpoint(test)) with_checkpoint.push_back(test);
+  }
+  std::sort(with_checkpoint.begin(), with_checkpoint.end());
+  if (has("lab_report.json") || (!has("config.toml") && !tests.empty())) {
+    if (with_checkpoint.empty())
+      throw Error(fmt::format(
+          "--resume {}: this directory holds several tests (run --tests), each in its own "
+          "directory, and none of them has a checkpoint: they have finished{}",
+          dir, has("lab_report.json") ? " (lab_report.json)" : ""));
     throw Error(fmt::format(
         "--resume {}: this directory holds several tests (run --tests), each in its own "
-        "directory, {}",
-        dir,
-        interrupted.empty()
-            ? std::string("and none of them has a checkpoint: they have finished")
-            : fmt::format("resume the interrupted one: {}", fmt::join(interrupted, "; "))));
+        "directory: continue them with the same rockdem run --tests command (the finished "
+        "tests are kept, an interrupted one resumes, then the lab report is written), or one "
+        "at a time with rockdem run --resume on {}",
+        dir, fmt::join(with_checkpoint, ", ")));
   }
   if (has("summary.json"))
     throw Error(fmt::format(
@@ -225,7 +236,10 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   if (out.empty()) out = job.output.dir;
   if (out.empty())
     out = (fs::path("runs") / (fs::path(a.config).stem().string() + "-" + job.job.test)).string();
-  set_stop_hint(out, a.one_of_tests);
+  // One test of run --tests keeps its checkpoint until the lab report is
+  // written; a checkpoint says so, so that --resume of such a test keeps it too.
+  bool one_of_tests = a.one_of_tests;
+  set_stop_hint(out, one_of_tests);
 
   // One run at a time in a results directory.
   const bool dir_existed = fs::exists(out);
@@ -304,6 +318,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     w.put(static_cast<bool>(vtk));
     if (vtk) vtk->save(w);
     w.put(cfg.resolved_entries());  // what resuming checks the config against
+    w.put(one_of_tests);
     write_checkpoint(in(out, kCheckpointName), job.job.test, w.bytes(),
                      in(out, kPreviousCheckpointName));
   };
@@ -358,6 +373,10 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
       std::vector<std::string> ran;
       r.get(ran);
       check_same_config(out, ran, cfg.resolved_entries());
+    }
+    if (!r.done() && r.get<bool>() && !one_of_tests) {  // since 2026-12-24
+      one_of_tests = true;
+      set_stop_hint(out, one_of_tests);
     }
     last_checkpoint_step = run.sim().step_count();
     line.done();
@@ -457,10 +476,17 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
                "checkpoint are in {}; continue with: {}\n",
                r.result.steps,
                r.result.series.empty() ? 0.0 : 100 * r.result.series.back().axial_strain, out,
-               how_to_continue(out, a.one_of_tests));
+               how_to_continue(out, one_of_tests));
     return outcome(true);
   }
-  if (!a.one_of_tests) remove_checkpoints(out);  // finished: nothing to resume
+  if (!one_of_tests)
+    remove_checkpoints(out);  // finished: nothing to resume
+  else if (!a.one_of_tests)   // resumed by hand with --resume
+    fmt::print(stderr,
+               "rockdem: {} is one test of run --tests: its checkpoint stays until the lab "
+               "report is written, which the same rockdem run --tests command does (the "
+               "finished tests are kept)\n",
+               out);
 
   const bool tension = job.job.test == "tension";
   std::size_t shear = 0;

@@ -373,6 +373,18 @@ TEST(Cli, ASecondInterruptStopsAtOnceAndSaysHowToResume) {
   EXPECT_NE(slurp(log).find("rockdem run --resume " + part), std::string::npos) << slurp(log);
 }
 
+// Starts run --tests tension,ucs of cfg into out and interrupts it once its
+// UCS has a checkpoint; the exit status (3: interrupted, 0: it finished first).
+int interrupt_tests_in_their_ucs(const std::string& cfg, const std::string& out,
+                                 const std::string& log) {
+  const pid_t pid = spawn({"run", cfg, "--tests", "tension,ucs", "--out", out, "--quiet"}, log);
+  wait_for(fs::path(out) / "ucs" / kCheckpointName);
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 TEST(Cli, AnInterruptedRunOfTestsContinuesWithTheSameCommand) {
   // run --tests used to say "rockdem run --resume DIR/ucs", which wrote no
   // lab report, while the same command again was refused (the tension's
@@ -386,15 +398,10 @@ TEST(Cli, AnInterruptedRunOfTestsContinuesWithTheSameCommand) {
            extra + " --quiet >/dev/null 2>" + log;
   };
   ASSERT_EQ(std::system(command(whole, "").c_str()), 0) << slurp(log);
-  const pid_t pid = spawn({"run", cfg, "--tests", "tension,ucs", "--out", part, "--quiet"}, log);
+  const int stopped = interrupt_tests_in_their_ucs(cfg, part, log);
+  if (stopped == 0) GTEST_SKIP() << "the tests finished before the signal came";
+  ASSERT_EQ(stopped, 3) << slurp(log);
   const fs::path ucs_checkpoint = fs::path(part) / "ucs" / kCheckpointName;
-  wait_for(ucs_checkpoint);  // the UCS under way
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  if (WEXITSTATUS(status) == 0) GTEST_SKIP() << "the tests finished before the signal came";
-  ASSERT_EQ(WEXITSTATUS(status), 3) << slurp(log);
   EXPECT_NE(slurp(log).find("continue with: the same rockdem run --tests command"),
             std::string::npos)
       << slurp(log);
@@ -428,12 +435,53 @@ TEST(Cli, AnInterruptedRunOfTestsContinuesWithTheSameCommand) {
   kill(again, SIGINT);
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   kill(again, SIGINT);
+  int status = 0;
   waitpid(again, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
   if (WEXITSTATUS(status) != 128 + SIGINT) GTEST_SKIP() << "the first interrupt stopped the run";
   EXPECT_NE(slurp(log).find("continue with: the same rockdem run --tests command"),
             std::string::npos)
       << slurp(log);
+}
+
+TEST(Cli, ATestOfRunTestsResumedByHandStillGoesIntoTheLabReport) {
+  // rockdem run --resume DIR/ucs finished the UCS and removed its
+  // checkpoint, so the run --tests command could neither reuse it (no
+  // checkpoint) nor run it again (its results were there).
+  const std::string cfg = temp_dir("by_hand.toml");
+  std::ofstream(cfg) << kConfig;
+  const std::string whole = temp_dir("by_hand_whole"), part = temp_dir("by_hand_part");
+  const std::string log = temp_dir("by_hand.log");
+  const auto command = [&](const std::string& out) {
+    return std::string(ROCKDEM_BINARY) + " run " + cfg + " --tests tension,ucs --out " + out +
+           " --quiet >/dev/null 2>" + log;
+  };
+  ASSERT_EQ(std::system(command(whole).c_str()), 0) << slurp(log);
+  const int stopped = interrupt_tests_in_their_ucs(cfg, part, log);
+  if (stopped == 0) GTEST_SKIP() << "the tests finished before the signal came";
+  ASSERT_EQ(stopped, 3) << slurp(log);
+  const fs::path ucs = fs::path(part) / "ucs";
+
+  // The directory of the tests, not reported yet: it said "not the results
+  // directory of a run".
+  const std::string resume = std::string(ROCKDEM_BINARY) + " run --quiet --resume ";
+  EXPECT_EQ(std::system((resume + part + " >/dev/null 2>" + log).c_str()), 2 << 8);
+  EXPECT_NE(slurp(log).find("continue them with the same rockdem run --tests command"),
+            std::string::npos)
+      << slurp(log);
+
+  // The UCS by hand: finished, its checkpoint kept, and said why.
+  ASSERT_EQ(std::system((resume + ucs.string() + " >/dev/null 2>" + log).c_str()), 0) << slurp(log);
+  EXPECT_NE(slurp(log).find("its checkpoint stays until the lab report is written"),
+            std::string::npos)
+      << slurp(log);
+  EXPECT_TRUE(fs::exists(ucs / kCheckpointName));
+
+  // The same command reports both, as the run never interrupted did.
+  ASSERT_EQ(std::system(command(part).c_str()), 0) << slurp(log);
+  for (const char* f : {"ucs/series.csv", "ucs/cracks.csv", "lab_report.json"})
+    EXPECT_EQ(slurp((fs::path(part) / f).string()), slurp((fs::path(whole) / f).string())) << f;
+  EXPECT_FALSE(fs::exists(ucs / kCheckpointName));
 }
 
 TEST(Cli, AStudyKilledPartWayContinuesItsRunFromItsCheckpoint) {

@@ -286,8 +286,15 @@ TEST(Cli, ResumeSaysWhatADirectoryWithoutACheckpointHolds) {
   std::ofstream(fs::path(interrupted) / "checkpoint.bin") << "x";
   std::string err;
   EXPECT_NE(run_cli("run --resume " + base, &err), 0);
-  EXPECT_NE(err.find("resume the interrupted one: rockdem run --resume " + interrupted),
-            std::string::npos)
+  for (const std::string& says :
+       {std::string("continue them with the same rockdem run --tests command"),
+        "rockdem run --resume on " + interrupted})
+    EXPECT_NE(err.find(says), std::string::npos) << err;
+  // Not reported yet (no lab_report.json): it said "not the results
+  // directory of a run".
+  fs::remove(fs::path(base) / "lab_report.json");
+  EXPECT_NE(run_cli("run --resume " + base, &err), 0);
+  EXPECT_NE(err.find("continue them with the same rockdem run --tests command"), std::string::npos)
       << err;
   EXPECT_TRUE(fs::exists(fs::path(finished) / "summary.json"));  // nothing was touched
 }
