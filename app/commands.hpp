@@ -139,6 +139,16 @@ inline const char* not_elastic_note(bool elastic) {
   return elastic ? "" : " (not elastic)";
 }
 
+// Why a nu outside (-1, 0.5) is not the rock's elastic one, as the record
+// shows it: bonds broke inside the fit window or before it (a weak bond
+// law), or none did (then it is the fit's, not cracking's).
+inline std::string not_elastic_cause(const CurveAnalysis& an) {
+  if (an.cracks_in_fit_window > 0) return "cracking in the fit window";
+  if (an.cracks_before_fit_window > 0)
+    return fmt::format("cracking before the fit window ({} cracks)", an.cracks_before_fit_window);
+  return "outside (-1, 0.5) though no bond broke before or in the fit window";
+}
+
 // The line of E and nu over the window before the first crack
 // (CurveAnalysis::before_first_crack), for a run's lines and its lab report.
 inline std::string before_first_crack_line(const ElasticFit& e) {

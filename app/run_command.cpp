@@ -516,8 +516,8 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
         "  not a peak: the stress had not fallen from it when the test stopped ({}); a lower "
         "bound of the strength (raise test.max_strain or test.max_steps)\n",
         r.result.stop_reason);
-  const auto cracking = [](bool elastic) {
-    return elastic ? "" : " NOT ELASTIC: cracking in the fit window";
+  const auto cracking = [&](bool elastic) {
+    return elastic ? std::string() : " NOT ELASTIC: " + not_elastic_cause(an);
   };
   if (!an.valid)
     fmt::print("  E and nu not measured: {} record(s) in the fit window {}\n", an.fit_points,
@@ -676,8 +676,9 @@ void write_lab_report(const std::string& base, const std::string& config,
   if (ucs && !(ucs->analysis.poisson_is_elastic &&
                (gauged == nullptr || ucs->analysis.gauge_poisson_is_elastic)))
     fmt::print(
-        "  NOT ELASTIC: cracks formed inside the UCS test's fit window, so its nu is not the "
-        "rock's elastic one (the ucs lines above say where the first crack fell)\n");
+        "  NOT ELASTIC: {} of the UCS test, so its nu is not the rock's elastic one (the ucs "
+        "lines above say where the first crack fell)\n",
+        not_elastic_cause(ucs->analysis));
 }
 
 // The test in dir ran the config `config` with `set` (what it may change

@@ -130,7 +130,7 @@ def run_numbers(summary):
     def nu_with_flag(v):
         text = num(v, "{:.3f}")
         if v is not None and not is_elastic_nu(v):
-            text += ' <span class="warn">not an elastic value: cracking inside the fit window</span>'
+            text += f' <span class="warn">not an elastic value: {not_elastic_cause(r)}</span>'
         return text
 
     nu_text = nu_with_flag(nu)
@@ -485,6 +485,17 @@ def study_table(d):
             + [f"{p[0]} [{p[4]}]" if p[4] else p[0] for p in STUDY_PROPERTIES])
     return ("<h2>Resolution</h2>\n<p>Mean ± standard deviation over the seeds; in brackets the difference "
             "of the mean to the finest resolution's.</p>\n" + table(out, head))
+
+
+def not_elastic_cause(r):
+    """Why a test's nu outside (-1, 0.5) is not elastic, as its summary.json
+    results r show it (the command line's not_elastic_cause, app/commands.hpp;
+    earlier builds wrote no cracks_before_fit_window)."""
+    if r.get("cracks_in_fit_window", 1) > 0:
+        return "cracking inside the fit window"
+    if r.get("cracks_before_fit_window", 0) > 0:
+        return f"cracking before the fit window ({r['cracks_before_fit_window']:,} cracks)"
+    return "outside (&minus;1, 0.5) though no bond broke before or in the fit window"
 
 
 def not_elastic_note(col, v):

@@ -299,6 +299,22 @@ TEST(Cli, ResumeSaysWhatADirectoryWithoutACheckpointHolds) {
   EXPECT_TRUE(fs::exists(fs::path(finished) / "summary.json"));  // nothing was touched
 }
 
+TEST(Cli, ANuOfCrackingSaysWhereTheCracksFell) {
+  // A bond strength in MPa typed as Pa: every bond breaks before the fit
+  // window, and nu was flagged as "cracking in the fit window" beside "0
+  // cracks inside it".
+  const std::string cfg = write_config("weak.toml", kTinyTension);
+  std::string err, out;
+  ASSERT_EQ(run_cli("run " + cfg + " --set test.type=ucs --set material.tensile_strength=9 --out " +
+                        temp_dir("weak_out"),
+                    &err, &out),
+            0)
+      << err;
+  EXPECT_NE(err.find("below 10000 Pa"), std::string::npos) << err;  // warned
+  EXPECT_NE(out.find("NOT ELASTIC: cracking before the fit window ("), std::string::npos) << out;
+  EXPECT_EQ(out.find("cracking in the fit window"), std::string::npos) << out;
+}
+
 TEST(Cli, ACurveSampledTooCoarselyForItsPeakIsSaidNotMeasured) {
   // record_strain 5e-4 against a tension peak near 1.2e-4: it printed the
   // stress of the first record, after the failure, as the strength (2.49

@@ -97,6 +97,10 @@ TEST(CurveAnalysis, AnotherModulusWindowMovesOnlyENuAndTheirCracks) {
   const CurveAnalysis h = analyse_curve(s, high);
   EXPECT_GT(h.poisson_ratio, isrm.poisson_ratio);  // all of it dilatant
   EXPECT_NEAR(static_cast<double>(h.cracks_in_fit_window), 200.0, 2.0);
+  // Before 40 MPa: the cracks of 30-40 MPa; none before 10 MPa.
+  EXPECT_NEAR(static_cast<double>(h.cracks_before_fit_window), 100.0, 1.0);
+  EXPECT_EQ(a.cracks_before_fit_window, 0u);
+  EXPECT_EQ(isrm.cracks_before_fit_window, 0u);
   for (const CurveAnalysis* x : {&a, &h}) {  // sigma_ci, sigma_cd, initial nu: as before
     EXPECT_EQ(x->ci_stress, isrm.ci_stress);
     EXPECT_EQ(x->cd_stress, isrm.cd_stress);

@@ -218,6 +218,18 @@ def test_a_poisson_ratio_outside_the_elastic_range_is_flagged_not_reported(resul
     page = (d / "report.html").read_text()
     assert "0.800 <span class=\"warn\">not an elastic value" in page
     assert "&nu; 0.600 <span class=\"warn\">not an elastic value" in page  # the gauge's, alike
+    # The cause, as the record shows it: it said "cracking inside the fit
+    # window" when all the bonds broke before it (a bond strength in MPa
+    # typed as Pa).
+    causes = {(5, 0): "cracking inside the fit window",
+              (0, 1950): "cracking before the fit window (1,950 cracks)",
+              (0, 0): "outside (&minus;1, 0.5) though no bond broke before or in the fit window"}
+    for (inside, before), says in causes.items():
+        s["results"].update(cracks_in_fit_window=inside, cracks_before_fit_window=before)
+        (d / "summary.json").write_text(json.dumps(s))
+        subprocess.run(["/usr/bin/python3", REPORT, "--report-only", str(d)], check=True, capture_output=True)
+        page = (d / "report.html").read_text()
+        assert f"0.800 <span class=\"warn\">not an elastic value: {says}" in page, says
 
 
 def test_the_gauge_flag_in_summary_json_follows_the_gauges_nu(results):

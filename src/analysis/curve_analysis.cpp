@@ -153,6 +153,7 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
     return w.first <= w.last ? cracks(w.last) - cracks(w.first) : 0;
   };
   a.cracks_in_fit_window = cracks_inside(fit);
+  a.cracks_before_fit_window = fit.first <= fit.last ? cracks(fit.first) : 0;
   a.young_modulus = fit.elastic.young_modulus;
   a.poisson_ratio = fit.elastic.poisson_ratio;
   a.poisson_is_elastic = is_elastic_poisson_ratio(a.poisson_ratio);

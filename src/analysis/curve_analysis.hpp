@@ -95,13 +95,15 @@ struct CurveAnalysis {
   double ci_stress = 0.0, ci_strain = 0.0;  // deviator and axial strain at crack initiation
   double cd_stress = 0.0, cd_strain = 0.0;  // at crack damage (volumetric reversal)
   // An isotropic elastic nu lies in (-1, 0.5); outside, cracking inside the
-  // fit window made the lateral strain grow faster than elasticity can.
+  // fit window (or before it) made the lateral strain grow faster than
+  // elasticity can.
   // The gauge's nu is judged alike (false when the test has no gauge).
   bool poisson_is_elastic = false, gauge_poisson_is_elastic = false;
   // Cracks that formed between the first and the last record of the E, nu
   // fit window, and the first crack of the test before the peak (deviator
   // and axial strain; NaN when none).
   std::size_t cracks_in_fit_window = 0;
+  std::size_t cracks_before_fit_window = 0;  // at the window's first record
   double first_crack_stress = 0.0, first_crack_strain = 0.0;
   // When the first crack fell inside a window of fractions of the peak: E
   // and nu again over the one before it (window_before_first_crack, below),

@@ -250,6 +250,7 @@ void write_curve_analysis(JsonWriter& w, const CurveAnalysis& a, const CurveAnal
   }
   w.field("modulus_fit_points", a.fit_points);
   w.field("cracks_in_fit_window", a.cracks_in_fit_window);
+  w.field("cracks_before_fit_window", a.cracks_before_fit_window);
   // E and nu again before the first crack when it fell inside the window.
   w.key("before_first_crack");
   write_elastic_fit(w, a.before_first_crack);
