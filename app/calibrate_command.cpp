@@ -869,7 +869,7 @@ int calibrate_command(const CalibrateArgs& a) {
                measured(check.mean, t));
   for (const auto& n : r.notes) fmt::print("  note: {}\n", n);
   fmt::print("  {}, report.md and report.html in {}\n", config_name, out);
-  return r.converged ? 0 : 4;
+  return r.converged ? 0 : kNotCalibratedExit;
 }
 
 }  // namespace

@@ -1,7 +1,11 @@
 // The rockdem command line: every subcommand on one parser.
+#include <algorithm>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <CLI/CLI.hpp>
 
 #include "app/commands.hpp"
@@ -28,14 +32,29 @@ int run_command_line(int argc, const char* const* argv) {
   add_plot_command(app);
   add_demo_command(app);
   command_exit_code() = 0;
+  // A first word that is no command: CLI11 would say "A subcommand is
+  // required", as if none had been given.
+  if (argc > 1 && argv[1][0] != '-') {
+    const auto commands = app.get_subcommands([](const CLI::App*) { return true; });
+    std::vector<std::string> names;
+    for (const CLI::App* c : commands) names.push_back(c->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      fmt::print(stderr,
+                 "rockdem: error: unknown command '{}' (the commands: {}; rockdem --help)\n",
+                 argv[1], fmt::join(names, ", "));
+      return kErrorExit;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version: 0; a wrong argument: the exit code of any
+    // refused input (CLI11's own codes, 105-109, would each mean the same).
+    return app.exit(e) == 0 ? 0 : kErrorExit;
   } catch (const Error& e) {
     fmt::print(stderr, "rockdem: error: {}\n", e.what());
     std::fflush(stderr);
-    return 2;
+    return kErrorExit;
   }
   std::fflush(stdout);
   return command_exit_code();

@@ -177,6 +177,12 @@ int run_command_line(int argc, const char* const* argv);
 // Where a subcommand's callback leaves its exit code.
 int& command_exit_code();
 
+// The exit codes of every command (README, "Exit codes"): 0 done; 2 refused
+// or failed (a wrong argument, config or file, a run that failed), said on
+// stderr; 3 interrupted, with a checkpoint to continue from; 4 calibrate's
+// targets not met within its budget (its best point is returned).
+inline constexpr int kErrorExit = 2, kInterruptedExit = 3, kNotCalibratedExit = 4;
+
 // Each adds its subcommand to the parser; the callback runs it.
 void add_demo_command(CLI::App& app);
 void add_run_command(CLI::App& app);

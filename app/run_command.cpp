@@ -562,9 +562,6 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
 
 namespace {
 
-// Exit code of a run that was interrupted (and can be resumed).
-constexpr int kInterruptedExit = 3;
-
 // The first SIGINT/SIGTERM asks the run to stop at the next step with a
 // checkpoint, and says so at once: a packing being made is finished first
 // (and cached), which for a large one takes minutes that would otherwise

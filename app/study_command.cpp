@@ -322,7 +322,7 @@ int series_study(const StudyArgs& a, bool size) {
     row.finished = true;
     show(row);
   });
-  if (interrupted) return 3;
+  if (interrupted) return kInterruptedExit;
 
   // The same columns for both studies (the size study's width varies).
   std::string csv =

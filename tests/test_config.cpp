@@ -405,6 +405,32 @@ TEST(Cli, BadConfigIsRefusedAndNothingRuns) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(Cli, EveryRefusedInputExitsWithTwoAndHelpWithZero) {
+  // CLI11's own codes (105 a missing file, 106 no command, 109 an unknown
+  // option) and plot's 1 each meant what 2 means everywhere else.
+  const std::string cfg = write_config("exit.toml", kTinyTension);
+  const std::string empty = temp_dir("exit_not_a_run");
+  fs::create_directories(empty);
+  const struct {
+    std::string args, says;
+  } refused[] = {
+      {"run no_such_config.toml", "no_such_config.toml"},
+      {"run " + cfg + " --bogus", "--bogus"},
+      {"run " + cfg + " --threads -3", "--threads"},
+      {"frob", "unknown command 'frob' (the commands: run, pack,"},
+      {"", "A subcommand is required"},
+      {"run " + cfg + " --set material.young_eq=-1 --out " + temp_dir("exit_out"), "young_eq"},
+      {"plot " + empty, "not a rockdem results directory"},
+  };
+  for (const auto& c : refused) {
+    std::string err;
+    EXPECT_EQ(run_cli(c.args, &err), 2 << 8) << c.args << ": " << err;
+    EXPECT_NE(err.find(c.says), std::string::npos) << c.args << ": " << err;
+  }
+  for (const char* asked : {"--help", "run --help", "--version"})
+    EXPECT_EQ(run_cli(asked), 0) << asked;
+}
+
 TEST(Cli, ABadListOfValuesNamesTheOptionAndTheItem) {
   const std::string cfg = write_config("lists.toml", kTinyTension);
   const std::string out = temp_dir("lists_out");
