@@ -30,6 +30,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+constexpr const char* kQuickOut = "runs/validation-quick";
+
 struct ValidateArgs {
   std::string out = "runs/validation";
   std::string report = (fs::path(ROCKDEM_SOURCE_DIR) / "docs" / "VALIDATION.md").string();
@@ -98,11 +100,23 @@ class Runner {
       std::string cmd = "rockdem run " + fs::relative(j.config, ROCKDEM_SOURCE_DIR).string();
       for (const auto& s : set) cmd += " --set " + s;
       commands_[j.id] = cmd;
+      // Reused only when it ran this very config: a --quick trial's result
+      // was read as a 10 000-sphere run's, and the other way round.
       Result r;
-      const bool finished = !a_.fresh && load_result((fs::path(dir) / "result.txt").string(), r);
+      const bool has_result = !a_.fresh && load_result((fs::path(dir) / "result.txt").string(), r);
+      const bool finished = has_result && ran_same_config(read_text_if_any(in(dir, "config.toml")),
+                                                          resolved_config(j.config, set));
+      if (has_result && !finished && !a_.report_only)
+        throw Error(fmt::format(
+            "{} holds a finished run of another configuration (its config.toml differs from the "
+            "one validate{} runs there): give validate another --out, or --fresh to run it anew",
+            dir, a_.quick ? " --quick" : ""));
       if (finished || a_.report_only) {
-        results_[j.id] = r;
+        results_[j.id] = finished ? r : Result{};
         if (!finished) missing_.push_back(j.id);
+        if (has_result && !finished)
+          fmt::print(stderr, "validate: {} holds a run of another configuration: not reported\n",
+                     dir);
         continue;
       }
       RunJob rj;
@@ -141,6 +155,16 @@ class Runner {
   std::string command(const std::string& id) const { return commands_.at(id); }
 
  private:
+  static std::string in(const std::string& dir, const char* name) {
+    return (fs::path(dir) / name).string();
+  }
+  static std::string resolved_config(const std::string& config,
+                                     const std::vector<std::string>& set) {
+    Config c = Config::load(config, set);
+    read_job_config(c);
+    return c.resolved_toml();
+  }
+
   std::vector<std::string> with_common(std::vector<std::string> set) const {
     set.insert(set.begin(), common_.begin(), common_.end());
     return set;
@@ -680,10 +704,15 @@ void add_validate_command(CLI::App& app) {
   auto a = std::make_shared<ValidateArgs>();
   CLI::App* cmd =
       app.add_subcommand("validate", "Run the paper's studies and write docs/VALIDATION.md");
-  cmd->add_option("--out", a->out, "Directory for the runs (reused when run again)")
-      ->capture_default_str();
-  cmd->add_option("--report", a->report, "Markdown report to write")->capture_default_str();
-  cmd->add_flag("--quick", a->quick, "800-sphere specimens: try the pipeline (not a validation)");
+  CLI::Option* out =
+      cmd->add_option("--out", a->out, "Directory for the runs (reused when run again)")
+          ->capture_default_str();
+  CLI::Option* report =
+      cmd->add_option("--report", a->report, "Markdown report to write")->capture_default_str();
+  cmd->add_flag("--quick", a->quick,
+                "800-sphere specimens: try the pipeline (not a validation); by default its runs "
+                "and report go to " +
+                    std::string(kQuickOut) + ", not over the validation's");
   cmd->add_flag("--fresh", a->fresh, "Run everything again instead of reusing finished runs");
   cmd->add_flag("--report-only", a->report_only,
                 "Start no run: write the report from the finished runs, listing the others");
@@ -691,7 +720,13 @@ void add_validate_command(CLI::App& app) {
                   "Runs at once, at most the threads (default or 0: one per thread); under mpirun "
                   "one per rank")
       ->check(CLI::Range(0, kMaxThreads));
-  cmd->callback([a] { command_exit_code() = validate(*a); });
+  cmd->callback([a, out, report] {
+    // A trial is no validation: unless told otherwise it neither reuses nor
+    // replaces the validation's runs and report (docs/VALIDATION.md).
+    if (a->quick && out->count() == 0) a->out = kQuickOut;
+    if (a->quick && report->count() == 0) a->report = (fs::path(a->out) / "VALIDATION.md").string();
+    command_exit_code() = validate(*a);
+  });
 }
 
 }  // namespace rockdem::app

@@ -273,13 +273,46 @@ def test_validate_reuses_a_finished_run_whose_threshold_was_not_found(tmp_path):
     """A finished run's result.txt with a "nan" (sigma_ci not found) is read in full: the
     values after it (the peak among them) reach the report."""
     run = tmp_path / "runs" / "t2-1.00-tension-paper"
-    run.mkdir(parents=True)
+    env = dict(os.environ, ROCKDEM_CACHE=str(tmp_path / "cache"))
+    # The run validate --quick makes there (it reuses only a run of its own
+    # config), then its result.txt replaced.
+    subprocess.run([BINARY, "run", os.path.join(ROOT, "examples", "table2-gamma1.00.toml"), "--set",
+                    "specimen.count=800", "--set", "specimen.width=0.0215", "--set", "specimen.height=0.043",
+                    "--out", str(run), "--quiet"],
+                   check=True, capture_output=True, env=env)
     (run / "result.txt").write_text("E 7.1e10\ncd nan\nci nan\npeak 8.2e6\nseconds 3\n")
-    subprocess.run([BINARY, "validate", "--quick", "--report-only", "--out", str(tmp_path / "runs"),
-                    "--report", str(tmp_path / "V.md")], check=True, capture_output=True,
-                   env=dict(os.environ, ROCKDEM_CACHE=str(tmp_path / "cache")))
+    validate = [BINARY, "validate", "--quick", "--report-only", "--out", str(tmp_path / "runs"),
+                "--report", str(tmp_path / "V.md")]
+    subprocess.run(validate, check=True, capture_output=True, env=env)
     row = next(line for line in (tmp_path / "V.md").read_text().splitlines() if line.startswith("| 1.00 | 6.1 |"))
     assert "| 71.0 | 8.20 |" in row  # E and sigma_t with the paper's values
+
+
+def test_validate_reuses_no_run_of_another_config_and_a_quick_trial_writes_beside_it(tmp_path):
+    """A --quick trial's results were read as the validation's (and the other way
+    round): any finished run was reused, whatever it ran; and --quick wrote its
+    800-sphere report over docs/VALIDATION.md."""
+    run = tmp_path / "runs" / "t2-1.00-tension-paper"
+    env = dict(os.environ, ROCKDEM_CACHE=str(tmp_path / "cache"))
+    subprocess.run([BINARY, "run", os.path.join(ROOT, "examples", "table2-gamma1.00.toml"), "--set",
+                    "specimen.count=900", "--set", "specimen.width=0.0215", "--set", "specimen.height=0.043",
+                    "--out", str(run), "--quiet"], check=True, capture_output=True, env=env)
+    (run / "result.txt").write_text("E 7.1e10\ncd nan\nci nan\npeak 8.2e6\nseconds 3\n")
+    validate = [BINARY, "validate", "--quick", "--out", str(tmp_path / "runs"), "--report", str(tmp_path / "V.md")]
+    refused = subprocess.run(validate, capture_output=True, text=True, env=env)
+    assert refused.returncode == 2, refused.stderr
+    assert f"{run} holds a finished run of another configuration" in refused.stderr
+    assert (run / "result.txt").read_text().startswith("E 7.1e10")  # untouched
+    listed = subprocess.run(validate + ["--report-only"], capture_output=True, text=True, env=env, check=True)
+    assert f"{run} holds a run of another configuration: not reported" in listed.stderr
+    row = next(line for line in (tmp_path / "V.md").read_text().splitlines() if line.startswith("| 1.00 | 6.1 |"))
+    assert "| 71.0 | 8.20 |" not in row
+    docs = os.path.join(ROOT, "docs", "VALIDATION.md")
+    before = open(docs, "rb").read()
+    subprocess.run([BINARY, "validate", "--quick", "--report-only"], cwd=tmp_path, check=True,
+                   capture_output=True, env=env)
+    assert (tmp_path / "runs" / "validation-quick" / "VALIDATION.md").exists()
+    assert open(docs, "rb").read() == before
 
 
 def test_the_resolution_study_tabulates_the_seeds_and_reuses_its_runs(results):
