@@ -3,7 +3,6 @@
 // Mohr-Coulomb and bilinear fits, envelope.csv and fit.json.
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -132,11 +131,10 @@ void save_point(const std::string& dir, const EnvelopePoint& p) {
 }
 
 bool load_point(const std::string& dir, EnvelopePoint& p) {
-  std::ifstream in(fs::path(dir) / "point.txt");
-  std::map<std::string, double> v;
-  std::string k;
-  double x = 0;
-  while (in >> k >> x) v[k] = x;
+  // ci_stress and cd_stress are "nan" when not found: `in >> double` stopped
+  // there, and such a point was run again at every rerun of the envelope.
+  std::map<std::string, double> v =
+      key_values_in(read_text_if_any((fs::path(dir) / "point.txt").string()));
   // 13 entries; 12 from before peak_passed (2026-12-21), judged then by the
   // last record alone.
   if (v.size() != 13 && !(v.size() == 12 && v.count("peak_passed") == 0)) return false;
@@ -284,8 +282,9 @@ int envelope(const EnvelopeArgs& a) {
     inputs.push_back(encode_point_input({config_path, a.set, p.sigma3, packing}));
   }
   if (resuming)
-    fmt::print("{}: the same envelope as before; {} of {} points finished, running the rest\n", out,
-               confining.size() - to_run.size(), confining.size());
+    fmt::print("{}: the same envelope as before; {} of {} points finished{}\n", out,
+               confining.size() - to_run.size(), confining.size(),
+               to_run.empty() ? ", nothing to run" : ", running the rest");
 
   std::size_t finished = confining.size() - to_run.size();
   std::vector<std::string> failures;

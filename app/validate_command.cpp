@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -68,12 +67,7 @@ void save_result(const std::string& path, const Result& r) {
 }
 
 bool load_result(const std::string& path, Result& r) {
-  std::ifstream in(path);
-  if (!in) return false;
-  // By token, not `in >> double`: that stops at the first "nan" (a threshold
-  // not found) and would drop every value after it.
-  std::string k, x;
-  while (in >> k >> x) r.v[k] = std::strtod(x.c_str(), nullptr);
+  r.v = key_values_in(read_text_if_any(path));
   return !r.v.empty();
 }
 

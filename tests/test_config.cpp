@@ -948,6 +948,37 @@ TEST(Cli, EnvelopeWritesItsFitsAndPlotDrawsThem) {
   EXPECT_GT(fs::file_size(fs::path(out) / "envelope.png"), 5000u);
 }
 
+TEST(Cli, AnEnvelopeRunAgainReusesAPointWhoseThresholdWasNotFound) {
+  // point.txt holds "ci_stress nan" when sigma_ci was not found; it was read
+  // with `in >> double`, which stopped there, so such a point ran again at
+  // every rerun of the envelope.
+  const std::string cfg =
+      write_config("env_again.toml",
+                   "[specimen]\ncount = 200\nwidth = 0.0136\nheight = 0.027\ngamma_int = 1.3\n"
+                   "[output]\nplots = false\n");
+  const std::string out = temp_dir("env_again_out");
+  const std::string args = "envelope " + cfg + " --confining 0,5 --quiet --out " + out;
+  ASSERT_EQ(run_cli(args), 0);
+  const fs::path point = fs::path(out) / "sigma3_0MPa" / "point.txt";
+  std::string text;
+  {
+    std::ifstream in(point);
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::size_t at = text.find("ci_stress ");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, text.find('\n', at) - at, "ci_stress nan");
+  std::ofstream(point) << text;
+  std::string said;
+  ASSERT_EQ(run_cli(args, nullptr, &said), 0);
+  EXPECT_NE(said.find("2 of 2 points finished, nothing to run"), std::string::npos) << said;
+  std::ifstream csv(fs::path(out) / "envelope.csv");
+  std::string header, first;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  EXPECT_NE(first.find(",nan,"), std::string::npos) << first;  // the kept point's
+}
+
 // An envelope whose peaks fall with confinement (too coarse or too few
 // specimens): fit.json says the fits are none and why, instead of phi =
 // 90 deg and c = -3.8e17 MPa, and the plot and report.html show that.

@@ -135,6 +135,14 @@ std::vector<double> numbers_in(const std::string& text) {
   return v;
 }
 
+std::map<std::string, double> key_values_in(const std::string& text) {
+  std::map<std::string, double> v;
+  std::istringstream in(text);
+  std::string key, value;
+  while (in >> key >> value) v[key] = std::strtod(value.c_str(), nullptr);
+  return v;
+}
+
 void write_file_atomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
   // A failed write leaves neither a partial file nor its .tmp behind, and

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -115,5 +116,9 @@ std::string read_text_if_any(const std::string& path);
 // and "inf" included, which fmt writes and an istream does not read back):
 // the result.txt files that studies and calibrations keep beside a run.
 std::vector<double> numbers_in(const std::string& text);
+// The `key value` lines of such a file (an envelope's point.txt, validate's
+// result.txt), read by token so that a "nan" (a threshold not found) is NaN
+// and the values after it are read too; empty when there is no file.
+std::map<std::string, double> key_values_in(const std::string& text);
 
 }  // namespace rockdem
