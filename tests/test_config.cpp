@@ -88,6 +88,9 @@ TEST(Config, WrongTypeNamesKeyAndValue) {
   expect_error("[material]\nyoung_eq = \"big\"\n",
                {"test.toml", "[material] young_eq", "\"big\"", "must be a number"});
   expect_error("[specimen]\ncount = 10.5\n", {"[specimen] count", "10.5", "must be an integer"});
+  // 1e4 is a float in TOML: it read "count = 10000: must be an integer".
+  expect_error("[specimen]\ncount = 1e4\n",
+               {"[specimen] count = 10000.0: must be an integer: write 10000 (TOML reads"});
   expect_error("[test]\ntype = 3\n", {"[test] type", "must be a string"});
   expect_error("[output]\nplots = 1\n", {"[output] plots", "must be true or false"});
 }

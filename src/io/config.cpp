@@ -38,7 +38,12 @@ std::string node_text(const toml::node& n) {
   if (auto v = n.as_string()) return JsonWriter::quote(v->get());
   // The shortest text that reads back as the value: 0.7, not toml++'s
   // 0.69999999999999996.
-  if (auto f = n.as_floating_point()) return fmt::format("{}", f->get());
+  if (auto f = n.as_floating_point()) {
+    std::string t = fmt::format("{}", f->get());
+    // A float stays one in the message (fmt writes 10000 for 1e4).
+    if (t.find_first_of(".eEni") == std::string::npos) t += ".0";
+    return t;
+  }
   n.visit([&](auto&& x) { s << x; });
   return s.str();
 }
@@ -188,6 +193,12 @@ std::int64_t Config::integer(std::string_view section, std::string_view key, std
   if (n) {
     if (auto i = n->as_integer())
       x = i->get();
+    else if (auto f = n->as_floating_point();
+             f && std::isfinite(f->get()) && f->get() == std::floor(f->get()))
+      fail(section, key, *n,
+           fmt::format("must be an integer: write {:.0f} (TOML reads a number with a decimal "
+                       "point or an exponent, 1e4 too, as a float)",
+                       f->get()));
     else
       fail(section, key, *n, "must be an integer");
     if (!r.contains(static_cast<double>(x))) fail(section, key, *n, "must be " + r.describe());
