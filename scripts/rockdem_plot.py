@@ -429,16 +429,20 @@ def plot_resolution(d, plt):
         return []
     tests = np.array(r["test"])
     lower = not_peaks(r.get("peak_passed", [None] * len(tests)))
-    panels = [p for p in rockdem_report.STUDY_PROPERTIES if p[2] in r]
-    columns = (len(panels) + 1) // 2
-    fig, axes = plt.subplots(2, columns, figsize=(5 * columns, 7.5), squeeze=False)
+    # Only the panels of the tests the study ran (a tension-only study: σt
+    # and the tension's E, not an empty grid with one panel in its corner).
+    has = {p: ((tests == p[1]) & np.isfinite(r[p[2]])).any()
+           for p in rockdem_report.STUDY_PROPERTIES if p[2] in r}
+    panels = [p for p, ok in has.items() if ok]
+    if not panels:
+        return []
+    rows = 1 if len(panels) <= 3 else 2
+    columns = -(-len(panels) // rows)
+    fig, axes = plt.subplots(rows, columns, figsize=(5 * columns, 3.75 * rows + 0.5), squeeze=False)
     for ax in axes.flat[len(panels):]:
         ax.set_visible(False)
     for ax, (name, test, col, scale, unit) in zip(axes.flat, panels):
         m = (tests == test) & np.isfinite(r[col])
-        if not m.any():
-            ax.set_visible(False)
-            continue
         x, y, n = r["particles_across"][m], r[col][m] * scale, r["spheres"][m]
         ax.plot(x, y, "o", color="0.4", ms=4, label="one seed")
         if col == "peak_stress" and lower[m].any():  # a strength that is only a bound
@@ -457,7 +461,8 @@ def plot_resolution(d, plt):
         ax.set_title(f"{name} ({test})")
         ax.grid(alpha=0.3, which="both")
     axes.flat[0].legend(fontsize=8)
-    fig.suptitle("resolution study: the same rock and specimen, more and smaller spheres")
+    fig.suptitle("resolution study:" + ("\n" if columns < 2 else " ") +
+                 "the same rock and specimen, more and smaller spheres")
     return [save(fig, os.path.join(d, "resolution.png"), plt)]
 
 

@@ -377,6 +377,32 @@ def test_the_study_figures_mark_a_strength_that_is_a_lower_bound(results, tmp_pa
         assert marked(figures.pop()) == {"σc (ucs)": [pytest.approx(float(rows[ucs]["peak_stress"]) * 1e-6)]}
 
 
+def test_a_resolution_study_of_one_test_draws_its_panels_alone_with_a_legend(results, tmp_path, monkeypatch):
+    """A tension-only study drew its panels in the grid of every property, the
+    others hidden, and the legend on the first panel, a UCS one, which was hidden:
+    no legend, and matplotlib's "No artists with labels found" on the terminal."""
+    import sys
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import rockdem_plot
+    figures = []
+    monkeypatch.setattr(rockdem_plot, "save", lambda fig, path, plt: figures.append(fig) or path)
+    plt = rockdem_plot.pyplot()
+    d = tmp_path / "study"
+    shutil.copytree(results / "study", d)
+    with open(d / "resolution.csv", newline="") as f:
+        rows = [r for r in csv.DictReader(f) if r["test"] == "tension"]
+    with open(d / "resolution.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    rockdem_plot.plot_resolution(str(d), plt)
+    fig = figures.pop()
+    shown = [ax for ax in fig.axes if ax.get_visible()]
+    assert shown and len(shown) == len(fig.axes)  # no hidden panel left in the grid
+    assert all("(tension)" in ax.get_title() for ax in shown)
+    assert shown[0].get_legend() is not None
+
+
 def test_a_study_run_again_with_other_seeds_keeps_the_runs_it_has(results, tmp_path):
     d = tmp_path / "study"
     shutil.copytree(results / "study", d)
