@@ -353,8 +353,11 @@ def plot_envelope(d, plt):
                       rf"m={ref['m']:.1f}, s={ref['s']:.2f}")
     ax.set_xlabel(r"$\sigma_3$ [MPa]")
     ax.set_ylabel(r"$\sigma_1$ at peak [MPa]")
+    # Too few peaks to fit is said as such (fit.json's problem), not as peaks that rise too little.
+    too_few = next((f["problem"] for f in (hb, mc) if f and str(f.get("problem", "")).startswith("no fit")), None)
     ax.set_title(r"failure envelope, $\sigma_1$-$\sigma_3$" +
-                 (f"\nno {' or '.join(none)} envelope: the peak $\\sigma_1$ rises less than $\\sigma_3$" if none else ""),
+                 (f"\n{too_few}" if too_few else
+                  f"\nno {' or '.join(none)} envelope: the peak $\\sigma_1$ rises less than $\\sigma_3$" if none else ""),
                  fontsize=10 if none else None)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "analysis/envelope.hpp"
 #include "analysis/envelope_fits.hpp"
 #include "core/units.hpp"
 
@@ -71,6 +72,26 @@ TEST(MohrCoulombFit, ASlopeOfOneIsAFrictionlessEnvelope) {
   EXPECT_EQ(envelope_problem(mc), "");
   EXPECT_NEAR(mc.friction_angle, 0.0, 1e-12);
   EXPECT_NEAR(mc.cohesion, 25e6, 1e-3);
+}
+
+// An envelope of one peak (or none) has no fit: it was said to be peaks
+// that "scatter more than the confinement strengthens them" (fit.json) and
+// "rise less than sigma3" (the figure).
+TEST(EnvelopeFits, FewerThanTwoPeaksAreNoFitSaidAsSuch) {
+  EnvelopeResult one;
+  one.points.resize(1);
+  one.points[0].sigma3 = 5e6;
+  one.points[0].analysis.valid = true;
+  one.points[0].analysis.peak_stress = 340e6;
+  fit_envelope(one, 0.0);
+  for (const std::string& problem :
+       {envelope_problem(one.hoek_brown), envelope_problem(one.mohr_coulomb)})
+    EXPECT_EQ(problem, "no fit: 1 point(s) with a peak, at least 2 needed");
+  // Fitted, the count is the fit's own.
+  const std::vector<StrengthPoint> two{{0.0, 200e6}, {10e6, 300e6}};
+  EXPECT_EQ(fit_hoek_brown(two).points, 2u);
+  EXPECT_EQ(fit_mohr_coulomb(two).points, 2u);
+  EXPECT_EQ(envelope_problem(fit_mohr_coulomb(two)), "");
 }
 
 // Peaks that fall as the confinement rises (the 300-sphere granite at 0 and

@@ -403,6 +403,22 @@ def test_a_resolution_study_of_one_test_draws_its_panels_alone_with_a_legend(res
     assert shown[0].get_legend() is not None
 
 
+def test_an_envelope_of_one_point_is_titled_no_fit_not_as_peaks_that_rise_too_little(tmp_path, monkeypatch):
+    import sys
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import rockdem_plot
+    figures = []
+    monkeypatch.setattr(rockdem_plot, "save", lambda fig, path, plt: figures.append(fig) or path)
+    (tmp_path / "envelope.csv").write_text("confining_stress,peak_axial_stress,dir\n5000000,343960000,sigma3_5MPa\n")
+    problem = "no fit: 1 point(s) with a peak, at least 2 needed"
+    (tmp_path / "fit.json").write_text(json.dumps({
+        "hoek_brown": {"sigma_c": 0, "m": 0, "s": 1, "valid": False, "problem": problem},
+        "mohr_coulomb": {"slope": 0, "intercept": 0, "valid": False, "problem": problem}}))
+    rockdem_plot.plot_envelope(str(tmp_path), rockdem_plot.pyplot())
+    title = figures[0].axes[0].get_title()
+    assert problem in title and "rises less than" not in title
+
+
 def test_a_study_run_again_with_other_seeds_keeps_the_runs_it_has(results, tmp_path):
     d = tmp_path / "study"
     shutil.copytree(results / "study", d)

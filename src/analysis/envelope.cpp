@@ -11,6 +11,8 @@ void fit_envelope(EnvelopeResult& r, double hoek_brown_sigma_c) {
   if (pts.size() >= 2) {
     r.hoek_brown = fit_hoek_brown(pts, hoek_brown_sigma_c);
     r.mohr_coulomb = fit_mohr_coulomb(pts);
+  } else {  // no fit, said with the count (envelope_problem)
+    r.hoek_brown.points = r.mohr_coulomb.points = pts.size();
   }
   r.bilinear = fit_bilinear(pts);
 }

@@ -32,6 +32,12 @@ double rms_of(const std::vector<StrengthPoint>& pts, auto model) {
   }
   return std::sqrt(ss / static_cast<double>(pts.size()));
 }
+
+// Fewer than 2 peaks: no line and no curve through them.
+std::string too_few_points(std::size_t points) {
+  return fmt::format("no fit: {} point(s) with a peak, at least 2 needed", points);
+}
+
 }  // namespace
 
 HoekBrown fit_hoek_brown(const std::vector<StrengthPoint>& pts, double known_sigma_c) {
@@ -45,6 +51,7 @@ HoekBrown fit_hoek_brown(const std::vector<StrengthPoint>& pts, double known_sig
   }
   const LineFit f = fit_line(x, y);
   HoekBrown hb;
+  hb.points = pts.size();
   if (fix_s) {
     // From the linearisation; when the data are nearly linear (a
     // Mohr-Coulomb-like envelope) its intercept can come out near or below
@@ -120,6 +127,7 @@ MohrCoulomb fit_mohr_coulomb(const std::vector<StrengthPoint>& pts) {
   }
   const LineFit f = fit_line(x, y);
   MohrCoulomb mc;
+  mc.points = pts.size();
   mc.intercept = f.intercept;
   mc.slope = f.slope;
   mc.rms = rms_of(pts, [&](double s3) { return mc.intercept + mc.slope * s3; });
@@ -136,6 +144,7 @@ MohrCoulomb fit_mohr_coulomb(const std::vector<StrengthPoint>& pts) {
 }
 
 std::string envelope_problem(const HoekBrown& hb) {
+  if (hb.points < 2) return too_few_points(hb.points);
   if (hb.m >= 0.0 && hb.s >= 0.0 && hb.sigma_c > 0.0) return {};
   const char* what = hb.m < 0.0   ? "the peak deviator falls as sigma3 rises"
                      : hb.s < 0.0 ? "no strength without confinement"
@@ -147,6 +156,7 @@ std::string envelope_problem(const HoekBrown& hb) {
 }
 
 std::string envelope_problem(const MohrCoulomb& mc) {
+  if (mc.points < 2) return too_few_points(mc.points);
   if (mc.slope >= 1.0) return {};
   return fmt::format(
       "no failure envelope: the peak sigma1 changes by {:.3g} per unit of sigma3, less than 1 "

@@ -3,6 +3,7 @@
 // whose change of slope Section 4.2 looks for.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,8 @@ struct StrengthPoint {
 // sigma1 = sigma3 + sigma_c sqrt(m sigma3 / sigma_c + s)   (Eq. 10)
 struct HoekBrown {
   double sigma_c = 0.0, m = 0.0, s = 1.0;
-  double rms = 0.0;  // root mean square residual in sigma1 [Pa]
+  double rms = 0.0;        // root mean square residual in sigma1 [Pa]
+  std::size_t points = 0;  // the peaks it was fitted to (0: not fitted)
   double sigma1(double sigma3) const;
 };
 
@@ -35,13 +37,14 @@ struct MohrCoulomb {
   double friction_angle = 0.0;  // [rad]
   double cohesion = 0.0;        // [Pa]
   double rms = 0.0;
+  std::size_t points = 0;  // the peaks it was fitted to (0: not fitted)
 };
 MohrCoulomb fit_mohr_coulomb(const std::vector<StrengthPoint>& points);
 
 // Empty when the fit is a failure envelope; otherwise what is wrong with it,
-// for the user. Points whose peaks fall as the confinement rises (too few
-// or too coarse specimens) give a Hoek-Brown m < 0 and a Mohr-Coulomb slope
-// below 1, which no rock has.
+// for the user: fewer than 2 peaks (no fit), or points whose peaks fall as
+// the confinement rises (too few or too coarse specimens), which give a
+// Hoek-Brown m < 0 and a Mohr-Coulomb slope below 1, which no rock has.
 std::string envelope_problem(const HoekBrown& fit);
 std::string envelope_problem(const MohrCoulomb& fit);
 
