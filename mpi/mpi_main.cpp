@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
       code = rockdem::app::run_command_line(argc, argv);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "rockdem: error: %s\n", e.what());
-      code = 1;
+      code = rockdem::app::kErrorExit;
     }
     rockdem::app::set_farm_backend(nullptr);
     farm.stop_workers();

@@ -672,6 +672,27 @@ TEST(Cli, ListsWithARepeatedOrUnknownItemAreRefusedBeforeAnythingRuns) {
   EXPECT_NE(err.find("--threads '1,2,1': 1 is given twice"), std::string::npos) << err;
 }
 
+TEST(Cli, AFileThatCannotBeWrittenIsRefusedWithTheSystemsReason) {
+  // "cannot create the lock file '.../.rockdem.lock'" for a results
+  // directory that could not be made, and no reason for any of them.
+  const std::string cfg = write_config("unwritable.toml", kTinyTension);
+  const std::string file = temp_dir("a_file");
+  std::ofstream(file) << "x";
+  const struct {
+    std::string args, says;
+  } cases[] = {
+      {"run " + cfg + " --out " + file + "/sub",
+       "cannot create the results directory '" + file + "/sub': Not a directory"},
+      {"run " + cfg + " --set specimen.packing=" + temp_dir("missing.txt"),
+       "cannot open packing file '" + temp_dir("missing.txt") + "': No such file or directory"},
+  };
+  for (const auto& c : cases) {
+    std::string err;
+    EXPECT_EQ(run_cli(c.args, &err), 2 << 8) << c.args;
+    EXPECT_NE(err.find(c.says), std::string::npos) << c.args << ": " << err;
+  }
+}
+
 TEST(Cli, PackNeverReplacesAFileUnasked) {
   // `rockdem pack --out FILE` overwrote whatever FILE was, a packing a
   // user's runs were made on included.

@@ -1,5 +1,6 @@
 #include "io/checkpoint_file.hpp"
 
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -44,7 +45,7 @@ void write_checkpoint(const std::string& path, const std::string& test, const st
 
 std::string read_checkpoint(const std::string& path, std::string& test) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(fmt::format("cannot open checkpoint '{}'", path));
+  if (!in) throw Error(fmt::format("cannot open checkpoint '{}': {}", path, std::strerror(errno)));
   std::stringstream s;
   s << in.rdbuf();
   const std::string bytes = s.str();

@@ -1,7 +1,9 @@
 #include "io/config.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -68,7 +70,7 @@ void assign(toml::table& t, const std::string& key, const toml::node& n) {
 
 Config Config::load(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path);
-  if (!in) throw Error(fmt::format("cannot open config file '{}'", path));
+  if (!in) throw Error(fmt::format("cannot open config file '{}': {}", path, std::strerror(errno)));
   std::stringstream text;
   text << in.rdbuf();
   return parse(text.str(), path, overrides);

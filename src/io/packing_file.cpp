@@ -1,7 +1,9 @@
 #include "io/packing_file.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -20,10 +22,12 @@ void write_packing(const std::string& path, const Packing& p, const std::string&
   // never leaves half a packing where a whole one was.
   const std::string tmp = path + ".tmp";
   const auto fail = [&](const char* what) {
+    const int err = errno;  // why, before remove() may set another
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
-    throw Error(fmt::format("{} packing file '{}'", what, path));
+    throw Error(fmt::format("{} packing file '{}': {}", what, path, std::strerror(err)));
   };
+  errno = 0;
   std::ofstream out(tmp);
   if (!out) fail("cannot write");
   out << "# rockdem packing: x y z r [m]\n";
@@ -118,7 +122,8 @@ void reject_outliers(const std::string& path, const Packing& p,
 
 Packing read_packing(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw Error(fmt::format("cannot open packing file '{}'", path));
+  if (!in)
+    throw Error(fmt::format("cannot open packing file '{}': {}", path, std::strerror(errno)));
   Packing p;
   std::vector<std::size_t> line_of;  // of each sphere, for messages
   bool has_shape = false;

@@ -91,8 +91,11 @@ ResultsLock::ResultsLock(const std::string& dir)
     : path_((fs::path(dir) / kResultsLockName).string()) {
   std::error_code ec;
   fs::create_directories(dir, ec);
+  if (ec)  // said as the directory it is (it was "cannot create the lock file")
+    throw Error(fmt::format("cannot create the results directory '{}': {}", dir, ec.message()));
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw Error(fmt::format("cannot create the lock file '{}'", path_));
+  if (fd_ < 0)
+    throw Error(fmt::format("cannot create the lock file '{}': {}", path_, std::strerror(errno)));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     char pid[32] = {0};
     const auto n = ::read(fd_, pid, sizeof pid - 1);
