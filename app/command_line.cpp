@@ -1,6 +1,8 @@
 // The rockdem command line: every subcommand on one parser.
 #include <algorithm>
 #include <cstdio>
+#include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -54,6 +56,12 @@ int run_command_line(int argc, const char* const* argv) {
   } catch (const Error& e) {
     fmt::print(stderr, "rockdem: error: {}\n", e.what());
     std::fflush(stderr);
+    return kErrorExit;
+  } catch (const std::bad_alloc&) {  // a specimen too large for the memory
+    fmt::print(stderr, "rockdem: error: out of memory\n");
+    return kErrorExit;
+  } catch (const std::exception& e) {  // e.g. a file system error: said, not an abort
+    fmt::print(stderr, "rockdem: error: {}\n", e.what());
     return kErrorExit;
   }
   std::fflush(stdout);

@@ -693,6 +693,26 @@ TEST(Cli, AFileThatCannotBeWrittenIsRefusedWithTheSystemsReason) {
   }
 }
 
+TEST(Cli, ASpecimenLargerThanTheProcessMayTakeIsRefusedBeforeItIsMade) {
+  // Under ulimit -v the machine's memory was the measure: a 400 000-sphere
+  // packing was made (minutes), then bonding it ran out of address space in
+  // a parallel loop, and std::bad_alloc there aborted the process.
+  const std::string cfg = write_config("oom.toml", kTinyTension);
+  const std::string log = temp_dir("oom.log");
+  const std::string cmd = "ulimit -v 300000 && " + std::string(ROCKDEM_BINARY) + " run " + cfg +
+                          " --set specimen.count=400000 --quiet --out " + temp_dir("oom_out") +
+                          " >/dev/null 2>" + log;
+  const auto started = std::chrono::steady_clock::now();
+  EXPECT_EQ(std::system(cmd.c_str()), 2 << 8);
+  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(10));  // no packing
+  std::ifstream in(log);
+  const std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(err.find("400000 spheres need about 0.8 GB (some 2000 bytes each) and this process "
+                     "may use (ulimit -v) 0.3 GB of memory"),
+            std::string::npos)
+      << err;
+}
+
 TEST(Cli, PackNeverReplacesAFileUnasked) {
   // `rockdem pack --out FILE` overwrote whatever FILE was, a packing a
   // user's runs were made on included.

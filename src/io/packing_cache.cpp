@@ -1,5 +1,6 @@
 #include "io/packing_cache.hpp"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -43,16 +44,32 @@ double physical_memory_bytes() {
   const long pages = ::sysconf(_SC_PHYS_PAGES), size = ::sysconf(_SC_PAGE_SIZE);
   return pages > 0 && size > 0 ? static_cast<double>(pages) * static_cast<double>(size) : 0.0;
 }
+
+// The address space this process may take (ulimit -v), 0 when unlimited. A
+// run past it ended in std::bad_alloc, which inside a parallel loop aborts.
+double address_space_limit_bytes() {
+  rlimit r{};
+  if (::getrlimit(RLIMIT_AS, &r) != 0 || r.rlim_cur == RLIM_INFINITY) return 0.0;
+  return static_cast<double>(r.rlim_cur);
+}
 }  // namespace
 
 void check_memory_for(std::size_t spheres, double available_bytes) {
-  if (available_bytes <= 0.0) available_bytes = physical_memory_bytes();
+  const char* what = "this machine has";
+  if (available_bytes <= 0.0) {
+    available_bytes = physical_memory_bytes();
+    const double limit = address_space_limit_bytes();
+    if (limit > 0.0 && (available_bytes <= 0.0 || limit < available_bytes)) {
+      available_bytes = limit;
+      what = "this process may use (ulimit -v)";
+    }
+  }
   const double need = kBytesPerSphere * static_cast<double>(spheres);
   if (available_bytes > 0.0 && need > 0.8 * available_bytes)
     throw Error(
-        fmt::format("{} spheres need about {:.1f} GB (some {:.0f} bytes each) and this machine has "
-                    "{:.1f} GB of memory: use fewer spheres (specimen.count) or a larger machine",
-                    spheres, need / 1e9, kBytesPerSphere, available_bytes / 1e9));
+        fmt::format("{} spheres need about {:.1f} GB (some {:.0f} bytes each) and {} {:.1f} GB "
+                    "of memory: use fewer spheres (specimen.count) or a larger machine",
+                    spheres, need / 1e9, kBytesPerSphere, what, available_bytes / 1e9));
 }
 
 namespace {

@@ -18,7 +18,8 @@ std::string packing_cache_dir();
 std::string packing_cache_name(const PackingOptions& o);
 
 // Refuses, before anything is allocated, a specimen of `spheres` that would
-// not fit in memory (available_bytes: the machine's when 0), naming both.
+// not fit in memory (available_bytes: the machine's when 0, or the process's
+// address-space limit, ulimit -v, when that is less), naming both.
 void check_memory_for(std::size_t spheres, double available_bytes = 0.0);
 
 Packing obtain_packing(const SpecimenConfig& s, const PackingProgress& progress = {});
