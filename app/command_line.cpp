@@ -39,6 +39,7 @@ int run_command_line(int argc, const char* const* argv) {
   if (argc > 1 && argv[1][0] != '-') {
     const auto commands = app.get_subcommands([](const CLI::App*) { return true; });
     std::vector<std::string> names;
+    names.reserve(commands.size());
     for (const CLI::App* c : commands) names.push_back(c->get_name());
     if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
       fmt::print(stderr,
