@@ -169,16 +169,19 @@ void require_resumable(const std::string& dir) {
   if (has_checkpoint(dir)) return;
   if (!fs::is_directory(dir)) throw Error(fmt::format("--resume {}: no such directory", dir));
   // The directory of run --tests: one subdirectory per test.
-  std::vector<std::string> tests, with_checkpoint;
+  std::size_t tests = 0;
+  std::vector<std::string> with_checkpoint;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string test = e.path().string();
-    if (!e.is_directory() || !(has_checkpoint(test) || fs::exists(in(test, "config.toml"))))
+    if (!e.is_directory()) continue;
+    if (has_checkpoint(test))
+      with_checkpoint.push_back(test);
+    else if (!fs::exists(in(test, "config.toml")))
       continue;
-    tests.push_back(test);
-    if (has_checkpoint(test)) with_checkpoint.push_back(test);
+    ++tests;
   }
   std::sort(with_checkpoint.begin(), with_checkpoint.end());
-  if (has("lab_report.json") || (!has("config.toml") && !tests.empty())) {
+  if (has("lab_report.json") || (!has("config.toml") && tests > 0)) {
     if (with_checkpoint.empty())
       throw Error(fmt::format(
           "--resume {}: this directory holds several tests (run --tests), each in its own "
