@@ -335,7 +335,7 @@ class Simulations {
     for (const auto& entry : fs::directory_iterator(out_)) {
       const fs::path& d = entry.path();
       if (!entry.is_directory() || read_text_if_any((d / "overrides.txt").string()) != key ||
-          !ran_same_config(read_text_if_any((d / "config.toml").string()), config))
+          !ran_config_in(d.string(), config))
         continue;
       // (A result of an older build, without the initial nu, is run again;
       // without the gauge's E and nu, again when the gauge is read; without

@@ -238,9 +238,7 @@ int envelope(const EnvelopeArgs& a) {
       "# resolved configuration of this envelope\n" + cfg.resolved_toml();
   // The same envelope again (an earlier run stopped, or a point failed):
   // the points already finished are kept and only the rest run.
-  const bool resuming =
-      !a.force &&
-      ran_same_config(read_text_if_any((fs::path(out) / "config.toml").string()), config_text);
+  const bool resuming = !a.force && ran_config_in(out, config_text);
   const ResultsLock lock(out);
   if (!resuming) check_results_dir(out, a.force);
   ProgressLine line("rockdem envelope", a.quiet);
@@ -273,11 +271,7 @@ int envelope(const EnvelopeArgs& a) {
     p.sigma3 = confining[k];
     configs[k] = point_config(a.config, a.set, p.sigma3);
     const std::string dir = (fs::path(out) / point_dir(p.sigma3)).string();
-    if (resuming &&
-        ran_same_config(read_text_if_any((fs::path(dir) / "config.toml").string()),
-                        configs[k].toml) &&
-        load_point(dir, p))
-      continue;
+    if (resuming && ran_config_in(dir, configs[k].toml) && load_point(dir, p)) continue;
     to_run.push_back(k);
     inputs.push_back(encode_point_input({config_path, a.set, p.sigma3, packing}));
   }

@@ -188,8 +188,7 @@ int series_study(const StudyArgs& a, bool size) {
   };
   // Finished in dir with the config c (the one the study would run there)?
   auto finished_as = [&](const fs::path& dir, const Config& c, RunNumbers& r) {
-    return read_numbers(dir / "result.txt", r) &&
-           ran_same_config(read_text_if_any((dir / "config.toml").string()), c.resolved_toml());
+    return read_numbers(dir / "result.txt", r) && ran_config_in(dir.string(), c.resolved_toml());
   };
   std::vector<Row> rows;
   std::vector<RunJob> todo;

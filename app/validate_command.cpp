@@ -98,8 +98,7 @@ class Runner {
       // was read as a 10 000-sphere run's, and the other way round.
       Result r;
       const bool has_result = !a_.fresh && load_result((fs::path(dir) / "result.txt").string(), r);
-      const bool finished = has_result && ran_same_config(read_text_if_any(in(dir, "config.toml")),
-                                                          resolved_config(j.config, set));
+      const bool finished = has_result && ran_config_in(dir, resolved_config(j.config, set));
       if (has_result && !finished && !a_.report_only)
         throw Error(fmt::format(
             "{} holds a finished run of another configuration (its config.toml differs from the "
@@ -149,9 +148,6 @@ class Runner {
   std::string command(const std::string& id) const { return commands_.at(id); }
 
  private:
-  static std::string in(const std::string& dir, const char* name) {
-    return (fs::path(dir) / name).string();
-  }
   static std::string resolved_config(const std::string& config,
                                      const std::vector<std::string>& set) {
     Config c = Config::load(config, set);
