@@ -433,10 +433,9 @@ def plot_resolution(d, plt):
     tests = np.array(r["test"])
     lower = not_peaks(r.get("peak_passed", [None] * len(tests)))
     # Only the panels of the tests the study ran (a tension-only study: σt
-    # and the tension's E, not an empty grid with one panel in its corner).
-    has = {p: ((tests == p[1]) & np.isfinite(r[p[2]])).any()
-           for p in rockdem_report.STUDY_PROPERTIES if p[2] in r}
-    panels = [p for p, ok in has.items() if ok]
+    # alone, not an empty grid with one panel in its corner).
+    panels = [p for p in rockdem_report.STUDY_PROPERTIES
+              if p[2] in r and ((tests == p[1]) & np.isfinite(r[p[2]])).any()]
     if not panels:
         return []
     rows = 1 if len(panels) <= 3 else 2
