@@ -1,13 +1,10 @@
 #include "io/job_config.hpp"
 
-#include <filesystem>
-
 #include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/units.hpp"
-#include "io/results.hpp"
 
 namespace rockdem {
 
@@ -177,11 +174,6 @@ JobConfig read_job_config(Config& c) {
   j.output.checkpoint_steps =
       static_cast<std::uint64_t>(c.integer(o, "checkpoint_steps", 0, Range::closed(0, 1e12)));
   return j;
-}
-
-bool ran_config_in(const std::string& dir, const std::string& resolved) {
-  return ran_same_config(read_text_if_any((std::filesystem::path(dir) / "config.toml").string()),
-                         resolved);
 }
 
 bool ran_same_config(const std::string& ran, const std::string& resolved) {

@@ -55,9 +55,6 @@ JobConfig read_job_config(Config& c);
 // a run of an earlier build, whose file lacks a key added since with its
 // default, still counts (a key this build does not know: another config).
 bool ran_same_config(const std::string& ran, const std::string& resolved);
-// The same for the run in results directory dir (its config.toml; false
-// when it has none): whether a finished run there may be reused.
-bool ran_config_in(const std::string& dir, const std::string& resolved);
 
 // The specimen and material sections alone (used by `rockdem pack`).
 SpecimenConfig read_specimen_config(Config& c);

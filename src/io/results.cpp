@@ -19,6 +19,7 @@
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "io/checkpoint_file.hpp"
+#include "io/job_config.hpp"
 #include "io/json.hpp"
 
 namespace rockdem {
@@ -125,6 +126,10 @@ std::string read_text_if_any(const std::string& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+bool ran_config_in(const std::string& dir, const std::string& resolved) {
+  return ran_same_config(read_text_if_any((fs::path(dir) / "config.toml").string()), resolved);
 }
 
 std::vector<double> numbers_in(const std::string& text) {

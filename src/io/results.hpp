@@ -112,6 +112,10 @@ void write_envelope_fit_json(const std::string& path, const EnvelopeFits& fits);
 void write_file_atomically(const std::string& path, const std::string& text);
 // A whole text file; empty when it cannot be read (a run not made yet).
 std::string read_text_if_any(const std::string& path);
+// Whether the run in results directory dir ran the config `resolved` (its
+// config.toml, by ran_same_config; false when it has none): whether a
+// finished run there may be reused.
+bool ran_config_in(const std::string& dir, const std::string& resolved);
 // The numbers of a text, in order, up to the first that is not one ("nan"
 // and "inf" included, which fmt writes and an istream does not read back):
 // the result.txt files that studies and calibrations keep beside a run.
