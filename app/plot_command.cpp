@@ -74,7 +74,7 @@ void add_plot_command(CLI::App& app) {
   cmd->callback([dir] {
     const int rc = plot_results(*dir, true);
     if (rc == 0) fmt::print("figures and {}\n", (fs::path(*dir) / "report.html").string());
-    command_exit_code() = rc;
+    command_exit_code() = rc == 0 ? 0 : kErrorExit;  // the script's 1 of a Python error too
   });
 }
 

@@ -533,7 +533,7 @@ def main(argv):
     if rockdem_report.kind_of(d) is None:
         print(f"rockdem plot: '{d}' is not a rockdem results directory (no summary.json + series.csv, "
               "fit.json + envelope.csv, lab_report.json, calibration.json or report.md)", file=sys.stderr)
-        return 2  # rockdem's exit code of a refused input
+        return 2
     out = [] if report_only else draw_figures(d)
     out.append(rockdem_report.write_report(d))
     for p in out:

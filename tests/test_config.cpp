@@ -414,6 +414,11 @@ TEST(Cli, EveryRefusedInputExitsWithTwoAndHelpWithZero) {
   const std::string cfg = write_config("exit.toml", kTinyTension);
   const std::string empty = temp_dir("exit_not_a_run");
   fs::create_directories(empty);
+  const std::string broken = temp_dir("exit_broken_envelope");  // the figure fails: Python's 1
+  fs::create_directories(broken);
+  std::ofstream(fs::path(broken) / "envelope.csv")
+      << "confining_stress,peak_axial_stress,dir\n0,2e8,sigma3_0MPa\n";
+  std::ofstream(fs::path(broken) / "fit.json") << "not json";
   const struct {
     std::string args, says;
   } refused[] = {
@@ -424,6 +429,7 @@ TEST(Cli, EveryRefusedInputExitsWithTwoAndHelpWithZero) {
       {"", "A subcommand is required"},
       {"run " + cfg + " --set material.young_eq=-1 --out " + temp_dir("exit_out"), "young_eq"},
       {"plot " + empty, "not a rockdem results directory"},
+      {"plot " + broken, "JSONDecodeError"},
   };
   for (const auto& c : refused) {
     std::string err;
