@@ -418,6 +418,7 @@ def plot_calibration(d, plt):
 
 
 LOWER_BOUND = "a lower bound (stopped before its peak)"
+NOT_ELASTIC = "not elastic (cracking in the fit window)"
 
 
 def not_peaks(values):
@@ -447,8 +448,15 @@ def plot_resolution(d, plt):
         m = (tests == test) & np.isfinite(r[col])
         x, y, n = r["particles_across"][m], r[col][m] * scale, r["spheres"][m]
         ax.plot(x, y, "o", color="0.4", ms=4, label="one seed")
+        flagged = []  # marks that only this panel has, with their own legend
         if col == "peak_stress" and lower[m].any():  # a strength that is only a bound
-            ax.plot(x[lower[m]], y[lower[m]], "^", mfc="none", color="C3", ms=9, label=LOWER_BOUND)
+            flagged += ax.plot(x[lower[m]], y[lower[m]], "^", mfc="none", color="C3", ms=9, label=LOWER_BOUND)
+        if col == "poisson_ratio":  # outside (-1, 0.5): flagged as in the table
+            bad = ~np.array([rockdem_report.is_elastic_nu(v) for v in y])
+            if bad.any():
+                flagged += ax.plot(x[bad], y[bad], "s", mfc="none", color="C3", ms=9, label=NOT_ELASTIC)
+        if flagged and ax is not axes.flat[0]:
+            ax.legend(handles=flagged, fontsize=7)
         counts = np.unique(n)
         means = np.array([y[n == c].mean() for c in counts])
         across = np.array([x[n == c].mean() for c in counts])

@@ -403,6 +403,32 @@ def test_a_resolution_study_of_one_test_draws_its_panels_alone_with_a_legend(res
     assert shown[0].get_legend() is not None
 
 
+def test_the_resolution_figure_marks_a_poisson_ratio_that_is_not_elastic(results, tmp_path, monkeypatch):
+    """The table flags a nu outside (-1, 0.5); the figure drew it as a plain point."""
+    import sys
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import rockdem_plot
+    figures = []
+    monkeypatch.setattr(rockdem_plot, "save", lambda fig, path, plt: figures.append(fig) or path)
+    d = tmp_path / "study"
+    shutil.copytree(results / "study", d)
+    with open(d / "resolution.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    ucs = [r for r in rows if r["test"] == "ucs"]
+    ucs[0]["poisson_ratio"], ucs[1]["poisson_ratio"] = "0.8", "0.3"
+    with open(d / "resolution.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    rockdem_plot.plot_resolution(str(d), rockdem_plot.pyplot())
+    nu = next(ax for ax in figures[0].axes if ax.get_title() == "ν (ucs)")
+    marked = [ln for ln in nu.get_lines() if ln.get_label() == rockdem_plot.NOT_ELASTIC]
+    expected = sorted(float(r["poisson_ratio"]) for r in ucs if not -1 < float(r["poisson_ratio"]) < 0.5)
+    assert len(marked) == 1 and sorted(marked[0].get_ydata()) == pytest.approx(expected)
+    assert 0.8 in expected and 0.3 not in expected
+    assert [t.get_text() for t in nu.get_legend().get_texts()] == [rockdem_plot.NOT_ELASTIC]
+
+
 def test_an_envelope_of_one_point_is_titled_no_fit_not_as_peaks_that_rise_too_little(tmp_path, monkeypatch):
     import sys
     sys.path.insert(0, os.path.join(ROOT, "scripts"))
