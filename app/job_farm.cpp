@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <exception>
-#include <filesystem>
 #include <mutex>
 #include <type_traits>
 
@@ -120,12 +119,11 @@ FarmResult run_farm_job(const std::string& kind, const std::string& input, int t
 }
 
 bool continue_from_checkpoint(RunJob& job) {
-  namespace fs = std::filesystem;
-  if (!has_checkpoint(job.dir) || !fs::exists(fs::path(job.dir) / "config.toml")) return false;
+  if (!has_checkpoint(job.dir)) return false;
   try {
     if (!config_changes(job.dir, job.args.config, job.set).empty()) return false;  // another run
   } catch (const Error&) {
-    return false;  // a config.toml that no longer reads: the run starts anew
+    return false;  // no config.toml, or one that no longer reads: the run starts anew
   }
   job.args.resume = job.dir;
   job.args.config.clear();

@@ -487,9 +487,8 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   else if (!a.one_of_tests)   // resumed by hand with --resume
     fmt::print(stderr,
                "rockdem: {} is one test of run --tests: its checkpoint stays until the lab "
-               "report is written, which the same rockdem run --tests command does (the "
-               "finished tests are kept)\n",
-               out);
+               "report is written; write it with: {}\n",
+               out, how_to_continue(out, true));
 
   const bool tension = job.job.test == "tension";
   std::size_t shear = 0;

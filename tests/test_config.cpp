@@ -711,8 +711,7 @@ TEST(Cli, ASpecimenLargerThanTheProcessMayTakeIsRefusedBeforeItIsMade) {
   const auto started = std::chrono::steady_clock::now();
   EXPECT_EQ(std::system(cmd.c_str()), 2 << 8);
   EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(10));  // no packing
-  std::ifstream in(log);
-  const std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string err = read_text_if_any(log);
   EXPECT_NE(err.find("400000 spheres need about 0.8 GB (some 2000 bytes each) and this process "
                      "may use (ulimit -v) 0.3 GB of memory"),
             std::string::npos)
@@ -1010,11 +1009,7 @@ TEST(Cli, AnEnvelopeRunAgainReusesAPointWhoseThresholdWasNotFound) {
   const std::string args = "envelope " + cfg + " --confining 0,5 --quiet --out " + out;
   ASSERT_EQ(run_cli(args), 0);
   const fs::path point = fs::path(out) / "sigma3_0MPa" / "point.txt";
-  std::string text;
-  {
-    std::ifstream in(point);
-    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::string text = read_text_if_any(point.string());
   const std::size_t at = text.find("ci_stress ");
   ASSERT_NE(at, std::string::npos) << text;
   text.replace(at, text.find('\n', at) - at, "ci_stress nan");
