@@ -718,6 +718,32 @@ TEST(Cli, ASpecimenLargerThanTheProcessMayTakeIsRefusedBeforeItIsMade) {
       << err;
 }
 
+TEST(Cli, APackingFileLargerThanTheProcessMayTakeIsRefusedBeforeItIsBonded) {
+  // Only a generated specimen was measured against the memory: a packing
+  // file of as many spheres went on to bonding, past the limit.
+  const fs::path file = fs::path(temp_dir("oom_file")) / "grid.txt";
+  fs::create_directories(file.parent_path());
+  {
+    std::ofstream f(file);
+    for (int i = 0; i < 60; ++i)  // 201 600 spheres of 0.5 mm on a 1 mm grid
+      for (int j = 0; j < 60; ++j)
+        for (int k = 0; k < 56; ++k)
+          f << i * 1e-3 << ' ' << j * 1e-3 << ' ' << k * 1e-3 << " 5e-4\n";
+  }
+  const std::string cfg = write_config("oom_file.toml", kTinyTension);
+  const std::string log = temp_dir("oom_file.log");
+  const std::string cmd = "ulimit -v 300000 && " + std::string(ROCKDEM_BINARY) + " run " + cfg +
+                          " --set specimen.packing=" + file.string() + " --quiet --out " +
+                          temp_dir("oom_file_out") + " >/dev/null 2>" + log;
+  EXPECT_EQ(std::system(cmd.c_str()), 2 << 8);
+  const std::string err = read_text_if_any(log);
+  EXPECT_NE(err.find("201600 spheres need about 0.4 GB (some 2000 bytes each) and this process "
+                     "may use (ulimit -v) 0.3 GB of memory: use a packing file of fewer spheres "
+                     "(specimen.packing)"),
+            std::string::npos)
+      << err;
+}
+
 TEST(Cli, PackNeverReplacesAFileUnasked) {
   // `rockdem pack --out FILE` overwrote whatever FILE was, a packing a
   // user's runs were made on included.

@@ -16,6 +16,7 @@
 #include "geometry/cell_grid.hpp"
 #include "geometry/space_filling_curve.hpp"
 #include "helpers.hpp"
+#include "io/memory_limit.hpp"
 #include "io/packing_cache.hpp"
 #include "io/packing_file.hpp"
 #include "lab/specimen.hpp"
@@ -347,6 +348,57 @@ TEST(Packing, ASpecimenTooLargeForTheMachineIsRefusedBeforeAllocating) {
     s.packing.count = 100000000;
     EXPECT_THROW(obtain_packing(s, {}), Error);
   }
+}
+
+// A fake /sys/fs/cgroup: limit files where the test puts them.
+void write_limit(const fs::path& file, const std::string& value) {
+  fs::create_directories(file.parent_path());
+  std::ofstream(file) << value << "\n";
+}
+
+TEST(MemoryLimit, ACgroupLimitIsTheLeastOnTheGroupsPathInEitherVersion) {
+  const fs::path root = temp_path("cgroup");
+  fs::remove_all(root);
+  // cgroup v1 (this machine's kind): the job's parent has the limit, the job
+  // none (v1 writes 2^63 rounded to a page for "none").
+  write_limit(root / "memory/memory.limit_in_bytes", "9223372036854771712");
+  write_limit(root / "memory/slurm/memory.limit_in_bytes", "8000000000");
+  write_limit(root / "memory/slurm/job_7/memory.limit_in_bytes", "9223372036854771712");
+  const std::string v1 = "5:cpu,cpuacct:/slurm/job_7\n4:memory:/slurm/job_7\n0::/\n";
+  EXPECT_EQ(cgroup_memory_limit_bytes(v1, root), 8e9);
+  // A limit on the group itself, tighter than its parent's, wins.
+  write_limit(root / "memory/slurm/job_7/memory.limit_in_bytes", "2000000000");
+  EXPECT_EQ(cgroup_memory_limit_bytes(v1, root), 2e9);
+  // A container sees its own group at the mount's root: a path that is not
+  // under the mount is read there.
+  EXPECT_EQ(cgroup_memory_limit_bytes("4:memory:/docker/abc\n", root), 0.0);
+  write_limit(root / "memory/memory.limit_in_bytes", "3000000000");
+  EXPECT_EQ(cgroup_memory_limit_bytes("4:memory:/docker/abc\n", root), 3e9);
+
+  // cgroup v2, at the root (a unified host) or under unified/ (a hybrid one).
+  const fs::path v2 = temp_path("cgroup2");
+  fs::remove_all(v2);
+  write_limit(v2 / "user.slice/memory.max", "max");
+  write_limit(v2 / "user.slice/run.scope/memory.max", "max");
+  EXPECT_EQ(cgroup_memory_limit_bytes("0::/user.slice/run.scope\n", v2), 0.0);
+  write_limit(v2 / "user.slice/memory.max", "4000000000");
+  EXPECT_EQ(cgroup_memory_limit_bytes("0::/user.slice/run.scope\n", v2), 4e9);
+  write_limit(v2 / "unified/user.slice/run.scope/memory.max", "1500000000");
+  EXPECT_EQ(cgroup_memory_limit_bytes("0::/user.slice/run.scope\n", v2), 1.5e9);
+  // No cgroup file to read, or text that is not /proc/self/cgroup: no limit.
+  EXPECT_EQ(cgroup_memory_limit_bytes("", root), 0.0);
+  EXPECT_EQ(cgroup_memory_limit_bytes("garbage\n4:memory\n", root), 0.0);
+  fs::remove_all(root);
+  fs::remove_all(v2);
+}
+
+TEST(MemoryLimit, ThisProcessesLimitIsTheMachinesOrLess) {
+  const double machine =
+      static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  const MemoryLimit m = memory_limit();
+  EXPECT_GT(m.bytes, 0.0);
+  EXPECT_LE(m.bytes, machine);
+  EXPECT_FALSE(m.what.empty());
 }
 
 TEST(PackingFile, RoundTripIsExact) {

@@ -1,8 +1,5 @@
 #include "io/packing_cache.hpp"
 
-#include <sys/resource.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +10,7 @@
 
 #include "core/checksum.hpp"
 #include "core/error.hpp"
+#include "io/memory_limit.hpp"
 #include "io/packing_file.hpp"
 
 namespace rockdem {
@@ -39,37 +37,17 @@ namespace {
 // Bytes a run holds per sphere at most, packing generation included (the
 // process peak of bench/RESULTS.md at 10^4 spheres, the largest per sphere).
 constexpr double kBytesPerSphere = 2000.0;
-
-double physical_memory_bytes() {
-  const long pages = ::sysconf(_SC_PHYS_PAGES), size = ::sysconf(_SC_PAGE_SIZE);
-  return pages > 0 && size > 0 ? static_cast<double>(pages) * static_cast<double>(size) : 0.0;
-}
-
-// The address space this process may take (ulimit -v), 0 when unlimited. A
-// run past it ended in std::bad_alloc, which inside a parallel loop aborts.
-double address_space_limit_bytes() {
-  rlimit r{};
-  if (::getrlimit(RLIMIT_AS, &r) != 0 || r.rlim_cur == RLIM_INFINITY) return 0.0;
-  return static_cast<double>(r.rlim_cur);
-}
 }  // namespace
 
-void check_memory_for(std::size_t spheres, double available_bytes) {
-  const char* what = "this machine has";
-  if (available_bytes <= 0.0) {
-    available_bytes = physical_memory_bytes();
-    const double limit = address_space_limit_bytes();
-    if (limit > 0.0 && (available_bytes <= 0.0 || limit < available_bytes)) {
-      available_bytes = limit;
-      what = "this process may use (ulimit -v)";
-    }
-  }
+void check_memory_for(std::size_t spheres, double available_bytes, std::string_view remedy) {
+  MemoryLimit limit{available_bytes, "this machine has"};
+  if (available_bytes <= 0.0) limit = memory_limit();
   const double need = kBytesPerSphere * static_cast<double>(spheres);
-  if (available_bytes > 0.0 && need > 0.8 * available_bytes)
+  if (limit.bytes > 0.0 && need > 0.8 * limit.bytes)
     throw Error(
         fmt::format("{} spheres need about {:.1f} GB (some {:.0f} bytes each) and {} {:.1f} GB "
-                    "of memory: use fewer spheres (specimen.count) or a larger machine",
-                    spheres, need / 1e9, kBytesPerSphere, what, available_bytes / 1e9));
+                    "of memory: {} or a larger machine",
+                    spheres, need / 1e9, kBytesPerSphere, limit.what, limit.bytes / 1e9, remedy));
 }
 
 namespace {
@@ -99,6 +77,8 @@ Packing obtain_packing(const SpecimenConfig& s, const PackingProgress& progress)
     // A file keeps its spheres, not its order (engine speed; the results
     // directory's packing.txt is written in the new order).
     Packing p = read_packing(s.packing_file);
+    // Its spheres take little; bonding and running them take the rest.
+    check_memory_for(p.size(), 0.0, "use a packing file of fewer spheres (specimen.packing)");
     sort_along_space_filling_curve(p);
     return p;
   }

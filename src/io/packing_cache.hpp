@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <string>
+#include <string_view>
 
 #include "io/job_config.hpp"
 
@@ -18,9 +19,11 @@ std::string packing_cache_dir();
 std::string packing_cache_name(const PackingOptions& o);
 
 // Refuses, before anything is allocated, a specimen of `spheres` that would
-// not fit in memory (available_bytes: the machine's when 0, or the process's
-// address-space limit, ulimit -v, when that is less), naming both.
-void check_memory_for(std::size_t spheres, double available_bytes = 0.0);
+// not fit in memory (available_bytes; when 0, memory_limit(): the machine's,
+// ulimit -v's or the cgroup's, whichever is least), naming both and the
+// remedy.
+void check_memory_for(std::size_t spheres, double available_bytes = 0.0,
+                      std::string_view remedy = "use fewer spheres (specimen.count)");
 
 Packing obtain_packing(const SpecimenConfig& s, const PackingProgress& progress = {});
 

@@ -1,0 +1,99 @@
+#include "io/memory_limit.hpp"
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+namespace rockdem {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double physical_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), size = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && size > 0 ? static_cast<double>(pages) * static_cast<double>(size) : 0.0;
+}
+
+double address_space_limit_bytes() {
+  rlimit r{};
+  if (::getrlimit(RLIMIT_AS, &r) != 0 || r.rlim_cur == RLIM_INFINITY) return 0.0;
+  return static_cast<double>(r.rlim_cur);
+}
+
+// A limit file's value in bytes, 0 for none: v2 writes "max", v1 a number
+// near 2^63 when there is no limit.
+double limit_in(const fs::path& file) {
+  std::ifstream in(file);
+  std::string word;
+  if (!(in >> word) || word == "max") return 0.0;
+  try {
+    const double bytes = std::stod(word);
+    return bytes > 0.0 && bytes < 0x1p60 ? bytes : 0.0;
+  } catch (const std::exception&) {
+    return 0.0;
+  }
+}
+
+// A limit of 0 is none.
+void keep_smaller(double& smallest, double bytes) {
+  if (bytes > 0.0 && (smallest <= 0.0 || bytes < smallest)) smallest = bytes;
+}
+
+// The smallest limit from mount/group up to mount, each level's `file` (a
+// level that is not there has none).
+double smallest_limit_up(const fs::path& mount, const std::string& group, const char* file) {
+  fs::path level = fs::path(group).relative_path();  // "/a/b" -> "a/b"
+  double smallest = 0.0;
+  for (;;) {
+    keep_smaller(smallest, limit_in(mount / level / file));
+    if (level.empty()) return smallest;
+    level = level.parent_path();
+  }
+}
+
+}  // namespace
+
+double cgroup_memory_limit_bytes(std::string_view proc_self_cgroup, const fs::path& cgroup_root) {
+  double smallest = 0.0;
+  std::istringstream lines{std::string(proc_self_cgroup)};
+  // Each line: hierarchy-id:controllers:path ("0::path" is v2's).
+  for (std::string line; std::getline(lines, line);) {
+    const auto first = line.find(':'), second = line.find(':', first + 1);
+    if (first == std::string::npos || second == std::string::npos) continue;
+    const std::string controllers = line.substr(first + 1, second - first - 1);
+    const std::string group = line.substr(second + 1);
+    if (controllers.empty()) {
+      for (const fs::path& mount : {cgroup_root, cgroup_root / "unified"})
+        keep_smaller(smallest, smallest_limit_up(mount, group, "memory.max"));
+    } else {
+      std::istringstream names(controllers);
+      for (std::string name; std::getline(names, name, ',');)
+        if (name == "memory")
+          keep_smaller(smallest,
+                       smallest_limit_up(cgroup_root / "memory", group, "memory.limit_in_bytes"));
+    }
+  }
+  return smallest;
+}
+
+MemoryLimit memory_limit() {
+  MemoryLimit m{physical_memory_bytes(), "this machine has"};
+  const auto take = [&m](double bytes, const char* what) {
+    const double before = m.bytes;
+    keep_smaller(m.bytes, bytes);
+    if (m.bytes != before) m.what = what;
+  };
+  take(address_space_limit_bytes(), "this process may use (ulimit -v)");
+  std::ifstream in("/proc/self/cgroup");
+  std::stringstream text;
+  text << in.rdbuf();
+  take(cgroup_memory_limit_bytes(text.str(), "/sys/fs/cgroup"),
+       "this process's cgroup (a job or container limit) allows");
+  return m;
+}
+
+}  // namespace rockdem

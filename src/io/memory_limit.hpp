@@ -1,0 +1,33 @@
+// How much memory this process may take: the machine's, or less when the
+// address space is limited (ulimit -v) or the process sits in a memory
+// cgroup with a limit (Slurm, Docker, systemd). A run past it ends in
+// std::bad_alloc or the kernel's OOM killer, neither of which names the
+// cause, so specimens are checked against it before they are made.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace rockdem {
+
+struct MemoryLimit {
+  double bytes = 0.0;  // 0: not known
+  std::string what;    // "this machine has", "this process may use (ulimit -v)", ...
+};
+
+// The smallest of the machine's memory, ulimit -v and the cgroup limit.
+MemoryLimit memory_limit();
+
+// The smallest memory limit on the path of the process's memory cgroup,
+// from the cgroup's own directory up to the hierarchy's root, in bytes (0:
+// none). `proc_self_cgroup` is the text of /proc/self/cgroup; `cgroup_root`
+// is where the hierarchies are mounted, /sys/fs/cgroup. Reads cgroup v1's
+// memory controller (memory/…/memory.limit_in_bytes) and cgroup v2's
+// unified tree (…/memory.max, at the root or, on a hybrid host, under
+// unified/). A container sees only its own group, at the mount's root,
+// which the walk up reaches.
+double cgroup_memory_limit_bytes(std::string_view proc_self_cgroup,
+                                 const std::filesystem::path& cgroup_root);
+
+}  // namespace rockdem
