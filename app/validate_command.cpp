@@ -107,9 +107,11 @@ class Runner {
       if (finished || a_.report_only) {
         results_[j.id] = finished ? r : Result{};
         if (!finished) missing_.push_back(j.id);
-        if (has_result && !finished)
+        if (has_result && !finished) {
+          of_another_config_.push_back(j.id);
           fmt::print(stderr, "validate: {} holds a run of another configuration: not reported\n",
                      dir);
+        }
         continue;
       }
       RunJob rj;
@@ -145,6 +147,8 @@ class Runner {
   const Result& operator[](const std::string& id) const { return results_.at(id); }
   // The runs a --report-only report lacks, in the order of the jobs.
   const std::vector<std::string>& missing() const { return missing_; }
+  // Of those, the ones whose directory holds a run of another config.
+  const std::vector<std::string>& of_another_config() const { return of_another_config_; }
   std::string command(const std::string& id) const { return commands_.at(id); }
 
  private:
@@ -189,7 +193,7 @@ class Runner {
   std::vector<std::string> common_;
   std::map<std::string, Result> results_;
   std::map<std::string, std::string> commands_;
-  std::vector<std::string> missing_;
+  std::vector<std::string> missing_, of_another_config_;
 };
 
 // How far the triaxial tests above the UCS run (axial strain).
@@ -401,13 +405,25 @@ int validate(const ValidateArgs& a) {
       a.quick ? " of 800 spheres" : " of 10 000 spheres", a.out, hours));
   line("");
   if (!run.missing().empty()) {
-    std::string ids;
-    for (const auto& id : run.missing()) ids += (ids.empty() ? "`" : ", `") + id + "`";
+    const auto listed = [](const std::vector<std::string>& ids) {
+      std::string text;
+      for (const auto& id : ids) text += (text.empty() ? "`" : ", `") + id + "`";
+      return text;
+    };
+    const std::string others =
+        run.of_another_config().empty()
+            ? ""
+            : fmt::format(
+                  "Of them, {} {} a run of another configuration than this report's, "
+                  "whose numbers are not these: remove those directories from `{}` (or "
+                  "give another `--out`). ",
+                  listed(run.of_another_config()),
+                  run.of_another_config().size() == 1 ? "holds" : "hold", a.out);
     line(fmt::format(
-        "**Incomplete report** (`rockdem validate --report-only`): {} of {} runs have not "
-        "finished yet and show as `nan` below: {}. `rockdem validate` runs them (the others "
-        "are reused) and rewrites this file.",
-        run.missing().size(), first.size() + jobs.size(), ids));
+        "**Incomplete report** (`rockdem validate --report-only`): {} of {} runs are missing "
+        "and show as `nan` below: {}. {}`rockdem validate` runs them (the others are reused) "
+        "and rewrites this file.",
+        run.missing().size(), first.size() + jobs.size(), listed(run.missing()), others));
     line("");
   }
 

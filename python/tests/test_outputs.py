@@ -305,8 +305,11 @@ def test_validate_reuses_no_run_of_another_config_and_a_quick_trial_writes_besid
     assert (run / "result.txt").read_text().startswith("E 7.1e10")  # untouched
     listed = subprocess.run(validate + ["--report-only"], capture_output=True, text=True, env=env, check=True)
     assert f"{run} holds a run of another configuration: not reported" in listed.stderr
-    row = next(line for line in (tmp_path / "V.md").read_text().splitlines() if line.startswith("| 1.00 | 6.1 |"))
+    report = (tmp_path / "V.md").read_text()
+    row = next(line for line in report.splitlines() if line.startswith("| 1.00 | 6.1 |"))
     assert "| 71.0 | 8.20 |" not in row
+    # The report says so too, not only stderr: the run is missing because it ran another config.
+    assert "Of them, `t2-1.00-tension-paper` holds a run of another configuration" in report
     docs = os.path.join(ROOT, "docs", "VALIDATION.md")
     before = open(docs, "rb").read()
     subprocess.run([BINARY, "validate", "--quick", "--report-only"], cwd=tmp_path, check=True,
