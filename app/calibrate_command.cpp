@@ -596,6 +596,12 @@ int calibrate_command(const CalibrateArgs& a) {
   require_si("young_modulus", t.young_modulus, kSoftestRockModulus, "GPa", kGPa);
   require_si("tensile_strength", t.tensile_strength, kWeakestRockStrength, "MPa", kMPa);
   require_si("compressive_strength", t.compressive_strength, kWeakestRockStrength, "MPa", kMPa);
+  if (t.compressive_strength <= t.tensile_strength)  // swapped, most likely
+    throw Error(fmt::format(
+        "{}: compressive_strength = {:g} Pa is not above tensile_strength = {:g} Pa: a rock's "
+        "sigma_c is several times its sigma_t (5-25 for most; this model reaches 3 at "
+        "gamma_int 1 and about 20 at N 13)",
+        cfg.where(sec, "compressive_strength"), t.compressive_strength, t.tensile_strength));
   if (t.max_simulations < t.tests_per_point())
     throw Error(fmt::format(
         "{}: max_simulations = {} is below the {} tests of one point of the search (tension, "

@@ -623,6 +623,9 @@ TEST(Cli, CalibrationTargetsInGPaOrMPaAreRefusedByName) {
       {"young_modulus = 40", "young_modulus = 40 Pa is below 1e+06 Pa"},
       {"tensile_strength = 4.5", "(4.5 MPa is 4.5e+06)"},
       {"compressive_strength = 45", "[calibrate] compressive_strength"},
+      // Swapped: refused once the first guess was printed, without the values.
+      {"tensile_strength = 45e6\ncompressive_strength = 4.5e6",
+       "compressive_strength = 4.5e+06 Pa is not above tensile_strength = 4.5e+07 Pa"},
   };
   for (const auto& c : cases)
     expect_refused("calibrate " + write_config("si_targets.toml", base + c.key + "\n"), c.says,
