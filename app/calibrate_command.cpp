@@ -238,6 +238,11 @@ class Simulations {
             "{}: no gauge reading (E {:.4g}, nu {:.4g}) for calibrate.strain = \"gauge\"; "
             "strain = \"platens\" reads E and nu from the platens",
             jobs[k].dir, e, nu));
+      if (!(std::isfinite(e) && std::isfinite(nu)))
+        throw Error(fmt::format(
+            "{}: no elastic reading (E {:.4g}, nu {:.4g}): fewer than two records in the "
+            "window of nu; a smaller test.record_strain records more",
+            jobs[k].dir, e, nu));
       const auto n = static_cast<double>(first_triaxial - 1);
       m.young_modulus += e / n;
       m.poisson_ratio += nu / n;

@@ -349,6 +349,29 @@ TEST(CurveAnalysis, NoCrackBeforeThePeakIsSaidSo) {
   EXPECT_TRUE(std::isnan(a.first_crack_stress));
 }
 
+TEST(CurveAnalysis, AnInitialWindowNotMeasuredIsNaNNotZero) {
+  // A tension test has no initial window, and summary.json and the report
+  // gave its "initial nu (low stress)" as 0.000.
+  CurveAnalysisOptions tension;
+  tension.compression = false;
+  const CurveAnalysis t = analyse_curve(record(Synthetic{}), tension);
+  ASSERT_TRUE(t.valid);
+  EXPECT_TRUE(std::isnan(t.initial_poisson_ratio)) << t.initial_poisson_ratio;
+  EXPECT_TRUE(std::isnan(t.initial_young_modulus)) << t.initial_young_modulus;
+  // Nor is a window of one record a measurement (the peak's 1000 records
+  // are 0.1 MPa apart: this one holds 10.1 MPa alone).
+  CurveAnalysisOptions narrow;
+  narrow.ci_fit_from = 0.1005;
+  narrow.ci_fit_to = 0.1015;
+  const CurveAnalysis n = analyse_curve(record(Synthetic{}), narrow);
+  ASSERT_TRUE(n.valid);
+  EXPECT_TRUE(std::isnan(n.initial_poisson_ratio)) << n.initial_poisson_ratio;
+  EXPECT_TRUE(std::isnan(n.initial_young_modulus)) << n.initial_young_modulus;
+  EXPECT_TRUE(std::isnan(n.initial_gauge_poisson_ratio));
+  // And a window of records still reads them.
+  EXPECT_NEAR(analyse_curve(record(Synthetic{})).initial_poisson_ratio, kNu, 1e-9);
+}
+
 TEST(CurveAnalysis, APeakIsPassedOnlyOnceTheStressHasFallenFromIt) {
   // The synthetic record falls 40 % after its peak: a strength.
   std::vector<Measurement> s = record(Synthetic{});

@@ -172,6 +172,9 @@ def test_the_lab_report_judges_nu_and_the_peaks_as_the_tests_own_summaries(resul
         assert "E, &nu; before the first crack (UCS)" in page
     assert lab["compressive_peak_passed"] == ucs["peak_passed"]
     assert lab["tensile_peak_passed"] == tension["peak_passed"]
+    # A tension test has no initial window: not measured (null), not the 0.000 the report printed.
+    assert tension["initial_poisson_ratio"] is None and tension["initial_young_modulus"] is None
+    assert "initial &nu;" not in (results / "tests" / "tension" / "report.html").read_text()
     assert lab["fit_window"] == "10-50 % of the peak"
     assert lab["cracks_in_fit_window"] == ucs["cracks_in_fit_window"]
     assert f"10-50 % of the peak, {ucs['cracks_in_fit_window']:,} cracks inside it" in \

@@ -210,10 +210,12 @@ CurveAnalysis analyse_curve(const std::vector<Measurement>& s, const CurveAnalys
     });
     a.cracks_in_initial_window = cracks_inside(initial);
   }
-  a.initial_poisson_ratio = initial.elastic.poisson_ratio;
-  a.initial_young_modulus = initial.elastic.young_modulus;
-  a.initial_gauge_young_modulus = initial.elastic.gauge_young_modulus;
-  a.initial_gauge_poisson_ratio = initial.elastic.gauge_poisson_ratio;
+  if (initial.elastic.points >= 2) {  // else not measured (NaN), not the 0 of an empty fit
+    a.initial_poisson_ratio = initial.elastic.poisson_ratio;
+    a.initial_young_modulus = initial.elastic.young_modulus;
+    a.initial_gauge_young_modulus = initial.elastic.gauge_young_modulus;
+    a.initial_gauge_poisson_ratio = initial.elastic.gauge_poisson_ratio;
+  }
   const LineFit trend = fit_line(qs, ev);
   std::size_t ci = a.peak_index;
   if (trend.n >= 2) {

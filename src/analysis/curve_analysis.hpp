@@ -60,6 +60,8 @@ struct ElasticFit {
   std::size_t points = 0;  // records in it; 0: no such window
 };
 
+inline constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
+
 struct CurveAnalysis {
   bool valid = false;
   double peak_stress = 0.0;  // of the deviator q = sigma1 - sigma3 [Pa]
@@ -74,15 +76,17 @@ struct CurveAnalysis {
   bool peak_passed = false;
   double young_modulus = 0.0;  // [Pa]
   double poisson_ratio = 0.0;
-  double initial_poisson_ratio = 0.0;  // over ci_fit_from..ci_fit_to, before any dilatancy
+  // The initial_ values are NaN when not measured: a tension test (no such
+  // window), or fewer than two records in it.
+  double initial_poisson_ratio = kNotMeasured;  // over ci_fit_from..ci_fit_to, before dilatancy
   // E over the same window as initial_poisson_ratio (the platens' and the
   // gauge's): with initial_before_first_crack, calibration's crack-free E.
-  double initial_young_modulus = 0.0, initial_gauge_young_modulus = 0.0;
+  double initial_young_modulus = kNotMeasured, initial_gauge_young_modulus = kNotMeasured;
   // E and nu over the same window with the axial strain of the middle half
   // read on its particles (Measurement::gauge_axial_strain), as an
   // extensometer on the specimen reads it; NaN when the test has no gauge.
   double gauge_young_modulus = 0.0, gauge_poisson_ratio = 0.0;
-  double initial_gauge_poisson_ratio = 0.0;  // the gauge's over initial_poisson_ratio's window
+  double initial_gauge_poisson_ratio = kNotMeasured;  // the gauge's, initial_poisson_ratio's window
   std::size_t fit_points = 0;
   // The stress windows used [Pa] when they were given as stresses (after
   // the scaling of fit_strength); 0 otherwise.
