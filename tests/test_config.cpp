@@ -900,6 +900,32 @@ TEST(Cli, ASecondRunIntoABusyDirectoryIsRefused) {
   EXPECT_TRUE(fs::exists(fs::path(out) / "summary.json"));
 }
 
+TEST(Cli, ACountBesideAPackingFileThatItDoesNotChangeIsWarnedOf) {
+  // --set specimen.count=500 beside a packing file ran the file's spheres
+  // and said nothing: a resolution study by hand gave the same specimen.
+  const std::string cfg = write_config("count_file.toml", kTinyTension);  // count = 300
+  const std::string packing = temp_dir("count_file_packing.txt");
+  ASSERT_EQ(run_cli("pack " + cfg + " --quiet --force --out " + packing), 0);
+  const auto run = [&](const std::string& set, const char* dir) {
+    const std::string out = temp_dir(dir);
+    std::string err;
+    EXPECT_EQ(
+        run_cli("run " + cfg + " --set specimen.packing=" + packing + set + " --quiet --out " + out,
+                &err),
+        0)
+        << err;
+    return std::pair{err, read_text_if_any((fs::path(out) / "summary.json").string())};
+  };
+  const auto [err, summary] = run(" --set specimen.count=500", "count_file_500");
+  const std::string says =
+      "specimen.count = 500 is not used: the specimen is the 300 spheres of its packing file";
+  EXPECT_NE(err.find("rockdem: warning: " + says), std::string::npos) << err;
+  EXPECT_NE(summary.find(says), std::string::npos) << summary;  // among its warnings
+  // The config's own count of 300 is the file's: nothing to say.
+  const auto [err_300, summary_300] = run("", "count_file_300");
+  EXPECT_EQ((err_300 + summary_300).find("is not used"), std::string::npos) << err_300;
+}
+
 TEST(Cli, ARunRefusedBeforeItStartsLeavesNoResultsDirectory) {
   const std::string packing = temp_dir("overlapping.txt");
   std::ofstream(packing) << "0 0 0 0.001\n0.0005 0 0 0.001\n0.003 0 0 0.001\n";

@@ -93,6 +93,8 @@ JobConfig read_job_config(Config& c) {
   LabJob& job = j.job;
   job.material = read_material_config(c);
   job.bonding = j.specimen.bonding;
+  if (!j.specimen.packing_file.empty() && c.has("specimen", "count"))
+    job.count_beside_packing_file = j.specimen.packing.count;
 
   const char* eng = "engine";
   job.engine.damping = c.number(eng, "damping", 0.4, Range::closed(0.0, 0.99));

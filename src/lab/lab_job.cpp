@@ -63,6 +63,11 @@ LabJobResult run_lab_job(const Packing& packing, const LabJob& job,
   out.rmax = s.rmax;
   out.warnings = s.warnings;
   for (std::string& w : job_warnings(job)) out.warnings.push_back(std::move(w));
+  if (job.count_beside_packing_file > 0 && job.count_beside_packing_file != packing.size())
+    out.warnings.push_back(fmt::format(
+        "specimen.count = {} is not used: the specimen is the {} spheres of its packing file "
+        "(specimen.packing), which count, seed and radius_ratio do not change",
+        job.count_beside_packing_file, packing.size()));
   LabRun run(*test, *s.sim, job.lab);
   if (before) before(run);
   out.result = run.run(progress, on_record);

@@ -25,6 +25,9 @@ struct LabJob {
   UcsOptions ucs;
   TriaxialOptions triaxial;
   LabOptions lab;
+  // specimen.count when the config gives it beside a packing file, whose
+  // spheres it does not change (0: not given); a run warns when they differ.
+  std::size_t count_beside_packing_file = 0;
 };
 
 struct LabJobResult {
