@@ -1,6 +1,7 @@
 // The rockdem command line: every subcommand on one parser.
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <new>
 #include <string>
@@ -12,12 +13,38 @@
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
+#include "io/memory_limit.hpp"
 
 namespace rockdem::app {
 
 int& command_exit_code() {
   static int code = 0;
   return code;
+}
+
+std::string out_of_memory_message() {
+  const MemoryLimit m = memory_limit();
+  return fmt::format(
+      "out of memory: {} {:.1f} GB; use fewer spheres (specimen.count), fewer tests at once "
+      "(--concurrent), or more memory",
+      m.what, m.bytes / 1e9);
+}
+
+void end_uncaught_exceptions_as_errors() {
+  std::set_terminate([] {
+    std::string what = "an unexpected failure (std::terminate)";
+    if (const std::exception_ptr e = std::current_exception()) try {
+        std::rethrow_exception(e);
+      } catch (const std::bad_alloc&) {
+        what = out_of_memory_message();
+      } catch (const std::exception& x) {
+        what = x.what();
+      } catch (...) {
+      }
+    std::fprintf(stderr, "rockdem: error: %s\n", what.c_str());
+    std::fflush(stderr);
+    std::_Exit(kErrorExit);  // no destructors: other threads may be mid-loop
+  });
 }
 
 int run_command_line(int argc, const char* const* argv) {
@@ -59,7 +86,7 @@ int run_command_line(int argc, const char* const* argv) {
     std::fflush(stderr);
     return kErrorExit;
   } catch (const std::bad_alloc&) {  // a specimen too large for the memory
-    fmt::print(stderr, "rockdem: error: out of memory\n");
+    fmt::print(stderr, "rockdem: error: {}\n", out_of_memory_message());
     return kErrorExit;
   } catch (const std::exception& e) {  // e.g. a file system error: said, not an abort
     fmt::print(stderr, "rockdem: error: {}\n", e.what());

@@ -177,6 +177,17 @@ int run_command_line(int argc, const char* const* argv);
 // Where a subcommand's callback leaves its exit code.
 int& command_exit_code();
 
+// For the executable: an exception that no catch reaches, one leaving an
+// OpenMP parallel region (std::bad_alloc in a loop over the particles),
+// ends the process as a refused command does, said on stderr with exit
+// code 2, instead of the default abort ("terminate called after throwing an
+// instance of ...", a core dump, exit 134).
+void end_uncaught_exceptions_as_errors();
+
+// What running out of memory says: the memory this process may take
+// (the machine's, ulimit -v's or the cgroup's) and what to do.
+std::string out_of_memory_message();
+
 // The exit codes of every command (README, "Exit codes"): 0 done; 2 refused
 // or failed (a wrong argument, config or file, a run that failed), said on
 // stderr; 3 interrupted, with a checkpoint to continue from; 4 calibrate's

@@ -43,8 +43,13 @@ int plot_results(const std::string& dir, bool figures) {
   if (!fs::is_directory(dir)) throw Error(fmt::format("'{}' is not a directory", dir));
   if (!fs::exists(script()))
     throw Error(fmt::format("plot script '{}' not found (set ROCKDEM_PLOT_SCRIPT)", script()));
-  const std::string cmd = python() + " " + quote(script()) + (figures ? " " : " --report-only ") +
-                          quote(dir) + " >/dev/null";
+  // NumPy's BLAS starts a thread per core, which the figures do not need:
+  // they spun beside an envelope's simulations, and under ulimit -v their
+  // buffers failed NumPy's import and then hung the script, so that a
+  // finished run never returned.
+  const std::string cmd = "OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 " + python() +
+                          " " + quote(script()) + (figures ? " " : " --report-only ") + quote(dir) +
+                          " >/dev/null";
   std::fflush(stdout);  // what was printed before comes before the script's lines
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;

@@ -19,7 +19,9 @@
 
 #include <fmt/format.h>
 
+#include "app/commands.hpp"
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "io/config.hpp"
 #include "io/job_config.hpp"
 #include "io/packing_file.hpp"
@@ -719,6 +721,35 @@ TEST(Cli, ASpecimenLargerThanTheProcessMayTakeIsRefusedBeforeItIsMade) {
                      "may use (ulimit -v) 0.3 GB of memory"),
             std::string::npos)
       << err;
+}
+
+TEST(Cli, ARunUnderAnAddressSpaceLimitWritesItsReportAndReturns) {
+  // NumPy's OpenBLAS reserved buffers for a thread per core: under ulimit -v
+  // NumPy's import failed in the report script, which then hung, and the
+  // finished run never returned.
+  const std::string cfg = write_config("vm_report.toml", kTinyTension);
+  const std::string out = temp_dir("vm_report_out"), log = temp_dir("vm_report.log");
+  const std::string cmd = "ulimit -v 150000 && timeout 120 " + std::string(ROCKDEM_BINARY) +
+                          " run " + cfg + " --quiet --out " + out + " >/dev/null 2>" + log;
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << read_text_if_any(log);
+  EXPECT_TRUE(fs::exists(fs::path(out) / "report.html"));
+  EXPECT_EQ(read_text_if_any(log).find("were not made"), std::string::npos)
+      << read_text_if_any(log);
+}
+
+TEST(CliDeathTest, AnExceptionLeavingAParallelLoopEndsAsAFailedCommandThatSaysWhy) {
+  // std::bad_alloc in a loop over the particles (memory beyond the
+  // estimate) reached std::terminate: "terminate called after throwing an
+  // instance of 'std::bad_alloc'", a core dump and exit code 134.
+  GTEST_FLAG_SET(death_test_style, "threadsafe");  // this process has threads
+  const auto throw_in_parallel_loop = [](auto failure) {
+    app::end_uncaught_exceptions_as_errors();
+    parallel_max(64, [&](std::size_t) -> double { throw failure; });
+  };
+  EXPECT_EXIT(throw_in_parallel_loop(std::bad_alloc()), testing::ExitedWithCode(2),
+              "rockdem: error: out of memory: this .* GB; use fewer spheres");
+  EXPECT_EXIT(throw_in_parallel_loop(std::runtime_error("a disk full")), testing::ExitedWithCode(2),
+              "rockdem: error: a disk full");
 }
 
 TEST(Cli, APackingFileLargerThanTheProcessMayTakeIsRefusedBeforeItIsBonded) {
