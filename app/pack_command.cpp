@@ -42,6 +42,11 @@ int pack(const PackArgs& a) {
   const SpecimenConfig sc =
       a.config.empty() ? read_specimen_config(cfg) : read_job_config(cfg).specimen;
   cfg.reject_unknown();
+  if (!sc.packing_file.empty())  // a config whose runs read their spheres from a file
+    fmt::print(stderr,
+               "rockdem: warning: specimen.packing = '{}' is not used: pack makes a new packing "
+               "from count, radius_ratio, seed and the shape of [specimen]\n",
+               sc.packing_file);
   ProgressLine line("rockdem pack", a.quiet);
   PackingOptions o = sc.packing;
   o.progress = [&](const std::string& what, std::uint64_t steps) {

@@ -804,6 +804,23 @@ TEST(Cli, PackNeverReplacesAFileUnasked) {
   EXPECT_NE(err.find("no directory"), std::string::npos) << err;
 }
 
+TEST(Cli, PackOfAConfigThatReadsAPackingFileSaysItMakesANewOne) {
+  // It made a packing from count and seed and said nothing of the file the
+  // config's runs read (with --out that file and --force, it replaced it).
+  const std::string cfg = write_config("pack_file.toml", kTinyTension);
+  const std::string file = temp_dir("pack_file_in.txt"), out = temp_dir("pack_file_out.txt");
+  ASSERT_EQ(run_cli("pack " + cfg + " --quiet --force --out " + file), 0);
+  std::string err;
+  EXPECT_EQ(
+      run_cli("pack " + cfg + " --set specimen.packing=" + file + " --quiet --force --out " + out,
+              &err),
+      0)
+      << err;
+  EXPECT_NE(err.find("specimen.packing = '" + file + "' is not used: pack makes a new packing"),
+            std::string::npos)
+      << err;
+}
+
 TEST(Config, ChangedEntriesNameWhatDiffersButWhatIsIgnored) {
   const Config a = [] {
     Config c = Config::parse("[material]\ndensity = 2000.0\n[output]\nplots = true\n", "a");
