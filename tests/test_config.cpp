@@ -634,6 +634,31 @@ TEST(Cli, CalibrationTargetsInGPaOrMPaAreRefusedByName) {
                    "si_out");
 }
 
+TEST(Cli, ACalibrationOnAPackingFileOfFewSpheresWarnsOfTheResolution) {
+  // Only a generated specimen's count was held to the resolution found
+  // converged: 300 spheres read from a file were calibrated without a word.
+  const std::string made = write_config("cal_file_made.toml", kTinyTension);  // count = 300
+  const std::string packing = temp_dir("cal_file_packing.txt");
+  ASSERT_EQ(run_cli("pack " + made + " --quiet --force --out " + packing), 0);
+  const std::string base = write_config(
+      "cal_file_base.toml", "[specimen]\npacking = \"" + packing + "\"\n[output]\nplots = false\n");
+  const std::string targets =
+      write_config("cal_file_targets.toml",
+                   "[calibrate]\nbase = \"" + fs::path(base).filename().string() +
+                       "\"\nyoung_modulus = 40e9\npoisson_ratio = 0.2\ntensile_strength = 4.5e6\n"
+                       "compressive_strength = 45e6\nmax_simulations = 2\n");
+  std::string err, printed;
+  const std::string out = temp_dir("cal_file_out");
+  EXPECT_EQ(run_cli("calibrate " + targets + " --out " + out, &err, &printed), 4 << 8) << err;
+  EXPECT_NE(printed.find("warning: calibrated on 300 spheres: below 10000 spheres"),
+            std::string::npos)
+      << printed << err;
+  // The report names the specimen by its spheres too.
+  EXPECT_NE(read_text_if_any((fs::path(out) / "calibration.json").string())
+                .find("the 300 spheres of " + packing),
+            std::string::npos);
+}
+
 TEST(Cli, SetChangesACalibrationTargetAndNamesABadOne) {
   // --set calibrate.poisson_ratio=0.7 went to the base config, where it was
   // silently ignored: the search ran for the file's targets.
