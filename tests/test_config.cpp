@@ -973,6 +973,23 @@ TEST(Cli, ASecondRunIntoABusyDirectoryIsRefused) {
   EXPECT_TRUE(fs::exists(fs::path(out) / "summary.json"));
 }
 
+TEST(Cli, APackingThatCannotBeCachedIsSaidSo) {
+  // A cache directory that could not be made (here under a file) or
+  // written was skipped without a word: every run made its packing again.
+  const std::string file = temp_dir("cache_is_a_file");
+  std::ofstream(file) << "x";
+  const std::string cfg = write_config("uncached.toml", kTinyTension);
+  const std::string log = temp_dir("uncached.log");
+  const std::string cmd = "ROCKDEM_CACHE=" + file + "/rockdem " + std::string(ROCKDEM_BINARY) +
+                          " run " + cfg + " --quiet --out " + temp_dir("uncached_out") +
+                          " >/dev/null 2>" + log;
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << read_text_if_any(log);
+  EXPECT_NE(read_text_if_any(log).find("rockdem: warning: the packing is not cached (cannot make " +
+                                       file + "/rockdem: "),
+            std::string::npos)
+      << read_text_if_any(log);
+}
+
 TEST(Cli, ACountBesideAPackingFileThatItDoesNotChangeIsWarnedOf) {
   // --set specimen.count=500 beside a packing file ran the file's spheres
   // and said nothing: a resolution study by hand gave the same specimen.
