@@ -662,21 +662,20 @@ int calibrate_command(const CalibrateArgs& a) {
           job.specimen.packing_file));
     for (int k = 0; k < t.compression_specimens; ++k)
       compression_seeds.push_back(p.seed + static_cast<std::uint64_t>(k));
-    // N's ceiling: the N of this specimen at the paper's largest interaction
-    // range (Section 2.2), on the packing the search's tests will use, less
-    // one bond (gamma_int for a given N lies halfway to the next bond's range).
-    const Packing packing = obtain_packing(job.specimen);
+    const Packing packing = obtain_packing(job.specimen);  // the search's tests' spheres
     specimen = job.specimen.packing_file.empty()
                    ? fmt::format("{} spheres in {}", p.count, p.shape.describe())
                    : fmt::format("the {} spheres of {}", packing.size(), job.specimen.packing_file);
-    // (A packing file's spheres too: they were not counted.)
-    if (packing.size() < kResolvedSpheres)
+    if (packing.size() < kResolvedSpheres)  // a packing file's too
       warnings.push_back(fmt::format(
           "calibrated on {} spheres: below {} spheres this model's UCS depends strongly on the "
           "resolution (docs/resolution.md: +15 % at 5 000 and +49 % at 2 500 spheres against "
           "20 000 in the same prism); check the calibrated config on the specimen that will "
           "be used",
           packing.size(), kResolvedSpheres));
+    // N's ceiling: the N of this specimen at the paper's largest interaction
+    // range (Section 2.2), less one bond (gamma_int for a given N lies
+    // halfway to the next bond's range).
     const auto [rmin, rmax] = std::minmax_element(packing.radius.begin(), packing.radius.end());
     gamma_max = gamma_limit(*rmin, *rmax);
     // Counted as the config counts N (specimen.coordination_of).

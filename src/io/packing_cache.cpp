@@ -110,8 +110,9 @@ Packing obtain_packing(const SpecimenConfig& s, const PackingProgress& progress)
     // run would spend the packing's time again without knowing why.
     std::string failed;
     fs::create_directories(dir, ec);
-    if (ec) failed = fmt::format("cannot make {}: {}", dir, ec.message());
-    if (!ec) {
+    if (ec) {
+      failed = fmt::format("cannot make {}: {}", dir, ec.message());
+    } else {
       // Written under a temporary name and renamed: two runs sharing the
       // cache never read a half-written file.
       const std::string tmp = cached.string() + fmt::format(".{}.tmp", ::getpid());
