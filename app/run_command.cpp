@@ -303,10 +303,10 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     }
     write_packing(in(out, "packing.txt"), packing, fmt::format("specimen of {}", a.config));
     write_file_atomically(in(out, "config.toml"),
-                          fmt::format("# resolved configuration of this run\n"
-                                      "# run with {} OpenMP thread(s) (results do not depend on "
-                                      "the count)\n",
-                                      thread_count()) +
+                          kRunConfigHeader +
+                              fmt::format("# run with {} OpenMP thread(s) (results do not depend "
+                                          "on the count)\n",
+                                          thread_count()) +
                               cfg.resolved_toml());
   };
 

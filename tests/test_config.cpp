@@ -264,6 +264,29 @@ const char* kTinyTension =
     "[specimen]\ncount = 300\nwidth = 0.0155\nheight = 0.031\ngamma_int = 1.3\n"
     "[test]\ntype = \"tension\"\n[output]\nplots = false\n";
 
+TEST(Cli, ARunIntoTheDirectoryOfOneThatStoppedBeforeItsFirstCheckpointSaysHowToStartItAgain) {
+  // A run killed or failed (out of memory) before its first checkpoint
+  // leaves its config.toml and packing.txt; a run into that directory was
+  // told it "already holds results".
+  const std::string cfg = write_config("set_up.toml", kTinyTension);
+  const fs::path out = temp_dir("set_up_out");
+  fs::create_directories(out);
+  std::ofstream(out / "config.toml") << kRunConfigHeader << kTinyTension;  // as a run writes it
+  ASSERT_EQ(run_cli("pack " + cfg + " --quiet --out " + (out / "packing.txt").string()), 0);
+  std::string err;
+  EXPECT_EQ(run_cli("run " + cfg + " --quiet --out " + out.string(), &err), 2 << 8);
+  const std::string again =
+      "rockdem run " + (out / "config.toml").string() + " --out " + out.string() + " --force";
+  EXPECT_NE(err.find("holds a run that stopped before its first checkpoint (its config.toml and "
+                     "packing.txt, no results): start it again with " +
+                     again),
+            std::string::npos)
+      << err;
+  // And that command does.
+  EXPECT_EQ(run_cli(again.substr(std::string("rockdem ").size()) + " --quiet", &err), 0) << err;
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+}
+
 TEST(Cli, ResumeSaysWhatADirectoryWithoutACheckpointHolds) {
   // It said "cannot open checkpoint ..." for a finished run and "cannot
   // open config file ..." for the directory of run --tests.

@@ -47,18 +47,34 @@ void check_results_dir(const std::string& dir, bool force) {
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec))
       throw Error(fmt::format("results path '{}' exists and is not a directory", dir));
-    bool holds = false;
-    for (const auto& e : fs::directory_iterator(dir, ec))
-      if (e.path().filename() != kResultsLockName) holds = true;
-    if (holds && !force)
-      throw Error(has_checkpoint(dir)
-                      ? fmt::format("results directory '{}' holds an interrupted run and its "
-                                    "checkpoint: continue it with rockdem run --resume {}, or pass "
-                                    "--force to start anew (the checkpoint goes with its results)",
-                                    dir, dir)
-                      : fmt::format("results directory '{}' already holds results; choose another "
-                                    "--out or pass --force to replace them",
-                                    dir));
+    std::size_t files = 0, set_up = 0;  // set up: a run's config.toml and packing.txt
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      const fs::path name = e.path().filename();
+      if (name == kResultsLockName) continue;
+      ++files;
+      if (name == "config.toml" || name == "packing.txt") ++set_up;
+    }
+    if (files > 0 && !force) {
+      if (has_checkpoint(dir))
+        throw Error(fmt::format(
+            "results directory '{}' holds an interrupted run and its checkpoint: continue it "
+            "with rockdem run --resume {}, or pass --force to start anew (the checkpoint goes "
+            "with its results)",
+            dir, dir));
+      // A run that failed or was killed before its first checkpoint (its
+      // config.toml is a run's, not an envelope's).
+      const std::string config = (fs::path(dir) / "config.toml").string();
+      if (set_up == files && read_text_if_any(config).rfind(kRunConfigHeader, 0) == 0)
+        throw Error(fmt::format(
+            "results directory '{}' holds a run that stopped before its first checkpoint (its "
+            "config.toml and packing.txt, no results): start it again with rockdem run {} --out "
+            "{} --force, or choose another --out",
+            dir, config, dir));
+      throw Error(fmt::format(
+          "results directory '{}' already holds results; choose another --out or pass --force "
+          "to replace them",
+          dir));
+    }
   }
   fs::create_directories(dir, ec);
   if (ec) throw Error(fmt::format("cannot create results directory '{}': {}", dir, ec.message()));

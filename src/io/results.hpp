@@ -15,11 +15,15 @@
 
 namespace rockdem {
 
+// The first line of a run's config.toml (an envelope's says so of itself).
+inline constexpr const char* kRunConfigHeader = "# resolved configuration of this run\n";
+
 // Creates dir; refuses it when it is no directory, is not writable, or
-// already holds files and force is not set. Removes nothing: a run checks
-// its directory before it starts and removes the earlier results only once
-// its test starts (remove_earlier_results), so that a run refused before
-// (a bad packing, an impossible specimen) leaves them as they were.
+// already holds files and force is not set (a run that stopped before its
+// first checkpoint, its config.toml and packing.txt alone, is said so). Removes nothing: a run
+// checks its directory before it starts and removes the earlier results only once its test starts
+// (remove_earlier_results), so that a run refused before (a bad packing, an impossible specimen)
+// leaves them as they were.
 void check_results_dir(const std::string& dir, bool force);
 
 // Removes the files and folders an earlier run wrote in dir, so that none
