@@ -208,8 +208,8 @@ void require_resumable(const std::string& dir) {
   throw Error(fmt::format(
       "--resume {}: no checkpoint there ({}): a run checkpoints every "
       "output.checkpoint_minutes and when it is interrupted; one stopped before its first "
-      "checkpoint starts again: rockdem run {} --out {} --force",
-      dir, kCheckpointName, in(dir, "config.toml"), dir));
+      "checkpoint starts again: {}",
+      dir, kCheckpointName, start_again_command(dir)));
 }
 
 }  // namespace

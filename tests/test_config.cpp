@@ -282,6 +282,11 @@ TEST(Cli, ARunIntoTheDirectoryOfOneThatStoppedBeforeItsFirstCheckpointSaysHowToS
                      again),
             std::string::npos)
       << err;
+  // --resume of it gives the same command.
+  EXPECT_EQ(run_cli("run --resume " + out.string(), &err), 2 << 8);
+  EXPECT_NE(err.find("one stopped before its first checkpoint starts again: " + again),
+            std::string::npos)
+      << err;
   // And that command does.
   EXPECT_EQ(run_cli(again.substr(std::string("rockdem ").size()) + " --quiet", &err), 0) << err;
   EXPECT_TRUE(fs::exists(out / "summary.json"));

@@ -42,6 +42,11 @@ bool written_by_rockdem(const fs::path& p) {
 }
 }  // namespace
 
+std::string start_again_command(const std::string& dir) {
+  return fmt::format("rockdem run {} --out {} --force", (fs::path(dir) / "config.toml").string(),
+                     dir);
+}
+
 void check_results_dir(const std::string& dir, bool force) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {
@@ -63,13 +68,14 @@ void check_results_dir(const std::string& dir, bool force) {
             dir, dir));
       // A run that failed or was killed before its first checkpoint (its
       // config.toml is a run's, not an envelope's).
-      const std::string config = (fs::path(dir) / "config.toml").string();
-      if (set_up == files && read_text_if_any(config).rfind(kRunConfigHeader, 0) == 0)
+      if (set_up == files &&
+          read_text_if_any((fs::path(dir) / "config.toml").string()).rfind(kRunConfigHeader, 0) ==
+              0)
         throw Error(fmt::format(
             "results directory '{}' holds a run that stopped before its first checkpoint (its "
-            "config.toml and packing.txt, no results): start it again with rockdem run {} --out "
-            "{} --force, or choose another --out",
-            dir, config, dir));
+            "config.toml and packing.txt, no results): start it again with {}, or choose another "
+            "--out",
+            dir, start_again_command(dir)));
       throw Error(fmt::format(
           "results directory '{}' already holds results; choose another --out or pass --force "
           "to replace them",

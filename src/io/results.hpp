@@ -18,6 +18,10 @@ namespace rockdem {
 // The first line of a run's config.toml (an envelope's says so of itself).
 inline constexpr const char* kRunConfigHeader = "# resolved configuration of this run\n";
 
+// The command that starts the run in dir again from its config.toml, for a
+// run that stopped before its first checkpoint.
+std::string start_again_command(const std::string& dir);
+
 // Creates dir; refuses it when it is no directory, is not writable, or
 // already holds files and force is not set (a run that stopped before its
 // first checkpoint, its config.toml and packing.txt alone, is said so). Removes nothing: a run
