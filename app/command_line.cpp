@@ -30,17 +30,26 @@ std::string out_of_memory_message() {
       m.what, m.bytes / 1e9);
 }
 
+namespace {
+// What a std exception that reached the top says: its message, or for
+// std::bad_alloc the memory this process may take.
+std::string failure_of(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const std::bad_alloc&) {
+    return out_of_memory_message();
+  } catch (const std::exception& x) {
+    return x.what();
+  } catch (...) {
+  }
+  return "an unexpected failure (std::terminate)";
+}
+}  // namespace
+
 void end_uncaught_exceptions_as_errors() {
   std::set_terminate([] {
-    std::string what = "an unexpected failure (std::terminate)";
-    if (const std::exception_ptr e = std::current_exception()) try {
-        std::rethrow_exception(e);
-      } catch (const std::bad_alloc&) {
-        what = out_of_memory_message();
-      } catch (const std::exception& x) {
-        what = x.what();
-      } catch (...) {
-      }
+    const std::exception_ptr e = std::current_exception();
+    const std::string what = e ? failure_of(e) : "an unexpected failure (std::terminate)";
     std::fprintf(stderr, "rockdem: error: %s\n", what.c_str());
     std::fflush(stderr);
     std::_Exit(kErrorExit);  // no destructors: other threads may be mid-loop
@@ -85,11 +94,8 @@ int run_command_line(int argc, const char* const* argv) {
     fmt::print(stderr, "rockdem: error: {}\n", e.what());
     std::fflush(stderr);
     return kErrorExit;
-  } catch (const std::bad_alloc&) {  // a specimen too large for the memory
-    fmt::print(stderr, "rockdem: error: {}\n", out_of_memory_message());
-    return kErrorExit;
-  } catch (const std::exception& e) {  // e.g. a file system error: said, not an abort
-    fmt::print(stderr, "rockdem: error: {}\n", e.what());
+  } catch (const std::exception&) {  // out of memory, a file system error: said, not an abort
+    fmt::print(stderr, "rockdem: error: {}\n", failure_of(std::current_exception()));
     return kErrorExit;
   }
   std::fflush(stdout);
