@@ -24,9 +24,10 @@ std::string start_again_command(const std::string& dir);
 
 // Creates dir; refuses it when it is no directory, is not writable, or
 // already holds files and force is not set (a run that stopped before its
-// first checkpoint, its config.toml and packing.txt alone, is said so). Removes nothing: a run
-// checks its directory before it starts and removes the earlier results only once its test starts
-// (remove_earlier_results), so that a run refused before (a bad packing, an impossible specimen)
+// first checkpoint, its config.toml and packing.txt alone, is said so).
+// Removes nothing: a run checks its directory before it starts and removes
+// the earlier results only once its test starts (remove_earlier_results),
+// so that a run refused before (a bad packing, an impossible specimen)
 // leaves them as they were.
 void check_results_dir(const std::string& dir, bool force);
 
