@@ -27,6 +27,7 @@
 #include "io/checkpoint_file.hpp"
 #include "io/job_config.hpp"
 #include "io/json.hpp"
+#include "io/memory_limit.hpp"
 #include "io/packing_cache.hpp"
 #include "io/packing_file.hpp"
 #include "io/results.hpp"
@@ -315,14 +316,15 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   std::unique_ptr<VtkSeries> vtk;
   double next_frame = 0.0;
   auto save_state = [&](const LabRun& run) {
-    ArchiveWriter w;
-    run.save(w);
-    w.put(next_frame);
-    w.put(static_cast<bool>(vtk));
-    if (vtk) vtk->save(w);
-    w.put(cfg.resolved_entries());  // what resuming checks the config against
-    w.put(one_of_tests);
-    write_checkpoint(in(out, kCheckpointName), job.job.test, w.bytes(),
+    const auto archive = [&](ArchiveWriter& w) {
+      run.save(w);
+      w.put(next_frame);
+      w.put(static_cast<bool>(vtk));
+      if (vtk) vtk->save(w);
+      w.put(cfg.resolved_entries());  // what resuming checks the config against
+      w.put(one_of_tests);
+    };
+    write_checkpoint(in(out, kCheckpointName), job.job.test, archive,
                      in(out, kPreviousCheckpointName));
   };
   auto save_checkpoint = [&](const LabRun& run) {
@@ -508,9 +510,11 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   const std::string inside = r.interior_coordination > 0.0
                                  ? fmt::format(", {:.2f} inside", r.interior_coordination)
                                  : std::string();
-  fmt::print("{} test on {} spheres (gamma_int {:.3f}, N {:.2f}{}), {} steps in {}\n", job.job.test,
-             r.particles, r.gamma, r.coordination, inside, r.result.steps,
-             ProgressLine::duration(r.result.wall_seconds));
+  fmt::print(
+      "{} test on {} spheres (gamma_int {:.3f}, N {:.2f}{}), {} steps in {}, {:.0f} MB of "
+      "memory at most\n",
+      job.job.test, r.particles, r.gamma, r.coordination, inside, r.result.steps,
+      ProgressLine::duration(r.result.wall_seconds), peak_resident_bytes() / 1e6);
   fmt::print("  {} {:.2f} MPa at {:.4f} % strain\n", tension ? "tensile strength" : "peak deviator",
              an.peak_stress / 1e6, 100 * an.peak_strain);
   if (!an.peak_passed)

@@ -110,6 +110,22 @@ TEST(Checkpoint, ResumedTensionIsBitIdenticalToTheUninterruptedRun) {
   expect_identical(whole, run(job, whole.result.series.size() / 2));
 }
 
+TEST(Checkpoint, ALabRunHoldsItsCracksOnceWithTheirCountsInTheSimulation) {
+  // The simulation kept every crack besides the run's result, which holds
+  // each again with its axial strain: at the end of a UCS three in four
+  // bonds have broken, and the checkpoint wrote both lists.
+  const LabJob job = job_for("tension");
+  const Packing& p = test::small_packing(600);
+  Specimen s = make_specimen(p, job.material, job.engine, job.bonding);
+  std::unique_ptr<LabTest> test = make_lab_test(job, p.shape);
+  LabRun run(*test, *s.sim, job.lab);
+  run.run();
+  ASSERT_GT(run.result().cracks.size(), 10u);
+  EXPECT_TRUE(s.sim->cracks().empty());
+  EXPECT_EQ(s.sim->crack_count(), run.result().cracks.size());
+  EXPECT_EQ(s.sim->tensile_cracks() + s.sim->shear_cracks(), run.result().cracks.size());
+}
+
 TEST(Checkpoint, ResumedTriaxialKeepsTheServoStateExactly) {
   LabJob job = job_for("triaxial");
   job.lab.max_strain = 0.002;  // enough for the servo to work, short for the suite
@@ -177,6 +193,53 @@ TEST(Checkpoint, DamagedOrForeignFilesAreRefused) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("format 2"), std::string::npos) << e.what();
   }
+}
+
+TEST(Checkpoint, AStateWrittenAsItIsMadeIsTheFileOfItsBytesMadeBefore) {
+  // The run's state goes to the file as it is archived, never held whole
+  // (it is the run's whole model); the file is the one the bytes made first
+  // would give, and reads back as them.
+  std::vector<double> big(20000);  // 160 KB: handed to the file straight from the vector
+  for (std::size_t k = 0; k < big.size(); ++k) big[k] = 0.5 * static_cast<double>(k);
+  const auto state = [&](ArchiveWriter& w) {
+    w.put(std::uint32_t{7});
+    w.put(big);
+    w.put(std::string("after the vector"));
+    w.put(3.25);  // the last values, handed on by flush()
+  };
+  ArchiveWriter held;
+  state(held);
+  ArchiveWriter size = ArchiveWriter::counting();
+  state(size);
+  EXPECT_EQ(size.size(), held.bytes().size());
+  EXPECT_TRUE(size.bytes().empty());
+
+  const fs::path dir = fs::temp_directory_path() / "rockdem_streamed_checkpoint";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string streamed = (dir / "streamed.bin").string(), made = (dir / "made.bin").string();
+  write_checkpoint(streamed, "ucs", state);
+  write_checkpoint(made, "ucs", held.bytes());
+  EXPECT_EQ(slurp_file(streamed), slurp_file(made));
+  std::string test;
+  EXPECT_EQ(read_checkpoint(streamed, test), held.bytes());
+  EXPECT_EQ(test, "ucs");
+
+  // A state that fails while it is written leaves no file, and no .tmp.
+  // (Called once to measure, then to write: the second call fails, once
+  // the vector is in the file.)
+  const std::string failed = (dir / "failed.bin").string();
+  int calls = 0;
+  EXPECT_THROW(write_checkpoint(failed, "ucs",
+                                [&](ArchiveWriter& w) {
+                                  state(w);
+                                  if (++calls == 2) throw Error("the disk is full");
+                                }),
+               Error);
+  EXPECT_EQ(calls, 2);
+  EXPECT_FALSE(fs::exists(failed));
+  EXPECT_FALSE(fs::exists(failed + ".tmp"));
+  fs::remove_all(dir);
 }
 
 TEST(Checkpoint, WritingKeepsThePreviousCheckpoint) {

@@ -24,6 +24,7 @@
 #include "core/parallel.hpp"
 #include "io/config.hpp"
 #include "io/job_config.hpp"
+#include "io/packing_cache.hpp"
 #include "io/packing_file.hpp"
 #include "io/results.hpp"
 
@@ -770,7 +771,7 @@ TEST(Cli, ASpecimenLargerThanTheProcessMayTakeIsRefusedBeforeItIsMade) {
   EXPECT_EQ(std::system(cmd.c_str()), 2 << 8);
   EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(10));  // no packing
   const std::string err = read_text_if_any(log);
-  EXPECT_NE(err.find("400000 spheres need about 0.8 GB (some 2000 bytes each) and this process "
+  EXPECT_NE(err.find("400000 spheres need about 1.2 GB (some 3000 bytes each) and this process "
                      "may use (ulimit -v) 0.3 GB of memory"),
             std::string::npos)
       << err;
@@ -805,6 +806,32 @@ TEST(CliDeathTest, AnExceptionLeavingAParallelLoopEndsAsAFailedCommandThatSaysWh
               "rockdem: error: a disk full");
 }
 
+TEST(Cli, ARunsPeakOfMemoryGrowsWithItsSpheresByNoMoreThanTheEstimate) {
+  // The memory check's estimate per sphere against what runs take. At the
+  // end of a run its checkpoint's state (the whole model) was held up to
+  // four times over, and the cracks twice: 3.7 KB a sphere here (8 KB in a
+  // UCS) where the check counted 2 000 B, and a specimen it let through ran
+  // out of memory at the very end. Each run says its peak in summary.json.
+  const auto peak_of = [](std::size_t spheres) {
+    const std::string name = fmt::format("peak_memory_{}", spheres);
+    const std::string cfg = write_config(
+        name + ".toml", fmt::format("[specimen]\ncount = {}\nwidth = 0.0155\nheight = 0.031\n"
+                                    "[test]\ntype = \"tension\"\n[output]\nplots = false\n",
+                                    spheres));
+    const std::string out = temp_dir(name);
+    EXPECT_EQ(run_cli("run " + cfg + " --quiet --force --threads 1 --out " + out), 0);
+    const std::string summary = read_text_if_any((fs::path(out) / "summary.json").string());
+    const std::string key = "\"process_peak_memory_bytes\": ";
+    const auto at = summary.find(key);
+    EXPECT_NE(at, std::string::npos) << summary;
+    return at == std::string::npos ? 0.0 : std::strtod(summary.c_str() + at + key.size(), nullptr);
+  };
+  const double small = peak_of(1000), large = peak_of(4000);
+  EXPECT_GT(small, 1e6);  // a resident peak, in bytes
+  EXPECT_GT(large, small);
+  EXPECT_LT((large - small) / 3000.0, kRunBytesPerSphere);
+}
+
 TEST(Cli, APackingFileLargerThanTheProcessMayTakeIsRefusedBeforeItIsBonded) {
   // Only a generated specimen was measured against the memory: a packing
   // file of as many spheres went on to bonding, past the limit.
@@ -824,7 +851,7 @@ TEST(Cli, APackingFileLargerThanTheProcessMayTakeIsRefusedBeforeItIsBonded) {
                           temp_dir("oom_file_out") + " >/dev/null 2>" + log;
   EXPECT_EQ(std::system(cmd.c_str()), 2 << 8);
   const std::string err = read_text_if_any(log);
-  EXPECT_NE(err.find("201600 spheres need about 0.4 GB (some 2000 bytes each) and this process "
+  EXPECT_NE(err.find("201600 spheres need about 0.6 GB (some 3000 bytes each) and this process "
                      "may use (ulimit -v) 0.3 GB of memory: use a packing file of fewer spheres "
                      "(specimen.packing)"),
             std::string::npos)

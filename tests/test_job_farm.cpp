@@ -105,8 +105,8 @@ int shell(const std::string& cmd, std::string* output = nullptr) {
 }
 
 // A results directory as text, file by file, without what may differ from
-// one run to the next: wall times (and the per-stage times), and the
-// directory's own path.
+// one run to the next: wall times (and the per-stage times), the process's
+// peak of memory, and the directory's own path.
 std::map<std::string, std::string> contents(const std::string& dir) {
   std::map<std::string, std::string> files;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
@@ -138,7 +138,8 @@ std::map<std::string, std::string> contents(const std::string& dir) {
           cells[static_cast<std::size_t>(wall_column)] = "-";
         line.clear();
         for (const auto& c : cells) line += c + ",";
-      } else if (line.find("wall") != std::string::npos) {
+      } else if (line.find("wall") != std::string::npos ||
+                 line.find("\"process_peak_memory_bytes\"") != std::string::npos) {
         continue;
       }
       text += line + "\n";

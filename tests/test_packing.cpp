@@ -336,14 +336,14 @@ TEST(Packing, ASpecimenTooLargeForTheMachineIsRefusedBeforeAllocating) {
     ADD_FAILURE() << "10^8 spheres in 24 GB accepted";
   } catch (const Error& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("200.0 GB"), std::string::npos) << m;  // what it needs
+    EXPECT_NE(m.find("300.0 GB"), std::string::npos) << m;  // what it needs
     EXPECT_NE(m.find("24.0 GB"), std::string::npos) << m;   // what there is
   }
   // And through obtain_packing, on this machine, at once (if it is smaller
-  // than the 200 GB such a specimen needs).
+  // than the 300 GB such a specimen needs).
   const double memory =
       static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
-  if (memory < 150e9) {
+  if (memory < 240e9) {
     SpecimenConfig s;
     s.packing.count = 100000000;
     EXPECT_THROW(obtain_packing(s, {}), Error);

@@ -4,10 +4,14 @@
 // stopped with.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "core/error.hpp"
@@ -16,27 +20,47 @@ namespace rockdem {
 
 class ArchiveWriter {
  public:
+  // An archive held in bytes().
+  ArchiveWriter() = default;
+  // An archive handed to `sink` as it is made, in pieces (a vector's bytes
+  // straight from the vector, small values gathered first), and held by no
+  // one: a checkpoint goes to its file so. flush() hands the last values.
+  explicit ArchiveWriter(std::function<void(std::string_view)> sink) : sink_(std::move(sink)) {}
+  // An archive of which only size() is kept: what it would take.
+  static ArchiveWriter counting() {
+    ArchiveWriter w;
+    w.count_only_ = true;
+    return w;
+  }
+  std::size_t size() const { return size_; }  // bytes put so far
+  void flush() {
+    if (!sink_) return;
+    if (!bytes_.empty()) sink_(bytes_);
+    bytes_.clear();
+  }
+
   template <class T>
   void put(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
-    const char* p = reinterpret_cast<const char*>(&v);
-    bytes_.append(p, sizeof(T));
+    append(reinterpret_cast<const char*>(&v), sizeof(T));
   }
   template <class T>
   void put(const std::vector<T>& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     put(static_cast<std::uint64_t>(v.size()));
-    bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   void put(const std::string& s) {
     put(static_cast<std::uint64_t>(s.size()));
-    bytes_.append(s);
+    append(s.data(), s.size());
   }
   void put(const std::vector<std::string>& v) {
     put(static_cast<std::uint64_t>(v.size()));
     for (const std::string& s : v) put(s);
   }
   void put(const std::vector<bool>&) = delete;  // not contiguous
+  // Bytes as they are, without their length: an archive made elsewhere.
+  void put_bytes(std::string_view bytes) { append(bytes.data(), bytes.size()); }
   // field(): put() under the name ArchiveReader gives get(), so that one
   // list of fields can serve both directions.
   template <class T>
@@ -46,7 +70,23 @@ class ArchiveWriter {
   const std::string& bytes() const { return bytes_; }
 
  private:
+  void append(const char* p, std::size_t n) {
+    size_ += n;
+    if (count_only_) return;
+    if (sink_ && n >= kGathered) {
+      flush();
+      sink_(std::string_view(p, n));
+      return;
+    }
+    bytes_.append(p, n);
+    if (sink_ && bytes_.size() >= kGathered) flush();
+  }
+
+  static constexpr std::size_t kGathered = 1 << 16;  // a sink's pieces, at least
+  std::function<void(std::string_view)> sink_;
   std::string bytes_;
+  std::size_t size_ = 0;
+  bool count_only_ = false;
 };
 
 class ArchiveReader {

@@ -69,10 +69,16 @@ class Simulation {
   std::uint64_t step_count() const { return step_; }
   double time() const { return time_; }
 
-  // Every bond broken so far, in the order they broke.
+  // Every bond broken since the last forget_cracks(), in the order they
+  // broke: all of them for an owner that never forgets.
   const std::vector<CrackEvent>& cracks() const { return cracks_; }
+  // An owner that keeps the cracks itself (a lab run, with each one's axial
+  // strain) lets them go here, so that they are not held twice: at the end
+  // of a UCS three in four bonds have broken. The counts stay.
+  void forget_cracks() { cracks_.clear(); }
   std::size_t tensile_cracks() const { return tensile_cracks_; }
   std::size_t shear_cracks() const { return shear_cracks_; }
+  std::size_t crack_count() const { return tensile_cracks_ + shear_cracks_; }
   std::size_t initial_bonds() const { return initial_bonds_; }
 
   // The unbalanced-force ratio (engine/energy.hpp) after the last step. The

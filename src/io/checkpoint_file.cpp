@@ -1,10 +1,11 @@
 #include "io/checkpoint_file.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <ostream>
 #include <string_view>
 
 #include <fmt/format.h>
@@ -22,33 +23,58 @@ constexpr const char* kMagic = "ROCKDEM-CHECKPOINT";
 // law before it would not continue the same run) and a checksum; 4: the end
 // of a finished run (its checkpoint is written before its results); 5: the
 // adaptive loading rate's state; 6: the gauge's axial strain in each record;
-// 7: the triaxial test's gauge.
-constexpr std::uint32_t kVersion = 7;
+// 7: the triaxial test's gauge; 8: a lab run's cracks held once (by its
+// result, not also by the simulation).
+constexpr std::uint32_t kVersion = 8;
 
 }  // namespace
 
-void write_checkpoint(const std::string& path, const std::string& test, const std::string& state,
+void write_checkpoint(const std::string& path, const std::string& test,
+                      const std::function<void(ArchiveWriter&)>& state,
                       const std::string& previous) {
-  ArchiveWriter a;
-  a.put(std::string(kMagic));
-  a.put(kVersion);
-  a.put(std::string(ROCKDEM_VERSION));
-  a.put(test);
-  a.put(state);
-  std::string bytes = a.bytes();
-  const std::uint64_t sum = fnv1a(bytes);
-  bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
+  ArchiveWriter size = ArchiveWriter::counting();
+  state(size);
+  // The layout of an archive of magic, version, maker, test and the state
+  // as a string, then the checksum of all of it.
+  ArchiveWriter head;
+  head.put(std::string(kMagic));
+  head.put(kVersion);
+  head.put(std::string(ROCKDEM_VERSION));
+  head.put(test);
+  head.put(static_cast<std::uint64_t>(size.size()));  // ArchiveWriter::put(string)'s length
   if (!previous.empty() && std::filesystem::exists(path))
     std::filesystem::rename(path, previous);  // the last good one stays until this one is on disk
-  write_file_atomically(path, bytes);
+  write_file_atomically(path, [&](std::ostream& file) {
+    std::uint64_t sum = fnv1a({});  // of nothing yet
+    const auto out = [&](std::string_view piece) {
+      sum = fnv1a(piece, sum);
+      file.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+    };
+    out(head.bytes());
+    ArchiveWriter body(out);
+    state(body);
+    body.flush();
+    if (body.size() != size.size())  // the length in the head would not be the state's
+      throw Error(fmt::format("the state of '{}' changed while it was written", path));
+    file.write(reinterpret_cast<const char*>(&sum), sizeof sum);
+  });
+}
+
+void write_checkpoint(const std::string& path, const std::string& test, const std::string& state,
+                      const std::string& previous) {
+  write_checkpoint(
+      path, test, [&](ArchiveWriter& w) { w.put_bytes(state); }, previous);
 }
 
 std::string read_checkpoint(const std::string& path, std::string& test) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw Error(fmt::format("cannot open checkpoint '{}': {}", path, std::strerror(errno)));
-  std::stringstream s;
-  s << in.rdbuf();
-  const std::string bytes = s.str();
+  // Read in one piece of the file's size: through a stringstream the bytes
+  // would be held twice more while the state is taken out of them.
+  std::string bytes(static_cast<std::size_t>(std::max<std::streamoff>(in.tellg(), 0)), '\0');
+  in.seekg(0);
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!in) throw Error(fmt::format("cannot read checkpoint '{}': {}", path, std::strerror(errno)));
   try {
     ArchiveReader a(bytes);
     if (a.get<std::string>() != kMagic) throw Error("");

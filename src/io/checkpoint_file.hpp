@@ -5,14 +5,25 @@
 // the run.
 #pragma once
 
+#include <functional>
 #include <string>
+
+#include "core/serialize.hpp"
 
 namespace rockdem {
 
 inline constexpr const char* kCheckpointName = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointName = "checkpoint.prev.bin";
 
-// Writes path; an existing file at path is first moved to previous.
+// Writes path; an existing file at path is first moved to previous. The
+// state is what `state` puts in the archive it is given, called twice (to
+// measure it, then to write it straight to the file): a run's state is its
+// whole model, and held in memory on top of it, it would set the run's
+// peak of memory. read_checkpoint() returns those bytes.
+void write_checkpoint(const std::string& path, const std::string& test,
+                      const std::function<void(ArchiveWriter&)>& state,
+                      const std::string& previous = "");
+// The same with the state's bytes made before.
 void write_checkpoint(const std::string& path, const std::string& test, const std::string& state,
                       const std::string& previous = "");
 

@@ -57,6 +57,11 @@ double smallest_limit_up(const fs::path& mount, const std::string& group, const 
 
 }  // namespace
 
+double peak_resident_bytes() {
+  rusage u{};
+  return ::getrusage(RUSAGE_SELF, &u) == 0 ? 1024.0 * static_cast<double>(u.ru_maxrss) : 0.0;
+}
+
 double cgroup_memory_limit_bytes(std::string_view proc_self_cgroup, const fs::path& cgroup_root) {
   double smallest = 0.0;
   std::istringstream lines{std::string(proc_self_cgroup)};

@@ -19,6 +19,10 @@ struct MemoryLimit {
 // The smallest of the machine's memory, ulimit -v and the cgroup limit.
 MemoryLimit memory_limit();
 
+// The most memory this process has held so far (its resident peak), in
+// bytes: what a run of its size needs.
+double peak_resident_bytes();
+
 // The smallest memory limit on the path of the process's memory cgroup,
 // from the cgroup's own directory up to the hierarchy's root, in bytes (0:
 // none). `proc_self_cgroup` is the text of /proc/self/cgroup; `cgroup_root`

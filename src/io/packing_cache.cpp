@@ -35,21 +35,15 @@ std::string packing_cache_name(const PackingOptions& o) {
                      o.floater_contacts);
 }
 
-namespace {
-// Bytes a run holds per sphere at most, packing generation included (the
-// process peak of bench/RESULTS.md at 10^4 spheres, the largest per sphere).
-constexpr double kBytesPerSphere = 2000.0;
-}  // namespace
-
 void check_memory_for(std::size_t spheres, double available_bytes, std::string_view remedy) {
   MemoryLimit limit{available_bytes, "this machine has"};
   if (available_bytes <= 0.0) limit = memory_limit();
-  const double need = kBytesPerSphere * static_cast<double>(spheres);
+  const double need = kRunBytesPerSphere * static_cast<double>(spheres);
   if (limit.bytes > 0.0 && need > 0.8 * limit.bytes)
-    throw Error(
-        fmt::format("{} spheres need about {:.1f} GB (some {:.0f} bytes each) and {} {:.1f} GB "
-                    "of memory: {} or a larger machine",
-                    spheres, need / 1e9, kBytesPerSphere, limit.what, limit.bytes / 1e9, remedy));
+    throw Error(fmt::format(
+        "{} spheres need about {:.1f} GB (some {:.0f} bytes each) and {} {:.1f} GB "
+        "of memory: {} or a larger machine",
+        spheres, need / 1e9, kRunBytesPerSphere, limit.what, limit.bytes / 1e9, remedy));
 }
 
 namespace {

@@ -18,6 +18,13 @@ std::string packing_cache_dir();
 // The file name a generated packing is cached under.
 std::string packing_cache_name(const PackingOptions& o);
 
+// The most memory a run holds per sphere, its packing's generation
+// included: a granite UCS run to its end takes 2.5-2.9 KB a sphere from
+// 10 000 to 40 000 spheres, the process itself included, and grows by
+// 2.1 KB a sphere up to 20 000 and 3.1 KB from 20 000 to 40 000
+// (docs/cluster.md, "Memory").
+inline constexpr double kRunBytesPerSphere = 3000.0;
+
 // Refuses, before anything is allocated, a specimen of `spheres` that would
 // not fit in memory (available_bytes; when 0, memory_limit(): the machine's,
 // ulimit -v's or the cgroup's, whichever is least), naming both and the

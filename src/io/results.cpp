@@ -10,7 +10,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
+#include <ostream>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -21,6 +23,7 @@
 #include "io/checkpoint_file.hpp"
 #include "io/job_config.hpp"
 #include "io/json.hpp"
+#include "io/memory_limit.hpp"
 
 namespace rockdem {
 
@@ -174,6 +177,13 @@ std::map<std::string, double> key_values_in(const std::string& text) {
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {
+  write_file_atomically(path, [&](std::ostream& f) {
+    f.write(text.data(), static_cast<std::streamsize>(text.size()));
+  });
+}
+
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& write) {
   const std::string tmp = path + ".tmp";
   // A failed write leaves neither a partial file nor its .tmp behind, and
   // says why (a full disk, a size limit, permissions).
@@ -187,7 +197,14 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   {
     std::ofstream f(tmp, std::ios::binary);
     if (!f) fail("cannot write");
-    f.write(text.data(), static_cast<std::streamsize>(text.size()));
+    try {
+      write(f);
+    } catch (...) {
+      f.close();
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw;
+    }
     f.flush();
     if (!f) fail("error while writing");
     f.close();
@@ -202,26 +219,48 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   }
 }
 
+namespace {
+
+// A CSV file of a header and a row per item, written atomically in pieces
+// of some 64 KB: the cracks of a large specimen make megabytes of text,
+// which would otherwise be held whole beside the run.
+template <class Items, class Row>
+void write_csv(const std::string& path, std::string_view header, const Items& items, Row row) {
+  write_file_atomically(path, [&](std::ostream& f) {
+    std::string text(header);
+    const auto write = [&] { f.write(text.data(), static_cast<std::streamsize>(text.size())); };
+    for (const auto& item : items) {
+      row(std::back_inserter(text), item);
+      if (text.size() >= (1u << 16)) {
+        write();
+        text.clear();
+      }
+    }
+    write();
+  });
+}
+
+}  // namespace
+
 void write_series_csv(const std::string& path, const std::vector<Measurement>& series) {
-  std::string out = fmt::format("{}\n", fmt::join(kSeriesColumns, ","));
-  for (const Measurement& m : series)
-    out += fmt::format(
-        "{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.6g},{:.6g},{:.6g},{:.9g}\n", m.step,
-        m.time, m.axial_strain, m.lateral_strain, m.volumetric_strain, m.axial_stress,
+  const std::string header = fmt::format("{}\n", fmt::join(kSeriesColumns, ","));
+  write_csv(path, header, series, [](auto out, const Measurement& m) {
+    fmt::format_to(
+        out, "{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.6g},{:.6g},{:.6g},{:.9g}\n",
+        m.step, m.time, m.axial_strain, m.lateral_strain, m.volumetric_strain, m.axial_stress,
         m.lateral_stress, m.tensile_cracks, m.shear_cracks, m.kinetic_energy, m.unbalanced,
         m.rate_factor, m.gauge_axial_strain);
-  write_file_atomically(path, out);
+  });
 }
 
 void write_cracks_csv(const std::string& path, const std::vector<CrackRecord>& cracks) {
-  std::string out = "step,axial_strain,x,y,z,nx,ny,nz,type,radius\n";
-  for (const CrackRecord& c : cracks) {
-    const CrackEvent& e = c.event;
-    out += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.6f},{:.6f},{:.6f},{},{:.9g}\n", e.step,
-                       c.axial_strain, e.position.x, e.position.y, e.position.z, e.normal.x,
-                       e.normal.y, e.normal.z, crack_type_name(e.type), e.radius);
-  }
-  write_file_atomically(path, out);
+  write_csv(path, "step,axial_strain,x,y,z,nx,ny,nz,type,radius\n", cracks,
+            [](auto out, const CrackRecord& c) {
+              const CrackEvent& e = c.event;
+              fmt::format_to(out, "{},{:.9g},{:.9g},{:.9g},{:.9g},{:.6f},{:.6f},{:.6f},{},{:.9g}\n",
+                             e.step, c.axial_strain, e.position.x, e.position.y, e.position.z,
+                             e.normal.x, e.normal.y, e.normal.z, crack_type_name(e.type), e.radius);
+            });
 }
 
 namespace {
@@ -349,6 +388,8 @@ void write_summary_json(const std::string& path, const std::string& test, const 
   const RateFactorRange factors = rate_factor_range(r.series);
   write_range(w, "rate_factor_range", factors.slowest, factors.fastest);
   w.field("wall_seconds", r.wall_seconds).field("threads", threads);
+  // Of the process (with envelope's tests run at once, of all of them).
+  w.field("process_peak_memory_bytes", peak_resident_bytes());
   w.field("stop_reason", r.stop_reason);
   w.field("neighbor_rebuilds", r.neighbor_rebuilds);
   w.field("steps_with_fewer_threads", r.steps_with_fewer_threads);

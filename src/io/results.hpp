@@ -3,6 +3,8 @@
 #pragma once
 
 #include <array>
+#include <functional>
+#include <iosfwd>
 #include <limits>
 #include <map>
 #include <string>
@@ -119,6 +121,11 @@ void write_envelope_fit_json(const std::string& path, const EnvelopeFits& fits);
 // Writes text to path via a temporary file and a rename, so that a crash
 // never leaves a half-written file under the final name.
 void write_file_atomically(const std::string& path, const std::string& text);
+// The same with the file's bytes written to the stream by `write`: a large
+// file (a checkpoint, the run's whole model) goes out as it is made instead
+// of being held whole first.
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& write);
 // A whole text file; empty when it cannot be read (a run not made yet).
 std::string read_text_if_any(const std::string& path);
 // Whether the run in results directory dir ran the config `resolved` (its

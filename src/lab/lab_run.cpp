@@ -49,7 +49,7 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
     res_.time_step = sim_.time_step();
     res_.strain_rate = test_.strain_rate();
     set_rate(rate_.factor());
-    cracks_seen_ = cracks_at_record_ = sim_.cracks().size();
+    cracks_at_record_ = sim_.crack_count();
     first_step_ = sim_.step_count();
     started_ = true;
   }
@@ -80,11 +80,12 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
     test_.control(sim_);
     const std::uint64_t done = sim_.step_count() - first_step_;
 
-    // Cracks of this step, stamped with the current axial strain.
-    if (sim_.cracks().size() > cracks_seen_) {
+    // Cracks of this step, stamped with the current axial strain; the
+    // result holds them from here on.
+    if (!sim_.cracks().empty()) {
       const double eps = test_.loading() ? test_.axial_strain(sim_) : 0.0;
-      for (; cracks_seen_ < sim_.cracks().size(); ++cracks_seen_)
-        res_.cracks.push_back({sim_.cracks()[cracks_seen_], eps});
+      for (const CrackEvent& c : sim_.cracks()) res_.cracks.push_back({c, eps});
+      sim_.forget_cracks();
     }
     if (!test_.loading()) {
       if (done >= o_.max_steps) {
@@ -107,9 +108,8 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
     const Measurement& m = res_.series.back();
     // The loading rate for the next interval, from the bonds that broke in
     // this one.
-    set_rate(
-        rate_.update(sim_.cracks().size() - cracks_at_record_, m.axial_strain - strain_before));
-    cracks_at_record_ = sim_.cracks().size();
+    set_rate(rate_.update(sim_.crack_count() - cracks_at_record_, m.axial_strain - strain_before));
+    cracks_at_record_ = sim_.crack_count();
     const double q = m.axial_stress - m.lateral_stress;
     if (peak_.update(m.axial_strain, q, 20.0 * o_.record_strain))
       res_.stop_reason = "stress fell below the set fraction of the peak";
@@ -131,7 +131,7 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
       p.axial_strain = m.axial_strain;
       p.stress = q;
       p.peak = peak_.peak();
-      p.cracks = sim_.cracks().size();
+      p.cracks = sim_.crack_count();
       // The strain limit bounds the end: the rest of it at the slowest rate
       // the loading can take.
       const double slowest = o_.loading_rate.adaptive ? o_.loading_rate.slowest : 1.0;
@@ -215,7 +215,6 @@ void LabRun::save(ArchiveWriter& a) const {
   a.put(first_step_);
   a.put(loading_steps_);
   a.put(summed_);
-  a.put(cracks_seen_);
   a.put(sum_axial_);
   a.put(sum_lateral_);
   a.put(res_.wall_seconds);
@@ -242,7 +241,6 @@ void LabRun::load(ArchiveReader& a) {
   a.get(first_step_);
   a.get(loading_steps_);
   a.get(summed_);
-  a.get(cracks_seen_);
   a.get(sum_axial_);
   a.get(sum_lateral_);
   a.get(wall_before_);

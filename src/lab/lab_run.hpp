@@ -114,7 +114,6 @@ class LabRun {
   // record_strain apart) and since the last one.
   std::uint64_t every_ = 1, since_record_ = 0, first_step_ = 0, loading_steps_ = 0, summed_ = 0;
   std::size_t cracks_at_record_ = 0;
-  std::size_t cracks_seen_ = 0;
   double sum_axial_ = 0.0, sum_lateral_ = 0.0;
   double wall_before_ = 0.0;  // wall seconds of the part run before a resume
   StageTimes times_before_{};
