@@ -285,6 +285,7 @@ int envelope(const EnvelopeArgs& a) {
   std::vector<bool> failed(confining.size(), false);
   FarmPlan plan;
   plan.concurrent = a.concurrent;
+  plan.spheres_per_job = packing.size();
   farm_backend().run(kEnvelopePointJob, inputs, plan, [&](std::size_t i, const FarmResult& res) {
     EnvelopePoint& p = r.points[to_run[i]];
     line.done();

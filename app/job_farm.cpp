@@ -12,6 +12,7 @@
 #include "core/parallel.hpp"
 #include "core/serialize.hpp"
 #include "io/checkpoint_file.hpp"
+#include "io/packing_cache.hpp"
 
 namespace rockdem::app {
 
@@ -25,9 +26,13 @@ class LocalFarm final : public FarmBackend {
            const FarmDone& done) override {
     if (inputs.empty()) return;
     const int cores = std::max(1, thread_count());
-    const int concurrent =
-        std::clamp(plan.concurrent > 0 ? std::min(plan.concurrent, cores) : cores, 1,
-                   static_cast<int>(inputs.size()));
+    int concurrent = std::clamp(plan.concurrent > 0 ? std::min(plan.concurrent, cores) : cores, 1,
+                                static_cast<int>(inputs.size()));
+    if (plan.spheres_per_job > 0) {  // each job holds its own specimen
+      const RunsInMemory fit = runs_that_fit_in_memory(plan.spheres_per_job, concurrent);
+      if (!fit.note.empty()) fmt::print(stderr, "rockdem: {}\n", fit.note);
+      concurrent = fit.runs;
+    }
     const int threads =
         plan.threads_per_job > 0 ? plan.threads_per_job : std::max(1, cores / concurrent);
     std::mutex m;

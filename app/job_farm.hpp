@@ -29,12 +29,14 @@ struct FarmResult {
 
 // How many jobs run at once in this process, and with how many threads each
 // (0: one job per core, the cores shared out; never more jobs than the
-// threads asked for in all, so that the cores are not oversubscribed).
+// threads asked for in all, so that the cores are not oversubscribed, nor
+// than the memory holds when the jobs' spheres are given).
 // Under MPI each rank runs one job at a time on the threads it has
 // (mpi/mpi_farm.cpp).
 struct FarmPlan {
   int concurrent = 0;
   int threads_per_job = 0;
+  std::size_t spheres_per_job = 0;  // the largest job's specimen; 0: not known
 };
 
 using FarmDone = std::function<void(std::size_t job, const FarmResult&)>;

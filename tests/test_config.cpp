@@ -832,6 +832,39 @@ TEST(Cli, ARunsPeakOfMemoryGrowsWithItsSpheresByNoMoreThanTheEstimate) {
   EXPECT_LT((large - small) / 3000.0, kRunBytesPerSphere);
 }
 
+TEST(Cli, AnEnvelopeRunsNoMoreTestsAtOnceThanTheMemoryHolds) {
+  // Each test at once holds its own specimen; only one test's was checked,
+  // so that two at once could run out of memory together.
+  const fs::path file = fs::path(temp_dir("memory_envelope")) / "grid.txt";
+  fs::create_directories(file.parent_path());
+  {
+    std::ofstream f(file);
+    for (int i = 0; i < 40; ++i)  // 40 000 spheres of 0.5 mm on a 1 mm grid
+      for (int j = 0; j < 40; ++j)
+        for (int k = 0; k < 25; ++k)
+          f << i * 1e-3 << ' ' << j * 1e-3 << ' ' << k * 1e-3 << " 5e-4\n";
+  }
+  const std::string cfg = write_config("memory_envelope.toml", kTinyTension);
+  const std::string out = temp_dir("memory_envelope_out"), log = temp_dir("memory_envelope.log");
+  // 0.12 GB a test of the 0.16 GB the limit leaves: one at a time.
+  const std::string cmd = "ulimit -v 200000 && " + std::string(ROCKDEM_BINARY) + " envelope " +
+                          cfg + " --confining 5,10 --concurrent 2 --threads 2 --set " +
+                          "specimen.packing=" + file.string() + " --set test.max_steps=20" +
+                          " --quiet --force --out " + out + " >/dev/null 2>" + log;
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << read_text_if_any(log);
+  EXPECT_NE(read_text_if_any(log).find(
+                "2 runs of 40000 spheres at once need about 0.2 GB and this process may use "
+                "(ulimit -v) 0.2 GB of memory: 1 at a time"),
+            std::string::npos)
+      << read_text_if_any(log);
+  // One at a time, each on both threads.
+  for (const char* point : {"sigma3_5MPa", "sigma3_10MPa"})
+    EXPECT_NE(
+        read_text_if_any((fs::path(out) / point / "summary.json").string()).find("\"threads\": 2,"),
+        std::string::npos)
+        << point;
+}
+
 TEST(Cli, APackingFileLargerThanTheProcessMayTakeIsRefusedBeforeItIsBonded) {
   // Only a generated specimen was measured against the memory: a packing
   // file of as many spheres went on to bonding, past the limit.

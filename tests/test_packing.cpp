@@ -350,6 +350,20 @@ TEST(Packing, ASpecimenTooLargeForTheMachineIsRefusedBeforeAllocating) {
   }
 }
 
+TEST(Packing, RunsAtOnceAreAsManyAsTheMemoryHolds) {
+  // An envelope ran a test per core at once, each with its own specimen,
+  // whatever the memory: each run was checked alone.
+  EXPECT_EQ(runs_that_fit_in_memory(10000, 2, 16e9).runs, 2);
+  EXPECT_TRUE(runs_that_fit_in_memory(10000, 2, 16e9).note.empty());
+  const RunsInMemory some = runs_that_fit_in_memory(1000000, 8, 16e9);  // 3 GB each
+  EXPECT_EQ(some.runs, 4);  // 12 GB of the 12.8 that may be taken
+  EXPECT_EQ(some.note,
+            "8 runs of 1000000 spheres at once need about 24.0 GB and this machine has 16.0 GB "
+            "of memory: 4 at a time");
+  // One that does not fit alone is still one (check_memory_for refuses it).
+  EXPECT_EQ(runs_that_fit_in_memory(10000000, 4, 16e9).runs, 1);
+}
+
 // A fake /sys/fs/cgroup: limit files where the test puts them.
 void write_limit(const fs::path& file, const std::string& value) {
   fs::create_directories(file.parent_path());

@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -35,15 +37,38 @@ std::string packing_cache_name(const PackingOptions& o) {
                      o.floater_contacts);
 }
 
+namespace {
+// What may be taken: 80 % of the limit, the rest for the process itself.
+constexpr double kUsableFraction = 0.8;
+
+MemoryLimit limit_of(double available_bytes) {
+  return available_bytes > 0.0 ? MemoryLimit{available_bytes, "this machine has"} : memory_limit();
+}
+}  // namespace
+
 void check_memory_for(std::size_t spheres, double available_bytes, std::string_view remedy) {
-  MemoryLimit limit{available_bytes, "this machine has"};
-  if (available_bytes <= 0.0) limit = memory_limit();
+  const MemoryLimit limit = limit_of(available_bytes);
   const double need = kRunBytesPerSphere * static_cast<double>(spheres);
-  if (limit.bytes > 0.0 && need > 0.8 * limit.bytes)
+  if (limit.bytes > 0.0 && need > kUsableFraction * limit.bytes)
     throw Error(fmt::format(
         "{} spheres need about {:.1f} GB (some {:.0f} bytes each) and {} {:.1f} GB "
         "of memory: {} or a larger machine",
         spheres, need / 1e9, kRunBytesPerSphere, limit.what, limit.bytes / 1e9, remedy));
+}
+
+RunsInMemory runs_that_fit_in_memory(std::size_t spheres, int wanted, double available_bytes) {
+  const MemoryLimit limit = limit_of(available_bytes);
+  const double one = kRunBytesPerSphere * static_cast<double>(spheres);
+  RunsInMemory r{std::max(wanted, 1), ""};
+  if (limit.bytes <= 0.0 || one <= 0.0) return r;
+  const double fit = std::max(1.0, std::floor(kUsableFraction * limit.bytes / one));
+  if (fit >= r.runs) return r;
+  r.runs = static_cast<int>(fit);
+  r.note = fmt::format(
+      "{} runs of {} spheres at once need about {:.1f} GB and {} {:.1f} GB of memory: {} at a "
+      "time",
+      wanted, spheres, wanted * one / 1e9, limit.what, limit.bytes / 1e9, r.runs);
+  return r;
 }
 
 namespace {

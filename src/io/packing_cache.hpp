@@ -32,6 +32,15 @@ inline constexpr double kRunBytesPerSphere = 3000.0;
 void check_memory_for(std::size_t spheres, double available_bytes = 0.0,
                       std::string_view remedy = "use fewer spheres (specimen.count)");
 
+// How many runs of `spheres` each fit in memory at once (available_bytes;
+// when 0, memory_limit()): `wanted`, or fewer and a note that says so, at
+// least one (a single run that does not fit is check_memory_for's to refuse).
+struct RunsInMemory {
+  int runs = 1;
+  std::string note;  // empty when all that were wanted fit
+};
+RunsInMemory runs_that_fit_in_memory(std::size_t spheres, int wanted, double available_bytes = 0.0);
+
 Packing obtain_packing(const SpecimenConfig& s, const PackingProgress& progress = {});
 
 }  // namespace rockdem
