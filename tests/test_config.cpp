@@ -806,6 +806,18 @@ TEST(CliDeathTest, AnExceptionLeavingAParallelLoopEndsAsAFailedCommandThatSaysWh
               "rockdem: error: a disk full");
 }
 
+// A packing file of nx x ny x nz spheres of 0.5 mm on a 1 mm grid, quick to
+// write at any size (a generated one of 10^5 spheres takes minutes).
+fs::path grid_packing(const std::string& name, int nx, int ny, int nz) {
+  const fs::path file = fs::path(temp_dir(name)) / "grid.txt";
+  fs::create_directories(file.parent_path());
+  std::ofstream f(file);
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j)
+      for (int k = 0; k < nz; ++k) f << i * 1e-3 << ' ' << j * 1e-3 << ' ' << k * 1e-3 << " 5e-4\n";
+  return file;
+}
+
 TEST(Cli, ARunsPeakOfMemoryGrowsWithItsSpheresByNoMoreThanTheEstimate) {
   // The memory check's estimate per sphere against what runs take. At the
   // end of a run its checkpoint's state (the whole model) was held up to
@@ -835,15 +847,7 @@ TEST(Cli, ARunsPeakOfMemoryGrowsWithItsSpheresByNoMoreThanTheEstimate) {
 TEST(Cli, AnEnvelopeRunsNoMoreTestsAtOnceThanTheMemoryHolds) {
   // Each test at once holds its own specimen; only one test's was checked,
   // so that two at once could run out of memory together.
-  const fs::path file = fs::path(temp_dir("memory_envelope")) / "grid.txt";
-  fs::create_directories(file.parent_path());
-  {
-    std::ofstream f(file);
-    for (int i = 0; i < 40; ++i)  // 40 000 spheres of 0.5 mm on a 1 mm grid
-      for (int j = 0; j < 40; ++j)
-        for (int k = 0; k < 25; ++k)
-          f << i * 1e-3 << ' ' << j * 1e-3 << ' ' << k * 1e-3 << " 5e-4\n";
-  }
+  const fs::path file = grid_packing("memory_envelope", 40, 40, 25);  // 40 000 spheres
   const std::string cfg = write_config("memory_envelope.toml", kTinyTension);
   const std::string out = temp_dir("memory_envelope_out"), log = temp_dir("memory_envelope.log");
   // 0.12 GB a test of the 0.16 GB the limit leaves: one at a time.
@@ -868,15 +872,7 @@ TEST(Cli, AnEnvelopeRunsNoMoreTestsAtOnceThanTheMemoryHolds) {
 TEST(Cli, APackingFileLargerThanTheProcessMayTakeIsRefusedBeforeItIsBonded) {
   // Only a generated specimen was measured against the memory: a packing
   // file of as many spheres went on to bonding, past the limit.
-  const fs::path file = fs::path(temp_dir("oom_file")) / "grid.txt";
-  fs::create_directories(file.parent_path());
-  {
-    std::ofstream f(file);
-    for (int i = 0; i < 60; ++i)  // 201 600 spheres of 0.5 mm on a 1 mm grid
-      for (int j = 0; j < 60; ++j)
-        for (int k = 0; k < 56; ++k)
-          f << i * 1e-3 << ' ' << j * 1e-3 << ' ' << k * 1e-3 << " 5e-4\n";
-  }
+  const fs::path file = grid_packing("oom_file", 60, 60, 56);  // 201 600 spheres
   const std::string cfg = write_config("oom_file.toml", kTinyTension);
   const std::string log = temp_dir("oom_file.log");
   const std::string cmd = "ulimit -v 300000 && " + std::string(ROCKDEM_BINARY) + " run " + cfg +
