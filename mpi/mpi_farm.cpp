@@ -106,7 +106,8 @@ void MpiFarm::run(const std::string& kind, const std::vector<std::string>& input
     MPI_Status st;
     if (busy > 0) MPI_Iprobe(MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &flag, &st);
     if (flag) {
-      ArchiveReader in(receive(st));
+      const std::string message = receive(st);
+      ArchiveReader in(message);
       --busy;
       const auto k = in.get<std::uint64_t>();
       app::FarmResult r;

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include <fmt/format.h>
@@ -224,6 +225,11 @@ TEST(Checkpoint, AStateWrittenAsItIsMadeIsTheFileOfItsBytesMadeBefore) {
   std::string test;
   EXPECT_EQ(read_checkpoint(streamed, test), held.bytes());
   EXPECT_EQ(test, "ucs");
+
+  // Read back, the state is not copied: the reader reads bytes it does not
+  // own, and a temporary is refused at compile time (it would not outlive it).
+  static_assert(!std::is_constructible_v<ArchiveReader, std::string>);
+  static_assert(std::is_constructible_v<ArchiveReader, const std::string&>);
 
   // A state that fails while it is written leaves no file, and no .tmp.
   // (Called once to measure, then to write: the second call fails, once

@@ -89,9 +89,12 @@ class ArchiveWriter {
   bool count_only_ = false;
 };
 
+// Reads bytes it does not own (a checkpoint's state is the run's whole
+// model: a copy would double a resumed run's memory); they must outlive it.
 class ArchiveReader {
  public:
-  explicit ArchiveReader(const std::string& bytes) : bytes_(bytes) {}
+  explicit ArchiveReader(std::string_view bytes) : bytes_(bytes) {}
+  explicit ArchiveReader(std::string&&) = delete;  // a temporary would not outlive it
 
   template <class T>
   void get(T& v) {
@@ -135,12 +138,13 @@ class ArchiveReader {
     return v;
   }
   bool done() const { return at_ == bytes_.size(); }
+  std::size_t position() const { return at_; }  // bytes read so far
 
  private:
   void need(std::size_t n) const {
-    if (at_ + n > bytes_.size()) throw Error("checkpoint is truncated or damaged");
+    if (n > bytes_.size() - at_) throw Error("checkpoint is truncated or damaged");
   }
-  std::string bytes_;
+  std::string_view bytes_;
   std::size_t at_ = 0;
 };
 

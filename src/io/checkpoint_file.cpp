@@ -69,8 +69,8 @@ void write_checkpoint(const std::string& path, const std::string& test, const st
 std::string read_checkpoint(const std::string& path, std::string& test) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw Error(fmt::format("cannot open checkpoint '{}': {}", path, std::strerror(errno)));
-  // Read in one piece of the file's size: through a stringstream the bytes
-  // would be held twice more while the state is taken out of them.
+  // Read in one piece of the file's size (through a stringstream the bytes
+  // were held twice more while the state was taken out of them).
   std::string bytes(static_cast<std::size_t>(std::max<std::streamoff>(in.tellg(), 0)), '\0');
   in.seekg(0);
   in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
@@ -97,7 +97,15 @@ std::string read_checkpoint(const std::string& path, std::string& test) {
                       "continue bit for bit",
                       path, made_by, ROCKDEM_VERSION));
     test = a.get<std::string>();
-    return a.get<std::string>();
+    // The state, moved to the front of the bytes read rather than copied
+    // out of them (the reader reads them in place; it is not used after).
+    const auto size = a.get<std::uint64_t>();
+    const std::size_t at = a.position();
+    if (at > bytes.size() - sizeof sum || size != bytes.size() - sizeof sum - at)
+      throw Error("");  // the state is all there is before the checksum
+    bytes.erase(0, at);
+    bytes.resize(size);
+    return bytes;
   } catch (const Error& e) {
     if (std::string(e.what()).empty() ||
         std::string(e.what()).find("truncated") != std::string::npos)
