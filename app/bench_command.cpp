@@ -1,7 +1,5 @@
 // `rockdem bench`: the fixed speed workload (lab/bench_workload.hpp) with 1
 // and 2 threads in turn, medians over repeats, stage fractions and memory.
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <sstream>
 #include <string>
@@ -12,6 +10,7 @@
 #include "app/commands.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "io/memory_limit.hpp"
 #include "io/packing_cache.hpp"
 #include "lab/bench_workload.hpp"
 
@@ -31,12 +30,6 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double peak_rss_bytes() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) * 1024.0;
 }
 
 int bench(const BenchArgs& a) {
@@ -112,8 +105,8 @@ int bench(const BenchArgs& a) {
         *std::min_element(ratios.begin(), ratios.end()),
         *std::max_element(ratios.begin(), ratios.end()));
   }
-  fmt::print("  peak memory {:.0f} B per particle ({:.1f} MB)\n", peak_rss_bytes() / packing.size(),
-             peak_rss_bytes() / 1e6);
+  fmt::print("  peak memory {:.0f} B per particle ({:.1f} MB)\n",
+             peak_resident_bytes() / packing.size(), peak_resident_bytes() / 1e6);
   set_thread_count(saved);
   return 0;
 }
