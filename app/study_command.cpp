@@ -376,7 +376,9 @@ void add_common_options(CLI::App* cmd, StudyArgs& a, const char* kind) {
   cmd->add_option("--out", a.out, fmt::format("Results directory (default runs/NAME-{})", kind));
   cmd->add_option("--threads", a.threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(0, kMaxThreads));
-  cmd->add_flag("--fresh", a.fresh, "Run everything again instead of reusing finished runs");
+  cmd->add_flag("--fresh,--force", a.fresh,
+                "Run everything again instead of reusing finished runs (--force as in run and "
+                "envelope)");
   cmd->add_flag("--quiet", a.quiet, "No progress line");
 }
 

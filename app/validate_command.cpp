@@ -719,7 +719,9 @@ void add_validate_command(CLI::App& app) {
                 "800-sphere specimens: try the pipeline (not a validation); by default its runs "
                 "and report go to " +
                     std::string(kQuickOut) + ", not over the validation's");
-  cmd->add_flag("--fresh", a->fresh, "Run everything again instead of reusing finished runs");
+  cmd->add_flag("--fresh,--force", a->fresh,
+                "Run everything again instead of reusing finished runs (--force as in run and "
+                "envelope)");
   cmd->add_flag("--report-only", a->report_only,
                 "Start no run: write the report from the finished runs, listing the others");
   cmd->add_option("--concurrent", a->concurrent,

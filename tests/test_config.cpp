@@ -522,6 +522,24 @@ TEST(Cli, AStudyRunAgainAddsToWhatItHasAndReplacesNoOtherConfigsRun) {
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(after_in), {}), before);
 }
 
+TEST(Cli, ForceRunsAStudyAgainAsFreshDoes) {
+  // run and envelope replace their results with --force, studies and the
+  // validation with --fresh: `study ... --force` was refused as "not
+  // expected".
+  const std::string cfg = write_config("study_force.toml", kTinyTension);
+  const std::string study = "study resolution " + cfg +
+                            " --counts 300 --seeds 1 --tests tension --quiet --out " +
+                            temp_dir("study_force_out");
+  ASSERT_EQ(run_cli(study), 0);
+  std::string err, out;
+  ASSERT_EQ(run_cli(study, &err, &out), 0) << err;
+  EXPECT_NE(out.find("(1 runs, 1 reused)"), std::string::npos) << out;
+  for (const char* again : {" --force", " --fresh"}) {
+    ASSERT_EQ(run_cli(study + again, &err, &out), 0) << again << ": " << err;
+    EXPECT_NE(out.find("(1 runs, 0 reused)"), std::string::npos) << again << ": " << out;
+  }
+}
+
 TEST(Cli, AStudyReusesTheRunsOfAnEarlierBuildWhoseConfigLacksALaterKey) {
   const std::string cfg = write_config("study_upgrade.toml", kTinyTension);
   const fs::path out = temp_dir("study_upgrade_out");
