@@ -264,17 +264,22 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
       if (empty) fs::remove_all(dir, ec);
     }
   } undo{out, !dir_existed, !resuming};
-  std::string state, state_test;
+  std::string state_file, state_test;
   if (resuming) {
     // The newest checkpoint, or the one before it when the newest does not
     // verify (the run is deterministic: both lead to the same results).
+    // Checked here, read again once the specimen is bonded: the state is
+    // the run's whole model, and held through the bonding it would set the
+    // resumed run's peak of memory.
+    state_file = in(out, kCheckpointName);
     try {
-      state = read_checkpoint(in(out, kCheckpointName), state_test);
+      read_checkpoint(state_file, state_test);
     } catch (const Error& e) {
       if (!checkpoint_verifies(in(out, kPreviousCheckpointName))) throw;
       fmt::print(stderr, "rockdem: warning: {}; resuming from the previous checkpoint {}\n",
                  e.what(), in(out, kPreviousCheckpointName));
-      state = read_checkpoint(in(out, kPreviousCheckpointName), state_test);
+      state_file = in(out, kPreviousCheckpointName);
+      read_checkpoint(state_file, state_test);
     }
     if (state_test != job.job.test)
       throw Error(fmt::format("{}: the checkpoint is of a {} test, the config of a {} test", out,
@@ -367,6 +372,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
       if (job.output.vtk_strain > 0.0) vtk = std::make_unique<VtkSeries>(in(out, "vtk"), run.sim());
       return;
     }
+    const std::string state = read_checkpoint(state_file, state_test);
     ArchiveReader r(state);
     run.load(r);
     r.get(next_frame);
