@@ -332,9 +332,10 @@ TEST(Cli, InterruptedRunResumesToByteIdenticalResults) {
             0);
   // The same run, sent SIGINT part-way.
   const pid_t pid = start_run(cfg, part, log);
-  // Wait until the run is under way (its config is written first).
-  wait_for(fs::path(part) / "config.toml", 6);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Wait until the run is under way: its second checkpoint (step 1 000) has
+  // moved the first aside. (A fixed 1.5 s after its config was written
+  // came after the end on a quiet machine, and the test skipped.)
+  wait_for(fs::path(part) / kPreviousCheckpointName, 60);
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
