@@ -503,7 +503,10 @@ TEST(Cli, AnInterruptedRunOfTestsContinuesWithTheSameCommand) {
   const pid_t again = spawn({"run", cfg, "--tests", "tension,ucs", "--out", twice, "--quiet"}, log);
   wait_for(fs::path(twice) / "ucs" / "config.toml");
   kill(again, SIGINT);
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  // The second as soon as the first is taken (the run says so): 50 ms after
+  // it, the run had stopped on a quiet machine and the test skipped.
+  for (int k = 0; k < 20000 && slurp(log).find("interrupt again") == std::string::npos; ++k)
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
   kill(again, SIGINT);
   int status = 0;
   waitpid(again, &status, 0);
