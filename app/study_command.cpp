@@ -356,8 +356,8 @@ int series_study(const StudyArgs& a, bool size) {
                   size ? "size, count, seed and test are" : "count, seed and test are") +
           base.resolved_toml());
   present_results(out, true);
-  fmt::print("{0}.csv, {0}.png and report.html in {1} ({2} runs, {3} reused{4})\n", kind, out,
-             done - earlier, reused,
+  fmt::print("{0}.csv, {0}.png and report.html in {1} ({2} run{3}, {4} reused{5})\n", kind, out,
+             done - earlier, done - earlier == 1 ? "" : "s", reused,
              earlier > 0 ? fmt::format(", {} from earlier runs of the study", earlier) : "");
   throw_if_any_failed(failures, rows.size(), "runs", out);
   return 0;

@@ -533,10 +533,10 @@ TEST(Cli, ForceRunsAStudyAgainAsFreshDoes) {
   ASSERT_EQ(run_cli(study), 0);
   std::string err, out;
   ASSERT_EQ(run_cli(study, &err, &out), 0) << err;
-  EXPECT_NE(out.find("(1 runs, 1 reused)"), std::string::npos) << out;
+  EXPECT_NE(out.find("(1 run, 1 reused)"), std::string::npos) << out;
   for (const char* again : {" --force", " --fresh"}) {
     ASSERT_EQ(run_cli(study + again, &err, &out), 0) << again << ": " << err;
-    EXPECT_NE(out.find("(1 runs, 0 reused)"), std::string::npos) << again << ": " << out;
+    EXPECT_NE(out.find("(1 run, 0 reused)"), std::string::npos) << again << ": " << out;
   }
 }
 
@@ -561,7 +561,7 @@ TEST(Cli, AStudyReusesTheRunsOfAnEarlierBuildWhoseConfigLacksALaterKey) {
   std::ofstream(ran) << kept;
   std::string err, printed;
   ASSERT_EQ(run_cli(study, &err, &printed), 0) << err;  // it said "another configuration"
-  EXPECT_NE(printed.find("(1 runs, 1 reused"), std::string::npos) << printed;
+  EXPECT_NE(printed.find("(1 run, 1 reused"), std::string::npos) << printed;
 }
 
 TEST(Cli, AStudysRunStoppedBeforeItsPeakIsCalledALowerBoundAndStaysOneWhenReused) {
