@@ -56,6 +56,11 @@ void end_uncaught_exceptions_as_errors() {
   });
 }
 
+void set_up_process() {
+  share_one_heap_under_address_space_limit();
+  end_uncaught_exceptions_as_errors();
+}
+
 int run_command_line(int argc, const char* const* argv) {
   CLI::App app{"rockdem: bonded-particle DEM for rock (Scholtes & Donze interaction-range model)"};
   app.set_version_flag("--version", std::string("rockdem ") + ROCKDEM_VERSION);

@@ -184,6 +184,12 @@ int& command_exit_code();
 // instance of ...", a core dump, exit 134).
 void end_uncaught_exceptions_as_errors();
 
+// What both executables (app/main.cpp, mpi/mpi_main.cpp) do first, before
+// any thread starts: under ulimit -v one heap for all threads
+// (share_one_heap_under_address_space_limit), and uncaught exceptions
+// ended as errors.
+void set_up_process();
+
 // What running out of memory says: the memory this process may take
 // (the machine's, ulimit -v's or the cgroup's) and what to do.
 std::string out_of_memory_message();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <exception>
+#include <filesystem>
 #include <mutex>
 #include <type_traits>
 
@@ -12,7 +13,10 @@
 #include "core/parallel.hpp"
 #include "core/serialize.hpp"
 #include "io/checkpoint_file.hpp"
+#include "io/config.hpp"
+#include "io/job_config.hpp"
 #include "io/packing_cache.hpp"
+#include "io/packing_file.hpp"
 
 namespace rockdem::app {
 
@@ -165,14 +169,32 @@ RunOutcome decode_run_outcome(const std::string& bytes) {
   return o;
 }
 
+std::size_t spheres_of(const RunJob& job) {
+  try {
+    // The config run_one reads: the resumed run's own, or the job's.
+    const std::string path =
+        job.args.resume.empty() ? job.args.config
+                                : (std::filesystem::path(job.args.resume) / "config.toml").string();
+    Config c = Config::load(path, job.set);
+    const SpecimenConfig s = read_specimen_config(c);
+    return s.packing_file.empty() ? s.packing.count : count_packing_spheres(s.packing_file);
+  } catch (const Error&) {
+    return 0;  // the run itself says what is wrong with its config
+  }
+}
+
 std::vector<RunOutcome> run_on_farm(
     const std::vector<RunJob>& jobs, const FarmPlan& plan,
     const std::function<void(std::size_t, const RunOutcome&, const std::string&)>& done) {
   std::vector<std::string> inputs;
   inputs.reserve(jobs.size());
   for (const RunJob& j : jobs) inputs.push_back(encode_run_job(j));
+  FarmPlan sized = plan;
+  if (sized.spheres_per_job == 0 && sized.concurrent != 1 && jobs.size() > 1)
+    for (const RunJob& j : jobs)
+      sized.spheres_per_job = std::max(sized.spheres_per_job, spheres_of(j));
   std::vector<RunOutcome> out(jobs.size());
-  farm_backend().run(kRunJob, inputs, plan, [&](std::size_t k, const FarmResult& r) {
+  farm_backend().run(kRunJob, inputs, sized, [&](std::size_t k, const FarmResult& r) {
     if (r.ok) out[k] = decode_run_outcome(r.output);
     if (done) done(k, out[k], r.ok ? std::string() : r.error);
   });

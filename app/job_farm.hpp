@@ -77,10 +77,16 @@ RunJob decode_run_job(const std::string& bytes);
 std::string encode_run_outcome(const RunOutcome& o);
 RunOutcome decode_run_outcome(const std::string& bytes);
 
+// The spheres a run job will hold (its config's specimen, generated or read
+// from a file); 0 when its config does not read.
+std::size_t spheres_of(const RunJob& job);
+
 // The run_one jobs on the farm; done(k, outcome, error) as each finishes
 // (error empty on success). Returns the outcomes in the order of the jobs
 // (a failed job's is default). A job's args.threads is capped at the
-// threads the farm gives it (its share of the cores, or the rank's).
+// threads the farm gives it (its share of the cores, or the rank's). When
+// the plan does not give the jobs' spheres, the largest job's are read from
+// their configs, so that no more run at once than the memory holds.
 std::vector<RunOutcome> run_on_farm(
     const std::vector<RunJob>& jobs, const FarmPlan& plan,
     const std::function<void(std::size_t, const RunOutcome&, const std::string&)>& done = {});

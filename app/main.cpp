@@ -2,6 +2,6 @@
 #include "app/commands.hpp"
 
 int main(int argc, char** argv) {
-  rockdem::app::end_uncaught_exceptions_as_errors();
+  rockdem::app::set_up_process();
   return rockdem::app::run_command_line(argc, argv);
 }

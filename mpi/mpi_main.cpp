@@ -24,6 +24,7 @@ bool started_by_an_mpi_launcher() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  rockdem::app::set_up_process();
   if (!started_by_an_mpi_launcher()) return rockdem::app::run_command_line(argc, argv);
 
   int provided = 0;

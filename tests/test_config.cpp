@@ -24,6 +24,7 @@
 #include "core/parallel.hpp"
 #include "io/config.hpp"
 #include "io/job_config.hpp"
+#include "io/memory_limit.hpp"
 #include "io/packing_cache.hpp"
 #include "io/packing_file.hpp"
 #include "io/results.hpp"
@@ -874,9 +875,11 @@ TEST(Cli, AnEnvelopeRunsNoMoreTestsAtOnceThanTheMemoryHolds) {
                           "specimen.packing=" + file.string() + " --set test.max_steps=20" +
                           " --quiet --force --out " + out + " >/dev/null 2>" + log;
   EXPECT_EQ(std::system(cmd.c_str()), 0) << read_text_if_any(log);
-  EXPECT_NE(read_text_if_any(log).find(
+  EXPECT_NE(read_text_if_any(log).find(fmt::format(
                 "2 runs of 40000 spheres at once need about 0.2 GB and this process may use "
-                "(ulimit -v) 0.2 GB of memory: 1 at a time"),
+                "(ulimit -v) 0.2 GB of memory, {:.0f} MB of it for the stacks of 4 threads: 1 at "
+                "a time",
+                4 * thread_stack_bytes() / 1e6)),
             std::string::npos)
       << read_text_if_any(log);
   // One at a time, each on both threads.
@@ -887,6 +890,53 @@ TEST(Cli, AnEnvelopeRunsNoMoreTestsAtOnceThanTheMemoryHolds) {
         << point;
 }
 
+TEST(Cli, ACalibrationRunsNoMoreTestsAtOnceThanTheMemoryHolds) {
+  // calibrate ran its tension and UCS tests (and its triaxial points) at
+  // once, whatever their specimens: only an envelope said how large its
+  // were. Under ulimit -v two runs of 30 000 spheres then fitted in 0.2 GB
+  // alone, and libgomp, left no room for a thread, ended the process.
+  const fs::path file = grid_packing("memory_calibrate", 40, 30, 25);  // 30 000 spheres
+  const fs::path dir = temp_dir("memory_calibrate_cfg");
+  fs::create_directories(dir);
+  std::ofstream(dir / "base.toml") << "[specimen]\nwidth = 0.0155\nheight = 0.031\n"
+                                      "[test]\nmax_steps = 20\n[output]\nplots = false\n";
+  std::ofstream(dir / "targets.toml") << "[calibrate]\nbase = \"base.toml\"\nmax_simulations = 2\n";
+  const std::string log = temp_dir("memory_calibrate.log");
+  const std::string cmd = "ulimit -v 200000 && " + std::string(ROCKDEM_BINARY) + " calibrate " +
+                          (dir / "targets.toml").string() + " --without-envelope --threads 2 " +
+                          "--set specimen.packing=" + file.string() + " --out " +
+                          temp_dir("memory_calibrate_out") + " >/dev/null 2>" + log;
+  // 20 steps give the search nothing to read: it stops (2), not libgomp (1).
+  EXPECT_EQ(std::system(cmd.c_str()), 2 << 8) << read_text_if_any(log);
+  const std::string err = read_text_if_any(log);
+  EXPECT_NE(err.find("2 runs of 30000 spheres at once need about 0.2 GB and this process may use "
+                     "(ulimit -v) 0.2 GB of memory, "),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("no gauge reading"), std::string::npos) << err;
+  EXPECT_EQ(err.find("libgomp"), std::string::npos) << err;
+}
+
+TEST(Cli, UnderUlimitVTheThreadsShareOneHeap) {
+  // glibc gives each thread a heap of its own, 64 MB of address space
+  // reserved (128 MB while it is made): a 2-thread run of 300 spheres, 8 MB
+  // resident, took 152 MB of ulimit -v, and two runs at once with their
+  // pools left none for libgomp's next thread.
+  const std::string cfg = write_config("one_heap.toml", kTinyTension);
+  const std::string out = temp_dir("one_heap_out"), log = temp_dir("one_heap.log");
+  const std::string cmd = "ulimit -v 1000000 && " + std::string(ROCKDEM_BINARY) + " run " + cfg +
+                          " --threads 2 --quiet --force --out " + out + " >/dev/null 2>" + log;
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << read_text_if_any(log);
+  const std::string summary = read_text_if_any((fs::path(out) / "summary.json").string());
+  const std::string key = "\"process_peak_address_space_bytes\": ";
+  const auto at = summary.find(key);
+  ASSERT_NE(at, std::string::npos) << summary;
+  const double peak = std::strtod(summary.c_str() + at + key.size(), nullptr);
+  EXPECT_GT(peak, 0.0);
+  EXPECT_LT(peak, 64e6) << "a second heap";  // 21 MB with one heap
+  EXPECT_NE(summary.find("\"threads\": 2,"), std::string::npos);
+}
+
 TEST(Cli, APackingFileLargerThanTheProcessMayTakeIsRefusedBeforeItIsBonded) {
   // Only a generated specimen was measured against the memory: a packing
   // file of as many spheres went on to bonding, past the limit.
@@ -894,14 +944,18 @@ TEST(Cli, APackingFileLargerThanTheProcessMayTakeIsRefusedBeforeItIsBonded) {
   const std::string cfg = write_config("oom_file.toml", kTinyTension);
   const std::string log = temp_dir("oom_file.log");
   const std::string cmd = "ulimit -v 300000 && " + std::string(ROCKDEM_BINARY) + " run " + cfg +
-                          " --set specimen.packing=" + file.string() + " --quiet --out " +
-                          temp_dir("oom_file_out") + " >/dev/null 2>" + log;
+                          " --set specimen.packing=" + file.string() +
+                          " --threads 2 --quiet --out " + temp_dir("oom_file_out") +
+                          " >/dev/null 2>" + log;
   EXPECT_EQ(std::system(cmd.c_str()), 2 << 8);
   const std::string err = read_text_if_any(log);
-  EXPECT_NE(err.find("201600 spheres need about 0.6 GB (some 3000 bytes each) and this process "
-                     "may use (ulimit -v) 0.3 GB of memory: use a packing file of fewer spheres "
-                     "(specimen.packing)"),
-            std::string::npos)
+  EXPECT_NE(
+      err.find(fmt::format("201600 spheres need about 0.6 GB (some 3000 bytes each) and this "
+                           "process may use (ulimit -v) 0.3 GB of memory, {:.0f} MB of it for "
+                           "the stacks of 4 threads: use a packing file of fewer spheres "
+                           "(specimen.packing)",
+                           4 * thread_stack_bytes() / 1e6)),
+      std::string::npos)
       << err;
 }
 

@@ -84,6 +84,34 @@ TEST(JobFarm, AFailedJobIsReportedAndTheOthersStillRun) {
   EXPECT_NE(r.error.find("no-such-kind"), std::string::npos) << r.error;
 }
 
+TEST(JobFarm, ARunJobsSpheresAreThoseOfItsConfigsSpecimen) {
+  // What the farm holds in memory at once: calibrate's tests and validate's
+  // runs did not say, so any number of them ran at once, whatever their size.
+  const fs::path dir = fs::temp_directory_path() / "rockdem_farm_spheres";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "rock.toml") << "[specimen]\ncount = 1234\n";
+  std::ofstream(dir / "three.txt") << "# shape prism 1 1 1\n0 0 0 0.1\n\n1 0 0 0.1\n  2 0 0 0.1\n";
+  RunJob j;
+  j.args.config = (dir / "rock.toml").string();
+  EXPECT_EQ(spheres_of(j), 1234u);
+  j.set = {"specimen.count=4321"};
+  EXPECT_EQ(spheres_of(j), 4321u);
+  j.set = {"specimen.packing=" + (dir / "three.txt").string()};  // comments and blank lines aside
+  EXPECT_EQ(spheres_of(j), 3u);
+  // A resumed run's specimen is that of its own config.toml.
+  fs::create_directories(dir / "run");
+  std::ofstream(dir / "run" / "config.toml") << "[specimen]\ncount = 777\n";
+  RunJob resumed;
+  resumed.args.resume = (dir / "run").string();
+  EXPECT_EQ(spheres_of(resumed), 777u);
+  // Not known: the run itself will say what is wrong.
+  j.args.config = (dir / "missing.toml").string();
+  j.set.clear();
+  EXPECT_EQ(spheres_of(j), 0u);
+  fs::remove_all(dir);
+}
+
 // --- under mpirun ---
 
 std::string tmp(const std::string& name) {
@@ -139,7 +167,8 @@ std::map<std::string, std::string> contents(const std::string& dir) {
         line.clear();
         for (const auto& c : cells) line += c + ",";
       } else if (line.find("wall") != std::string::npos ||
-                 line.find("\"process_peak_memory_bytes\"") != std::string::npos) {
+                 line.find("\"process_peak_memory_bytes\"") != std::string::npos ||
+                 line.find("\"process_peak_address_space_bytes\"") != std::string::npos) {
         continue;
       }
       text += line + "\n";

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "engine/bonding.hpp"
@@ -329,10 +331,13 @@ TEST(Packing, ADamagedCacheEntryIsMadeAgainNotUsed) {
   fs::remove_all(cache);
 }
 
+const MemoryLimit kMachineOf24GB{24e9, "this machine has"};
+const MemoryLimit kMachineOf16GB{16e9, "this machine has"};
+
 TEST(Packing, ASpecimenTooLargeForTheMachineIsRefusedBeforeAllocating) {
-  EXPECT_NO_THROW(check_memory_for(10000, 24e9));
+  EXPECT_NO_THROW(check_memory_for(10000, kMachineOf24GB));
   try {
-    check_memory_for(100000000, 24e9);  // the largest count the config allows
+    check_memory_for(100000000, kMachineOf24GB);  // the largest count the config allows
     ADD_FAILURE() << "10^8 spheres in 24 GB accepted";
   } catch (const Error& e) {
     const std::string m = e.what();
@@ -353,15 +358,37 @@ TEST(Packing, ASpecimenTooLargeForTheMachineIsRefusedBeforeAllocating) {
 TEST(Packing, RunsAtOnceAreAsManyAsTheMemoryHolds) {
   // An envelope ran a test per core at once, each with its own specimen,
   // whatever the memory: each run was checked alone.
-  EXPECT_EQ(runs_that_fit_in_memory(10000, 2, 16e9).runs, 2);
-  EXPECT_TRUE(runs_that_fit_in_memory(10000, 2, 16e9).note.empty());
-  const RunsInMemory some = runs_that_fit_in_memory(1000000, 8, 16e9);  // 3 GB each
+  EXPECT_EQ(runs_that_fit_in_memory(10000, 2, kMachineOf16GB).runs, 2);
+  EXPECT_TRUE(runs_that_fit_in_memory(10000, 2, kMachineOf16GB).note.empty());
+  const RunsInMemory some = runs_that_fit_in_memory(1000000, 8, kMachineOf16GB);  // 3 GB each
   EXPECT_EQ(some.runs, 4);  // 12 GB of the 12.8 that may be taken
   EXPECT_EQ(some.note,
             "8 runs of 1000000 spheres at once need about 24.0 GB and this machine has 16.0 GB "
             "of memory: 4 at a time");
   // One that does not fit alone is still one (check_memory_for refuses it).
-  EXPECT_EQ(runs_that_fit_in_memory(10000000, 4, 16e9).runs, 1);
+  EXPECT_EQ(runs_that_fit_in_memory(10000000, 4, kMachineOf16GB).runs, 1);
+}
+
+TEST(Packing, UnderUlimitVTheThreadsStacksAreCountedAgainstTheLimit) {
+  // ulimit -v counts each thread's stack, reserved if never touched; two
+  // runs that fitted the rest of the limit left libgomp no room for a
+  // thread, and it ended the process ("Thread creation failed", exit 1).
+  const int saved = thread_count();
+  set_thread_count(1);
+  const MemoryLimit ulimit_v{0.25e9, "this process may use (ulimit -v)", true};
+  MemoryLimit same_of_a_machine = ulimit_v;
+  same_of_a_machine.address_space = false;
+  // Two runs of 33 300 spheres need 199.8 MB of the 200 that may be taken.
+  EXPECT_EQ(runs_that_fit_in_memory(33300, 2, same_of_a_machine).runs, 2);
+  const RunsInMemory fit = runs_that_fit_in_memory(33300, 2, ulimit_v);
+  EXPECT_EQ(fit.runs, 1);
+  EXPECT_EQ(fit.note, fmt::format("2 runs of 33300 spheres at once need about 0.2 GB and this "
+                                  "process may use (ulimit -v) 0.2 GB of memory, {:.0f} MB of it "
+                                  "for the stacks of 2 threads: 1 at a time",
+                                  2 * thread_stack_bytes() / 1e6));
+  EXPECT_NO_THROW(check_memory_for(66600, same_of_a_machine));
+  EXPECT_THROW(check_memory_for(66600, ulimit_v), Error);
+  set_thread_count(saved);
 }
 
 // A fake /sys/fs/cgroup: limit files where the test puts them.

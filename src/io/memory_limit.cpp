@@ -1,9 +1,12 @@
 #include "io/memory_limit.hpp"
 
+#include <malloc.h>
+#include <pthread.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -57,6 +60,27 @@ double smallest_limit_up(const fs::path& mount, const std::string& group, const 
 
 }  // namespace
 
+double peak_address_space_bytes() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmPeak:", 0) == 0) return 1024.0 * std::strtod(line.c_str() + 7, nullptr);
+  return 0.0;
+}
+
+double thread_stack_bytes() {
+  pthread_attr_t attr;
+  std::size_t bytes = 0;
+  if (::pthread_getattr_default_np(&attr) == 0) {
+    ::pthread_attr_getstacksize(&attr, &bytes);
+    ::pthread_attr_destroy(&attr);
+  }
+  return bytes > 0 ? static_cast<double>(bytes) : 8.0 * 1024 * 1024;  // glibc's usual 8 MB
+}
+
+void share_one_heap_under_address_space_limit() {
+  if (address_space_limit_bytes() > 0.0) ::mallopt(M_ARENA_MAX, 1);
+}
+
 double peak_resident_bytes() {
   rusage u{};
   return ::getrusage(RUSAGE_SELF, &u) == 0 ? 1024.0 * static_cast<double>(u.ru_maxrss) : 0.0;
@@ -87,17 +111,20 @@ double cgroup_memory_limit_bytes(std::string_view proc_self_cgroup, const fs::pa
 
 MemoryLimit memory_limit() {
   MemoryLimit m{physical_memory_bytes(), "this machine has"};
-  const auto take = [&m](double bytes, const char* what) {
+  const auto take = [&m](double bytes, const char* what, bool address_space) {
     const double before = m.bytes;
     keep_smaller(m.bytes, bytes);
-    if (m.bytes != before) m.what = what;
+    if (m.bytes != before) {
+      m.what = what;
+      m.address_space = address_space;
+    }
   };
-  take(address_space_limit_bytes(), "this process may use (ulimit -v)");
+  take(address_space_limit_bytes(), "this process may use (ulimit -v)", true);
   std::ifstream in("/proc/self/cgroup");
   std::stringstream text;
   text << in.rdbuf();
   take(cgroup_memory_limit_bytes(text.str(), "/sys/fs/cgroup"),
-       "this process's cgroup (a job or container limit) allows");
+       "this process's cgroup (a job or container limit) allows", false);
   return m;
 }
 

@@ -14,14 +14,33 @@ namespace rockdem {
 struct MemoryLimit {
   double bytes = 0.0;  // 0: not known
   std::string what;    // "this machine has", "this process may use (ulimit -v)", ...
+  // The limit is of address space (ulimit -v): what the process reserves
+  // counts, touched or not, such as each thread's stack.
+  bool address_space = false;
 };
 
 // The smallest of the machine's memory, ulimit -v and the cgroup limit.
 MemoryLimit memory_limit();
 
+// What a new thread reserves of the address space for its stack (glibc's
+// default, from ulimit -s; std::thread and OpenMP's threads take it).
+double thread_stack_bytes();
+
+// Under ulimit -v, gives every thread glibc's one heap instead of a heap of
+// its own: each reserves 64 MB of address space (128 MB while it is made)
+// to use a few, and a second thread then took 116 MB of a limit that a
+// 30 000-sphere run's 38 MB fitted four times over. Call before any thread
+// starts; nothing without an address-space limit.
+void share_one_heap_under_address_space_limit();
+
 // The most memory this process has held so far (its resident peak), in
 // bytes: what a run of its size needs.
 double peak_resident_bytes();
+
+// The most address space this process has held so far (VmPeak), in bytes:
+// what it needs of ulimit -v (resident or only reserved, as threads'
+// stacks); 0 when not known.
+double peak_address_space_bytes();
 
 // The smallest memory limit on the path of the process's memory cgroup,
 // from the cgroup's own directory up to the hierarchy's root, in bytes (0:

@@ -14,6 +14,7 @@
 
 #include "core/checksum.hpp"
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "io/memory_limit.hpp"
 #include "io/packing_file.hpp"
 
@@ -41,33 +42,49 @@ namespace {
 // What may be taken: 80 % of the limit, the rest for the process itself.
 constexpr double kUsableFraction = 0.8;
 
-MemoryLimit limit_of(double available_bytes) {
-  return available_bytes > 0.0 ? MemoryLimit{available_bytes, "this machine has"} : memory_limit();
+// What the runs may take of a limit, and what the limit is, said as
+// "this process may use (ulimit -v) 0.2 GB of memory". Under ulimit -v the
+// threads' stacks count too, reserved if never touched: the main thread's
+// OpenMP pool and those of the job farm's workers, two per thread asked
+// for at most.
+struct Usable {
+  double bytes = 0.0;
+  std::string limit;
+};
+Usable usable_of(const MemoryLimit& limit) {
+  Usable u{kUsableFraction * limit.bytes,
+           fmt::format("{} {:.1f} GB of memory", limit.what, limit.bytes / 1e9)};
+  if (limit.address_space) {
+    const int stacks = 2 * std::max(1, thread_count());
+    const double reserved = stacks * thread_stack_bytes();
+    u.bytes = std::max(0.0, u.bytes - reserved);
+    u.limit +=
+        fmt::format(", {:.0f} MB of it for the stacks of {} threads", reserved / 1e6, stacks);
+  }
+  return u;
 }
 }  // namespace
 
-void check_memory_for(std::size_t spheres, double available_bytes, std::string_view remedy) {
-  const MemoryLimit limit = limit_of(available_bytes);
+void check_memory_for(std::size_t spheres, const MemoryLimit& limit, std::string_view remedy) {
+  const Usable usable = usable_of(limit);
   const double need = kRunBytesPerSphere * static_cast<double>(spheres);
-  if (limit.bytes > 0.0 && need > kUsableFraction * limit.bytes)
-    throw Error(fmt::format(
-        "{} spheres need about {:.1f} GB (some {:.0f} bytes each) and {} {:.1f} GB "
-        "of memory: {} or a larger machine",
-        spheres, need / 1e9, kRunBytesPerSphere, limit.what, limit.bytes / 1e9, remedy));
+  if (limit.bytes > 0.0 && need > usable.bytes)
+    throw Error(
+        fmt::format("{} spheres need about {:.1f} GB (some {:.0f} bytes each) and {}: {} "
+                    "or a larger machine",
+                    spheres, need / 1e9, kRunBytesPerSphere, usable.limit, remedy));
 }
 
-RunsInMemory runs_that_fit_in_memory(std::size_t spheres, int wanted, double available_bytes) {
-  const MemoryLimit limit = limit_of(available_bytes);
+RunsInMemory runs_that_fit_in_memory(std::size_t spheres, int wanted, const MemoryLimit& limit) {
+  const Usable usable = usable_of(limit);
   const double one = kRunBytesPerSphere * static_cast<double>(spheres);
   RunsInMemory r{std::max(wanted, 1), ""};
   if (limit.bytes <= 0.0 || one <= 0.0) return r;
-  const double fit = std::max(1.0, std::floor(kUsableFraction * limit.bytes / one));
+  const double fit = std::max(1.0, std::floor(usable.bytes / one));
   if (fit >= r.runs) return r;
   r.runs = static_cast<int>(fit);
-  r.note = fmt::format(
-      "{} runs of {} spheres at once need about {:.1f} GB and {} {:.1f} GB of memory: {} at a "
-      "time",
-      wanted, spheres, wanted * one / 1e9, limit.what, limit.bytes / 1e9, r.runs);
+  r.note = fmt::format("{} runs of {} spheres at once need about {:.1f} GB and {}: {} at a time",
+                       wanted, spheres, wanted * one / 1e9, usable.limit, r.runs);
   return r;
 }
 
@@ -99,7 +116,8 @@ Packing obtain_packing(const SpecimenConfig& s, const PackingProgress& progress)
     // directory's packing.txt is written in the new order).
     Packing p = read_packing(s.packing_file);
     // Its spheres take little; bonding and running them take the rest.
-    check_memory_for(p.size(), 0.0, "use a packing file of fewer spheres (specimen.packing)");
+    check_memory_for(p.size(), memory_limit(),
+                     "use a packing file of fewer spheres (specimen.packing)");
     sort_along_space_filling_curve(p);
     return p;
   }

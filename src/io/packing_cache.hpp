@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "io/job_config.hpp"
+#include "io/memory_limit.hpp"
 
 namespace rockdem {
 
@@ -26,20 +27,22 @@ std::string packing_cache_name(const PackingOptions& o);
 inline constexpr double kRunBytesPerSphere = 3000.0;
 
 // Refuses, before anything is allocated, a specimen of `spheres` that would
-// not fit in memory (available_bytes; when 0, memory_limit(): the machine's,
-// ulimit -v's or the cgroup's, whichever is least), naming both and the
-// remedy.
-void check_memory_for(std::size_t spheres, double available_bytes = 0.0,
+// not fit in memory (by default memory_limit(): the machine's, ulimit -v's
+// or the cgroup's, whichever is least; under ulimit -v less the threads'
+// stacks), naming both and the remedy.
+void check_memory_for(std::size_t spheres, const MemoryLimit& limit = memory_limit(),
                       std::string_view remedy = "use fewer spheres (specimen.count)");
 
-// How many runs of `spheres` each fit in memory at once (available_bytes;
-// when 0, memory_limit()): `wanted`, or fewer and a note that says so, at
-// least one (a single run that does not fit is check_memory_for's to refuse).
+// How many runs of `spheres` each fit in memory at once (by default in
+// memory_limit(), as check_memory_for): `wanted`, or fewer and a note that
+// says so, at least one (a single run that does not fit is
+// check_memory_for's to refuse).
 struct RunsInMemory {
   int runs = 1;
   std::string note;  // empty when all that were wanted fit
 };
-RunsInMemory runs_that_fit_in_memory(std::size_t spheres, int wanted, double available_bytes = 0.0);
+RunsInMemory runs_that_fit_in_memory(std::size_t spheres, int wanted,
+                                     const MemoryLimit& limit = memory_limit());
 
 Packing obtain_packing(const SpecimenConfig& s, const PackingProgress& progress = {});
 

@@ -120,6 +120,16 @@ void reject_outliers(const std::string& path, const Packing& p,
 
 }  // namespace
 
+std::size_t count_packing_spheres(const std::string& path) {
+  std::ifstream in(path);
+  std::size_t count = 0;
+  for (std::string line; std::getline(in, line);) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first != std::string::npos && line[first] != '#') ++count;
+  }
+  return count;
+}
+
 Packing read_packing(const std::string& path) {
   std::ifstream in(path);
   if (!in)

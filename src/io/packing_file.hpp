@@ -5,6 +5,7 @@
 // its own files carry the specimen outline.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "geometry/packing.hpp"
@@ -18,5 +19,10 @@ void write_packing(const std::string& path, const Packing& p, const std::string&
 // (not four numbers, a non-finite value, a radius <= 0). Without a shape
 // line, the shape is the bounding box of the spheres, moved to the origin.
 Packing read_packing(const std::string& path);
+
+// The spheres a packing file holds (its lines that are neither blank nor
+// comments), without reading their numbers: what a run of it will need
+// memory for. 0 when the file cannot be read (reading it says why).
+std::size_t count_packing_spheres(const std::string& path);
 
 }  // namespace rockdem

@@ -390,6 +390,7 @@ void write_summary_json(const std::string& path, const std::string& test, const 
   w.field("wall_seconds", r.wall_seconds).field("threads", threads);
   // Of the process (with envelope's tests run at once, of all of them).
   w.field("process_peak_memory_bytes", peak_resident_bytes());
+  w.field("process_peak_address_space_bytes", peak_address_space_bytes());  // of ulimit -v
   w.field("stop_reason", r.stop_reason);
   w.field("neighbor_rebuilds", r.neighbor_rebuilds);
   w.field("steps_with_fewer_threads", r.steps_with_fewer_threads);
