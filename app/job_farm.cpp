@@ -98,6 +98,29 @@ void set_farm_backend(FarmBackend* backend) {
   installed() = backend;
 }
 
+RanksWithJobs ranks_with_jobs(std::size_t spheres, const std::vector<int>& node_of_rank,
+                              const std::vector<MemoryLimit>& node_memory,
+                              const std::vector<std::string>& node_names) {
+  RanksWithJobs r;
+  r.takes.assign(node_of_rank.size(), true);
+  for (std::size_t node = 0; node < node_memory.size(); ++node) {
+    std::vector<std::size_t> ranks;
+    for (std::size_t k = 0; k < node_of_rank.size(); ++k)
+      if (node_of_rank[k] == static_cast<int>(node)) ranks.push_back(k);
+    if (ranks.empty()) continue;
+    const RunsInMemory fit =
+        runs_that_fit_in_memory(spheres, static_cast<int>(ranks.size()), node_memory[node]);
+    if (fit.note.empty()) continue;
+    for (std::size_t k = static_cast<std::size_t>(fit.runs); k < ranks.size(); ++k)
+      r.takes[ranks[k]] = false;
+    r.notes.push_back(
+        fmt::format("on {} ({} ranks): {}; the other ranks there wait (fewer ranks "
+                    "per node, with more threads each, use all its cores)",
+                    node_names[node], ranks.size(), fit.note));
+  }
+  return r;
+}
+
 FarmBackend& farm_backend() {
   static LocalFarm local;
   return installed() ? *installed() : local;
@@ -190,7 +213,7 @@ std::vector<RunOutcome> run_on_farm(
   inputs.reserve(jobs.size());
   for (const RunJob& j : jobs) inputs.push_back(encode_run_job(j));
   FarmPlan sized = plan;
-  if (sized.spheres_per_job == 0 && sized.concurrent != 1 && jobs.size() > 1)
+  if (sized.spheres_per_job == 0 && jobs.size() > 1)
     for (const RunJob& j : jobs)
       sized.spheres_per_job = std::max(sized.spheres_per_job, spheres_of(j));
   std::vector<RunOutcome> out(jobs.size());

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "io/memory_limit.hpp"
 
 namespace rockdem::app {
 
@@ -51,6 +52,20 @@ class FarmBackend {
   virtual void run(const std::string& kind, const std::vector<std::string>& inputs,
                    const FarmPlan& plan, const FarmDone& done) = 0;
 };
+
+// Under MPI, the ranks that take jobs: on each node no more than its
+// memory holds at once when each job holds `spheres` (rank 0 first, then
+// the others in order; the rest wait). node_of_rank[r] is the node of rank
+// r (0 to nodes - 1); node_memory and node_names are per node, the memory
+// what that node's ranks share. Each node whose ranks do not all fit gets
+// a note.
+struct RanksWithJobs {
+  std::vector<bool> takes;  // per rank
+  std::vector<std::string> notes;
+};
+RanksWithJobs ranks_with_jobs(std::size_t spheres, const std::vector<int>& node_of_rank,
+                              const std::vector<MemoryLimit>& node_memory,
+                              const std::vector<std::string>& node_names);
 
 // nullptr: back to this process's threads.
 void set_farm_backend(FarmBackend* backend);

@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <deque>
 #include <exception>
 #include <mutex>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -85,7 +87,18 @@ void MpiFarm::run(const std::string& kind, const std::vector<std::string>& input
     send(job_message(k, kind, inputs[k], threads), to, kJob);
     ++busy;
   };
-  for (int r = 1; r < size_; ++r) hand_out(r);
+  // Each job holds its specimen: on a node, no more at once than its
+  // memory holds. A rank that finishes gets the next job, so the ranks
+  // left out stay out and the count per node holds.
+  std::vector<bool> takes(static_cast<std::size_t>(size_), true);
+  if (plan.spheres_per_job > 0 && layout_.node_of_rank.size() == takes.size()) {
+    const app::RanksWithJobs r = app::ranks_with_jobs(plan.spheres_per_job, layout_.node_of_rank,
+                                                      layout_.node_memory, layout_.node_names);
+    takes = r.takes;
+    for (const std::string& note : r.notes) std::fprintf(stderr, "rockdem: %s\n", note.c_str());
+  }
+  for (int r = 1; r < size_; ++r)
+    if (takes[static_cast<std::size_t>(r)]) hand_out(r);
 
   // Results as they come, from the ranks and from the thread here; done()
   // is called on this thread only. If done() throws (the results cannot be
@@ -155,6 +168,51 @@ void serve_jobs() {
     out.put(r.ok ? r.output : r.error);
     send(out.bytes(), 0, kResult);
   }
+}
+
+NodeLayout gather_node_layout() {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  // A node is named by its lowest world rank.
+  MPI_Comm node;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+  int leader = rank;
+  MPI_Allreduce(MPI_IN_PLACE, &leader, 1, MPI_INT, MPI_MIN, node);
+  MPI_Comm_free(&node);
+  const MemoryLimit shared = shared_memory_limit();
+  const double mine[2] = {shared.bytes, shared.what == "this machine has" ? 0.0 : 1.0};
+  char name[MPI_MAX_PROCESSOR_NAME] = {};
+  int length = 0;
+  MPI_Get_processor_name(name, &length);
+
+  const std::size_t n = static_cast<std::size_t>(size);
+  std::vector<int> leaders(n);
+  std::vector<double> memories(2 * n);
+  std::vector<char> names(n * MPI_MAX_PROCESSOR_NAME);
+  MPI_Gather(&leader, 1, MPI_INT, leaders.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  MPI_Gather(mine, 2, MPI_DOUBLE, memories.data(), 2, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  MPI_Gather(name, MPI_MAX_PROCESSOR_NAME, MPI_CHAR, names.data(), MPI_MAX_PROCESSOR_NAME, MPI_CHAR,
+             0, MPI_COMM_WORLD);
+  NodeLayout layout;
+  if (rank != 0) return layout;
+  std::vector<int> node_of_leader(n, -1);
+  for (std::size_t r = 0; r < n; ++r) {
+    int& node = node_of_leader[static_cast<std::size_t>(leaders[r])];
+    const MemoryLimit limit{memories[2 * r], memories[2 * r + 1] == 0.0
+                                                 ? "this machine has"
+                                                 : "this process's cgroup (a job or container "
+                                                   "limit) allows"};
+    if (node < 0) {
+      node = static_cast<int>(layout.node_memory.size());
+      layout.node_memory.push_back(limit);
+      layout.node_names.emplace_back(&names[r * MPI_MAX_PROCESSOR_NAME]);
+    } else if (limit.bytes < layout.node_memory[static_cast<std::size_t>(node)].bytes) {
+      layout.node_memory[static_cast<std::size_t>(node)] = limit;
+    }
+    layout.node_of_rank.push_back(node);
+  }
+  return layout;
 }
 
 int default_threads_per_rank() {

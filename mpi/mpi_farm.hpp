@@ -5,13 +5,31 @@
 // results, so the results directory is what the single-process run writes.
 #pragma once
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "app/job_farm.hpp"
+#include "io/memory_limit.hpp"
 
 namespace rockdem::mpi {
 
+// Which node each rank runs on and what memory each node's ranks share
+// (gather_node_layout), so that a node is not given more jobs at once than
+// its memory holds.
+struct NodeLayout {
+  std::vector<int> node_of_rank;  // per rank, 0 to nodes - 1
+  std::vector<MemoryLimit> node_memory;
+  std::vector<std::string> node_names;
+};
+
+// Called by every rank (a collective operation); the layout is rank 0's.
+NodeLayout gather_node_layout();
+
 class MpiFarm final : public app::FarmBackend {
  public:
-  MpiFarm(int rank, int size) : rank_(rank), size_(size) {}
+  MpiFarm(int rank, int size, NodeLayout layout)
+      : rank_(rank), size_(size), layout_(std::move(layout)) {}
   void run(const std::string& kind, const std::vector<std::string>& inputs,
            const app::FarmPlan& plan, const app::FarmDone& done) override;
   // Rank 0, at the end: every other rank leaves its loop.
@@ -19,6 +37,7 @@ class MpiFarm final : public app::FarmBackend {
 
  private:
   int rank_, size_;
+  NodeLayout layout_;
 };
 
 // What a rank other than 0 does for the whole life of the program.

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <utility>
 
 #include "app/commands.hpp"
 #include "core/parallel.hpp"
@@ -35,9 +36,10 @@ int main(int argc, char** argv) {
   if (!std::getenv("OMP_NUM_THREADS"))
     rockdem::set_thread_count(rockdem::mpi::default_threads_per_rank());
 
+  rockdem::mpi::NodeLayout layout = rockdem::mpi::gather_node_layout();
   int code = 0;
   if (rank == 0) {
-    rockdem::mpi::MpiFarm farm(rank, size);
+    rockdem::mpi::MpiFarm farm(rank, size, std::move(layout));
     if (size > 1) rockdem::app::set_farm_backend(&farm);
     try {
       code = rockdem::app::run_command_line(argc, argv);

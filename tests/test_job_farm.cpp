@@ -112,6 +112,34 @@ TEST(JobFarm, ARunJobsSpheresAreThoseOfItsConfigsSpecimen) {
   fs::remove_all(dir);
 }
 
+TEST(JobFarm, UnderMpiANodeIsGivenNoMoreJobsAtOnceThanItsMemoryHolds) {
+  // Each rank ran a job whatever its node's memory: 16 ranks of a
+  // million-sphere envelope (3 GB each) on a 32 GB node.
+  const std::vector<int> node_of_rank = {0, 0, 0, 1, 1, 1, 1};
+  const std::vector<MemoryLimit> memory = {{16e9, "this machine has"},
+                                           {8e9,
+                                            "this process's cgroup (a job or container "
+                                            "limit) allows"}};
+  const std::vector<std::string> names = {"node-a", "node-b"};
+  const RanksWithJobs small = ranks_with_jobs(10000, node_of_rank, memory, names);
+  EXPECT_EQ(small.takes, std::vector<bool>(7, true));
+  EXPECT_TRUE(small.notes.empty());
+  // 3 GB a job: node-a holds 4 (all 3 of its ranks), node-b 2 of its 4.
+  const RanksWithJobs large = ranks_with_jobs(1000000, node_of_rank, memory, names);
+  EXPECT_EQ(large.takes, (std::vector<bool>{true, true, true, true, true, false, false}));
+  ASSERT_EQ(large.notes.size(), 1u);
+  EXPECT_EQ(large.notes[0],
+            "on node-b (4 ranks): 4 runs of 1000000 spheres at once need about 12.0 GB and this "
+            "process's cgroup (a job or container limit) allows 8.0 GB of memory: 2 at a time; "
+            "the other ranks there wait (fewer ranks per node, with more threads each, use all "
+            "its cores)");
+  // Rank 0 always takes jobs (it runs one beside handing them out).
+  const RanksWithJobs huge = ranks_with_jobs(100000000, node_of_rank, memory, names);
+  EXPECT_TRUE(huge.takes[0]);
+  EXPECT_TRUE(huge.takes[3]);
+  EXPECT_EQ(std::count(huge.takes.begin(), huge.takes.end(), true), 2);
+}
+
 // --- under mpirun ---
 
 std::string tmp(const std::string& name) {

@@ -109,22 +109,25 @@ double cgroup_memory_limit_bytes(std::string_view proc_self_cgroup, const fs::pa
   return smallest;
 }
 
-MemoryLimit memory_limit() {
+MemoryLimit shared_memory_limit() {
   MemoryLimit m{physical_memory_bytes(), "this machine has"};
-  const auto take = [&m](double bytes, const char* what, bool address_space) {
-    const double before = m.bytes;
-    keep_smaller(m.bytes, bytes);
-    if (m.bytes != before) {
-      m.what = what;
-      m.address_space = address_space;
-    }
-  };
-  take(address_space_limit_bytes(), "this process may use (ulimit -v)", true);
   std::ifstream in("/proc/self/cgroup");
   std::stringstream text;
   text << in.rdbuf();
-  take(cgroup_memory_limit_bytes(text.str(), "/sys/fs/cgroup"),
-       "this process's cgroup (a job or container limit) allows", false);
+  const double before = m.bytes;
+  keep_smaller(m.bytes, cgroup_memory_limit_bytes(text.str(), "/sys/fs/cgroup"));
+  if (m.bytes != before) m.what = "this process's cgroup (a job or container limit) allows";
+  return m;
+}
+
+MemoryLimit memory_limit() {
+  MemoryLimit m = shared_memory_limit();
+  const double before = m.bytes;
+  keep_smaller(m.bytes, address_space_limit_bytes());
+  if (m.bytes != before) {
+    m.what = "this process may use (ulimit -v)";
+    m.address_space = true;
+  }
   return m;
 }
 

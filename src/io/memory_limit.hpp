@@ -22,6 +22,10 @@ struct MemoryLimit {
 // The smallest of the machine's memory, ulimit -v and the cgroup limit.
 MemoryLimit memory_limit();
 
+// The smallest of the machine's memory and the cgroup limit: what the
+// processes on this machine share (ulimit -v is each process's own).
+MemoryLimit shared_memory_limit();
+
 // What a new thread reserves of the address space for its stack (glibc's
 // default, from ulimit -s; std::thread and OpenMP's threads take it).
 double thread_stack_bytes();
