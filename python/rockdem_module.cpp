@@ -24,6 +24,7 @@
 #include "core/parallel.hpp"
 #include "engine/energy.hpp"
 #include "io/job_config.hpp"
+#include "io/memory_limit.hpp"
 #include "io/packing_cache.hpp"
 #include "io/packing_file.hpp"
 #include "io/results.hpp"
@@ -285,6 +286,10 @@ struct PyWall {
 PYBIND11_MODULE(_rockdem, m) {
   m.doc() = "rockdem: bonded-particle DEM for rock (the engine of the rockdem command line)";
   m.attr("__version__") = ROCKDEM_VERSION;
+  // Under ulimit -v, as the command line does (app/main.cpp); glibc takes
+  // it only while no second thread has allocated, which NumPy's import,
+  // before this one, leaves so.
+  share_one_heap_under_address_space_limit();
   py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
 
   m.def("cli", &command_line, py::arg("args"),

@@ -6,6 +6,7 @@ Simulation one can step, read and drive. Run by scripts/test.sh:
 import os
 import signal
 import subprocess
+import sys
 import threading
 
 import numpy as np
@@ -378,3 +379,27 @@ max_strain = 2e-5
     small.write_text(SMALL)
     tiny = rockdem.Simulation(rockdem.Specimen.from_config(str(small)), str(small))
     assert tiny.affine_elasticity() is None
+
+
+def test_under_ulimit_v_the_threads_share_one_heap(config, tmp_path):
+    # glibc gives each thread a heap of its own, 64 MB of address space
+    # reserved: a 2-thread run grew the process's address space by 143 MB
+    # (its 8 MB resident), which ulimit -v counts.
+    script = f"""
+import sys
+import rockdem
+def peak():
+    for line in open("/proc/self/status"):
+        if line.startswith("VmPeak"):
+            return 1024 * int(line.split()[1])
+before = peak()
+rockdem.set_threads(2)
+rockdem.run({config!r}, out={str(tmp_path / "run")!r}, quiet=True, set=["test.type=tension"])
+print(peak() - before)
+"""
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    out = subprocess.run(["bash", "-c", 'ulimit -v 1000000 && exec "$0" -c "$1"', sys.executable,
+                          script], capture_output=True, text=True, env=env)
+    assert out.returncode == 0, out.stderr
+    grown = int(out.stdout.split()[-1])
+    assert 0 < grown < 64e6, f"the address space grew by {grown / 1e6:.0f} MB: a second heap"
