@@ -212,7 +212,10 @@ void add_calibrate_command(CLI::App& app);
 void add_study_command(CLI::App& app);
 
 // Runs scripts/rockdem_plot.py on a results directory: the figures (with
-// `figures`) and report.html. Returns the script's exit code.
+// `figures`) and report.html. Returns the script's exit code:
+// kFiguresNotAllDrawn when report.html is written but some figures could
+// not be drawn (out of memory, or the figures' own failure; it says why).
+inline constexpr int kFiguresNotAllDrawn = 3;
 int plot_results(const std::string& dir, bool figures);
 // The end of every command that writes results: the figures (with
 // `figures`) and report.html; a failure is a warning, since the results are

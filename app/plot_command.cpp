@@ -58,7 +58,16 @@ int plot_results(const std::string& dir, bool figures) {
 bool present_results(const std::string& dir, bool figures) {
   std::string why;
   try {
-    if (plot_results(dir, figures) == 0) return true;
+    const int rc = plot_results(dir, figures);
+    if (rc == 0) return true;
+    if (rc == kFiguresNotAllDrawn) {
+      fmt::print(stderr,
+                 "rockdem: warning: not all the figures were drawn (why is above); report.html "
+                 "is written with those that were, and the results (rockdem plot {} tries "
+                 "again)\n",
+                 dir);
+      return true;
+    }
     why = fmt::format("{} failed (its message is above)", script());
   } catch (const Error& e) {
     why = e.what();
@@ -78,7 +87,10 @@ void add_plot_command(CLI::App& app) {
       ->required();
   cmd->callback([dir] {
     const int rc = plot_results(*dir, true);
-    if (rc == 0) fmt::print("figures and {}\n", (fs::path(*dir) / "report.html").string());
+    const std::string page = (fs::path(*dir) / "report.html").string();
+    if (rc == 0) fmt::print("figures and {}\n", page);
+    if (rc == kFiguresNotAllDrawn)
+      fmt::print("{}, without the figures that were not drawn\n", page);
     command_exit_code() = rc == 0 ? 0 : kErrorExit;  // the script's 1 of a Python error too
   });
 }

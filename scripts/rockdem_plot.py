@@ -34,6 +34,8 @@ import numpy as np
 import rockdem_report
 
 MPA = 1e-6
+# The exit code when report.html is written but not all the figures were drawn (app/plot_command.cpp).
+FIGURES_NOT_DRAWN = 3
 
 
 def pyplot():
@@ -514,7 +516,42 @@ def plot_size(d, plt):
     return [save(fig, os.path.join(d, "size.png"), plt)]
 
 
+# NumPy's BLAS (OpenBLAS) maps a buffer of 128 MB at its first call, which matplotlib's transforms
+# make, and where ulimit -v leaves no room for it, it tries again for ever: the script hung, and
+# the run that had called it never returned. So the buffer is taken first, where the room is
+# checked; anything else that does not fit is a MemoryError.
+BLAS_BUFFER = 128 * 2**20
+
+
+def address_space_left():
+    """Bytes of address space this process may still map under ulimit -v; None without a limit."""
+    import resource
+
+    soft, _ = resource.getrlimit(resource.RLIMIT_AS)
+    if soft == resource.RLIM_INFINITY:
+        return None
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmSize:"):
+                return soft - 1024 * int(line.split()[1])
+    return None
+
+
+class NoRoomForFigures(Exception):
+    pass
+
+
+def take_blas_buffer():
+    left = address_space_left()
+    if left is not None and left < BLAS_BUFFER + 16 * 2**20:
+        raise NoRoomForFigures(
+            f"ulimit -v leaves this process {left / 1e6:.0f} MB of address space and NumPy's BLAS "
+            f"alone maps {BLAS_BUFFER / 1e6:.0f} MB (where it cannot, it tries again for ever)")
+    np.linalg.inv(np.eye(2))
+
+
 def draw_figures(d):
+    take_blas_buffer()
     plt = pyplot()
     kind = rockdem_report.kind_of(d)
     if kind == "envelope":
@@ -531,6 +568,36 @@ def draw_figures(d):
     return []
 
 
+def draw_figures_apart(d):
+    """draw_figures in a child process, which prints their paths: what matplotlib took goes back
+    when it ends, so that report.html is written even where the figures ran out of memory (or
+    failed otherwise). Whether they were all drawn; if not, the child has said why."""
+    sys.stdout.flush()
+    pid = os.fork()
+    if pid == 0:
+        code = 0
+        try:
+            for p in draw_figures(d):
+                print(p)
+        except (NoRoomForFigures, MemoryError) as e:
+            print(f"rockdem plot: not all the figures were drawn: {str(e) or 'out of memory'}",
+                  file=sys.stderr)
+            code = FIGURES_NOT_DRAWN
+        except BaseException:  # a failure of its own: said, and the report still written
+            import traceback
+
+            traceback.print_exc()
+            code = 1
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    _, status = os.waitpid(pid, 0)
+    if os.WIFSIGNALED(status):
+        print(f"rockdem plot: not all the figures were drawn: their process ended on signal "
+              f"{os.WTERMSIG(status)}", file=sys.stderr)
+    return os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0
+
+
 def main(argv):
     args = [a for a in argv[1:] if not a.startswith("--")]
     report_only = "--report-only" in argv[1:]
@@ -542,10 +609,12 @@ def main(argv):
         print(f"rockdem plot: '{d}' is not a rockdem results directory (no summary.json + series.csv, "
               "fit.json + envelope.csv, lab_report.json, calibration.json or report.md)", file=sys.stderr)
         return 2
-    out = [] if report_only else draw_figures(d)
-    out.append(rockdem_report.write_report(d))
-    for p in out:
-        print(p)
+    drawn = report_only or draw_figures_apart(d)
+    print(rockdem_report.write_report(d))
+    if not drawn:
+        print("rockdem plot: report.html is written with the figures that were drawn",
+              file=sys.stderr)
+        return FIGURES_NOT_DRAWN
     return 0
 
 

@@ -810,6 +810,34 @@ TEST(Cli, ARunUnderAnAddressSpaceLimitWritesItsReportAndReturns) {
       << read_text_if_any(log);
 }
 
+TEST(Cli, ARunWithFiguresUnderAnAddressSpaceLimitReturnsWithItsReport) {
+  // NumPy's BLAS maps 128 MB at its first call (matplotlib's transforms
+  // make one) and, where ulimit -v leaves no room, tries again for ever:
+  // the figure script hung, and the finished run never returned.
+  const std::string cfg =
+      write_config("vm_figures.toml",
+                   "[specimen]\ncount = 300\nwidth = 0.0155\nheight = 0.031\ngamma_int = 1.3\n"
+                   "[test]\ntype = \"tension\"\n");  // plots by default
+  const std::string out = temp_dir("vm_figures_out"), log = temp_dir("vm_figures.log");
+  const std::string cmd = "ulimit -v 200000 && timeout 120 " + std::string(ROCKDEM_BINARY) +
+                          " run " + cfg + " --quiet --out " + out + " >/dev/null 2>" + log;
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << read_text_if_any(log);
+  EXPECT_TRUE(fs::exists(fs::path(out) / "report.html"));
+  const std::string err = read_text_if_any(log);
+  EXPECT_NE(err.find("not all the figures were drawn: ulimit -v leaves this process"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("report.html is written with those that were"), std::string::npos) << err;
+  // rockdem plot says the same, and fails: the figures were asked for.
+  EXPECT_EQ(std::system(("ulimit -v 200000 && timeout 120 " + std::string(ROCKDEM_BINARY) +
+                         " plot " + out + " >" + log + " 2>&1")
+                            .c_str()),
+            2 << 8);
+  const std::string said = read_text_if_any(log);
+  EXPECT_NE(said.find("report.html, without the figures that were not drawn"), std::string::npos)
+      << said;
+}
+
 TEST(CliDeathTest, AnExceptionLeavingAParallelLoopEndsAsAFailedCommandThatSaysWhy) {
   // std::bad_alloc in a loop over the particles (memory beyond the
   // estimate) reached std::terminate: "terminate called after throwing an
