@@ -29,9 +29,13 @@ import json
 import os
 import sys
 
-import numpy as np
-
 import rockdem_report
+
+try:
+    import numpy as np
+except ImportError as e:  # under a tight ulimit -v its libraries do not map; report.html needs none
+    np = None
+    NUMPY_ERROR = (str(e).strip().splitlines() or ["ImportError"])[-1]
 
 MPA = 1e-6
 # The exit code when report.html is written but not all the figures were drawn (app/plot_command.cpp).
@@ -537,14 +541,16 @@ def address_space_left():
     return None
 
 
-class NoRoomForFigures(Exception):
+class CannotDrawFigures(Exception):
     pass
 
 
 def take_blas_buffer():
+    if np is None:
+        raise CannotDrawFigures(f"NumPy could not be loaded ({NUMPY_ERROR})")
     left = address_space_left()
     if left is not None and left < BLAS_BUFFER + 16 * 2**20:
-        raise NoRoomForFigures(
+        raise CannotDrawFigures(
             f"ulimit -v leaves this process {left / 1e6:.0f} MB of address space and NumPy's BLAS "
             f"alone maps {BLAS_BUFFER / 1e6:.0f} MB (where it cannot, it tries again for ever)")
     np.linalg.inv(np.eye(2))
@@ -579,7 +585,7 @@ def draw_figures_apart(d):
         try:
             for p in draw_figures(d):
                 print(p)
-        except (NoRoomForFigures, MemoryError) as e:
+        except (CannotDrawFigures, MemoryError) as e:
             print(f"rockdem plot: not all the figures were drawn: {str(e) or 'out of memory'}",
                   file=sys.stderr)
             code = FIGURES_NOT_DRAWN
@@ -611,11 +617,7 @@ def main(argv):
         return 2
     drawn = report_only or draw_figures_apart(d)
     print(rockdem_report.write_report(d))
-    if not drawn:
-        print("rockdem plot: report.html is written with the figures that were drawn",
-              file=sys.stderr)
-        return FIGURES_NOT_DRAWN
-    return 0
+    return 0 if drawn else FIGURES_NOT_DRAWN
 
 
 if __name__ == "__main__":

@@ -945,6 +945,21 @@ TEST(Cli, ACalibrationRunsNoMoreTestsAtOnceThanTheMemoryHolds) {
   EXPECT_EQ(err.find("libgomp"), std::string::npos) << err;
 }
 
+TEST(Cli, UnderATightUlimitVASmallRunRunsAndWritesItsReport) {
+  // The memory check counted two stacks per thread for a single run, as
+  // for runs at once: under ulimit -v 40000 a 300-sphere run on 2 threads
+  // (21 MB of address space) was refused, and NumPy, which report.html
+  // does not need, failed the report script's import.
+  const std::string cfg = write_config("tight_vm.toml", kTinyTension);
+  const std::string out = temp_dir("tight_vm_out"), log = temp_dir("tight_vm.log");
+  const std::string cmd = "ulimit -v 40000 && timeout 120 " + std::string(ROCKDEM_BINARY) +
+                          " run " + cfg + " --threads 2 --quiet --out " + out + " >/dev/null 2>" +
+                          log;
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << read_text_if_any(log);
+  EXPECT_TRUE(fs::exists(fs::path(out) / "summary.json"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "report.html")) << read_text_if_any(log);
+}
+
 TEST(Cli, UnderUlimitVTheThreadsShareOneHeap) {
   // glibc gives each thread a heap of its own, 64 MB of address space
   // reserved (128 MB while it is made): a 2-thread run of 300 spheres, 8 MB
@@ -980,9 +995,9 @@ TEST(Cli, APackingFileLargerThanTheProcessMayTakeIsRefusedBeforeItIsBonded) {
   EXPECT_NE(
       err.find(fmt::format("201600 spheres need about 0.6 GB (some 3000 bytes each) and this "
                            "process may use (ulimit -v) 0.3 GB of memory, {:.0f} MB of it for "
-                           "the stacks of 4 threads: use a packing file of fewer spheres "
+                           "the stacks of 2 threads: use a packing file of fewer spheres "
                            "(specimen.packing)",
-                           4 * thread_stack_bytes() / 1e6)),
+                           2 * thread_stack_bytes() / 1e6)),
       std::string::npos)
       << err;
 }

@@ -42,20 +42,23 @@ namespace {
 // What may be taken: 80 % of the limit, the rest for the process itself.
 constexpr double kUsableFraction = 0.8;
 
-// What the runs may take of a limit, and what the limit is, said as
-// "this process may use (ulimit -v) 0.2 GB of memory". Under ulimit -v the
-// threads' stacks count too, reserved if never touched: the main thread's
-// OpenMP pool and those of the job farm's workers, two per thread asked
-// for at most.
+// A size as a user reads it: "1.2 GB", "0.3 GB", below 0.1 GB "12 MB".
+std::string size_text(double bytes) {
+  return bytes >= 0.1e9 ? fmt::format("{:.1f} GB", bytes / 1e9)
+                        : fmt::format("{:.0f} MB", bytes / 1e6);
+}
+
+// What runs may take of a limit, and what the limit is, said as "this
+// process may use (ulimit -v) 0.2 GB of memory". Under ulimit -v the
+// threads' stacks count too, reserved if never touched: `stacks` of them.
 struct Usable {
   double bytes = 0.0;
   std::string limit;
 };
-Usable usable_of(const MemoryLimit& limit) {
+Usable usable_of(const MemoryLimit& limit, int stacks) {
   Usable u{kUsableFraction * limit.bytes,
-           fmt::format("{} {:.1f} GB of memory", limit.what, limit.bytes / 1e9)};
+           fmt::format("{} {} of memory", limit.what, size_text(limit.bytes))};
   if (limit.address_space) {
-    const int stacks = 2 * std::max(1, thread_count());
     const double reserved = stacks * thread_stack_bytes();
     u.bytes = std::max(0.0, u.bytes - reserved);
     u.limit +=
@@ -66,25 +69,28 @@ Usable usable_of(const MemoryLimit& limit) {
 }  // namespace
 
 void check_memory_for(std::size_t spheres, const MemoryLimit& limit, std::string_view remedy) {
-  const Usable usable = usable_of(limit);
+  // The run's own threads (its OpenMP team, the calling thread included).
+  const Usable usable = usable_of(limit, std::max(1, thread_count()));
   const double need = kRunBytesPerSphere * static_cast<double>(spheres);
   if (limit.bytes > 0.0 && need > usable.bytes)
     throw Error(
-        fmt::format("{} spheres need about {:.1f} GB (some {:.0f} bytes each) and {}: {} "
+        fmt::format("{} spheres need about {} (some {:.0f} bytes each) and {}: {} "
                     "or a larger machine",
-                    spheres, need / 1e9, kRunBytesPerSphere, usable.limit, remedy));
+                    spheres, size_text(need), kRunBytesPerSphere, usable.limit, remedy));
 }
 
 RunsInMemory runs_that_fit_in_memory(std::size_t spheres, int wanted, const MemoryLimit& limit) {
-  const Usable usable = usable_of(limit);
+  // The main thread's OpenMP pool and those of the job farm's workers, which
+  // share out the threads asked for: two stacks per thread at most.
+  const Usable usable = usable_of(limit, 2 * std::max(1, thread_count()));
   const double one = kRunBytesPerSphere * static_cast<double>(spheres);
   RunsInMemory r{std::max(wanted, 1), ""};
   if (limit.bytes <= 0.0 || one <= 0.0) return r;
   const double fit = std::max(1.0, std::floor(usable.bytes / one));
   if (fit >= r.runs) return r;
   r.runs = static_cast<int>(fit);
-  r.note = fmt::format("{} runs of {} spheres at once need about {:.1f} GB and {}: {} at a time",
-                       wanted, spheres, wanted * one / 1e9, usable.limit, r.runs);
+  r.note = fmt::format("{} runs of {} spheres at once need about {} and {}: {} at a time", wanted,
+                       spheres, size_text(wanted * one), usable.limit, r.runs);
   return r;
 }
 
