@@ -181,7 +181,7 @@ NodeLayout gather_node_layout() {
   MPI_Allreduce(MPI_IN_PLACE, &leader, 1, MPI_INT, MPI_MIN, node);
   MPI_Comm_free(&node);
   const MemoryLimit shared = shared_memory_limit();
-  const double mine[2] = {shared.bytes, shared.what == "this machine has" ? 0.0 : 1.0};
+  const double mine[2] = {shared.bytes, shared.what == kMachineMemory ? 0.0 : 1.0};
   char name[MPI_MAX_PROCESSOR_NAME] = {};
   int length = 0;
   MPI_Get_processor_name(name, &length);
@@ -199,10 +199,8 @@ NodeLayout gather_node_layout() {
   std::vector<int> node_of_leader(n, -1);
   for (std::size_t r = 0; r < n; ++r) {
     int& node = node_of_leader[static_cast<std::size_t>(leaders[r])];
-    const MemoryLimit limit{memories[2 * r], memories[2 * r + 1] == 0.0
-                                                 ? "this machine has"
-                                                 : "this process's cgroup (a job or container "
-                                                   "limit) allows"};
+    const MemoryLimit limit{memories[2 * r],
+                            memories[2 * r + 1] == 0.0 ? kMachineMemory : kCgroupMemory};
     if (node < 0) {
       node = static_cast<int>(layout.node_memory.size());
       layout.node_memory.push_back(limit);

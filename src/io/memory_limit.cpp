@@ -110,13 +110,13 @@ double cgroup_memory_limit_bytes(std::string_view proc_self_cgroup, const fs::pa
 }
 
 MemoryLimit shared_memory_limit() {
-  MemoryLimit m{physical_memory_bytes(), "this machine has"};
+  MemoryLimit m{physical_memory_bytes(), kMachineMemory};
   std::ifstream in("/proc/self/cgroup");
   std::stringstream text;
   text << in.rdbuf();
   const double before = m.bytes;
   keep_smaller(m.bytes, cgroup_memory_limit_bytes(text.str(), "/sys/fs/cgroup"));
-  if (m.bytes != before) m.what = "this process's cgroup (a job or container limit) allows";
+  if (m.bytes != before) m.what = kCgroupMemory;
   return m;
 }
 
@@ -125,7 +125,7 @@ MemoryLimit memory_limit() {
   const double before = m.bytes;
   keep_smaller(m.bytes, address_space_limit_bytes());
   if (m.bytes != before) {
-    m.what = "this process may use (ulimit -v)";
+    m.what = kAddressSpaceLimit;
     m.address_space = true;
   }
   return m;

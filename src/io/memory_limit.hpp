@@ -11,9 +11,15 @@
 
 namespace rockdem {
 
+// What a limit is, as MemoryLimit::what says it.
+inline constexpr const char* kMachineMemory = "this machine has";
+inline constexpr const char* kCgroupMemory =
+    "this process's cgroup (a job or container limit) allows";
+inline constexpr const char* kAddressSpaceLimit = "this process may use (ulimit -v)";
+
 struct MemoryLimit {
   double bytes = 0.0;  // 0: not known
-  std::string what;    // "this machine has", "this process may use (ulimit -v)", ...
+  std::string what;    // kMachineMemory, kCgroupMemory or kAddressSpaceLimit
   // The limit is of address space (ulimit -v): what the process reserves
   // counts, touched or not, such as each thread's stack.
   bool address_space = false;
