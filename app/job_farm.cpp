@@ -4,6 +4,7 @@
 #include <exception>
 #include <filesystem>
 #include <mutex>
+#include <set>
 #include <type_traits>
 
 #include <fmt/format.h>
@@ -34,7 +35,9 @@ class LocalFarm final : public FarmBackend {
                                 static_cast<int>(inputs.size()));
     if (plan.spheres_per_job > 0) {  // each job holds its own specimen
       const RunsInMemory fit = runs_that_fit_in_memory(plan.spheres_per_job, concurrent);
-      if (!fit.note.empty()) fmt::print(stderr, "rockdem: {}\n", fit.note);
+      // Said once: a calibration's every simulation would say it again.
+      if (!fit.note.empty() && said_.insert(fit.note).second)
+        fmt::print(stderr, "rockdem: {}\n", fit.note);
       concurrent = fit.runs;
     }
     const int threads =
@@ -46,6 +49,9 @@ class LocalFarm final : public FarmBackend {
       done(k, r);
     });
   }
+
+ private:
+  std::set<std::string> said_;  // the memory notes printed
 };
 
 FarmBackend*& installed() {

@@ -13,8 +13,12 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "app/job_farm.hpp"
 #include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "io/packing_cache.hpp"
 
 namespace rockdem::app {
 namespace {
@@ -138,6 +142,44 @@ TEST(JobFarm, UnderMpiANodeIsGivenNoMoreJobsAtOnceThanItsMemoryHolds) {
   EXPECT_TRUE(huge.takes[0]);
   EXPECT_TRUE(huge.takes[3]);
   EXPECT_EQ(std::count(huge.takes.begin(), huge.takes.end(), true), 2);
+}
+
+TEST(JobFarm, ItsMemoryNoteIsSaidOnceNotAtEachCalibrationStep) {
+  // calibrate runs its tests on the farm at each simulation, and a farm
+  // capped by memory said so each time. Two jobs of 45 % of the memory
+  // each: one at a time. Their configs fail before any specimen is made.
+  const double memory = memory_limit().bytes;
+  ASSERT_GT(memory, 0.0);
+  const fs::path dir = fs::temp_directory_path() / "rockdem_farm_note";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto spheres = static_cast<std::size_t>(0.45 * memory / kRunBytesPerSphere);
+  std::ofstream(dir / "big.toml") << "[specimen]\ncount = " << spheres
+                                  << "\n[test]\ntype = \"no-such-test\"\n";
+  std::vector<RunJob> jobs(2);
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    jobs[k].args.config = (dir / "big.toml").string();
+    jobs[k].dir = (dir / ("run" + std::to_string(k))).string();
+  }
+  const int saved = thread_count();
+  set_thread_count(2);  // two at once were asked for
+  FarmPlan plan;
+  plan.concurrent = 2;
+  testing::internal::CaptureStderr();
+  std::vector<std::string> errors;
+  for (int step = 0; step < 2; ++step)
+    run_on_farm(jobs, plan, [&](std::size_t, const RunOutcome&, const std::string& error) {
+      errors.push_back(error);
+    });
+  const std::string said = testing::internal::GetCapturedStderr();
+  set_thread_count(saved);
+  ASSERT_EQ(errors.size(), 4u);
+  for (const std::string& e : errors) EXPECT_NE(e.find("no-such-test"), std::string::npos) << e;
+  const std::string note = fmt::format("2 runs of {} spheres at once", spheres);
+  const auto first = said.find(note);
+  EXPECT_NE(first, std::string::npos) << said;
+  EXPECT_EQ(said.find(note, first + 1), std::string::npos) << said;
+  fs::remove_all(dir);
 }
 
 // --- under mpirun ---
