@@ -36,8 +36,7 @@ class LocalFarm final : public FarmBackend {
     if (plan.spheres_per_job > 0) {  // each job holds its own specimen
       const RunsInMemory fit = runs_that_fit_in_memory(plan.spheres_per_job, concurrent);
       // Said once: a calibration's every simulation would say it again.
-      if (!fit.note.empty() && said_.insert(fit.note).second)
-        fmt::print(stderr, "rockdem: {}\n", fit.note);
+      if (!fit.note.empty() && first_time(fit.note)) fmt::print(stderr, "rockdem: {}\n", fit.note);
       concurrent = fit.runs;
     }
     const int threads =
@@ -51,6 +50,12 @@ class LocalFarm final : public FarmBackend {
   }
 
  private:
+  // run() may be called from several threads at once (Python threads calling rockdem.cli).
+  bool first_time(const std::string& note) {
+    std::lock_guard<std::mutex> lock(said_mutex_);
+    return said_.insert(note).second;
+  }
+  std::mutex said_mutex_;
   std::set<std::string> said_;  // the memory notes printed
 };
 
