@@ -581,19 +581,18 @@ def draw_figures_apart(d):
     sys.stdout.flush()
     pid = os.fork()
     if pid == 0:
-        code = 0
+        code = 1  # a failure of any kind, said here; the parent writes the report still
         try:
             for p in draw_figures(d):
                 print(p)
+            code = 0
         except (CannotDrawFigures, MemoryError) as e:
             print(f"rockdem plot: not all the figures were drawn: {str(e) or 'out of memory'}",
                   file=sys.stderr)
-            code = FIGURES_NOT_DRAWN
-        except BaseException:  # a failure of its own: said, and the report still written
+        except BaseException:  # a failure of its own
             import traceback
 
             traceback.print_exc()
-            code = 1
         sys.stdout.flush()
         sys.stderr.flush()
         os._exit(code)
