@@ -109,25 +109,49 @@ void set_farm_backend(FarmBackend* backend) {
   installed() = backend;
 }
 
-RanksWithJobs ranks_with_jobs(std::size_t spheres, const std::vector<int>& node_of_rank,
-                              const std::vector<MemoryLimit>& node_memory,
-                              const std::vector<std::string>& node_names) {
+RanksWithJobs ranks_with_jobs(std::size_t spheres, const RankLayout& layout) {
   RanksWithJobs r;
-  r.takes.assign(node_of_rank.size(), true);
-  for (std::size_t node = 0; node < node_memory.size(); ++node) {
+  r.takes.assign(layout.node_of_rank.size(), true);
+  r.threads = layout.threads_of_rank;
+  for (std::size_t node = 0; node < layout.node_memory.size(); ++node) {
     std::vector<std::size_t> ranks;
-    for (std::size_t k = 0; k < node_of_rank.size(); ++k)
-      if (node_of_rank[k] == static_cast<int>(node)) ranks.push_back(k);
+    for (std::size_t k = 0; k < layout.node_of_rank.size(); ++k)
+      if (layout.node_of_rank[k] == static_cast<int>(node)) ranks.push_back(k);
     if (ranks.empty()) continue;
     const RunsInMemory fit =
-        runs_that_fit_in_memory(spheres, static_cast<int>(ranks.size()), node_memory[node]);
+        runs_that_fit_in_memory(spheres, static_cast<int>(ranks.size()), layout.node_memory[node]);
     if (fit.note.empty()) continue;
-    for (std::size_t k = static_cast<std::size_t>(fit.runs); k < ranks.size(); ++k)
-      r.takes[ranks[k]] = false;
-    r.notes.push_back(
-        fmt::format("on {} ({} ranks): {}; the other ranks there wait (fewer ranks "
-                    "per node, with more threads each, use all its cores)",
-                    node_names[node], ranks.size(), fit.note));
+    const std::size_t taking = static_cast<std::size_t>(fit.runs);
+    int budget = 0;  // the threads of all the node's ranks, for its ranks with jobs
+    for (std::size_t k : ranks) budget += std::max(1, layout.threads_of_rank[k]);
+    bool bound = false;  // a rank with jobs bound to fewer cores than its share
+    for (std::size_t i = 0; i < ranks.size(); ++i) {
+      const std::size_t k = ranks[i];
+      if (i >= taking) {
+        r.takes[k] = false;
+        continue;
+      }
+      const int share = budget / static_cast<int>(taking) +
+                        (static_cast<int>(i) < budget % static_cast<int>(taking) ? 1 : 0);
+      const int cores = std::max(1, layout.cores_of_rank[k]);
+      bound = bound || (cores < share && cores < layout.node_cores[node]);
+      r.threads[k] = std::max(layout.threads_of_rank[k], std::min(share, cores));
+    }
+    std::vector<int> used;
+    for (std::size_t i = 0; i < taking; ++i) used.push_back(r.threads[ranks[i]]);
+    const auto [fewest, most] = std::minmax_element(used.begin(), used.end());
+    const std::string threads = *fewest == *most
+                                    ? fmt::format("{} thread{}", *most, *most == 1 ? "" : "s")
+                                    : fmt::format("{}-{} threads", *fewest, *most);
+    r.notes.push_back(fmt::format(
+        "on {} ({} ranks): {}; the other ranks there wait, and {} on {}{}{}",
+        layout.node_names[node], ranks.size(), fit.note,
+        taking == 1 ? std::string("the one with jobs runs")
+                    : fmt::format("the {} with jobs run", taking),
+        threads, taking == 1 ? "" : " each",
+        bound ? " (held to the cores the launcher bound them to: fewer ranks per node, with "
+                "more threads each, use all its cores)"
+              : ""));
   }
   return r;
 }

@@ -53,19 +53,32 @@ class FarmBackend {
                    const FarmPlan& plan, const FarmDone& done) = 0;
 };
 
-// Under MPI, the ranks that take jobs: on each node no more than its
-// memory holds at once when each job holds `spheres` (rank 0 first, then
-// the others in order; the rest wait). node_of_rank[r] is the node of rank
-// r (0 to nodes - 1); node_memory and node_names are per node, the memory
-// what that node's ranks share. Each node whose ranks do not all fit gets
-// a note.
+// Where the ranks of an MPI job run (gathered by mpi/, used by rank 0): per
+// rank its node (0 to nodes - 1), the OpenMP threads of its jobs and the
+// cores it may run on (those it is bound to, or its node's); per node its
+// cores, the memory its ranks share and its name.
+struct RankLayout {
+  std::vector<int> node_of_rank;
+  std::vector<int> threads_of_rank;
+  std::vector<int> cores_of_rank;
+  std::vector<int> node_cores;
+  std::vector<MemoryLimit> node_memory;
+  std::vector<std::string> node_names;
+};
+
+// Under MPI, the ranks that take jobs and the threads of each: on each node
+// no more ranks take jobs than its memory holds at once when each job holds
+// `spheres` (rank 0 first, then the others in order; the rest wait), and
+// those that do take the waiting ranks' threads, shared out evenly, up to
+// the cores each may run on: the node's cores stay in use, as the local
+// farm's do when memory caps it. Each node whose ranks do not all take jobs
+// gets a note.
 struct RanksWithJobs {
-  std::vector<bool> takes;  // per rank
+  std::vector<bool> takes;   // per rank
+  std::vector<int> threads;  // per rank
   std::vector<std::string> notes;
 };
-RanksWithJobs ranks_with_jobs(std::size_t spheres, const std::vector<int>& node_of_rank,
-                              const std::vector<MemoryLimit>& node_memory,
-                              const std::vector<std::string>& node_names);
+RanksWithJobs ranks_with_jobs(std::size_t spheres, const RankLayout& layout);
 
 // nullptr: back to this process's threads.
 void set_farm_backend(FarmBackend* backend);

@@ -64,7 +64,27 @@ void MpiFarm::run(const std::string& kind, const std::vector<std::string>& input
                   const app::FarmPlan& plan, const app::FarmDone& done) {
   const std::size_t n = inputs.size();
   if (n == 0) return;
-  const int threads = plan.threads_per_job > 0 ? plan.threads_per_job : thread_count();
+  // Each rank's jobs run on its own threads (OMP_NUM_THREADS, or its share
+  // of its node's cores), unless the command asked for a count (--threads
+  // changed rank 0's): then on that many everywhere.
+  app::RankLayout layout = layout_;
+  const bool laid_out = layout.node_of_rank.size() == static_cast<std::size_t>(size_);
+  const int asked = plan.threads_per_job > 0 ? plan.threads_per_job : thread_count();
+  if (!laid_out || plan.threads_per_job > 0 || asked != layout.threads_of_rank[0])
+    layout.threads_of_rank.assign(static_cast<std::size_t>(size_), asked);
+  // Each job holds its specimen: on a node, no more at once than its
+  // memory holds, and the ranks with jobs take the waiting ones' threads.
+  // A rank that finishes gets the next job, so the ranks left out stay out
+  // and the count per node holds.
+  std::vector<bool> takes(static_cast<std::size_t>(size_), true);
+  std::vector<int> threads = layout.threads_of_rank;
+  if (plan.spheres_per_job > 0 && laid_out) {
+    const app::RanksWithJobs r = app::ranks_with_jobs(plan.spheres_per_job, layout);
+    takes = r.takes;
+    threads = r.threads;
+    for (const std::string& note : r.notes)  // once: a calibration runs the farm at each step
+      if (said_.insert(note).second) std::fprintf(stderr, "rockdem: %s\n", note.c_str());
+  }
   std::atomic<std::size_t> next{0};
 
   // Rank 0's own share: a thread that takes the next job like any rank.
@@ -73,7 +93,7 @@ void MpiFarm::run(const std::string& kind, const std::vector<std::string>& input
   std::atomic<bool> local_done{false};
   std::thread local([&] {
     for (std::size_t k; (k = next++) < n;) {
-      app::FarmResult r = app::run_farm_job(kind, inputs[k], threads);
+      app::FarmResult r = app::run_farm_job(kind, inputs[k], threads[0]);
       std::lock_guard<std::mutex> lock(m);
       finished_here.emplace_back(k, std::move(r));
     }
@@ -84,19 +104,9 @@ void MpiFarm::run(const std::string& kind, const std::vector<std::string>& input
   auto hand_out = [&](int to) {
     const std::size_t k = next++;
     if (k >= n) return;
-    send(job_message(k, kind, inputs[k], threads), to, kJob);
+    send(job_message(k, kind, inputs[k], threads[static_cast<std::size_t>(to)]), to, kJob);
     ++busy;
   };
-  // Each job holds its specimen: on a node, no more at once than its
-  // memory holds. A rank that finishes gets the next job, so the ranks
-  // left out stay out and the count per node holds.
-  std::vector<bool> takes(static_cast<std::size_t>(size_), true);
-  if (plan.spheres_per_job > 0 && layout_.node_of_rank.size() == takes.size()) {
-    const app::RanksWithJobs r = app::ranks_with_jobs(plan.spheres_per_job, layout_.node_of_rank,
-                                                      layout_.node_memory, layout_.node_names);
-    takes = r.takes;
-    for (const std::string& note : r.notes) std::fprintf(stderr, "rockdem: %s\n", note.c_str());
-  }
   for (int r = 1; r < size_; ++r)
     if (takes[static_cast<std::size_t>(r)]) hand_out(r);
 
@@ -170,7 +180,7 @@ void serve_jobs() {
   }
 }
 
-NodeLayout gather_node_layout() {
+app::RankLayout gather_rank_layout() {
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
@@ -181,20 +191,24 @@ NodeLayout gather_node_layout() {
   MPI_Allreduce(MPI_IN_PLACE, &leader, 1, MPI_INT, MPI_MIN, node);
   MPI_Comm_free(&node);
   const MemoryLimit shared = shared_memory_limit();
-  const double mine[2] = {shared.bytes, shared.what == kMachineMemory ? 0.0 : 1.0};
+  const double memory[2] = {shared.bytes, shared.what == kMachineMemory ? 0.0 : 1.0};
+  // This rank's threads, the cores it may run on, its node's cores.
+  const int cores[3] = {thread_count(), std::max(1, omp_get_num_procs()),
+                        std::max(1, static_cast<int>(std::thread::hardware_concurrency()))};
   char name[MPI_MAX_PROCESSOR_NAME] = {};
   int length = 0;
   MPI_Get_processor_name(name, &length);
 
   const std::size_t n = static_cast<std::size_t>(size);
-  std::vector<int> leaders(n);
+  std::vector<int> leaders(n), counts(3 * n);
   std::vector<double> memories(2 * n);
   std::vector<char> names(n * MPI_MAX_PROCESSOR_NAME);
   MPI_Gather(&leader, 1, MPI_INT, leaders.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  MPI_Gather(mine, 2, MPI_DOUBLE, memories.data(), 2, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  MPI_Gather(cores, 3, MPI_INT, counts.data(), 3, MPI_INT, 0, MPI_COMM_WORLD);
+  MPI_Gather(memory, 2, MPI_DOUBLE, memories.data(), 2, MPI_DOUBLE, 0, MPI_COMM_WORLD);
   MPI_Gather(name, MPI_MAX_PROCESSOR_NAME, MPI_CHAR, names.data(), MPI_MAX_PROCESSOR_NAME, MPI_CHAR,
              0, MPI_COMM_WORLD);
-  NodeLayout layout;
+  app::RankLayout layout;
   if (rank != 0) return layout;
   std::vector<int> node_of_leader(n, -1);
   for (std::size_t r = 0; r < n; ++r) {
@@ -204,11 +218,14 @@ NodeLayout gather_node_layout() {
     if (node < 0) {
       node = static_cast<int>(layout.node_memory.size());
       layout.node_memory.push_back(limit);
+      layout.node_cores.push_back(counts[3 * r + 2]);
       layout.node_names.emplace_back(&names[r * MPI_MAX_PROCESSOR_NAME]);
     } else if (limit.bytes < layout.node_memory[static_cast<std::size_t>(node)].bytes) {
       layout.node_memory[static_cast<std::size_t>(node)] = limit;
     }
     layout.node_of_rank.push_back(node);
+    layout.threads_of_rank.push_back(counts[3 * r]);
+    layout.cores_of_rank.push_back(counts[3 * r + 1]);
   }
   return layout;
 }

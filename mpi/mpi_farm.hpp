@@ -5,6 +5,7 @@
 // results, so the results directory is what the single-process run writes.
 #pragma once
 
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,21 +15,15 @@
 
 namespace rockdem::mpi {
 
-// Which node each rank runs on and what memory each node's ranks share
-// (gather_node_layout), so that a node is not given more jobs at once than
-// its memory holds.
-struct NodeLayout {
-  std::vector<int> node_of_rank;  // per rank, 0 to nodes - 1
-  std::vector<MemoryLimit> node_memory;
-  std::vector<std::string> node_names;
-};
-
+// Which node each rank runs on, the threads and cores of each and what
+// memory each node's ranks share (app::RankLayout), so that a node is not
+// given more jobs at once than its memory holds and its cores stay in use.
 // Called by every rank (a collective operation); the layout is rank 0's.
-NodeLayout gather_node_layout();
+app::RankLayout gather_rank_layout();
 
 class MpiFarm final : public app::FarmBackend {
  public:
-  MpiFarm(int rank, int size, NodeLayout layout)
+  MpiFarm(int rank, int size, app::RankLayout layout)
       : rank_(rank), size_(size), layout_(std::move(layout)) {}
   void run(const std::string& kind, const std::vector<std::string>& inputs,
            const app::FarmPlan& plan, const app::FarmDone& done) override;
@@ -37,7 +32,8 @@ class MpiFarm final : public app::FarmBackend {
 
  private:
   int rank_, size_;
-  NodeLayout layout_;
+  app::RankLayout layout_;
+  std::set<std::string> said_;  // the memory notes printed
 };
 
 // What a rank other than 0 does for the whole life of the program.

@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   if (!std::getenv("OMP_NUM_THREADS"))
     rockdem::set_thread_count(rockdem::mpi::default_threads_per_rank());
 
-  rockdem::mpi::NodeLayout layout = rockdem::mpi::gather_node_layout();
+  rockdem::app::RankLayout layout = rockdem::mpi::gather_rank_layout();
   int code = 0;
   if (rank == 0) {
     rockdem::mpi::MpiFarm farm(rank, size, std::move(layout));

@@ -116,32 +116,77 @@ TEST(JobFarm, ARunJobsSpheresAreThoseOfItsConfigsSpecimen) {
   fs::remove_all(dir);
 }
 
+RankLayout two_nodes() {
+  // node-a: ranks 0-2, 16 GB; node-b: ranks 3-6, a cgroup of 8 GB. Four
+  // cores each, not bound: every rank may run on all of its node's.
+  RankLayout l;
+  l.node_of_rank = {0, 0, 0, 1, 1, 1, 1};
+  l.threads_of_rank = {1, 1, 1, 1, 1, 1, 1};
+  l.cores_of_rank = {4, 4, 4, 4, 4, 4, 4};
+  l.node_cores = {4, 4};
+  l.node_memory = {{16e9, kMachineMemory}, {8e9, kCgroupMemory}};
+  l.node_names = {"node-a", "node-b"};
+  return l;
+}
+
 TEST(JobFarm, UnderMpiANodeIsGivenNoMoreJobsAtOnceThanItsMemoryHolds) {
   // Each rank ran a job whatever its node's memory: 16 ranks of a
   // million-sphere envelope (3 GB each) on a 32 GB node.
-  const std::vector<int> node_of_rank = {0, 0, 0, 1, 1, 1, 1};
-  const std::vector<MemoryLimit> memory = {{16e9, "this machine has"},
-                                           {8e9,
-                                            "this process's cgroup (a job or container "
-                                            "limit) allows"}};
-  const std::vector<std::string> names = {"node-a", "node-b"};
-  const RanksWithJobs small = ranks_with_jobs(10000, node_of_rank, memory, names);
+  const RankLayout layout = two_nodes();
+  const RanksWithJobs small = ranks_with_jobs(10000, layout);
   EXPECT_EQ(small.takes, std::vector<bool>(7, true));
+  EXPECT_EQ(small.threads, layout.threads_of_rank);
   EXPECT_TRUE(small.notes.empty());
   // 3 GB a job: node-a holds 4 (all 3 of its ranks), node-b 2 of its 4.
-  const RanksWithJobs large = ranks_with_jobs(1000000, node_of_rank, memory, names);
+  const RanksWithJobs large = ranks_with_jobs(1000000, layout);
   EXPECT_EQ(large.takes, (std::vector<bool>{true, true, true, true, true, false, false}));
   ASSERT_EQ(large.notes.size(), 1u);
   EXPECT_EQ(large.notes[0],
             "on node-b (4 ranks): 4 runs of 1000000 spheres at once need about 12.0 GB and this "
             "process's cgroup (a job or container limit) allows 8.0 GB of memory: 2 at a time; "
-            "the other ranks there wait (fewer ranks per node, with more threads each, use all "
-            "its cores)");
+            "the other ranks there wait, and the 2 with jobs run on 2 threads each");
   // Rank 0 always takes jobs (it runs one beside handing them out).
-  const RanksWithJobs huge = ranks_with_jobs(100000000, node_of_rank, memory, names);
+  const RanksWithJobs huge = ranks_with_jobs(100000000, layout);
   EXPECT_TRUE(huge.takes[0]);
   EXPECT_TRUE(huge.takes[3]);
   EXPECT_EQ(std::count(huge.takes.begin(), huge.takes.end(), true), 2);
+}
+
+TEST(JobFarm, UnderMpiTheRanksWithJobsTakeTheWaitingRanksCores) {
+  // The waiting ranks' cores were left idle: node-b's two ranks with jobs
+  // ran on one thread each while four were free.
+  RankLayout layout = two_nodes();
+  const RanksWithJobs large = ranks_with_jobs(1000000, layout);
+  EXPECT_EQ(large.threads, (std::vector<int>{1, 1, 1, 2, 2, 1, 1}));
+  // Three threads over two ranks: the first takes the odd one.
+  layout.threads_of_rank = {1, 1, 1, 1, 1, 1, 1};
+  layout.node_of_rank = {0, 0, 0, 1, 1, 1, 0};  // node-b has three ranks
+  const RanksWithJobs odd = ranks_with_jobs(1000000, layout);
+  EXPECT_EQ(odd.takes, (std::vector<bool>{true, true, true, true, true, false, true}));
+  EXPECT_EQ(odd.threads, (std::vector<int>{1, 1, 1, 2, 1, 1, 1}));
+  EXPECT_NE(odd.notes.back().find("the 2 with jobs run on 1-2 threads each"), std::string::npos)
+      << odd.notes.back();
+  // One rank with jobs takes them all, up to the cores it may run on; a
+  // rank that asked for more keeps its own.
+  layout = two_nodes();
+  const RanksWithJobs one = ranks_with_jobs(2000000, layout);
+  EXPECT_EQ(one.threads[3], 4);
+  EXPECT_NE(one.notes.back().find(
+                "1 at a time; the other ranks there wait, and the one with jobs runs on 4 threads"),
+            std::string::npos)
+      << one.notes.back();
+  layout.threads_of_rank[3] = 6;
+  EXPECT_EQ(ranks_with_jobs(2000000, layout).threads[3], 6);
+  // Bound by the launcher to one core each, they cannot, and are told how.
+  layout = two_nodes();
+  layout.cores_of_rank = {1, 1, 1, 1, 1, 1, 1};
+  const RanksWithJobs bound = ranks_with_jobs(1000000, layout);
+  EXPECT_EQ(bound.threads, layout.threads_of_rank);
+  EXPECT_NE(bound.notes.back().find("run on 1 thread each (held to the cores the launcher bound "
+                                    "them to: fewer ranks per node, with more threads each, use "
+                                    "all its cores)"),
+            std::string::npos)
+      << bound.notes.back();
 }
 
 TEST(JobFarm, ItsMemoryNoteIsSaidOnceNotAtEachCalibrationStep) {
