@@ -215,7 +215,11 @@ void add_study_command(CLI::App& app);
 // `figures`) and report.html. Returns the script's exit code:
 // kFiguresNotAllDrawn when report.html is written but some figures could
 // not be drawn (out of memory, or the figures' own failure; it says why).
+// memory_left: what the process's memory cgroup has left
+// (cgroup_memory_left_bytes; negative: no limit); the figures are not
+// drawn where it is less than they need.
 inline constexpr int kFiguresNotAllDrawn = 3;
+int plot_results(const std::string& dir, bool figures, double memory_left);
 int plot_results(const std::string& dir, bool figures);
 // The end of every command that writes results: the figures (with
 // `figures`) and report.html; a failure is a warning, since the results are

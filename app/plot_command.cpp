@@ -1,6 +1,7 @@
 // `rockdem plot DIR`: the PNG figures and report.html of a results
 // directory, drawn by scripts/rockdem_plot.py with Debian's matplotlib; and
 // what every command does at its end (present_results).
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -12,6 +13,7 @@
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
+#include "io/memory_limit.hpp"
 
 namespace rockdem::app {
 
@@ -37,12 +39,46 @@ std::string quote(const std::string& s) {
   return q + "'";
 }
 
+// What the figure script holds at most, its resident peak with its code
+// pages: 75 MB for a small run, 103 MB with a cracks.csv of 3.2 MB and
+// 163 MB with one of 10.3 MB (the crack map's points), measured.
+double figure_memory_bytes(const std::string& dir) {
+  std::error_code ec;
+  const auto cracks = fs::file_size(fs::path(dir) / "cracks.csv", ec);
+  return 80e6 + 9.0 * (ec ? 0.0 : static_cast<double>(cracks));
+}
+
 }  // namespace
 
 int plot_results(const std::string& dir, bool figures) {
+  // The finished test's model is freed, but glibc keeps its pages for the
+  // next allocation: handed back, they are room for the script's Python
+  // and matplotlib (about 100 MB) where a cgroup caps the job's memory.
+  malloc_trim(0);
+  return plot_results(dir, figures, cgroup_memory_left_bytes());
+}
+
+int plot_results(const std::string& dir, bool figures, double memory_left) {
   if (!fs::is_directory(dir)) throw Error(fmt::format("'{}' is not a directory", dir));
   if (!fs::exists(script()))
     throw Error(fmt::format("plot script '{}' not found (set ROCKDEM_PLOT_SCRIPT)", script()));
+  // In a memory cgroup without room for them, the figures' Python made the
+  // kernel reclaim the code pages of every process in it, which thrashed
+  // for minutes, or end one: the report is written, the figures are left
+  // for later.
+  bool left_out = false;
+  if (figures) {
+    const double need = figure_memory_bytes(dir);
+    if (memory_left >= 0.0 && memory_left < need) {
+      fmt::print(
+          stderr,
+          "rockdem plot: not all the figures were drawn: this job's memory cgroup has {:.0f} "
+          "MB left and the figures need about {:.0f} MB\n",
+          memory_left / 1e6, need / 1e6);
+      figures = false;
+      left_out = true;
+    }
+  }
   // NumPy's BLAS starts a thread per core, which the figures do not need:
   // they spun beside an envelope's simulations, and under ulimit -v their
   // buffers failed NumPy's import and then hung the script, so that a
@@ -52,7 +88,8 @@ int plot_results(const std::string& dir, bool figures) {
                           " >/dev/null";
   std::fflush(stdout);  // what was printed before comes before the script's lines
   const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
+  const int code = WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
+  return code == 0 && left_out ? kFiguresNotAllDrawn : code;
 }
 
 bool present_results(const std::string& dir, bool figures) {

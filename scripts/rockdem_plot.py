@@ -31,6 +31,22 @@ import sys
 
 import rockdem_report
 
+
+def end_this_script_first_when_memory_runs_out():
+    """Where a job's memory runs out (a cgroup: Slurm's --mem, a container), the kernel ends the
+    process it scores highest. That was the simulation that called this script, with the results
+    of the tests still to come; the figures can be drawn again (rockdem plot). So this process,
+    and the child that draws, are scored highest."""
+    try:
+        with open("/proc/self/oom_score_adj", "w") as f:
+            f.write("1000")
+    except OSError:  # not Linux, or no /proc
+        pass
+
+
+if __name__ == "__main__":  # run as the script, not imported (by the tests)
+    end_this_script_first_when_memory_runs_out()  # before NumPy takes its memory
+
 try:
     import numpy as np
 except ImportError as e:  # under a tight ulimit -v its libraries do not map; report.html needs none
@@ -598,8 +614,10 @@ def draw_figures_apart(d):
         os._exit(code)
     _, status = os.waitpid(pid, 0)
     if os.WIFSIGNALED(status):
+        signal = os.WTERMSIG(status)
         print(f"rockdem plot: not all the figures were drawn: their process ended on signal "
-              f"{os.WTERMSIG(status)}", file=sys.stderr)
+              f"{signal}" + (" (SIGKILL: likely the kernel's, where memory ran out; it ends this "
+                             "script before the run)" if signal == 9 else ""), file=sys.stderr)
     return os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0
 
 

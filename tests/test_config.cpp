@@ -5,9 +5,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -15,6 +17,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -836,6 +839,75 @@ TEST(Cli, ARunWithFiguresUnderAnAddressSpaceLimitReturnsWithItsReport) {
   const std::string said = read_text_if_any(log);
   EXPECT_NE(said.find("report.html, without the figures that were not drawn"), std::string::npos)
       << said;
+}
+
+// Resident anonymous memory of process pid, in bytes (/proc/PID/status).
+double resident_anonymous_bytes(const std::string& pid) {
+  std::ifstream in("/proc/" + pid + "/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("RssAnon:", 0) == 0) return 1024.0 * std::stod(line.substr(8));
+  return -1.0;
+}
+
+TEST(Cli, TheFiguresStartWithTheFreedMemoryOfTheRunHandedBack) {
+  // glibc keeps freed pages for the next allocation. In a memory cgroup
+  // they were not there for the figures' Python (about 100 MB), and the
+  // kernel ended rockdem: an envelope under mpirun was lost. A heap with
+  // holes: 40 MB of 1 KB blocks, every 64th kept.
+  std::vector<char*> blocks(40000, nullptr);
+  for (char*& b : blocks) {
+    b = static_cast<char*>(std::malloc(1024));
+    std::fill(b, b + 1024, 'x');
+  }
+  for (std::size_t k = 0; k < blocks.size(); ++k)
+    if (k % 64 != 0) std::free(std::exchange(blocks[k], nullptr));
+  const std::string dir = temp_dir("trim_out"), seen = (fs::path(dir) / "seen").string();
+  fs::create_directories(dir);
+  // The script reads this process's memory: its parent is the shell of std::system.
+  const std::string script = (fs::path(dir) / "script.py").string();
+  std::ofstream(script) << "import os, sys\n"
+                           "sh = os.getppid()\n"
+                           "us = [l.split()[1] for l in open(f'/proc/{sh}/status') if "
+                           "l.startswith('PPid')][0]\n"
+                           "anon = [l.split()[1] for l in open(f'/proc/{us}/status') if "
+                           "l.startswith('RssAnon')][0]\n"
+                           "open(sys.argv[-1] + '/seen', 'w').write(anon)\n";
+  const double before = resident_anonymous_bytes("self");
+  setenv("ROCKDEM_PLOT_SCRIPT", script.c_str(), 1);
+  const int rc = app::plot_results(dir, true);
+  unsetenv("ROCKDEM_PLOT_SCRIPT");
+  for (char* b : blocks) std::free(b);
+  ASSERT_EQ(rc, 0);
+  const double at_the_script = 1024.0 * std::stod(read_text_if_any(seen));
+  EXPECT_LT(at_the_script, before - 30e6) << before / 1e6 << " MB before";
+}
+
+TEST(Cli, InACgroupWithoutRoomForTheFiguresTheReportIsWrittenWithoutThem) {
+  // The figures' Python, started in a memory cgroup without room for it,
+  // thrashed on the code pages of every process there for minutes (an
+  // envelope under mpirun never ended), or made the kernel end one.
+  const std::string cfg = write_config("cgroup_figures.toml",
+                                       "[specimen]\ncount = 300\nwidth = 0.0155\nheight = "
+                                       "0.031\ngamma_int = 1.3\n[test]\ntype = \"tension\"\n"
+                                       "[output]\nplots = false\n");
+  const std::string out = temp_dir("cgroup_figures_out");
+  ASSERT_EQ(std::system((std::string(ROCKDEM_BINARY) + " run " + cfg + " --quiet --out " + out +
+                         " >/dev/null 2>&1")
+                            .c_str()),
+            0);
+  testing::internal::CaptureStderr();
+  const int rc = app::plot_results(out, true, 50e6);
+  const std::string said = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(rc, app::kFiguresNotAllDrawn);
+  EXPECT_NE(said.find("not all the figures were drawn: this job's memory cgroup has 50 MB left and "
+                      "the figures need about 80 MB"),
+            std::string::npos)
+      << said;
+  EXPECT_TRUE(fs::exists(fs::path(out) / "report.html"));
+  EXPECT_FALSE(fs::exists(fs::path(out) / "stress_strain.png"));
+  // With the room, or no limit, they are drawn.
+  EXPECT_EQ(app::plot_results(out, true, 500e6), 0);
+  EXPECT_TRUE(fs::exists(fs::path(out) / "stress_strain.png"));
 }
 
 TEST(CliDeathTest, AnExceptionLeavingAParallelLoopEndsAsAFailedCommandThatSaysWhy) {

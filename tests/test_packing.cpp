@@ -433,6 +433,36 @@ TEST(MemoryLimit, ACgroupLimitIsTheLeastOnTheGroupsPathInEitherVersion) {
   fs::remove_all(v2);
 }
 
+TEST(MemoryLimit, WhatACgroupHasLeftIsTheLeastOfEachLimitLessItsAnonymousMemory) {
+  // What the figures' Python may take beside the run, in a job's cgroup.
+  const fs::path root = temp_path("cgroup_left");
+  fs::remove_all(root);
+  write_limit(root / "memory/memory.limit_in_bytes", "9223372036854771712");  // none
+  write_limit(root / "memory/slurm/memory.limit_in_bytes", "8000000000");
+  write_limit(root / "memory/slurm/memory.stat", "cache 5000000000\ntotal_rss 7000000000");
+  write_limit(root / "memory/slurm/job_7/memory.limit_in_bytes", "2000000000");
+  write_limit(root / "memory/slurm/job_7/memory.stat",
+              "cache 900000000\nrss 1\ntotal_cache 900000000\ntotal_rss 1500000000");
+  const std::string v1 = "5:cpu,cpuacct:/slurm/job_7\n4:memory:/slurm/job_7\n0::/\n";
+  // The job's 0.5 GB, not the parent's 1 GB, nor what page cache would leave.
+  EXPECT_EQ(cgroup_memory_left_bytes(v1, root), 5e8);
+  write_limit(root / "memory/slurm/memory.stat", "total_rss 7800000000");
+  EXPECT_EQ(cgroup_memory_left_bytes(v1, root), 2e8);  // the parent's is less
+  write_limit(root / "memory/slurm/memory.stat", "total_rss 9000000000");
+  EXPECT_EQ(cgroup_memory_left_bytes(v1, root), 0.0);  // over: none
+  // cgroup v2's names; no limit anywhere on the path: negative.
+  const fs::path v2 = temp_path("cgroup2_left");
+  fs::remove_all(v2);
+  write_limit(v2 / "job/memory.max", "max");
+  write_limit(v2 / "job/memory.stat", "anon 100000000\nfile 900000000");
+  EXPECT_LT(cgroup_memory_left_bytes("0::/job\n", v2), 0.0);
+  write_limit(v2 / "job/memory.max", "300000000");
+  EXPECT_EQ(cgroup_memory_left_bytes("0::/job\n", v2), 2e8);
+  EXPECT_LT(cgroup_memory_left_bytes("", v2), 0.0);
+  fs::remove_all(root);
+  fs::remove_all(v2);
+}
+
 TEST(MemoryLimit, ThisProcessesLimitIsTheMachinesOrLess) {
   const double machine =
       static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));

@@ -349,6 +349,32 @@ def test_the_resolution_study_tabulates_the_seeds_and_reuses_its_runs(results):
     assert rockdem_report.lower_bound_note("young_modulus", rows[:2]) == ""
 
 
+def test_under_memory_pressure_the_kernel_ends_the_figure_script_not_the_run(tmp_path, monkeypatch,
+                                                                           capfd):
+    # In a memory cgroup (Slurm's --mem) the figures' Python took the room left beside an
+    # envelope's simulations, and the kernel ended rockdem itself: the MPI job was lost. Run as
+    # the script, it scores itself first for the kernel's killer; imported (here), it does not.
+    probe = ("import runpy, sys\n"
+             f"sys.argv = ['rockdem_plot.py', {str(tmp_path)!r}]\n"
+             "try:\n"
+             f"    runpy.run_path({REPORT!r}, run_name='__main__')\n"
+             "except SystemExit:\n"
+             "    pass\n"
+             "print(open('/proc/self/oom_score_adj').read().strip())\n")
+    ran = subprocess.run(["/usr/bin/python3", "-c", probe], capture_output=True, text=True,
+                         check=True, cwd=os.path.join(ROOT, "scripts"))
+    assert ran.stdout.split()[-1] == "1000", ran.stdout + ran.stderr
+    import sys
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import rockdem_plot
+    assert open("/proc/self/oom_score_adj").read().strip() != "1000"
+    # The child that draws ended by the killer (SIGKILL): the report is written, the figures are
+    # said not all drawn, and why.
+    monkeypatch.setattr(rockdem_plot, "draw_figures", lambda d: os.kill(os.getpid(), 9))
+    assert rockdem_plot.draw_figures_apart(str(tmp_path)) is False
+    assert "ended on signal 9 (SIGKILL: likely the kernel's, where memory ran out" in capfd.readouterr().err
+
+
 def test_the_study_figures_mark_a_strength_that_is_a_lower_bound(results, tmp_path, monkeypatch):
     import sys
     sys.path.insert(0, os.path.join(ROOT, "scripts"))

@@ -46,14 +46,53 @@ void keep_smaller(double& smallest, double bytes) {
   if (bytes > 0.0 && (smallest <= 0.0 || bytes < smallest)) smallest = bytes;
 }
 
-// The smallest limit from mount/group up to mount, each level's `file` (a
-// level that is not there has none).
-double smallest_limit_up(const fs::path& mount, const std::string& group, const char* file) {
+// A number of a memory.stat file ("key value" lines); 0 when not there.
+double stat_in(const fs::path& file, const std::string& key) {
+  std::ifstream in(file);
+  std::string name;
+  double value = 0.0;
+  while (in >> name >> value)
+    if (name == key) return value;
+  return 0.0;
+}
+
+// What a cgroup hierarchy's files are named: v1's memory controller or v2.
+struct MemoryFiles {
+  const char* limit;
+  const char* anonymous;  // memory.stat's key of the anonymous memory held
+};
+constexpr MemoryFiles kV1{"memory.limit_in_bytes", "total_rss"};
+constexpr MemoryFiles kV2{"memory.max", "anon"};
+
+// Calls at(mount, group, files) for each memory hierarchy of the text of
+// /proc/self/cgroup: hierarchy-id:controllers:path lines ("0::path" is v2's,
+// at the root or, on a hybrid host, under unified/).
+template <class At>
+void each_memory_group(std::string_view proc_self_cgroup, const fs::path& cgroup_root, At at) {
+  std::istringstream lines{std::string(proc_self_cgroup)};
+  for (std::string line; std::getline(lines, line);) {
+    const auto first = line.find(':'), second = line.find(':', first + 1);
+    if (first == std::string::npos || second == std::string::npos) continue;
+    const std::string controllers = line.substr(first + 1, second - first - 1);
+    const std::string group = line.substr(second + 1);
+    if (controllers.empty()) {
+      for (const fs::path& mount : {cgroup_root, cgroup_root / "unified"}) at(mount, group, kV2);
+    } else {
+      std::istringstream names(controllers);
+      for (std::string name; std::getline(names, name, ',');)
+        if (name == "memory") at(cgroup_root / "memory", group, kV1);
+    }
+  }
+}
+
+// Calls at(dir) for each level from mount/group up to mount (a level that
+// is not there has no files, so no limit).
+template <class At>
+void each_level_up(const fs::path& mount, const std::string& group, At at) {
   fs::path level = fs::path(group).relative_path();  // "/a/b" -> "a/b"
-  double smallest = 0.0;
   for (;;) {
-    keep_smaller(smallest, limit_in(mount / level / file));
-    if (level.empty()) return smallest;
+    at(mount / level);
+    if (level.empty()) return;
     level = level.parent_path();
   }
 }
@@ -88,25 +127,35 @@ double peak_resident_bytes() {
 
 double cgroup_memory_limit_bytes(std::string_view proc_self_cgroup, const fs::path& cgroup_root) {
   double smallest = 0.0;
-  std::istringstream lines{std::string(proc_self_cgroup)};
-  // Each line: hierarchy-id:controllers:path ("0::path" is v2's).
-  for (std::string line; std::getline(lines, line);) {
-    const auto first = line.find(':'), second = line.find(':', first + 1);
-    if (first == std::string::npos || second == std::string::npos) continue;
-    const std::string controllers = line.substr(first + 1, second - first - 1);
-    const std::string group = line.substr(second + 1);
-    if (controllers.empty()) {
-      for (const fs::path& mount : {cgroup_root, cgroup_root / "unified"})
-        keep_smaller(smallest, smallest_limit_up(mount, group, "memory.max"));
-    } else {
-      std::istringstream names(controllers);
-      for (std::string name; std::getline(names, name, ',');)
-        if (name == "memory")
-          keep_smaller(smallest,
-                       smallest_limit_up(cgroup_root / "memory", group, "memory.limit_in_bytes"));
-    }
-  }
+  each_memory_group(proc_self_cgroup, cgroup_root,
+                    [&](const fs::path& mount, const std::string& group, MemoryFiles files) {
+                      each_level_up(mount, group, [&](const fs::path& dir) {
+                        keep_smaller(smallest, limit_in(dir / files.limit));
+                      });
+                    });
   return smallest;
+}
+
+double cgroup_memory_left_bytes(std::string_view proc_self_cgroup, const fs::path& cgroup_root) {
+  double least = -1.0;
+  each_memory_group(proc_self_cgroup, cgroup_root,
+                    [&](const fs::path& mount, const std::string& group, MemoryFiles files) {
+                      each_level_up(mount, group, [&](const fs::path& dir) {
+                        const double limit = limit_in(dir / files.limit);
+                        if (limit <= 0.0) return;
+                        const double left =
+                            std::max(0.0, limit - stat_in(dir / "memory.stat", files.anonymous));
+                        if (least < 0.0 || left < least) least = left;
+                      });
+                    });
+  return least;
+}
+
+double cgroup_memory_left_bytes() {
+  std::ifstream in("/proc/self/cgroup");
+  std::stringstream text;
+  text << in.rdbuf();
+  return cgroup_memory_left_bytes(text.str(), "/sys/fs/cgroup");
 }
 
 MemoryLimit shared_memory_limit() {

@@ -63,4 +63,15 @@ double peak_address_space_bytes();
 double cgroup_memory_limit_bytes(std::string_view proc_self_cgroup,
                                  const std::filesystem::path& cgroup_root);
 
+// The least memory left under a limit on the same path: at each level with
+// a limit, the limit less the anonymous memory its processes hold
+// (memory.stat's total_rss in v1, anon in v2). What a process started now
+// (the figures' Python) may take: beyond it the kernel reclaims the
+// processes' code pages, which they read again from disk (a cgroup near its
+// limit thrashed for minutes), and then ends one. Negative: no limit.
+double cgroup_memory_left_bytes(std::string_view proc_self_cgroup,
+                                const std::filesystem::path& cgroup_root);
+// The same for this process (/proc/self/cgroup, /sys/fs/cgroup).
+double cgroup_memory_left_bytes();
+
 }  // namespace rockdem
