@@ -15,6 +15,7 @@
 #include "analysis/calibration.hpp"
 #include "analysis/envelope_fits.hpp"
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
 #include "app/job_farm.hpp"
 #include "app/progress.hpp"
 #include "core/error.hpp"
@@ -299,11 +300,16 @@ class Simulations {
       which.push_back(k);
     }
     std::string failed;
+    bool interrupted = false;
     FarmPlan plan;
     plan.concurrent = static_cast<int>(todo.size());  // as many as the cores allow
     run_on_farm(todo, plan, [&](std::size_t i, const RunOutcome& o, const std::string& error) {
       if (!error.empty()) {
         if (failed.empty()) failed = todo[i].dir + ": " + error;
+        return;
+      }
+      if (o.interrupted) {  // its checkpoint is in its directory; no result yet
+        interrupted = true;
         return;
       }
       out[which[i]] = o;
@@ -321,6 +327,11 @@ class Simulations {
                       o.analysis.cracks_in_initial_window, o.analysis.initial_young_modulus,
                       o.analysis.initial_gauge_young_modulus));
     });
+    if (interrupted)
+      throw Interrupted(
+          "interrupted: the same rockdem calibrate command continues the search (the "
+          "simulations finished are reused, the interrupted ones continue from their "
+          "checkpoints)");
     if (!failed.empty()) throw Error(failed);
     return out;
   }
@@ -516,6 +527,12 @@ std::string describe_best(const CalibrationTargets& t, int point, const TargetEr
 }
 
 int calibrate_command(const CalibrateArgs& a) {
+  stop_runs_on_interrupt();
+  set_interrupt_hint(
+      "rockdem: stopped at once, without new checkpoints; the same rockdem calibrate command "
+      "continues the search (the simulations finished are reused, the others continue from "
+      "their last checkpoints)\n",
+      true);
   if (a.threads > 0) set_thread_count(a.threads);
   // --set calibrate.KEY=VALUE changes a target (the targets file's
   // [calibrate] section); any other --set, the base config the simulations

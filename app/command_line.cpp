@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
 #include "core/error.hpp"
 #include "io/memory_limit.hpp"
 
@@ -62,6 +63,7 @@ void set_up_process() {
 }
 
 int run_command_line(int argc, const char* const* argv) {
+  clear_interrupt_hint();  // a Python process runs one command after another
   CLI::App app{"rockdem: bonded-particle DEM for rock (Scholtes & Donze interaction-range model)"};
   app.set_version_flag("--version", std::string("rockdem ") + ROCKDEM_VERSION);
   app.require_subcommand(1);
@@ -95,6 +97,9 @@ int run_command_line(int argc, const char* const* argv) {
     // --help and --version: 0; a wrong argument: the exit code of any
     // refused input (CLI11's own codes, 105-109, would each mean the same).
     return app.exit(e) == 0 ? 0 : kErrorExit;
+  } catch (const Interrupted& e) {
+    fmt::print(stderr, "rockdem: {}\n", e.what());
+    return kInterruptedExit;
   } catch (const Error& e) {
     fmt::print(stderr, "rockdem: error: {}\n", e.what());
     std::fflush(stderr);

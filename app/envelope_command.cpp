@@ -10,16 +10,19 @@
 
 #include "analysis/envelope.hpp"
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
 #include "app/job_farm.hpp"
 #include "app/progress.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/serialize.hpp"
 #include "core/units.hpp"
+#include "io/checkpoint_file.hpp"
 #include "io/job_config.hpp"
 #include "io/packing_cache.hpp"
 #include "io/packing_file.hpp"
 #include "io/results.hpp"
+#include "lab/lab_run.hpp"
 
 namespace rockdem::app {
 
@@ -58,13 +61,15 @@ PointConfig point_config(const std::string& config, std::vector<std::string> set
 }
 
 // A point as a farm job: the config and overrides (every rank reads the
-// same file), the confinement and the specimen's spheres (so that no rank
-// has to make the packing again).
+// same file), the confinement, the specimen's spheres (so that no rank
+// has to make the packing again), and the point's directory and resolved
+// config, for its checkpoints.
 struct PointInput {
   std::string config;
   std::vector<std::string> set;
   double sigma3 = 0.0;
   Packing packing;
+  std::string dir, point_config;
 };
 
 std::string encode_point_input(const PointInput& in) {
@@ -75,6 +80,8 @@ std::string encode_point_input(const PointInput& in) {
   w.put(in.packing.pos);
   w.put(in.packing.radius);
   w.put(in.packing.shape);
+  w.put(in.dir);
+  w.put(in.point_config);
   return w.bytes();
 }
 
@@ -87,8 +94,70 @@ PointInput decode_point_input(const std::string& bytes) {
   r.get(in.packing.pos);
   r.get(in.packing.radius);
   r.get(in.packing.shape);
+  r.get(in.dir);
+  r.get(in.point_config);
   return in;
 }
+
+// A point's checkpoints, in its directory: on the schedule of
+// output.checkpoint_minutes (or _steps) and when it is interrupted, so that
+// an envelope cut by a batch system's time limit continues each point where
+// it stopped; a point that outlasts the job's time limit finishes over
+// several jobs. The state follows the point's resolved config, which a
+// checkpoint must match to be taken up. Written by the rank that runs the
+// point; the finished point's results replace them (write_point).
+class PointCheckpoints {
+ public:
+  PointCheckpoints(const PointInput& in, std::string test, const OutputConfig& output)
+      : in_(in), test_(std::move(test)), due_(output.checkpoint_minutes, output.checkpoint_steps) {}
+
+  // The newest checkpoint that verifies and is of this point's config, if any.
+  void take_up(LabRun& run) {
+    for (const char* name : {kCheckpointName, kPreviousCheckpointName}) {
+      const std::string file = path(name);
+      if (!fs::exists(file)) continue;
+      try {
+        std::string test;
+        const std::string state = read_checkpoint(file, test);
+        ArchiveReader r(state);
+        if (test != test_ || r.get<std::string>() != in_.point_config) {
+          fmt::print(stderr, "rockdem: {} is of another config: the point starts anew\n", file);
+          return;
+        }
+        run.load(r);
+        due_.saved(run.sim().step_count());
+        fmt::print(stderr, "rockdem: sigma3 {:g} MPa: continuing from {} at step {}\n",
+                   in_.sigma3 / kMPa, file, due_.last_step());
+        return;
+      } catch (const Error& e) {
+        fmt::print(stderr, "rockdem: warning: {}; {}\n", e.what(),
+                   name == kCheckpointName ? "trying the one before it" : "the point starts anew");
+      }
+    }
+  }
+
+  void on_record(const LabRun& run) {
+    if (run.result().stop_reason.empty() && due_.due(run.sim().step_count())) save(run);
+  }
+
+  void save(const LabRun& run) {
+    fs::create_directories(in_.dir);
+    write_checkpoint(
+        path(kCheckpointName), test_,
+        [&](ArchiveWriter& w) {
+          w.put(in_.point_config);
+          run.save(w);
+        },
+        path(kPreviousCheckpointName));
+    due_.saved(run.sim().step_count());
+  }
+
+ private:
+  std::string path(const char* name) const { return (fs::path(in_.dir) / name).string(); }
+  const PointInput& in_;
+  std::string test_;
+  CheckpointSchedule due_;
+};
 
 // The point's whole run (series, cracks, ...) and the threads it ran on.
 template <class Archive, class Run>
@@ -186,8 +255,21 @@ void write_point(const std::string& dir, const PointConfig& config, const Envelo
 std::string run_envelope_point_job(const std::string& bytes, int threads) {
   const PointInput in = decode_point_input(bytes);
   Config cfg = Config::load(in.config, in.set);
-  const LabJob job = envelope_point_job(read_job_config(cfg).job, in.sigma3);
-  LabJobResult run = run_lab_job(in.packing, job);
+  const JobConfig config = read_job_config(cfg);
+  const LabJob job = envelope_point_job(config.job, in.sigma3);
+  LabJobResult run;
+  if (interrupt_flag().load()) {  // stopped before it started: nothing to keep
+    run.result.stop_reason = "interrupted";
+    run.result.interrupted = true;
+  } else {
+    PointCheckpoints checkpoints(in, job.test, config.output);
+    run = run_lab_job(
+        in.packing, job, {}, [&](const LabRun& r) { checkpoints.on_record(r); },
+        [&](LabRun& r) { checkpoints.take_up(r); },
+        [&](LabRun& r) {
+          if (r.result().interrupted) checkpoints.save(r);
+        });
+  }
   if (threads <= 0) threads = thread_count();
   ArchiveWriter w;
   point_run_fields(w, run, threads);
@@ -204,6 +286,7 @@ LabJobResult decode_point_run(const std::string& bytes, int& threads) {
 }
 
 int envelope(const EnvelopeArgs& a) {
+  stop_runs_on_interrupt();
   if (a.threads > 0) set_thread_count(a.threads);
   Config cfg = Config::load(a.config, a.set);
   JobConfig job = read_job_config(cfg);
@@ -273,16 +356,24 @@ int envelope(const EnvelopeArgs& a) {
     const std::string dir = (fs::path(out) / point_dir(p.sigma3)).string();
     if (resuming && ran_config_in(dir, configs[k].toml) && load_point(dir, p)) continue;
     to_run.push_back(k);
-    inputs.push_back(encode_point_input({config_path, a.set, p.sigma3, packing}));
+    inputs.push_back(encode_point_input(
+        {config_path, a.set, p.sigma3, packing, fs::absolute(dir).string(), configs[k].toml}));
   }
   if (resuming)
     fmt::print("{}: the same envelope as before; {} of {} points finished{}\n", out,
                confining.size() - to_run.size(), confining.size(),
                to_run.empty() ? ", nothing to run" : ", running the rest");
 
-  std::size_t finished = confining.size() - to_run.size();
+  std::size_t finished = confining.size() - to_run.size(), interrupted = 0;
   std::vector<std::string> failures;
   std::vector<bool> failed(confining.size(), false);
+  set_interrupt_hint(
+      fmt::format(
+          "rockdem: stopped at once, without new checkpoints; the same rockdem envelope command "
+          "continues {} (the finished points are kept, the others continue from their last "
+          "checkpoints)\n",
+          out),
+      true);
   FarmPlan plan;
   plan.concurrent = a.concurrent;
   plan.spheres_per_job = packing.size();
@@ -297,6 +388,16 @@ int envelope(const EnvelopeArgs& a) {
     }
     int threads = 0;
     p.run = decode_point_run(res.output, threads);
+    if (p.run.result.interrupted) {
+      ++interrupted;
+      const std::string dir = (fs::path(out) / point_dir(p.sigma3)).string();
+      fmt::print(
+          stderr, "rockdem: sigma3 {:g} MPa: {}\n", p.sigma3 / kMPa,
+          p.run.result.steps > 0
+              ? fmt::format("interrupted at step {}, its checkpoint in {}", p.run.result.steps, dir)
+              : std::string("interrupted before it started"));
+      return;
+    }
     p.analysis = analyse_curve(p.run.result.series, job.analysis);
     ++finished;
     write_point((fs::path(out) / point_dir(p.sigma3)).string(), configs[to_run[i]], p, job.analysis,
@@ -314,6 +415,14 @@ int envelope(const EnvelopeArgs& a) {
         confining.size());
     std::fflush(stdout);
   });
+  if (interrupted > 0) {
+    fmt::print(stderr,
+               "rockdem: interrupted: {} of {} points finished; the same rockdem envelope command "
+               "continues {} (the finished points are kept, the others continue from their "
+               "checkpoints)\n",
+               finished, confining.size(), out);
+    return kInterruptedExit;
+  }
   fit_envelope(r, a.hb_sigma_c * kMPa);
 
   // envelope.csv and fit.json of the points finished (all, unless one failed).

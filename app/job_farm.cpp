@@ -18,6 +18,7 @@
 #include "io/job_config.hpp"
 #include "io/packing_cache.hpp"
 #include "io/packing_file.hpp"
+#include "lab/lab_run.hpp"
 
 namespace rockdem::app {
 
@@ -170,7 +171,11 @@ FarmResult run_farm_job(const std::string& kind, const std::string& input, int t
       // The farm's share caps what the run asks for; a run that asks for
       // nothing (-1) takes its config's engine.threads, else the share.
       if (threads > 0 && job.args.threads > threads) job.args.threads = threads;
-      r.output = encode_run_outcome(run_one(job.args, job.set, job.dir));
+      RunOutcome not_started;  // after an interrupt: nothing to run, nor to keep
+      not_started.dir = job.dir;
+      not_started.interrupted = true;
+      r.output = encode_run_outcome(interrupt_flag().load() ? not_started
+                                                            : run_one(job.args, job.set, job.dir));
     } else if (kind == kEnvelopePointJob) {
       r.output = run_envelope_point_job(input, threads);
     } else {

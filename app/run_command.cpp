@@ -2,10 +2,8 @@
 // test from a config, results written to DIR.
 #include <unistd.h>
 #include <algorithm>
-#include <chrono>
 
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -20,6 +18,7 @@
 
 #include "analysis/curve_analysis.hpp"
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
 #include "app/progress.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -43,10 +42,6 @@ std::string in(const std::string& dir, const char* name) {
   return (fs::path(dir) / name).string();
 }
 
-// What a second Ctrl-C (or SIGTERM) prints as it stops the run at once:
-// kept ready in a plain buffer, since a signal handler may only write(2).
-char g_stop_hint[4096] = "rockdem: stopped at once\n";
-
 // What continues a run stopped in out: --resume, or for one test of run
 // --tests the same command (which also writes the lab report).
 std::string how_to_continue(const std::string& out, bool one_of_tests) {
@@ -59,7 +54,7 @@ void set_stop_hint(const std::string& out, bool one_of_tests) {
       "rockdem: stopped at once, without a new checkpoint; if {} holds one (checkpoint.bin or "
       "checkpoint.prev.bin), continue with: {}\n",
       out, how_to_continue(out, one_of_tests));
-  std::snprintf(g_stop_hint, sizeof g_stop_hint, "%s", hint.c_str());
+  set_interrupt_hint(hint);
 }
 
 void write_summary(const std::string& out, const JobConfig& job, const Config& cfg,
@@ -337,9 +332,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     write_series_csv(in(out, "series.csv"), run.result().series);  // results so far
     write_cracks_csv(in(out, "cracks.csv"), run.result().cracks);
   };
-  using clock = std::chrono::steady_clock;
-  auto last_checkpoint = clock::now();
-  std::uint64_t last_checkpoint_step = 0;
+  CheckpointSchedule due(job.output.checkpoint_minutes, job.output.checkpoint_steps);
   const RecordHook on_record = [&](const LabRun& run) {
     const Simulation& sim = run.sim();
     const LabResult& so_far = run.result();
@@ -351,17 +344,9 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
         next_frame = m.axial_strain + job.output.vtk_strain;
       }
     }
-    if (!so_far.stop_reason.empty()) return;
-    const bool by_steps = job.output.checkpoint_steps > 0 &&
-                          sim.step_count() - last_checkpoint_step >= job.output.checkpoint_steps;
-    const bool by_time = job.output.checkpoint_minutes > 0.0 &&
-                         std::chrono::duration<double>(clock::now() - last_checkpoint).count() >=
-                             60.0 * job.output.checkpoint_minutes;
-    if (by_steps || by_time) {
-      save_checkpoint(run);
-      last_checkpoint = clock::now();
-      last_checkpoint_step = sim.step_count();
-    }
+    if (!so_far.stop_reason.empty() || !due.due(sim.step_count())) return;
+    save_checkpoint(run);
+    due.saved(sim.step_count());
   };
   bool was_finished = false;  // resumed from the checkpoint of a finished test
   const auto before = [&](LabRun& run) {
@@ -389,7 +374,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
       one_of_tests = true;
       set_stop_hint(out, one_of_tests);
     }
-    last_checkpoint_step = run.sim().step_count();
+    due.saved(run.sim().step_count());
     line.done();
     was_finished = run.finished();
     if (was_finished)
@@ -405,7 +390,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     if (was_finished) return;  // its checkpoint is on disk already
     try {
       save_state(run);
-      last_checkpoint_step = run.sim().step_count();
+      due.saved(run.sim().step_count());
     } catch (const Error& e) {
       final_checkpoint_error = e.what();
       fmt::print(stderr, "rockdem: warning: the finished test could not be saved: {}\n",
@@ -427,7 +412,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
         throw Error(
             fmt::format("{}; a good checkpoint is {} (written at or before step {}): "
                         "rockdem run --resume {}",
-                        e.what(), in(out, name), last_checkpoint_step, out));
+                        e.what(), in(out, name), due.last_step(), out));
     throw;
   }
   line.done();
@@ -479,7 +464,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     write_summary(out, job, cfg, packing, r, an, ao);
   } catch (const Error& e) {
     throw Error(results_not_written(out, e.what(), r.result, final_checkpoint_error.empty(),
-                                    last_checkpoint_step));
+                                    due.last_step()));
   }
   if (r.result.interrupted) {
     fmt::print(stderr,
@@ -573,21 +558,6 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
 }
 
 namespace {
-
-// The first SIGINT/SIGTERM asks the run to stop at the next step with a
-// checkpoint, and says so at once: a packing being made is finished first
-// (and cached), which for a large one takes minutes that would otherwise
-// look like an ignored Ctrl-C. A second one stops at once, saying how to
-// resume.
-extern "C" void on_signal(int sig) {
-  static const char kStopping[] =
-      "\nrockdem: stopping at the next step with a checkpoint (a specimen being made is "
-      "finished first); interrupt again to stop at once\n";
-  const char* say = interrupt_flag().exchange(true) ? g_stop_hint : kStopping;
-  const ssize_t ignored = ::write(2, say, std::strlen(say));
-  (void)ignored;
-  if (say == g_stop_hint) ::_exit(128 + sig);
-}
 
 // The lab report of several tests on one specimen: E and nu of the UCS
 // test, sigma_c, sigma_t and their ratio, the triaxial peaks; printed and
@@ -705,8 +675,7 @@ void require_config_of(const std::string& dir, const std::string& config,
 int run(const RunArgs& a) {
   if (a.config.empty() == a.resume.empty())
     throw Error("give a config file to run, or --resume DIR to continue a run (not both)");
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  stop_runs_on_interrupt();
   if (!a.resume.empty() && !a.tests.empty())
     throw Error("--resume continues one test's directory: give it without --tests");
   if (a.tests.empty()) return run_one(a, a.set, a.out).interrupted ? kInterruptedExit : 0;

@@ -25,6 +25,7 @@
 
 #include "analysis/curve_analysis.hpp"
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
 #include "app/job_farm.hpp"
 #include "app/progress.hpp"
 #include "core/error.hpp"
@@ -141,6 +142,7 @@ std::vector<StudySpecimen> size_specimens(const std::string& widths, const Packi
 }
 
 int series_study(const StudyArgs& a, bool size) {
+  stop_runs_on_interrupt();
   if (a.threads > 0) set_thread_count(a.threads);
   const auto seeds = positive_comma_separated<std::uint64_t>(a.seeds, "seeds");
   require_distinct(seeds, a.seeds, "seeds", seed_name);
@@ -162,6 +164,13 @@ int series_study(const StudyArgs& a, bool size) {
           ? (fs::path("runs") / (fs::path(a.config).stem().string() + "-" + kind)).string()
           : a.out;
   fs::create_directories(out);
+  set_interrupt_hint(
+      fmt::format(
+          "rockdem: stopped at once, without new checkpoints; the same rockdem study command "
+          "continues {} (the finished runs are reused, the others continue from their last "
+          "checkpoints)\n",
+          out),
+      true);
   if (size)
     fmt::print("size study of {}: widths {} m (the spheres of {} in {}) x {} seeds x {}\n",
                a.config, a.widths, packing.count, packing.shape.describe(), seeds.size(), a.tests);
@@ -321,7 +330,11 @@ int series_study(const StudyArgs& a, bool size) {
     row.finished = true;
     show(row);
   });
-  if (interrupted) return kInterruptedExit;
+  if (interrupted)
+    throw Interrupted(fmt::format(
+        "interrupted: the same rockdem study command continues {} (the finished runs are "
+        "reused, the others continue from their checkpoints)",
+        out));
 
   // The same columns for both studies (the size study's width varies).
   std::string csv =

@@ -15,6 +15,7 @@
 
 #include "analysis/envelope_fits.hpp"
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
 #include "app/job_farm.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -128,11 +129,16 @@ class Runner {
     FarmPlan plan;
     plan.concurrent = a_.concurrent;
     std::vector<std::string> failures;
+    std::size_t interrupted = 0;
     run_on_farm(todo, plan, [&](std::size_t k, const RunOutcome& o, const std::string& error) {
       const Job& j = *todo_jobs[k];
       if (!error.empty()) {
         failures.push_back(j.id + ": " + error);
         fmt::print(stderr, "validate: {} failed: {}\n", j.id, error);
+        return;
+      }
+      if (o.interrupted) {  // its checkpoint is in its directory; no result yet
+        ++interrupted;
         return;
       }
       const Result r = result_of(o);
@@ -141,6 +147,12 @@ class Runner {
       fmt::print("validate: {} done ({:.0f} s)\n", j.id, r.get("seconds"));
       std::fflush(stdout);
     });
+    if (interrupted > 0)
+      throw Interrupted(fmt::format(
+          "interrupted: {} of {} runs left to finish; the same rockdem validate command "
+          "continues them (the finished runs are reused, the others continue from their "
+          "checkpoints)",
+          interrupted, todo.size()));
     throw_if_any_failed(failures, todo.size(), "runs", a_.out);
   }
 
@@ -275,6 +287,12 @@ void write_envelope_dir(const fs::path& dir, const std::vector<StrengthPoint>& p
 }
 
 int validate(const ValidateArgs& a) {
+  stop_runs_on_interrupt();
+  set_interrupt_hint(
+      "rockdem: stopped at once, without new checkpoints; the same rockdem validate command "
+      "continues (the finished runs are reused, the others continue from their last "
+      "checkpoints)\n",
+      true);
   std::vector<std::string> common;
   if (a.quick) common = {"specimen.count=800", "specimen.width=0.0215", "specimen.height=0.043"};
   Runner run(a, common);

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
 #include "core/parallel.hpp"
 #include "mpi/mpi_farm.hpp"
 
@@ -50,6 +51,9 @@ int main(int argc, char** argv) {
     rockdem::app::set_farm_backend(nullptr);
     farm.stop_workers();
   } else {
+    // mpirun passes a Ctrl-C or a time limit's SIGTERM on to every rank:
+    // each rank's running test stops with a checkpoint, as rank 0's does.
+    rockdem::app::stop_runs_on_interrupt();
     rockdem::mpi::serve_jobs();
   }
   MPI_Finalize();

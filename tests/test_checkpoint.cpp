@@ -653,6 +653,98 @@ int run_limited(const std::vector<std::string>& args, const std::string& log,
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+TEST(Cli, AnEnvelopeStoppedBySigtermContinuesEachPointFromItsCheckpoint) {
+  // A batch system's time limit (SIGTERM) ended an envelope at once and
+  // its unfinished points started anew at the next job: a point longer
+  // than the job's time limit never finished. Two points at once.
+  const std::string cfg = temp_dir("envelope_term.toml");
+  std::ofstream(cfg) << kConfig;
+  const std::string whole = temp_dir("envelope_term_whole"), part = temp_dir("envelope_term_part");
+  const std::string log = temp_dir("envelope_term.log");
+  const std::vector<std::string> envelope = {"envelope",  cfg, "--confining", "0,5",
+                                             "--threads", "2", "--quiet"};
+  auto with_out = [&](const std::string& out) {
+    std::vector<std::string> args = envelope;
+    args.insert(args.end(), {"--out", out});
+    return args;
+  };
+  ASSERT_EQ(run_limited(with_out(whole), log), 0) << slurp(log);
+  const pid_t pid = spawn(with_out(part), log);
+  // Under way: each point's second checkpoint (step 1 000) has moved its first aside.
+  for (const char* point : {"sigma3_0MPa", "sigma3_5MPa"})
+    wait_for(fs::path(part) / point / kPreviousCheckpointName, 60);
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  if (fs::exists(fs::path(part) / "envelope.csv"))
+    GTEST_SKIP() << "the envelope had finished before the signal came";
+  EXPECT_EQ(WEXITSTATUS(status), 3) << slurp(log);
+  EXPECT_NE(slurp(log).find("rockdem: sigma3 5 MPa: interrupted at step"), std::string::npos)
+      << slurp(log);
+  EXPECT_NE(slurp(log).find("the same rockdem envelope command continues"), std::string::npos)
+      << slurp(log);
+  for (const char* point : {"sigma3_0MPa", "sigma3_5MPa"}) {
+    EXPECT_TRUE(fs::exists(fs::path(part) / point / kCheckpointName)) << point;
+    EXPECT_FALSE(fs::exists(fs::path(part) / point / "point.txt")) << point;
+  }
+  // The same command again: each point from its checkpoint, to the same
+  // curves as the envelope never stopped; the checkpoints go with the end.
+  ASSERT_EQ(run_limited(with_out(part), log), 0) << slurp(log);
+  EXPECT_NE(slurp(log).find("rockdem: sigma3 0 MPa: continuing from"), std::string::npos)
+      << slurp(log);
+  for (const char* point : {"sigma3_0MPa", "sigma3_5MPa"}) {
+    EXPECT_EQ(slurp(fs::path(part) / point / "series.csv"),
+              slurp(fs::path(whole) / point / "series.csv"))
+        << point;
+    EXPECT_EQ(slurp(fs::path(part) / point / "cracks.csv"),
+              slurp(fs::path(whole) / point / "cracks.csv"))
+        << point;
+    EXPECT_FALSE(fs::exists(fs::path(part) / point / kCheckpointName)) << point;
+    EXPECT_FALSE(fs::exists(fs::path(part) / point / kPreviousCheckpointName)) << point;
+  }
+}
+
+TEST(Cli, AStudyStoppedByCtrlCContinuesItsRunsFromTheirCheckpoints) {
+  // The study (and validate, calibrate) had no handler: a Ctrl-C or a time
+  // limit's SIGTERM ended it at once, its runs back to their last scheduled
+  // checkpoint (10 minutes by default).
+  const std::string cfg = temp_dir("study_int.toml");
+  std::ofstream(cfg) << kConfig;
+  const std::string whole = temp_dir("study_int_whole"), part = temp_dir("study_int_part");
+  const std::string log = temp_dir("study_int.log");
+  auto study = [&](const std::string& out) {
+    return std::vector<std::string>{"study", "resolution", cfg,   "--counts", "800", "--seeds",
+                                    "1,2",   "--tests",    "ucs", "--out",    out,   "--quiet"};
+  };
+  ASSERT_EQ(run_limited(study(whole), log), 0) << slurp(log);
+  const pid_t pid = spawn(study(part), log);
+  wait_for(fs::path(part) / "n800-seed1-ucs" / kPreviousCheckpointName, 60);
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  if (fs::exists(fs::path(part) / "resolution.csv"))
+    GTEST_SKIP() << "the study had finished before the signal came";
+  EXPECT_EQ(WEXITSTATUS(status), 3) << slurp(log);
+  EXPECT_NE(slurp(log).find("rockdem: interrupted: the same rockdem study command continues"),
+            std::string::npos)
+      << slurp(log);
+  EXPECT_TRUE(fs::exists(fs::path(part) / "n800-seed1-ucs" / kCheckpointName));
+  // A run that had not started when the signal came was not started.
+  EXPECT_FALSE(fs::exists(fs::path(part) / "n800-seed2-ucs"));
+  ASSERT_EQ(run_limited(study(part), log), 0) << slurp(log);
+  EXPECT_NE(slurp(log).find("resuming"), std::string::npos) << slurp(log);
+  for (const char* run : {"n800-seed1-ucs", "n800-seed2-ucs"}) {
+    EXPECT_EQ(slurp(fs::path(part) / run / "series.csv"),
+              slurp(fs::path(whole) / run / "series.csv"))
+        << run;
+    EXPECT_EQ(slurp(fs::path(part) / run / "cracks.csv"),
+              slurp(fs::path(whole) / run / "cracks.csv"))
+        << run;
+  }
+}
+
 // A small filesystem of its own, unmounted at the end.
 struct SmallFilesystem {
   std::string dir;

@@ -18,6 +18,7 @@
 #include "app/job_farm.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "io/checkpoint_file.hpp"
 #include "io/packing_cache.hpp"
 
 namespace rockdem::app {
@@ -340,6 +341,42 @@ TEST(JobFarmMpi, TheEnvelopeOnThreeRanksIsTheSerialEnvelopeAndAStoppedOneResumes
       << said;
   EXPECT_NE(said.find("2 of 3 points finished"), std::string::npos) << said;
   EXPECT_EQ(contents(ranks).at("sigma3_0MPa/point.txt"), first.at("sigma3_0MPa/point.txt"));
+  expect_same_directory(serial, ranks);
+#endif
+}
+
+TEST(JobFarmMpi, AnEnvelopeOnRanksStoppedBySigtermContinuesFromEachRanksCheckpoints) {
+#ifndef ROCKDEM_MPIEXEC
+  GTEST_SKIP() << "built without MPI (scripts/setup.sh installs libopenmpi-dev)";
+#else
+  // mpirun passes a time limit's SIGTERM on to every rank; the ranks other
+  // than 0 had no handler and ended at once, their points lost.
+  const std::string cfg = tmp("envelope_term.toml");
+  std::ofstream(cfg) << "[specimen]\ncount = 800\nwidth = 0.0215\nheight = 0.043\ngamma_int = "
+                        "1.4\n[test]\ntype = \"ucs\"\n[output]\nplots = false\n";
+  const std::string bin = ROCKDEM_BINARY;
+  const std::string serial = tmp("term_serial"), ranks = tmp("term_ranks");
+  const std::string common =
+      " --confining 0,5,10 --threads 1 --quiet --set output.checkpoint_steps=500 ";
+  ASSERT_EQ(shell(bin + " envelope " + cfg + common + "--out " + serial), 0);
+  // SIGTERM to mpirun once every point has checkpointed twice.
+  std::string said;
+  shell("(" + kMpirun + bin + " envelope " + cfg + common + "--out " + ranks + " & p=$!; " +
+            "for i in $(seq 600); do n=$(ls " + ranks +
+            "/sigma3_*/checkpoint.prev.bin 2>/dev/null | wc -l); [ $n -eq 3 ] && break; "
+            "sleep 0.05; done; kill -TERM $p; wait $p)",
+        &said);
+  if (fs::exists(fs::path(ranks) / "envelope.csv"))
+    GTEST_SKIP() << "the envelope had finished before the signal came";
+  int interrupted = 0;
+  for (const char* point : {"sigma3_0MPa", "sigma3_5MPa", "sigma3_10MPa"})
+    interrupted += fs::exists(fs::path(ranks) / point / kCheckpointName) &&
+                   !fs::exists(fs::path(ranks) / point / "point.txt");
+  EXPECT_GE(interrupted, 2) << said;  // rank 0's and at least one other rank's
+  EXPECT_NE(said.find("rockdem: interrupted: "), std::string::npos) << said;
+  ASSERT_EQ(shell(kMpirun + bin + " envelope " + cfg + common + "--out " + ranks, &said), 0)
+      << said;
+  EXPECT_NE(said.find("continuing from"), std::string::npos) << said;
   expect_same_directory(serial, ranks);
 #endif
 }

@@ -5,6 +5,8 @@
 // the run.
 #pragma once
 
+#include <chrono>
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -34,6 +36,32 @@ std::string read_checkpoint(const std::string& path, std::string& test);
 
 // True when path is a complete checkpoint of this version whose checksum holds.
 bool checkpoint_verifies(const std::string& path);
+
+// When a run's next checkpoint is due: every `steps` steps or `minutes` of
+// wall time since the last (0: not on that schedule), as output.checkpoint_*
+// say.
+class CheckpointSchedule {
+ public:
+  CheckpointSchedule(double minutes, std::uint64_t steps) : minutes_(minutes), steps_(steps) {}
+  bool due(std::uint64_t step) const {
+    const double since = std::chrono::duration<double>(Clock::now() - last_).count();
+    return (steps_ > 0 && step - last_step_ >= steps_) ||
+           (minutes_ > 0.0 && since >= 60 * minutes_);
+  }
+  // A checkpoint was written, or a run resumed, at `step`.
+  void saved(std::uint64_t step) {
+    last_ = Clock::now();
+    last_step_ = step;
+  }
+  std::uint64_t last_step() const { return last_step_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  double minutes_;
+  std::uint64_t steps_;
+  Clock::time_point last_ = Clock::now();
+  std::uint64_t last_step_ = 0;
+};
 
 // Whether results directory dir holds a run's checkpoint (either file): an
 // interrupted run, or a finished test of run --tests not reported yet.

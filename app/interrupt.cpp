@@ -1,0 +1,50 @@
+#include "app/interrupt.hpp"
+
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+
+#include "lab/lab_run.hpp"
+
+namespace rockdem::app {
+
+namespace {
+
+constexpr char kPlainHint[] = "rockdem: stopped at once\n";
+char g_stop_hint[4096] = "rockdem: stopped at once\n";
+bool g_pinned = false;
+
+// A packing being made is finished first (and cached), which for a large
+// one takes minutes that would otherwise look like an ignored Ctrl-C: the
+// first interrupt says so at once.
+extern "C" void on_signal(int sig) {
+  static const char kStopping[] =
+      "\nrockdem: stopping at the next step with a checkpoint (a specimen being made is "
+      "finished first); interrupt again to stop at once\n";
+  const char* say = interrupt_flag().exchange(true) ? g_stop_hint : kStopping;
+  const ssize_t ignored = ::write(2, say, std::strlen(say));
+  (void)ignored;
+  if (say == g_stop_hint) ::_exit(128 + sig);
+}
+
+}  // namespace
+
+void stop_runs_on_interrupt() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
+void set_interrupt_hint(const std::string& hint, bool pin) {
+  if (g_pinned && !pin) return;
+  g_pinned = pin;
+  std::snprintf(g_stop_hint, sizeof g_stop_hint, "%s", hint.c_str());
+}
+
+void clear_interrupt_hint() {
+  g_pinned = false;
+  std::snprintf(g_stop_hint, sizeof g_stop_hint, "%s", kPlainHint);
+}
+
+}  // namespace rockdem::app

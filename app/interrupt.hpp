@@ -1,0 +1,31 @@
+// Ctrl-C and SIGTERM (what a batch system sends at a job's time limit) for
+// the commands that run tests: the first asks every run to stop at its next
+// step with a checkpoint (lab/lab_run.hpp's interrupt_flag) and says so at
+// once; a second stops the process at once with the hint set last.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace rockdem::app {
+
+// Installs the handlers for SIGINT and SIGTERM.
+void stop_runs_on_interrupt();
+
+// What a second interrupt prints as it stops the process at once (how to
+// continue): kept ready in a plain buffer, since a signal handler may only
+// write(2). A command that runs several tests pins its own: the tests it
+// runs (each would name its own directory) then leave it as it is, until
+// the next command starts (clear_interrupt_hint).
+void set_interrupt_hint(const std::string& hint, bool pin = false);
+void clear_interrupt_hint();
+
+// Thrown by a command whose runs stopped on an interrupt, each with its
+// checkpoint; the message says how to continue. The command line prints it
+// and exits with kInterruptedExit.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace rockdem::app
