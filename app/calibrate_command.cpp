@@ -36,6 +36,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// What an interrupted search says.
+std::string how_the_search_continues() {
+  return how_it_continues("calibrate", "", "the simulations finished are reused");
+}
+
 // Below this sphere count the granite's UCS moves by more than 10 % when the
 // resolution doubles (docs/resolution.md); from it up the change is smaller
 // (10 000 against 40 000: +10.9 %).
@@ -327,11 +332,7 @@ class Simulations {
                       o.analysis.cracks_in_initial_window, o.analysis.initial_young_modulus,
                       o.analysis.initial_gauge_young_modulus));
     });
-    if (interrupted)
-      throw Interrupted(
-          "interrupted: the same rockdem calibrate command continues the search (the "
-          "simulations finished are reused, the interrupted ones continue from their "
-          "checkpoints)");
+    if (interrupted) throw Interrupted("interrupted: " + how_the_search_continues());
     if (!failed.empty()) throw Error(failed);
     return out;
   }
@@ -527,12 +528,7 @@ std::string describe_best(const CalibrationTargets& t, int point, const TargetEr
 }
 
 int calibrate_command(const CalibrateArgs& a) {
-  stop_runs_on_interrupt();
-  set_interrupt_hint(
-      "rockdem: stopped at once, without new checkpoints; the same rockdem calibrate command "
-      "continues the search (the simulations finished are reused, the others continue from "
-      "their last checkpoints)\n",
-      true);
+  stop_tests_on_interrupt(how_the_search_continues());
   if (a.threads > 0) set_thread_count(a.threads);
   // --set calibrate.KEY=VALUE changes a target (the targets file's
   // [calibrate] section); any other --set, the base config the simulations

@@ -286,7 +286,7 @@ LabJobResult decode_point_run(const std::string& bytes, int& threads) {
 }
 
 int envelope(const EnvelopeArgs& a) {
-  stop_runs_on_interrupt();
+  stop_runs_on_interrupt();  // a packing being made is finished first, then no point starts
   if (a.threads > 0) set_thread_count(a.threads);
   Config cfg = Config::load(a.config, a.set);
   JobConfig job = read_job_config(cfg);
@@ -367,13 +367,8 @@ int envelope(const EnvelopeArgs& a) {
   std::size_t finished = confining.size() - to_run.size(), interrupted = 0;
   std::vector<std::string> failures;
   std::vector<bool> failed(confining.size(), false);
-  set_interrupt_hint(
-      fmt::format(
-          "rockdem: stopped at once, without new checkpoints; the same rockdem envelope command "
-          "continues {} (the finished points are kept, the others continue from their last "
-          "checkpoints)\n",
-          out),
-      true);
+  const std::string continues = how_it_continues("envelope", out, "the finished points are kept");
+  stop_tests_on_interrupt(continues);
   FarmPlan plan;
   plan.concurrent = a.concurrent;
   plan.spheres_per_job = packing.size();
@@ -415,14 +410,9 @@ int envelope(const EnvelopeArgs& a) {
         confining.size());
     std::fflush(stdout);
   });
-  if (interrupted > 0) {
-    fmt::print(stderr,
-               "rockdem: interrupted: {} of {} points finished; the same rockdem envelope command "
-               "continues {} (the finished points are kept, the others continue from their "
-               "checkpoints)\n",
-               finished, confining.size(), out);
-    return kInterruptedExit;
-  }
+  if (interrupted > 0)
+    throw Interrupted(fmt::format("interrupted: {} of {} points finished; {}", finished,
+                                  confining.size(), continues));
   fit_envelope(r, a.hb_sigma_c * kMPa);
 
   // envelope.csv and fit.json of the points finished (all, unless one failed).

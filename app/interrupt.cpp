@@ -5,6 +5,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <string>
 
 #include "lab/lab_run.hpp"
 
@@ -34,6 +35,18 @@ extern "C" void on_signal(int sig) {
 void stop_runs_on_interrupt() {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+}
+
+void stop_tests_on_interrupt(const std::string& how_it_continues) {
+  stop_runs_on_interrupt();
+  set_interrupt_hint(
+      "rockdem: stopped at once, without new checkpoints; " + how_it_continues + "\n", true);
+}
+
+std::string how_it_continues(const std::string& command, const std::string& dir,
+                             const std::string& kept) {
+  return "the same rockdem " + command + " command continues" + (dir.empty() ? "" : " " + dir) +
+         " (" + kept + ", the others continue from their checkpoints)";
 }
 
 void set_interrupt_hint(const std::string& hint, bool pin) {

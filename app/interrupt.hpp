@@ -20,6 +20,15 @@ void stop_runs_on_interrupt();
 void set_interrupt_hint(const std::string& hint, bool pin = false);
 void clear_interrupt_hint();
 
+// For a command that runs several tests (envelope, study, validate,
+// calibrate): installs the handlers and pins the hint of a second
+// interrupt, both said by how_it_continues.
+void stop_tests_on_interrupt(const std::string& how_it_continues);
+// "the same rockdem COMMAND command continues[ DIR] (KEPT, the others
+// continue from their checkpoints)": what such a command says when it stops.
+std::string how_it_continues(const std::string& command, const std::string& dir,
+                             const std::string& kept);
+
 // Thrown by a command whose runs stopped on an interrupt, each with its
 // checkpoint; the message says how to continue. The command line prints it
 // and exits with kInterruptedExit.

@@ -142,7 +142,7 @@ std::vector<StudySpecimen> size_specimens(const std::string& widths, const Packi
 }
 
 int series_study(const StudyArgs& a, bool size) {
-  stop_runs_on_interrupt();
+  stop_runs_on_interrupt();  // a packing being made is finished first, then no run starts
   if (a.threads > 0) set_thread_count(a.threads);
   const auto seeds = positive_comma_separated<std::uint64_t>(a.seeds, "seeds");
   require_distinct(seeds, a.seeds, "seeds", seed_name);
@@ -164,13 +164,8 @@ int series_study(const StudyArgs& a, bool size) {
           ? (fs::path("runs") / (fs::path(a.config).stem().string() + "-" + kind)).string()
           : a.out;
   fs::create_directories(out);
-  set_interrupt_hint(
-      fmt::format(
-          "rockdem: stopped at once, without new checkpoints; the same rockdem study command "
-          "continues {} (the finished runs are reused, the others continue from their last "
-          "checkpoints)\n",
-          out),
-      true);
+  const std::string continues = how_it_continues("study", out, "the finished runs are reused");
+  stop_tests_on_interrupt(continues);
   if (size)
     fmt::print("size study of {}: widths {} m (the spheres of {} in {}) x {} seeds x {}\n",
                a.config, a.widths, packing.count, packing.shape.describe(), seeds.size(), a.tests);
@@ -330,11 +325,7 @@ int series_study(const StudyArgs& a, bool size) {
     row.finished = true;
     show(row);
   });
-  if (interrupted)
-    throw Interrupted(fmt::format(
-        "interrupted: the same rockdem study command continues {} (the finished runs are "
-        "reused, the others continue from their checkpoints)",
-        out));
+  if (interrupted) throw Interrupted("interrupted: " + continues);
 
   // The same columns for both studies (the size study's width varies).
   std::string csv =

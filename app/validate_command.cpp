@@ -148,11 +148,9 @@ class Runner {
       std::fflush(stdout);
     });
     if (interrupted > 0)
-      throw Interrupted(fmt::format(
-          "interrupted: {} of {} runs left to finish; the same rockdem validate command "
-          "continues them (the finished runs are reused, the others continue from their "
-          "checkpoints)",
-          interrupted, todo.size()));
+      throw Interrupted(
+          fmt::format("interrupted: {} of {} runs left to finish; {}", interrupted, todo.size(),
+                      how_it_continues("validate", "", "the finished runs are reused")));
     throw_if_any_failed(failures, todo.size(), "runs", a_.out);
   }
 
@@ -287,12 +285,7 @@ void write_envelope_dir(const fs::path& dir, const std::vector<StrengthPoint>& p
 }
 
 int validate(const ValidateArgs& a) {
-  stop_runs_on_interrupt();
-  set_interrupt_hint(
-      "rockdem: stopped at once, without new checkpoints; the same rockdem validate command "
-      "continues (the finished runs are reused, the others continue from their last "
-      "checkpoints)\n",
-      true);
+  stop_tests_on_interrupt(how_it_continues("validate", "", "the finished runs are reused"));
   std::vector<std::string> common;
   if (a.quick) common = {"specimen.count=800", "specimen.width=0.0215", "specimen.height=0.043"};
   Runner run(a, common);
