@@ -40,12 +40,12 @@ std::string quote(const std::string& s) {
 }
 
 // What the figure script holds at most, its resident peak with its code
-// pages: 75 MB for a small run, 103 MB with a cracks.csv of 3.2 MB and
-// 163 MB with one of 10.3 MB (the crack map's points), measured.
+// pages: 75 MB for a small run, 84 MB with a cracks.csv of 3.2 MB and 94
+// MB with one of 10.3 MB (the crack map's columns), measured.
 double figure_memory_bytes(const std::string& dir) {
   std::error_code ec;
   const auto cracks = fs::file_size(fs::path(dir) / "cracks.csv", ec);
-  return 80e6 + 9.0 * (ec ? 0.0 : static_cast<double>(cracks));
+  return 80e6 + 2.0 * (ec ? 0.0 : static_cast<double>(cracks));
 }
 
 }  // namespace

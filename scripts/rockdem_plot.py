@@ -67,21 +67,47 @@ def pyplot():
     return plt
 
 
-def read_csv(path):
+def read_csv(path, text_columns=()):
+    """The columns of a CSV file by name: NumPy arrays of floats (a crack's type as 0 tensile,
+    1 shear), or lists of strings for a column that is not numeric (envelope.csv's dir). Read
+    row by row into the columns: a large UCS's cracks.csv has millions of rows, and held as a
+    dict per row, as it was, a crack took about 1 KB (163 MB for 100 000 cracks)."""
+    import array
+
     with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    if not rows:
+        reader = csv.reader(f)
+        header = next(reader, None)
+        if not header:
+            return {}
+        text = [k in text_columns for k in header]
+        columns = [[] if t else array.array("d") for t in text]
+        try:
+            for row in reader:
+                for k, value in enumerate(row[: len(header)]):
+                    if text[k]:
+                        columns[k].append(value)
+                    elif header[k] == "type":  # crack type: 0 tensile, 1 shear
+                        columns[k].append(0.0 if value == "tensile" else 1.0)
+                    else:
+                        columns[k].append(float(value))
+        except ValueError:  # a column that is not numeric: read again with it as text
+            numeric = [k for k, t in zip(header, text) if not t and k != "type"]
+            bad = next(k for k in numeric if not _floats(path, k))
+            return read_csv(path, tuple(text_columns) + (bad,))
+    if not len(columns[0]):
         return {}
-    out = {}
-    for k in rows[0]:
-        if k == "type":  # crack type: 0 tensile, 1 shear
-            out[k] = np.array([0.0 if r[k] == "tensile" else 1.0 for r in rows])
-        else:
+    return {k: c if t else np.frombuffer(c, dtype=float) for k, c, t in zip(header, columns, text)}
+
+
+def _floats(path, column):
+    """Whether every value of a CSV file's column is a number."""
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
             try:
-                out[k] = np.array([float(r[k]) for r in rows])
-            except ValueError:  # a text column such as envelope.csv's dir
-                out[k] = [r[k] for r in rows]
-    return out
+                float(row[column])
+            except (TypeError, ValueError):
+                return False
+    return True
 
 
 def save(fig, path, plt):

@@ -375,6 +375,36 @@ def test_under_memory_pressure_the_kernel_ends_the_figure_script_not_the_run(tmp
     assert "ended on signal 9 (SIGKILL: likely the kernel's, where memory ran out" in capfd.readouterr().err
 
 
+def test_a_large_cracks_csv_is_read_in_columns_not_a_dict_a_row(tmp_path):
+    # A crack map of 100 000 cracks (a 20 000-sphere UCS) took the figure script from 75 to 163
+    # MB: each row was a dict of strings. A 10^6-sphere UCS has millions.
+    import sys
+    import tracemalloc
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import rockdem_plot
+    n = 200_000
+    path = tmp_path / "cracks.csv"
+    with open(path, "w") as f:
+        f.write("step,axial_strain,x,y,z,nx,ny,nz,type,radius\n")
+        for k in range(n):
+            f.write(f"{k},{k * 1e-9:.9g},0.01,0.02,0.03,1,0,0,{'shear' if k % 3 == 0 else 'tensile'},"
+                    "0.0008\n")
+    tracemalloc.start()
+    c = rockdem_plot.read_csv(str(path))
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert peak < 40e6, f"{peak / 1e6:.0f} MB to read {n} cracks"  # 10 columns of 8 B: 16 MB
+    assert len(c["x"]) == n and c["step"][-1] == n - 1 and c["axial_strain"][10] == 1e-8
+    assert c["type"].sum() == (n + 2) // 3  # shear is 1
+    # A column that is not numeric is read as its text.
+    table = tmp_path / "envelope.csv"
+    table.write_text("confining_stress,dir\n0,sigma3_0MPa\n5000000,sigma3_5MPa\n")
+    e = rockdem_plot.read_csv(str(table))
+    assert list(e["confining_stress"]) == [0.0, 5e6] and e["dir"] == ["sigma3_0MPa", "sigma3_5MPa"]
+    (tmp_path / "empty.csv").write_text("a,b\n")
+    assert rockdem_plot.read_csv(str(tmp_path / "empty.csv")) == {}
+
+
 def test_the_study_figures_mark_a_strength_that_is_a_lower_bound(results, tmp_path, monkeypatch):
     import sys
     sys.path.insert(0, os.path.join(ROOT, "scripts"))
