@@ -229,8 +229,7 @@ bool load_point(const std::string& dir, EnvelopePoint& p) {
 // A point's directory is a run directory as `rockdem run` writes it, with
 // the config of that test (the envelope's, at this sigma3).
 void write_point(const std::string& dir, const PointConfig& config, const EnvelopePoint& p,
-                 const CurveAnalysisOptions& analysis, const Packing& packing, int threads,
-                 bool figures) {
+                 const CurveAnalysisOptions& analysis, const Packing& packing, int threads) {
   prepare_results_dir(dir, true);
   write_file_atomically((fs::path(dir) / "config.toml").string(), config.toml);
   write_series_csv((fs::path(dir) / "series.csv").string(), p.run.result.series);
@@ -247,7 +246,6 @@ void write_point(const std::string& dir, const PointConfig& config, const Envelo
   write_summary_json((fs::path(dir) / "summary.json").string(), p.sigma3 > 0 ? "triaxial" : "ucs",
                      sp, p.run.result, p.analysis, analysis, config.json, threads);
   save_point(dir, p);
-  present_results(dir, figures);
 }
 
 }  // namespace
@@ -395,8 +393,12 @@ int envelope(const EnvelopeArgs& a) {
     }
     p.analysis = analyse_curve(p.run.result.series, job.analysis);
     ++finished;
-    write_point((fs::path(out) / point_dir(p.sigma3)).string(), configs[to_run[i]], p, job.analysis,
-                packing, threads, figures);
+    const std::string dir = (fs::path(out) / point_dir(p.sigma3)).string();
+    write_point(dir, configs[to_run[i]], p, job.analysis, packing, threads);
+    // Written: the fits need only the point's numbers. Held to the end,
+    // every point's curve and cracks (millions at 10^6 spheres) added up.
+    decltype(p.run.result.series)().swap(p.run.result.series);
+    decltype(p.run.result.cracks)().swap(p.run.result.cracks);
     const CurveAnalysis& c = p.analysis;
     fmt::print(
         "  sigma3 {:7.2f} MPa: peak sigma1 {:8.2f} MPa at {:.3f} %{}, {}, {} steps in {}  "
@@ -409,6 +411,7 @@ int envelope(const EnvelopeArgs& a) {
         p.run.result.steps, ProgressLine::duration(p.run.result.wall_seconds), finished,
         confining.size());
     std::fflush(stdout);
+    present_results(dir, figures);
   });
   if (interrupted > 0)
     throw Interrupted(fmt::format("interrupted: {} of {} points finished; {}", finished,
