@@ -381,9 +381,9 @@ int envelope(const EnvelopeArgs& a) {
     }
     int threads = 0;
     p.run = decode_point_run(res.output, threads);
+    const std::string dir = (fs::path(out) / point_dir(p.sigma3)).string();
     if (p.run.result.interrupted) {
       ++interrupted;
-      const std::string dir = (fs::path(out) / point_dir(p.sigma3)).string();
       fmt::print(
           stderr, "rockdem: sigma3 {:g} MPa: {}\n", p.sigma3 / kMPa,
           p.run.result.steps > 0
@@ -393,7 +393,6 @@ int envelope(const EnvelopeArgs& a) {
     }
     p.analysis = analyse_curve(p.run.result.series, job.analysis);
     ++finished;
-    const std::string dir = (fs::path(out) / point_dir(p.sigma3)).string();
     write_point(dir, configs[to_run[i]], p, job.analysis, packing, threads);
     // Written: the fits need only the point's numbers. Held to the end,
     // every point's curve and cracks (millions at 10^6 spheres) added up.
