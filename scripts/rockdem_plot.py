@@ -90,24 +90,11 @@ def read_csv(path, text_columns=()):
                         columns[k].append(0.0 if value == "tensile" else 1.0)
                     else:
                         columns[k].append(float(value))
-        except ValueError:  # a column that is not numeric: read again with it as text
-            numeric = [k for k, t in zip(header, text) if not t and k != "type"]
-            bad = next(k for k in numeric if not _floats(path, k))
-            return read_csv(path, tuple(text_columns) + (bad,))
+        except ValueError:  # column k is not numeric: read again with it as text
+            return read_csv(path, tuple(text_columns) + (header[k],))
     if not len(columns[0]):
         return {}
     return {k: c if t else np.frombuffer(c, dtype=float) for k, c, t in zip(header, columns, text)}
-
-
-def _floats(path, column):
-    """Whether every value of a CSV file's column is a number."""
-    with open(path, newline="") as f:
-        for row in csv.DictReader(f):
-            try:
-                float(row[column])
-            except (TypeError, ValueError):
-                return False
-    return True
 
 
 def save(fig, path, plt):

@@ -46,6 +46,14 @@ void keep_smaller(double& smallest, double bytes) {
   if (bytes > 0.0 && (smallest <= 0.0 || bytes < smallest)) smallest = bytes;
 }
 
+// The text of /proc/self/cgroup: which cgroup this process is in.
+std::string proc_self_cgroup() {
+  std::ifstream in("/proc/self/cgroup");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 // A number of a memory.stat file ("key value" lines); 0 when not there.
 double stat_in(const fs::path& file, const std::string& key) {
   std::ifstream in(file);
@@ -152,19 +160,13 @@ double cgroup_memory_left_bytes(std::string_view proc_self_cgroup, const fs::pat
 }
 
 double cgroup_memory_left_bytes() {
-  std::ifstream in("/proc/self/cgroup");
-  std::stringstream text;
-  text << in.rdbuf();
-  return cgroup_memory_left_bytes(text.str(), "/sys/fs/cgroup");
+  return cgroup_memory_left_bytes(proc_self_cgroup(), "/sys/fs/cgroup");
 }
 
 MemoryLimit shared_memory_limit() {
   MemoryLimit m{physical_memory_bytes(), kMachineMemory};
-  std::ifstream in("/proc/self/cgroup");
-  std::stringstream text;
-  text << in.rdbuf();
   const double before = m.bytes;
-  keep_smaller(m.bytes, cgroup_memory_limit_bytes(text.str(), "/sys/fs/cgroup"));
+  keep_smaller(m.bytes, cgroup_memory_limit_bytes(proc_self_cgroup(), "/sys/fs/cgroup"));
   if (m.bytes != before) m.what = kCgroupMemory;
   return m;
 }
