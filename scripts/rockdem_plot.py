@@ -49,9 +49,11 @@ if __name__ == "__main__":  # run as the script, not imported (by the tests)
 
 try:
     import numpy as np
-except ImportError as e:  # under a tight ulimit -v its libraries do not map; report.html needs none
+except (ImportError, MemoryError) as e:  # under a tight ulimit -v; report.html needs none
+    # (With OpenBLAS its libraries do not map, an ImportError; with the reference BLAS the
+    # import gets further and runs out of memory in a regular expression of its own.)
     np = None
-    NUMPY_ERROR = (str(e).strip().splitlines() or ["ImportError"])[-1]
+    NUMPY_ERROR = (str(e).strip().splitlines() or [type(e).__name__])[-1]
 
 MPA = 1e-6
 # The exit code when report.html is written but not all the figures were drawn (app/plot_command.cpp).

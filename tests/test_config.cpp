@@ -822,17 +822,21 @@ TEST(Cli, ARunWithFiguresUnderAnAddressSpaceLimitReturnsWithItsReport) {
                    "[specimen]\ncount = 300\nwidth = 0.0155\nheight = 0.031\ngamma_int = 1.3\n"
                    "[test]\ntype = \"tension\"\n");  // plots by default
   const std::string out = temp_dir("vm_figures_out"), log = temp_dir("vm_figures.log");
-  const std::string cmd = "ulimit -v 200000 && timeout 120 " + std::string(ROCKDEM_BINARY) +
+  // (150 MB: too little for the figures with OpenBLAS, 128 MB more, or with the
+  // reference BLAS, whose NumPy takes 50 MB; with 200 MB the reference BLAS draws them.)
+  const std::string cmd = "ulimit -v 150000 && timeout 120 " + std::string(ROCKDEM_BINARY) +
                           " run " + cfg + " --quiet --out " + out + " >/dev/null 2>" + log;
   EXPECT_EQ(std::system(cmd.c_str()), 0) << read_text_if_any(log);
   EXPECT_TRUE(fs::exists(fs::path(out) / "report.html"));
   const std::string err = read_text_if_any(log);
-  EXPECT_NE(err.find("not all the figures were drawn: ulimit -v leaves this process"),
-            std::string::npos)
+  EXPECT_TRUE(err.find("not all the figures were drawn: ulimit -v leaves this process") !=
+                  std::string::npos ||
+              err.find("not all the figures were drawn: NumPy could not be loaded") !=
+                  std::string::npos)
       << err;
   EXPECT_NE(err.find("report.html is written with those that were"), std::string::npos) << err;
   // rockdem plot says the same, and fails: the figures were asked for.
-  EXPECT_EQ(std::system(("ulimit -v 200000 && timeout 120 " + std::string(ROCKDEM_BINARY) +
+  EXPECT_EQ(std::system(("ulimit -v 150000 && timeout 120 " + std::string(ROCKDEM_BINARY) +
                          " plot " + out + " >" + log + " 2>&1")
                             .c_str()),
             2 << 8);
