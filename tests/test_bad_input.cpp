@@ -116,6 +116,16 @@ TEST(BadInput, MaterialValuesInAnotherUnitWarn) {
   job.material.cohesion = 160.0;
   ASSERT_EQ(job_warnings(job).size(), 1u);
   EXPECT_NE(job_warnings(job)[0].find("material.cohesion = 160 Pa"), std::string::npos);
+  // A confining stress in MPa: a uniaxial test that calls itself triaxial.
+  job.material.cohesion = 160.0e6;
+  job.test = "triaxial";
+  job.triaxial.confining_stress = 20.0;
+  ASSERT_EQ(job_warnings(job).size(), 1u);
+  EXPECT_NE(job_warnings(job)[0].find("test.confining_stress = 20 Pa"), std::string::npos)
+      << job_warnings(job)[0];
+  EXPECT_NE(job_warnings(job)[0].find("(20 MPa is 2e+07)"), std::string::npos);
+  job.triaxial.confining_stress = 0.1e6;  // the lowest of a lab's confinements
+  EXPECT_TRUE(job_warnings(job).empty());
 }
 
 TEST(BadInput, UnstableTimeStepIsRefusedBeforeAnyStep) {

@@ -24,6 +24,15 @@ std::vector<std::string> job_warnings(const LabJob& job) {
         "and sigma1 is taken on the area between them, larger than the specimen's (79 against "
         "101 MPa for frictionless platens on 1 000 spheres); the uniaxial test is test.type = "
         "\"ucs\" (test.platen_friction = 0 for frictionless ends)");
+  // A confining stress in MPa where Pa is meant (20 for 20e6) makes the
+  // test a uniaxial one that says it is triaxial.
+  if (job.test == "triaxial" && job.triaxial.confining_stress > 0.0 &&
+      job.triaxial.confining_stress < kWeakestRockStrength)
+    w.push_back(fmt::format(
+        "test.confining_stress = {:g} Pa is below {:g} Pa, no confinement for a rock: config "
+        "stresses are in Pa ({:g} MPa is {:g})",
+        job.triaxial.confining_stress, kWeakestRockStrength, job.triaxial.confining_stress,
+        job.triaxial.confining_stress * kMPa));
   // A bond strength in MPa where Pa is meant gives a rock a million times
   // too weak; a density in g/cm3 changes no quasi-static stress and so
   // would show only in the times. (The weakest rocks' bonds hold 0.1 MPa.)

@@ -46,7 +46,7 @@ struct LabJobResult {
 std::unique_ptr<LabTest> make_lab_test(const LabJob& job, const SpecimenShape& shape);
 
 // What a run of this job warns of before it starts, beside its specimen's
-// warnings: a triaxial test at sigma3 = 0, and material values in range
+// warnings: a triaxial test at sigma3 = 0 or at a few Pa, and material values in range
 // but most likely in another unit (config values are SI: Pa, kg/m3).
 std::vector<std::string> job_warnings(const LabJob& job);
 
