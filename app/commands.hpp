@@ -161,6 +161,11 @@ inline std::string before_first_crack_line(const ElasticFit& e) {
           : std::string());
 }
 
+// A calibration, --tests or an envelope runs many tests in one process:
+// each kind of warning (its text, numbers aside) is printed once, and the
+// summary.json of every test keeps its own. True the first time.
+bool first_of_its_kind(const std::string& warning);
+
 // One test from a config (with overrides) into results directory out.
 RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::string out);
 

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "analysis/envelope.hpp"
+#include "analysis/quasi_static_check.hpp"
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
 #include "app/job_farm.hpp"
@@ -171,6 +172,8 @@ void point_run_fields(Archive& ar, Run& p, int& threads) {
   ar.field(r.time_step);
   ar.field(r.wall_seconds);
   ar.field(r.strain_rate);
+  ar.field(r.quasi_static_rate);
+  ar.field(r.adaptive_rate);
   ar.field(r.stage_seconds);
   ar.field(r.neighbor_rebuilds);
   ar.field(r.steps_with_fewer_threads);
@@ -178,6 +181,9 @@ void point_run_fields(Archive& ar, Run& p, int& threads) {
   ar.field(p.bonds);
   ar.field(p.gamma);
   ar.field(p.coordination);
+  ar.field(p.interior_coordination);
+  ar.field(p.affine_young_modulus);
+  ar.field(p.affine_poisson_ratio);
   ar.field(p.rmin);
   ar.field(p.rmax);
   ar.field(p.warnings);
@@ -234,17 +240,9 @@ void write_point(const std::string& dir, const PointConfig& config, const Envelo
   write_file_atomically((fs::path(dir) / "config.toml").string(), config.toml);
   write_series_csv((fs::path(dir) / "series.csv").string(), p.run.result.series);
   write_cracks_csv((fs::path(dir) / "cracks.csv").string(), p.run.result.cracks);
-  SpecimenSummary sp;
-  sp.particles = p.run.particles;
-  sp.bonds = p.run.bonds;
-  sp.gamma = p.run.gamma;
-  sp.coordination = p.run.coordination;
-  sp.rmin = p.run.rmin;
-  sp.rmax = p.run.rmax;
-  sp.shape = packing.shape.describe();
-  sp.warnings = p.run.warnings;
   write_summary_json((fs::path(dir) / "summary.json").string(), p.sigma3 > 0 ? "triaxial" : "ucs",
-                     sp, p.run.result, p.analysis, analysis, config.json, threads);
+                     specimen_summary(p.run, packing), p.run.result, p.analysis, analysis,
+                     config.json, threads);
   save_point(dir, p);
 }
 
@@ -392,6 +390,13 @@ int envelope(const EnvelopeArgs& a) {
       return;
     }
     p.analysis = analyse_curve(p.run.result.series, job.analysis);
+    if (std::string w =
+            loading_rate_warning(p.run.result, p.analysis, p.sigma3 > 0 ? "triaxial" : "ucs");
+        !w.empty())
+      p.run.warnings.push_back(std::move(w));
+    for (const std::string& w : p.run.warnings)  // each kind once; every point's summary.json
+      if (first_of_its_kind(w))
+        fmt::print(stderr, "rockdem: warning: sigma3 {:g} MPa: {}\n", p.sigma3 / kMPa, w);
     ++finished;
     write_point(dir, configs[to_run[i]], p, job.analysis, packing, threads);
     // Written: the fits need only the point's numbers. Held to the end,

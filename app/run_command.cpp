@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "analysis/curve_analysis.hpp"
+#include "analysis/quasi_static_check.hpp"
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
 #include "app/progress.hpp"
@@ -35,6 +36,11 @@
 namespace rockdem::app {
 
 namespace fs = std::filesystem;
+
+bool first_of_its_kind(const std::string& warning) {
+  static std::set<std::string> said;
+  return said.insert(std::regex_replace(warning, std::regex("[0-9][0-9.e+-]*"), "#")).second;
+}
 
 namespace {
 
@@ -60,29 +66,8 @@ void set_stop_hint(const std::string& out, bool one_of_tests) {
 void write_summary(const std::string& out, const JobConfig& job, const Config& cfg,
                    const Packing& packing, const LabJobResult& r, const CurveAnalysis& an,
                    const CurveAnalysisOptions& ao) {
-  SpecimenSummary sp;
-  sp.particles = r.particles;
-  sp.bonds = r.bonds;
-  sp.gamma = r.gamma;
-  sp.coordination = r.coordination;
-  sp.interior_coordination = r.interior_coordination;
-  sp.affine_young_modulus = r.affine_young_modulus;
-  sp.affine_poisson_ratio = r.affine_poisson_ratio;
-  sp.porosity = describe_packing(packing).porosity;
-  sp.rmin = r.rmin;
-  sp.rmax = r.rmax;
-  sp.shape = packing.shape.describe();
-  sp.warnings = r.warnings;
-  write_summary_json(in(out, "summary.json"), job.job.test, sp, r.result, an, ao,
-                     cfg.resolved_json(), thread_count());
-}
-
-// A calibration or --tests runs many tests in one process: each kind of
-// warning (its text, numbers aside) is printed once; summary.json of every
-// run keeps its own.
-bool first_of_its_kind(const std::string& warning) {
-  static std::set<std::string> said;
-  return said.insert(std::regex_replace(warning, std::regex("[0-9][0-9.e+-]*"), "#")).second;
+  write_summary_json(in(out, "summary.json"), job.job.test, specimen_summary(r, packing), r.result,
+                     an, ao, cfg.resolved_json(), thread_count());
 }
 
 // What a failed write of a finished test's results says: what to free, and
@@ -437,6 +422,10 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
         an.peak_index + 1, 100 * an.peak_strain, job.job.lab.record_strain));
     if (first_of_its_kind(r.warnings.back()))
       fmt::print(stderr, "rockdem: warning: {}\n", r.warnings.back());
+  }
+  if (std::string w = loading_rate_warning(r.result, an, job.job.test); !w.empty()) {
+    if (first_of_its_kind(w)) fmt::print(stderr, "rockdem: warning: {}\n", w);
+    r.warnings.push_back(std::move(w));
   }
   const std::string range =
       ao.fit_stress_to > 0.0

@@ -1417,6 +1417,88 @@ TEST(Cli, EnvelopeWritesItsFitsAndPlotDrawsThem) {
   EXPECT_GT(fs::file_size(fs::path(out) / "envelope.png"), 5000u);
 }
 
+// The text of the JSON object or value at "key": in summary.json, the
+// same key at one level only.
+std::string json_part(const std::string& json, const std::string& key) {
+  const std::size_t at = json.find("\"" + key + "\":");
+  if (at == std::string::npos) return "(no " + key + ")";
+  std::size_t i = json.find(':', at) + 1, depth = 0;
+  while (i < json.size() && json[i] == ' ') ++i;
+  const std::size_t from = i;
+  for (bool quoted = false; i < json.size(); ++i) {
+    const char c = json[i];
+    if (quoted) {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        quoted = false;
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == '{' || c == '[') {
+      ++depth;
+    } else if (c == '}' || c == ']') {
+      if (depth == 0) break;
+      if (--depth == 0) return json.substr(from, i + 1 - from);
+    } else if (c == ',' && depth == 0) {
+      break;
+    }
+  }
+  return json.substr(from, i - from);
+}
+
+TEST(Cli, AnEnvelopePointsSummaryGivesItsSpecimenAndLoadingAsTheSameRunDoes) {
+  // A point's summary.json said "loading": "constant" of an adaptive run,
+  // and a porosity and an interior N of 0: its specimen and loading were
+  // copied field by field, and some fields were left out.
+  const std::string cfg =
+      write_config("env_summary.toml",
+                   "[specimen]\ncount = 300\nwidth = 0.0155\nheight = 0.031\ngamma_int = 1.3\n"
+                   "[output]\nplots = false\n");
+  const std::string env = temp_dir("env_summary_out"), run = temp_dir("env_summary_run");
+  ASSERT_EQ(run_cli("envelope " + cfg + " --confining 5 --quiet --out " + env), 0);
+  ASSERT_EQ(
+      run_cli("run " + cfg +
+              " --set test.type=triaxial --set test.confining_stress=5e6 --quiet --out " + run),
+      0);
+  const std::string point =
+      read_text_if_any((fs::path(env) / "sigma3_5MPa" / "summary.json").string());
+  const std::string alone = read_text_if_any((fs::path(run) / "summary.json").string());
+  EXPECT_EQ(json_part(point, "specimen"), json_part(alone, "specimen"));
+  EXPECT_NE(json_part(alone, "porosity"), "0");
+  EXPECT_EQ(json_part(point, "results"), json_part(alone, "results"));
+  for (const char* key : {"loading", "strain_rate", "rate_factor_range", "quasi_static_strain_rate",
+                          "rate_at_peak_over_quasi_static"})
+    EXPECT_EQ(json_part(point, key), json_part(alone, key)) << key;
+  EXPECT_EQ(json_part(alone, "loading"), "\"adaptive\"");
+}
+
+TEST(Cli, ARunAndAnEnvelopeLoadedFasterThanQuasiStaticSaySoOnce) {
+  // test.strain_rate = 100 on the granite (500 x its quasi-static rate)
+  // gave a UCS of 469 MPa for 234 and a gauge E of 35 688 GPa, unremarked.
+  const std::string cfg = write_config("too_fast.toml", kTinyTension);
+  const std::string fast = " --set test.loading=constant --set test.strain_per_transit=4e-5";
+  const std::string out = temp_dir("too_fast_out"), env = temp_dir("too_fast_env");
+  std::string said;
+  ASSERT_EQ(run_cli("run " + cfg + fast + " --quiet --out " + out, &said), 0) << said;
+  EXPECT_NE(said.find("is 20 x the test's quasi-static rate"), std::string::npos) << said;
+  EXPECT_NE(read_text_if_any((fs::path(out) / "summary.json").string()).find("dynamic strength"),
+            std::string::npos);
+  ASSERT_EQ(run_cli("envelope " + cfg + fast + " --confining 0,5 --quiet --out " + env, &said), 0)
+      << said;
+  const std::size_t first = said.find("dynamic strength");  // of a compression test: 10 x
+  ASSERT_NE(first, std::string::npos) << said;
+  EXPECT_NE(said.find("is 10 x the test's quasi-static rate"), std::string::npos) << said;
+  EXPECT_EQ(said.find("dynamic strength", first + 1), std::string::npos) << said;  // once
+  for (const char* point : {"sigma3_0MPa", "sigma3_5MPa"})
+    EXPECT_NE(read_text_if_any((fs::path(env) / point / "summary.json").string())
+                  .find("dynamic strength"),
+              std::string::npos)
+        << point;
+  // The same config at its default rate says nothing of it.
+  ASSERT_EQ(run_cli("run " + cfg + " --quiet --force --out " + out, &said), 0) << said;
+  EXPECT_EQ(said.find("quasi-static rate"), std::string::npos) << said;
+}
+
 TEST(Cli, AnEnvelopeRunAgainReusesAPointWhoseThresholdWasNotFound) {
   // point.txt holds "ci_stress nan" when sigma_ci was not found; it was read
   // with `in >> double`, which stopped there, so such a point ran again at

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "analysis/curve_analysis.hpp"
+#include "analysis/quasi_static_check.hpp"
 #include "helpers.hpp"
 #include "lab/lab_job.hpp"
 #include "lab/loading_rate.hpp"
@@ -167,6 +168,54 @@ TEST(LoadingRate, TensionPeakAndModulusHoldAtHalfTheRateInFewerSteps) {
   // The constant base rate would take half the slow run's steps: the
   // adaptive one takes fewer (measured: 0.45 of the slow run's).
   EXPECT_LT(static_cast<double>(fast.result.steps), 0.5 * static_cast<double>(slow.result.steps));
+}
+
+// A rate given in the config is judged at the peak against the test's
+// quasi-static default (analysis/quasi_static_check.hpp): the default runs
+// within the rates checked, ten times the base rate is named as dynamic.
+TEST(LoadingRate, APeakLoadedFasterThanTheRatesCheckedQuasiStaticIsNamedDynamic) {
+  const LabJob job = quasi_static_job("tension");
+  const LabJobResult usual = run_lab_job(test::small_packing(1000), job);
+  const LabResult& u = usual.result;
+  EXPECT_DOUBLE_EQ(u.quasi_static_rate, u.strain_rate);  // the base is the default
+  CurveAnalysisOptions o;
+  o.compression = false;
+  const CurveAnalysis ua = analyse_curve(u.series, o);
+  EXPECT_EQ(rate_at_peak_over_quasi_static(u, ua), u.series[ua.peak_index].rate_factor);
+  EXPECT_LE(rate_at_peak_over_quasi_static(u, ua), quasi_static_rate_limit("tension"));
+  EXPECT_EQ(loading_rate_warning(u, ua, "tension"), "");
+
+  LabJob fast = job;
+  fast.lab.loading_rate.adaptive = false;
+  fast.tension.strain_per_transit *= 10.0;
+  const LabJobResult hurried = run_lab_job(test::small_packing(1000), fast);
+  const LabResult& h = hurried.result;
+  const CurveAnalysis ha = analyse_curve(h.series, o);
+  EXPECT_NEAR(h.quasi_static_rate, u.quasi_static_rate, 1e-12 * u.quasi_static_rate);
+  EXPECT_NEAR(rate_at_peak_over_quasi_static(h, ha), 10.0, 1e-9);
+  const std::string w = loading_rate_warning(h, ha, "tension");
+  EXPECT_NE(w.find("is 10 x the test's quasi-static rate"), std::string::npos) << w;
+  EXPECT_NE(w.find("dynamic strength"), std::string::npos) << w;
+}
+
+TEST(LoadingRate, TheRateAtThePeakIsTheBaseRateTimesThePeakRecordsFactor) {
+  LabResult r;
+  r.strain_rate = 2.0;
+  r.quasi_static_rate = 1.0;
+  r.series.resize(3);
+  r.series[0].rate_factor = 4.0;
+  r.series[1].rate_factor = 2.0;  // the peak's
+  r.series[2].rate_factor = 0.25;
+  CurveAnalysis a;
+  a.peak_index = 1;
+  EXPECT_EQ(rate_at_peak_over_quasi_static(r, a), 4.0);
+  EXPECT_EQ(loading_rate_warning(r, a, "ucs"), "");      // the limit itself is within
+  EXPECT_NE(loading_rate_warning(r, a, "tension"), "");  // tension's is 2
+  r.series[1].rate_factor = 2.01;
+  EXPECT_NE(loading_rate_warning(r, a, "triaxial"), "");
+  r.quasi_static_rate = 0.0;  // not known: not judged
+  EXPECT_TRUE(std::isnan(rate_at_peak_over_quasi_static(r, a)));
+  EXPECT_EQ(loading_rate_warning(r, a, "ucs"), "");
 }
 
 TEST(LoadingRate, UcsRisingCurveHoldsAtHalfTheRate) {

@@ -18,8 +18,10 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "analysis/quasi_static_check.hpp"
 #include "core/error.hpp"
 #include "core/units.hpp"
+#include "geometry/packing.hpp"
 #include "io/checkpoint_file.hpp"
 #include "io/job_config.hpp"
 #include "io/json.hpp"
@@ -347,6 +349,23 @@ void write_curve_analysis(JsonWriter& w, const CurveAnalysis& a, const CurveAnal
   w.field("max_unbalanced_force_ratio_before_peak", a.max_unbalanced_before_peak);
 }
 
+SpecimenSummary specimen_summary(const LabJobResult& r, const Packing& packing) {
+  SpecimenSummary sp;
+  sp.particles = r.particles;
+  sp.bonds = r.bonds;
+  sp.gamma = r.gamma;
+  sp.coordination = r.coordination;
+  sp.interior_coordination = r.interior_coordination;
+  sp.affine_young_modulus = r.affine_young_modulus;
+  sp.affine_poisson_ratio = r.affine_poisson_ratio;
+  sp.porosity = describe_packing(packing).porosity;
+  sp.rmin = r.rmin;
+  sp.rmax = r.rmax;
+  sp.shape = packing.shape.describe();
+  sp.warnings = r.warnings;
+  return sp;
+}
+
 std::string curve_analysis_json(const CurveAnalysis& a, const CurveAnalysisOptions& ao) {
   JsonWriter w;
   w.begin_object();
@@ -387,6 +406,9 @@ void write_summary_json(const std::string& path, const std::string& test, const 
   w.field("loading", r.adaptive_rate ? "adaptive" : "constant");
   const RateFactorRange factors = rate_factor_range(r.series);
   write_range(w, "rate_factor_range", factors.slowest, factors.fastest);
+  // What the rate is judged against (analysis/quasi_static_check.hpp).
+  w.field("quasi_static_strain_rate", r.quasi_static_rate);
+  w.field("rate_at_peak_over_quasi_static", rate_at_peak_over_quasi_static(r, a));
   w.field("wall_seconds", r.wall_seconds).field("threads", threads);
   // Of the process (with envelope's tests run at once, of all of them).
   w.field("process_peak_memory_bytes", peak_resident_bytes());

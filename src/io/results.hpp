@@ -13,6 +13,7 @@
 #include "analysis/curve_analysis.hpp"
 #include "analysis/envelope_fits.hpp"
 #include "io/json.hpp"
+#include "lab/lab_job.hpp"
 #include "lab/lab_run.hpp"
 
 namespace rockdem {
@@ -90,6 +91,11 @@ struct SpecimenSummary {
   std::string shape;
   std::vector<std::string> warnings;
 };
+
+// The specimen of a run as summary.json gives it: the run's numbers and
+// warnings, the packing's porosity and shape (a run and an envelope's point
+// write the same).
+SpecimenSummary specimen_summary(const LabJobResult& run, const Packing& packing);
 
 // What the curve analysis read, as the fields of summary.json's "results"
 // (all but the run's crack totals) into the object w has open; NaN ("not

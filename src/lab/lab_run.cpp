@@ -54,6 +54,7 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
     started_ = true;
   }
   res_.adaptive_rate = o_.loading_rate.adaptive;
+  res_.quasi_static_rate = test_.quasi_static_rate(sim_.material());  // (not checkpointed)
   res_.stop_reason.clear();
   res_.interrupted = false;
   since_peak_ = -1.0;

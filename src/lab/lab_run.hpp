@@ -43,7 +43,10 @@ struct LabResult {
   std::uint64_t steps = 0;
   double time_step = 0.0;
   double wall_seconds = 0.0;
-  double strain_rate = 0.0;    // the base rate [1/s]; each record has its factor on it
+  double strain_rate = 0.0;  // the base rate [1/s]; each record has its factor on it
+  // The test's quasi-static default rate on this specimen [1/s]
+  // (LabTest::quasi_static_rate): a configured rate is judged against it.
+  double quasi_static_rate = 0.0;
   bool adaptive_rate = false;  // lab/loading_rate.hpp
   StageTimes stage_seconds;    // wall time per stage of step()
   std::uint64_t neighbor_rebuilds = 0;

@@ -118,6 +118,10 @@ class LabTest {
   // adaptive loading rate sets it between records.
   virtual double strain_rate() const = 0;
   virtual void set_rate_factor(Simulation& sim, double factor) = 0;
+  // The quasi-static default rate of this test on this specimen [1/s], its
+  // default strain per P-wave transit (after setup()): what a configured
+  // rate is measured against.
+  virtual double quasi_static_rate(const Material& m) const = 0;
   // The test's own state for checkpoints (after setup()).
   virtual void save(ArchiveWriter& a) const = 0;
   virtual void load(ArchiveReader& a) = 0;

@@ -37,6 +37,9 @@ class TriaxialTest final : public LabTest {
                double& gauge_axial) const override;
   bool loading() const override { return axial_stage_; }
   double strain_rate() const override { return rate_; }
+  double quasi_static_rate(const Material& m) const override {
+    return quasi_static_strain_rate(m, initial_[2], kCompressionStrainPerTransit);
+  }
   void set_rate_factor(Simulation&, double factor) override { factor_ = factor; }
   void save(ArchiveWriter& a) const override;
   void load(ArchiveReader& a) override;

@@ -27,6 +27,9 @@ class UcsTest final : public LabTest {
   void strains(const Simulation& sim, double& lateral, double& volumetric,
                double& gauge_axial) const override;
   double strain_rate() const override { return rate_; }
+  double quasi_static_rate(const Material& m) const override {
+    return quasi_static_strain_rate(m, height0_, kCompressionStrainPerTransit);
+  }
   void set_rate_factor(Simulation& sim, double factor) override;
   void save(ArchiveWriter& a) const override;
   void load(ArchiveReader& a) override;
