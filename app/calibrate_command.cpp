@@ -29,6 +29,7 @@
 #include "io/packing_cache.hpp"
 #include "io/results.hpp"
 #include "lab/specimen.hpp"
+#include "lab/triaxial_test.hpp"
 
 namespace rockdem::app {
 
@@ -675,7 +676,18 @@ int calibrate_command(const CalibrateArgs& a) {
           job.specimen.packing_file));
     for (int k = 0; k < t.compression_specimens; ++k)
       compression_seeds.push_back(p.seed + static_cast<std::uint64_t>(k));
+    // The envelope target's points are triaxial tests: refused before the
+    // packing is made (of a packing file, once it is read), not at the
+    // envelope step after the search's simulations.
+    const auto check_shape = [&](const SpecimenShape& shape) {
+      if (t.confining.empty()) return;
+      if (const std::string problem = triaxial_shape_problem(shape); !problem.empty())
+        throw Error(fmt::format("{}: the envelope target's points are triaxial tests, and {}",
+                                cfg.where(sec, "confining"), problem));
+    };
+    if (job.specimen.packing_file.empty()) check_shape(p.shape);
     const Packing packing = obtain_packing(job.specimen);  // the search's tests' spheres
+    check_shape(packing.shape);
     specimen = job.specimen.packing_file.empty()
                    ? fmt::format("{} spheres in {}", p.count, p.shape.describe())
                    : fmt::format("the {} spheres of {}", packing.size(), job.specimen.packing_file);

@@ -24,6 +24,7 @@
 #include "io/packing_file.hpp"
 #include "io/results.hpp"
 #include "lab/lab_run.hpp"
+#include "lab/triaxial_test.hpp"
 
 namespace rockdem::app {
 
@@ -303,6 +304,17 @@ int envelope(const EnvelopeArgs& a) {
       if (point_dir(confining[i]) == point_dir(confining[j]))
         throw Error(fmt::format("--confining '{}': {:g} MPa is given twice", a.confining,
                                 confining[i] / kMPa));
+  // Its points above 0 MPa are triaxial tests: refused before a packing is
+  // made (or, of a packing file, once it is read) for points that cannot run.
+  const auto check_shape = [&](const SpecimenShape& shape) {
+    if (std::any_of(confining.begin(), confining.end(), [](double s) { return s > 0.0; }))
+      if (const std::string problem = triaxial_shape_problem(shape); !problem.empty())
+        throw Error(
+            fmt::format("--confining '{}': its points above 0 MPa are triaxial tests, "
+                        "and {}",
+                        a.confining, problem));
+  };
+  if (job.specimen.packing_file.empty()) check_shape(job.specimen.packing.shape);
   std::vector<double> ref;
   if (!a.reference.empty()) {
     ref = comma_separated<double>(a.reference, "reference-hb");
@@ -327,6 +339,7 @@ int envelope(const EnvelopeArgs& a) {
                               steps));
       });
   line.done();
+  check_shape(packing.shape);
   // With --force the earlier envelope goes only once the packing is good
   // (a bad packing file leaves it as it was).
   if (!resuming) {

@@ -225,25 +225,11 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   bool one_of_tests = a.one_of_tests;
   set_stop_hint(out, one_of_tests);
 
-  // One run at a time in a results directory.
-  const bool dir_existed = fs::exists(out);
+  // One run at a time in a results directory. A run refused before its
+  // first step (a bad packing, an impossible specimen) leaves nothing
+  // behind: it writes nothing before its test starts, and the directory
+  // goes with the lock if this run made it.
   const ResultsLock lock(out);
-  // A run refused before its first step (a bad packing, an impossible
-  // specimen) leaves nothing behind: it writes nothing before its test
-  // starts, and the directory goes if this run made it. Dismissed once the
-  // test starts.
-  struct UndoUnstarted {
-    std::string dir;
-    bool made_dir, armed;
-    ~UndoUnstarted() {
-      if (!armed || !made_dir) return;
-      std::error_code ec;
-      bool empty = true;
-      for (const auto& e : fs::directory_iterator(dir, ec))
-        if (e.path().filename() != kResultsLockName) empty = false;
-      if (empty) fs::remove_all(dir, ec);
-    }
-  } undo{out, !dir_existed, !resuming};
   std::string state_file, state_test;
   if (resuming) {
     // The newest checkpoint, or the one before it when the newest does not
@@ -335,7 +321,6 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
   };
   bool was_finished = false;  // resumed from the checkpoint of a finished test
   const auto before = [&](LabRun& run) {
-    undo.armed = false;  // the test has started: from here on its results are kept
     if (!resuming) {
       start_results();
       // Displacements count from the specimen as the test starts.

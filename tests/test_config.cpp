@@ -664,6 +664,40 @@ TEST(Cli, AConfiningStressThatWouldCrushTheSpecimenIsRefusedAsAUnitsSlip) {
   for (const auto& c : cases) expect_refused(c.command, c.says, "crush_out");
 }
 
+TEST(Cli, ATriaxialTestOnACylinderIsRefusedBeforeItsPackingIsMade) {
+  // Only the test refused it, once the packing had been made (13 s at
+  // 10 000 spheres); an envelope then ran its uniaxial point and failed all
+  // the others, and a calibration with an envelope target would have
+  // failed at its envelope step, after the search.
+  const std::string cache = temp_dir("cyl_cache");
+  ASSERT_EQ(setenv("ROCKDEM_CACHE", cache.c_str(), 1), 0);
+  const std::string cyl = write_config(
+      "cyl.toml", "[specimen]\nshape = \"cylinder\"\ncount = 200000\n[output]\nplots = false\n");
+  const std::string targets = write_config(
+      "cyl_targets.toml", "[calibrate]\nbase = \"" + fs::path(cyl).filename().string() +
+                              "\"\nhoek_brown_m = 20\nconfining = [10e6]\n");
+  expect_refused("run " + cyl + " --set test.type=triaxial",
+                 "--set test.type: the triaxial test needs a prism specimen", "cyl_out");
+  expect_refused("envelope " + cyl + " --confining 0,5",
+                 "its points above 0 MPa are triaxial tests, and the triaxial test needs a prism",
+                 "cyl_out");
+  expect_refused("calibrate " + targets, "the envelope target's points are triaxial tests",
+                 "cyl_out");
+  EXPECT_FALSE(fs::exists(cache));  // no packing was made
+  // A packing file's shape is known once it is read: refused then, before
+  // any point runs, and the results directory it made goes.
+  const std::string small = write_config(
+      "cyl_small.toml",
+      "[specimen]\nshape = \"cylinder\"\ncount = 300\nwidth = 0.0155\nheight = 0.031\n");
+  const std::string packing = temp_dir("cyl_packing.txt");
+  ASSERT_EQ(run_cli("pack " + small + " --quiet --out " + packing), 0);
+  const std::string from_file =
+      write_config("cyl_file.toml", "[specimen]\npacking = \"" + packing + "\"\ngamma_int = 1.3\n");
+  expect_refused("envelope " + from_file + " --confining 0,5",
+                 "its points above 0 MPa are triaxial tests", "cyl_out");
+  ASSERT_EQ(unsetenv("ROCKDEM_CACHE"), 0);
+}
+
 TEST(Cli, CalibrationTargetsInGPaOrMPaAreRefusedByName) {
   // young_modulus = 40 (GPa meant) ran a search for a rock of E = 40 Pa
   // (its first guess E_eq 0.0 GPa); tensile_strength = 4.5 one whose bonds

@@ -385,25 +385,32 @@ TEST(JobFarmMpi, APointThatFailsOnARankIsReportedAndTheOthersAreKept) {
 #ifndef ROCKDEM_MPIEXEC
   GTEST_SKIP() << "built without MPI (scripts/setup.sh installs libopenmpi-dev)";
 #else
-  // A cylinder has no side walls: its triaxial points fail, its UCS does not.
-  const std::string cfg = tmp("cylinder.toml");
-  std::ofstream(cfg) << "[specimen]\ncount = 300\nshape = \"cylinder\"\nwidth = 0.0155\n"
-                        "height = 0.031\ngamma_int = 1.3\n[test]\ntype = \"ucs\"\n"
-                        "[output]\nplots = false\n";
-  const std::string out = tmp("cylinder");
+  // A file where a point's directory goes: the rank that runs the point
+  // cannot write its checkpoint there, and the point fails; the others are
+  // kept. (A cylinder's triaxial points did it before they were refused up
+  // front.)
+  const std::string cfg = tmp("fails.toml");
+  std::ofstream(cfg) << "[specimen]\ncount = 300\nwidth = 0.0155\nheight = 0.031\n"
+                        "gamma_int = 1.3\n[test]\ntype = \"ucs\"\n[output]\nplots = false\n";
+  const std::string out = tmp("fails");
+  const std::string command = kMpirun + ROCKDEM_BINARY + " envelope " + cfg +
+                              " --confining 0,5,10 --threads 1 --quiet "
+                              "--set output.checkpoint_steps=500 --out " +
+                              out;
   std::string said;
-  EXPECT_NE(shell(kMpirun + ROCKDEM_BINARY + " envelope " + cfg +
-                      " --confining 0,5,10 --threads 1 --quiet --out " + out,
-                  &said),
-            0);
-  EXPECT_NE(said.find("2 of 3 points of the envelope failed"), std::string::npos) << said;
-  EXPECT_NE(said.find("sigma3 5 MPa: triaxial: needs a prism"), std::string::npos) << said;
+  ASSERT_EQ(shell(command, &said), 0) << said;
+  fs::remove_all(fs::path(out) / "sigma3_5MPa");
+  std::ofstream(fs::path(out) / "sigma3_5MPa") << "in the way\n";
+  EXPECT_NE(shell(command, &said), 0);
+  EXPECT_NE(said.find("1 of 3 points of the envelope failed"), std::string::npos) << said;
+  EXPECT_NE(said.find("sigma3 5 MPa: "), std::string::npos) << said;
+  EXPECT_NE(said.find("Not a directory"), std::string::npos) << said;
   EXPECT_TRUE(fs::exists(fs::path(out) / "sigma3_0MPa" / "summary.json"));
-  EXPECT_FALSE(fs::exists(fs::path(out) / "sigma3_5MPa"));
+  EXPECT_TRUE(fs::is_regular_file(fs::path(out) / "sigma3_5MPa"));
   std::ifstream csv(fs::path(out) / "envelope.csv");
   int rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
-  EXPECT_EQ(rows, 2);  // the header and the UCS point
+  EXPECT_EQ(rows, 3);  // the header and the two points kept
 #endif
 }
 

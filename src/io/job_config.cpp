@@ -5,6 +5,7 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/units.hpp"
+#include "lab/triaxial_test.hpp"
 
 namespace rockdem {
 
@@ -107,6 +108,12 @@ JobConfig read_job_config(Config& c) {
 
   const char* t = "test";
   job.test = c.text(t, "type", "ucs", {"tension", "ucs", "triaxial"});
+  // Before a packing is made for nothing (a packing file's shape is known
+  // once it is read: the test refuses it then).
+  if (job.test == "triaxial" && j.specimen.packing_file.empty())
+    if (const std::string problem = triaxial_shape_problem(j.specimen.packing.shape);
+        !problem.empty())
+      throw Error(fmt::format("{}: {}", c.where(t, "type"), problem));
   // Left out: the quasi-static default of each test (the rate used is in
   // summary.json).
   const double rate = c.optional_number(t, "strain_rate", Range::positive()).value_or(0.0);

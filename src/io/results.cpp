@@ -116,8 +116,9 @@ std::size_t prepare_results_dir(const std::string& dir, bool force) {
 }
 
 ResultsLock::ResultsLock(const std::string& dir)
-    : path_((fs::path(dir) / kResultsLockName).string()) {
+    : path_((fs::path(dir) / kResultsLockName).string()), dir_(dir) {
   std::error_code ec;
+  made_dir_ = !fs::exists(dir, ec);
   fs::create_directories(dir, ec);
   if (ec)  // said as the directory it is (it was "cannot create the lock file")
     throw Error(fmt::format("cannot create the results directory '{}': {}", dir, ec.message()));
@@ -146,6 +147,7 @@ ResultsLock::~ResultsLock() {
   std::error_code ec;
   fs::remove(path_, ec);  // while still held: no other run can hold it now
   ::close(fd_);
+  if (made_dir_) fs::remove(dir_, ec);  // only when empty
 }
 
 std::string read_text_if_any(const std::string& path) {

@@ -48,7 +48,10 @@ inline constexpr const char* kResultsLockName = ".rockdem.lock";
 // An exclusive lock on a results directory for the life of the object (an
 // advisory lock on DIR/.rockdem.lock, released by the system if the process
 // dies): a second run into the same directory is refused with a message
-// saying so, before it writes anything.
+// saying so, before it writes anything. A directory the lock made that
+// holds nothing when it is released goes with it: a command refused before
+// it wrote anything (a bad packing file, an impossible specimen) leaves no
+// empty results directory behind.
 class ResultsLock {
  public:
   explicit ResultsLock(const std::string& dir);
@@ -58,7 +61,8 @@ class ResultsLock {
 
  private:
   int fd_ = -1;
-  std::string path_;
+  std::string path_, dir_;
+  bool made_dir_ = false;
 };
 
 // series.csv's columns, in order (Measurement's fields; unbalanced is

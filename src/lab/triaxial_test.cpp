@@ -11,10 +11,17 @@
 
 namespace rockdem {
 
+std::string triaxial_shape_problem(const SpecimenShape& shape) {
+  if (!shape.is_cylinder()) return {};
+  return "the triaxial test needs a prism specimen: it holds sigma3 with four flat lateral "
+         "walls, which a cylinder does not fit (specimen.shape = \"prism\"; a cylinder takes "
+         "the tension and ucs tests)";
+}
+
 TriaxialTest::TriaxialTest(const SpecimenShape& shape, const TriaxialOptions& options)
     : shape_(shape), options_(options), rate_(options.strain_rate) {
-  if (shape.is_cylinder())
-    throw Error("triaxial: needs a prism specimen (six walls); use shape = \"prism\"");
+  if (const std::string problem = triaxial_shape_problem(shape); !problem.empty())
+    throw Error(problem);
   if (!(options.confining_stress >= 0.0))
     throw Error(
         fmt::format("triaxial: confining_stress = {} must be >= 0", options.confining_stress));

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <string>
 
 #include "lab/lab_test.hpp"
 #include "lab/servo.hpp"
@@ -22,6 +23,10 @@ struct TriaxialOptions {
   double servo_gain = 0.5;
   double isotropic_tolerance = 0.01;  // relative error of every wall to end the isotropic stage
 };
+
+// Why the triaxial test cannot run on a specimen of this shape, or empty:
+// it holds sigma3 with four flat lateral walls, so it needs a prism.
+std::string triaxial_shape_problem(const SpecimenShape& shape);
 
 class TriaxialTest final : public LabTest {
  public:
