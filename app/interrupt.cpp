@@ -16,6 +16,7 @@ namespace {
 constexpr char kPlainHint[] = "rockdem: stopped at once\n";
 char g_stop_hint[4096] = "rockdem: stopped at once\n";
 bool g_pinned = false;
+bool g_quiet = false;  // an MPI worker rank: rank 0 says it for the job
 
 // A packing being made is finished first (and cached), which for a large
 // one takes minutes that would otherwise look like an ignored Ctrl-C: the
@@ -25,14 +26,17 @@ extern "C" void on_signal(int sig) {
       "\nrockdem: stopping at the next step with a checkpoint (a specimen being made is "
       "finished first); interrupt again to stop at once\n";
   const char* say = interrupt_flag().exchange(true) ? g_stop_hint : kStopping;
-  const ssize_t ignored = ::write(2, say, std::strlen(say));
-  (void)ignored;
+  if (!g_quiet) {
+    const ssize_t ignored = ::write(2, say, std::strlen(say));
+    (void)ignored;
+  }
   if (say == g_stop_hint) ::_exit(128 + sig);
 }
 
 }  // namespace
 
-void stop_runs_on_interrupt() {
+void stop_runs_on_interrupt(bool say_so) {
+  g_quiet = !say_so;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 }

@@ -52,8 +52,9 @@ int main(int argc, char** argv) {
     farm.stop_workers();
   } else {
     // mpirun passes a Ctrl-C or a time limit's SIGTERM on to every rank:
-    // each rank's running test stops with a checkpoint, as rank 0's does.
-    rockdem::app::stop_runs_on_interrupt();
+    // each rank's running test stops with a checkpoint, as rank 0's does,
+    // and rank 0 alone says so.
+    rockdem::app::stop_runs_on_interrupt(false);
     rockdem::mpi::serve_jobs();
   }
   MPI_Finalize();

@@ -374,6 +374,11 @@ TEST(JobFarmMpi, AnEnvelopeOnRanksStoppedBySigtermContinuesFromEachRanksCheckpoi
                    !fs::exists(fs::path(ranks) / point / "point.txt");
   EXPECT_GE(interrupted, 2) << said;  // rank 0's and at least one other rank's
   EXPECT_NE(said.find("rockdem: interrupted: "), std::string::npos) << said;
+  // Said once for the job, by rank 0 (every rank said it).
+  const std::string stopping = "rockdem: stopping at the next step";
+  const std::size_t first = said.find(stopping);
+  EXPECT_NE(first, std::string::npos) << said;
+  EXPECT_EQ(said.find(stopping, first + 1), std::string::npos) << said;
   ASSERT_EQ(shell(kMpirun + bin + " envelope " + cfg + common + "--out " + ranks, &said), 0)
       << said;
   EXPECT_NE(said.find("continuing from"), std::string::npos) << said;
