@@ -656,12 +656,27 @@ int run(const RunArgs& a) {
   // Several tests on the same specimen: one subdirectory each, then what a
   // lab report gives.
   const std::vector<std::string> tests = test_list(a.tests);
+  const auto set_of = [&](const std::string& test) {
+    std::vector<std::string> set = a.set;
+    set.push_back("test.type=" + test);
+    return set;
+  };
+  // Every test's config is read before the first one runs: a test that is
+  // refused (a triaxial test on a cylinder) is refused before the others ran.
+  for (const std::string& test : tests) {
+    try {
+      Config cfg = Config::load(a.config, set_of(test));
+      read_job_config(cfg);
+      cfg.reject_unknown();
+    } catch (const Error& e) {
+      throw Error(fmt::format("--tests {}: {}", test, e.what()));
+    }
+  }
   std::vector<RunOutcome> outcomes;
   const std::string base =
       a.out.empty() ? (fs::path("runs") / fs::path(a.config).stem()).string() : a.out;
   for (const std::string& test : tests) {
-    std::vector<std::string> set = a.set;
-    set.push_back("test.type=" + test);
+    const std::vector<std::string> set = set_of(test);
     const std::string dir = (fs::path(base) / test).string();
     RunArgs one = a;
     one.one_of_tests = true;

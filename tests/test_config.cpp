@@ -667,8 +667,8 @@ TEST(Cli, AConfiningStressThatWouldCrushTheSpecimenIsRefusedAsAUnitsSlip) {
 TEST(Cli, ATriaxialTestOnACylinderIsRefusedBeforeItsPackingIsMade) {
   // Only the test refused it, once the packing had been made (13 s at
   // 10 000 spheres); an envelope then ran its uniaxial point and failed all
-  // the others, and a calibration with an envelope target would have
-  // failed at its envelope step, after the search.
+  // the others, run --tests its other tests, and a calibration with an
+  // envelope target would have failed at its envelope step, after the search.
   const std::string cache = temp_dir("cyl_cache");
   ASSERT_EQ(setenv("ROCKDEM_CACHE", cache.c_str(), 1), 0);
   const std::string cyl = write_config(
@@ -681,6 +681,9 @@ TEST(Cli, ATriaxialTestOnACylinderIsRefusedBeforeItsPackingIsMade) {
   expect_refused("envelope " + cyl + " --confining 0,5",
                  "its points above 0 MPa are triaxial tests, and the triaxial test needs a prism",
                  "cyl_out");
+  // run --tests ran its tension and UCS tests first.
+  expect_refused("run " + cyl + " --tests tension,ucs,triaxial",
+                 "--tests triaxial: --set test.type: the triaxial test needs a prism", "cyl_out");
   expect_refused("calibrate " + targets, "the envelope target's points are triaxial tests",
                  "cyl_out");
   EXPECT_FALSE(fs::exists(cache));  // no packing was made
