@@ -69,11 +69,12 @@ def pyplot():
     return plt
 
 
-def read_csv(path, text_columns=()):
+def read_csv(path, text_columns=(), only=None):
     """The columns of a CSV file by name: NumPy arrays of floats (a crack's type as 0 tensile,
     1 shear), or lists of strings for a column that is not numeric (envelope.csv's dir). Read
     row by row into the columns: a large UCS's cracks.csv has millions of rows, and held as a
-    dict per row, as it was, a crack took about 1 KB (163 MB for 100 000 cracks)."""
+    dict per row, as it was, a crack took about 1 KB (163 MB for 100 000 cracks). `only`: the
+    names of the columns to keep (the crack map needs half of cracks.csv's)."""
     import array
 
     with open(path, newline="") as f:
@@ -81,11 +82,14 @@ def read_csv(path, text_columns=()):
         header = next(reader, None)
         if not header:
             return {}
+        kept = [only is None or k in only for k in header]
         text = [k in text_columns for k in header]
-        columns = [[] if t else array.array("d") for t in text]
+        columns = [([] if t else array.array("d")) if keep else None for t, keep in zip(text, kept)]
         try:
             for row in reader:
                 for k, value in enumerate(row[: len(header)]):
+                    if not kept[k]:
+                        continue
                     if text[k]:
                         columns[k].append(value)
                     elif header[k] == "type":  # crack type: 0 tensile, 1 shear
@@ -93,10 +97,11 @@ def read_csv(path, text_columns=()):
                     else:
                         columns[k].append(float(value))
         except ValueError:  # column k is not numeric: read again with it as text
-            return read_csv(path, tuple(text_columns) + (header[k],))
-    if not len(columns[0]):
+            return read_csv(path, tuple(text_columns) + (header[k],), only)
+    columns = [(k, c, t) for k, c, t in zip(header, columns, text) if c is not None]
+    if not columns or not len(columns[0][1]):
         return {}
-    return {k: c if t else np.frombuffer(c, dtype=float) for k, c, t in zip(header, columns, text)}
+    return {k: c if t else np.frombuffer(c, dtype=float) for k, c, t in columns}
 
 
 def save(fig, path, plt):
@@ -204,7 +209,7 @@ def plot_crack_map(d, summary, plt):
     """The cracks of the central slab, side view: all of them, and beside them those that
     formed after the peak (where a fault or splitting plane localises; Fig. 20), or, when the
     test stopped at or just after its peak, those of the last quarter of its strain."""
-    c = read_csv(os.path.join(d, "cracks.csv"))
+    c = read_csv(os.path.join(d, "cracks.csv"), only=("axial_strain", "x", "y", "z", "type"))
     spec = summary.get("config", {}).get("specimen", {})
     width = spec.get("width") or 0.05
     depth = spec.get("depth") or width

@@ -396,6 +396,14 @@ def test_a_large_cracks_csv_is_read_in_columns_not_a_dict_a_row(tmp_path):
     assert peak < 40e6, f"{peak / 1e6:.0f} MB to read {n} cracks"  # 10 columns of 8 B: 16 MB
     assert len(c["x"]) == n and c["step"][-1] == n - 1 and c["axial_strain"][10] == 1e-8
     assert c["type"].sum() == (n + 2) // 3  # shear is 1
+    # The crack map's five columns alone: half the memory, the same values.
+    tracemalloc.start()
+    m = rockdem_plot.read_csv(str(path), only=("axial_strain", "x", "y", "z", "type"))
+    part = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert sorted(m) == ["axial_strain", "type", "x", "y", "z"]
+    assert part < 0.6 * peak, f"{part / 1e6:.0f} MB of {peak / 1e6:.0f} MB for 5 of 10 columns"
+    assert all((m[k] == c[k]).all() for k in m)
     # A column that is not numeric is read as its text.
     table = tmp_path / "envelope.csv"
     table.write_text("confining_stress,dir\n0,sigma3_0MPa\n5000000,sigma3_5MPa\n")
