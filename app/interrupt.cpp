@@ -36,7 +36,7 @@ extern "C" void on_signal(int sig) {
 }  // namespace
 
 void stop_runs_on_interrupt(bool say_so) {
-  g_quiet = !say_so;
+  g_quiet = g_quiet || !say_so;  // a worker rank stays one
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 }

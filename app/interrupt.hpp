@@ -11,7 +11,8 @@ namespace rockdem::app {
 
 // Installs the handlers for SIGINT and SIGTERM. say_so = false: they stop
 // the runs without a word (an MPI worker rank: mpirun passes the signal to
-// every rank, and rank 0 says it once for the job).
+// every rank, and rank 0 says it once for the job); that holds for the rest
+// of the process.
 void stop_runs_on_interrupt(bool say_so = true);
 
 // What a second interrupt prints as it stops the process at once (how to

@@ -29,8 +29,8 @@ std::string loading_rate_warning(const LabResult& r, const CurveAnalysis& a,
       "the loading rate at the peak, {:.3g} /s, is {:.3g} x the test's quasi-static rate on "
       "this specimen ({:.3g} /s; a {} test's peak was checked quasi-static up to {:g} x): the "
       "peak is a dynamic strength, higher than the quasi-static one (docs/loading_rate.md); "
-      "the defaults of test.strain_rate, strain_per_transit and the rate factors are "
-      "quasi-static",
+      "leave test.strain_rate and strain_per_transit out, and the rate factors at their "
+      "defaults",
       over * r.quasi_static_rate, over, r.quasi_static_rate,
       test == "tension" ? "tension" : "compression", limit);
 }

@@ -11,7 +11,9 @@
 // from seed to seed and their mean shows no rise up to 32 x, +18 % at 64 x
 // and +40 % at 128 x. Beyond the limits below, the stress a released
 // bond's force passes on is carried by the specimen's inertia, the peak is
-// a dynamic strength, and the run says so.
+// a dynamic strength, and the run says so. The check is one-sided: below
+// the limits a peak is not proven quasi-static (brittle specimens of
+// gamma_int = 1 come out up to 2 % high at the adaptive default).
 #pragma once
 
 #include <string>
@@ -24,8 +26,8 @@ namespace rockdem {
 // The rate at the peak, over the quasi-static default, up to which a
 // test's peak was checked quasi-static: 2 in tension (within 1 % of half
 // the base rate); 4 in compression, the adaptive rate's fastest factor, at
-// which the default UCS and triaxial peaks agree with the constant base
-// rate's.
+// which the granite's default UCS and triaxial peaks agree with the
+// constant base rate's.
 double quasi_static_rate_limit(const std::string& test);
 
 // The loading rate at the peak over the quasi-static default; NaN without
