@@ -11,13 +11,6 @@
 
 namespace rockdem {
 
-std::string triaxial_shape_problem(const SpecimenShape& shape) {
-  if (!shape.is_cylinder()) return {};
-  return "the triaxial test needs a prism specimen: it holds sigma3 with four flat lateral "
-         "walls, which a cylinder does not fit (specimen.shape = \"prism\"; a cylinder takes "
-         "the tension and ucs tests)";
-}
-
 TriaxialTest::TriaxialTest(const SpecimenShape& shape, const TriaxialOptions& options)
     : shape_(shape), options_(options), rate_(options.strain_rate) {
   if (const std::string problem = triaxial_shape_problem(shape); !problem.empty())

@@ -26,7 +26,13 @@ struct TriaxialOptions {
 
 // Why the triaxial test cannot run on a specimen of this shape, or empty:
 // it holds sigma3 with four flat lateral walls, so it needs a prism.
-std::string triaxial_shape_problem(const SpecimenShape& shape);
+// (Inline: the config reader checks it, and links without the lab.)
+inline std::string triaxial_shape_problem(const SpecimenShape& shape) {
+  if (!shape.is_cylinder()) return {};
+  return "the triaxial test needs a prism specimen: it holds sigma3 with four flat lateral "
+         "walls, which a cylinder does not fit (specimen.shape = \"prism\"; a cylinder takes "
+         "the tension and ucs tests)";
+}
 
 class TriaxialTest final : public LabTest {
  public:
