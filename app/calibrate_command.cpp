@@ -680,10 +680,10 @@ int calibrate_command(const CalibrateArgs& a) {
     // packing is made (of a packing file, once it is read), not at the
     // envelope step after the search's simulations.
     const auto check_shape = [&](const SpecimenShape& shape) {
-      if (t.confining.empty()) return;
-      if (const std::string problem = triaxial_shape_problem(shape); !problem.empty())
-        throw Error(fmt::format("{}: the envelope target's points are triaxial tests, and {}",
-                                cfg.where(sec, "confining"), problem));
+      if (!t.confining.empty())
+        require_triaxial_shape(shape,
+                               cfg.where(sec, "confining") +
+                                   ": the envelope target's points are triaxial tests, and ");
     };
     if (job.specimen.packing_file.empty()) check_shape(p.shape);
     const Packing packing = obtain_packing(job.specimen);  // the search's tests' spheres

@@ -241,7 +241,7 @@ void write_point(const std::string& dir, const PointConfig& config, const Envelo
   write_file_atomically((fs::path(dir) / "config.toml").string(), config.toml);
   write_series_csv((fs::path(dir) / "series.csv").string(), p.run.result.series);
   write_cracks_csv((fs::path(dir) / "cracks.csv").string(), p.run.result.cracks);
-  write_summary_json((fs::path(dir) / "summary.json").string(), p.sigma3 > 0 ? "triaxial" : "ucs",
+  write_summary_json((fs::path(dir) / "summary.json").string(), envelope_point_test(p.sigma3),
                      specimen_summary(p.run, packing), p.run.result, p.analysis, analysis,
                      config.json, threads);
   save_point(dir, p);
@@ -308,11 +308,8 @@ int envelope(const EnvelopeArgs& a) {
   // made (or, of a packing file, once it is read) for points that cannot run.
   const auto check_shape = [&](const SpecimenShape& shape) {
     if (std::any_of(confining.begin(), confining.end(), [](double s) { return s > 0.0; }))
-      if (const std::string problem = triaxial_shape_problem(shape); !problem.empty())
-        throw Error(
-            fmt::format("--confining '{}': its points above 0 MPa are triaxial tests, "
-                        "and {}",
-                        a.confining, problem));
+      require_triaxial_shape(shape, "--confining '" + a.confining +
+                                        "': its points above 0 MPa are triaxial tests, and ");
   };
   if (job.specimen.packing_file.empty()) check_shape(job.specimen.packing.shape);
   std::vector<double> ref;
@@ -404,7 +401,7 @@ int envelope(const EnvelopeArgs& a) {
     }
     p.analysis = analyse_curve(p.run.result.series, job.analysis);
     if (std::string w =
-            loading_rate_warning(p.run.result, p.analysis, p.sigma3 > 0 ? "triaxial" : "ucs");
+            loading_rate_warning(p.run.result, p.analysis, envelope_point_test(p.sigma3));
         !w.empty())
       p.run.warnings.push_back(std::move(w));
     for (const std::string& w : p.run.warnings)  // each kind once; every point's summary.json

@@ -32,6 +32,11 @@ namespace {
 
 constexpr const char* kQuickOut = "runs/validation-quick";
 
+// What an interrupted validation says.
+std::string how_validate_continues() {
+  return how_it_continues("validate", "", "the finished runs are reused");
+}
+
 struct ValidateArgs {
   std::string out = "runs/validation";
   std::string report = (fs::path(ROCKDEM_SOURCE_DIR) / "docs" / "VALIDATION.md").string();
@@ -148,9 +153,8 @@ class Runner {
       std::fflush(stdout);
     });
     if (interrupted > 0)
-      throw Interrupted(
-          fmt::format("interrupted: {} of {} runs left to finish; {}", interrupted, todo.size(),
-                      how_it_continues("validate", "", "the finished runs are reused")));
+      throw Interrupted(fmt::format("interrupted: {} of {} runs left to finish; {}", interrupted,
+                                    todo.size(), how_validate_continues()));
     throw_if_any_failed(failures, todo.size(), "runs", a_.out);
   }
 
@@ -285,7 +289,7 @@ void write_envelope_dir(const fs::path& dir, const std::vector<StrengthPoint>& p
 }
 
 int validate(const ValidateArgs& a) {
-  stop_tests_on_interrupt(how_it_continues("validate", "", "the finished runs are reused"));
+  stop_tests_on_interrupt(how_validate_continues());
   std::vector<std::string> common;
   if (a.quick) common = {"specimen.count=800", "specimen.width=0.0215", "specimen.height=0.043"};
   Runner run(a, common);

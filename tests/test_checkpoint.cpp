@@ -306,6 +306,22 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log,
   return pid;
 }
 
+// A test continued from its checkpoint gives the curves of one that never
+// stopped, byte for byte.
+void expect_same_curves(const fs::path& continued, const fs::path& whole) {
+  for (const char* file : {"series.csv", "cracks.csv"})
+    EXPECT_EQ(slurp(continued / file), slurp(whole / file)) << continued / file;
+}
+
+// Sends sig to a rockdem started by spawn() and waits for it: its exit
+// code, or -1 when it did not exit by itself (a signal ended it).
+int signal_and_wait(pid_t pid, int sig) {
+  kill(pid, sig);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 // Waits (up to `seconds`) until a child's run has written `file`.
 void wait_for(const fs::path& file, int seconds = 30) {
   for (int k = 0; k < 100 * seconds && !fs::exists(file); ++k)
@@ -336,12 +352,10 @@ TEST(Cli, InterruptedRunResumesToByteIdenticalResults) {
   // moved the first aside. (A fixed 1.5 s after its config was written
   // came after the end on a quiet machine, and the test skipped.)
   wait_for(fs::path(part) / kPreviousCheckpointName, 60);
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  if (WEXITSTATUS(status) == 0) GTEST_SKIP() << "the run finished before the signal came";
-  ASSERT_EQ(WEXITSTATUS(status), 3);
+  const int code = signal_and_wait(pid, SIGINT);
+  ASSERT_NE(code, -1);
+  if (code == 0) GTEST_SKIP() << "the run finished before the signal came";
+  ASSERT_EQ(code, 3);
   EXPECT_NE(slurp(log).find("--resume"), std::string::npos) << slurp(log);
   ASSERT_TRUE(fs::exists(fs::path(part) / kCheckpointName));
   EXPECT_TRUE(fs::exists(fs::path(part) / "series.csv"));  // results so far are kept
@@ -449,10 +463,7 @@ int interrupt_tests_in_their_ucs(const std::string& cfg, const std::string& out,
                                  const std::string& log) {
   const pid_t pid = spawn({"run", cfg, "--tests", "tension,ucs", "--out", out, "--quiet"}, log);
   wait_for(fs::path(out) / "ucs" / kCheckpointName);
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return signal_and_wait(pid, SIGINT);
 }
 
 TEST(Cli, AnInterruptedRunOfTestsContinuesWithTheSameCommand) {
@@ -574,10 +585,8 @@ TEST(Cli, AStudyKilledPartWayContinuesItsRunFromItsCheckpoint) {
                           log);
   const fs::path run = fs::path(part) / "n800-seed1-ucs";
   wait_for(run / kCheckpointName);
-  kill(pid, SIGINT);  // the study has no handler: it stops where it is
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) GTEST_SKIP() << "the study finished first";
+  // the study has no handler: it stops where it is
+  if (signal_and_wait(pid, SIGINT) == 0) GTEST_SKIP() << "the study finished first";
   ASSERT_TRUE(fs::exists(run / kCheckpointName));
   ASSERT_EQ(std::system(study(part).c_str()), 0) << slurp(log);
   EXPECT_NE(slurp(said).find("n800-seed1-ucs: continues from its checkpoint"), std::string::npos)
@@ -623,12 +632,10 @@ TEST(Cli, SigtermDuringTheSetUpCheckpointsAtTheFirstStepAndResumes) {
   const pid_t pid = start_run(cfg, part, log, cache);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const bool in_set_up = !fs::exists(fs::path(part) / "packing.txt");
-  kill(pid, SIGTERM);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status)) << slurp(log);
+  const int code = signal_and_wait(pid, SIGTERM);
+  ASSERT_NE(code, -1) << slurp(log);
   if (!in_set_up) GTEST_SKIP() << "the packing was made before the signal came";
-  ASSERT_EQ(WEXITSTATUS(status), 3) << slurp(log);
+  ASSERT_EQ(code, 3) << slurp(log);
   // Said at once, so that a long packing does not look like an ignored signal.
   EXPECT_NE(slurp(log).find("a specimen being made is finished first"), std::string::npos)
       << slurp(log);
@@ -673,13 +680,11 @@ TEST(Cli, AnEnvelopeStoppedBySigtermContinuesEachPointFromItsCheckpoint) {
   // Under way: each point's second checkpoint (step 1 000) has moved its first aside.
   for (const char* point : {"sigma3_0MPa", "sigma3_5MPa"})
     wait_for(fs::path(part) / point / kPreviousCheckpointName, 60);
-  kill(pid, SIGTERM);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
+  const int code = signal_and_wait(pid, SIGTERM);
+  ASSERT_NE(code, -1);
   if (fs::exists(fs::path(part) / "envelope.csv"))
     GTEST_SKIP() << "the envelope had finished before the signal came";
-  EXPECT_EQ(WEXITSTATUS(status), 3) << slurp(log);
+  EXPECT_EQ(code, 3) << slurp(log);
   EXPECT_NE(slurp(log).find("rockdem: sigma3 5 MPa: interrupted at step"), std::string::npos)
       << slurp(log);
   EXPECT_NE(slurp(log).find("the same rockdem envelope command continues"), std::string::npos)
@@ -694,12 +699,7 @@ TEST(Cli, AnEnvelopeStoppedBySigtermContinuesEachPointFromItsCheckpoint) {
   EXPECT_NE(slurp(log).find("rockdem: sigma3 0 MPa: continuing from"), std::string::npos)
       << slurp(log);
   for (const char* point : {"sigma3_0MPa", "sigma3_5MPa"}) {
-    EXPECT_EQ(slurp(fs::path(part) / point / "series.csv"),
-              slurp(fs::path(whole) / point / "series.csv"))
-        << point;
-    EXPECT_EQ(slurp(fs::path(part) / point / "cracks.csv"),
-              slurp(fs::path(whole) / point / "cracks.csv"))
-        << point;
+    expect_same_curves(fs::path(part) / point, fs::path(whole) / point);
     EXPECT_FALSE(fs::exists(fs::path(part) / point / kCheckpointName)) << point;
     EXPECT_FALSE(fs::exists(fs::path(part) / point / kPreviousCheckpointName)) << point;
   }
@@ -720,13 +720,11 @@ TEST(Cli, AStudyStoppedByCtrlCContinuesItsRunsFromTheirCheckpoints) {
   ASSERT_EQ(run_limited(study(whole), log), 0) << slurp(log);
   const pid_t pid = spawn(study(part), log);
   wait_for(fs::path(part) / "n800-seed1-ucs" / kPreviousCheckpointName, 60);
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
+  const int code = signal_and_wait(pid, SIGINT);
+  ASSERT_NE(code, -1);
   if (fs::exists(fs::path(part) / "resolution.csv"))
     GTEST_SKIP() << "the study had finished before the signal came";
-  EXPECT_EQ(WEXITSTATUS(status), 3) << slurp(log);
+  EXPECT_EQ(code, 3) << slurp(log);
   EXPECT_NE(slurp(log).find("rockdem: interrupted: the same rockdem study command continues"),
             std::string::npos)
       << slurp(log);
@@ -736,12 +734,7 @@ TEST(Cli, AStudyStoppedByCtrlCContinuesItsRunsFromTheirCheckpoints) {
   ASSERT_EQ(run_limited(study(part), log), 0) << slurp(log);
   EXPECT_NE(slurp(log).find("resuming"), std::string::npos) << slurp(log);
   for (const char* run : {"n800-seed1-ucs", "n800-seed2-ucs"}) {
-    EXPECT_EQ(slurp(fs::path(part) / run / "series.csv"),
-              slurp(fs::path(whole) / run / "series.csv"))
-        << run;
-    EXPECT_EQ(slurp(fs::path(part) / run / "cracks.csv"),
-              slurp(fs::path(whole) / run / "cracks.csv"))
-        << run;
+    expect_same_curves(fs::path(part) / run, fs::path(whole) / run);
   }
 }
 

@@ -20,12 +20,8 @@ void fit_envelope(EnvelopeResult& r, double hoek_brown_sigma_c) {
 LabJob envelope_point_job(const LabJob& base, double sigma3) {
   if (!(sigma3 >= 0.0)) throw Error("envelope: confining stresses must be >= 0");
   LabJob job = base;
-  if (sigma3 > 0.0) {
-    job.test = "triaxial";
-    job.triaxial.confining_stress = sigma3;
-  } else {
-    job.test = "ucs";
-  }
+  job.test = envelope_point_test(sigma3);
+  if (sigma3 > 0.0) job.triaxial.confining_stress = sigma3;
   return job;
 }
 

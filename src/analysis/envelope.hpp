@@ -26,8 +26,11 @@ struct EnvelopeResult {
 };
 
 // The test of the point at sigma3: the base job's UCS at 0, its triaxial
-// test at that confinement above.
+// test at that confinement above; envelope_point_test names it.
 LabJob envelope_point_job(const LabJob& base, double sigma3);
+inline const char* envelope_point_test(double sigma3) {
+  return sigma3 > 0.0 ? "triaxial" : "ucs";
+}
 
 // The fits of a finished series (peak sigma1 against sigma3), over the
 // points whose analysis is valid (a point that failed has none).

@@ -111,9 +111,7 @@ JobConfig read_job_config(Config& c) {
   // Before a packing is made for nothing (a packing file's shape is known
   // once it is read: the test refuses it then).
   if (job.test == "triaxial" && j.specimen.packing_file.empty())
-    if (const std::string problem = triaxial_shape_problem(j.specimen.packing.shape);
-        !problem.empty())
-      throw Error(fmt::format("{}: {}", c.where(t, "type"), problem));
+    require_triaxial_shape(j.specimen.packing.shape, c.where(t, "type") + ": ");
   // Left out: the quasi-static default of each test (the rate used is in
   // summary.json).
   const double rate = c.optional_number(t, "strain_rate", Range::positive()).value_or(0.0);

@@ -13,8 +13,7 @@ namespace rockdem {
 
 TriaxialTest::TriaxialTest(const SpecimenShape& shape, const TriaxialOptions& options)
     : shape_(shape), options_(options), rate_(options.strain_rate) {
-  if (const std::string problem = triaxial_shape_problem(shape); !problem.empty())
-    throw Error(problem);
+  require_triaxial_shape(shape);
   if (!(options.confining_stress >= 0.0))
     throw Error(
         fmt::format("triaxial: confining_stress = {} must be >= 0", options.confining_stress));

@@ -10,6 +10,7 @@
 #include <array>
 #include <string>
 
+#include "core/error.hpp"
 #include "lab/lab_test.hpp"
 #include "lab/servo.hpp"
 #include "lab/strain_gauge.hpp"
@@ -24,14 +25,16 @@ struct TriaxialOptions {
   double isotropic_tolerance = 0.01;  // relative error of every wall to end the isotropic stage
 };
 
-// Why the triaxial test cannot run on a specimen of this shape, or empty:
-// it holds sigma3 with four flat lateral walls, so it needs a prism.
-// (Inline: the config reader checks it, and links without the lab.)
-inline std::string triaxial_shape_problem(const SpecimenShape& shape) {
-  if (!shape.is_cylinder()) return {};
-  return "the triaxial test needs a prism specimen: it holds sigma3 with four flat lateral "
-         "walls, which a cylinder does not fit (specimen.shape = \"prism\"; a cylinder takes "
-         "the tension and ucs tests)";
+// Refuses a specimen of a shape the triaxial test cannot run on, saying why
+// after `context` (what asked for the test): it holds sigma3 with four flat
+// lateral walls, so it needs a prism. (Inline: the config reader checks it,
+// and links without the lab.)
+inline void require_triaxial_shape(const SpecimenShape& shape, const std::string& context = "") {
+  if (shape.is_cylinder())
+    throw Error(context +
+                "the triaxial test needs a prism specimen: it holds sigma3 with four flat "
+                "lateral walls, which a cylinder does not fit (specimen.shape = \"prism\"; a "
+                "cylinder takes the tension and ucs tests)");
 }
 
 class TriaxialTest final : public LabTest {
