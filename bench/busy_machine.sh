@@ -22,21 +22,27 @@ rate() {  # steps per second of the test's loop, from summary.json
 }
 declare -A rates
 for r in $(seq "$rounds"); do
-  for v in adapt:2:true fixed:2:false one:1:false; do
+  for v in ${OLD:+old:2:true} adapt:2:true fixed:2:false one:1:false; do
     IFS=: read -r name threads adapt <<<"$v"
     out="$tmp/$name-$r"
-    $bin run examples/granite.toml --threads "$threads" --set engine.adapt_threads="$adapt" \
+    run_bin=$bin
+    [[ $name == old ]] && run_bin=$OLD
+    $run_bin run examples/granite.toml --threads "$threads" --set engine.adapt_threads="$adapt" \
         --set test.max_steps="$steps" --set output.plots=false --out "$out" --quiet >/dev/null 2>&1
     rates[$name]+="$(rate "$out") "
   done
 done
-/usr/bin/python3 - "$busy" "${rates[adapt]}" "${rates[fixed]}" "${rates[one]}" <<'PY'
+/usr/bin/python3 - "$busy" "${rates[adapt]}" "${rates[fixed]}" "${rates[one]}" "${rates[old]:-}" <<'PY'
 import statistics as st, sys
 busy = sys.argv[1]
-a, f, o = ([float(x) for x in s.split()] for s in sys.argv[2:5])
+a, f, o, old = ([float(x) for x in s.split()] for s in sys.argv[2:6])
 print(f"{busy} busy process(es), {len(a)} rounds, steps/s median (min-max):")
 for name, v in (("2 threads, adapt_threads (default)", a), ("2 threads, adapt_threads = false", f), ("1 thread", o)):
     print(f"  {name:36s} {st.median(v):7.0f} ({min(v):.0f}-{max(v):.0f})")
 print(f"  ratio to 1 thread, round by round (median): adapt {st.median(x / y for x, y in zip(a, o)):.2f}, "
       f"fixed {st.median(x / y for x, y in zip(f, o)):.2f}")
+if old:
+    print(f"  OLD's 2 threads, adapt_threads: {st.median(old):7.0f} ({min(old):.0f}-{max(old):.0f}); "
+          f"to 1 thread {st.median(x / y for x, y in zip(old, o)):.3f}, "
+          f"this build to OLD {st.median(x / y for x, y in zip(a, old)):.3f}")
 PY

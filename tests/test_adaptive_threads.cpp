@@ -3,6 +3,8 @@
 // when the requested count is the fastest.
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include "core/adaptive_threads.hpp"
 #include "core/parallel.hpp"
 
@@ -60,6 +62,66 @@ TEST(AdaptiveThreads, ACollapsedCountCostsLittleTimeWhileItIsProbed) {
   EXPECT_LT(on_two_later, 0.01 * 200.0);
 }
 
+TEST(AdaptiveThreads, ALaterProbeOfACollapsedCountCostsOneStep) {
+  // Its first step, switch included, already says it is clearly slower
+  // than the round's one-thread yardstick: dropped then, not after the two
+  // untimed steps and a timed look (three 25 ms steps a probe).
+  double now = 0.0;
+  AdaptiveThreads g(2);
+  run_for(g, now, 1.0, [](int n) { return n == 2 ? 25e-3 : 1e-3; });  // the first round
+  ASSERT_EQ(g.threads(), 1);
+  int probes = 0, steps_on_two = 0;
+  for (int last = 1; now < 200.0;) {  // the count of the step before
+    const int n = g.threads();
+    now += n == 2 ? 25e-3 : 1e-3;
+    if (n == 2) {
+      ++steps_on_two;
+      if (last != 2) ++probes;
+    }
+    last = n;
+    g.step_done(now);
+  }
+  EXPECT_GE(probes, 5);  // at 1, 2, 4, 8, 16, 32, 40 ... s after each other
+  EXPECT_EQ(steps_on_two, probes);
+}
+
+TEST(AdaptiveThreads, OnAQuietMachineOneThreadIsProbedForAFirstLookOnly) {
+  // Two threads 1.6x faster (this machine's quiet speed-up is 1.4-2.2):
+  // each probe of one thread stops after its first look, 0.02 s from the
+  // switch, instead of a whole 0.25 s window, so that the six probes of a
+  // 60 s run (at 0, 1, 3, 7, 15 and 31 s) step on one thread for about
+  // 0.13 s in all (1.5 s with whole windows).
+  double now = 0.0, on_one = 0.0;
+  AdaptiveThreads g(2);
+  while (now < 60.0) {
+    const double dt = g.threads() == 2 ? 0.625e-3 : 1e-3;
+    now += dt;
+    if (g.threads() == 1) on_one += dt;
+    g.step_done(now);
+  }
+  EXPECT_EQ(g.threads(), 2);
+  EXPECT_GT(on_one, 0.0);  // it did look
+  EXPECT_LT(on_one, 0.2);
+}
+
+TEST(AdaptiveThreads, ALuckyFirstWindowIsUndoneWithinASecond) {
+  // Two threads look fast in the first window only (the other processes
+  // of a busy machine were waiting then), and are 3x slower than one from
+  // then on: the first choice is checked again after a second, as a new
+  // one is, so the collapsed count runs for about 1.3 s, not 10.
+  double now = 0.0, on_two_after = 0.0;
+  AdaptiveThreads g(2);
+  while (now < 12.0) {
+    const bool two = g.threads() == 2;
+    const double dt = two ? (now < 0.3 ? 0.5e-3 : 3e-3) : 1e-3;
+    now += dt;
+    if (two && now > 0.3) on_two_after += dt;
+    g.step_done(now);
+  }
+  EXPECT_EQ(g.threads(), 1);
+  EXPECT_LT(on_two_after, 2.0);
+}
+
 TEST(AdaptiveThreads, AMomentsLoadDuringAProbeIsUndoneWithinASecond) {
   // Two threads 1.4x faster, but another process takes a core during the
   // first probe of the two-thread count: one thread is chosen, and dropped
@@ -80,12 +142,16 @@ TEST(AdaptiveThreads, AMomentsLoadDuringAProbeIsUndoneWithinASecond) {
   EXPECT_LT(static_cast<double>(fewer_steps) * 1e-3, 3.0);
 }
 
-TEST(AdaptiveThreads, KeepsTheRequestedCountOnATieAndDoesNothingForOne) {
-  double now = 0.0;
-  AdaptiveThreads g(2);
-  // 4 % apart: within the timing noise, the requested count stays.
-  const double fewer = run_for(g, now, 60.0, [](int n) { return n == 2 ? 1.04e-3 : 1e-3; });
-  EXPECT_LT(fewer, 0.05);
+TEST(AdaptiveThreads, OnATieOneThreadIsKeptAndForOneNothingIsDone) {
+  // Two threads 5 % faster than one: within the timing noise, and not worth
+  // a team's risk on a busy machine; one thread is kept. 15 % faster: two.
+  for (const auto& [two, expected] : {std::pair{0.95e-3, 1}, std::pair{0.87e-3, 2}}) {
+    double now = 0.0;
+    AdaptiveThreads g(2);
+    const double step_on_two = two;
+    run_for(g, now, 60.0, [&](int n) { return n == 2 ? step_on_two : 1e-3; });
+    EXPECT_EQ(g.threads(), expected) << "a step on two threads of " << two << " s";
+  }
   AdaptiveThreads one(1);
   EXPECT_FALSE(one.active());
   EXPECT_EQ(one.threads(), 1);

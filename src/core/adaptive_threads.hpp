@@ -4,12 +4,15 @@
 // threads waits at every barrier for a member the system has descheduled,
 // and a step with 2 threads can take many times as long as with 1. The
 // governor times a quarter second of steps with the requested count and
-// with fewer (its halves, and 1) and keeps the fastest; a count that is
-// clearly slower is dropped after a first look. It times them again after
-// 10 s (after 1 s when it has just changed its choice, which a moment's load
-// may have caused), and after twice as long each time the choice stands (up
-// to 40 s), since the load changes. Results do not depend on the thread count
-// (core/parallel.hpp), so switching changes the speed only.
+// with fewer (its halves, and 1) and keeps the fastest (a larger count
+// only when it is 10 % faster than a smaller); a count more than
+// 20 % slower than the best so far is dropped after a first look (0.02 s
+// from the switch), so that a probe of a clearly worse count costs a
+// step or a few. It times them again after 1 s (a moment's load may have
+// decided the first or a new choice), and after twice as long each time
+// the choice stands (up to 40 s), since the load changes. Results do not
+// depend on the thread count (core/parallel.hpp), so switching changes the
+// speed only.
 #pragma once
 
 #include <algorithm>
@@ -30,7 +33,7 @@ class AdaptiveThreads {
     if (requested > 1) candidates_.push_back(1);
     rate_.assign(candidates_.size(), 0.0);
     done_.assign(candidates_.size(), false);
-    if (active()) switch_to(0);
+    if (active()) switch_to(0, 0.0);  // the first round: no yardstick yet, timed in full
   }
   // The calling thread's count as it was (the governor changes it).
   ~AdaptiveThreads() {
@@ -52,64 +55,86 @@ class AdaptiveThreads {
   void step_done(double now) {
     if (!active()) return;
     if (current_ != 0) ++fewer_;
-    if (++steps_ <= kUntimedSteps) {  // the step after a switch pays for it: not timed
+    ++steps_;
+    // A candidate clearly slower than the best of this round is dropped at
+    // a first look, counted from the switch: on a busy machine a collapsed
+    // count's first step alone takes 30 ms (0.7 ms on one thread), and a
+    // look that waited for its untimed steps cost three of them. On a quiet
+    // machine a single thread is 1.4-2.2x slower than two, and a whole
+    // window of it cost a run about 1 % of its time per probe.
+    const double looked = now - switched_at_;
+    if (probing_ && best_rate_ > 0.0 && looked >= kFirstLook &&
+        static_cast<double>(steps_) < kClearlySlower * best_rate_ * looked) {
+      window_done(static_cast<double>(steps_) / looked, now);
+      return;
+    }
+    if (steps_ <= kUntimedSteps) {  // the step after a switch pays for it: not timed
       since_ = now;
       return;
     }
     const double secs = now - since_;
-    const double rate = static_cast<double>(steps_ - kUntimedSteps) / secs;
     if (!probing_) {
-      if (secs >= keep_) start_probing();
+      if (secs >= keep_) start_probing(now);
       return;
     }
-    // A candidate clearly slower than the best of this round is dropped at
-    // a first look: on a busy machine its steps are the expensive ones.
-    const bool clearly_slower = secs >= kFirstLook && rate < 0.5 * best_rate_;
-    if (secs < kProbeSeconds && !clearly_slower) return;
-    rate_[current_] = rate;
-    best_rate_ = std::max(best_rate_, rate);
-    if (++probed_ < candidates_.size()) {
-      switch_to(next_unprobed());
-      return;
-    }
-    // Every candidate timed: keep the fastest (the larger count unless a
-    // smaller is 5 % faster: the timing is noisy). A new choice is checked
-    // again after kConfirmSeconds (another process may have had a core for
-    // just that window); a choice that stands is kept twice as long each
-    // time, up to kMaxKeepSeconds.
-    std::size_t best = 0;
-    for (std::size_t k = 1; k < rate_.size(); ++k)
-      if (rate_[k] > 1.05 * rate_[best]) best = k;
-    keep_ = best == choice_ ? std::min(2.0 * keep_, kMaxKeepSeconds) : kConfirmSeconds;
-    choice_ = best;
-    probing_ = false;
-    switch_to(best);
+    if (secs >= kProbeSeconds) window_done(static_cast<double>(steps_ - kUntimedSteps) / secs, now);
   }
 
  private:
   using clock = std::chrono::steady_clock;
   static constexpr std::uint64_t kUntimedSteps = 2;
-  static constexpr double kFirstLook = 0.02;       // [s] of a candidate before dropping it
+  static constexpr double kFirstLook = 0.02;       // [s] from a switch before a drop
+  static constexpr double kClearlySlower = 0.8;    // of the round's best rate, at the first look
+  static constexpr double kLargerWins = 1.1;       // a larger count's rate over a smaller's
   static constexpr double kProbeSeconds = 0.25;    // a window per candidate
-  static constexpr double kConfirmSeconds = 1.0;   // after a new choice
+  static constexpr double kConfirmSeconds = 1.0;   // after the first or a new choice
   static constexpr double kMaxKeepSeconds = 40.0;  // at most between probes
+
+  // The current candidate's window is over, at `rate` steps per second:
+  // the next candidate, or the round's choice.
+  void window_done(double rate, double now) {
+    rate_[current_] = rate;
+    best_rate_ = std::max(best_rate_, rate);
+    if (++probed_ < candidates_.size()) {
+      switch_to(next_unprobed(), now);
+      return;
+    }
+    // Every candidate timed: keep the fastest, a larger count only if it is
+    // 10 % faster than the smaller. The timing is noisy and the two errors
+    // do not cost the same: on a busy machine a team's rate swings from
+    // window to window, and a count kept for one lucky window then steps at
+    // a fraction of one thread's rate until it is checked again; a single
+    // thread kept where two are less than 10 % faster loses under 10 % and
+    // leaves a core to the others. The first choice and a new one are
+    // checked again after kConfirmSeconds (another process may have had a
+    // core for just that window); a choice that stands is kept twice as
+    // long each time, up to kMaxKeepSeconds.
+    std::size_t best = rate_.size() - 1;  // one thread
+    for (std::size_t k = best; k-- > 0;)  // then ever larger counts
+      if (rate_[k] > kLargerWins * rate_[best]) best = k;
+    keep_ = best == choice_ ? std::min(2.0 * keep_, kMaxKeepSeconds) : kConfirmSeconds;
+    choice_ = best;
+    probing_ = false;
+    switch_to(best, now);
+  }
 
   // A round times the current choice first (a fresh yardstick), then the
   // others.
-  void start_probing() {
+  void start_probing(double now) {
     probing_ = true;
     probed_ = 0;
     best_rate_ = 0.0;
     std::fill(done_.begin(), done_.end(), false);
-    switch_to(choice_);
+    switch_to(choice_, now);
   }
   std::size_t next_unprobed() const {
     for (std::size_t k = 0; k < done_.size(); ++k)
       if (!done_[k]) return k;
     return 0;
   }
-  void switch_to(std::size_t k) {
+  void switch_to(std::size_t k, double now) {
     current_ = k;
+    switched_at_ = now;
     done_[k] = true;
     set_thread_count(candidates_[k]);
     steps_ = 0;
@@ -121,9 +146,10 @@ class AdaptiveThreads {
   std::vector<bool> done_;       // timed in this round
   std::size_t current_ = 0, choice_ = 0, probed_ = 0;
   bool probing_ = true;
-  double best_rate_ = 0.0, keep_ = 5.0;  // the requested count, confirmed: 10 s
+  double best_rate_ = 0.0, keep_ = kConfirmSeconds / 2;  // doubled by the first round
   std::uint64_t steps_ = 0, fewer_ = 0;
-  double since_ = 0.0;
+  double since_ = 0.0;        // the start of the timed window
+  double switched_at_ = 0.0;  // the time of the last switch
 };
 
 }  // namespace rockdem
