@@ -60,6 +60,10 @@ TEST(AdaptiveThreads, ACollapsedCountCostsLittleTimeWhileItIsProbed) {
   }
   EXPECT_LT(on_two + on_two_later, 0.03 * 200.0);
   EXPECT_LT(on_two_later, 0.01 * 200.0);
+  // The first second: the run's first look at the requested count, its two
+  // untimed steps and one timed step (75 ms; a whole first window took
+  // 0.3 s), and the confirmation's one step.
+  EXPECT_LT(on_two, 0.11);
 }
 
 TEST(AdaptiveThreads, ALaterProbeOfACollapsedCountCostsOneStep) {

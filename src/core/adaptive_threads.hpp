@@ -5,14 +5,15 @@
 // and a step with 2 threads can take many times as long as with 1. The
 // governor times a quarter second of steps with the requested count and
 // with fewer (its halves, and 1) and keeps the fastest (a larger count
-// only when it is 10 % faster than a smaller); a count more than
-// 20 % slower than the best so far is dropped after a first look (0.02 s
-// from the switch), so that a probe of a clearly worse count costs a
-// step or a few. It times them again after 1 s (a moment's load may have
-// decided the first or a new choice), and after twice as long each time
-// the choice stands (up to 40 s), since the load changes. Results do not
-// depend on the thread count (core/parallel.hpp), so switching changes the
-// speed only.
+// only when it is 10 % faster than a smaller). A count more than 20 %
+// slower than the best so far is dropped after a first look (0.02 s from
+// the switch), so that probing a clearly worse count costs a step or a
+// few; the run's first window, of the requested count, is such a look
+// too (the yardstick of the first round). It times them again after 1 s
+// (a moment's load may have decided the first or a new choice), and after
+// twice as long each time the choice stands (up to 40 s), since the load
+// changes. Results do not depend on the thread count (core/parallel.hpp),
+// so switching changes the speed only.
 #pragma once
 
 #include <algorithm>
@@ -77,7 +78,12 @@ class AdaptiveThreads {
       if (secs >= keep_) start_probing(now);
       return;
     }
-    if (secs >= kProbeSeconds) window_done(static_cast<double>(steps_ - kUntimedSteps) / secs, now);
+    // The run's first window is a first look too: there is no yardstick
+    // yet, and on a busy machine a whole window of a collapsed requested
+    // count cost 0.3 s. The others are then looked at against it, and the
+    // round's choice gets its whole window 1 s later.
+    const double window = first_round_ && probed_ == 0 ? kFirstLook : kProbeSeconds;
+    if (secs >= window) window_done(static_cast<double>(steps_ - kUntimedSteps) / secs, now);
   }
 
  private:
@@ -113,6 +119,7 @@ class AdaptiveThreads {
     for (std::size_t k = best; k-- > 0;)  // then ever larger counts
       if (rate_[k] > kLargerWins * rate_[best]) best = k;
     keep_ = best == choice_ ? std::min(2.0 * keep_, kMaxKeepSeconds) : kConfirmSeconds;
+    first_round_ = false;
     choice_ = best;
     probing_ = false;
     switch_to(best, now);
@@ -145,7 +152,7 @@ class AdaptiveThreads {
   std::vector<double> rate_;     // steps per second of each, last timed
   std::vector<bool> done_;       // timed in this round
   std::size_t current_ = 0, choice_ = 0, probed_ = 0;
-  bool probing_ = true;
+  bool probing_ = true, first_round_ = true;
   double best_rate_ = 0.0, keep_ = kConfirmSeconds / 2;  // doubled by the first round
   std::uint64_t steps_ = 0, fewer_ = 0;
   double since_ = 0.0;        // the start of the timed window
