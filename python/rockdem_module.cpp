@@ -8,10 +8,12 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -20,6 +22,7 @@
 #include <fmt/ranges.h>
 
 #include "app/commands.hpp"
+#include "core/adaptive_threads.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "engine/energy.hpp"
@@ -198,6 +201,9 @@ class PySimulation {
   }
 
   Simulation& sim() { return *specimen_.sim; }
+  std::uint64_t steps_with_fewer_threads() const {
+    return fewer_before_ + (threads_ ? threads_->steps_with_fewer() : 0);
+  }
   const Specimen& specimen() const { return specimen_; }
   const Material& material() const { return job_.job.material; }
 
@@ -217,18 +223,38 @@ class PySimulation {
 
   // n steps with the GIL released; between chunks Python may run the
   // callback and Ctrl-C raises KeyboardInterrupt (the model stays intact).
+  // The thread count adapts as in `rockdem run` (engine.adapt_threads): one
+  // governor across the calls, timed on the stepping alone (a callback's or
+  // the script's time between calls is no thread count's). Outside step()
+  // the process keeps the count it asked for, which rockdem.run() then uses.
   void step(std::uint64_t n, std::uint64_t every, const std::function<void()>& callback) {
     if (callback && every == 0)
       throw Error("a callback needs every > 0: every how many steps to call it");
+    const int requested = thread_count();
+    if (job_.job.lab.adapt_threads && (!threads_ || threads_for_ != requested)) {
+      fewer_before_ = steps_with_fewer_threads();
+      threads_.reset();  // the count was changed (set_threads): a new governor
+      threads_.emplace(requested);
+      threads_for_ = requested;
+    }
+    const ThreadCountBack back{requested};  // on leaving, by an exception too
+    if (threads_) set_thread_count(threads_->threads());
     const std::uint64_t chunk = every > 0 ? every : 200;
     for (std::uint64_t done = 0; done < n;) {
       const std::uint64_t k = std::min(chunk, n - done);
       {
         py::gil_scoped_release unlocked;
+        const auto start = std::chrono::steady_clock::now();
+        const auto stepping = [&] {
+          return stepping_seconds_ +
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        };
         for (std::uint64_t s = 0; s < k; ++s) {
           sim().step();
+          if (threads_) threads_->step_done(stepping());
           if (test_) test_->control(sim());
         }
+        stepping_seconds_ = stepping();
       }
       done += k;
       if (PyErr_CheckSignals() != 0) throw py::error_already_set();
@@ -256,6 +282,16 @@ class PySimulation {
   Packing packing_;
   Specimen specimen_;
   std::unique_ptr<LabTest> test_;
+  std::optional<AdaptiveThreads> threads_;  // made at the first step()
+  int threads_for_ = 0;                     // the count it was made for
+  std::uint64_t fewer_before_ = 0;          // steps with fewer of the governors before
+  double stepping_seconds_ = 0.0;           // its clock: the time spent stepping
+
+  // The process's thread count set back when step() returns.
+  struct ThreadCountBack {
+    int n;
+    ~ThreadCountBack() { set_thread_count(n); }
+  };
 };
 
 // The getter of a read-only view of one particle array of a simulation:
@@ -465,6 +501,10 @@ PYBIND11_MODULE(_rockdem, m) {
           "1 shear), position, normal, radius.")
       .def_property_readonly("time_step", [](PySimulation& s) { return s.sim().time_step(); })
       .def_property_readonly("step_count", [](PySimulation& s) { return s.sim().step_count(); })
+      .def_property_readonly("steps_with_fewer_threads", &PySimulation::steps_with_fewer_threads,
+                             "Steps taken with fewer threads than asked for, because they were "
+                             "faster then (engine.adapt_threads; summary.json's "
+                             "run.steps_with_fewer_threads)")
       .def_property_readonly("time", [](PySimulation& s) { return s.sim().time(); })
       .def_property_readonly("bond_count", [](PySimulation& s) { return s.specimen().bonds; })
       .def_property_readonly("gamma", [](PySimulation& s) { return s.specimen().gamma; })

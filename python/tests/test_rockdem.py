@@ -295,6 +295,34 @@ def test_values_that_would_blow_the_model_up_are_refused_where_they_come_in(conf
     assert wall.friction == 0.0
 
 
+def test_stepping_adapts_the_thread_count_as_a_run_does_and_gives_it_back(config):
+    """Simulation.step() has the command line's thread governor
+    (engine.adapt_threads): one governor across the calls, so that even one
+    step a call times one thread against two and steps on it for a while,
+    with the results of adapt_threads = false bit for bit. Between calls the
+    process has the count it asked for, which rockdem.run() would take up.
+    (Stepped from Python, two threads collapsed on a busy machine.)"""
+    start = rockdem.threads()
+    rockdem.set_threads(2)
+    try:
+        spec = rockdem.Specimen.from_config(config)
+        a = rockdem.Simulation(spec, config)
+        b = rockdem.Simulation(spec, config, ["engine.adapt_threads=false"])
+        a.start_test()
+        b.start_test()
+        steps = 6000
+        for _ in range(steps):
+            a.step(1)
+            assert rockdem.threads() == 2
+        b.step(steps)
+        assert a.steps_with_fewer_threads > 0  # the first round's look at one thread
+        assert b.steps_with_fewer_threads == 0
+        assert np.array_equal(a.positions, b.positions)
+        assert np.array_equal(a.forces, b.forces)
+    finally:
+        rockdem.set_threads(start)
+
+
 def test_the_thread_count_is_checked_and_zero_restores_the_default():
     """set_threads(0) is the command line's --threads 0: OMP_NUM_THREADS, or
     the cores this process may run on. (-3 was taken and did nothing.)"""
