@@ -193,7 +193,7 @@ app::RankLayout gather_rank_layout() {
   const MemoryLimit shared = shared_memory_limit();
   const double memory[2] = {shared.bytes, shared.what == kMachineMemory ? 0.0 : 1.0};
   // This rank's threads, the cores it may run on, its node's cores.
-  const int cores[3] = {thread_count(), std::max(1, omp_get_num_procs()),
+  const int cores[3] = {thread_count(), processor_count(),
                         std::max(1, static_cast<int>(std::thread::hardware_concurrency()))};
   char name[MPI_MAX_PROCESSOR_NAME] = {};
   int length = 0;
@@ -236,7 +236,7 @@ int default_threads_per_rank() {
   int ranks_here = 1;
   MPI_Comm_size(node, &ranks_here);
   MPI_Comm_free(&node);
-  const int visible = std::max(1, omp_get_num_procs());
+  const int visible = processor_count();
   const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   if (visible < cores) return visible;  // bound to these cores by the launcher
   return std::max(1, cores / ranks_here);

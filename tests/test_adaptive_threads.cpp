@@ -161,9 +161,18 @@ TEST(AdaptiveThreads, OnATieOneThreadIsKeptAndForOneNothingIsDone) {
   EXPECT_EQ(one.threads(), 1);
 }
 
+TEST(AdaptiveThreads, MoreThreadsThanCoresTryTheCoreCount) {
+  // 3 threads asked for on 2 cores: the third only waits at the barriers.
+  // Its halves alone (1) missed the 2 that are fastest.
+  double now = 0.0;
+  AdaptiveThreads g(3, 2);
+  run_for(g, now, 30.0, [](int n) { return n == 3 ? 1.6e-3 : n == 2 ? 0.55e-3 : 1e-3; });
+  EXPECT_EQ(g.threads(), 2);
+}
+
 TEST(AdaptiveThreads, TriesTheHalvesOfALargerCount) {
   double now = 0.0;
-  AdaptiveThreads g(8);
+  AdaptiveThreads g(8, 8);
   // 4 threads fastest (say, 4 free cores of 8).
   run_for(g, now, 30.0, [](int n) {
     return n == 8 ? 4e-3 : n == 4 ? 1e-3 : n == 2 ? 1.5e-3 : 2.5e-3;

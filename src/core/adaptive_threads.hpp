@@ -4,16 +4,16 @@
 // threads waits at every barrier for a member the system has descheduled,
 // and a step with 2 threads can take many times as long as with 1. The
 // governor times a quarter second of steps with the requested count and
-// with fewer (its halves, and 1) and keeps the fastest (a larger count
-// only when it is 10 % faster than a smaller). A count more than 20 %
-// slower than the best so far is dropped after a first look (0.02 s from
-// the switch), so that probing a clearly worse count costs a step or a
-// few; the run's first window, of the requested count, is such a look
-// too (the yardstick of the first round). It times them again after 1 s
-// (a moment's load may have decided the first or a new choice), and after
-// twice as long each time the choice stands (up to 40 s), since the load
-// changes. Results do not depend on the thread count (core/parallel.hpp),
-// so switching changes the speed only.
+// with fewer (the cores there are, their halves, and 1) and keeps the
+// fastest (a larger count only when it is 10 % faster than a smaller). A
+// count more than 20 % slower than the best so far is dropped after a
+// first look (0.02 s from the switch), so that probing a clearly worse
+// count costs a step or a few; the run's first window, of the requested
+// count, is such a look too (the yardstick of the first round). It times
+// them again after 1 s (a moment's load may have decided the first or a
+// new choice), and after twice as long each time the choice stands (up to
+// 40 s), since the load changes. Results do not depend on the thread count
+// (core/parallel.hpp), so switching changes the speed only.
 #pragma once
 
 #include <algorithm>
@@ -27,10 +27,15 @@ namespace rockdem {
 
 class AdaptiveThreads {
  public:
-  // Chooses among `requested`, its halves and 1; with requested <= 1 it
-  // does nothing.
-  explicit AdaptiveThreads(int requested) : requested_(requested) {
-    for (int n = requested; n > 1; n /= 2) candidates_.push_back(n);
+  // Chooses among `requested`, the processors there are when they are
+  // fewer (more threads than cores only wait for each other: 3 threads on
+  // this 2-core machine chose 1 and ran at 0.6 of 2), their halves, and 1;
+  // with requested <= 1 it does nothing.
+  explicit AdaptiveThreads(int requested, int processors = processor_count())
+      : requested_(requested) {
+    if (requested > 1) candidates_.push_back(requested);
+    for (int n = std::min(requested, processors); n > 1; n /= 2)
+      if (n != requested) candidates_.push_back(n);
     if (requested > 1) candidates_.push_back(1);
     rate_.assign(candidates_.size(), 0.0);
     done_.assign(candidates_.size(), false);
@@ -148,7 +153,7 @@ class AdaptiveThreads {
   }
 
   int requested_;
-  std::vector<int> candidates_;  // the requested count first, 1 last
+  std::vector<int> candidates_;  // the requested count first, then fewer, 1 last
   std::vector<double> rate_;     // steps per second of each, last timed
   std::vector<bool> done_;       // timed in this round
   std::size_t current_ = 0, choice_ = 0, probed_ = 0;

@@ -47,6 +47,15 @@ inline std::size_t team_member() {
 #endif
 }
 
+// The processors this process may run on (its affinity mask).
+inline int processor_count() {
+#ifdef _OPENMP
+  return std::max(1, omp_get_num_procs());
+#else
+  return 1;
+#endif
+}
+
 inline void set_thread_count(int n) {
 #ifdef _OPENMP
   if (n > 0) omp_set_num_threads(n);
