@@ -8,6 +8,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -41,7 +42,44 @@ namespace {
 
 // The command line in this process, with the signal handlers it installs
 // given back to Python afterwards.
+// The thread count the process started with (OMP_NUM_THREADS, or all cores):
+// what set_threads(0) goes back to, as the command line's --threads 0.
+const int kInitialThreads = thread_count();
+
+// OpenMP's thread count is the calling thread's: a thread Python starts
+// began with the process's default, not with what set_threads() gave the
+// thread that called it (set_threads(1), then a simulation stepped in a
+// ThreadPoolExecutor ran on 2). So set_threads() also leaves its count
+// here, numbered, and every call that runs something takes up a count it
+// has not seen on its own thread; a count set on the thread since (a
+// config's engine.threads) stays until set_threads() is called again.
+std::atomic<std::uint64_t> g_set_threads{0};   // (number << 32) | count; 0 before any call
+thread_local std::uint64_t t_set_threads = 0;  // the last one this thread took up
+
+void take_up_set_threads() {
+  const std::uint64_t asked = g_set_threads.load();
+  if (asked == t_set_threads) return;
+  t_set_threads = asked;
+  set_thread_count(static_cast<int>(asked & 0xffffffffU));
+}
+
+void set_threads(int n) {
+  if (n < 0 || n > kMaxThreads)
+    throw Error(fmt::format("threads must be in [0, {}] (0: the default, {}), not {}", kMaxThreads,
+                            kInitialThreads, n));
+  static std::atomic<std::uint64_t> calls{0};
+  const int count = n > 0 ? n : kInitialThreads;
+  g_set_threads = (++calls << 32) | static_cast<std::uint64_t>(count);
+  take_up_set_threads();
+}
+
+int threads() {
+  take_up_set_threads();
+  return thread_count();
+}
+
 int command_line(const std::vector<std::string>& args) {
+  take_up_set_threads();
   std::vector<const char*> argv{"rockdem"};
   for (const std::string& a : args) argv.push_back(a.c_str());
   struct sigaction old_int {
@@ -107,17 +145,6 @@ Vec3 to_vec3(const std::vector<double>& v) {
 double finite(double x, const char* what) {
   if (!std::isfinite(x)) throw Error(fmt::format("{} must be finite, not {}", what, x));
   return x;
-}
-
-// The thread count the process started with (OMP_NUM_THREADS, or all cores):
-// what set_threads(0) goes back to, as the command line's --threads 0.
-const int kInitialThreads = thread_count();
-
-void set_threads(int n) {
-  if (n < 0 || n > kMaxThreads)
-    throw Error(fmt::format("threads must be in [0, {}] (0: the default, {}), not {}", kMaxThreads,
-                            kInitialThreads, n));
-  set_thread_count(n > 0 ? n : kInitialThreads);
 }
 
 // The curve analysis of `rockdem run` on a record given as columns named as
@@ -193,6 +220,7 @@ class PySimulation {
  public:
   PySimulation(const PySpecimen& s, const std::string& config, const std::vector<std::string>& set)
       : job_(job_of(config, set)) {
+    take_up_set_threads();
     if (job_.threads > 0) set_thread_count(job_.threads);
     packing_ = s.packing;
     specimen_ = make_specimen(packing_, job_.job.material, job_.job.engine, job_.job.bonding);
@@ -230,6 +258,7 @@ class PySimulation {
   void step(std::uint64_t n, std::uint64_t every, const std::function<void()>& callback) {
     if (callback && every == 0)
       throw Error("a callback needs every > 0: every how many steps to call it");
+    take_up_set_threads();
     const int requested = thread_count();
     if (job_.job.lab.adapt_threads && (!threads_ || threads_for_ != requested)) {
       fewer_before_ = steps_with_fewer_threads();
@@ -333,7 +362,7 @@ PYBIND11_MODULE(_rockdem, m) {
         "its exit code (0 done, 2 error, 3 interrupted with a checkpoint, 4 not converged).");
   m.def("set_threads", &set_threads, py::arg("n"),
         "OpenMP threads for what follows (0: the count the process started with).");
-  m.def("threads", &thread_count);
+  m.def("threads", &threads);
   m.def("_analyse_curve", &analyse_columns, py::arg("columns"), py::arg("config"), py::arg("set"),
         py::arg("test"), "rockdem.analyse() (python/rockdem/__init__.py) without its checks.");
 
@@ -342,6 +371,7 @@ PYBIND11_MODULE(_rockdem, m) {
           "from_config",
           [](const std::string& config, const std::vector<std::string>& set) {
             JobConfig job = job_of(config, set);
+            take_up_set_threads();
             py::gil_scoped_release unlocked;
             return PySpecimen{obtain_packing(job.specimen, {})};
           },

@@ -323,6 +323,33 @@ def test_stepping_adapts_the_thread_count_as_a_run_does_and_gives_it_back(config
         rockdem.set_threads(start)
 
 
+def test_set_threads_holds_in_every_python_thread(config):
+    """OpenMP's thread count is per thread: set_threads(1) left a thread
+    Python starts on the process's default (2 on this machine), and a
+    simulation made and stepped there ran on that. Now every call takes up
+    the count set_threads() gave last, on whatever thread it comes."""
+    start = rockdem.threads()
+    seen = []
+
+    def step_here():
+        seen.append(rockdem.threads())
+        sim = rockdem.Simulation(rockdem.Specimen.from_config(config), config)
+        sim.start_test()
+        sim.step(10, every=5, callback=lambda: seen.append(rockdem.threads()))
+
+    try:
+        for count in (1, 7):
+            rockdem.set_threads(count)
+            seen.clear()
+            worker = threading.Thread(target=step_here)
+            worker.start()
+            worker.join()
+            assert seen == [count] * 3
+            assert rockdem.threads() == count
+    finally:
+        rockdem.set_threads(start)
+
+
 def test_the_thread_count_is_checked_and_zero_restores_the_default():
     """set_threads(0) is the command line's --threads 0: OMP_NUM_THREADS, or
     the cores this process may run on. (-3 was taken and did nothing.)"""
