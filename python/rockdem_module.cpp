@@ -40,8 +40,6 @@ using namespace rockdem;
 
 namespace {
 
-// The command line in this process, with the signal handlers it installs
-// given back to Python afterwards.
 // The thread count the process started with (OMP_NUM_THREADS, or all cores):
 // what set_threads(0) goes back to, as the command line's --threads 0.
 const int kInitialThreads = thread_count();
@@ -78,6 +76,8 @@ int threads() {
   return thread_count();
 }
 
+// The command line in this process, with the signal handlers it installs
+// given back to Python afterwards.
 int command_line(const std::vector<std::string>& args) {
   take_up_set_threads();
   std::vector<const char*> argv{"rockdem"};
@@ -260,11 +260,10 @@ class PySimulation {
       throw Error("a callback needs every > 0: every how many steps to call it");
     take_up_set_threads();
     const int requested = thread_count();
-    if (job_.job.lab.adapt_threads && (!threads_ || threads_for_ != requested)) {
+    if (job_.job.lab.adapt_threads && (!threads_ || threads_->requested() != requested)) {
       fewer_before_ = steps_with_fewer_threads();
       threads_.reset();  // the count was changed (set_threads): a new governor
       threads_.emplace(requested);
-      threads_for_ = requested;
     }
     const ThreadCountBack back{requested};  // on leaving, by an exception too
     if (threads_) set_thread_count(threads_->threads());
@@ -312,7 +311,6 @@ class PySimulation {
   Specimen specimen_;
   std::unique_ptr<LabTest> test_;
   std::optional<AdaptiveThreads> threads_;  // made at the first step()
-  int threads_for_ = 0;                     // the count it was made for
   std::uint64_t fewer_before_ = 0;          // steps with fewer of the governors before
   double stepping_seconds_ = 0.0;           // its clock: the time spent stepping
 

@@ -25,6 +25,21 @@ double run_for(AdaptiveThreads& g, double& now, double seconds, StepTime step_ti
   return static_cast<double>(g.steps_with_fewer() - fewer0) / static_cast<double>(steps);
 }
 
+// Steps a governor until `until` of fake time, as run_for; returns the time
+// spent stepping on `count` threads.
+template <class StepTime>
+double seconds_on(int count, AdaptiveThreads& g, double& now, double until, StepTime step_time) {
+  double on = 0.0;
+  while (now < until) {
+    const int n = g.threads();
+    const double dt = step_time(n);
+    now += dt;
+    if (n == count) on += dt;
+    g.step_done(now);
+  }
+  return on;
+}
+
 TEST(AdaptiveThreads, OneThreadWhenTwoAreSlowerAsOnABusyMachine) {
   const int before = thread_count();
   double now = 0.0;
@@ -50,14 +65,11 @@ TEST(AdaptiveThreads, ACollapsedCountCostsLittleTimeWhileItIsProbed) {
   // Two threads 25x slower (the collapse of issue 21: 40 steps/s instead
   // of 1000): the time spent stepping on them, first round included, is a
   // few % of 200 s, and under 1 % after the first round.
-  double now = 0.0, on_two = 0.0, on_two_later = 0.0;
+  double now = 0.0;
   AdaptiveThreads g(2);
-  for (std::uint64_t k = 0; now < 200.0; ++k) {
-    const double dt = g.threads() == 2 ? 25e-3 : 1e-3;
-    now += dt;
-    if (g.threads() == 2) (now > 1.0 ? on_two_later : on_two) += dt;
-    g.step_done(now);
-  }
+  const auto step_time = [](int n) { return n == 2 ? 25e-3 : 1e-3; };
+  const double on_two = seconds_on(2, g, now, 1.0, step_time);
+  const double on_two_later = seconds_on(2, g, now, 200.0, step_time);
   EXPECT_LT(on_two + on_two_later, 0.03 * 200.0);
   EXPECT_LT(on_two_later, 0.01 * 200.0);
   // The first second: the run's first look at the requested count, its two
@@ -95,14 +107,9 @@ TEST(AdaptiveThreads, OnAQuietMachineOneThreadIsProbedForAFirstLookOnly) {
   // switch, instead of a whole 0.25 s window, so that the six probes of a
   // 60 s run (at 0, 1, 3, 7, 15 and 31 s) step on one thread for about
   // 0.13 s in all (1.5 s with whole windows).
-  double now = 0.0, on_one = 0.0;
+  double now = 0.0;
   AdaptiveThreads g(2);
-  while (now < 60.0) {
-    const double dt = g.threads() == 2 ? 0.625e-3 : 1e-3;
-    now += dt;
-    if (g.threads() == 1) on_one += dt;
-    g.step_done(now);
-  }
+  const double on_one = seconds_on(1, g, now, 60.0, [](int n) { return n == 2 ? 0.625e-3 : 1e-3; });
   EXPECT_EQ(g.threads(), 2);
   EXPECT_GT(on_one, 0.0);  // it did look
   EXPECT_LT(on_one, 0.2);
@@ -113,15 +120,11 @@ TEST(AdaptiveThreads, ALuckyFirstWindowIsUndoneWithinASecond) {
   // of a busy machine were waiting then), and are 3x slower than one from
   // then on: the first choice is checked again after a second, as a new
   // one is, so the collapsed count runs for about 1.3 s, not 10.
-  double now = 0.0, on_two_after = 0.0;
+  double now = 0.0;
   AdaptiveThreads g(2);
-  while (now < 12.0) {
-    const bool two = g.threads() == 2;
-    const double dt = two ? (now < 0.3 ? 0.5e-3 : 3e-3) : 1e-3;
-    now += dt;
-    if (two && now > 0.3) on_two_after += dt;
-    g.step_done(now);
-  }
+  const auto step_time = [&now](int n) { return n == 2 ? (now < 0.3 ? 0.5e-3 : 3e-3) : 1e-3; };
+  seconds_on(2, g, now, 0.3, step_time);  // the lucky window
+  const double on_two_after = seconds_on(2, g, now, 12.0, step_time);
   EXPECT_EQ(g.threads(), 1);
   EXPECT_LT(on_two_after, 2.0);
 }

@@ -39,7 +39,7 @@ class AdaptiveThreads {
     if (requested > 1) candidates_.push_back(1);
     rate_.assign(candidates_.size(), 0.0);
     done_.assign(candidates_.size(), false);
-    if (active()) switch_to(0, 0.0);  // the first round: no yardstick yet, timed in full
+    if (active()) switch_to(0, 0.0);  // no yardstick yet: no first look against one
   }
   // The calling thread's count as it was (the governor changes it).
   ~AdaptiveThreads() {
@@ -50,6 +50,7 @@ class AdaptiveThreads {
 
   bool active() const { return candidates_.size() > 1; }
   int threads() const { return active() ? candidates_[current_] : requested_; }
+  int requested() const { return requested_; }
   // Steps taken with fewer threads than requested because they were faster.
   std::uint64_t steps_with_fewer() const { return fewer_; }
 
