@@ -16,6 +16,10 @@ namespace {
 
 constexpr std::size_t kBonds = 10000;
 constexpr double kRecord = 2e-6;  // strain of a record interval
+// The base rate's strain per P-wave transit, and an axial strain so far along
+// that the bound by the strain reached (transit_strain) never holds.
+constexpr double kTransit = 4e-6;
+constexpr double kFar = 1.0;
 
 // The cracks that give `damage` broken bonds per bond per unit strain over
 // one record interval.
@@ -27,7 +31,7 @@ TEST(LoadingRate, WhileNoBondBreaksTheLoadingRunsAtTheFastestRate) {
   LoadingRateOptions o;
   LoadingRate rate(o, kBonds);
   EXPECT_EQ(rate.factor(), o.fastest);
-  for (int k = 0; k < 50; ++k) EXPECT_EQ(rate.update(0, kRecord), o.fastest);
+  for (int k = 0; k < 50; ++k) EXPECT_EQ(rate.update(0, kRecord, kFar, kTransit), o.fastest);
 }
 
 TEST(LoadingRate, SteadyDamageSetsTheRateThatGivesTheTargetDamagePerStrain) {
@@ -36,7 +40,7 @@ TEST(LoadingRate, SteadyDamageSetsTheRateThatGivesTheTargetDamagePerStrain) {
   for (double damage : {100.0, 150.0, 300.0}) {
     LoadingRate rate(o, kBonds);
     double f = 0.0;
-    for (int k = 0; k < 100; ++k) f = rate.update(cracks_for(damage), kRecord);
+    for (int k = 0; k < 100; ++k) f = rate.update(cracks_for(damage), kRecord, kFar, kTransit);
     // 100 per strain -> 1.5 (within the clamp), 150 -> 1, 300 -> 0.5.
     EXPECT_NEAR(f, o.damage_per_strain / damage, 1e-12) << damage;
   }
@@ -45,18 +49,50 @@ TEST(LoadingRate, SteadyDamageSetsTheRateThatGivesTheTargetDamagePerStrain) {
 TEST(LoadingRate, ABurstSlowsTheLoadingAtOnceAndItRecoversGradually) {
   LoadingRateOptions o;
   LoadingRate rate(o, kBonds);
-  ASSERT_EQ(rate.update(0, kRecord), o.fastest);
+  ASSERT_EQ(rate.update(0, kRecord, kFar, kTransit), o.fastest);
   // One record with a burst of cracks: the slowest rate from the next record.
-  EXPECT_EQ(rate.update(cracks_for(100.0 * o.damage_per_strain), kRecord), o.slowest);
+  EXPECT_EQ(rate.update(cracks_for(100.0 * o.damage_per_strain), kRecord, kFar, kTransit),
+            o.slowest);
   // Quiet again: the window still holds the burst for `window` records, then
   // the rate rises by at most `rise` a record.
   double f = o.slowest;
-  for (std::size_t k = 1; k < o.window; ++k) EXPECT_EQ(rate.update(0, kRecord), o.slowest);
+  for (std::size_t k = 1; k < o.window; ++k)
+    EXPECT_EQ(rate.update(0, kRecord, kFar, kTransit), o.slowest);
   for (int k = 0; k < 5; ++k) {
-    const double next = rate.update(0, kRecord);
+    const double next = rate.update(0, kRecord, kFar, kTransit);
     EXPECT_NEAR(next, std::min(o.fastest, o.rise * f), 1e-12);
     f = next;
   }
+}
+
+// Once a bond broke, the strain loaded per transit is at most transit_strain
+// of the axial strain reached; before, the elastic specimen loads fast.
+TEST(LoadingRate, OnceABondBrokeTheStrainPerTransitIsBoundByTheStrainReached) {
+  LoadingRateOptions o;
+  o.transit_strain = 0.005;
+  LoadingRate rate(o, kBonds);
+  // No bond broken: the fastest rate at any strain.
+  for (double eps : {1e-5, 1e-4, 2e-4})
+    EXPECT_EQ(rate.update(0, kRecord, eps, kTransit), o.fastest);
+  // One broken bond at 4e-4: its damage alone would allow the fastest rate
+  // (50 per strain against 600), the bound gives 0.005 x 4e-4 / 4e-6 = 0.5.
+  ASSERT_GT(o.damage_per_strain / (1.0 / kBonds / kRecord), o.fastest);
+  EXPECT_NEAR(rate.update(1, kRecord, 4e-4, kTransit), 0.5, 1e-12);
+  // Quiet records: the bound rises with the strain, and holds the rate below
+  // the fastest until 0.005 x strain / 4e-6 passes it, at a strain of 3.2e-3.
+  double f = 0.5;
+  for (double eps = 4.2e-4; eps < 3.2e-3; eps += kRecord) {
+    const double next = rate.update(0, kRecord, eps, kTransit);
+    ASSERT_NEAR(next, std::min({o.rise * f, o.transit_strain * eps / kTransit, o.fastest}), 1e-12)
+        << eps;
+    f = next;
+  }
+  EXPECT_LT(f, o.fastest);
+  EXPECT_EQ(rate.update(0, kRecord, 3.3e-3, kTransit), o.fastest);
+  // Without the bound the same broken bond leaves the fastest rate.
+  o.transit_strain = 0.0;
+  LoadingRate unbound(o, kBonds);
+  EXPECT_EQ(unbound.update(1, kRecord, 4e-4, kTransit), o.fastest);
 }
 
 TEST(LoadingRate, ConstantLoadingNeverChangesTheRate) {
@@ -64,22 +100,28 @@ TEST(LoadingRate, ConstantLoadingNeverChangesTheRate) {
   o.adaptive = false;
   LoadingRate rate(o, kBonds);
   EXPECT_EQ(rate.factor(), 1.0);
-  EXPECT_EQ(rate.update(0, kRecord), 1.0);
-  EXPECT_EQ(rate.update(cracks_for(1e4), kRecord), 1.0);
+  EXPECT_EQ(rate.update(0, kRecord, kFar, kTransit), 1.0);
+  EXPECT_EQ(rate.update(cracks_for(1e4), kRecord, kFar, kTransit), 1.0);
 }
 
 TEST(LoadingRate, TheStateSurvivesACheckpoint) {
   LoadingRateOptions o;
+  o.transit_strain = 0.005;
   LoadingRate a(o, kBonds);
-  a.update(cracks_for(200.0), kRecord);
-  a.update(cracks_for(50.0), kRecord);
+  // At a strain where the bound by the strain reached holds (1.25): the
+  // copy must know that bonds have broken.
+  constexpr double kNear = 1e-3;
+  a.update(cracks_for(200.0), kRecord, kNear, kTransit);
+  a.update(cracks_for(50.0), kRecord, kNear, kTransit);
   ArchiveWriter w;
   a.save(w);
   LoadingRate b(o, 0);
   ArchiveReader r(w.bytes());
   b.load(r);
   EXPECT_EQ(b.factor(), a.factor());
-  for (std::size_t c : {0, 7, 2, 30, 0}) EXPECT_EQ(b.update(c, kRecord), a.update(c, kRecord)) << c;
+  for (std::size_t c : {0, 0, 7, 2, 30, 0}) {
+    EXPECT_EQ(b.update(c, kRecord, kNear, kTransit), a.update(c, kRecord, kNear, kTransit)) << c;
+  }
 }
 
 // The lab tests below: the suite's granite-like material at gamma 1.5 on
@@ -168,6 +210,34 @@ TEST(LoadingRate, TensionPeakAndModulusHoldAtHalfTheRateInFewerSteps) {
   // The constant base rate would take half the slow run's steps: the
   // adaptive one takes fewer (measured: 0.45 of the slow run's).
   EXPECT_LT(static_cast<double>(fast.result.steps), 0.5 * static_cast<double>(slow.result.steps));
+}
+
+// The bound by the strain reached, in a lab test: from the record of the
+// first broken bond on, every interval loads at most transit_strain of the
+// axial strain reached per P-wave transit of the specimen, and the bound is
+// what sets the rate at some records (the transit time and the strain are
+// the test's own); before it, the elastic specimen loads at the fastest rate.
+TEST(LoadingRate, TheBoundHoldsTheStrainPerTransitToItsFractionOfTheStrainReached) {
+  LabJob job = quasi_static_job("tension");
+  job.lab.loading_rate.transit_strain = 0.01;
+  const Packing& packing = test::small_packing(1000);
+  const LabResult r = run_lab_job(packing, job).result;
+  const auto& s = r.series;
+  const double transit = p_wave_transit_time(job.material, packing.shape.height);
+  std::size_t first = 0;
+  while (first < s.size() && s[first].tensile_cracks + s[first].shear_cracks == 0) ++first;
+  ASSERT_GT(first, 10u);
+  ASSERT_LT(first + 20, s.size());
+  for (std::size_t k = 1; k <= first; ++k)
+    EXPECT_EQ(s[k].rate_factor, job.lab.loading_rate.fastest);
+  int bound_sets_it = 0;
+  for (std::size_t k = first; k + 1 < s.size(); ++k) {
+    // Record k + 1 closes the interval loaded at the factor set at record k.
+    const double bound = 0.01 * std::abs(s[k].axial_strain) / (r.strain_rate * transit);
+    EXPECT_LE(s[k + 1].rate_factor, bound * (1.0 + 1e-12)) << k;
+    if (std::abs(s[k + 1].rate_factor - bound) < 1e-9 * bound) ++bound_sets_it;
+  }
+  EXPECT_GT(bound_sets_it, 5);
 }
 
 // A rate given in the config is judged at the peak against the test's

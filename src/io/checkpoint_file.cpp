@@ -24,8 +24,9 @@ constexpr const char* kMagic = "ROCKDEM-CHECKPOINT";
 // of a finished run (its checkpoint is written before its results); 5: the
 // adaptive loading rate's state; 6: the gauge's axial strain in each record;
 // 7: the triaxial test's gauge; 8: a lab run's cracks held once (by its
-// result, not also by the simulation).
-constexpr std::uint32_t kVersion = 8;
+// result, not also by the simulation); 9: whether a bond broke, for the
+// adaptive loading rate's bound by the strain reached.
+constexpr std::uint32_t kVersion = 9;
 
 }  // namespace
 

@@ -109,7 +109,8 @@ const LabResult& LabRun::run(const std::function<void(const Progress&)>& progres
     const Measurement& m = res_.series.back();
     // The loading rate for the next interval, from the bonds that broke in
     // this one.
-    set_rate(rate_.update(sim_.crack_count() - cracks_at_record_, m.axial_strain - strain_before));
+    set_rate(rate_.update(sim_.crack_count() - cracks_at_record_, m.axial_strain - strain_before,
+                          m.axial_strain, res_.strain_rate * test_.transit_time(sim_.material())));
     cracks_at_record_ = sim_.crack_count();
     const double q = m.axial_stress - m.lateral_stress;
     if (peak_.update(m.axial_strain, q, 20.0 * o_.record_strain))

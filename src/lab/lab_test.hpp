@@ -74,9 +74,13 @@ inline RateFactorRange rate_factor_range(const std::vector<Measurement>& series)
 
 inline constexpr double kTensionStrainPerTransit = 2.0e-6;
 inline constexpr double kCompressionStrainPerTransit = 4.0e-6;
+// The time a P wave needs to cross a length of the bonded material.
+inline double p_wave_transit_time(const Material& m, double length) {
+  return length / std::sqrt(m.young_eq / m.density);
+}
 inline double quasi_static_strain_rate(const Material& m, double length,
                                        double strain_per_transit) {
-  return strain_per_transit * std::sqrt(m.young_eq / m.density) / length;
+  return strain_per_transit / p_wave_transit_time(m, length);
 }
 
 struct LabOptions {
@@ -122,6 +126,9 @@ class LabTest {
   // default strain per P-wave transit (after setup()): what a configured
   // rate is measured against.
   virtual double quasi_static_rate(const Material& m) const = 0;
+  // The time a P wave needs to cross the specimen along the loading axis
+  // (after setup()).
+  virtual double transit_time(const Material& m) const = 0;
   // The test's own state for checkpoints (after setup()).
   virtual void save(ArchiveWriter& a) const = 0;
   virtual void load(ArchiveReader& a) = 0;

@@ -17,6 +17,18 @@
 // mean of the last `window` records': a burst is seen at its first record,
 // the noise of a few cracks per record is averaged out.
 //
+// An option for brittle specimens (`transit_strain`, off by default): once
+// a bond has broken, a cascade can start at any record, and the loading goes
+// on while it runs. The stress it overshoots by is about E times the strain
+// loaded in the cascade's few wave transits; relative to the peak (about E
+// times the peak strain) that is the strain per transit over the peak strain.
+// So from the first broken bond on, the strain loaded per P-wave transit is
+// held to `transit_strain` of the axial strain reached (below the peak
+// strain before the peak). A specimen that fails at a small strain (γint = 1,
+// N 5: 0.05 % in compression against the granite's 0.3 %) is then loaded
+// slowly near its peak although few bonds break before it
+// (docs/loading_rate.md).
+//
 // The controller only sees crack counts and strains, which are the same for
 // any thread count: the run stays bit-identical across threads.
 #pragma once
@@ -37,6 +49,9 @@ struct LoadingRateOptions {
   // bond per unit strain the test runs at its base rate.
   double damage_per_strain = 600.0;
   std::size_t window = 4;  // records averaged
+  // Once a bond broke: the strain loaded per P-wave transit at most this
+  // fraction of the axial strain reached (0: no such bound, the default).
+  double transit_strain = 0.0;
 };
 
 class LoadingRate {
@@ -46,8 +61,10 @@ class LoadingRate {
       : o_(options), bonds_(bonds), factor_(options.adaptive ? options.fastest : 1.0) {}
 
   // The factor to load with next, given the bonds that broke over the last
-  // record interval and the axial strain it covered.
-  double update(std::size_t new_cracks, double strain);
+  // record interval, the axial strain it covered, the axial strain reached
+  // and the strain the base rate (factor 1) loads per P-wave transit.
+  double update(std::size_t new_cracks, double strain, double axial_strain,
+                double base_strain_per_transit);
   double factor() const { return factor_; }
 
   // The state; the options are the run's (load() expects the same ones).
@@ -58,6 +75,7 @@ class LoadingRate {
   LoadingRateOptions o_;
   std::size_t bonds_ = 0;
   double factor_ = 1.0;
+  bool broken_ = false;                  // a bond has broken
   std::vector<double> damage_, strain_;  // of the last `window` records, oldest first
 };
 

@@ -35,6 +35,9 @@ class TensionTest final : public LabTest {
   double quasi_static_rate(const Material& m) const override {
     return quasi_static_strain_rate(m, shape_.height, kTensionStrainPerTransit);
   }
+  double transit_time(const Material& m) const override {
+    return p_wave_transit_time(m, shape_.height);
+  }
   void set_rate_factor(Simulation& sim, double factor) override;
   void save(ArchiveWriter& a) const override;
   void load(ArchiveReader& a) override;

@@ -54,6 +54,9 @@ class TriaxialTest final : public LabTest {
   double quasi_static_rate(const Material& m) const override {
     return quasi_static_strain_rate(m, initial_[2], kCompressionStrainPerTransit);
   }
+  double transit_time(const Material& m) const override {
+    return p_wave_transit_time(m, initial_[2]);
+  }
   void set_rate_factor(Simulation&, double factor) override { factor_ = factor; }
   void save(ArchiveWriter& a) const override;
   void load(ArchiveReader& a) override;

@@ -30,6 +30,7 @@ class UcsTest final : public LabTest {
   double quasi_static_rate(const Material& m) const override {
     return quasi_static_strain_rate(m, height0_, kCompressionStrainPerTransit);
   }
+  double transit_time(const Material& m) const override { return p_wave_transit_time(m, height0_); }
   void set_rate_factor(Simulation& sim, double factor) override;
   void save(ArchiveWriter& a) const override;
   void load(ArchiveReader& a) override;
