@@ -168,6 +168,19 @@ TEST(CurveAnalysis, AnElasticRecordHasNeitherThreshold) {
   EXPECT_NEAR(a.poisson_ratio, kNu, 1e-9);
 }
 
+// A record that never carried a compressive load (a run stopped after a few
+// steps: every deviator at or below zero) has no threshold: a run printed
+// them as "0.0 MPa (-nan of peak)".
+TEST(CurveAnalysis, ARecordWithoutACompressiveLoadHasNeitherThreshold) {
+  std::vector<Measurement> s = record(Synthetic{});
+  for (Measurement& m : s) m.axial_stress -= kPeak;
+  const CurveAnalysis a = analyse_curve(s);
+  EXPECT_TRUE(std::isnan(a.ci_stress)) << a.ci_stress;
+  EXPECT_TRUE(std::isnan(a.cd_stress)) << a.cd_stress;
+  EXPECT_EQ(a.cracks_at_ci, 0u);
+  EXPECT_EQ(a.cracks_at_cd, 0u);
+}
+
 TEST(CurveAnalysis, ANuAboveOneHalfIsFlaggedAsNotElastic) {
   Synthetic c;
   c.ci = 12e6;  // dilatant from the start of the window, strongly

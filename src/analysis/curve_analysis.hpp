@@ -96,8 +96,11 @@ struct CurveAnalysis {
   // the first crack (initial_before_first_crack); the cracks inside it.
   double initial_stress_from = 0.0;
   std::size_t cracks_in_initial_window = 0;
-  double ci_stress = 0.0, ci_strain = 0.0;  // deviator and axial strain at crack initiation
-  double cd_stress = 0.0, cd_strain = 0.0;  // at crack damage (volumetric reversal)
+  // The deviator and axial strain at crack initiation and at crack damage
+  // (the volumetric reversal); NaN: not found (none before the peak, or no
+  // peak at all: a run stopped before it carried load printed "0.0 MPa").
+  double ci_stress = kNotMeasured, ci_strain = kNotMeasured;
+  double cd_stress = kNotMeasured, cd_strain = kNotMeasured;
   // An isotropic elastic nu lies in (-1, 0.5); outside, cracking inside the
   // fit window (or before it) made the lateral strain grow faster than
   // elasticity can.
