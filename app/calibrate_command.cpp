@@ -23,6 +23,7 @@
 #include "core/units.hpp"
 #include "engine/bonding.hpp"
 #include "geometry/packing.hpp"
+#include "io/build_identity.hpp"
 #include "io/config.hpp"
 #include "io/job_config.hpp"
 #include "io/json.hpp"
@@ -455,6 +456,7 @@ void write_calibration_json(const std::string& path, const CalibrationTargets& t
                             const std::vector<std::string>& warnings, const CheckResult& check) {
   JsonWriter w;
   w.begin_object().field("rockdem_version", ROCKDEM_VERSION);
+  w.field("rockdem_build", build_identity());
   w.field("specimen", specimen);
   w.field("strain", strain);  // where E and nu were read: "gauge" or "platens"
   w.field("poisson_limit", t.poisson_limit);

@@ -14,6 +14,7 @@
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
 #include "core/error.hpp"
+#include "io/build_identity.hpp"
 #include "io/memory_limit.hpp"
 
 namespace rockdem::app {
@@ -65,7 +66,7 @@ void set_up_process() {
 int run_command_line(int argc, const char* const* argv) {
   clear_interrupt_hint();  // a Python process runs one command after another
   CLI::App app{"rockdem: bonded-particle DEM for rock (Scholtes & Donze interaction-range model)"};
-  app.set_version_flag("--version", std::string("rockdem ") + ROCKDEM_VERSION);
+  app.set_version_flag("--version", "rockdem " + build_identity());
   app.require_subcommand(1);
   add_run_command(app);
   add_pack_command(app);

@@ -18,6 +18,7 @@
 #include "core/parallel.hpp"
 #include "core/serialize.hpp"
 #include "core/units.hpp"
+#include "io/build_identity.hpp"
 #include "io/checkpoint_file.hpp"
 #include "io/job_config.hpp"
 #include "io/packing_cache.hpp"
@@ -58,7 +59,8 @@ PointConfig point_config(const std::string& config, std::vector<std::string> set
   if (sigma3 > 0) set.push_back(fmt::format("test.confining_stress={:.17g}", sigma3));
   Config cfg = Config::load(config, set);
   read_job_config(cfg);
-  return {"# resolved configuration of this point of the envelope\n" + cfg.resolved_toml(),
+  return {"# resolved configuration of this point of the envelope\n" + made_by_line() +
+              cfg.resolved_toml(),
           cfg.resolved_json()};
 }
 
@@ -323,11 +325,18 @@ int envelope(const EnvelopeArgs& a) {
           ? (fs::path("runs") / (fs::path(a.config).stem().string() + "-envelope")).string()
           : a.out;
   const std::string config_text =
-      "# resolved configuration of this envelope\n" + cfg.resolved_toml();
+      "# resolved configuration of this envelope\n" + made_by_line() + cfg.resolved_toml();
   // The same envelope again (an earlier run stopped, or a point failed):
   // the points already finished are kept and only the rest run.
   const bool resuming = !a.force && ran_config_in(out, config_text);
   const ResultsLock lock(out);
+  // Results there that this envelope cannot continue, said as why (another
+  // configuration, another build of rockdem).
+  if (!resuming && !a.force && fs::exists(fs::path(out) / "config.toml"))
+    throw Error(fmt::format(
+        "results directory '{}' holds results {}: choose another --out or pass --force to "
+        "replace them",
+        out, why_not_reused(out, config_text, "this envelope's")));
   if (!resuming) check_results_dir(out, a.force);
   ProgressLine line("rockdem envelope", a.quiet);
   const Packing packing =

@@ -24,6 +24,7 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "geometry/packing.hpp"
+#include "io/build_identity.hpp"
 #include "io/checkpoint_file.hpp"
 #include "io/job_config.hpp"
 #include "io/json.hpp"
@@ -275,7 +276,7 @@ RunOutcome run_one(const RunArgs& a, const std::vector<std::string>& set, std::s
     }
     write_packing(in(out, "packing.txt"), packing, fmt::format("specimen of {}", a.config));
     write_file_atomically(in(out, "config.toml"),
-                          kRunConfigHeader +
+                          kRunConfigHeader + made_by_line() +
                               fmt::format("# run with {} OpenMP thread(s) (results do not depend "
                                           "on the count)\n",
                                           thread_count()) +
@@ -545,7 +546,10 @@ void write_lab_report(const std::string& base, const std::string& config,
     if (o.test == "ucs") ucs = &o;
   }
   JsonWriter w;
-  w.begin_object().field("rockdem_version", ROCKDEM_VERSION).field("config", config);
+  w.begin_object()
+      .field("rockdem_version", ROCKDEM_VERSION)
+      .field("rockdem_build", build_identity())
+      .field("config", config);
   w.key("tests").begin_object();
   for (const RunOutcome& o : outcomes) w.field(o.test, fs::path(o.dir).filename().string());
   w.end_object();

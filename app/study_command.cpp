@@ -31,6 +31,7 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/units.hpp"
+#include "io/build_identity.hpp"
 #include "io/config.hpp"
 #include "io/job_config.hpp"
 #include "io/packing_cache.hpp"
@@ -210,10 +211,10 @@ int series_study(const StudyArgs& a, bool size) {
         RunNumbers other;
         if (!row.reused && !a.fresh && read_numbers(dir / "result.txt", other))
           throw Error(fmt::format(
-              "{} holds a finished run of another configuration (its config.toml differs from "
-              "this study's for that run): give the study another --out, or --fresh to replace "
+              "{} holds a finished run {}: give the study another --out, or --fresh to replace "
               "the runs of its grid",
-              dir.string()));
+              dir.string(),
+              why_not_reused(dir.string(), c.resolved_toml(), "this study's for that run")));
         if (!row.reused) {
           fs::remove(dir / "result.txt");  // an interrupted run leaves nothing that looks finished
           // One at a time, before the runs: the packing cache is shared.
@@ -358,7 +359,7 @@ int series_study(const StudyArgs& a, bool size) {
       (fs::path(out) / "config.toml").string(),
       fmt::format("# resolved configuration of this study ({} set per run)\n",
                   size ? "size, count, seed and test are" : "count, seed and test are") +
-          base.resolved_toml());
+          made_by_line() + base.resolved_toml());
   present_results(out, true);
   fmt::print("{0}.csv, {0}.png and report.html in {1} ({2} run{3}, {4} reused{5})\n", kind, out,
              done - earlier, done - earlier == 1 ? "" : "s", reused,

@@ -104,19 +104,22 @@ class Runner {
       // was read as a 10 000-sphere run's, and the other way round.
       Result r;
       const bool has_result = !a_.fresh && load_result((fs::path(dir) / "result.txt").string(), r);
-      const bool finished = has_result && ran_config_in(dir, resolved_config(j.config, set));
+      const std::string why_not =
+          has_result ? why_not_reused(
+                           dir, resolved_config(j.config, set),
+                           fmt::format("the one validate{} runs there", a_.quick ? " --quick" : ""))
+                     : std::string();
+      const bool finished = has_result && why_not.empty();
       if (has_result && !finished && !a_.report_only)
         throw Error(fmt::format(
-            "{} holds a finished run of another configuration (its config.toml differs from the "
-            "one validate{} runs there): give validate another --out, or --fresh to run it anew",
-            dir, a_.quick ? " --quick" : ""));
+            "{} holds a finished run {}: give validate another --out, or --fresh to run it anew",
+            dir, why_not));
       if (finished || a_.report_only) {
         results_[j.id] = finished ? r : Result{};
         if (!finished) missing_.push_back(j.id);
         if (has_result && !finished) {
           of_another_config_.push_back(j.id);
-          fmt::print(stderr, "validate: {} holds a run of another configuration: not reported\n",
-                     dir);
+          fmt::print(stderr, "validate: {} holds a run {}: not reported\n", dir, why_not);
         }
         continue;
       }
@@ -429,7 +432,7 @@ int validate(const ValidateArgs& a) {
         run.of_another_config().empty()
             ? ""
             : fmt::format(
-                  "Of them, {} {} a run of another configuration than this report's, "
+                  "Of them, {} {} a run of another configuration or build than this report's, "
                   "whose numbers are not these: remove those directories from `{}` (or "
                   "give another `--out`). ",
                   listed(run.of_another_config()),

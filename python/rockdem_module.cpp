@@ -27,6 +27,7 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "engine/energy.hpp"
+#include "io/build_identity.hpp"
 #include "io/job_config.hpp"
 #include "io/memory_limit.hpp"
 #include "io/packing_cache.hpp"
@@ -349,6 +350,7 @@ struct PyWall {
 PYBIND11_MODULE(_rockdem, m) {
   m.doc() = "rockdem: bonded-particle DEM for rock (the engine of the rockdem command line)";
   m.attr("__version__") = ROCKDEM_VERSION;
+  m.attr("__build__") = build_identity();  // the version and the digest of the sources
   // Under ulimit -v, as the command line does (app/main.cpp); glibc takes
   // it only while no second thread has allocated, which NumPy's import,
   // before this one, leaves so.

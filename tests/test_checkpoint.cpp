@@ -21,10 +21,12 @@
 
 #include <fmt/format.h>
 
+#include "core/checksum.hpp"
 #include "core/error.hpp"
 #include "core/serialize.hpp"
 #include "core/units.hpp"
 #include "helpers.hpp"
+#include "io/build_identity.hpp"
 #include "io/checkpoint_file.hpp"
 #include "lab/lab_job.hpp"
 
@@ -193,6 +195,35 @@ TEST(Checkpoint, DamagedOrForeignFilesAreRefused) {
     ADD_FAILURE() << "a format-2 checkpoint was read";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("format 2"), std::string::npos) << e.what();
+  }
+}
+
+// A checkpoint names the build that wrote it (its version and the digest of
+// its sources, io/build_identity.hpp): another build's, sound in every other
+// way (its checksum made again), is refused by name, because the same state
+// stepped by other code would not continue the same run.
+TEST(Checkpoint, OneWrittenByAnotherBuildIsRefusedByName) {
+  const std::string path = (fs::temp_directory_path() / "rockdem_other_build.bin").string();
+  write_checkpoint(path, "ucs", std::string(100, 'x'));
+  std::string test;
+  ASSERT_EQ(read_checkpoint(path, test), std::string(100, 'x'));
+  std::string bytes = slurp_file(path);
+  const std::size_t at = bytes.find(build_identity());
+  ASSERT_NE(at, std::string::npos);
+  std::string other = build_identity();
+  other.back() = other.back() == '0' ? '1' : '0';  // another digest, the same length
+  bytes.replace(at, other.size(), other);
+  const std::uint64_t sum = fnv1a(std::string_view(bytes).substr(0, bytes.size() - sizeof sum));
+  std::memcpy(bytes.data() + bytes.size() - sizeof sum, &sum, sizeof sum);
+  std::ofstream(path, std::ios::binary) << bytes;
+  try {
+    read_checkpoint(path, test);
+    ADD_FAILURE() << "another build's checkpoint was read";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("was written by rockdem " + other + ", this is rockdem " +
+                                         build_identity()),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -25,6 +25,7 @@
 #include "app/commands.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "io/build_identity.hpp"
 #include "io/config.hpp"
 #include "io/job_config.hpp"
 #include "io/memory_limit.hpp"
@@ -524,6 +525,67 @@ TEST(Cli, AStudyRunAgainAddsToWhatItHasAndReplacesNoOtherConfigsRun) {
       << err;
   std::ifstream after_in(result);
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(after_in), {}), before);
+}
+
+// A finished run is reused only by the build that made it (the made-by line
+// of its config.toml, io/build_identity.hpp): the same config gives other
+// numbers once the law or the analysis changes, and a study or validate
+// that reused an older build's run reported it as this one's.
+TEST(Cli, AStudyReusesNoRunOfAnotherBuildOfRockdem) {
+  EXPECT_EQ(made_by(made_by_line()), build_identity());
+  EXPECT_EQ(made_by("# resolved configuration of this run\n[specimen]\ncount = 300\n"), "");
+  const std::string cfg = write_config("study_build.toml", kTinyTension);
+  const fs::path out = temp_dir("study_build_out");
+  const std::string study = "study resolution " + cfg +
+                            " --counts 300 --seeds 1 --tests tension --quiet --out " + out.string();
+  ASSERT_EQ(run_cli(study), 0);
+  const fs::path ran = out / "n300-seed1-tension" / "config.toml";
+  const fs::path result = out / "n300-seed1-tension" / "result.txt";
+  const std::string text = read_text_if_any(ran.string()),
+                    numbers = read_text_if_any(result.string());
+  const std::size_t line = text.find(made_by_line());
+  ASSERT_NE(line, std::string::npos) << text;
+  std::string err, printed;
+  for (const std::string& by :
+       {std::string("# made by rockdem 0.0.9, sources 000000000000\n"), std::string()}) {
+    std::ofstream(ran) << std::string(text).replace(line, made_by_line().size(), by);
+    EXPECT_NE(run_cli(study, &err), 0);
+    const std::string named =
+        by.empty() ? "one that did not record its sources" : "rockdem 0.0.9, sources 000000000000";
+    EXPECT_NE(
+        err.find("n300-seed1-tension holds a finished run made by another build of rockdem (" +
+                 named + ", this is rockdem " + build_identity()),
+        std::string::npos)
+        << err;
+    EXPECT_EQ(read_text_if_any(result.string()), numbers);  // kept
+  }
+  std::ofstream(ran) << text;
+  ASSERT_EQ(run_cli(study, &err, &printed), 0) << err;
+  EXPECT_NE(printed.find("(1 run, 1 reused)"), std::string::npos) << printed;
+}
+
+// An envelope of another build is not continued either: refused with why,
+// and --force replaces it.
+TEST(Cli, AnEnvelopeOfAnotherBuildIsRefusedByName) {
+  const std::string cfg = write_config("envelope_build.toml", kTinyTension);
+  const fs::path out = temp_dir("envelope_build_out");
+  const std::string envelope = "envelope " + cfg + " --confining 0 --quiet --out " + out.string();
+  ASSERT_EQ(run_cli(envelope), 0);
+  const fs::path config = out / "config.toml";
+  std::string text = read_text_if_any(config.string());
+  const std::size_t line = text.find(made_by_line());
+  ASSERT_NE(line, std::string::npos) << text;
+  std::ofstream(config) << text.replace(line, made_by_line().size(),
+                                        "# made by rockdem 0.0.9, sources 000000000000\n");
+  std::string err;
+  EXPECT_EQ(WEXITSTATUS(run_cli(envelope, &err)), 2);  // refused
+  EXPECT_NE(err.find("holds results made by another build of rockdem (rockdem 0.0.9, sources "
+                     "000000000000, this is rockdem " +
+                     build_identity()),
+            std::string::npos)
+      << err;
+  ASSERT_EQ(run_cli(envelope + " --force", &err), 0) << err;
+  EXPECT_NE(read_text_if_any(config.string()).find(made_by_line()), std::string::npos);
 }
 
 TEST(Cli, ForceRunsAStudyAgainAsFreshDoes) {

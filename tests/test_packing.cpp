@@ -18,6 +18,7 @@
 #include "geometry/cell_grid.hpp"
 #include "geometry/space_filling_curve.hpp"
 #include "helpers.hpp"
+#include "io/build_identity.hpp"
 #include "io/memory_limit.hpp"
 #include "io/packing_cache.hpp"
 #include "io/packing_file.hpp"
@@ -310,6 +311,8 @@ TEST(Packing, ADamagedCacheEntryIsMadeAgainNotUsed) {
   const Packing made = obtain_packing(s, {});
   const fs::path entry = cache / packing_cache_name(s.packing);
   ASSERT_TRUE(fs::exists(entry));
+  // Named for the build's sources: another build's packing is never taken.
+  EXPECT_NE(entry.filename().string().find(source_digest()), std::string::npos);
   // One digit of one coordinate changed: still a valid packing file of the
   // right count, but not the packing this seed gives.
   std::stringstream text;

@@ -23,6 +23,7 @@ from ._rockdem import (  # noqa: F401  (the public API)
     Simulation,
     Specimen,
     Wall,
+    __build__,
     __version__,
     _analyse_curve,
     cli,
@@ -31,7 +32,7 @@ from ._rockdem import (  # noqa: F401  (the public API)
 )
 
 __all__ = [
-    "Error", "Simulation", "Specimen", "Wall", "__version__", "cli", "set_threads", "threads",
+    "Error", "Simulation", "Specimen", "Wall", "__build__", "__version__", "cli", "set_threads", "threads",
     "run", "envelope", "calibrate", "read_results", "settings", "analyse",
 ]
 

@@ -307,7 +307,8 @@ def test_validate_reuses_no_run_of_another_config_and_a_quick_trial_writes_besid
     assert f"{run} holds a finished run of another configuration" in refused.stderr
     assert (run / "result.txt").read_text().startswith("E 7.1e10")  # untouched
     listed = subprocess.run(validate + ["--report-only"], capture_output=True, text=True, env=env, check=True)
-    assert f"{run} holds a run of another configuration: not reported" in listed.stderr
+    assert (f"{run} holds a run of another configuration (its config.toml differs from the one validate "
+            "--quick runs there): not reported") in listed.stderr
     report = (tmp_path / "V.md").read_text()
     row = next(line for line in report.splitlines() if line.startswith("| 1.00 | 6.1 |"))
     assert "| 71.0 | 8.20 |" not in row

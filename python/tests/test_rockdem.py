@@ -4,6 +4,7 @@ Simulation one can step, read and drive. Run by scripts/test.sh:
 """
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -40,8 +41,11 @@ def config(tmp_path):
 
 
 def test_version_is_the_command_lines():
+    """The version and the digest of the sources it was built from (what a run's
+    config.toml names on its made-by line)."""
     out = subprocess.run([BINARY, "--version"], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "rockdem " + rockdem.__version__
+    assert out.stdout.strip() == "rockdem " + rockdem.__build__
+    assert re.fullmatch(re.escape(rockdem.__version__) + r", sources [0-9a-f]{12}", rockdem.__build__)
 
 
 def test_run_is_bit_identical_to_the_command_line(config, tmp_path):

@@ -13,6 +13,7 @@
 #include "core/checksum.hpp"
 #include "core/error.hpp"
 #include "core/serialize.hpp"
+#include "io/build_identity.hpp"
 #include "io/results.hpp"
 
 namespace rockdem {
@@ -40,7 +41,7 @@ void write_checkpoint(const std::string& path, const std::string& test,
   ArchiveWriter head;
   head.put(std::string(kMagic));
   head.put(kVersion);
-  head.put(std::string(ROCKDEM_VERSION));
+  head.put(build_identity());
   head.put(test);
   head.put(static_cast<std::uint64_t>(size.size()));  // ArchiveWriter::put(string)'s length
   if (!previous.empty() && std::filesystem::exists(path))
@@ -92,11 +93,12 @@ std::string read_checkpoint(const std::string& path, std::string& test) {
     if (fnv1a(std::string_view(bytes).substr(0, bytes.size() - sizeof sum)) != sum)
       throw Error(fmt::format("'{}' is damaged: its checksum does not match its content", path));
     const std::string made_by = a.get<std::string>();
-    if (made_by != ROCKDEM_VERSION)
+    if (made_by != build_identity())
       throw Error(
-          fmt::format("'{}' was written by rockdem {}, this is {}: results would not "
-                      "continue bit for bit",
-                      path, made_by, ROCKDEM_VERSION));
+          fmt::format("'{}' was written by rockdem {}, this is rockdem {}: results would not "
+                      "continue bit for bit (continue it with the build that started it, or "
+                      "start the run again)",
+                      path, made_by, build_identity()));
     test = a.get<std::string>();
     // The state, moved to the front of the bytes read rather than copied
     // out of them (the reader reads them in place; it is not used after).

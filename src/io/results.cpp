@@ -22,6 +22,7 @@
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "geometry/packing.hpp"
+#include "io/build_identity.hpp"
 #include "io/checkpoint_file.hpp"
 #include "io/job_config.hpp"
 #include "io/json.hpp"
@@ -157,8 +158,22 @@ std::string read_text_if_any(const std::string& path) {
   return s.str();
 }
 
+std::string why_not_reused(const std::string& dir, const std::string& resolved,
+                           const std::string& whose) {
+  const std::string ran = read_text_if_any((fs::path(dir) / "config.toml").string());
+  if (ran.empty()) return "of an unknown configuration (it has no config.toml)";
+  if (!ran_same_config(ran, resolved))
+    return fmt::format("of another configuration (its config.toml differs from {})", whose);
+  const std::string by = made_by(ran);
+  if (by == build_identity()) return "";
+  return fmt::format(
+      "made by another build of rockdem ({}, this is rockdem {}: a change of the code changes "
+      "what a config gives)",
+      by.empty() ? "one that did not record its sources" : "rockdem " + by, build_identity());
+}
+
 bool ran_config_in(const std::string& dir, const std::string& resolved) {
-  return ran_same_config(read_text_if_any((fs::path(dir) / "config.toml").string()), resolved);
+  return why_not_reused(dir, resolved, "").empty();
 }
 
 std::vector<double> numbers_in(const std::string& text) {
@@ -382,6 +397,7 @@ void write_summary_json(const std::string& path, const std::string& test, const 
   JsonWriter w;
   w.begin_object();
   w.field("rockdem_version", ROCKDEM_VERSION);
+  w.field("rockdem_build", build_identity());
   w.field("test", test);
   w.key("specimen").begin_object();
   w.field("shape", sp.shape).field("particles", sp.particles).field("bonds", sp.bonds);

@@ -139,9 +139,15 @@ void write_file_atomically(const std::string& path,
 // A whole text file; empty when it cannot be read (a run not made yet).
 std::string read_text_if_any(const std::string& path);
 // Whether the run in results directory dir ran the config `resolved` (its
-// config.toml, by ran_same_config; false when it has none): whether a
-// finished run there may be reused.
+// config.toml, by ran_same_config; false when it has none) and was made by
+// this build (its made-by line, io/build_identity.hpp): whether a finished
+// run there may be reused.
 bool ran_config_in(const std::string& dir, const std::string& resolved);
+// Why not, as the end of "DIR holds a finished run ...": "of another
+// configuration (its config.toml differs from WHOSE)" or "made by another
+// build of rockdem (...)"; "" when it may be reused.
+std::string why_not_reused(const std::string& dir, const std::string& resolved,
+                           const std::string& whose);
 // The numbers of a text, in order, up to the first that is not one ("nan"
 // and "inf" included, which fmt writes and an istream does not read back):
 // the result.txt files that studies and calibrations keep beside a run.
