@@ -118,7 +118,7 @@ class Runner {
         results_[j.id] = finished ? r : Result{};
         if (!finished) missing_.push_back(j.id);
         if (has_result && !finished) {
-          of_another_config_.push_back(j.id);
+          not_reusable_.push_back(j.id);
           fmt::print(stderr, "validate: {} holds a run {}: not reported\n", dir, why_not);
         }
         continue;
@@ -165,7 +165,7 @@ class Runner {
   // The runs a --report-only report lacks, in the order of the jobs.
   const std::vector<std::string>& missing() const { return missing_; }
   // Of those, the ones whose directory holds a run of another config.
-  const std::vector<std::string>& of_another_config() const { return of_another_config_; }
+  const std::vector<std::string>& not_reusable() const { return not_reusable_; }
   std::string command(const std::string& id) const { return commands_.at(id); }
 
  private:
@@ -210,7 +210,7 @@ class Runner {
   std::vector<std::string> common_;
   std::map<std::string, Result> results_;
   std::map<std::string, std::string> commands_;
-  std::vector<std::string> missing_, of_another_config_;
+  std::vector<std::string> missing_, not_reusable_;
 };
 
 // How far the triaxial tests above the UCS run (axial strain).
@@ -429,14 +429,14 @@ int validate(const ValidateArgs& a) {
       return text;
     };
     const std::string others =
-        run.of_another_config().empty()
+        run.not_reusable().empty()
             ? ""
             : fmt::format(
                   "Of them, {} {} a run of another configuration or build than this report's, "
                   "whose numbers are not these: remove those directories from `{}` (or "
                   "give another `--out`). ",
-                  listed(run.of_another_config()),
-                  run.of_another_config().size() == 1 ? "holds" : "hold", a.out);
+                  listed(run.not_reusable()), run.not_reusable().size() == 1 ? "holds" : "hold",
+                  a.out);
     line(fmt::format(
         "**Incomplete report** (`rockdem validate --report-only`): {} of {} runs are missing "
         "and show as `nan` below: {}. {}`rockdem validate` runs them (the others are reused) "

@@ -17,7 +17,7 @@ namespace {
 constexpr std::size_t kBonds = 10000;
 constexpr double kRecord = 2e-6;  // strain of a record interval
 // The base rate's strain per P-wave transit, and an axial strain so far along
-// that the bound by the strain reached (transit_strain) never holds.
+// that the bound by the strain reached (transit_strain_fraction) never holds.
 constexpr double kTransit = 4e-6;
 constexpr double kFar = 1.0;
 
@@ -65,11 +65,11 @@ TEST(LoadingRate, ABurstSlowsTheLoadingAtOnceAndItRecoversGradually) {
   }
 }
 
-// Once a bond broke, the strain loaded per transit is at most transit_strain
+// Once a bond broke, the strain loaded per transit is at most transit_strain_fraction
 // of the axial strain reached; before, the elastic specimen loads fast.
 TEST(LoadingRate, OnceABondBrokeTheStrainPerTransitIsBoundByTheStrainReached) {
   LoadingRateOptions o;
-  o.transit_strain = 0.005;
+  o.transit_strain_fraction = 0.005;
   LoadingRate rate(o, kBonds);
   // No bond broken: the fastest rate at any strain.
   for (double eps : {1e-5, 1e-4, 2e-4})
@@ -83,14 +83,15 @@ TEST(LoadingRate, OnceABondBrokeTheStrainPerTransitIsBoundByTheStrainReached) {
   double f = 0.5;
   for (double eps = 4.2e-4; eps < 3.2e-3; eps += kRecord) {
     const double next = rate.update(0, kRecord, eps, kTransit);
-    ASSERT_NEAR(next, std::min({o.rise * f, o.transit_strain * eps / kTransit, o.fastest}), 1e-12)
+    ASSERT_NEAR(next, std::min({o.rise * f, o.transit_strain_fraction * eps / kTransit, o.fastest}),
+                1e-12)
         << eps;
     f = next;
   }
   EXPECT_LT(f, o.fastest);
   EXPECT_EQ(rate.update(0, kRecord, 3.3e-3, kTransit), o.fastest);
   // Without the bound the same broken bond leaves the fastest rate.
-  o.transit_strain = 0.0;
+  o.transit_strain_fraction = 0.0;
   LoadingRate unbound(o, kBonds);
   EXPECT_EQ(unbound.update(1, kRecord, 4e-4, kTransit), o.fastest);
 }
@@ -106,7 +107,7 @@ TEST(LoadingRate, ConstantLoadingNeverChangesTheRate) {
 
 TEST(LoadingRate, TheStateSurvivesACheckpoint) {
   LoadingRateOptions o;
-  o.transit_strain = 0.005;
+  o.transit_strain_fraction = 0.005;
   LoadingRate a(o, kBonds);
   // At a strain where the bound by the strain reached holds (1.25): the
   // copy must know that bonds have broken.
@@ -213,13 +214,13 @@ TEST(LoadingRate, TensionPeakAndModulusHoldAtHalfTheRateInFewerSteps) {
 }
 
 // The bound by the strain reached, in a lab test: from the record of the
-// first broken bond on, every interval loads at most transit_strain of the
+// first broken bond on, every interval loads at most transit_strain_fraction of the
 // axial strain reached per P-wave transit of the specimen, and the bound is
 // what sets the rate at some records (the transit time and the strain are
 // the test's own); before it, the elastic specimen loads at the fastest rate.
 TEST(LoadingRate, TheBoundHoldsTheStrainPerTransitToItsFractionOfTheStrainReached) {
   LabJob job = quasi_static_job("tension");
-  job.lab.loading_rate.transit_strain = 0.01;
+  job.lab.loading_rate.transit_strain_fraction = 0.01;
   const Packing& packing = test::small_packing(1000);
   const LabResult r = run_lab_job(packing, job).result;
   const auto& s = r.series;

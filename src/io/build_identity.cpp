@@ -16,7 +16,7 @@ const std::string& source_digest() {
 }
 
 const std::string& build_identity() {
-  static const std::string id = std::string(ROCKDEM_VERSION) + ", sources " + ROCKDEM_SOURCE_DIGEST;
+  static const std::string id = std::string(ROCKDEM_VERSION) + ", sources " + source_digest();
   return id;
 }
 

@@ -134,7 +134,7 @@ JobConfig read_job_config(Config& c) {
   lr.slowest = c.number(t, "slowest_rate_factor", lr.slowest, Range::open_closed(0.0, 1.0));
   lr.damage_per_strain = c.number(t, "damage_per_strain", lr.damage_per_strain, Range::positive());
   if (auto q = c.optional_number(t, "transit_strain_fraction", Range::closed(0.0, 1.0)))
-    lr.transit_strain = *q;
+    lr.transit_strain_fraction = *q;
   // Every test's keys are read whatever the type, so that switching the type
   // with --set test.type=... never turns a key into an unknown one.
   job.tension.zone_fraction = c.number(t, "zone_fraction", 0.1, Range::open(0.0, 0.4));

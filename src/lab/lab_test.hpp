@@ -80,7 +80,7 @@ inline double p_wave_transit_time(const Material& m, double length) {
 }
 inline double quasi_static_strain_rate(const Material& m, double length,
                                        double strain_per_transit) {
-  return strain_per_transit / p_wave_transit_time(m, length);
+  return strain_per_transit * std::sqrt(m.young_eq / m.density) / length;
 }
 
 struct LabOptions {

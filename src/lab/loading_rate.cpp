@@ -21,8 +21,9 @@ double LoadingRate::update(std::size_t new_cracks, double strain, double axial_s
                       std::accumulate(strain_.begin(), strain_.end(), 0.0);
   const double per_strain = std::max(damage / strain, mean);
   double wanted = per_strain > 0.0 ? o_.damage_per_strain / per_strain : o_.fastest;
-  if (broken_ && o_.transit_strain > 0.0 && base_strain_per_transit > 0.0)
-    wanted = std::min(wanted, o_.transit_strain * std::abs(axial_strain) / base_strain_per_transit);
+  if (broken_ && o_.transit_strain_fraction > 0.0 && base_strain_per_transit > 0.0)
+    wanted = std::min(
+        wanted, o_.transit_strain_fraction * std::abs(axial_strain) / base_strain_per_transit);
   factor_ = std::clamp(std::min(wanted, o_.rise * factor_), o_.slowest, o_.fastest);
   return factor_;
 }
