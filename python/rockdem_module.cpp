@@ -263,8 +263,7 @@ class PySimulation {
     const int requested = thread_count();
     if (job_.job.lab.adapt_threads && (!threads_ || threads_->requested() != requested)) {
       fewer_before_ = steps_with_fewer_threads();
-      threads_.reset();  // the count was changed (set_threads): a new governor
-      threads_.emplace(requested);
+      threads_.emplace(requested);  // the count was changed (set_threads): a new governor
     }
     const ThreadCountBack back{requested};  // on leaving, by an exception too
     if (threads_) set_thread_count(threads_->threads());

@@ -527,6 +527,20 @@ TEST(Cli, AStudyRunAgainAddsToWhatItHasAndReplacesNoOtherConfigsRun) {
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(after_in), {}), before);
 }
 
+// The command of a study of one run (300 spheres, seed 1, tension) of the
+// tiny config into a fresh directory `name`_out, and that directory.
+struct OneRunStudy {
+  std::string command;
+  fs::path out;
+};
+OneRunStudy one_run_study(const std::string& name) {
+  const std::string cfg = write_config(name + ".toml", kTinyTension);
+  const fs::path out = temp_dir(name + "_out");
+  return {"study resolution " + cfg + " --counts 300 --seeds 1 --tests tension --quiet --out " +
+              out.string(),
+          out};
+}
+
 // A finished run is reused only by the build that made it (the made-by line
 // of its config.toml, io/build_identity.hpp): the same config gives other
 // numbers once the law or the analysis changes, and a study or validate
@@ -534,10 +548,7 @@ TEST(Cli, AStudyRunAgainAddsToWhatItHasAndReplacesNoOtherConfigsRun) {
 TEST(Cli, AStudyReusesNoRunOfAnotherBuildOfRockdem) {
   EXPECT_EQ(made_by(made_by_line()), build_identity());
   EXPECT_EQ(made_by("# resolved configuration of this run\n[specimen]\ncount = 300\n"), "");
-  const std::string cfg = write_config("study_build.toml", kTinyTension);
-  const fs::path out = temp_dir("study_build_out");
-  const std::string study = "study resolution " + cfg +
-                            " --counts 300 --seeds 1 --tests tension --quiet --out " + out.string();
+  const auto [study, out] = one_run_study("study_build");
   ASSERT_EQ(run_cli(study), 0);
   const fs::path ran = out / "n300-seed1-tension" / "config.toml";
   const fs::path result = out / "n300-seed1-tension" / "result.txt";
@@ -592,10 +603,7 @@ TEST(Cli, ForceRunsAStudyAgainAsFreshDoes) {
   // run and envelope replace their results with --force, studies and the
   // validation with --fresh: `study ... --force` was refused as "not
   // expected".
-  const std::string cfg = write_config("study_force.toml", kTinyTension);
-  const std::string study = "study resolution " + cfg +
-                            " --counts 300 --seeds 1 --tests tension --quiet --out " +
-                            temp_dir("study_force_out");
+  const std::string study = one_run_study("study_force").command;
   ASSERT_EQ(run_cli(study), 0);
   std::string err, out;
   ASSERT_EQ(run_cli(study, &err, &out), 0) << err;
@@ -607,10 +615,7 @@ TEST(Cli, ForceRunsAStudyAgainAsFreshDoes) {
 }
 
 TEST(Cli, AStudyReusesTheRunsOfAnEarlierBuildWhoseConfigLacksALaterKey) {
-  const std::string cfg = write_config("study_upgrade.toml", kTinyTension);
-  const fs::path out = temp_dir("study_upgrade_out");
-  const std::string study = "study resolution " + cfg +
-                            " --counts 300 --seeds 1 --tests tension --quiet --out " + out.string();
+  const auto [study, out] = one_run_study("study_upgrade");
   ASSERT_EQ(run_cli(study), 0);
   // config.toml as a build before [analysis] wrote it.
   const fs::path ran = out / "n300-seed1-tension" / "config.toml";

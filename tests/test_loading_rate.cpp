@@ -65,8 +65,9 @@ TEST(LoadingRate, ABurstSlowsTheLoadingAtOnceAndItRecoversGradually) {
   }
 }
 
-// Once a bond broke, the strain loaded per transit is at most transit_strain_fraction
-// of the axial strain reached; before, the elastic specimen loads fast.
+// Once a bond broke, the strain loaded per transit is at most
+// transit_strain_fraction of the axial strain reached; before, the elastic
+// specimen loads fast.
 TEST(LoadingRate, OnceABondBrokeTheStrainPerTransitIsBoundByTheStrainReached) {
   LoadingRateOptions o;
   o.transit_strain_fraction = 0.005;
@@ -214,10 +215,11 @@ TEST(LoadingRate, TensionPeakAndModulusHoldAtHalfTheRateInFewerSteps) {
 }
 
 // The bound by the strain reached, in a lab test: from the record of the
-// first broken bond on, every interval loads at most transit_strain_fraction of the
-// axial strain reached per P-wave transit of the specimen, and the bound is
-// what sets the rate at some records (the transit time and the strain are
-// the test's own); before it, the elastic specimen loads at the fastest rate.
+// first broken bond on, every interval loads at most
+// transit_strain_fraction of the axial strain reached per P-wave transit of
+// the specimen, and the bound is what sets the rate at some records (the
+// transit time and the strain are the test's own); before it, the elastic
+// specimen loads at the fastest rate.
 TEST(LoadingRate, TheBoundHoldsTheStrainPerTransitToItsFractionOfTheStrainReached) {
   LabJob job = quasi_static_job("tension");
   job.lab.loading_rate.transit_strain_fraction = 0.01;

@@ -17,17 +17,17 @@
 // mean of the last `window` records': a burst is seen at its first record,
 // the noise of a few cracks per record is averaged out.
 //
-// An option for brittle specimens (`transit_strain_fraction`, off by default): once
-// a bond has broken, a cascade can start at any record, and the loading goes
-// on while it runs. The stress it overshoots by is about E times the strain
-// loaded in the cascade's few wave transits; relative to the peak (about E
-// times the peak strain) that is the strain per transit over the peak strain.
-// So from the first broken bond on, the strain loaded per P-wave transit is
-// held to `transit_strain_fraction` of the axial strain reached (below the peak
-// strain before the peak). A specimen that fails at a small strain (γint = 1,
-// N 5: 0.05 % in compression against the granite's 0.3 %) is then loaded
-// slowly near its peak although few bonds break before it
-// (docs/loading_rate.md).
+// An option for brittle specimens (`transit_strain_fraction`, off by
+// default): once a bond has broken, a cascade can start at any record, and
+// the loading goes on while it runs. The stress it overshoots by is about E
+// times the strain loaded in the cascade's few wave transits; relative to
+// the peak (about E times the peak strain) that is the strain per transit
+// over the peak strain. So from the first broken bond on, the strain loaded
+// per P-wave transit is held to `transit_strain_fraction` of the axial
+// strain reached (below the peak strain before the peak). A specimen that
+// fails at a small strain (γint = 1, N 5: 0.05 % in compression against the
+// granite's 0.3 %) is then loaded slowly near its peak although few bonds
+// break before it (docs/loading_rate.md).
 //
 // The controller only sees crack counts and strains, which are the same for
 // any thread count: the run stays bit-identical across threads.
