@@ -1,6 +1,8 @@
-// `rockdem envelope CONFIG.toml --confining 0,5,10,20,40,60`: a triaxial
-// series (sigma3 in MPa; 0 is the config's UCS test), its Hoek-Brown,
-// Mohr-Coulomb and bilinear fits, envelope.csv and fit.json.
+// `rockdem envelope CONFIG.toml --confining 0,5,10,20,40,60 [--seeds 1,2,3]`:
+// a triaxial series (sigma3 in MPa; 0 is the config's UCS test) on one
+// specimen or on the specimens of several packing seeds, its Hoek-Brown,
+// Mohr-Coulomb and bilinear fits (and their scatter between specimens),
+// envelope.csv and fit.json.
 #include <algorithm>
 #include <filesystem>
 #include <map>
@@ -37,6 +39,8 @@ struct EnvelopeArgs {
   std::string config;
   std::vector<std::string> set;
   std::string confining = "0,5,10,20,40,60";
+  std::string seeds;  // not given: the config's specimen.seed alone
+  bool seeds_given = false;
   std::string out;
   std::string reference;  // "sigma_c,m,s" in MPa
   double hb_sigma_c = 0.0;
@@ -45,8 +49,22 @@ struct EnvelopeArgs {
   bool force = false, plot = false, quiet = false;
 };
 
-std::string point_dir(double sigma3) {
-  return fmt::format("sigma3_{:g}MPa", sigma3 / kMPa);
+// A point's directory: of the config's own seed as an envelope of one
+// specimen names it (so that more seeds add to such an envelope), of
+// another seed with the seed beside it.
+std::string point_dir(double sigma3, std::uint64_t seed, std::uint64_t config_seed) {
+  const std::string dir = fmt::format("sigma3_{:g}MPa", sigma3 / kMPa);
+  return seed == config_seed ? dir : fmt::format("{}_seed{}", dir, seed);
+}
+std::string packing_name(std::uint64_t seed, std::uint64_t config_seed) {
+  return seed == config_seed ? "packing.txt" : fmt::format("packing_seed{}.txt", seed);
+}
+
+// The overrides of a point of seed `seed`: none for the config's own.
+std::vector<std::string> seed_set(std::vector<std::string> set, std::uint64_t seed,
+                                  std::uint64_t config_seed) {
+  if (seed != config_seed) set.push_back(fmt::format("specimen.seed={}", seed));
+  return set;
 }
 
 // The resolved config of the point at sigma3 (its config.toml, and the
@@ -277,6 +295,30 @@ std::string run_envelope_point_job(const std::string& bytes, int threads) {
 
 namespace {
 
+// The peaks of each confinement over the specimens, and the envelope of
+// each specimen alone: how far one specimen's envelope can be trusted.
+void print_scatter(const EnvelopeScatter& sc, const std::string& seeds, bool s_fixed) {
+  // "mean ± sd" (the mean alone of one value), in `unit`, to `digits` decimals.
+  const auto pm = [](const Spread& s, double unit, int digits) {
+    return s.n >= 2 ? fmt::format("{:.{}f} ± {:.{}f}", s.mean / unit, digits, s.sd / unit, digits)
+                    : fmt::format("{:.{}f}", s.mean / unit, digits);
+  };
+  fmt::print("the peaks of the {} specimens (seeds {}), mean ± standard deviation:\n",
+             sc.specimens.size(), seeds);
+  for (const ConfinementSpread& c : sc.peaks)
+    fmt::print("  sigma3 {:7.2f} MPa: peak sigma1 {} MPa ({} of them)\n", c.sigma3 / kMPa,
+               pm(c.sigma1, kMPa, 1), c.sigma1.n);
+  if (sc.hb_m.n > 0)
+    fmt::print("Hoek-Brown of each specimen alone: sigma_c {} MPa, m {}{} ({} of {})\n",
+               pm(sc.hb_sigma_c, kMPa, 1), pm(sc.hb_m, 1.0, 2),
+               s_fixed ? std::string() : ", s " + pm(sc.hb_s, 1.0, 3), sc.hb_m.n,
+               sc.specimens.size());
+  if (sc.mc_cohesion.n > 0)
+    fmt::print("Mohr-Coulomb of each specimen alone: c {} MPa, phi {} deg ({} of {})\n",
+               pm(sc.mc_cohesion, kMPa, 1), pm(sc.mc_friction_angle, deg_to_rad(1.0), 1),
+               sc.mc_cohesion.n, sc.specimens.size());
+}
+
 LabJobResult decode_point_run(const std::string& bytes, int& threads) {
   ArchiveReader r(bytes);
   LabJobResult run;
@@ -301,11 +343,25 @@ int envelope(const EnvelopeArgs& a) {
                       s, job.job.material.young_eq / kMPa));
     s *= kMPa;
   }
+  const std::uint64_t config_seed = job.specimen.packing.seed;
   for (std::size_t i = 0; i < confining.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
-      if (point_dir(confining[i]) == point_dir(confining[j]))
+      if (point_dir(confining[i], config_seed, config_seed) ==
+          point_dir(confining[j], config_seed, config_seed))
         throw Error(fmt::format("--confining '{}': {:g} MPa is given twice", a.confining,
                                 confining[i] / kMPa));
+  // The specimens: the config's, or one per packing seed asked for.
+  std::vector<std::uint64_t> seeds{config_seed};
+  if (a.seeds_given) {
+    seeds = comma_separated<std::uint64_t>(a.seeds, "seeds");
+    require_distinct(seeds, a.seeds, "seeds");
+    if (!job.specimen.packing_file.empty())
+      throw Error(fmt::format(
+          "--seeds '{}': the specimens of these seeds are generated, but the config reads "
+          "the packing '{}', one specimen: remove specimen.packing, or leave --seeds out",
+          a.seeds, job.specimen.packing_file));
+  }
+  const bool several = seeds.size() > 1;
   // Its points above 0 MPa are triaxial tests: refused before a packing is
   // made (or, of a packing file, once it is read) for points that cannot run.
   const auto check_shape = [&](const SpecimenShape& shape) {
@@ -325,7 +381,12 @@ int envelope(const EnvelopeArgs& a) {
           ? (fs::path("runs") / (fs::path(a.config).stem().string() + "-envelope")).string()
           : a.out;
   const std::string config_text =
-      "# resolved configuration of this envelope\n" + made_by_line() + cfg.resolved_toml();
+      "# resolved configuration of this envelope\n" + made_by_line() +
+      (!a.seeds_given ? std::string()
+                      : fmt::format("# specimens of the packing seeds {} (--seeds): each point's "
+                                    "config.toml has its own\n",
+                                    a.seeds)) +
+      cfg.resolved_toml();
   // The same envelope again (an earlier run stopped, or a point failed):
   // the points already finished are kept and only the rest run.
   const bool resuming = !a.force && ran_config_in(out, config_text);
@@ -339,13 +400,18 @@ int envelope(const EnvelopeArgs& a) {
         out, why_not_reused(out, config_text, "this envelope's")));
   if (!resuming) check_results_dir(out, a.force);
   ProgressLine line("rockdem envelope", a.quiet);
-  const Packing packing =
-      obtain_packing(job.specimen, [&](const std::string& what, std::uint64_t steps) {
-        line.show(fmt::format("packing {} spheres: {} ({} steps)", job.specimen.packing.count, what,
-                              steps));
-      });
-  line.done();
-  check_shape(packing.shape);
+  std::vector<Packing> packings;
+  for (std::uint64_t seed : seeds) {
+    SpecimenConfig specimen = job.specimen;
+    specimen.packing.seed = seed;
+    packings.push_back(obtain_packing(specimen, [&](const std::string& what, std::uint64_t steps) {
+      line.show(fmt::format("packing {} spheres{}: {} ({} steps)", specimen.packing.count,
+                            several ? fmt::format(" of seed {}", seed) : std::string(), what,
+                            steps));
+    }));
+    line.done();
+    check_shape(packings.back().shape);
+  }
   // With --force the earlier envelope goes only once the packing is good
   // (a bad packing file leaves it as it was).
   if (!resuming) {
@@ -354,55 +420,71 @@ int envelope(const EnvelopeArgs& a) {
                  "rockdem: --force: removed {} files and folders of the earlier run in {}\n",
                  removed, out);
   }
-  write_packing((fs::path(out) / "packing.txt").string(), packing, "specimen of the envelope");
+  for (std::size_t si = 0; si < seeds.size(); ++si)
+    write_packing((fs::path(out) / packing_name(seeds[si], config_seed)).string(), packings[si],
+                  several ? fmt::format("specimen of seed {} of the envelope", seeds[si])
+                          : std::string("specimen of the envelope"));
   write_file_atomically((fs::path(out) / "config.toml").string(), config_text);
 
   const bool figures = job.output.plots || a.plot;
+  // The points, specimen by specimen: those of packings[si] are
+  // [si * confining.size(), (si + 1) * confining.size()).
   EnvelopeResult r;
-  r.points.resize(confining.size());
-  std::vector<PointConfig> configs(confining.size());
+  const std::size_t total = confining.size() * seeds.size();
+  r.points.resize(total);
+  std::vector<PointConfig> configs(total);
   std::vector<std::size_t> to_run;  // the points not finished yet
   std::vector<std::string> inputs;
   const std::string config_path = fs::absolute(a.config).string();
-  for (std::size_t k = 0; k < confining.size(); ++k) {
+  const auto dir_of = [&](const EnvelopePoint& p) {
+    return (fs::path(out) / point_dir(p.sigma3, p.seed, config_seed)).string();
+  };
+  const auto label = [&](const EnvelopePoint& p) {
+    return several ? fmt::format("sigma3 {:g} MPa, seed {}", p.sigma3 / kMPa, p.seed)
+                   : fmt::format("sigma3 {:g} MPa", p.sigma3 / kMPa);
+  };
+  for (std::size_t k = 0; k < total; ++k) {
+    const std::size_t si = k / confining.size();
     EnvelopePoint& p = r.points[k];
-    p.sigma3 = confining[k];
-    configs[k] = point_config(a.config, a.set, p.sigma3);
-    const std::string dir = (fs::path(out) / point_dir(p.sigma3)).string();
+    p.sigma3 = confining[k % confining.size()];
+    p.seed = seeds[si];
+    const std::vector<std::string> set = seed_set(a.set, p.seed, config_seed);
+    configs[k] = point_config(a.config, set, p.sigma3);
+    const std::string dir = dir_of(p);
     if (resuming && ran_config_in(dir, configs[k].toml) && load_point(dir, p)) continue;
     to_run.push_back(k);
     inputs.push_back(encode_point_input(
-        {config_path, a.set, p.sigma3, packing, fs::absolute(dir).string(), configs[k].toml}));
+        {config_path, set, p.sigma3, packings[si], fs::absolute(dir).string(), configs[k].toml}));
   }
   if (resuming)
     fmt::print("{}: the same envelope as before; {} of {} points finished{}\n", out,
-               confining.size() - to_run.size(), confining.size(),
+               total - to_run.size(), total,
                to_run.empty() ? ", nothing to run" : ", running the rest");
 
-  std::size_t finished = confining.size() - to_run.size(), interrupted = 0;
+  std::size_t finished = total - to_run.size(), interrupted = 0;
   std::vector<std::string> failures;
-  std::vector<bool> failed(confining.size(), false);
+  std::vector<bool> failed(total, false);
   const std::string continues = how_it_continues("envelope", out, "the finished points are kept");
   stop_tests_on_interrupt(continues);
   FarmPlan plan;
   plan.concurrent = a.concurrent;
-  plan.spheres_per_job = packing.size();
+  plan.spheres_per_job = packings.front().size();
   farm_backend().run(kEnvelopePointJob, inputs, plan, [&](std::size_t i, const FarmResult& res) {
     EnvelopePoint& p = r.points[to_run[i]];
     line.done();
     if (!res.ok) {
       failed[to_run[i]] = true;
-      failures.push_back(fmt::format("sigma3 {:g} MPa: {}", p.sigma3 / kMPa, res.error));
-      fmt::print(stderr, "rockdem: sigma3 {:g} MPa failed: {}\n", p.sigma3 / kMPa, res.error);
+      failures.push_back(fmt::format("{}: {}", label(p), res.error));
+      fmt::print(stderr, "rockdem: {} failed: {}\n", label(p), res.error);
       return;
     }
     int threads = 0;
     p.run = decode_point_run(res.output, threads);
-    const std::string dir = (fs::path(out) / point_dir(p.sigma3)).string();
+    const std::string dir = dir_of(p);
     if (p.run.result.interrupted) {
       ++interrupted;
       fmt::print(
-          stderr, "rockdem: sigma3 {:g} MPa: {}\n", p.sigma3 / kMPa,
+          stderr, "rockdem: {}: {}\n", label(p),
           p.run.result.steps > 0
               ? fmt::format("interrupted at step {}, its checkpoint in {}", p.run.result.steps, dir)
               : std::string("interrupted before it started"));
@@ -414,51 +496,52 @@ int envelope(const EnvelopeArgs& a) {
         !w.empty())
       p.run.warnings.push_back(std::move(w));
     for (const std::string& w : p.run.warnings)  // each kind once; every point's summary.json
-      if (first_of_its_kind(w))
-        fmt::print(stderr, "rockdem: warning: sigma3 {:g} MPa: {}\n", p.sigma3 / kMPa, w);
+      if (first_of_its_kind(w)) fmt::print(stderr, "rockdem: warning: {}: {}\n", label(p), w);
     ++finished;
-    write_point(dir, configs[to_run[i]], p, job.analysis, packing, threads);
+    write_point(dir, configs[to_run[i]], p, job.analysis, packings[to_run[i] / confining.size()],
+                threads);
     // Written: the fits need only the point's numbers. Held to the end,
     // every point's curve and cracks (millions at 10^6 spheres) added up.
     decltype(p.run.result.series)().swap(p.run.result.series);
     decltype(p.run.result.cracks)().swap(p.run.result.cracks);
     const CurveAnalysis& c = p.analysis;
     fmt::print(
-        "  sigma3 {:7.2f} MPa: peak sigma1 {:8.2f} MPa at {:.3f} %{}, {}, {} steps in {}  "
+        "  sigma3 {:7.2f} MPa{}: peak sigma1 {:8.2f} MPa at {:.3f} %{}, {}, {} steps in {}  "
         "[{}/{}]\n",
-        p.sigma3 / kMPa, (p.sigma3 + c.peak_stress) / kMPa, 100 * c.peak_strain,
-        not_a_peak_note(c.peak_passed),
+        p.sigma3 / kMPa, several ? fmt::format(", seed {}", p.seed) : std::string(),
+        (p.sigma3 + c.peak_stress) / kMPa, 100 * c.peak_strain, not_a_peak_note(c.peak_passed),
         c.valid ? fmt::format("E {:.1f} GPa, nu {:.3f}{}", c.young_modulus / 1e9, c.poisson_ratio,
                               not_elastic_note(c.poisson_is_elastic))
                 : std::string("E and nu not measured"),
-        p.run.result.steps, ProgressLine::duration(p.run.result.wall_seconds), finished,
-        confining.size());
+        p.run.result.steps, ProgressLine::duration(p.run.result.wall_seconds), finished, total);
     std::fflush(stdout);
     present_results(dir, figures);
   });
   if (interrupted > 0)
-    throw Interrupted(fmt::format("interrupted: {} of {} points finished; {}", finished,
-                                  confining.size(), continues));
+    throw Interrupted(
+        fmt::format("interrupted: {} of {} points finished; {}", finished, total, continues));
   fit_envelope(r, a.hb_sigma_c * kMPa);
 
   // envelope.csv and fit.json of the points finished (all, unless one failed).
   std::string csv =
       "confining_stress,peak_axial_stress,peak_deviator,peak_strain,young_modulus,poisson_ratio,"
       "residual_deviator,crack_initiation_stress,crack_damage_stress,tensile_cracks_at_peak,"
-      "shear_cracks_at_peak,steps,wall_seconds,dir,peak_passed\n";
+      "shear_cracks_at_peak,steps,wall_seconds,dir,peak_passed,seed\n";
   for (std::size_t k = 0; k < r.points.size(); ++k) {
     if (failed[k]) continue;
     const EnvelopePoint& p = r.points[k];
     const CurveAnalysis& c = p.analysis;
     csv += fmt::format(
-        "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g},{:.9g},{:.9g},{},{},{},{:.3f},{},{}\n",
+        "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g},{:.9g},{:.9g},{},{},{},{:.3f},{},{},{}"
+        "\n",
         p.sigma3, p.sigma3 + c.peak_stress, c.peak_stress, c.peak_strain, c.young_modulus,
         c.poisson_ratio, c.residual_stress, c.ci_stress, c.cd_stress, c.tensile_at_peak,
-        c.shear_at_peak, p.run.result.steps, p.run.result.wall_seconds, point_dir(p.sigma3),
-        c.peak_passed ? 1 : 0);
+        c.shear_at_peak, p.run.result.steps, p.run.result.wall_seconds,
+        point_dir(p.sigma3, p.seed, config_seed), c.peak_passed ? 1 : 0, p.seed);
   }
   write_file_atomically((fs::path(out) / "envelope.csv").string(), csv);
-  EnvelopeFits fits{r.hoek_brown, a.hb_sigma_c <= 0, r.mohr_coulomb, r.bilinear, {}, {}};
+  EnvelopeFits fits{r.hoek_brown, a.hb_sigma_c <= 0, r.mohr_coulomb, r.bilinear, {}, {}, {}};
+  if (several) fits.scatter = r.scatter;
   if (!ref.empty()) {
     fits.reference = {ref[0] * kMPa, ref[1], ref[2]};
     fits.reference_name = "reference";
@@ -475,9 +558,13 @@ int envelope(const EnvelopeArgs& a) {
         "{} of the points stopped before their stress fell (test.max_strain, test.max_steps): "
         "their sigma1 is a lower bound of the strength, and the fits below take it as a peak\n",
         rising);
+  if (several) print_scatter(r.scatter, a.seeds, a.hb_sigma_c <= 0);
   if (fitted < 2) {
     fmt::print("no fit: {} point(s) with a peak, at least 2 needed\n", fitted);
+  } else if (r.hoek_brown.confinements == 1) {
+    fmt::print("{}\n", envelope_problem(r.hoek_brown));
   } else {
+    if (several) fmt::print("through the peaks of all the specimens:\n");
     // A fit that is no envelope is named as such instead of its numbers.
     const std::string hb_problem = envelope_problem(r.hoek_brown);
     const std::string mc_problem = envelope_problem(r.mohr_coulomb);
@@ -499,7 +586,7 @@ int envelope(const EnvelopeArgs& a) {
                r.bilinear.slope_low, r.bilinear.break_sigma3 / kMPa, r.bilinear.slope_high);
   present_results(out, figures);
   fmt::print("results in {} (report.html)\n", out);
-  throw_if_any_failed(failures, confining.size(), "points of the envelope", out);
+  throw_if_any_failed(failures, total, "points of the envelope", out);
   return 0;
 }
 
@@ -513,6 +600,10 @@ void add_envelope_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--confining", a->confining, "Confining stresses [MPa], comma separated")
       ->capture_default_str();
+  CLI::Option* seeds =
+      cmd->add_option("--seeds", a->seeds,
+                      "Packing seeds, comma separated: every confinement on the specimen of each, "
+                      "the fits through all and each specimen's alone (default: specimen.seed)");
   cmd->add_option("--set", a->set, "Override a config value: section.key=value (repeatable)");
   cmd->add_option("--out", a->out, "Results directory (default runs/NAME-envelope)");
   cmd->add_option("--reference-hb", a->reference,
@@ -528,7 +619,10 @@ void add_envelope_command(CLI::App& app) {
   cmd->add_flag("--force", a->force, "Replace the results already in the directory");
   cmd->add_flag("--plot", a->plot, "Draw the figures even with output.plots = false");
   cmd->add_flag("--quiet", a->quiet, "No progress line");
-  cmd->callback([a] { command_exit_code() = envelope(*a); });
+  cmd->callback([a, seeds] {
+    a->seeds_given = seeds->count() > 0;
+    command_exit_code() = envelope(*a);
+  });
 }
 
 }  // namespace rockdem::app

@@ -284,9 +284,13 @@ void write_envelope_dir(const fs::path& dir, const std::vector<StrengthPoint>& p
   if (fitted.size() < 3) return;
   fs::create_directories(dir);
   write_file_atomically((dir / "envelope.csv").string(), csv);
-  const EnvelopeFits fits{fit_hoek_brown(fitted),   true,
-                          fit_mohr_coulomb(fitted), fit_bilinear(done),
-                          {224e6, 28.0, 1.0},       "laboratory, Martin & Chandler (1994)"};
+  const EnvelopeFits fits{fit_hoek_brown(fitted),
+                          true,
+                          fit_mohr_coulomb(fitted),
+                          fit_bilinear(done),
+                          {224e6, 28.0, 1.0},
+                          "laboratory, Martin & Chandler (1994)",
+                          {}};
   write_envelope_fit_json((dir / "fit.json").string(), fits);
   present_results(dir.string(), true);
 }

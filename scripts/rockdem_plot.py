@@ -376,7 +376,15 @@ def plot_envelope(d, plt):
     s1 = e["peak_axial_stress"] * MPA
     x = np.linspace(0, max(s3.max(), 1) * 1.1, 200)
     fig, ax = plt.subplots(figsize=(6.5, 5))
-    ax.plot(s3, s1, "ko", label="rockdem peaks")
+    seeds = np.unique(e["seed"]) if "seed" in e else np.array([])
+    if len(seeds) > 1:  # --seeds: every specimen's peak, and their mean +- s.d. at each sigma3
+        ax.plot(s3, s1, "o", color="0.55", ms=4, label=f"rockdem peaks, {len(seeds)} specimens")
+        levels = np.unique(s3)
+        means = np.array([s1[s3 == v].mean() for v in levels])
+        sds = np.array([s1[s3 == v].std(ddof=1) if (s3 == v).sum() > 1 else 0.0 for v in levels])
+        ax.errorbar(levels, means, yerr=sds, fmt="ks", ms=5, capsize=4, label="mean ± s.d.")
+    else:
+        ax.plot(s3, s1, "ko", label="rockdem peaks")
     # A fit that is no failure envelope (fit.json's "valid": the peaks rise
     # less than sigma3, or fall) is not drawn; the title says so.
     hb = fit.get("hoek_brown")

@@ -360,6 +360,27 @@ def envelope_numbers(d):
         name = ref.get("name", "reference")
         rows.append(("reference Hoek-Brown" + ("" if name == "reference" else f" ({esc(name)})"),
                      f"&sigma;<sub>c</sub> {ref['sigma_c'] * MPA:.0f} MPa, m {ref['m']:.2f}, s {ref['s']:.2f}"))
+    # An envelope on several specimens (--seeds): the fits above go through all their peaks;
+    # fit.json's "specimens" has each one's fit alone and the peaks' spread.
+    sp = fit.get("specimens")
+    if sp:
+        def pm(s, fmt, scale=1.0):
+            if not s or s.get("mean") is None:
+                return "&ndash;"
+            text = fmt.format(s["mean"] * scale)
+            return text + (f" &plusmn; {fmt.format(s['sd'] * scale)}" if s.get("sd") is not None else "")
+        shb, smc = sp.get("hoek_brown", {}), sp.get("mohr_coulomb", {})
+        n = sp.get("count", 0)
+        rows.append((f"Hoek-Brown of each of the {n} specimens alone",
+                     f"&sigma;<sub>c</sub> {pm(shb.get('sigma_c'), '{:.1f}', MPA)} MPa, m {pm(shb.get('m'), '{:.2f}')}"
+                     + ("" if hb.get("s_fixed") else f", s {pm(shb.get('s'), '{:.3f}')}")
+                     + f" ({shb.get('m', {}).get('n', 0)} of {n} an envelope)"))
+        rows.append((f"Mohr-Coulomb of each of the {n} specimens alone",
+                     f"c {pm(smc.get('cohesion'), '{:.1f}', MPA)} MPa, &phi; {pm(smc.get('friction_angle_deg'), '{:.1f}')}&deg;"
+                     f" ({smc.get('cohesion', {}).get('n', 0)} of {n} an envelope)"))
+        for c in sp.get("peaks", []):
+            rows.append((f"peak &sigma;<sub>1</sub> at &sigma;<sub>3</sub> = {c['sigma3'] * MPA:g} MPa",
+                         f"{pm(c.get('sigma1'), '{:.1f}', MPA)} MPa ({c.get('sigma1', {}).get('n', 0)} specimens)"))
     pts = []
     with open(os.path.join(d, "envelope.csv")) as f:
         head = f.readline().strip().split(",")
@@ -372,13 +393,13 @@ def envelope_numbers(d):
                         num(fl("peak_axial_stress"), "{:.1f}", MPA) + rising,
                         num(fl("peak_strain"), "{:.3f}", 100), num(fl("young_modulus"), "{:.1f}", 1e-9),
                         num(nu, "{:.3f}") + (not_elastic_note("poisson_ratio", [nu]) if nu is not None else ""),
-                        esc(v.get("dir", ""))))
+                        esc(v.get("seed", "")), esc(v.get("dir", ""))))
     # Two loadings, as the paper's (src/analysis/envelope.hpp): a reader of the intercept must know.
     loading = ('<p class="note">σ3 = 0 is the uniaxial test between the config\'s platens (their friction, '
                "test.platen_friction); σ3 &gt; 0 the triaxial test between six frictionless servo-controlled "
                "walls, as in the paper.</p>\n")
     return ("<h2>Fits</h2>\n" + table(rows) + "\n<h2>Points</h2>\n" + loading +
-            table(pts, ["σ3 [MPa]", "peak σ1 [MPa]", "strain at peak [%]", "E [GPa]", "ν", "directory"]))
+            table(pts, ["σ3 [MPa]", "peak σ1 [MPa]", "strain at peak [%]", "E [GPa]", "ν", "packing seed", "directory"]))
 
 
 def tests_numbers(d):

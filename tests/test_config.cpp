@@ -264,6 +264,11 @@ std::string write_config(const std::string& name, const std::string& text) {
   return path;
 }
 
+// An envelope's specimen (200 spheres, about a second a point), no figures.
+const char* kTinyEnvelope =
+    "[specimen]\ncount = 200\nwidth = 0.0136\nheight = 0.027\ngamma_int = 1.3\n"
+    "[output]\nplots = false\n";
+
 // No figures: drawing them is tested once (python/tests/test_outputs.py and
 // the plot command's test below) and would add a second to every run here.
 const char* kTinyTension =
@@ -1521,6 +1526,63 @@ TEST(Cli, EnvelopeWritesItsFitsAndPlotDrawsThem) {
   EXPECT_GT(fs::file_size(fs::path(out) / "envelope.png"), 5000u);
 }
 
+// --seeds: the envelope on the specimens of several packing seeds. The
+// config's own seed keeps the one-specimen envelope's names, so that more
+// seeds add to such an envelope instead of running it again; the others'
+// points and packings are named by their seed.
+TEST(Cli, AnEnvelopeOnSeveralSpecimensAddsToTheOneOfTheConfigsSeed) {
+  const std::string cfg = write_config("env_seeds.toml", kTinyEnvelope);
+  const std::string out = temp_dir("env_seeds_out");
+  const std::string args = "envelope " + cfg + " --confining 0,5 --quiet --out " + out;
+  ASSERT_EQ(run_cli(args), 0);
+  const auto rows = [&] {
+    std::ifstream csv(fs::path(out) / "envelope.csv");
+    std::vector<std::vector<std::string>> table;
+    for (std::string line; std::getline(csv, line);) {
+      std::vector<std::string> cells;
+      std::stringstream in(line);
+      for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+      table.push_back(cells);
+    }
+    return table;
+  };
+  const auto one = rows();
+  ASSERT_EQ(one.size(), 3u);
+  EXPECT_EQ(one[0].back(), "seed");
+  EXPECT_EQ(one[1].back(), "1");
+
+  std::string said;
+  ASSERT_EQ(run_cli(args + " --seeds 1,2", nullptr, &said), 0);
+  EXPECT_NE(said.find("2 of 4 points finished, running the rest"), std::string::npos) << said;
+  const auto two = rows();
+  ASSERT_EQ(two.size(), 5u);
+  for (std::size_t k = 1; k <= 2; ++k) EXPECT_EQ(two[k], one[k]);  // seed 1's, kept
+  EXPECT_EQ(two[3][13], "sigma3_0MPa_seed2");
+  EXPECT_EQ(two[4].back(), "2");
+  EXPECT_NE(two[3][1], two[1][1]);  // another specimen, another UCS peak
+  // Seed 2's point ran on seed 2's packing, and its config says so.
+  const std::string packing1 = read_text_if_any((fs::path(out) / "packing.txt").string());
+  const std::string packing2 = read_text_if_any((fs::path(out) / "packing_seed2.txt").string());
+  EXPECT_FALSE(packing2.empty());
+  EXPECT_NE(packing2, packing1);
+  EXPECT_NE(read_text_if_any((fs::path(out) / "sigma3_5MPa_seed2" / "config.toml").string())
+                .find("seed = 2"),
+            std::string::npos);
+  const std::string fit = read_text_if_any((fs::path(out) / "fit.json").string());
+  const std::size_t specimens = fit.find("\"specimens\": {");
+  ASSERT_NE(specimens, std::string::npos) << fit;
+  EXPECT_NE(fit.find("\"count\": 2", specimens), std::string::npos) << fit;
+  EXPECT_NE(said.find("the peaks of the 2 specimens (seeds 1,2)"), std::string::npos) << said;
+
+  std::string err;
+  EXPECT_NE(run_cli(args + " --seeds 2,2", &err), 0);
+  EXPECT_NE(err.find("2 is given twice"), std::string::npos) << err;
+  const std::string packed = temp_dir("env_seeds_packing.txt");
+  std::ofstream(packed) << packing1;
+  EXPECT_NE(run_cli(args + " --force --seeds 1,2 --set specimen.packing=" + packed, &err), 0);
+  EXPECT_NE(err.find("remove specimen.packing, or leave --seeds out"), std::string::npos) << err;
+}
+
 // The text of the JSON object or value at "key": in summary.json, the
 // same key at one level only.
 std::string json_part(const std::string& json, const std::string& key) {
@@ -1607,10 +1669,7 @@ TEST(Cli, AnEnvelopeRunAgainReusesAPointWhoseThresholdWasNotFound) {
   // point.txt holds "ci_stress nan" when sigma_ci was not found; it was read
   // with `in >> double`, which stopped there, so such a point ran again at
   // every rerun of the envelope.
-  const std::string cfg =
-      write_config("env_again.toml",
-                   "[specimen]\ncount = 200\nwidth = 0.0136\nheight = 0.027\ngamma_int = 1.3\n"
-                   "[output]\nplots = false\n");
+  const std::string cfg = write_config("env_again.toml", kTinyEnvelope);
   const std::string out = temp_dir("env_again_out");
   const std::string args = "envelope " + cfg + " --confining 0,5 --quiet --out " + out;
   ASSERT_EQ(run_cli(args), 0);
@@ -1642,7 +1701,7 @@ TEST(Cli, AnEnvelopeThatIsNoneIsReportedAsNone) {
     csv << "confining_stress,peak_axial_stress,dir\n0,331900000,sigma3_0MPa\n"
            "5000000,255500000,sigma3_5MPa\n";
   }
-  const EnvelopeFits fits{fit_hoek_brown(falling), true, fit_mohr_coulomb(falling), {}, {}, {}};
+  const EnvelopeFits fits{fit_hoek_brown(falling), true, fit_mohr_coulomb(falling), {}, {}, {}, {}};
   write_envelope_fit_json((fs::path(out) / "fit.json").string(), fits);
   std::ifstream fit(fs::path(out) / "fit.json");
   const std::string json((std::istreambuf_iterator<char>(fit)), std::istreambuf_iterator<char>());

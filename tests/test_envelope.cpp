@@ -5,6 +5,7 @@
 
 #include "analysis/envelope.hpp"
 #include "analysis/envelope_fits.hpp"
+#include "analysis/specimen_scatter.hpp"
 #include "core/units.hpp"
 
 namespace rockdem {
@@ -130,18 +131,98 @@ TEST(MohrCoulombFit, ASlopeBelowOneIsANegativeFrictionAngleAndNoEnvelope) {
   EXPECT_TRUE(std::isnan(mc.friction_angle));
 }
 
+// sigma1 on two lines from 200 MPa, with slopes `low` to sigma3 = `at` and
+// `high` above, and a fit of them checked against those.
+double two_lines(double s3, double at, double low, double high) {
+  return s3 <= at ? 200e6 + low * s3 : 200e6 + low * at + high * (s3 - at);
+}
+void expect_two_lines(const BilinearEnvelope& b, double at, double at_tolerance, double low,
+                      double high) {
+  ASSERT_TRUE(b.valid);
+  EXPECT_NEAR(b.break_sigma3, at, at_tolerance);
+  EXPECT_NEAR(b.slope_low, low, 0.05);
+  EXPECT_NEAR(b.slope_high, high, 0.05);
+}
+
 TEST(BilinearFit, FindsTheChangeOfSlope) {
   // Steep to 190 MPa, shallower beyond (Section 4.2).
   std::vector<StrengthPoint> pts;
   for (double s3 : {0.0, 20e6, 60e6, 100e6, 150e6, 200e6, 250e6, 300e6, 400e6}) {
-    const double s1 = s3 <= 190e6 ? 200e6 + 6.0 * s3 : 200e6 + 6.0 * 190e6 + 2.5 * (s3 - 190e6);
-    pts.push_back({s3, s1});
+    pts.push_back({s3, two_lines(s3, 190e6, 6.0, 2.5)});
   }
-  const BilinearEnvelope b = fit_bilinear(pts);
-  ASSERT_TRUE(b.valid);
-  EXPECT_NEAR(b.break_sigma3, 190e6, 2e6);
-  EXPECT_NEAR(b.slope_low, 6.0, 0.05);
-  EXPECT_NEAR(b.slope_high, 2.5, 0.05);
+  expect_two_lines(fit_bilinear(pts), 190e6, 2e6, 6.0, 2.5);
+}
+
+// Several specimens (packing seeds) share confinements: the fits need
+// peaks at two confinements at least, and the bilinear one four.
+TEST(EnvelopeFits, PeaksAtOneConfinementAreNoFitSaidAsSuch) {
+  const std::vector<StrengthPoint> ucs{{0.0, 160e6}, {0.0, 175e6}, {0.0, 150e6}};
+  const HoekBrown hb = fit_hoek_brown(ucs);
+  const MohrCoulomb mc = fit_mohr_coulomb(ucs);
+  EXPECT_EQ(hb.points, 3u);
+  EXPECT_EQ(hb.confinements, 1u);
+  EXPECT_EQ(envelope_problem(hb),
+            "no fit: the 3 peaks are all at one confinement, peaks at 2 confinements or more "
+            "needed");
+  EXPECT_EQ(envelope_problem(mc), envelope_problem(hb));
+  // Two specimens at two confinements are an envelope.
+  const HoekBrown two = fit_hoek_brown({{0.0, 160e6}, {0.0, 175e6}, {10e6, 260e6}});
+  EXPECT_EQ(two.confinements, 2u);
+  EXPECT_EQ(envelope_problem(two), "");
+}
+
+TEST(BilinearFit, NeedsFourConfinementsWhateverTheSpecimens) {
+  std::vector<StrengthPoint> three, four;
+  for (double s3 : {0.0, 100e6, 300e6})
+    for (double extra : {0.0, 5e6}) three.push_back({s3, 200e6 + 4.0 * s3 + extra});
+  EXPECT_FALSE(fit_bilinear(three).valid);  // six peaks, three confinements
+  for (double s3 : {0.0, 100e6, 200e6, 300e6})
+    for (double extra : {-3e6, 3e6}) four.push_back({s3, two_lines(s3, 100e6, 6.0, 2.0) + extra});
+  // The break lies between the second and the second-last confinement,
+  // where the two lines through the pairs' means meet.
+  expect_two_lines(fit_bilinear(four), 100e6, 1e6, 6.0, 2.0);
+}
+
+TEST(SpecimenScatter, TheSpreadIsTheSampleMeanAndStandardDeviation) {
+  const Spread s = spread_of({1.0, 2.0, 3.0, 4.0});
+  EXPECT_EQ(s.n, 4u);
+  EXPECT_DOUBLE_EQ(s.mean, 2.5);
+  EXPECT_DOUBLE_EQ(s.sd, std::sqrt(5.0 / 3.0));  // n - 1: 1.25 is the population's
+  const Spread one = spread_of({7.0});
+  EXPECT_EQ(one.mean, 7.0);
+  EXPECT_TRUE(std::isnan(one.sd));
+  EXPECT_TRUE(std::isnan(spread_of({}).mean));
+}
+
+TEST(SpecimenScatter, EachSpecimenIsFittedAloneAndOnlyEnvelopesEnterTheSpread) {
+  // Specimens 4 and 9 follow two exact Hoek-Brown envelopes; specimen 2's
+  // peaks fall with confinement (no envelope): it is fitted, said so, and
+  // left out of the parameters' spreads, not of the peaks'.
+  std::vector<SpecimenPeak> peaks;
+  for (const StrengthPoint& p : hoek_brown_points(200e6, 20.0, 1.0)) peaks.push_back({4, p});
+  for (const StrengthPoint& p : hoek_brown_points(160e6, 28.0, 1.0)) peaks.push_back({9, p});
+  peaks.push_back({2, {0.0, 180e6}});
+  peaks.push_back({2, {60e6, 170e6}});
+  const EnvelopeScatter sc = envelope_scatter(peaks);
+  ASSERT_EQ(sc.specimens.size(), 3u);
+  EXPECT_EQ(sc.specimens[0].seed, 4u);
+  EXPECT_EQ(sc.specimens[2].seed, 2u);
+  EXPECT_NEAR(sc.specimens[0].hoek_brown.sigma_c, 200e6, 1e-6 * 200e6);
+  EXPECT_NEAR(sc.specimens[1].hoek_brown.m, 28.0, 1e-6 * 28.0);
+  EXPECT_NE(envelope_problem(sc.specimens[2].hoek_brown), "");
+  EXPECT_EQ(sc.hb_sigma_c.n, 2u);
+  EXPECT_NEAR(sc.hb_sigma_c.mean, 180e6, 1e-5 * 180e6);
+  EXPECT_NEAR(sc.hb_sigma_c.sd, std::sqrt(2.0) * 20e6, 1e-5 * 20e6);
+  EXPECT_NEAR(sc.hb_m.mean, 24.0, 1e-5);
+  EXPECT_EQ(sc.mc_cohesion.n, 2u);
+  // The peaks at each confinement, in the order they first appear.
+  ASSERT_EQ(sc.peaks.size(), 6u);
+  EXPECT_EQ(sc.peaks[0].sigma3, 0.0);
+  EXPECT_EQ(sc.peaks[0].sigma1.n, 3u);
+  EXPECT_NEAR(sc.peaks[0].sigma1.mean, (200e6 + 160e6 + 180e6) / 3.0, 1.0);
+  EXPECT_EQ(sc.peaks[1].sigma1.n, 2u);  // 5 MPa: specimen 2 has none there
+  EXPECT_EQ(sc.peaks[5].sigma3, 60e6);
+  EXPECT_EQ(sc.peaks[5].sigma1.n, 3u);
 }
 
 }  // namespace

@@ -220,12 +220,30 @@ def run(config=None, out=None, set=None, test=None, threads=None, force=False, q
     return read_results(out)
 
 
+def _seeds(seeds):
+    """The packing seeds of envelope(): one whole number >= 0 or a sequence of them."""
+    if isinstance(seeds, numbers.Integral) and not isinstance(seeds, bool):
+        seeds = [seeds]
+    if not isinstance(seeds, (str, bytes, dict)):
+        try:
+            values = list(seeds)
+        except TypeError:
+            values = None
+        if values and all(isinstance(v, numbers.Integral) and not isinstance(v, bool) and v >= 0
+                          for v in values):
+            return [int(v) for v in values]
+    raise TypeError(f"seeds= takes packing seeds, whole numbers >= 0, e.g. [1, 2, 3]; got {seeds!r}")
+
+
 def envelope(config, confining, out=None, set=None, threads=None, force=False, quiet=True,
-             concurrent=None):
+             concurrent=None, seeds=None):
     """A failure envelope, as ``rockdem envelope CONFIG --confining ...``:
     triaxial tests at the confining stresses (in MPa, as the command line takes
-    them); returns the envelope's points (envelope.csv) and fits (fit.json)."""
+    them), on the specimen of each packing seed of ``seeds`` (``--seeds``;
+    None: the config's); returns the envelope's points (envelope.csv) and fits
+    (fit.json, with "specimens" for several seeds)."""
     confining = _stresses(confining)
+    seed_list = None if seeds is None else _seeds(seeds)
     common = _common(set, threads, force or out is None, quiet)
     if out is None:
         out = tempfile.mkdtemp(prefix="rockdem-envelope-")
@@ -233,6 +251,8 @@ def envelope(config, confining, out=None, set=None, threads=None, force=False, q
             out] + common
     if concurrent is not None:
         args += ["--concurrent", str(concurrent)]
+    if seed_list is not None:
+        args += ["--seeds", ",".join(str(v) for v in seed_list)]
     _call(args, out)
     result = {"dir": out, "points": _read_csv(os.path.join(out, "envelope.csv"))}
     fit = os.path.join(out, "fit.json")

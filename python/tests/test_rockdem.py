@@ -388,6 +388,12 @@ def test_overrides_and_stresses_of_the_wrong_kind_are_refused_before_anything_ru
         rockdem.envelope(config, "0,5", out=str(out))
     with pytest.raises(TypeError, match="confining= takes"):
         rockdem.envelope(config, [0, True], out=str(out))
+    with pytest.raises(TypeError, match="seeds= takes"):
+        rockdem.envelope(config, [0, 5], out=str(out), seeds="1,2")
+    with pytest.raises(TypeError, match="seeds= takes"):
+        rockdem.envelope(config, [0, 5], out=str(out), seeds=[1, -2])
+    with pytest.raises(TypeError, match="seeds= takes"):
+        rockdem.envelope(config, [0, 5], out=str(out), seeds=[])
     with pytest.raises(TypeError, match="extra= takes"):
         rockdem.calibrate(config, out=str(out), extra="--check-spheres 10000")
     # resume= continues a run on its own config: a config beside it is refused, and set=
@@ -401,6 +407,7 @@ def test_overrides_and_stresses_of_the_wrong_kind_are_refused_before_anything_ru
     # NumPy array of them as the confining stresses, written in full.
     assert rockdem._overrides(("a.b=1",)) == ["a.b=1"]
     assert rockdem._overrides(rockdem.settings(test={"type": "ucs"})) == ['test.type="ucs"']
+    assert rockdem._seeds(3) == [3] and rockdem._seeds(np.array([1, 2])) == [1, 2]
     assert rockdem._stresses(5) == [5.0]
     assert rockdem._stresses(np.array([0, 2.5])) == [0.0, 2.5]
     assert repr(rockdem._stresses([12.3456789])[0]) == "12.3456789"
@@ -462,3 +469,18 @@ print(peak() - before)
     assert out.returncode == 0, out.stderr
     grown = int(out.stdout.split()[-1])
     assert 0 < grown < 64e6, f"the address space grew by {grown / 1e6:.0f} MB: a second heap"
+
+
+def test_an_envelope_on_several_specimens_gives_each_ones_peaks_and_their_spread(config, tmp_path):
+    """seeds= is --seeds: every confinement on the specimen of each packing
+    seed, the seed in envelope.csv, and fit.json's spread between them."""
+    e = rockdem.envelope(config, [0, 5], out=str(tmp_path / "env"), seeds=(1, 2),
+                         set=["output.plots=false"])
+    assert list(e["points"]["seed"]) == [1, 1, 2, 2]
+    assert list(e["points"]["dir"]) == ["sigma3_0MPa", "sigma3_5MPa", "sigma3_0MPa_seed2",
+                                         "sigma3_5MPa_seed2"]
+    spread = e["fit"]["specimens"]
+    assert spread["count"] == 2 and [s["seed"] for s in spread["each"]] == [1, 2]
+    ucs = e["points"]["peak_axial_stress"][[0, 2]]
+    assert spread["peaks"][0]["sigma1"]["mean"] == pytest.approx(ucs.mean(), rel=1e-8)  # csv: 9 digits
+    assert spread["peaks"][0]["sigma1"]["sd"] == pytest.approx(ucs.std(ddof=1), rel=1e-5)

@@ -6,8 +6,12 @@ namespace rockdem {
 
 void fit_envelope(EnvelopeResult& r, double hoek_brown_sigma_c) {
   std::vector<StrengthPoint> pts;
+  std::vector<SpecimenPeak> peaks;
   for (const EnvelopePoint& p : r.points)
-    if (p.analysis.valid) pts.push_back({p.sigma3, p.sigma3 + p.analysis.peak_stress});
+    if (p.analysis.valid) {
+      pts.push_back({p.sigma3, p.sigma3 + p.analysis.peak_stress});
+      peaks.push_back({p.seed, pts.back()});
+    }
   if (pts.size() >= 2) {
     r.hoek_brown = fit_hoek_brown(pts, hoek_brown_sigma_c);
     r.mohr_coulomb = fit_mohr_coulomb(pts);
@@ -15,6 +19,7 @@ void fit_envelope(EnvelopeResult& r, double hoek_brown_sigma_c) {
     r.hoek_brown.points = r.mohr_coulomb.points = pts.size();
   }
   r.bilinear = fit_bilinear(pts);
+  r.scatter = envelope_scatter(peaks, hoek_brown_sigma_c);
 }
 
 LabJob envelope_point_job(const LabJob& base, double sigma3) {

@@ -38,10 +38,31 @@ std::string too_few_points(std::size_t points) {
   return fmt::format("no fit: {} point(s) with a peak, at least 2 needed", points);
 }
 
+// Peaks of several specimens at one sigma3: a strength, no envelope.
+std::string one_confinement(std::size_t points) {
+  return fmt::format(
+      "no fit: the {} peaks are all at one confinement, peaks at 2 confinements or more needed",
+      points);
+}
+
+// The distinct sigma3 of the peaks, rising (several specimens may share one).
+std::vector<double> confinements_of(const std::vector<StrengthPoint>& pts) {
+  std::vector<double> s3;
+  s3.reserve(pts.size());
+  for (const auto& p : pts) s3.push_back(p.sigma3);
+  std::sort(s3.begin(), s3.end());
+  s3.erase(std::unique(s3.begin(), s3.end()), s3.end());
+  return s3;
+}
+
 }  // namespace
 
 HoekBrown fit_hoek_brown(const std::vector<StrengthPoint>& pts, double known_sigma_c) {
   if (pts.size() < 2) throw Error("Hoek-Brown fit: needs at least 2 points");
+  HoekBrown hb;
+  hb.points = pts.size();
+  hb.confinements = confinements_of(pts).size();
+  if (hb.confinements < 2) return hb;  // envelope_problem says so
   const bool fix_s = known_sigma_c <= 0.0;
   // Start: (sigma1 - sigma3)^2 = (m sc) sigma3 + (s sc^2) is linear in sigma3.
   std::vector<double> x, y;
@@ -50,8 +71,6 @@ HoekBrown fit_hoek_brown(const std::vector<StrengthPoint>& pts, double known_sig
     y.push_back((p.sigma1 - p.sigma3) * (p.sigma1 - p.sigma3));
   }
   const LineFit f = fit_line(x, y);
-  HoekBrown hb;
-  hb.points = pts.size();
   if (fix_s) {
     // From the linearisation; when the data are nearly linear (a
     // Mohr-Coulomb-like envelope) its intercept can come out near or below
@@ -120,14 +139,16 @@ HoekBrown fit_hoek_brown(const std::vector<StrengthPoint>& pts, double known_sig
 
 MohrCoulomb fit_mohr_coulomb(const std::vector<StrengthPoint>& pts) {
   if (pts.size() < 2) throw Error("Mohr-Coulomb fit: needs at least 2 points");
+  MohrCoulomb mc;
+  mc.points = pts.size();
+  mc.confinements = confinements_of(pts).size();
+  if (mc.confinements < 2) return mc;  // envelope_problem says so
   std::vector<double> x, y;
   for (const auto& p : pts) {
     x.push_back(p.sigma3);
     y.push_back(p.sigma1);
   }
   const LineFit f = fit_line(x, y);
-  MohrCoulomb mc;
-  mc.points = pts.size();
   mc.intercept = f.intercept;
   mc.slope = f.slope;
   mc.rms = rms_of(pts, [&](double s3) { return mc.intercept + mc.slope * s3; });
@@ -145,6 +166,7 @@ MohrCoulomb fit_mohr_coulomb(const std::vector<StrengthPoint>& pts) {
 
 std::string envelope_problem(const HoekBrown& hb) {
   if (hb.points < 2) return too_few_points(hb.points);
+  if (hb.confinements == 1) return one_confinement(hb.points);
   if (hb.m >= 0.0 && hb.s >= 0.0 && hb.sigma_c > 0.0) return {};
   const char* what = hb.m < 0.0   ? "the peak deviator falls as sigma3 rises"
                      : hb.s < 0.0 ? "no strength without confinement"
@@ -157,6 +179,7 @@ std::string envelope_problem(const HoekBrown& hb) {
 
 std::string envelope_problem(const MohrCoulomb& mc) {
   if (mc.points < 2) return too_few_points(mc.points);
+  if (mc.confinements == 1) return one_confinement(mc.points);
   if (mc.slope >= 1.0) return {};
   return fmt::format(
       "no failure envelope: the peak sigma1 changes by {:.3g} per unit of sigma3, less than 1 "
@@ -167,15 +190,16 @@ std::string envelope_problem(const MohrCoulomb& mc) {
 
 BilinearEnvelope fit_bilinear(const std::vector<StrengthPoint>& pts_in) {
   BilinearEnvelope best;
-  if (pts_in.size() < 4) return best;
   std::vector<StrengthPoint> pts = pts_in;
   std::sort(pts.begin(), pts.end(),
             [](const StrengthPoint& a, const StrengthPoint& b) { return a.sigma3 < b.sigma3; });
+  const std::vector<double> s3s = confinements_of(pts);
+  if (s3s.size() < 4) return best;
   double best_ss = std::numeric_limits<double>::max();
-  // Candidate breaks on a fine grid between the 2nd and the 2nd-last point:
-  // sigma1 = a + b1 s3 for s3 <= B, a + b1 B + b2 (s3 - B) above, linear in
-  // (a, b1, b2) for a fixed B.
-  const double lo = pts[1].sigma3, hi = pts[pts.size() - 2].sigma3;
+  // Candidate breaks on a fine grid between the 2nd and the 2nd-last
+  // confinement: sigma1 = a + b1 s3 for s3 <= B, a + b1 B + b2 (s3 - B)
+  // above, linear in (a, b1, b2) for a fixed B.
+  const double lo = s3s[1], hi = s3s[s3s.size() - 2];
   for (int k = 0; k <= 400; ++k) {
     const double B = lo + (hi - lo) * k / 400.0;
     Eigen::MatrixXd X(pts.size(), 3);

@@ -19,6 +19,9 @@ struct HoekBrown {
   double sigma_c = 0.0, m = 0.0, s = 1.0;
   double rms = 0.0;        // root mean square residual in sigma1 [Pa]
   std::size_t points = 0;  // the peaks it was fitted to (0: not fitted)
+  // Their distinct sigma3 (set by the fit): peaks of several specimens at
+  // one confinement alone fix no envelope, and are not fitted.
+  std::size_t confinements = 0;
   double sigma1(double sigma3) const;
 };
 
@@ -37,19 +40,22 @@ struct MohrCoulomb {
   double friction_angle = 0.0;  // [rad]
   double cohesion = 0.0;        // [Pa]
   double rms = 0.0;
-  std::size_t points = 0;  // the peaks it was fitted to (0: not fitted)
+  std::size_t points = 0;        // the peaks it was fitted to (0: not fitted)
+  std::size_t confinements = 0;  // their distinct sigma3, as HoekBrown's
 };
 MohrCoulomb fit_mohr_coulomb(const std::vector<StrengthPoint>& points);
 
 // Empty when the fit is a failure envelope; otherwise what is wrong with it,
-// for the user: fewer than 2 peaks (no fit), or points whose peaks fall as
+// for the user: fewer than 2 peaks, or peaks at one confinement only (no
+// fit), or points whose peaks fall as
 // the confinement rises (too few or too coarse specimens), which give a
 // Hoek-Brown m < 0 and a Mohr-Coulomb slope below 1, which no rock has.
 std::string envelope_problem(const HoekBrown& fit);
 std::string envelope_problem(const MohrCoulomb& fit);
 
 // Two Mohr-Coulomb lines meeting at sigma3 = break_sigma3 (continuous),
-// the break chosen by least squares among the data's sigma3 range.
+// the break chosen by least squares among the data's sigma3 range; not
+// valid with peaks at fewer than 4 confinements.
 struct BilinearEnvelope {
   double break_sigma3 = 0.0;
   double slope_low = 0.0, slope_high = 0.0;

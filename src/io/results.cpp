@@ -43,6 +43,7 @@ bool written_by_rockdem(const fs::path& p) {
   for (const char* n : kNames)
     if (name == n) return true;
   if (name == "envelope.csv" || name.rfind("sigma3_", 0) == 0) return true;  // an envelope's
+  if (name.rfind("packing_seed", 0) == 0) return true;  // an envelope's on several specimens
   const std::string ext = p.extension().string();
   return ext == ".png" || ext == ".tmp";
 }
@@ -446,6 +447,50 @@ void write_summary_json(const std::string& path, const std::string& test, const 
   write_file_atomically(path, w.str() + "\n");
 }
 
+namespace {
+// "specimens" of fit.json: the spread of the fits and peaks between them.
+void write_scatter(JsonWriter& w, const EnvelopeScatter& sc) {
+  const auto spread = [&](const char* key, const Spread& s, double unit = 1.0) {
+    w.key(key).begin_object();
+    w.field("mean", s.mean / unit).field("sd", s.sd / unit).field("n", s.n).end_object();
+  };
+  w.key("specimens").begin_object();
+  w.field("count", sc.specimens.size());
+  w.key("hoek_brown").begin_object();
+  spread("sigma_c", sc.hb_sigma_c);
+  spread("m", sc.hb_m);
+  spread("s", sc.hb_s);
+  w.end_object();
+  w.key("mohr_coulomb").begin_object();
+  spread("cohesion", sc.mc_cohesion);
+  spread("friction_angle_deg", sc.mc_friction_angle, deg_to_rad(1.0));
+  w.end_object();
+  w.key("peaks").begin_array();
+  for (const ConfinementSpread& c : sc.peaks) {
+    w.begin_object().field("sigma3", c.sigma3);
+    spread("sigma1", c.sigma1);
+    w.end_object();
+  }
+  w.end_array();
+  w.key("each").begin_array();
+  for (const SpecimenEnvelope& e : sc.specimens) {
+    w.begin_object().field("seed", e.seed);
+    w.key("hoek_brown").begin_object();
+    w.field("sigma_c", e.hoek_brown.sigma_c).field("m", e.hoek_brown.m).field("s", e.hoek_brown.s);
+    const std::string hb_problem = envelope_problem(e.hoek_brown);
+    w.field("valid", hb_problem.empty()).field("problem", hb_problem).end_object();
+    w.key("mohr_coulomb").begin_object();
+    w.field("cohesion", e.mohr_coulomb.cohesion)
+        .field("friction_angle_deg", rad_to_deg(e.mohr_coulomb.friction_angle));
+    const std::string mc_problem = envelope_problem(e.mohr_coulomb);
+    w.field("valid", mc_problem.empty()).field("problem", mc_problem).end_object();
+    w.end_object();
+  }
+  w.end_array();
+  w.end_object();
+}
+}  // namespace
+
 void write_envelope_fit_json(const std::string& path, const EnvelopeFits& f) {
   JsonWriter w;
   w.begin_object();
@@ -470,6 +515,7 @@ void write_envelope_fit_json(const std::string& path, const EnvelopeFits& f) {
     w.field("sigma_c", f.reference.sigma_c).field("m", f.reference.m).field("s", f.reference.s);
     w.field("name", f.reference_name).end_object();
   }
+  if (f.scatter.specimens.size() >= 2) write_scatter(w, f.scatter);
   w.end_object();
   write_file_atomically(path, w.str() + "\n");
 }

@@ -12,6 +12,7 @@
 
 #include "analysis/curve_analysis.hpp"
 #include "analysis/envelope_fits.hpp"
+#include "analysis/specimen_scatter.hpp"
 #include "io/json.hpp"
 #include "lab/lab_job.hpp"
 #include "lab/lab_run.hpp"
@@ -125,6 +126,9 @@ struct EnvelopeFits {
   BilinearEnvelope bilinear;
   HoekBrown reference;
   std::string reference_name;
+  // Of an envelope on several specimens (written when it has 2 or more):
+  // each one's fits and the peaks' spread at each confinement.
+  EnvelopeScatter scatter;
 };
 void write_envelope_fit_json(const std::string& path, const EnvelopeFits& fits);
 
