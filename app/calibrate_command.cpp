@@ -299,6 +299,14 @@ class Simulations {
         ++reused_;
         continue;
       }
+      if (!other_build_.empty() && !said_other_build_) {  // once: every such one runs again
+        said_other_build_ = true;
+        fmt::print(stderr,
+                   "rockdem: {} holds simulations of this search made by another build of rockdem "
+                   "({}, this is rockdem {}): they are run again, as a change of the code "
+                   "changes what a config gives\n",
+                   out_, other_build_, build_identity());
+      }
       // An interrupted run leaves nothing that looks finished.
       fs::remove(fs::path(jobs[k].dir) / "overrides.txt");
       fs::remove(fs::path(jobs[k].dir) / "result.txt");
@@ -343,7 +351,7 @@ class Simulations {
   // overrides and the same resolved config (the base may have been edited)
   // is read back, not rerun; targets.txt keeps the targets it was made for
   // (they set the range E and nu are read over).
-  bool reuse(const RunJob& job, RunOutcome& o) const {
+  bool reuse(const RunJob& job, RunOutcome& o) {
     if (stale_) return false;
     const std::string key = overrides_key(job.set);
     Config c = Config::load(job.args.config, job.set);
@@ -353,9 +361,16 @@ class Simulations {
     const std::string config = c.resolved_toml();
     for (const auto& entry : fs::directory_iterator(out_)) {
       const fs::path& d = entry.path();
-      if (!entry.is_directory() || read_text_if_any((d / "overrides.txt").string()) != key ||
-          !ran_config_in(d.string(), config))
+      if (!entry.is_directory() || read_text_if_any((d / "overrides.txt").string()) != key)
         continue;
+      if (!ran_config_in(d.string(), config)) {
+        const std::string ran = read_text_if_any((d / "config.toml").string());
+        if (ran_same_config(ran, config)) {  // said by run_all
+          const std::string by = made_by(ran);
+          other_build_ = by.empty() ? "one that did not record its sources" : "rockdem " + by;
+        }
+        continue;
+      }
       // (A result of an older build, without the initial nu, is run again;
       // without the gauge's E and nu, again when the gauge is read; without
       // the E before the first crack, again when that is read.)
@@ -398,6 +413,8 @@ class Simulations {
   std::vector<std::uint64_t> compression_seeds_;
   int count_ = 0, runs_ = 0, reused_ = 0;
   bool stale_ = false;
+  std::string other_build_;  // of a simulation found that another build made, if any
+  bool said_other_build_ = false;
 };
 
 std::string describe(const MicroParams& p) {

@@ -819,6 +819,48 @@ TEST(Cli, ACalibrationOnAPackingFileOfFewSpheresWarnsOfTheResolution) {
             std::string::npos);
 }
 
+// A calibration run again reuses its finished simulations, but not those
+// another build made: it runs them again, and now says so (it did so
+// silently, and a rerun took as long as the first for no reason given).
+TEST(Cli, ACalibrationSaysItRunsAgainTheSimulationsOfAnotherBuild) {
+  const std::string base = write_config(
+      "cal_build_base.toml",
+      "[specimen]\ncount = 300\nwidth = 0.0155\nheight = 0.031\n[output]\nplots = false\n");
+  const std::string targets =
+      write_config("cal_build_targets.toml",
+                   "[calibrate]\nbase = \"" + fs::path(base).filename().string() +
+                       "\"\nyoung_modulus = 40e9\npoisson_ratio = 0.2\ntensile_strength = 4.5e6\n"
+                       "compressive_strength = 45e6\nmax_simulations = 2\n");
+  const std::string out = temp_dir("cal_build_out");
+  const std::string args = "calibrate " + targets + " --out " + out;
+  std::string err, printed;
+  ASSERT_EQ(run_cli(args, &err, &printed), 4 << 8) << err;  // 2 simulations: not converged
+  EXPECT_NE(printed.find("(2 run, 0 reused)"), std::string::npos) << printed;
+  ASSERT_EQ(run_cli(args, &err, &printed), 4 << 8) << err;
+  EXPECT_NE(printed.find("(0 run, 2 reused)"), std::string::npos) << printed;
+  EXPECT_EQ(err.find("another build"), std::string::npos) << err;
+  // One simulation's config as another build writes it.
+  std::size_t changed = 0;
+  for (const auto& entry : fs::directory_iterator(out)) {
+    const fs::path config = entry.path() / "config.toml";
+    std::string text = read_text_if_any(config.string());
+    const std::size_t line = text.find(made_by_line());
+    if (changed > 0 || !fs::exists(entry.path() / "result.txt") || line == std::string::npos)
+      continue;
+    std::ofstream(config) << text.replace(line, made_by_line().size(),
+                                          "# made by rockdem 0.0.9, sources 000000000000\n");
+    ++changed;
+  }
+  ASSERT_EQ(changed, 1u);
+  ASSERT_EQ(run_cli(args, &err, &printed), 4 << 8) << err;
+  EXPECT_NE(printed.find("(1 run, 1 reused)"), std::string::npos) << printed;
+  EXPECT_NE(err.find(" holds simulations of this search made by another build of rockdem "
+                     "(rockdem 0.0.9, sources 000000000000, this is rockdem " +
+                     build_identity() + "): they are run again"),
+            std::string::npos)
+      << err;
+}
+
 TEST(Cli, SetChangesACalibrationTargetAndNamesABadOne) {
   // --set calibrate.poisson_ratio=0.7 went to the base config, where it was
   // silently ignored: the search ran for the file's targets.
