@@ -12,12 +12,8 @@ void fit_envelope(EnvelopeResult& r, double hoek_brown_sigma_c) {
       pts.push_back({p.sigma3, p.sigma3 + p.analysis.peak_stress});
       peaks.push_back({p.seed, pts.back()});
     }
-  if (pts.size() >= 2) {
-    r.hoek_brown = fit_hoek_brown(pts, hoek_brown_sigma_c);
-    r.mohr_coulomb = fit_mohr_coulomb(pts);
-  } else {  // no fit, said with the count (envelope_problem)
-    r.hoek_brown.points = r.mohr_coulomb.points = pts.size();
-  }
+  r.hoek_brown = fit_hoek_brown(pts, hoek_brown_sigma_c);  // too few: no fit, said so
+  r.mohr_coulomb = fit_mohr_coulomb(pts);
   r.bilinear = fit_bilinear(pts);
   r.scatter = envelope_scatter(peaks, hoek_brown_sigma_c);
 }

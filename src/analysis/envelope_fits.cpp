@@ -14,7 +14,6 @@
 #include <fmt/format.h>
 
 #include "analysis/curve_analysis.hpp"
-#include "core/error.hpp"
 
 namespace rockdem {
 
@@ -58,11 +57,10 @@ std::vector<double> confinements_of(const std::vector<StrengthPoint>& pts) {
 }  // namespace
 
 HoekBrown fit_hoek_brown(const std::vector<StrengthPoint>& pts, double known_sigma_c) {
-  if (pts.size() < 2) throw Error("Hoek-Brown fit: needs at least 2 points");
   HoekBrown hb;
   hb.points = pts.size();
   hb.confinements = confinements_of(pts).size();
-  if (hb.confinements < 2) return hb;  // envelope_problem says so
+  if (hb.confinements < 2) return hb;  // no fit, envelope_problem says why
   const bool fix_s = known_sigma_c <= 0.0;
   // Start: (sigma1 - sigma3)^2 = (m sc) sigma3 + (s sc^2) is linear in sigma3.
   std::vector<double> x, y;
@@ -138,11 +136,10 @@ HoekBrown fit_hoek_brown(const std::vector<StrengthPoint>& pts, double known_sig
 }
 
 MohrCoulomb fit_mohr_coulomb(const std::vector<StrengthPoint>& pts) {
-  if (pts.size() < 2) throw Error("Mohr-Coulomb fit: needs at least 2 points");
   MohrCoulomb mc;
   mc.points = pts.size();
   mc.confinements = confinements_of(pts).size();
-  if (mc.confinements < 2) return mc;  // envelope_problem says so
+  if (mc.confinements < 2) return mc;  // no fit, envelope_problem says why
   std::vector<double> x, y;
   for (const auto& p : pts) {
     x.push_back(p.sigma3);

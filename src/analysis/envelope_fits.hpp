@@ -29,7 +29,8 @@ struct HoekBrown {
 // (sigma1 - sigma3)^2 = m sigma_c sigma3 + s sigma_c^2). The data fix only
 // the two products m sigma_c and s sigma_c^2, so one of sigma_c, s must be
 // given: with known_sigma_c = 0, s = 1 and (sigma_c, m) are fitted (intact
-// rock); with known_sigma_c > 0, (m, s) are fitted for that sigma_c.
+// rock); with known_sigma_c > 0, (m, s) are fitted for that sigma_c. Peaks
+// at fewer than 2 confinements are not fitted (envelope_problem says so).
 HoekBrown fit_hoek_brown(const std::vector<StrengthPoint>& points, double known_sigma_c = 0.0);
 
 // sigma1 = intercept + slope sigma3, with slope = (1 + sin phi)/(1 - sin phi)

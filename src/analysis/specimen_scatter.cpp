@@ -34,20 +34,13 @@ EnvelopeScatter envelope_scatter(const std::vector<SpecimenPeak>& peaks,
     std::vector<StrengthPoint> own;
     for (const SpecimenPeak& p : peaks)
       if (p.seed == seed) own.push_back(p.point);
-    SpecimenEnvelope e;
-    e.seed = seed;
-    if (own.size() >= 2) {
-      e.hoek_brown = fit_hoek_brown(own, hoek_brown_sigma_c);
-      e.mohr_coulomb = fit_mohr_coulomb(own);
-    } else {
-      e.hoek_brown.points = e.mohr_coulomb.points = own.size();
-    }
-    if (e.hoek_brown.points >= 2 && envelope_problem(e.hoek_brown).empty()) {
+    const SpecimenEnvelope e{seed, fit_hoek_brown(own, hoek_brown_sigma_c), fit_mohr_coulomb(own)};
+    if (envelope_problem(e.hoek_brown).empty()) {
       sc.push_back(e.hoek_brown.sigma_c);
       m.push_back(e.hoek_brown.m);
       s.push_back(e.hoek_brown.s);
     }
-    if (e.mohr_coulomb.points >= 2 && envelope_problem(e.mohr_coulomb).empty()) {
+    if (envelope_problem(e.mohr_coulomb).empty()) {
       c.push_back(e.mohr_coulomb.cohesion);
       phi.push_back(e.mohr_coulomb.friction_angle);
     }

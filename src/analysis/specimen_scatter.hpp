@@ -29,8 +29,8 @@ struct SpecimenPeak {
   StrengthPoint point;
 };
 
-// The envelope of one specimen's peaks alone (a fit with fewer than 2 peaks
-// has points < 2 and is left out of the spreads).
+// The envelope of one specimen's peaks alone (one that is none, too few
+// peaks among them, is left out of the spreads).
 struct SpecimenEnvelope {
   std::uint64_t seed = 0;
   HoekBrown hoek_brown;
