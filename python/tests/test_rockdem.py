@@ -484,3 +484,9 @@ def test_an_envelope_on_several_specimens_gives_each_ones_peaks_and_their_spread
     ucs = e["points"]["peak_axial_stress"][[0, 2]]
     assert spread["peaks"][0]["sigma1"]["mean"] == pytest.approx(ucs.mean(), rel=1e-8)  # csv: 9 digits
     assert spread["peaks"][0]["sigma1"]["sd"] == pytest.approx(ucs.std(ddof=1), rel=1e-5)
+    # report.html says it, and the figure draws every peak and their mean +- s.d.
+    report = (tmp_path / "env" / "report.html").read_text()
+    assert "Hoek-Brown of each of the 2 specimens alone" in report, report
+    assert "packing seed" in report
+    assert rockdem.cli(["plot", str(tmp_path / "env")]) == 0
+    assert (tmp_path / "env" / "envelope.png").stat().st_size > 5000
