@@ -52,8 +52,11 @@ struct EnvelopeArgs {
 // A point's directory: of the config's own seed as an envelope of one
 // specimen names it (so that more seeds add to such an envelope), of
 // another seed with the seed beside it.
+std::string confinement_dir(double sigma3) {
+  return fmt::format("sigma3_{:g}MPa", sigma3 / kMPa);
+}
 std::string point_dir(double sigma3, std::uint64_t seed, std::uint64_t config_seed) {
-  const std::string dir = fmt::format("sigma3_{:g}MPa", sigma3 / kMPa);
+  const std::string dir = confinement_dir(sigma3);
   return seed == config_seed ? dir : fmt::format("{}_seed{}", dir, seed);
 }
 std::string packing_name(std::uint64_t seed, std::uint64_t config_seed) {
@@ -346,8 +349,7 @@ int envelope(const EnvelopeArgs& a) {
   const std::uint64_t config_seed = job.specimen.packing.seed;
   for (std::size_t i = 0; i < confining.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
-      if (point_dir(confining[i], config_seed, config_seed) ==
-          point_dir(confining[j], config_seed, config_seed))
+      if (confinement_dir(confining[i]) == confinement_dir(confining[j]))
         throw Error(fmt::format("--confining '{}': {:g} MPa is given twice", a.confining,
                                 confining[i] / kMPa));
   // The specimens: the config's, or one per packing seed asked for.
@@ -439,9 +441,12 @@ int envelope(const EnvelopeArgs& a) {
   const auto dir_of = [&](const EnvelopePoint& p) {
     return (fs::path(out) / point_dir(p.sigma3, p.seed, config_seed)).string();
   };
+  // ", seed S" after a point's confinement when there are several specimens.
+  const auto seed_note = [&](const EnvelopePoint& p) {
+    return several ? fmt::format(", seed {}", p.seed) : std::string();
+  };
   const auto label = [&](const EnvelopePoint& p) {
-    return several ? fmt::format("sigma3 {:g} MPa, seed {}", p.sigma3 / kMPa, p.seed)
-                   : fmt::format("sigma3 {:g} MPa", p.sigma3 / kMPa);
+    return fmt::format("sigma3 {:g} MPa{}", p.sigma3 / kMPa, seed_note(p));
   };
   for (std::size_t k = 0; k < total; ++k) {
     const std::size_t si = k / confining.size();
@@ -508,8 +513,8 @@ int envelope(const EnvelopeArgs& a) {
     fmt::print(
         "  sigma3 {:7.2f} MPa{}: peak sigma1 {:8.2f} MPa at {:.3f} %{}, {}, {} steps in {}  "
         "[{}/{}]\n",
-        p.sigma3 / kMPa, several ? fmt::format(", seed {}", p.seed) : std::string(),
-        (p.sigma3 + c.peak_stress) / kMPa, 100 * c.peak_strain, not_a_peak_note(c.peak_passed),
+        p.sigma3 / kMPa, seed_note(p), (p.sigma3 + c.peak_stress) / kMPa, 100 * c.peak_strain,
+        not_a_peak_note(c.peak_passed),
         c.valid ? fmt::format("E {:.1f} GPa, nu {:.3f}{}", c.young_modulus / 1e9, c.poisson_ratio,
                               not_elastic_note(c.poisson_is_elastic))
                 : std::string("E and nu not measured"),

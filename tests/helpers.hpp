@@ -3,13 +3,24 @@
 
 #include <cmath>
 #include <map>
+#include <sstream>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "core/units.hpp"
 #include "geometry/packing.hpp"
 #include "physics/material.hpp"
 
 namespace rockdem::test {
+
+// The cells of one line of a CSV file that rockdem writes (no quoting).
+inline std::vector<std::string> csv_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+  return cells;
+}
 
 // A dense packing of `count` spheres in a 1:1:2 prism with Rmin about 1 mm,
 // cached by (count, seed) so several tests can share it.

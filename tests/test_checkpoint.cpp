@@ -633,9 +633,7 @@ TEST(Cli, AStudyKilledPartWayContinuesItsRunFromItsCheckpoint) {
     std::string line;
     std::size_t column = SIZE_MAX;
     while (std::getline(in, line)) {
-      std::vector<std::string> cells;
-      std::stringstream row(line);
-      for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+      std::vector<std::string> cells = test::csv_cells(line);
       if (column == SIZE_MAX)
         column = static_cast<std::size_t>(std::find(cells.begin(), cells.end(), "wall_seconds") -
                                           cells.begin());

@@ -25,6 +25,7 @@
 #include "app/commands.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "helpers.hpp"
 #include "io/build_identity.hpp"
 #include "io/config.hpp"
 #include "io/job_config.hpp"
@@ -1580,12 +1581,7 @@ TEST(Cli, AnEnvelopeOnSeveralSpecimensAddsToTheOneOfTheConfigsSeed) {
   const auto rows = [&] {
     std::ifstream csv(fs::path(out) / "envelope.csv");
     std::vector<std::vector<std::string>> table;
-    for (std::string line; std::getline(csv, line);) {
-      std::vector<std::string> cells;
-      std::stringstream in(line);
-      for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
-      table.push_back(cells);
-    }
+    for (std::string line; std::getline(csv, line);) table.push_back(test::csv_cells(line));
     return table;
   };
   const auto one = rows();

@@ -18,6 +18,7 @@
 #include "app/job_farm.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "helpers.hpp"
 #include "io/checkpoint_file.hpp"
 #include "io/packing_cache.hpp"
 
@@ -271,9 +272,7 @@ std::map<std::string, std::string> contents(const std::string& dir) {
         continue;
       }
       if (e.path().extension() == ".csv") {
-        std::vector<std::string> cells;
-        std::stringstream cs(line);
-        for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
+        std::vector<std::string> cells = test::csv_cells(line);
         if (row == 0) {
           auto it = std::find(cells.begin(), cells.end(), "wall_seconds");
           if (it != cells.end()) wall_column = static_cast<int>(it - cells.begin());

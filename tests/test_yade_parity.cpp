@@ -23,6 +23,7 @@
 
 #include "core/units.hpp"
 #include "engine/simulation.hpp"
+#include "helpers.hpp"
 
 namespace rockdem {
 namespace {
@@ -210,9 +211,7 @@ Table read_table(const std::string& path) {
   Table t;
   for (std::string line; std::getline(in, line);) {
     if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    std::vector<std::string> cells = test::csv_cells(line);
     if (t.names.empty()) {
       t.names = cells;
       continue;
