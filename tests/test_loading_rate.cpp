@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "analysis/curve_analysis.hpp"
 #include "analysis/quasi_static_check.hpp"
@@ -289,6 +290,33 @@ TEST(LoadingRate, TheRateAtThePeakIsTheBaseRateTimesThePeakRecordsFactor) {
   r.quasi_static_rate = 0.0;  // not known: not judged
   EXPECT_TRUE(std::isnan(rate_at_peak_over_quasi_static(r, a)));
   EXPECT_EQ(loading_rate_warning(r, a, "ucs"), "");
+}
+
+// The warning says what to change: a base rate given in the config, or,
+// on the default base, the adaptive factor (in tension the default itself
+// can pass 2 x at a brittle peak: docs/loading_rate.md).
+TEST(LoadingRate, TheRateWarningNamesWhatWasFast) {
+  LabResult r;
+  r.strain_rate = 2.0;  // a rate given: twice the default
+  r.quasi_static_rate = 1.0;
+  r.series.resize(1);
+  r.series[0].rate_factor = 1.5;
+  CurveAnalysis a;
+  a.peak_index = 0;
+  const auto says = [&](const std::string& test, const std::string& what) {
+    const std::string w = loading_rate_warning(r, a, test);
+    return w.find(what) != std::string::npos;
+  };
+  EXPECT_TRUE(says("tension", "leave test.strain_rate and strain_per_transit out"));
+  EXPECT_FALSE(says("tension", "transit_strain_fraction"));
+  r.strain_rate = 1.0;  // the default base, the adaptive factor at 2.5
+  r.series[0].rate_factor = 2.5;
+  EXPECT_TRUE(says("tension", "set test.transit_strain_fraction = 0.01"));
+  EXPECT_FALSE(says("tension", "test.strain_rate"));
+  EXPECT_EQ(loading_rate_warning(r, a, "ucs"), "");
+  r.series[0].rate_factor = 5.0;  // only with fastest_rate_factor raised above 4
+  EXPECT_TRUE(says("ucs", "leave test.fastest_rate_factor at its default, 4"));
+  EXPECT_FALSE(says("ucs", "transit_strain_fraction"));
 }
 
 TEST(LoadingRate, UcsRisingCurveHoldsAtHalfTheRate) {

@@ -25,14 +25,27 @@ std::string loading_rate_warning(const LabResult& r, const CurveAnalysis& a,
   // (A hair above the limit is the limit: the adaptive rate reaches 4 by
   // products of doubles.)
   if (!(over > limit * (1.0 + 1e-9))) return {};
+  const bool tension = test == "tension";
+  // What to change depends on what was fast: a base rate given in the
+  // config, or the adaptive factor on the default base. The latter happens
+  // in tension at the defaults: few bonds break before a brittle tension
+  // peak, so the factor is still up to 4 there (docs/loading_rate.md).
+  std::string advice;
+  if (r.strain_rate > r.quasi_static_rate * (1.0 + 1e-9))
+    advice = "leave test.strain_rate and strain_per_transit out";
+  else if (tension)
+    advice =
+        "the adaptive rate was still fast at this peak (few bonds broke before it): set "
+        "test.transit_strain_fraction = 0.01, which holds such tension peaks within 1 % of half "
+        "the base rate";
+  else
+    advice = "leave test.fastest_rate_factor at its default, 4";
   return fmt::format(
       "the loading rate at the peak, {:.3g} /s, is {:.3g} x the test's quasi-static rate on "
       "this specimen ({:.3g} /s; a {} test's peak was checked quasi-static up to {:g} x): the "
-      "peak is a dynamic strength, higher than the quasi-static one (docs/loading_rate.md); "
-      "leave test.strain_rate and strain_per_transit out, and the rate factors at their "
-      "defaults",
-      over * r.quasi_static_rate, over, r.quasi_static_rate,
-      test == "tension" ? "tension" : "compression", limit);
+      "peak is a dynamic strength, higher than the quasi-static one (docs/loading_rate.md); {}",
+      over * r.quasi_static_rate, over, r.quasi_static_rate, tension ? "tension" : "compression",
+      limit, advice);
 }
 
 }  // namespace rockdem
