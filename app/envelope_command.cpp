@@ -435,8 +435,8 @@ int envelope(const EnvelopeArgs& a) {
   const std::size_t total = confining.size() * seeds.size();
   r.points.resize(total);
   std::vector<PointConfig> configs(total);
-  std::vector<std::size_t> to_run;  // the points not finished yet
-  std::vector<std::string> inputs;
+  std::vector<std::size_t> to_run;                    // the points not finished yet
+  std::vector<std::vector<std::string>> sets(total);  // each point's overrides
   const std::string config_path = fs::absolute(a.config).string();
   const auto dir_of = [&](const EnvelopePoint& p) {
     return (fs::path(out) / point_dir(p.sigma3, p.seed, config_seed)).string();
@@ -453,14 +453,21 @@ int envelope(const EnvelopeArgs& a) {
     EnvelopePoint& p = r.points[k];
     p.sigma3 = confining[k % confining.size()];
     p.seed = seeds[si];
-    const std::vector<std::string> set = seed_set(a.set, p.seed, config_seed);
-    configs[k] = point_config(a.config, set, p.sigma3);
+    sets[k] = seed_set(a.set, p.seed, config_seed);
+    configs[k] = point_config(a.config, sets[k], p.sigma3);
     const std::string dir = dir_of(p);
     if (resuming && ran_config_in(dir, configs[k].toml) && load_point(dir, p)) continue;
     to_run.push_back(k);
-    inputs.push_back(encode_point_input(
-        {config_path, set, p.sigma3, packings[si], fs::absolute(dir).string(), configs[k].toml}));
   }
+  // A point's input holds its specimen's spheres: made as it starts (the
+  // packings are shared by the confinements of a seed), not one copy a point.
+  const FarmInputs inputs{
+      to_run.size(), [&](std::size_t i) {
+        const std::size_t k = to_run[i];
+        const EnvelopePoint& p = r.points[k];
+        return encode_point_input({config_path, sets[k], p.sigma3, packings[k / confining.size()],
+                                   fs::absolute(dir_of(p)).string(), configs[k].toml});
+      }};
   if (resuming)
     fmt::print("{}: the same envelope as before; {} of {} points finished{}\n", out,
                total - to_run.size(), total,

@@ -28,12 +28,12 @@ namespace {
 // the cores.
 class LocalFarm final : public FarmBackend {
  public:
-  void run(const std::string& kind, const std::vector<std::string>& inputs, const FarmPlan& plan,
+  void run(const std::string& kind, const FarmInputs& inputs, const FarmPlan& plan,
            const FarmDone& done) override {
-    if (inputs.empty()) return;
+    if (inputs.count == 0) return;
     const int cores = std::max(1, thread_count());
     int concurrent = std::clamp(plan.concurrent > 0 ? std::min(plan.concurrent, cores) : cores, 1,
-                                static_cast<int>(inputs.size()));
+                                static_cast<int>(inputs.count));
     if (plan.spheres_per_job > 0) {  // each job holds its own specimen
       const RunsInMemory fit = runs_that_fit_in_memory(plan.spheres_per_job, concurrent);
       // Said once: a calibration's every simulation would say it again.
@@ -43,8 +43,8 @@ class LocalFarm final : public FarmBackend {
     const int threads =
         plan.threads_per_job > 0 ? plan.threads_per_job : std::max(1, cores / concurrent);
     std::mutex m;
-    run_concurrently(inputs.size(), concurrent, [&](std::size_t k) {
-      const FarmResult r = run_farm_job(kind, inputs[k], threads);
+    run_concurrently(inputs.count, concurrent, [&](std::size_t k) {
+      const FarmResult r = run_farm_job(kind, inputs.make(k), threads);
       std::lock_guard<std::mutex> lock(m);
       done(k, r);
     });
@@ -249,9 +249,7 @@ std::size_t spheres_of(const RunJob& job) {
 std::vector<RunOutcome> run_on_farm(
     const std::vector<RunJob>& jobs, const FarmPlan& plan,
     const std::function<void(std::size_t, const RunOutcome&, const std::string&)>& done) {
-  std::vector<std::string> inputs;
-  inputs.reserve(jobs.size());
-  for (const RunJob& j : jobs) inputs.push_back(encode_run_job(j));
+  const FarmInputs inputs{jobs.size(), [&](std::size_t k) { return encode_run_job(jobs[k]); }};
   FarmPlan sized = plan;
   if (sized.spheres_per_job == 0 && jobs.size() > 1)
     for (const RunJob& j : jobs)

@@ -42,15 +42,26 @@ struct FarmPlan {
 
 using FarmDone = std::function<void(std::size_t job, const FarmResult&)>;
 
+// The jobs' input bytes, made when a job is handed out, not all at once: an
+// envelope's point carries its specimen's spheres (32 MB at 10^6), so the
+// inputs of all its points made up front would hold one copy a point; made
+// on demand, only the jobs running hold theirs. make(k) may be called from
+// several threads at once.
+struct FarmInputs {
+  std::size_t count = 0;
+  std::function<std::string(std::size_t)> make;
+};
+
 // Where the jobs run: this process's threads (the default) or the ranks of
 // an MPI job.
 class FarmBackend {
  public:
   virtual ~FarmBackend() = default;
-  // Runs every job (a failure does not stop the others); done() is called
-  // once per job, one call at a time, in the order the jobs finish.
-  virtual void run(const std::string& kind, const std::vector<std::string>& inputs,
-                   const FarmPlan& plan, const FarmDone& done) = 0;
+  // Runs every job (a failure does not stop the others), each on the input
+  // inputs.make(k) gives as it starts; done() is called once per job, one
+  // call at a time, in the order the jobs finish.
+  virtual void run(const std::string& kind, const FarmInputs& inputs, const FarmPlan& plan,
+                   const FarmDone& done) = 0;
 };
 
 // Where the ranks of an MPI job run (gathered by mpi/, used by rank 0): per

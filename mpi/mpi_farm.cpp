@@ -60,9 +60,9 @@ std::string job_message(std::uint64_t k, const std::string& kind, const std::str
 
 }  // namespace
 
-void MpiFarm::run(const std::string& kind, const std::vector<std::string>& inputs,
-                  const app::FarmPlan& plan, const app::FarmDone& done) {
-  const std::size_t n = inputs.size();
+void MpiFarm::run(const std::string& kind, const app::FarmInputs& inputs, const app::FarmPlan& plan,
+                  const app::FarmDone& done) {
+  const std::size_t n = inputs.count;
   if (n == 0) return;
   // Each rank's jobs run on its own threads (OMP_NUM_THREADS, or its share
   // of its node's cores), unless the command asked for a count (--threads
@@ -93,7 +93,7 @@ void MpiFarm::run(const std::string& kind, const std::vector<std::string>& input
   std::atomic<bool> local_done{false};
   std::thread local([&] {
     for (std::size_t k; (k = next++) < n;) {
-      app::FarmResult r = app::run_farm_job(kind, inputs[k], threads[0]);
+      app::FarmResult r = app::run_farm_job(kind, inputs.make(k), threads[0]);
       std::lock_guard<std::mutex> lock(m);
       finished_here.emplace_back(k, std::move(r));
     }
@@ -104,7 +104,7 @@ void MpiFarm::run(const std::string& kind, const std::vector<std::string>& input
   auto hand_out = [&](int to) {
     const std::size_t k = next++;
     if (k >= n) return;
-    send(job_message(k, kind, inputs[k], threads[static_cast<std::size_t>(to)]), to, kJob);
+    send(job_message(k, kind, inputs.make(k), threads[static_cast<std::size_t>(to)]), to, kJob);
     ++busy;
   };
   for (int r = 1; r < size_; ++r)

@@ -25,8 +25,8 @@ class MpiFarm final : public app::FarmBackend {
  public:
   MpiFarm(int rank, int size, app::RankLayout layout)
       : rank_(rank), size_(size), layout_(std::move(layout)) {}
-  void run(const std::string& kind, const std::vector<std::string>& inputs,
-           const app::FarmPlan& plan, const app::FarmDone& done) override;
+  void run(const std::string& kind, const app::FarmInputs& inputs, const app::FarmPlan& plan,
+           const app::FarmDone& done) override;
   // Rank 0, at the end: every other rank leaves its loop.
   void stop_workers();
 

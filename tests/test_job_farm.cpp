@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -88,6 +89,39 @@ TEST(JobFarm, AFailedJobIsReportedAndTheOthersStillRun) {
   const FarmResult r = run_farm_job("no-such-kind", "", 1);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("no-such-kind"), std::string::npos) << r.error;
+}
+
+// An envelope point's input carries its specimen's spheres (32 MB at 10^6):
+// the farm makes each input as its job starts, so that only the jobs
+// running hold one, not every point at once.
+TEST(JobFarm, EachJobsInputIsMadeAsItStarts) {
+  for (const int concurrent : {1, 2}) {
+    std::mutex m;
+    int held = 0, most_held = 0;  // inputs made whose jobs have not answered
+    std::vector<int> made(6, 0), answered(6, 0);
+    FarmInputs inputs{made.size(), [&](std::size_t k) {
+                        std::lock_guard<std::mutex> lock(m);
+                        ++made[k];
+                        most_held = std::max(most_held, ++held);
+                        return std::string("input ") + std::to_string(k);
+                      }};
+    FarmPlan plan;
+    plan.concurrent = concurrent;
+    plan.threads_per_job = 1;
+    // A kind no backend knows: each job answers at once, with an error.
+    farm_backend().run("no-such-kind", inputs, plan, [&](std::size_t k, const FarmResult& r) {
+      std::lock_guard<std::mutex> lock(m);
+      EXPECT_FALSE(r.ok);
+      ++answered[k];
+      --held;
+    });
+    for (std::size_t k = 0; k < made.size(); ++k) {
+      EXPECT_EQ(made[k], 1) << k;
+      EXPECT_EQ(answered[k], 1) << k;
+    }
+    EXPECT_GE(most_held, 1);
+    EXPECT_LE(most_held, concurrent) << "inputs made ahead of their jobs";
+  }
 }
 
 TEST(JobFarm, ARunJobsSpheresAreThoseOfItsConfigsSpecimen) {
