@@ -435,6 +435,19 @@ def plot_envelope(d, plt):
     return out
 
 
+def point_tests(h, cal):
+    """What each point of a search ran: a tension test, its UCS specimens
+    (calibrate.compression_specimens) and the envelope's triaxial tests (the
+    rest of the tests a point, history.csv's first count of simulations)."""
+    ucs = int(cal.get("compression_specimens") or 1)
+    per_point = int(h["simulations"][0]) if "simulations" in h and len(h["simulations"]) else 1 + ucs
+    triaxial = max(0, per_point - 1 - ucs)
+    parts = ["a tension test", f"{ucs} UCS tests" if ucs > 1 else "a UCS test"]
+    if triaxial:
+        parts.append(f"{triaxial} triaxial tests" if triaxial > 1 else "a triaxial test")
+    return ", ".join(parts[:-1]) + " and " + parts[-1]
+
+
 def plot_calibration(d, plt):
     h = read_csv(os.path.join(d, "history.csv"))
     with open(os.path.join(d, "calibration.json")) as f:
@@ -459,7 +472,7 @@ def plot_calibration(d, plt):
     if best:
         ax.axvline(best, color="k", ls=":", lw=1, label=f"best: point {best} (the result)")
     ax.axhline(0, color="0.5", lw=0.5)
-    ax.set_xlabel("point of the search (a tension and a compression test each)")
+    ax.set_xlabel(f"point of the search ({point_tests(h, cal)} each)")
     ax.set_ylabel("difference to the target [%]")
     ax.set_title("calibration: " + ("converged" if cal.get("converged") else "not converged"))
     ax.legend(fontsize=8, ncol=2)

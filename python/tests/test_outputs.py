@@ -957,3 +957,22 @@ def test_the_calibration_page_names_the_norm_its_best_point_was_chosen_on(tmp_pa
     cal.update(best_aimed_error=0.423, best_aimed_error_on="nu", best_aimed_error_in_tolerances=4.23)
     (tmp_path / "calibration.json").write_text(json.dumps(cal))
     assert "aimed at" not in rockdem_report.calibration_numbers(str(tmp_path))
+
+
+def test_a_searchs_figure_says_what_each_point_ran():
+    """The calibration figure's axis names a point's tests: with several UCS specimens
+    (compression_specimens) and an envelope target's triaxial tests, not always 'a tension
+    and a compression test'."""
+    import sys
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import rockdem_plot
+
+    def tests(per_point, specimens=None):
+        cal = {} if specimens is None else {"compression_specimens": specimens}
+        return rockdem_plot.point_tests({"simulations": np.array([per_point, 2 * per_point])}, cal)
+
+    assert tests(2) == "a tension test and a UCS test"
+    assert tests(4, 3) == "a tension test and 3 UCS tests"
+    assert tests(4, 1) == "a tension test, a UCS test and 2 triaxial tests"
+    assert tests(6, 3) == "a tension test, 3 UCS tests and 2 triaxial tests"
+    assert tests(3, 1) == "a tension test, a UCS test and a triaxial test"
