@@ -278,6 +278,47 @@ TEST(Calibration, ANuWhoseToleranceReachesTheLimitIsATargetLikeTheOthers) {
   EXPECT_GT(r.params.kn_over_ks, 5.0);
 }
 
+// A marble of the calibration benchmark (2026-12-25): nu 0.27 out of reach
+// (aimed at 0.18, met within 0.144-0.216), nu rising with kn/ks, sigma_c
+// falling with kn/ks and no longer following c (every bond fails in
+// tension, Fig. 11). Pulled to 0.18, nu held kn/ks where sigma_c needed it
+// lower, and the search raised c for nothing until its budget ended; as a
+// band nu leaves kn/ks free to meet sigma_c.
+Measured marble_like(const MicroParams& p, bool /*envelope*/) {
+  // The power laws through the benchmark's marble points 1 to 3 (N 11.3 and
+  // 13.8, kn/ks 2.5 and 3.5): E/E_eq, sigma_t/t and sigma_c/t against N and
+  // kn/ks; nu against kn/ks; sigma_c independent of c.
+  Measured m = Measured::none();
+  const double n = p.coordination / 13.78, r = p.kn_over_ks / 2.5;
+  m.young_modulus = 1.136 * p.young_eq * std::pow(n, 1.55) * std::pow(r, -0.25);
+  m.poisson_ratio = 0.151 * std::pow(r, 0.49);
+  m.tensile_strength = 1.153 * p.tensile_strength * std::pow(n, 1.5) * std::pow(r, -0.24);
+  m.compressive_strength = 19.6 * p.tensile_strength * std::pow(n, 3.95) * std::pow(r, -1.5);
+  return m;
+}
+
+TEST(Calibration, AnOutOfReachNuIsABandThatLeavesKnKsToTheStrength) {
+  CalibrationTargets t;
+  t.young_modulus = 52e9;
+  t.poisson_ratio = 0.27;
+  t.poisson_limit = 0.18;
+  t.tensile_strength = 7e6;
+  t.compressive_strength = 100e6;
+  ASSERT_TRUE(t.poisson_out_of_reach());
+  const MicroParams start = initial_guess(t);
+  const CalibrationResult r = calibrate(t, start, marble_like);
+  EXPECT_LE(r.aimed_error.scaled, 1.0) << "E, sigma_t, sigma_c met, nu in its band\n"
+                                       << describe(r, t);
+  // Pulled to 0.18, nu took six points and c/t to 105 (the benchmark's
+  // marble: 98); as a band, four and c/t near its start.
+  EXPECT_LE(r.history.size(), 5u) << describe(r, t);
+  for (const CalibrationStep& h : r.history)
+    EXPECT_LT(h.params.cohesion / h.params.tensile_strength,
+              2.0 * start.cohesion / start.tensile_strength)
+        << "c raised for a sigma_c that does not follow it\n"
+        << describe(r, t);
+}
+
 TEST(Calibration, FirstGuessFollowsThePapersRule) {
   CalibrationTargets granite;  // sigma_c / sigma_t = 21.5
   const MicroParams g = initial_guess(granite);

@@ -218,17 +218,52 @@ Levers model_step(const Model& m, const Levers& centre, const Properties& target
   return step;
 }
 
-// The largest miss, in tolerances, the model predicts after a step.
+// The predicted value of property i after a step, in the log.
+double predicted(const Model& m, const Levers& step, int i, int levers) {
+  double y = m.a[i];
+  for (int j = 0; j < levers; ++j) y += m.J[i][j] * step[j];
+  return y;
+}
+
+// An out-of-reach nu is aimed at the model's elastic limit as a secondary
+// target, met anywhere inside twice its tolerance: a band to stay in, not a
+// value to pull to. Pulled to its centre, it held kn/ks where sigma_c
+// needed it lower, and the step spent c/t instead, where sigma_c no longer
+// follows it (the limestone and the marble of docs/calibration_benchmark.md,
+// 2026-12-25). Inside this part of the band the step leaves nu free.
+constexpr double kNuBand = 0.75;
+
+// The largest miss, in tolerances, the model predicts after a step (nu, as
+// a band, by how far it leaves the band's inner part).
 double predicted_miss(const Model& m, const Levers& step, const Properties& target,
-                      const Properties& tol, int properties, int levers) {
+                      const Properties& tol, int properties, int levers, bool nu_band) {
   double worst = 0.0;
   for (int i = 0; i < properties; ++i) {
     if (!std::isfinite(m.a[i])) continue;
-    double y = m.a[i];
-    for (int j = 0; j < levers; ++j) y += m.J[i][j] * step[j];
-    worst = std::max(worst, std::abs(y - target[i]) / tol[i]);
+    double miss = std::abs(predicted(m, step, i, levers) - target[i]) / tol[i];
+    if (nu_band && i == kNu) miss = std::max(0.0, miss - kNuBand);
+    worst = std::max(worst, miss);
   }
   return worst;
+}
+
+// model_step with nu as a band (nu_band): the step without nu, kept if it
+// leaves nu inside the band's inner part, else the step with nu aimed at
+// that part's nearer edge.
+Levers banded_step(const Model& m, const Levers& centre, const Properties& target,
+                   const Properties& tol, int properties, int levers, double radius, bool hold_n,
+                   const Levers& high, bool nu_band) {
+  if (!nu_band || !std::isfinite(m.a[kNu]))
+    return model_step(m, centre, target, tol, properties, levers, radius, hold_n, high);
+  Model without_nu = m;
+  without_nu.a[kNu] = std::numeric_limits<double>::quiet_NaN();  // model_step skips it
+  const Levers nu_free =
+      model_step(without_nu, centre, target, tol, properties, levers, radius, hold_n, high);
+  const double off = (predicted(m, nu_free, kNu, levers) - target[kNu]) / tol[kNu];
+  if (std::abs(off) <= kNuBand) return nu_free;
+  Properties edge = target;
+  edge[kNu] += std::copysign(kNuBand * tol[kNu], off);
+  return model_step(m, centre, edge, tol, properties, levers, radius, hold_n, high);
 }
 
 }  // namespace
@@ -340,12 +375,13 @@ CalibrationResult calibrate(const CalibrationTargets& T, const MicroParams& star
     // is the least smooth, on a small specimen as noisy as it is large):
     // held, if the model says that the others reach every target inside
     // the trust region.
-    const bool hold_n =
-        predicted_miss(
-            model, model_step(model, centre, target, tol, properties, levers, radius, true, high),
-            target, tol, properties, levers) <= 0.5;
+    const bool nu_band = T.poisson_out_of_reach();
+    const bool hold_n = predicted_miss(model,
+                                       banded_step(model, centre, target, tol, properties, levers,
+                                                   radius, true, high, nu_band),
+                                       target, tol, properties, levers, nu_band) <= 0.5;
     const Levers step =
-        model_step(model, centre, target, tol, properties, levers, radius, hold_n, high);
+        banded_step(model, centre, target, tol, properties, levers, radius, hold_n, high, nu_band);
     Levers next = centre;
     for (int j = 0; j < levers; ++j) next[j] += step[j];
     MicroParams q = to_params(next, high);

@@ -47,7 +47,8 @@ struct CalibrationTargets {
   // grows, while sigma_c/sigma_t falls: docs/elasticity.md). A target
   // whose tolerance band lies wholly above it is a secondary one: aimed at
   // this value with twice its tolerance, so that E and the strengths decide
-  // the step and the best point; convergence still asks for the target.
+  // the step and the best point, and as a band, not a value: the step leaves
+  // nu free inside most of it; convergence still asks for the target.
   double poisson_limit = 0.0;
   // The highest N the search may set: the N of the paper's largest
   // interaction range on the specimen (Section 2.2: gamma_int <= 1 +
