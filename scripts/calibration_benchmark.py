@@ -120,11 +120,12 @@ def tables(out, rocks, level):
             f"{level} The result on 10 000 spheres ({on})", "", check_table(out, rocks), ""]
 
 
-# Each variant: its directory's suffix and the level of its headings.
-VARIANTS = (("all", "", "##"), ("interior", "-interior", "###"), ("interior-3", "-interior-3", "###"))
-DESCRIBED = {"all": "N over all particles",
-             "interior": "N over the interior",
-             "interior-3": "N over the interior, each point's UCS on three packings"}
+# Each variant: its name, its directory's suffix, the level of its headings
+# and what it is.
+VARIANTS = (("all", "", "##", "N over all particles"),
+            ("interior", "-interior", "###", "N over the interior"),
+            ("interior-3", "-interior-3", "###",
+             "N over the interior, each point's UCS on three packings"))
 
 
 def replace_block(page, name, lines):
@@ -140,12 +141,13 @@ def replace_block(page, name, lines):
 def update_page(page, out, rocks):
     """The page with the tables of every variant of OUT that has all the rocks,
     and the rocks' sources; and the (variant, directory) pairs written."""
-    written = []
-    for variant, suffix, level in VARIANTS:
+    written, figures_of = [], None
+    for variant, suffix, level, described in VARIANTS:
         d = out + suffix
         if all(os.path.exists(os.path.join(d, r, "calibration.json")) for r in rocks):
             page = replace_block(page, f"tables: {variant}", tables(d, rocks, level))
             written.append((variant, d))
+            figures_of = figures_of or described
     if not written:
         sys.exit(f"no variant of {out} has every rock's calibration.json: run "
                  "scripts/calibration_benchmark.sh first")
@@ -155,7 +157,7 @@ def update_page(page, out, rocks):
     links = ", ".join(f"[{r}](figures/calibration-benchmark-{r}.png)" for r in rocks)
     shown = "granite" if "granite" in rocks else rocks[-1]  # the paper's rock
     page = replace_block(page, "searches", [
-        f"The error on each target along the points of each search ({DESCRIBED[written[0][0]]}): "
+        f"The error on each target along the points of each search ({figures_of}): "
         + links + ".", "", f"![the {shown} search](figures/calibration-benchmark-{shown}.png)", ""])
     return page, written
 
