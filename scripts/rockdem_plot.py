@@ -440,8 +440,7 @@ def point_tests(h, cal):
     (calibrate.compression_specimens) and the envelope's triaxial tests (the
     rest of the tests a point, history.csv's first count of simulations)."""
     ucs = int(cal.get("compression_specimens") or 1)
-    per_point = int(h["simulations"][0]) if "simulations" in h and len(h["simulations"]) else 1 + ucs
-    triaxial = max(0, per_point - 1 - ucs)
+    triaxial = max(0, int(h["simulations"][0]) - 1 - ucs)
     parts = ["a tension test", f"{ucs} UCS tests" if ucs > 1 else "a UCS test"]
     if triaxial:
         parts.append(f"{triaxial} triaxial tests" if triaxial > 1 else "a triaxial test")

@@ -132,13 +132,19 @@ TEST(Calibration, SeveralCompressionSpecimensCountAgainstTheBudget) {
   EXPECT_LE(r.simulations, t.max_simulations);
 }
 
-TEST(Calibration, HoekBrownTargetIsReachedByPhiAndN) {
+// The marble of issue 17's report (examples/rocks/marble.toml).
+CalibrationTargets marble_targets() {
   CalibrationTargets t;
-  t.hoek_brown_m = 9.0;  // a marble's: below what phi_b = 25 deg gives at the first guess of N
   t.young_modulus = 52e9;
   t.poisson_ratio = 0.27;
   t.tensile_strength = 7e6;
   t.compressive_strength = 100e6;
+  return t;
+}
+
+TEST(Calibration, HoekBrownTargetIsReachedByPhiAndN) {
+  CalibrationTargets t = marble_targets();
+  t.hoek_brown_m = 9.0;  // a marble's: below what phi_b = 25 deg gives at the first guess of N
   t.confining = {10e6};
   const MicroParams start = initial_guess(t);
   ASSERT_GT(stand_in(start, true).hoek_brown_m, 1.2 * 9.0);
@@ -298,12 +304,8 @@ Measured marble_like(const MicroParams& p, bool /*envelope*/) {
 }
 
 TEST(Calibration, AnOutOfReachNuIsABandThatLeavesKnKsToTheStrength) {
-  CalibrationTargets t;
-  t.young_modulus = 52e9;
-  t.poisson_ratio = 0.27;
+  CalibrationTargets t = marble_targets();
   t.poisson_limit = 0.18;
-  t.tensile_strength = 7e6;
-  t.compressive_strength = 100e6;
   ASSERT_TRUE(t.poisson_out_of_reach());
   const MicroParams start = initial_guess(t);
   const CalibrationResult r = calibrate(t, start, marble_like);
