@@ -77,6 +77,7 @@ int run_command_line(int argc, const char* const* argv) {
   add_study_command(app);
   add_plot_command(app);
   add_demo_command(app);
+  add_cache_command(app);
   command_exit_code() = 0;
   // A first word that is no command: CLI11 would say "A subcommand is
   // required", as if none had been given.

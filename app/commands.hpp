@@ -215,6 +215,7 @@ void add_envelope_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 void add_study_command(CLI::App& app);
+void add_cache_command(CLI::App& app);
 
 // Runs scripts/rockdem_plot.py on a results directory: the figures (with
 // `figures`) and report.html. Returns the script's exit code:

@@ -1417,6 +1417,42 @@ TEST(Cli, APackingThatCannotBeCachedIsSaidSo) {
       << read_text_if_any(log);
 }
 
+TEST(Cli, TheCacheCommandSaysWhatTheCacheHoldsAndRemovesWhatThisBuildNeverReads) {
+  const fs::path dir = temp_dir("cache_command");
+  fs::create_directories(dir);
+  PackingOptions o;
+  const std::string own = packing_cache_name(o);
+  std::string other = own;
+  other.replace(other.find(source_digest()), source_digest().size(), "0123456789ab");
+  std::ofstream(dir / own) << std::string(2000, 'x');
+  std::ofstream(dir / other) << std::string(3'000'000, 'x');
+  const auto cache = [&](const std::string& args, std::string* out) {
+    const std::string printed = temp_dir("cache_command.out");
+    const std::string cmd = "ROCKDEM_CACHE=" + dir.string() + " " + std::string(ROCKDEM_BINARY) +
+                            " cache " + args + " >" + printed + " 2>&1";
+    const int rc = std::system(cmd.c_str());
+    *out = read_text_if_any(printed);
+    return rc;
+  };
+  std::string out;
+  ASSERT_EQ(cache("--list", &out), 0) << out;
+  EXPECT_NE(out.find("packing cache: " + dir.string() + "\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("this build's (" + build_identity() + "): 1 packing, 0.0 MB"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("other builds': 1 packing, 3.0 MB"), std::string::npos) << out;
+  EXPECT_NE(out.find(other), std::string::npos) << out;  // --list names each file
+  EXPECT_TRUE(fs::exists(dir / other));                  // and removes nothing
+  ASSERT_EQ(cache("--prune", &out), 0) << out;
+  EXPECT_NE(out.find("removed 1 file, 3.0 MB"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir / other));
+  EXPECT_TRUE(fs::exists(dir / own));
+  EXPECT_EQ(cache("--older-than 3", &out), 2 << 8) << out;  // only with --prune
+  EXPECT_NE(out.find("--older-than is of --prune"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(dir / own));
+  fs::remove_all(dir);
+}
+
 TEST(Cli, ACountBesideAPackingFileThatItDoesNotChangeIsWarnedOf) {
   // --set specimen.count=500 beside a packing file ran the file's spheres
   // and said nothing: a resolution study by hand gave the same specimen.

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -332,6 +333,118 @@ TEST(Packing, ADamagedCacheEntryIsMadeAgainNotUsed) {
   rewritten << std::ifstream(entry).rdbuf();
   EXPECT_EQ(rewritten.str(), text.str());  // and the cache entry repaired
   fs::remove_all(cache);
+}
+
+// A cache directory with one file of each kind, each `days` old.
+struct CacheFixture {
+  fs::path dir;
+  std::string own, other_old, other_recent, old_format, unfinished_old, unfinished_new, not_ours;
+  explicit CacheFixture(const char* name) : dir(fs::temp_directory_path() / name) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    PackingOptions o;
+    o.count = 123;
+    own = packing_cache_name(o);  // this build's
+    // Another build: the same name with another source digest.
+    other_old = own;
+    other_old.replace(other_old.find(source_digest()), source_digest().size(), "0123456789ab");
+    other_recent = other_old;
+    other_recent.replace(other_recent.find("-n123-"), 6, "-n456-");
+    old_format = "packing-v2-prism-0.1.0-n300-r2-0.05x0.05x0.1-seed1-p1e+06-f4.txt";  // no digest
+    unfinished_old = own + ".4242.tmp";
+    unfinished_new = own + ".4343.tmp";
+    not_ours = "notes.txt";
+    put(own, 100, 1000);
+    put(other_old, 40, 2000);
+    put(other_recent, 10, 3000);
+    put(old_format, 31, 4000);
+    put(unfinished_old, 2.0 / 24, 500);
+    put(unfinished_new, 0.5 / 24, 600);
+    put(not_ours, 100, 10);
+  }
+  void put(const std::string& name, double days, std::size_t bytes) const {
+    std::ofstream(dir / name) << std::string(bytes, 'x');
+    const auto age = std::chrono::duration_cast<fs::file_time_type::duration>(
+        std::chrono::duration<double>(days * 86400.0));
+    fs::last_write_time(dir / name, fs::file_time_type::clock::now() - age);
+  }
+  bool has(const std::string& name) const { return fs::exists(dir / name); }
+  ~CacheFixture() { fs::remove_all(dir); }
+};
+
+TEST(PackingCache, ListsWhoseEachPackingIsAndHowLongItLayUnused) {
+  const CacheFixture f("rockdem_test_cache_list");
+  const std::vector<CacheEntry> es = packing_cache_entries(f.dir.string());
+  ASSERT_EQ(es.size(), 6u);  // notes.txt is not the cache's
+  const auto of = [&](const std::string& name) {
+    const auto it =
+        std::find_if(es.begin(), es.end(), [&](const CacheEntry& e) { return e.name == name; });
+    EXPECT_NE(it, es.end()) << name;
+    return it == es.end() ? CacheEntry{} : *it;
+  };
+  EXPECT_TRUE(of(f.own).this_build);
+  EXPECT_FALSE(of(f.other_old).this_build);
+  EXPECT_FALSE(of(f.old_format).this_build);
+  EXPECT_TRUE(of(f.unfinished_old).unfinished);
+  EXPECT_FALSE(of(f.unfinished_old).this_build);
+  EXPECT_EQ(of(f.other_recent).bytes, 3000u);
+  EXPECT_NEAR(of(f.other_old).days_unused, 40.0, 0.01);
+  EXPECT_NEAR(of(f.unfinished_new).days_unused, 0.5 / 24, 0.01);
+}
+
+TEST(PackingCache, APruneRemovesWhatThisBuildNeverReads) {
+  const CacheFixture f("rockdem_test_cache_prune");
+  // Unused for 30 days: the other builds' packings of 40 and 31 days, and
+  // the unfinished file of two hours; not the one of half an hour (it may
+  // be being written), not this build's of 100 days, not another file.
+  CachePruned gone = prune_packing_cache(f.dir.string(), 30.0);
+  EXPECT_EQ(gone.files, 3);
+  EXPECT_EQ(gone.bytes, 2000u + 4000u + 500u);
+  EXPECT_FALSE(f.has(f.other_old));
+  EXPECT_FALSE(f.has(f.old_format));
+  EXPECT_FALSE(f.has(f.unfinished_old));
+  EXPECT_TRUE(f.has(f.other_recent));
+  EXPECT_TRUE(f.has(f.unfinished_new));
+  EXPECT_TRUE(f.has(f.own));
+  EXPECT_TRUE(f.has(f.not_ours));
+  // At any age: the other build's of 10 days too.
+  gone = prune_packing_cache(f.dir.string(), 0.0);
+  EXPECT_EQ(gone.files, 1);
+  EXPECT_FALSE(f.has(f.other_recent));
+  EXPECT_TRUE(f.has(f.own));
+  // This build's too: only the file that is not the cache's and the one
+  // that may be being written are left.
+  gone = prune_packing_cache(f.dir.string(), 0.0, true);
+  EXPECT_EQ(gone.files, 1);
+  EXPECT_FALSE(f.has(f.own));
+  EXPECT_TRUE(f.has(f.unfinished_new));
+  EXPECT_TRUE(f.has(f.not_ours));
+}
+
+TEST(PackingCache, ANewPackingRemovesOtherBuildsUnusedForAMonthAndAReadMarksItsOwnUsed) {
+  // A cache grew by a set of packings per build, none ever removed (283
+  // files of which 27 this build's, on this machine).
+  const CacheFixture f("rockdem_test_cache_auto");
+  setenv("ROCKDEM_CACHE", f.dir.c_str(), 1);
+  SpecimenConfig s;
+  s.packing.count = 300;
+  s.packing.shape = SpecimenShape::prism(0.0155, 0.0155, 0.031);
+  const Packing made = obtain_packing(s, {});
+  const fs::path entry = f.dir / packing_cache_name(s.packing);
+  ASSERT_TRUE(fs::exists(entry));
+  EXPECT_FALSE(f.has(f.other_old));    // 40 days
+  EXPECT_FALSE(f.has(f.old_format));   // 31 days
+  EXPECT_TRUE(f.has(f.other_recent));  // 10 days
+  EXPECT_TRUE(f.has(f.own));           // this build's, whatever its age
+  // Read back a month and a half later, it is marked used again.
+  const auto month =
+      std::chrono::duration_cast<fs::file_time_type::duration>(std::chrono::hours(24 * 45));
+  fs::last_write_time(entry, fs::file_time_type::clock::now() - month);
+  const Packing again = obtain_packing(s, {});
+  unsetenv("ROCKDEM_CACHE");
+  EXPECT_EQ(again.pos, made.pos);
+  const auto unused = fs::file_time_type::clock::now() - fs::last_write_time(entry);
+  EXPECT_LT(unused, std::chrono::minutes(5));
 }
 
 const MemoryLimit kMachineOf24GB{24e9, "this machine has"};

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -30,15 +31,69 @@ std::string packing_cache_dir() {
   return "";
 }
 
+namespace {
+// What marks this build's packings in their names: its version and source
+// digest, between the shape and the count.
+std::string this_build_tag() {
+  return fmt::format("-{}-{}-n", ROCKDEM_VERSION, source_digest());
+}
+}  // namespace
+
 std::string packing_cache_name(const PackingOptions& o) {
   // The build's source digest in the name: a packing is made again by a
   // build whose code may make another one (the generator, the compaction's
   // engine), so that a seed gives the same packing on any machine whatever
   // its cache holds (v2: a checksum of the spheres in the file).
-  return fmt::format("packing-v2-{}-{}-{}-n{}-r{:g}-{:g}x{:g}x{:g}-seed{}-p{:g}-f{}.txt",
-                     o.shape.is_cylinder() ? "cyl" : "prism", ROCKDEM_VERSION, source_digest(),
-                     o.count, o.radius_ratio, o.shape.wx, o.shape.wy, o.shape.height, o.seed,
-                     o.pressure, o.floater_contacts);
+  return fmt::format("packing-v2-{}{}{}-r{:g}-{:g}x{:g}x{:g}-seed{}-p{:g}-f{}.txt",
+                     o.shape.is_cylinder() ? "cyl" : "prism", this_build_tag(), o.count,
+                     o.radius_ratio, o.shape.wx, o.shape.wy, o.shape.height, o.seed, o.pressure,
+                     o.floater_contacts);
+}
+
+std::vector<CacheEntry> packing_cache_entries(const std::string& dir) {
+  std::vector<CacheEntry> out;
+  std::error_code ec;
+  if (dir.empty() || !fs::is_directory(dir, ec)) return out;
+  const auto now = fs::file_time_type::clock::now();
+  const std::string tag = this_build_tag();
+  for (const auto& f : fs::directory_iterator(dir, ec)) {
+    const std::string name = f.path().filename().string();
+    const bool unfinished = name.ends_with(".tmp");
+    if (!name.starts_with("packing-v") || !(unfinished || name.ends_with(".txt")) ||
+        !f.is_regular_file(ec))
+      continue;
+    CacheEntry e;
+    e.name = name;
+    e.bytes = f.file_size(ec);
+    if (ec) e.bytes = 0;
+    const auto written = f.last_write_time(ec);
+    e.days_unused = ec ? 0.0 : std::chrono::duration<double>(now - written).count() / 86400.0;
+    e.unfinished = unfinished;
+    e.this_build =
+        !unfinished && name.starts_with("packing-v2-") && name.find(tag) != std::string::npos;
+    out.push_back(e);
+  }
+  std::sort(out.begin(), out.end(),
+            [](const CacheEntry& a, const CacheEntry& b) { return a.name < b.name; });
+  return out;
+}
+
+CachePruned prune_packing_cache(const std::string& dir, double days, bool this_build_too) {
+  // An unfinished file younger than this may still be being written (a
+  // million spheres take seconds).
+  constexpr double kUnfinishedDays = 1.0 / 24.0;
+  CachePruned pruned;
+  for (const CacheEntry& e : packing_cache_entries(dir)) {
+    const bool remove = e.unfinished   ? e.days_unused >= kUnfinishedDays
+                        : e.this_build ? this_build_too
+                                       : this_build_too || e.days_unused >= days;
+    std::error_code ec;
+    if (remove && fs::remove(fs::path(dir) / e.name, ec)) {
+      ++pruned.files;
+      pruned.bytes += e.bytes;
+    }
+  }
+  return pruned;
 }
 
 namespace {
@@ -143,6 +198,8 @@ Packing obtain_packing(const SpecimenConfig& s, const PackingProgress& progress)
     }
     if (p.size() == s.packing.count && recorded_checksum(cached) == spheres_checksum(p)) {
       require_settled(p);  // an entry made before the generator checked: its error
+      // Its time is when it was last used: what a prune goes by.
+      fs::last_write_time(cached, fs::file_time_type::clock::now(), ec);
       return p;
     }
     std::fprintf(stderr, "rockdem: warning: the cached packing %s is damaged; making it again\n",
@@ -178,6 +235,13 @@ Packing obtain_packing(const SpecimenConfig& s, const PackingProgress& progress)
                    "rockdem: warning: the packing is not cached (%s): the next run makes it "
                    "again; ROCKDEM_CACHE names another cache directory (\"\" for none)\n",
                    failed.c_str());
+    // A new packing is when the cache grows: what this build never reads
+    // goes once it has lain unused for a month.
+    if (const CachePruned gone = prune_packing_cache(dir, kCacheKeepDays); gone.files > 0)
+      std::fprintf(stderr,
+                   "rockdem: removed from the packing cache %s %d file(s), %.1f MB, of other "
+                   "builds unused for %.0f days (rockdem cache says what it holds)\n",
+                   dir.c_str(), gone.files, static_cast<double>(gone.bytes) / 1e6, kCacheKeepDays);
   }
   return p;
 }

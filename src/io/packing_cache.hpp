@@ -4,9 +4,11 @@
 // half a minute making it again.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "io/job_config.hpp"
 #include "io/memory_limit.hpp"
@@ -18,6 +20,37 @@ std::string packing_cache_dir();
 
 // The file name a generated packing is cached under.
 std::string packing_cache_name(const PackingOptions& o);
+
+// One file of the packing cache, as `rockdem cache` lists it. A build reads
+// only its own packings (their names carry its source digest): after a
+// rebuild the others are never read again by it, and the cache would grow
+// by a set of packings per build.
+struct CacheEntry {
+  std::string name;
+  std::uintmax_t bytes = 0;
+  double days_unused = 0.0;  // since it was last made or read
+  bool this_build = false;   // made by this build: the only ones it reads
+  bool unfinished = false;   // half-written, left by a run that ended while writing it
+};
+// The cache's own files in dir (packing-v*), by name; other files are not
+// the cache's and are never listed or removed.
+std::vector<CacheEntry> packing_cache_entries(const std::string& dir);
+
+// How long another build's packing is kept unused before a new packing made
+// by this build removes it (obtain_packing; `rockdem cache --prune` removes
+// them at any age).
+inline constexpr double kCacheKeepDays = 30.0;
+
+// What a prune removed.
+struct CachePruned {
+  int files = 0;
+  std::uintmax_t bytes = 0;
+};
+// Removes from dir the packings of other builds unused for at least `days`
+// (0: all of them), the unfinished files older than an hour, and with
+// `this_build_too` this build's packings as well. A file that cannot be
+// removed is left (another process may own it).
+CachePruned prune_packing_cache(const std::string& dir, double days, bool this_build_too = false);
 
 // The most memory a run holds per sphere, its packing's generation
 // included: a granite UCS run to its end takes 2.5-2.9 KB a sphere from
