@@ -36,8 +36,9 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 file(GLOB_RECURSE ROCKDEM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-# Which sources made a result (src/io/build_identity.hpp): a digest of src/
-# and app/, taken again whenever one of them changes.
+# Which sources made a result (src/io/build_identity.hpp): a digest of the
+# code of src/ and app/ (not their comments), taken again whenever one of
+# them changes.
 file(GLOB_RECURSE ROCKDEM_RESULT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*
      ${PROJECT_SOURCE_DIR}/app/*)
 set(ROCKDEM_DIGEST_HEADER ${PROJECT_BINARY_DIR}/generated/source_digest.hpp)
@@ -46,6 +47,7 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${ROCKDEM_DIGEST_HEADER} -P
           ${PROJECT_SOURCE_DIR}/cmake/source_digest.cmake
   DEPENDS ${ROCKDEM_RESULT_SOURCES} ${PROJECT_SOURCE_DIR}/cmake/source_digest.cmake
+          ${PROJECT_SOURCE_DIR}/cmake/source_digest.py
   COMMENT "Digest of the sources that compute results")
 add_library(rockdem_lib STATIC ${ROCKDEM_SOURCES} ${ROCKDEM_DIGEST_HEADER})
 target_include_directories(rockdem_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -110,6 +110,7 @@ void add_cache_command(CLI::App& app) {
                 "Remove the packings of other builds (this build never reads them)");
   cmd->add_option("--older-than", a->older_than_days,
                   "With --prune: only those unused for at least DAYS")
+      ->type_name("DAYS")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--clear", a->clear, "Remove every packing, this build's too");
   cmd->callback([a] { command_exit_code() = cache(*a); });
