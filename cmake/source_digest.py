@@ -22,18 +22,17 @@ RAW_PREFIXES = ("R", "u8R", "uR", "UR", "LR")
 
 
 def quoted_end(text, i):
-    """The index after the string or character literal that opens at i."""
+    """The index after the string or character literal that opens at i (a
+    lone quote, as in `#error don't`, to the end of its line: kept as text)."""
     quote = text[i]
     j = i + 1
     while j < len(text) and text[j] != quote:
         if text[j] == "\\":
             j += 1
         elif text[j] == "\n":
-            raise ValueError(f"unterminated {quote}...{quote} literal at offset {i}")
+            return j
         j += 1
-    if j >= len(text):
-        raise ValueError(f"unterminated {quote}...{quote} literal at offset {i}")
-    return j + 1
+    return min(j + 1, len(text))
 
 
 def code_of(text):
@@ -82,10 +81,8 @@ def code_of(text):
             continue
         if text.startswith("/*", i):
             j = text.find("*/", i + 2)
-            if j < 0:
-                raise ValueError(f"unterminated /* comment at offset {i}")
             space(" ")
-            i = j + 2
+            i = n if j < 0 else j + 2
             continue
         if line_start and c == "#":
             in_directive = True
@@ -97,9 +94,8 @@ def code_of(text):
                 open_paren = text.find("(", m.end())
                 delim = text[m.end() + 1 : open_paren]
                 close = text.find(")" + delim + '"', open_paren)
-                if open_paren < 0 or close < 0:
-                    raise ValueError(f"unterminated raw string at offset {i}")
-                end = close + len(delim) + 2
+                # Unterminated: the rest is kept as text.
+                end = n if open_paren < 0 or close < 0 else close + len(delim) + 2
             elif text.startswith(("'", '"'), m.end()) and word in ("u8", "u", "U", "L"):
                 end = quoted_end(text, m.end())
             else:
@@ -130,9 +126,11 @@ def digest(source_dir):
     listing = []
     for p in files:
         rel = p.relative_to(root).as_posix()
-        text = p.read_text(encoding="utf-8")
+        # Any bytes: what is not UTF-8 goes through unchanged.
+        text = p.read_bytes().decode("utf-8", "surrogateescape")
         code = code_of(text) if p.suffix in (".cpp", ".hpp", ".h", ".cc") else text
-        listing.append(f"{rel} {hashlib.sha256(code.encode()).hexdigest()}\n")
+        code_bytes = code.encode("utf-8", "surrogateescape")
+        listing.append(f"{rel} {hashlib.sha256(code_bytes).hexdigest()}\n")
     return hashlib.sha256("".join(listing).encode()).hexdigest()[:12]
 
 

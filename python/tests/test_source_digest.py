@@ -90,3 +90,19 @@ def test_a_comment_or_the_layout_leaves_the_digest_and_any_code_changes_it(tmp_p
     assert digest_with(with_code.replace("kProbe = 0.5", "kProbe = 0.25")) not in (before, probed)
     assert digest_with(with_code.replace('"a b"', '"a  b"')) not in (before, probed)
     assert digest_with(original) == before
+
+
+def test_any_text_has_a_digest(tmp_path):
+    # A lone quote (in a directive), an unterminated comment, bytes that are
+    # not UTF-8: kept as text, never a failed build.
+    from source_digest import digest
+    assert code_of("#error don't\nint x; /* open") == "#error don't\nint x;"
+    (tmp_path / "src").mkdir()
+    (tmp_path / "app").mkdir()
+    source = tmp_path / "src" / "a.cpp"
+    source.write_bytes(b"int x = 1; // caf\xe9\n")
+    latin1 = digest(tmp_path)
+    source.write_bytes(b"int x = 1; // cafe\n")
+    assert digest(tmp_path) == latin1  # in a comment
+    source.write_bytes(b'const char* s = "caf\xe9";\n')
+    assert digest(tmp_path) != latin1
