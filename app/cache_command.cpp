@@ -86,14 +86,14 @@ int cache(const CacheArgs& a) {
   }
   if (a.prune || a.clear) {
     const CachePruned gone = prune_packing_cache(dir, a.older_than_days, a.clear);
-    fmt::print("removed {}, {}: {}\n", files(static_cast<std::size_t>(gone.files), "file"),
-               megabytes(gone.bytes),
-               a.clear ? "every packing, and the unfinished files older than an hour"
-               : a.older_than_days > 0.0
-                   ? fmt::format("the packings of other builds unused for {:g} days, and the "
-                                 "unfinished files older than an hour",
-                                 a.older_than_days)
-                   : "the packings of other builds, and the unfinished files older than an hour");
+    const std::string packings =
+        a.clear ? "every packing"
+        : a.older_than_days > 0.0
+            ? fmt::format("the packings of other builds unused for {:g} days", a.older_than_days)
+            : "the packings of other builds";
+    fmt::print("removed {}, {}: {}, and the unfinished files older than an hour\n",
+               files(static_cast<std::size_t>(gone.files), "file"), megabytes(gone.bytes),
+               packings);
   }
   print_holdings(dir, a.list);
   return 0;

@@ -1,10 +1,10 @@
 // Which rockdem made a result: its version and a digest of the code of the
 // sources that compute results (src/ and app/ without their comments and
 // layout, taken at build time by cmake/source_digest.cmake and .py). A
-// change of the law, the loading or the
-// analysis changes what a config gives without changing the config, so a
-// finished run is reused (validate, study, envelope, calibrate) and a
-// checkpoint continued only by the build that made it.
+// change of the law, the loading or the analysis changes what a config
+// gives without changing the config, so a finished run is reused (validate,
+// study, envelope, calibrate) and a checkpoint continued only by the build
+// that made it.
 #pragma once
 
 #include <string>
