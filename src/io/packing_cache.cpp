@@ -56,18 +56,22 @@ std::vector<CacheEntry> packing_cache_entries(const std::string& dir) {
   if (dir.empty() || !fs::is_directory(dir, ec)) return out;
   const auto now = fs::file_time_type::clock::now();
   const std::string tag = this_build_tag();
-  for (const auto& f : fs::directory_iterator(dir, ec)) {
+  // Incremented with an error code: a directory that cannot be read on is
+  // a shorter list, never a run that fails after making its packing.
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const fs::directory_entry& f = *it;
     const std::string name = f.path().filename().string();
     const bool unfinished = name.ends_with(".tmp");
+    std::error_code file_ec;  // this file's, apart from the listing's
     if (!name.starts_with("packing-v") || !(unfinished || name.ends_with(".txt")) ||
-        !f.is_regular_file(ec))
+        !f.is_regular_file(file_ec))
       continue;
     CacheEntry e;
     e.name = name;
-    e.bytes = f.file_size(ec);
-    if (ec) e.bytes = 0;
-    const auto written = f.last_write_time(ec);
-    e.days_unused = ec ? 0.0 : std::chrono::duration<double>(now - written).count() / 86400.0;
+    e.bytes = f.file_size(file_ec);
+    if (file_ec) e.bytes = 0;
+    const auto written = f.last_write_time(file_ec);
+    e.days_unused = file_ec ? 0.0 : std::chrono::duration<double>(now - written).count() / 86400.0;
     e.unfinished = unfinished;
     e.this_build =
         !unfinished && name.starts_with("packing-v2-") && name.find(tag) != std::string::npos;
