@@ -423,7 +423,8 @@ TEST(PackingCache, APruneRemovesWhatThisBuildNeverReads) {
 
 TEST(PackingCache, ANewPackingRemovesOtherBuildsUnusedForAMonthAndAReadMarksItsOwnUsed) {
   // A cache grew by a set of packings per build, none ever removed (283
-  // files of which 27 this build's, on this machine).
+  // files, 49.5 MB, on this machine, none of them the build's own after a
+  // rebuild).
   const CacheFixture f("rockdem_test_cache_auto");
   setenv("ROCKDEM_CACHE", f.dir.c_str(), 1);
   SpecimenConfig s;
@@ -436,10 +437,10 @@ TEST(PackingCache, ANewPackingRemovesOtherBuildsUnusedForAMonthAndAReadMarksItsO
   EXPECT_FALSE(f.has(f.old_format));   // 31 days
   EXPECT_TRUE(f.has(f.other_recent));  // 10 days
   EXPECT_TRUE(f.has(f.own));           // this build's, whatever its age
-  // Read back a month and a half later, it is marked used again.
-  const auto month =
-      std::chrono::duration_cast<fs::file_time_type::duration>(std::chrono::hours(24 * 45));
-  fs::last_write_time(entry, fs::file_time_type::clock::now() - month);
+  // Read back six weeks later, it is marked used again.
+  const auto six_weeks =
+      std::chrono::duration_cast<fs::file_time_type::duration>(std::chrono::hours(24 * 42));
+  fs::last_write_time(entry, fs::file_time_type::clock::now() - six_weeks);
   const Packing again = obtain_packing(s, {});
   unsetenv("ROCKDEM_CACHE");
   EXPECT_EQ(again.pos, made.pos);
